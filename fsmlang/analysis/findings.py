@@ -1,0 +1,72 @@
+"""Findings: the answers of the checks (a deadlock is a result with a trace, not an exception)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..diagnostics import Span
+
+# The check kinds, as they appear in reports (JSON "check", SARIF rule ids, JUnit case names).
+CHECKS = ("deadlock", "property", "progress", "nondeterminism", "unreachable", "ltl", "releaser_conflict")
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One result of one check on one target.
+
+    `trace` is the shortest action sequence from the start state that shows the finding; `cycle` the
+    actions of the cycle for progress and LTL findings; `state` names the state concerned, when one is.
+    """
+
+    check: str
+    severity: str  # "error" (fails the check) | "warning" (fails only with --strict)
+    message: str
+    trace: tuple[str, ...] = ()
+    cycle: tuple[str, ...] = ()
+    state: str | None = None
+    span: Span | None = None
+    # Extra facts a report may show (e.g. the property's name, both successors of a choice).
+    details: dict = field(default_factory=dict, compare=False)
+
+    def to_json(self) -> dict:
+        """The finding as the `fsmlang.check/1` JSON report shapes it."""
+        out = {
+            "check": self.check,
+            "severity": self.severity,
+            "message": self.message,
+            "trace": list(self.trace),
+            "cycle": list(self.cycle),
+            "state": self.state,
+            "line": self.span.line if self.span else None,
+            "column": self.span.column if self.span else None,
+        }
+        if self.details:
+            out["details"] = self.details
+        return out
+
+
+@dataclass(frozen=True)
+class TargetResult:
+    """Everything checked on one target (a process or a composite)."""
+
+    name: str
+    kind: str  # "process" | "composite" | "property"
+    states: int
+    transitions: int
+    findings: tuple[Finding, ...]
+    span: Span | None = None
+
+    @property
+    def failed(self) -> bool:
+        """Whether any finding is an error."""
+        return any(f.severity == "error" for f in self.findings)
+
+    def to_json(self) -> dict:
+        """The target as the `fsmlang.check/1` JSON report shapes it."""
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "states": self.states,
+            "transitions": self.transitions,
+            "findings": [f.to_json() for f in self.findings],
+        }

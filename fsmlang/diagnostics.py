@@ -1,0 +1,119 @@
+"""Source positions, diagnostics and the error hierarchy: how fsmlang tells a person what is wrong and where."""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from typing import Iterable, Sequence
+
+
+@dataclass(frozen=True, order=True)
+class Span:
+    """A region of a source file: 1-based line and column, end exclusive in column."""
+
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+    path: str = field(default="<string>", compare=False)
+
+    @staticmethod
+    def unknown(path: str = "<string>") -> "Span":
+        """A span for things that have no place in the text (generated or built in)."""
+        return Span(0, 0, 0, 0, path)
+
+    def __str__(self) -> str:
+        return f"{self.path}:{self.line}:{self.column}"
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One message about the input: severity, a short code, the text, where, and an optional hint."""
+
+    severity: str  # "error" | "warning" | "note"
+    code: str
+    message: str
+    span: Span
+    hint: str | None = None
+
+    def to_json(self) -> dict:
+        """The diagnostic as the `fsmlang.check/1` JSON report shapes it."""
+        return {
+            "severity": self.severity,
+            "code": self.code,
+            "message": self.message,
+            "line": self.span.line,
+            "column": self.span.column,
+            "end_line": self.span.end_line,
+            "end_column": self.span.end_column,
+            **({"hint": self.hint} if self.hint else {}),
+        }
+
+
+class FsmlangError(Exception):
+    """Base of every error fsmlang raises on purpose: invalid input or misuse, never a bug."""
+
+    def __init__(self, diagnostics: Sequence[Diagnostic]):
+        self.diagnostics = tuple(diagnostics)
+        super().__init__("\n".join(f"{d.span}: {d.severity}: {d.message}" for d in self.diagnostics))
+
+
+class SourceError(FsmlangError):
+    """The file cannot be read as FSP text (not UTF-8, binary, empty)."""
+
+
+class FspSyntaxError(FsmlangError):
+    """The text does not follow the FSP grammar; carries the first error only."""
+
+
+class FspSemanticError(FsmlangError):
+    """The text parses but means nothing: undefined names, bad ranges, division by zero, ..."""
+
+
+class StateExplosionError(FsmlangError):
+    """A state space grew past the configured limit."""
+
+
+class UsageError(Exception):
+    """The command line or an API call is wrong (unknown target, bad option)."""
+
+
+def error(code: str, message: str, span: Span, hint: str | None = None) -> Diagnostic:
+    """Shorthand for an error diagnostic."""
+    return Diagnostic("error", code, message, span, hint)
+
+
+def warning(code: str, message: str, span: Span, hint: str | None = None) -> Diagnostic:
+    """Shorthand for a warning diagnostic."""
+    return Diagnostic("warning", code, message, span, hint)
+
+
+def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
+    """A 'did you mean' hint naming the closest candidate, or None when nothing is close."""
+    close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f"did you mean '{close[0]}'?" if close else None
+
+
+def render(diagnostic: Diagnostic, source: str | None = None) -> str:
+    """`path:line:col: severity: message`, then the source line with a caret under the span and the hint."""
+    d = diagnostic
+    out = [f"{d.span}: {d.severity}: {d.message}"]
+    if source is not None and d.span.line > 0:
+        lines = source.splitlines()
+        if d.span.line <= len(lines):
+            text = lines[d.span.line - 1].expandtabs(1)
+            if len(text) > 200:  # keep the caret readable on generated one-line files
+                start = max(0, d.span.column - 100)
+                text = text[start:start + 200]
+                col = d.span.column - start
+            else:
+                col = d.span.column
+            width = 1
+            if d.span.end_line == d.span.line and d.span.end_column > d.span.column:
+                width = d.span.end_column - d.span.column
+            width = max(1, min(width, len(text) - col + 2))
+            out.append(f"    {text}")
+            out.append("    " + " " * (col - 1) + "^" * width)
+    if d.hint:
+        out.append(f"  hint: {d.hint}")
+    return "\n".join(out)

@@ -1,0 +1,212 @@
+"""The immutable labelled transition system (LTSA's CompactState) and the paper's automaton view of it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterable, Iterator, Mapping, Sequence
+
+from ..diagnostics import Span
+
+TAU = "tau"
+ERROR = -1  # the error state's number in every export, as in LTSA
+
+
+@dataclass(frozen=True, eq=False)
+class LTS:
+    """A finite labelled transition system with integer states.
+
+    Invariants (checked in __post_init__):
+      * states are 0..n-1, state 0 is the start state; ERROR (-1) is not counted in `state_names`;
+      * `actions[0] == "tau"`; every transition's action index is < len(actions);
+      * `transitions` are sorted (src, action, dst) and free of duplicates;
+      * `end_states` are states where the process terminated successfully (FSP's END).
+
+    `actions` is the whole alphabet, including actions on no transition (alphabet extension);
+    `alphabet` is the visible part, without tau, in `actions` order.
+    """
+
+    name: str
+    state_names: tuple[str, ...]
+    actions: tuple[str, ...]
+    transitions: tuple[tuple[int, int, int], ...]
+    end_states: frozenset[int] = frozenset()
+    # Where each state was defined (None where unknown), for positioned findings.
+    state_spans: tuple[Span | None, ...] | None = field(default=None, repr=False)
+    # Where each transition's prefix was written, keyed by (src, action, dst).
+    transition_spans: Mapping[tuple[int, int, int], Span] | None = field(default=None, repr=False)
+    # Where the process itself was defined.
+    span: Span | None = field(default=None, repr=False)
+    # Actions hidden at this level are already tau; this records a property's alphabet role.
+    is_property: bool = False
+
+    def __post_init__(self) -> None:
+        n = len(self.state_names)
+        if n == 0:
+            raise ValueError(f"LTS {self.name}: must have at least one state")
+        if not self.actions or self.actions[0] != TAU:
+            raise ValueError(f"LTS {self.name}: actions[0] must be 'tau'")
+        if len(set(self.actions)) != len(self.actions):
+            raise ValueError(f"LTS {self.name}: duplicate actions")
+        na = len(self.actions)
+        prev = None
+        for t in self.transitions:
+            s, a, d = t
+            if not (0 <= s < n) or not (-1 <= d < n) or not (0 <= a < na):
+                raise ValueError(f"LTS {self.name}: transition {t} out of range")
+            if prev is not None and t <= prev:
+                raise ValueError(f"LTS {self.name}: transitions must be sorted and unique")
+            prev = t
+        for e in self.end_states:
+            if not 0 <= e < n:
+                raise ValueError(f"LTS {self.name}: end state {e} out of range")
+
+    # ---- sizes -------------------------------------------------------------------------------
+    @property
+    def n_states(self) -> int:
+        """Number of states, ERROR excluded (LTSA's 'States:')."""
+        return len(self.state_names)
+
+    @property
+    def n_transitions(self) -> int:
+        """Number of transitions, those into ERROR included (LTSA's 'Transitions:')."""
+        return len(self.transitions)
+
+    @property
+    def alphabet(self) -> tuple[str, ...]:
+        """The visible actions, tau excluded, in action-index order."""
+        return self.actions[1:]
+
+    @property
+    def has_error(self) -> bool:
+        """Whether some transition leads to ERROR."""
+        return any(d == ERROR for _, _, d in self.transitions)
+
+    # ---- navigation --------------------------------------------------------------------------
+    def successors(self, state: int) -> list[tuple[str, int]]:
+        """(action, next state) pairs leaving `state`, in action-index order."""
+        return [(self.actions[a], d) for s, a, d in self.transitions if s == state]
+
+    def out_table(self) -> list[list[tuple[int, int]]]:
+        """For each state, its (action index, target) pairs: the adjacency the searches use."""
+        table: list[list[tuple[int, int]]] = [[] for _ in range(self.n_states)]
+        for s, a, d in self.transitions:
+            table[s].append((a, d))
+        return table
+
+    def state_name(self, state: int) -> str:
+        """The state's name; 'ERROR' for -1."""
+        return "ERROR" if state == ERROR else self.state_names[state]
+
+    def iter_labelled(self) -> Iterator[tuple[int, str, int]]:
+        """Transitions as (src, action name, dst)."""
+        for s, a, d in self.transitions:
+            yield s, self.actions[a], d
+
+    def with_name(self, name: str) -> "LTS":
+        """The same LTS under another name."""
+        return LTS(name, self.state_names, self.actions, self.transitions, self.end_states,
+                   self.state_spans, self.transition_spans, self.span, self.is_property)
+
+    def to_digraph(self):
+        """A networkx MultiDiGraph of the LTS (ERROR as node -1 when reachable); edges carry 'action'."""
+        import networkx as nx
+
+        g = nx.MultiDiGraph(name=self.name)
+        g.add_nodes_from(range(self.n_states))
+        if self.has_error:
+            g.add_node(ERROR)
+        for s, a, d in self.transitions:
+            g.add_edge(s, d, action=self.actions[a])
+        return g
+
+    def to_json(self) -> dict:
+        """The export shape `fsmlang lts --format json` prints."""
+        return {
+            "name": self.name,
+            "states": list(self.state_names),
+            "initial": 0,
+            "alphabet": list(self.alphabet),
+            "transitions": [[s, self.actions[a], d] for s, a, d in self.transitions],
+            "final": sorted(self.end_states) if self.end_states else [0],
+        }
+
+    def _repr_svg_(self) -> str | None:  # Jupyter rich display; uses Graphviz when present
+        try:
+            from ..report.dot import lts_to_svg
+        except ImportError:
+            return None
+        return lts_to_svg(self)
+
+
+def make_lts(
+    name: str,
+    state_names: Sequence[str],
+    actions: Sequence[str],
+    transitions: Iterable[tuple[int, int, int]],
+    end_states: Iterable[int] = (),
+    **meta,
+) -> LTS:
+    """Build an LTS, adding tau at index 0 when missing and sorting/deduplicating transitions."""
+    acts = tuple(actions)
+    if not acts or acts[0] != TAU:
+        if TAU in acts:
+            raise ValueError("tau must be the first action when present")
+        acts = (TAU, *acts)
+        transitions = [(s, a + 1, d) for s, a, d in transitions]
+    return LTS(name, tuple(state_names), acts, tuple(sorted(set(transitions))),
+               frozenset(end_states), **meta)
+
+
+def lts_from_labelled(
+    name: str,
+    state_names: Sequence[str],
+    labelled: Iterable[tuple[int, str, int]],
+    extra_actions: Iterable[str] = (),
+    end_states: Iterable[int] = (),
+) -> LTS:
+    """Build an LTS from (src, action name, dst) triples; actions indexed in order of first use."""
+    labelled = list(labelled)
+    index: dict[str, int] = {TAU: 0}
+    for _, a, _ in labelled:
+        index.setdefault(a, len(index))
+    for a in extra_actions:
+        index.setdefault(a, len(index))
+    trans = [(s, index[a], d) for s, a, d in labelled]
+    return LTS(name, tuple(state_names), tuple(index), tuple(sorted(set(trans))),
+               frozenset(end_states))
+
+
+@dataclass(frozen=True)
+class Automaton:
+    """The seed paper's M = (K, Σ, δ, s, F) read off an LTS.
+
+    K: state names; Σ: the alphabet (releasers); δ: (state, action) -> set of next states (a function
+    when the LTS is deterministic); s: the start state; F: the END states, or {s} when the process never
+    terminates (the paper's F = OFF: the robot runs until it is switched off).
+    """
+
+    K: tuple[str, ...]
+    Sigma: tuple[str, ...]
+    delta: Mapping[tuple[str, str], frozenset[str]]
+    s: str
+    F: frozenset[str]
+
+    @staticmethod
+    def of(lts: LTS) -> "Automaton":
+        """The paper's 5-tuple for `lts`."""
+        delta: dict[tuple[str, str], set[str]] = {}
+        for s, a, d in lts.iter_labelled():
+            delta.setdefault((lts.state_name(s), a), set()).add(lts.state_name(d))
+        final = lts.end_states or frozenset({0})
+        return Automaton(
+            K=lts.state_names,
+            Sigma=lts.alphabet,
+            delta={k: frozenset(v) for k, v in delta.items()},
+            s=lts.state_names[0],
+            F=frozenset(lts.state_name(f) for f in final),
+        )
+
+    @property
+    def is_deterministic(self) -> bool:
+        """δ is a function: no (state, action) has two successors."""
+        return all(len(v) == 1 for v in self.delta.values())
