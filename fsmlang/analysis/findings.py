@@ -70,3 +70,18 @@ class TargetResult:
             "transitions": self.transitions,
             "findings": [f.to_json() for f in self.findings],
         }
+
+
+@dataclass(frozen=True)
+class FileResult:
+    """One checked file: its diagnostics (errors stop checking) and the results of its targets."""
+
+    path: str
+    source: str | None
+    diagnostics: tuple  # tuple[Diagnostic, ...]
+    targets: tuple[TargetResult, ...]
+
+    @property
+    def has_errors(self) -> bool:
+        """Whether the file itself is wrong (a diagnostic of severity error)."""
+        return any(d.severity == "error" for d in self.diagnostics)

@@ -1,0 +1,99 @@
+"""`fsmlang <verb>`: argument parsing and exit codes only; each verb lives in fsmlang.commands.<verb>.
+
+Exit codes: 0 no violations; 1 a violation was found; 2 the spec or the command line is wrong;
+3 an internal error (a bug in fsmlang).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from typing import Sequence
+
+# verb -> one-line help; the module fsmlang.commands.<verb> has register(parser) and run(args) -> int.
+# Modules are imported only to register their arguments; heavy imports stay inside run().
+VERBS = {
+    "check": "verify specs: reachability, determinism, deadlock, safety, progress, LTL",
+    "table": "print the paper's Table 1 (states, alphabet, transitions) for a process",
+    "lts": "export a process or composite LTS (json, aut, dot, mermaid)",
+    "equiv": "decide strong, weak or trace equivalence of two processes",
+    "compile": "compile a deterministic spec into a standalone controller module",
+    "simulate": "run a potential-field simulation driven by compiled specs",
+    "sweep": "run a grid of simulations on Dask and measure behavioural diversity",
+    "animate": "step through a process interactively, like LTSA's animator",
+    "fmt": "format FSP files canonically",
+    "draw": "draw an LTS as SVG or PNG",
+}
+
+ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
+EXIT_OK, EXIT_VIOLATION, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that exits with code 2 and a one-line message on a bad command line."""
+
+    def error(self, message: str):  # noqa: D401 - argparse API
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _available_verbs() -> dict[str, object]:
+    """The verb modules that exist in this installation."""
+    mods = {}
+    for verb in VERBS:
+        try:
+            mods[verb] = importlib.import_module(f"fsmlang.commands.{verb}")
+        except ModuleNotFoundError as e:
+            if e.name != f"fsmlang.commands.{verb}":
+                raise
+    return mods
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full command-line parser."""
+    from . import __version__
+
+    parser = _Parser(prog="fsmlang", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"fsmlang {__version__}")
+    sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
+    sub.required = True
+    for verb, mod in _available_verbs().items():
+        p = sub.add_parser(verb, help=VERBS[verb], description=VERBS[verb])
+        mod.register(p)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the console script; returns the exit code."""
+    from .diagnostics import FsmlangError, UsageError, render
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args._run(args))
+    except FsmlangError as e:
+        for d in e.diagnostics:
+            print(render(d, getattr(e, "source", None)), file=sys.stderr)
+        return EXIT_INPUT
+    except UsageError as e:
+        print(f"fsmlang {args.verb}: error: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("fsmlang: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return EXIT_OK
+    except Exception as e:  # a bug: say so and where to report it
+        import traceback
+
+        where = traceback.extract_tb(e.__traceback__)[-1]
+        print(f"fsmlang: internal error: {type(e).__name__}: {e}\n"
+              f"  at {where.filename}:{where.lineno} in {where.name}\n"
+              f"  this is a bug in fsmlang; please report it at {ISSUES_URL}", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":
+    sys.exit(main())
