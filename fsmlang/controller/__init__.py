@@ -1,0 +1,49 @@
+"""Controllers compiled from deterministic specs: run them, generate code, bind behaviours, monitor them.
+
+    compile_controller("specs/hom_for.fsp")   # -> Controller: state, enabled(), fire(), step(), reset()
+    TeamController(lts, n_robots)             # the same spec on many robots, numpy table look-ups
+    generate(lts, "python" | "json" | "c")    # standalone code (`fsmlang compile`)
+    bind(controller, behaviours=..., releasers=...)
+    Monitor(property_lts).attach(controller)
+    releaser_conflicts(lts, sets)             # which releaser wins a simultaneous trigger
+"""
+
+from __future__ import annotations
+
+import os
+
+from ..model.lts import LTS
+from .binding import Binding, BindingError, SchemaBlend, bind
+from .codegen import FORMATS, SpecOrigin, generate, write_atomically
+from .conflicts import EXCLUSIVE_PREFIX, exclusive_pairs, releaser_conflicts
+from .monitor import Monitor, MonitorViolation, SafetyViolation, TeamMonitor
+from .runtime import Controller, TeamController, TransitionError
+from .table import ControllerSpecError, ControllerTable, controller_table
+
+__all__ = [
+    "compile_controller", "load_lts", "Controller", "TeamController", "TransitionError",
+    "ControllerSpecError", "ControllerTable", "controller_table", "generate", "write_atomically",
+    "SpecOrigin", "FORMATS", "bind", "Binding", "BindingError", "SchemaBlend", "Monitor",
+    "TeamMonitor", "MonitorViolation", "SafetyViolation", "releaser_conflicts", "exclusive_pairs",
+    "EXCLUSIVE_PREFIX",
+]
+
+
+def load_lts(source_or_path_or_lts: str | os.PathLike | LTS, target: str | None = None) -> LTS:
+    """The LTS itself, or the one `fsmlang.compile_lts` builds for `target` of an FSP source or file."""
+    if isinstance(source_or_path_or_lts, LTS):
+        return source_or_path_or_lts
+    from .. import compile_lts  # lazily: the front end imports far more than a controller needs
+
+    return compile_lts(source_or_path_or_lts, target)
+
+
+def compile_controller(source_or_path_or_lts: str | os.PathLike | LTS,
+                       target: str | None = None) -> Controller:
+    """A Controller for a deterministic process; ControllerSpecError (an FsmlangError) says why not.
+
+    >>> from fsmlang.model.lts import lts_from_labelled
+    >>> compile_controller(lts_from_labelled("P", ["OFF", "ON"], [(0, "on", 1), (1, "off", 0)])).state
+    'OFF'
+    """
+    return Controller(load_lts(source_or_path_or_lts, target))
