@@ -1,0 +1,183 @@
+"""Homogeneous foraging (paper §3.1): robots wander, acquire red or blue attractors, deliver to bins.
+
+Bindings of the HOM_FOR spec:
+  states    OFF stop; WANDER noise + repulsion; ACQUIRE_x Ge & Cui attraction to the nearest visible
+            x attractor + repulsion; DELIVER_x attraction to the x bin + repulsion.
+  releasers on (true until switch_off), off (only after switch_off), x_visible (a free x attractor
+            within SENSOR_RANGE), not_x_visible (none, and not carrying x), x_in_gripper (carrying x),
+            close_to_x_bin (carrying x within BIN_RADIUS of the x bin).
+An ACQUIRE_x robot touching its attractor grasps it; leaving DELIVER_x by close_to_x_bin drops it in
+the bin, where it counts as delivered and stays.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ...model.lts import LTS, lts_from_labelled
+from ..schemas import Percepts, behaviours_from_table
+from ..world import Arena, RepulsionGains, RobotSpec
+from .base import Group, TaskSim, check_binding
+
+COLOURS = ("red", "blue")
+AREA_PER_ROBOT = 25.0  # [m^2] arena area per robot (the arena grows with the team)
+MIN_SIDE = 10.0  # [m] smallest arena side
+ATTRACTORS_PER_COLOUR_PER_ROBOT = 2.5  # attractors of each colour scattered per robot
+MIN_ATTRACTORS = 10  # of each colour
+ATTRACTOR_RADIUS = 0.05  # [m]
+SENSOR_RANGE = 3.0  # [m] an attractor within this (centre to centre) is visible
+GRASP_MARGIN = 0.05  # [m] gap at which the gripper closes
+BIN_RADIUS = 0.6  # [m] delivery area around a bin centre
+ALPHA_P = 0.5  # [1/s^2] Ge & Cui position gain α_p (m = 2: force 2α_p·distance)
+ALPHA_V = 0.7  # [1/s] Ge & Cui velocity gain α_v (n = 2: force 2α_v·relative speed)
+WANDER_SPEED = 0.4  # [m/s]
+DENSE_QUERY_MAX = 20_000  # robots x attractors below which nearest attractors are found densely
+
+# The paper's HOM_FOR (Table 1), used when no spec is given: (src, action, dst) in spec order.
+HOM_FOR_STATES = ("OFF", "WANDER", "ACQUIRE_RED", "DELIVER_RED", "ACQUIRE_BLUE", "DELIVER_BLUE")
+HOM_FOR_TRANSITIONS = (
+    (0, "on", 1), (1, "red_visible", 2), (1, "blue_visible", 4), (1, "off", 0),
+    (2, "red_in_gripper", 3), (2, "not_red_visible", 1), (3, "close_to_red_bin", 1),
+    (4, "blue_in_gripper", 5), (4, "not_blue_visible", 1), (5, "close_to_blue_bin", 1),
+)
+RELEASERS = ("on", "red_visible", "blue_visible", "off", "red_in_gripper", "not_red_visible",
+             "close_to_red_bin", "blue_in_gripper", "not_blue_visible", "close_to_blue_bin")
+
+
+def default_lts() -> LTS:
+    """HOM_FOR as printed in the paper."""
+    return lts_from_labelled("HOM_FOR", HOM_FOR_STATES, HOM_FOR_TRANSITIONS)
+
+
+def _behaviour_table() -> dict:
+    repel = (1.0, "repel", {})
+    table = {"OFF": [(1.0, "stop", {})],
+             "WANDER": [(1.0, "noise", {"speed": WANDER_SPEED}), repel]}
+    for c in COLOURS:
+        up = c.upper()
+        table[f"ACQUIRE_{up}"] = [(1.0, "attract", {"target": c, "alpha_p": ALPHA_P,
+                                                    "alpha_v": ALPHA_V}), repel]
+        table[f"DELIVER_{up}"] = [(1.0, "attract", {"target": f"{c}_bin", "alpha_p": ALPHA_P,
+                                                    "alpha_v": ALPHA_V}), repel]
+    return table
+
+
+class Foraging(TaskSim):
+    """Foraging world: robots, red/blue attractors, two colour-coded bins."""
+
+    name = "foraging"
+
+    def __init__(self, lts: LTS | None, n_robots: int, rng: np.random.Generator,
+                 robot: RobotSpec = RobotSpec(), gains: RepulsionGains = RepulsionGains()) -> None:
+        lts = default_lts() if lts is None else lts
+        behaviours = behaviours_from_table(_behaviour_table())
+        check_binding(self.name, lts, tuple(behaviours), RELEASERS)
+        side = max(MIN_SIDE, float(np.sqrt(n_robots * AREA_PER_ROBOT)))
+        arena = Arena(0.0, side, 0.0, side)
+        m = max(MIN_ATTRACTORS, int(round(ATTRACTORS_PER_COLOUR_PER_ROBOT * n_robots)))
+        margin = 1.0
+        # Bins in opposite corners; robots start in a block round the centre.
+        self.bins = {"red": np.array([margin, margin]), "blue": np.array([side - margin, side - margin])}
+        pos = rng.uniform(side * 0.3, side * 0.7, (n_robots, 2))
+        super().__init__(arena, robot, gains, pos, rng)
+        self.attractors = {c: rng.uniform(margin, side - margin, (m, 2)) for c in COLOURS}
+        # 0 free, 1 carried, 2 delivered
+        self.attractor_status = {c: np.zeros(m, dtype=np.int8) for c in COLOURS}
+        self.carrying = np.full(n_robots, -1, dtype=np.intp)  # attractor index carried, -1 none
+        self.carrying_colour = np.full(n_robots, -1, dtype=np.int8)  # index into COLOURS
+        self.switched_on = np.ones(n_robots, dtype=bool)
+        self.delivered = {c: 0 for c in COLOURS}
+        self._nearest: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self._trees: dict[str, tuple[int, cKDTree | None, np.ndarray]] = {}
+        self._version = {c: 0 for c in COLOURS}
+        self.groups = [Group(lts, np.arange(n_robots), behaviours)]
+
+    def switch_off(self, rows: np.ndarray | None = None) -> None:
+        """Make `off` true (and `on` false) for the given robots, all by default."""
+        self.switched_on[slice(None) if rows is None else rows] = False
+
+    def _nearest_free(self, colour: str) -> tuple[np.ndarray, np.ndarray]:
+        """Per robot: index of the nearest free attractor of `colour` (-1 if none) and its distance."""
+        free = np.nonzero(self.attractor_status[colour] == 0)[0]
+        if len(free) == 0:
+            return np.full(self.n, -1), np.full(self.n, np.inf)
+        pts = self.attractors[colour][free]
+        if len(free) * self.n <= DENSE_QUERY_MAX:
+            d = np.linalg.norm(self.pos[:, None, :] - pts[None], axis=2)
+            k = np.argmin(d, axis=1)
+            return free[k], d[np.arange(self.n), k]
+        version, tree, idx = self._trees.get(colour, (-1, None, free))
+        if version != self._version[colour] or tree is None:
+            tree, idx = cKDTree(pts), free
+            self._trees[colour] = (self._version[colour], tree, idx)
+        dist, k = tree.query(self.pos, k=1)
+        return idx[k], dist
+
+    def perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
+        """Releasers from what each robot sees; targets: nearest attractors and the bins."""
+        rel = {"on": self.switched_on, "off": ~self.switched_on}
+        for ci, c in enumerate(COLOURS):
+            idx, dist = self._nearest_free(c)
+            self._nearest[c] = (idx, dist)
+            visible = dist <= SENSOR_RANGE
+            carrying = self.carrying_colour == ci
+            rel[f"{c}_visible"] = visible
+            rel[f"not_{c}_visible"] = ~visible & ~carrying
+            rel[f"{c}_in_gripper"] = carrying
+            near_bin = np.linalg.norm(self.pos - self.bins[c], axis=1) <= BIN_RADIUS
+            rel[f"close_to_{c}_bin"] = carrying & near_bin
+            target = self.pos.copy()
+            target[visible] = self.attractors[c][idx[visible]]
+            pc.targets[c] = target
+            pc.targets[f"{c}_bin"] = np.broadcast_to(self.bins[c], self.pos.shape)
+        return rel
+
+    def on_transition(self, group: Group, rows: np.ndarray, old: list[str], new: list[str]) -> None:
+        """Leaving DELIVER_x drops the carried attractor in the bin."""
+        for r, o in zip(rows, old):
+            if o.startswith("DELIVER_") and self.carrying[r] >= 0:
+                c = COLOURS[self.carrying_colour[r]]
+                k = self.carrying[r]
+                self.attractor_status[c][k] = 2
+                self.attractors[c][k] = self.bins[c]
+                self.delivered[c] += 1
+                self.carrying[r] = -1
+                self.carrying_colour[r] = -1
+
+    def after_move(self) -> None:
+        """ACQUIRE_x robots grasp the x attractor they touch; carried attractors move with robots."""
+        g = self.groups[0]
+        names = g.controller.state_names
+        states = g.controller.states
+        reach = self.robot.radius + ATTRACTOR_RADIUS + GRASP_MARGIN
+        for ci, c in enumerate(COLOURS):
+            sid = names.index(f"ACQUIRE_{c.upper()}") if f"ACQUIRE_{c.upper()}" in names else -1
+            idx, _ = self._nearest.get(c, (None, None))
+            if idx is None:
+                continue
+            cand = np.nonzero((states == sid) & (self.carrying < 0) & (idx >= 0))[0]
+            if len(cand):
+                d = np.linalg.norm(self.pos[cand] - self.attractors[c][idx[cand]], axis=1)
+                cand = cand[d <= reach]
+                # one attractor, one robot: the lowest robot index wins a tie
+                _, first = np.unique(idx[cand], return_index=True)
+                for r in cand[first]:
+                    k = idx[r]
+                    if self.attractor_status[c][k] == 0:
+                        self.attractor_status[c][k] = 1
+                        self.carrying[r] = k
+                        self.carrying_colour[r] = ci
+                        self._version[c] += 1
+            held = np.nonzero(self.carrying_colour == ci)[0]
+            if len(held):
+                self.attractors[c][self.carrying[held]] = self.pos[held]
+
+    def sample(self) -> dict:
+        """Deliveries so far per colour."""
+        return {f"delivered_{c}": self.delivered[c] for c in COLOURS}
+
+    def metrics(self) -> dict:
+        """delivered per colour, state visits, NaN and saturation counts."""
+        return {"delivered": dict(self.delivered), "state_visits": self.state_visits(),
+                "nan_events": self.nan_events, "unavoidable_events": self.unavoidable_events}

@@ -1,0 +1,242 @@
+"""2-D physics of disc robots in a walled arena: neighbour search, repulsion, integration, contacts.
+
+State lives in numpy arrays across robots; every function here is pure (arrays in, arrays out), so a
+step is reproducible from its inputs. Units: metres, seconds, m/s, m/s^2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .fields import neighbour_radius, repulsive_force
+
+DENSE_MAX_ROBOTS = 48  # below this many robots all pairs are tested directly; above, cKDTree pays
+CONTACT_PASSES = 6  # overlap-resolution sweeps per step; each removes most of the remaining overlap
+CONTACT_TOL = 1e-9  # [m] overlap below which a contact counts as resolved
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """Every robot is the same disc: radius [m], top speed [m/s], top acceleration [m/s^2]."""
+
+    radius: float = 0.15
+    v_max: float = 0.5
+    a_max: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("radius", "v_max", "a_max"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value <= 0:
+                raise ValueError(f"RobotSpec.{name} must be a positive finite number, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Arena:
+    """Axis-aligned walled rectangle [x_min, x_max] x [y_min, y_max] with static disc obstacles."""
+
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+    obstacles: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # rows (x, y, radius)
+
+    def __post_init__(self) -> None:
+        if not (self.x_max > self.x_min and self.y_max > self.y_min):
+            raise ValueError("Arena: x_max > x_min and y_max > y_min are required")
+        obs = np.asarray(self.obstacles, float).reshape(-1, 3)
+        object.__setattr__(self, "obstacles", obs)
+
+    @property
+    def size(self) -> tuple[float, float]:
+        """(width, height) [m]."""
+        return self.x_max - self.x_min, self.y_max - self.y_min
+
+
+@dataclass(frozen=True)
+class RepulsionGains:
+    """Ge & Cui repulsion parameters shared by robots, walls and obstacles."""
+
+    eta: float = 0.02  # [m^2/s^2] gain η (force ~ η / distance^2)
+    rho_0: float = 0.5  # [m] influence distance ρ_0
+
+
+class Pairs(NamedTuple):
+    """Candidate robot pairs (i < j) from one neighbour search."""
+
+    i: np.ndarray
+    j: np.ndarray
+
+
+def search_radius(robot: RobotSpec, gains: RepulsionGains) -> float:
+    """Centre-to-centre radius the pair search needs: 2R + ρ_0 + (2 v_max)² / (2 a_max)."""
+    return 2.0 * robot.radius + neighbour_radius(gains.rho_0, 2.0 * robot.v_max, robot.a_max)
+
+
+def neighbour_pairs(pos: np.ndarray, radius: float) -> Pairs:
+    """All robot pairs whose centres are within `radius`; dense for few robots, cKDTree otherwise."""
+    n = len(pos)
+    if n < 2:
+        empty = np.zeros(0, dtype=np.intp)
+        return Pairs(empty, empty)
+    if n <= DENSE_MAX_ROBOTS:
+        i, j = np.triu_indices(n, 1)
+        d = pos[j] - pos[i]
+        keep = np.einsum("ij,ij->i", d, d) <= radius * radius
+        return Pairs(i[keep], j[keep])
+    ij = cKDTree(pos).query_pairs(radius, output_type="ndarray")
+    return Pairs(ij[:, 0].astype(np.intp), ij[:, 1].astype(np.intp))
+
+
+def _wall_contacts(pos: np.ndarray, arena: Arena, radius: float, reach: float):
+    """Nearest wall points within `reach` of each robot surface: (robot index, point, surface gap)."""
+    x, y = pos[:, 0], pos[:, 1]
+    gaps = np.stack([x - arena.x_min, arena.x_max - x, y - arena.y_min, arena.y_max - y], 1) - radius
+    rows, walls = np.nonzero(gaps < reach)
+    points = pos[rows].copy()
+    points[walls == 0, 0] = arena.x_min
+    points[walls == 1, 0] = arena.x_max
+    points[walls == 2, 1] = arena.y_min
+    points[walls == 3, 1] = arena.y_max
+    return rows, points, gaps[rows, walls]
+
+
+def _obstacle_contacts(pos: np.ndarray, obstacles: np.ndarray, radius: float, reach: float):
+    """Obstacle centres within `reach` of each robot surface: (robot index, centre, surface gap)."""
+    if len(obstacles) == 0:
+        return np.zeros(0, np.intp), np.zeros((0, 2)), np.zeros(0)
+    d = np.linalg.norm(pos[:, None, :] - obstacles[None, :, :2], axis=2)
+    gaps = d - radius - obstacles[None, :, 2]
+    rows, cols = np.nonzero(gaps < reach)
+    return rows, obstacles[cols, :2], gaps[rows, cols]
+
+
+class RepulsionResult(NamedTuple):
+    """Total Ge & Cui repulsion on each robot and how many of its terms were 'unavoidable'."""
+
+    force: np.ndarray  # (n, 2) [m/s^2]
+    unavoidable: np.ndarray  # (n,) int: pairs/walls/obstacles in the saturated case this step
+
+
+def total_repulsion(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena,
+                    robot: RobotSpec, gains: RepulsionGains) -> RepulsionResult:
+    """Ge & Cui repulsion from other robots, walls and obstacles, summed per robot.
+
+    Robot pairs are computed once: with equal η and a_max the pair force is antisymmetric. A robot with
+    any unavoidable term gets full braking, a_max away from the sum of those directions.
+    """
+    n = len(pos)
+    reach = neighbour_radius(gains.rho_0, 2.0 * robot.v_max, robot.a_max)
+    i, j = pairs
+    d_ij = pos[j] - pos[i]
+    rho_pair = np.sqrt(np.einsum("ij,ij->i", d_ij, d_ij)) - 2.0 * robot.radius
+    rep = repulsive_force(pos[i], vel[i], pos[j], vel[j], rho_pair, gains.eta, gains.rho_0,
+                          robot.a_max)
+    wr, wp, wg = _wall_contacts(pos, arena, robot.radius, reach)
+    wrep = repulsive_force(pos[wr], vel[wr], wp, 0.0, wg, gains.eta, gains.rho_0, robot.a_max)
+    orow, op, og = _obstacle_contacts(pos, arena.obstacles, robot.radius, reach)
+    orep = repulsive_force(pos[orow], vel[orow], op, 0.0, og, gains.eta, gains.rho_0, robot.a_max)
+
+    idx = np.concatenate([i, j, wr, orow])
+    f = np.concatenate([rep.force, -rep.force, wrep.force, orep.force])
+    hit = np.concatenate([rep.unavoidable, rep.unavoidable, wrep.unavoidable, orep.unavoidable])
+    force = np.stack([np.bincount(idx, f[:, 0], n), np.bincount(idx, f[:, 1], n)], 1)
+    unavoidable = np.bincount(idx[hit], minlength=n)
+    if hit.any():
+        braking = np.stack([np.bincount(idx[hit], f[hit, 0], n),
+                            np.bincount(idx[hit], f[hit, 1], n)], 1)
+        rows = unavoidable > 0
+        b = braking[rows]
+        norms = np.sqrt(np.einsum("ij,ij->i", b, b))[:, None]
+        force[rows] = np.where(norms > 1e-12, b / np.maximum(norms, 1e-12), 0.0) * robot.a_max
+    return RepulsionResult(force, unavoidable)
+
+
+def clip_norm(x: np.ndarray, limit: float) -> np.ndarray:
+    """Rows of `x` scaled down to norm <= limit (direction kept)."""
+    n = np.sqrt(np.einsum("ij,ij->i", x, x))
+    scale = np.where(n > limit, limit / np.maximum(n, 1e-300), 1.0)
+    return x * scale[:, None]
+
+
+def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float,
+              robot: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Semi-implicit Euler with |a| <= a_max and |v| <= v_max; returns new (pos, vel)."""
+    acc = clip_norm(np.nan_to_num(acc, nan=0.0, posinf=0.0, neginf=0.0), robot.a_max)
+    vel = clip_norm(vel + acc * dt, robot.v_max)
+    return pos + vel * dt, vel
+
+
+def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena,
+                     robot: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Push overlapping robots apart, out of obstacles and inside the walls; cancel closing speeds.
+
+    `pairs` must contain every pair that can touch now (the pre-move search radius covers the move).
+    Invariant on return: robots lie inside the walls; overlaps are below CONTACT_TOL after the sweeps
+    converge (crowds may need all CONTACT_PASSES sweeps).
+    """
+    pos = pos.copy()
+    vel = vel.copy()
+    r = robot.radius
+    n = len(pos)
+    i, j = pairs
+    obstacles = arena.obstacles
+    lo = np.array([arena.x_min + r, arena.y_min + r])
+    hi = np.array([arena.x_max - r, arena.y_max - r])
+    for _ in range(CONTACT_PASSES):
+        moved = False
+        if len(i):
+            d = pos[j] - pos[i]
+            dist = np.sqrt(np.einsum("ij,ij->i", d, d))
+            over = 2.0 * r - dist
+            touch = over > CONTACT_TOL
+            if touch.any():
+                moved = True
+                ti, tj, dd, dist_t, ov = i[touch], j[touch], d[touch], dist[touch], over[touch]
+                normal = np.where(dist_t[:, None] > 1e-12, dd / np.maximum(dist_t, 1e-12)[:, None],
+                                  np.array([1.0, 0.0]))
+                push = 0.5 * ov[:, None] * normal
+                shift = np.stack([np.bincount(tj, push[:, 0], n) - np.bincount(ti, push[:, 0], n),
+                                  np.bincount(tj, push[:, 1], n) - np.bincount(ti, push[:, 1], n)], 1)
+                pos += shift
+                closing = np.einsum("ij,ij->i", vel[ti] - vel[tj], normal)
+                dv = np.where(closing > 0, 0.5 * closing, 0.0)[:, None] * normal
+                vel -= np.stack([np.bincount(ti, dv[:, 0], n) - np.bincount(tj, dv[:, 0], n),
+                                 np.bincount(ti, dv[:, 1], n) - np.bincount(tj, dv[:, 1], n)], 1)
+        if len(obstacles):
+            d = pos[:, None, :] - obstacles[None, :, :2]
+            dist = np.linalg.norm(d, axis=2)
+            over = r + obstacles[None, :, 2] - dist
+            rows, cols = np.nonzero(over > CONTACT_TOL)
+            if len(rows):
+                moved = True
+                normal = d[rows, cols] / np.maximum(dist[rows, cols], 1e-12)[:, None]
+                np.add.at(pos, rows, over[rows, cols][:, None] * normal)
+                into = np.einsum("ij,ij->i", vel[rows], normal)
+                np.add.at(vel, rows, -np.minimum(into, 0.0)[:, None] * normal)
+        clamped = np.clip(pos, lo, hi)
+        if np.any(clamped != pos):
+            hit = clamped != pos
+            vel = np.where(hit, 0.0, vel)
+            pos = clamped
+        if not moved:
+            break
+    return pos, vel
+
+
+def wander_directions(direction: np.ndarray, timer: np.ndarray, rng: np.random.Generator,
+                      dt: float, persistence: float) -> tuple[np.ndarray, np.ndarray]:
+    """Noise schema state: each robot keeps a random unit heading for `persistence` seconds [s]."""
+    timer = timer - dt
+    renew = timer <= 0.0
+    k = int(renew.sum())
+    if k:
+        angle = rng.uniform(0.0, 2.0 * np.pi, k)
+        direction = direction.copy()
+        direction[renew] = np.stack([np.cos(angle), np.sin(angle)], 1)
+        timer = timer.copy()
+        timer[renew] = persistence
+    return direction, timer
