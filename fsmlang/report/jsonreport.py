@@ -1,0 +1,146 @@
+"""The `fsmlang.check/1` JSON report: the machine-readable form of `fsmlang check`, stable key order."""
+
+from __future__ import annotations
+
+import json
+from typing import Sequence
+
+from ..analysis.findings import FileResult
+
+SCHEMA_ID = "fsmlang.check/1"
+
+# The JSON Schema (draft 2020-12) of the report; docs/json-schema.md shows this same document and a
+# test keeps the two equal.
+SCHEMA: dict = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "$id": "https://fsmlang.invalid/schemas/fsmlang.check-1.json",
+    "title": "fsmlang check report",
+    "type": "object",
+    "required": ["schema", "files", "summary"],
+    "additionalProperties": False,
+    "properties": {
+        "schema": {"const": SCHEMA_ID},
+        "files": {"type": "array", "items": {"$ref": "#/$defs/file"}},
+        "summary": {"$ref": "#/$defs/summary"},
+    },
+    "$defs": {
+        "position": {"type": ["integer", "null"], "minimum": 0},
+        "file": {
+            "type": "object",
+            "required": ["path", "diagnostics", "targets"],
+            "additionalProperties": False,
+            "properties": {
+                "path": {"type": "string"},
+                "diagnostics": {"type": "array", "items": {"$ref": "#/$defs/diagnostic"}},
+                "targets": {"type": "array", "items": {"$ref": "#/$defs/target"}},
+            },
+        },
+        "diagnostic": {
+            "type": "object",
+            "required": ["severity", "code", "message", "line", "column", "end_line", "end_column"],
+            "additionalProperties": False,
+            "properties": {
+                "severity": {"enum": ["error", "warning", "note"]},
+                "code": {"type": "string"},
+                "message": {"type": "string"},
+                "line": {"type": "integer", "minimum": 0},
+                "column": {"type": "integer", "minimum": 0},
+                "end_line": {"type": "integer", "minimum": 0},
+                "end_column": {"type": "integer", "minimum": 0},
+                "hint": {"type": "string"},
+            },
+        },
+        "target": {
+            "type": "object",
+            "required": ["name", "kind", "states", "transitions", "findings"],
+            "additionalProperties": False,
+            "properties": {
+                "name": {"type": "string"},
+                "kind": {"enum": ["process", "composite", "property"]},
+                "states": {"type": "integer", "minimum": 0},
+                "transitions": {"type": "integer", "minimum": 0},
+                "findings": {"type": "array", "items": {"$ref": "#/$defs/finding"}},
+            },
+        },
+        "finding": {
+            "type": "object",
+            "required": ["check", "severity", "message", "trace", "cycle", "state", "line",
+                         "column"],
+            "additionalProperties": False,
+            "properties": {
+                "check": {"enum": ["deadlock", "property", "progress", "nondeterminism",
+                                   "unreachable", "ltl", "releaser_conflict"]},
+                "severity": {"enum": ["error", "warning"]},
+                "message": {"type": "string"},
+                "trace": {"type": "array", "items": {"type": "string"}},
+                "cycle": {"type": "array", "items": {"type": "string"}},
+                "state": {"type": ["string", "null"]},
+                "line": {"$ref": "#/$defs/position"},
+                "column": {"$ref": "#/$defs/position"},
+                "details": {"type": "object"},
+            },
+        },
+        "summary": {
+            "type": "object",
+            "required": ["files", "targets", "errors", "warnings", "failed"],
+            "additionalProperties": False,
+            "properties": {
+                "files": {"type": "integer", "minimum": 0},
+                "targets": {"type": "integer", "minimum": 0},
+                "errors": {"type": "integer", "minimum": 0},
+                "warnings": {"type": "integer", "minimum": 0},
+                "failed": {"type": "boolean"},
+            },
+        },
+    },
+}
+
+
+def summary(results: Sequence[FileResult], *, strict: bool = False) -> dict:
+    """Counts over all files: errors and warnings count findings and diagnostics alike.
+
+    `failed` is what the exit code follows: an error anywhere, or a warning when `strict`.
+    """
+    errors = warnings = targets = 0
+    for fr in results:
+        targets += len(fr.targets)
+        severities = [d.severity for d in fr.diagnostics]
+        severities += [f.severity for t in fr.targets for f in t.findings]
+        errors += severities.count("error")
+        warnings += severities.count("warning")
+    return {
+        "files": len(results),
+        "targets": targets,
+        "errors": errors,
+        "warnings": warnings,
+        "failed": errors > 0 or (strict and warnings > 0),
+    }
+
+
+def report(results: Sequence[FileResult], *, strict: bool = False) -> dict:
+    """The report as a JSON-ready dict, keys in the documented order."""
+    return {
+        "schema": SCHEMA_ID,
+        "files": [
+            {
+                "path": fr.path,
+                "diagnostics": [d.to_json() for d in fr.diagnostics],
+                "targets": [t.to_json() for t in fr.targets],
+            }
+            for fr in results
+        ],
+        "summary": summary(results, strict=strict),
+    }
+
+
+def _jsonable(value: object) -> object:
+    """Finding details may hold sets or spans: sets become sorted lists, anything else its text."""
+    if isinstance(value, (set, frozenset)):
+        return sorted(value, key=str)
+    return str(value)
+
+
+def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
+    """The report as indented JSON text ending in a newline."""
+    return json.dumps(report(results, strict=strict), indent=2, ensure_ascii=False,
+                      default=_jsonable) + "\n"

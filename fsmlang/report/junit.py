@@ -1,0 +1,81 @@
+"""JUnit XML output of `fsmlang check`: CI systems show each target's checks as test cases.
+
+A testsuite per file; a testcase per target and check (deadlock, property and progress always, any other
+check that reported something too); a file that cannot be read or compiled is one error testcase.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from typing import Sequence
+
+from ..analysis.findings import CHECKS, FileResult, Finding, TargetResult
+from ..diagnostics import render as render_diagnostic
+from .text import finding_lines
+
+# The checks every target answers, whether or not they found anything.
+BASE_CHECKS = ("deadlock", "property", "progress")
+
+
+def _fails(f: Finding, strict: bool) -> bool:
+    """Whether a finding fails its test case: an error, or a warning under --strict."""
+    return f.severity == "error" or (strict and f.severity == "warning")
+
+
+def _case(suite: ET.Element, fr: FileResult, t: TargetResult, check: str, strict: bool) -> int:
+    """Add the testcase of one check on one target; returns 1 when it fails."""
+    case = ET.SubElement(suite, "testcase", classname=t.name, name=check, file=fr.path, time="0")
+    if t.span is not None and t.span.line > 0:
+        case.set("line", str(t.span.line))
+    findings = [f for f in t.findings if f.check == check]
+    failing = [f for f in findings if _fails(f, strict)]
+    if failing:
+        failure = ET.SubElement(case, "failure", message=failing[0].message, type=check)
+        failure.text = "\n".join(line for f in failing for line in finding_lines(f))
+    others = [f for f in findings if not _fails(f, strict)]
+    if others:
+        ET.SubElement(case, "system-out").text = "\n".join(
+            line for f in others for line in finding_lines(f))
+    return 1 if failing else 0
+
+
+def _suite(root: ET.Element, fr: FileResult, strict: bool) -> None:
+    """Add the testsuite of one file, with its counts."""
+    suite = ET.SubElement(root, "testsuite", name=fr.path, file=fr.path)
+    tests = failures = errors = 0
+    if fr.has_errors:
+        case = ET.SubElement(suite, "testcase", classname=fr.path, name="compile", file=fr.path,
+                             time="0")
+        first = next(d for d in fr.diagnostics if d.severity == "error")
+        err = ET.SubElement(case, "error", message=first.message, type=first.code)
+        err.text = "\n\n".join(render_diagnostic(d, fr.source) for d in fr.diagnostics)
+        tests, errors = 1, 1
+    for t in fr.targets:
+        present = {f.check for f in t.findings}
+        checks = [c for c in CHECKS if c in BASE_CHECKS or c in present]
+        checks += sorted(present - set(CHECKS))  # kinds a newer analysis may add
+        for check in checks:
+            tests += 1
+            failures += _case(suite, fr, t, check, strict)
+    suite.set("tests", str(tests))
+    suite.set("failures", str(failures))
+    suite.set("errors", str(errors))
+    suite.set("skipped", "0")
+    suite.set("time", "0")
+
+
+def junit_tree(results: Sequence[FileResult], *, strict: bool = False) -> ET.Element:
+    """The `<testsuites>` element for all files."""
+    root = ET.Element("testsuites", name="fsmlang check")
+    for fr in results:
+        _suite(root, fr, strict)
+    for attr in ("tests", "failures", "errors"):
+        root.set(attr, str(sum(int(s.get(attr)) for s in root)))
+    return root
+
+
+def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
+    """The JUnit XML document, indented, with an XML declaration."""
+    root = junit_tree(results, strict=strict)
+    ET.indent(root)
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"

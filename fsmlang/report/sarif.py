@@ -1,0 +1,197 @@
+"""SARIF 2.1.0 output of `fsmlang check`, for GitHub code scanning and other SARIF viewers.
+
+One rule per check kind plus `syntax` and `semantic` for diagnostics; a finding's counterexample is a
+code flow with one location per action, so viewers can step through the trace.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Sequence
+
+from .. import __version__
+from ..analysis.findings import CHECKS, FileResult, Finding, TargetResult
+from ..diagnostics import Diagnostic, Span
+
+SARIF_SCHEMA = "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
+INFORMATION_URI = "https://github.com/fsmlang/fsmlang"
+
+# rule id -> (short description, full description); the order is the rules' index order.
+RULES: dict[str, tuple[str, str]] = {
+    "deadlock": ("Deadlock", "A reachable state has no outgoing transition and is not END."),
+    "property": ("Safety property violation",
+                 "A trace leads a safety property into its ERROR state."),
+    "progress": ("Progress violation",
+                 "A terminal set of states contains none of the progress actions."),
+    "nondeterminism": ("Nondeterministic choice",
+                       "A state has two transitions on the same action to different states."),
+    "unreachable": ("Unreachable state", "A defined state cannot be reached from the start."),
+    "ltl": ("LTL assertion violation", "A trace or lasso violates an `assert` formula."),
+    "releaser_conflict": ("Releaser conflict",
+                          "Two releasers enabled in one state can be perceived at once."),
+    "syntax": ("Syntax error", "The text does not follow the FSP grammar."),
+    "semantic": ("Semantic error",
+                 "The text parses but names, ranges, guards or alphabets are wrong."),
+}
+assert set(CHECKS) <= set(RULES), "every check kind needs a SARIF rule"
+_RULE_INDEX = {rule: i for i, rule in enumerate(RULES)}
+_LEVEL = {"error": "error", "warning": "warning", "note": "note"}
+_SYNTAX_CODE_PREFIXES = ("syntax", "parse", "lex", "source")
+
+
+def artifact_uri(path: str) -> str:
+    """The file's URI: relative to the working directory (forward slashes) when below it."""
+    p = Path(path).resolve()
+    try:
+        return p.relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return p.as_uri()
+
+
+def _artifact_location(uri: str) -> dict:
+    """An artifactLocation; relative URIs are anchored at %SRCROOT% (the working directory)."""
+    if uri.startswith("file:"):
+        return {"uri": uri}
+    return {"uri": uri, "uriBaseId": "%SRCROOT%"}
+
+
+def _region(span: Span | None) -> dict | None:
+    """A SARIF region for a known span (SARIF lines and columns are 1-based, end column exclusive)."""
+    if span is None or span.line < 1:
+        return None
+    region = {"startLine": span.line, "startColumn": max(1, span.column)}
+    if span.end_line >= span.line:
+        region["endLine"] = span.end_line
+        end_col = span.end_column if span.end_column > 0 else region["startColumn"] + 1
+        if span.end_line == span.line:
+            end_col = max(end_col, region["startColumn"] + 1)
+        region["endColumn"] = end_col
+    return region
+
+
+def _location(uri: str, span: Span | None, message: str | None = None) -> dict:
+    """A SARIF location in the spec file, with a region when the span is known."""
+    physical: dict = {"artifactLocation": _artifact_location(uri)}
+    region = _region(span)
+    if region:
+        physical["region"] = region
+    loc: dict = {"physicalLocation": physical}
+    if message:
+        loc["message"] = {"text": message}
+    return loc
+
+
+def fingerprint(path: str, target: str, f: Finding) -> str:
+    """A stable identity of a finding across runs: hash of path, target, check, state and trace."""
+    key = "\x1f".join([Path(path).as_posix(), target, f.check, f.state or "", *f.trace,
+                       "\x1e", *f.cycle])
+    return hashlib.sha256(key.encode("utf-8")).hexdigest()[:32]
+
+
+def _code_flow(uri: str, span: Span | None, f: Finding) -> dict:
+    """The counterexample as one thread flow: each trace action, then each cycle action."""
+    steps = [(a, a) for a in f.trace] + [(a, f"{a} (cycle)") for a in f.cycle]
+    return {
+        "message": {"text": f"Counterexample for {f.check}"},
+        "threadFlows": [{
+            "locations": [
+                {"location": _location(uri, span, text), "executionOrder": i + 1,
+                 "properties": {"action": action}}
+                for i, (action, text) in enumerate(steps)
+            ]
+        }],
+    }
+
+
+def _finding_result(fr: FileResult, t: TargetResult, f: Finding, uri: str) -> dict:
+    """A SARIF result for a finding, located at its own span or, failing that, its target's."""
+    span = f.span if f.span and f.span.line > 0 else t.span
+    text = f"{t.name}: {f.message}"
+    if f.trace:
+        text += " Trace: " + " -> ".join(f.trace)
+    if f.cycle:
+        text += " Cycle: " + " -> ".join(f.cycle)
+    result = {
+        "ruleId": f.check,
+        "ruleIndex": _RULE_INDEX[f.check],
+        "level": _LEVEL.get(f.severity, "warning"),
+        "message": {"text": text},
+        "locations": [_location(uri, span)],
+        "partialFingerprints": {"fsmlangFinding/v1": fingerprint(fr.path, t.name, f)},
+        "properties": {"target": t.name, "targetKind": t.kind, "state": f.state,
+                       "trace": list(f.trace), "cycle": list(f.cycle)},
+    }
+    if f.trace or f.cycle:
+        result["codeFlows"] = [_code_flow(uri, span, f)]
+    return result
+
+
+def diagnostic_rule(d: Diagnostic) -> str:
+    """`syntax` for diagnostics of reading and parsing, `semantic` for the rest."""
+    return "syntax" if d.code.lower().startswith(_SYNTAX_CODE_PREFIXES) else "semantic"
+
+
+def _diagnostic_result(fr: FileResult, d: Diagnostic, uri: str) -> dict:
+    """A SARIF result for a diagnostic about the spec text."""
+    rule = diagnostic_rule(d)
+    text = d.message + (f" ({d.hint})" if d.hint else "")
+    key = "\x1f".join([Path(fr.path).as_posix(), rule, d.code, d.message])
+    return {
+        "ruleId": rule,
+        "ruleIndex": _RULE_INDEX[rule],
+        "level": _LEVEL.get(d.severity, "error"),
+        "message": {"text": text},
+        "locations": [_location(uri, d.span)],
+        "partialFingerprints": {
+            "fsmlangDiagnostic/v1": hashlib.sha256(key.encode("utf-8")).hexdigest()[:32]},
+        "properties": {"code": d.code},
+    }
+
+
+def sarif_log(results: Sequence[FileResult], *, strict: bool = False) -> dict:
+    """The SARIF log as a dict: one run of fsmlang over every file.
+
+    With `strict`, warnings are reported at level error, as they fail the run.
+    """
+    sarif_results: list[dict] = []
+    artifacts: list[dict] = []
+    for fr in results:
+        uri = artifact_uri(fr.path)
+        artifacts.append({"location": _artifact_location(uri),
+                          "roles": ["analysisTarget"], "sourceLanguage": "fsp"})
+        sarif_results += [_diagnostic_result(fr, d, uri) for d in fr.diagnostics]
+        for t in fr.targets:
+            sarif_results += [_finding_result(fr, t, f, uri) for f in t.findings]
+    if strict:
+        for r in sarif_results:
+            if r["level"] == "warning":
+                r["level"] = "error"
+    rules = [{
+        "id": rule,
+        "name": short.title().replace(" ", ""),
+        "shortDescription": {"text": short},
+        "fullDescription": {"text": full},
+        "defaultConfiguration": {"level": "warning" if rule in (
+            "nondeterminism", "unreachable", "releaser_conflict") else "error"},
+        "helpUri": f"{INFORMATION_URI}/blob/main/docs/cli.md#check",
+    } for rule, (short, full) in RULES.items()]
+    return {
+        "$schema": SARIF_SCHEMA,
+        "version": "2.1.0",
+        "runs": [{
+            "tool": {"driver": {"name": "fsmlang", "version": __version__,
+                                "informationUri": INFORMATION_URI, "rules": rules}},
+            "originalUriBaseIds": {"%SRCROOT%": {"uri": Path.cwd().resolve().as_uri() + "/"}},
+            "artifacts": artifacts,
+            "columnKind": "unicodeCodePoints",
+            "results": sarif_results,
+        }],
+    }
+
+
+def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
+    """The SARIF log as indented JSON text ending in a newline."""
+    return json.dumps(sarif_log(results, strict=strict), indent=2, ensure_ascii=False) + "\n"
+

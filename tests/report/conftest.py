@@ -1,0 +1,80 @@
+"""Hand-made results and automata for the report tests (they do not need the parser)."""
+
+from __future__ import annotations
+
+import pytest
+
+from fsmlang.analysis.findings import FileResult, Finding, TargetResult
+from fsmlang.diagnostics import Diagnostic, Span
+from fsmlang.model.lts import lts_from_labelled
+
+HOM_FOR_SOURCE = """\
+HOM_FOR       = OFF,
+OFF           = (on->WANDER),
+WANDER        = (red_visible->ACQUIRE_RED
+                |blue_visible->ACQUIRE_BLUE
+                |off->OFF),
+ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
+                |not_red_visible->WANDER),
+DELIVER_RED   = (close_to_red_bin->WANDER),
+ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
+                |not_blue_visible->WANDER),
+DELIVER_BLUE  = (close_to_blue_bin->WANDER).
+"""
+
+BROKEN_SOURCE = """\
+STUCK = (on -> WANDER),
+WANDER = (red_visible -> STOP).
+property SAFE = (on -> off -> SAFE).
+"""
+
+
+@pytest.fixture
+def hom_for_lts():
+    """HOM_FOR as LTSA numbers it: 0 OFF, 1 WANDER, 2 ACQUIRE_BLUE, 3 DELIVER_BLUE, 4 ACQUIRE_RED, 5 DELIVER_RED."""
+    names = ["OFF", "WANDER", "ACQUIRE_BLUE", "DELIVER_BLUE", "ACQUIRE_RED", "DELIVER_RED"]
+    labelled = [(0, "on", 1), (1, "red_visible", 4), (1, "blue_visible", 2), (1, "off", 0),
+                (4, "red_in_gripper", 5), (4, "not_red_visible", 1), (5, "close_to_red_bin", 1),
+                (2, "blue_in_gripper", 3), (2, "not_blue_visible", 1),
+                (3, "close_to_blue_bin", 1)]
+    return lts_from_labelled("HOM_FOR", names, labelled)
+
+
+@pytest.fixture
+def odd_lts():
+    """Names Mermaid and DOT would misread, an END state and a transition to ERROR."""
+    names = ['C[2]', "(a,b)", 'say "hi"; ok', "E"]
+    labelled = [(0, "go[1]", 1), (1, "x:y", 2), (2, "done", 3), (1, "bad", -1)]
+    return lts_from_labelled("ODD", names, labelled, end_states=[3])
+
+
+@pytest.fixture
+def clean(path: str = "specs/hom_for.fsp") -> FileResult:
+    """A file whose only target passes every check."""
+    t = TargetResult("HOM_FOR", "process", 6, 10, (), Span(1, 1, 1, 8, path))
+    return FileResult(path, HOM_FOR_SOURCE, (), (t,))
+
+
+@pytest.fixture
+def violating(path: str = "specs/broken.fsp") -> FileResult:
+    """A file with a deadlock, a property violation, a progress violation and a warning."""
+    span = Span(2, 11, 2, 32, path)
+    findings = (
+        Finding("deadlock", "error", "deadlock in state STOP", ("on", "red_visible"),
+                state="STOP", span=span),
+        Finding("property", "error", "property SAFE violated", ("on", "on"),
+                span=Span(3, 1, 3, 37, path), details={"property": "SAFE"}),
+        Finding("progress", "error", "no progress on {off}", ("on",), ("red_visible",),
+                details={"progress": "OFF_AGAIN", "terminal_actions": {"red_visible"}}),
+        Finding("unreachable", "warning", "state NEVER is unreachable", state="NEVER"),
+    )
+    t = TargetResult("STUCK", "process", 3, 2, findings, Span(1, 1, 1, 6, path))
+    return FileResult(path, BROKEN_SOURCE, (), (t,))
+
+
+@pytest.fixture
+def bad_syntax(path: str = "specs/typo.fsp") -> FileResult:
+    """A file that does not parse."""
+    d = Diagnostic("error", "syntax", "unexpected '->'", Span(1, 7, 1, 9, path),
+                   hint="a process definition starts with NAME =")
+    return FileResult(path, "P = ( -> STOP).\n", (d,), ())
