@@ -1,0 +1,229 @@
+"""Symbolic reachability of a parallel composition: breadth-first over BDD layers, with shortest traces.
+
+The search keeps every BFS frontier layer (when traces are wanted) so a shortest trace to a deadlock or
+to ERROR is found by walking back from the first layer that holds one, a predecessor per layer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+from ...diagnostics import Span, StateExplosionError, UsageError, error
+from ...model.lts import LTS
+from .backend import Manager
+from .encoding import Encoding
+from .relation import PartitionedRelation
+
+
+@dataclass(frozen=True)
+class SymbolicResult:
+    """What the symbolic search found.
+
+    `states` counts reachable states, ERROR excluded (an exact int: counts pass 2**64); `layers` is
+    the number of BFS layers (the start state is layer 0, so the depth is layers - 1). A deadlock is a
+    reachable state with no successor where some component is not in an END state. Traces are
+    shortest from the start; `error_trace` ends with the action into ERROR, taken by
+    `error_component` (a property when `error_is_property`). `deadlock_state` names each component's
+    local state in the deadlock, in composition order. `transitions` is counted only when asked for.
+    `bdd_nodes` is the peak number of live BDD nodes.
+    """
+
+    states: int
+    layers: int
+    deadlock: bool
+    deadlock_trace: tuple[str, ...] | None
+    deadlock_state: tuple[str, ...] | None
+    error: bool
+    error_trace: tuple[str, ...] | None
+    error_component: str | None
+    error_is_property: bool
+    transitions: int | None
+    bdd_nodes: int
+    backend: str
+
+
+def _explosion(message: str, hint: str) -> StateExplosionError:
+    """The error a search over its limit raises."""
+    return StateExplosionError([error("state-explosion", message, Span.unknown(), hint)])
+
+
+class _Search:
+    """One run of the symbolic BFS over a fixed composition."""
+
+    def __init__(self, components: Sequence[LTS], max_nodes: int | None, want_trace: bool,
+                 backend: str | None, max_memory: int | None):
+        self.components = tuple(components)
+        self.max_nodes = max_nodes
+        self.want_trace = want_trace
+        self.mgr = Manager(backend, max_memory)
+        self.enc = Encoding(self.mgr, self.components)
+        self.rel = PartitionedRelation(self.enc)
+        self.layers: list[Any] = []
+        self.reach = self.mgr.false
+        self.depth = 0
+
+    # ---- limits ------------------------------------------------------------------------------
+    def states_so_far(self) -> int:
+        """Exact count of the states reached so far."""
+        return self.mgr.count(self.reach, self.enc.n_cur)
+
+    def guard(self) -> None:
+        """Raise StateExplosionError when the manager holds more nodes than allowed."""
+        if self.max_nodes is None:
+            return
+        nodes = self.mgr.live_nodes()
+        if nodes > self.max_nodes:
+            raise _explosion(
+                f"symbolic search stopped: the BDD manager holds {nodes:,} nodes, over the limit of "
+                f"{self.max_nodes:,}, after {self.depth + 1} BFS layers and "
+                f"{self.states_so_far():,} reachable states",
+                "raise the node limit (--max-nodes), or check a smaller model",
+            )
+
+    def out_of_memory(self, cause: Exception) -> StateExplosionError:
+        """The error for CUDD refusing to allocate past its memory cap."""
+        cap = self.mgr.max_memory
+        cap_text = f"{cap / 2**30:.1f} GiB" if cap else "the available memory"
+        return _explosion(
+            f"symbolic search stopped: CUDD ran out of room within {cap_text} after "
+            f"{self.depth + 1} BFS layers and {self.states_so_far():,} reachable states ({cause})",
+            "check a smaller model, or raise the memory cap",
+        )
+
+    # ---- search ------------------------------------------------------------------------------
+    def run(self) -> tuple[Any, Any]:
+        """BFS to the fixpoint; returns the first layers' (index, set) holding a deadlock and an error."""
+        mgr, rel = self.mgr, self.rel
+        not_enabled_nor_end = ~rel.enabled & ~rel.end
+        frontier = self.enc.global_state([0] * len(self.components))
+        self.reach = frontier
+        dead_hit = err_hit = None
+        while True:
+            if self.want_trace:
+                self.layers.append(frontier)
+            if dead_hit is None:
+                dead = frontier & not_enabled_nor_end
+                if dead != mgr.false:
+                    dead_hit = (self.depth, dead)
+            if err_hit is None:
+                err = frontier & rel.error_pre
+                if err != mgr.false:
+                    err_hit = (self.depth, err)
+            new = mgr.false
+            try:
+                for cluster in rel.clusters:
+                    new |= rel.image(cluster, frontier)
+                    self.guard()
+                new &= ~self.reach
+            except (RuntimeError, ValueError, MemoryError) as exc:
+                if mgr.name == "cudd" and mgr.max_memory is not None:
+                    raise self.out_of_memory(exc) from exc
+                raise
+            if new == mgr.false:
+                return dead_hit, err_hit
+            self.reach |= new
+            frontier = new
+            self.depth += 1
+            self.guard()
+
+    # ---- traces ------------------------------------------------------------------------------
+    def trace_to(self, depth: int, state: tuple[int, ...]) -> tuple[str, ...]:
+        """A shortest trace from the start to `state`, which lies in BFS layer `depth`."""
+        labels: list[str] = []
+        for k in range(depth, 0, -1):
+            target = self.enc.global_state(state)
+            for step in self.rel.steps:
+                pre = self.rel.preimage(step, target) & self.layers[k - 1]
+                if pre != self.mgr.false:
+                    labels.append(step.name)
+                    state = self.enc.pick_state(pre)
+                    break
+            else:  # every state of layer k has a predecessor in layer k-1
+                raise AssertionError(f"no predecessor in BFS layer {k - 1}")
+        return tuple(reversed(labels))
+
+    def state_names(self, state: tuple[int, ...]) -> tuple[str, ...]:
+        """Each component's local state name."""
+        return tuple(lts.state_names[s] for lts, s in zip(self.components, state))
+
+    def error_step(self, state: tuple[int, ...]) -> tuple[str, int]:
+        """The action taking `state` into ERROR and the component that goes there (properties first)."""
+        point = self.enc.global_state(state)
+        for step in self.rel.steps:
+            if point & step.error_pre != self.mgr.false:
+                culprits = [i for i, local in zip(step.participants, step.local_error)
+                            if point & local != self.mgr.false]
+                culprits.sort(key=lambda i: not self.components[i].is_property)
+                return step.name, culprits[0]
+        raise AssertionError("state has no step into ERROR")
+
+    def transitions(self) -> int:
+        """Reachable transitions, those into ERROR counted once per (state, action)."""
+        total = 0
+        for step in self.rel.steps:
+            total += self.mgr.count(self.reach & step.relation, self.enc.n_cur + len(step.next_vars))
+            total += self.mgr.count(self.reach & step.error_pre, self.enc.n_cur)
+        return total
+
+
+def symbolic_check(
+    components: Sequence[LTS],
+    *,
+    max_nodes: int | None = None,
+    want_trace: bool = True,
+    count_transitions: bool = False,
+    backend: str | None = None,
+    max_memory: int | None = None,
+) -> SymbolicResult:
+    """Reachable states, deadlock and ERROR of `||components`, found with BDDs.
+
+    `max_nodes` bounds the BDD manager's live nodes (StateExplosionError past it); CUDD's memory is
+    always capped (`max_memory` bytes, default half the memory available) so an exploding run raises
+    StateExplosionError instead of being killed. `backend` is "cudd" or "autoref" (default: cudd when
+    importable). Tau self-loops of two components in one state count as one transition each.
+    """
+    components = tuple(components)
+    if not components:
+        raise UsageError("symbolic_check needs at least one component")
+    for i, c in enumerate(components):
+        if not isinstance(c, LTS):
+            raise UsageError(f"symbolic_check: component {i} is a {type(c).__name__}, not an LTS")
+    if max_nodes is not None and max_nodes <= 0:
+        raise UsageError(f"symbolic_check: max_nodes must be positive, got {max_nodes}")
+    search = _Search(components, max_nodes, want_trace, backend, max_memory)
+    dead_hit, err_hit = search.run()
+
+    deadlock_trace = deadlock_state = None
+    if dead_hit is not None:
+        depth, dead = dead_hit
+        state = search.enc.pick_state(dead)
+        deadlock_state = search.state_names(state)
+        if want_trace:
+            deadlock_trace = search.trace_to(depth, state)
+
+    error_trace = error_component = None
+    error_is_property = False
+    if err_hit is not None:
+        depth, err = err_hit
+        state = search.enc.pick_state(err)
+        label, culprit = search.error_step(state)
+        error_component = components[culprit].name
+        error_is_property = components[culprit].is_property
+        if want_trace:
+            error_trace = search.trace_to(depth, state) + (label,)
+
+    return SymbolicResult(
+        states=search.states_so_far(),
+        layers=search.depth + 1,
+        deadlock=dead_hit is not None,
+        deadlock_trace=deadlock_trace,
+        deadlock_state=deadlock_state,
+        error=err_hit is not None,
+        error_trace=error_trace,
+        error_component=error_component,
+        error_is_property=error_is_property,
+        transitions=search.transitions() if count_transitions else None,
+        bdd_nodes=search.mgr.peak_nodes(),
+        backend=search.mgr.name,
+    )
