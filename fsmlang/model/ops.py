@@ -178,23 +178,15 @@ def extend_alphabet(lts: LTS, actions: Iterable[str]) -> LTS:
 
 def priority(lts: LTS, actions: Iterable[str], high: bool) -> LTS:
     """`P << {a}` (high) keeps only the high actions where one is enabled; `P >> {a}` (low) keeps the low
-    ones only where nothing else is enabled. Actions are matched like hiding (equal or under a label)."""
-    pool = frozenset(actions)
-    marked = [False] + [covered_by(a, pool) for a in lts.actions[1:]]
-    by_state: dict[int, list[tuple[int, int, int]]] = {}
-    for t in lts.transitions:
-        by_state.setdefault(t[0], []).append(t)
-    kept: list[tuple[int, int, int]] = []
-    for ts in by_state.values():
-        if high:
-            chosen = [t for t in ts if marked[t[1]]]
-        else:
-            chosen = [t for t in ts if not marked[t[1]]]
-        kept.extend(chosen if chosen else ts)
-    kept.sort()
-    spans = lts.transition_spans
-    return LTS(lts.name, lts.state_names, lts.actions, tuple(kept), lts.end_states, lts.state_spans,
-               {t: spans[t] for t in kept if t in spans} if spans else None, lts.span, lts.is_property)
+    ones only where nothing else is enabled (tau counts as high under `>>`, as low under `<<`).
+
+    Actions are matched like hiding (equal or under a label). As in LTSA, priority is applied while
+    composing, so the result is the one-component composition: only states reachable under priority,
+    numbered as LTSA's composition numbers them.
+    """
+    from .compose import parallel
+
+    return parallel([lts], lts.name, priority=frozenset(actions), priority_low=not high)
 
 
 # ---- properties ----------------------------------------------------------------------------------
