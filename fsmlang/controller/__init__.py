@@ -21,11 +21,29 @@ from .runtime import Controller, TeamController, TransitionError
 from .table import ControllerSpecError, ControllerTable, controller_table
 
 __all__ = [
-    "compile_controller", "load_lts", "Controller", "TeamController", "TransitionError",
-    "ControllerSpecError", "ControllerTable", "controller_table", "generate", "write_atomically",
-    "SpecOrigin", "FORMATS", "bind", "Binding", "BindingError", "SchemaBlend", "Monitor",
-    "TeamMonitor", "MonitorViolation", "SafetyViolation", "releaser_conflicts", "exclusive_pairs",
     "EXCLUSIVE_PREFIX",
+    "FORMATS",
+    "Binding",
+    "BindingError",
+    "Controller",
+    "ControllerSpecError",
+    "ControllerTable",
+    "Monitor",
+    "MonitorViolation",
+    "SafetyViolation",
+    "SchemaBlend",
+    "SpecOrigin",
+    "TeamController",
+    "TeamMonitor",
+    "TransitionError",
+    "bind",
+    "compile_controller",
+    "controller_table",
+    "exclusive_pairs",
+    "generate",
+    "load_lts",
+    "releaser_conflicts",
+    "write_atomically",
 ]
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator, Mapping
 from numbers import Real
-from typing import Any, Union
+from typing import Any
 
 import numpy as np
 
@@ -45,7 +45,7 @@ class SchemaBlend(Mapping):
         return f"SchemaBlend({self._weights!r})"
 
 
-Behaviour = Union[Callable[..., Any], SchemaBlend]
+Behaviour = Callable[..., Any] | SchemaBlend
 Predicate = Callable[[Any], Any]
 
 

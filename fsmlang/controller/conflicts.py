@@ -10,6 +10,7 @@ Every pair of members of such a set is mutually exclusive, in every process of t
 
 from __future__ import annotations
 
+import itertools
 import re
 from collections.abc import Mapping
 
@@ -46,7 +47,7 @@ def _shortest_traces(lts: LTS) -> dict[int, tuple[str, ...]]:
             label[(s, d)] = lts.actions[a]
             g.add_edge(s, d)
     paths = nx.single_source_shortest_path(g, 0)
-    return {t: tuple(label[(u, v)] for u, v in zip(p, p[1:])) for t, p in paths.items()}
+    return {t: tuple(label[(u, v)] for u, v in itertools.pairwise(p)) for t, p in paths.items()}
 
 
 def releaser_conflicts(lts: LTS, sets: Mapping[str, frozenset[str]] | None = None) -> list[Finding]:

@@ -102,7 +102,7 @@ class Monitor:
     def _on_fire(self, action: str, source: str, target: str) -> None:
         self.observe(action)
 
-    def attach(self, controller: Controller) -> "Monitor":
+    def attach(self, controller: Controller) -> Monitor:
         """Observe every action `controller` fires from now on; returns self."""
         controller.add_observer(self._on_fire)
         return self

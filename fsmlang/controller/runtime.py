@@ -7,7 +7,7 @@ and agrees with one scalar `Controller` per robot.
 from __future__ import annotations
 
 from collections import deque
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -15,7 +15,7 @@ from ..model.lts import LTS
 from .standalone import NOT_ENABLED, TableController, TransitionError
 from .table import ControllerTable, controller_table
 
-__all__ = ["Controller", "TeamController", "TransitionError", "NOT_ENABLED"]
+__all__ = ["NOT_ENABLED", "Controller", "TeamController", "TransitionError"]
 
 
 def _table_of(spec: LTS | ControllerTable | Controller) -> ControllerTable:

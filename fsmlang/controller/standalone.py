@@ -24,9 +24,9 @@ class TransitionError(ValueError):
 
 
 def _hint(name: str, candidates: Sequence[str]) -> str:
-    """' (did you mean 'x'?)' for the closest candidate, or ''."""
+    """'; did you mean 'x'?' for the closest candidate, or ''."""
     close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+    return f"; did you mean {close[0]!r}?" if close else ""
 
 
 class TableController:
@@ -92,11 +92,11 @@ class TableController:
         moves = self._moves[self._state]
         if action not in moves:
             state, enabled = self.state, self._enabled[self._state]
-            known = "" if action in self._known else " (not an action of this spec)"
             offered = ", ".join(enabled) if enabled else "nothing"
+            typo = "" if action in self._known else (
+                f" ({action!r} is not an action of this spec{_hint(action, self.releasers)})")
             raise TransitionError(
-                f"{self.name}: {action!r}{known} is not enabled in state {state}; "
-                f"enabled: {offered}{_hint(action, enabled or self.releasers)}",
+                f"{self.name}: {action!r} is not enabled in state {state}; enabled: {offered}{typo}",
                 state, action, enabled)
         source = self._state
         self._state = moves[action]
@@ -110,8 +110,8 @@ class TableController:
         if not self._known.issuperset(releasers):
             unknown = sorted(set(releasers) - self._known)
             raise ValueError(
-                f"{self.name}: unknown releaser {unknown[0]!r}{_hint(unknown[0], self.releasers)}; "
-                f"releasers: {', '.join(self.releasers)}")
+                f"{self.name}: unknown releaser {unknown[0]!r}{_hint(unknown[0], self.releasers)} "
+                f"(releasers: {', '.join(self.releasers)})")
         for action in self._enabled[self._state]:
             if releasers.get(action):
                 return self.fire(action)

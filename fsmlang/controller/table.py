@@ -75,10 +75,10 @@ def controller_problems(lts: LTS) -> list[Diagnostic]:
             continue
         if len(ts) > 1:
             count = "two" if len(ts) == 2 else str(len(ts))
-            targets = _names([lts.state_name(d) for _, _, d in ts])
+            targets = _names([f"to {lts.state_name(d)}" for _, _, d in ts])
             problems.append(error(
                 "nondeterministic",
-                f"state {state} has {count} transitions on {action}: to {targets}",
+                f"state {state} has {count} transitions on {action}: {targets}",
                 _where(lts, ts[1]),
                 "rename one of the actions, or declare the process 'deterministic'"))
         for t in ts:
