@@ -1,0 +1,273 @@
+"""Minimisation and determinisation of an LTS, as LTSA's `minimal` and `deterministic` do them.
+
+* `strong(lts)`: the quotient by strong bisimulation (tau is an ordinary action).
+* `weak(lts)`: LTSA's `minimal ||S`: first its tau reduction (`removeNonDetTau`: a state whose only
+  moves are tau is bypassed, its predecessors go straight to its tau successors), then the quotient
+  by observational equivalence (strong bisimulation on the saturated relation s =a=> t, i.e.
+  tau* a tau*, and s =tau=> t, i.e. tau*). The quotient keeps the original (unsaturated) transitions
+  between classes and drops tau self-loops.
+* `determinise(lts)`: LTSA's `deterministic ||S`: tau saturation, tau removal, subset construction
+  (a move with ERROR among its targets goes to ERROR), then minimisation.
+
+Numbering follows LTSA: each class takes the number of its smallest old state ("Minimisation numbers
+each class by its smallest old index"); the subset construction numbers subsets breadth first.
+ERROR (-1) is its own class: a move to ERROR is matched only by a move to ERROR. END states are
+told apart from deadlocked ones (LTSA marks END with a private action while it minimises).
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from .lts import ERROR, LTS
+
+TAU_INDEX = 0
+# Private action index used while refining: marks END states so they never merge with STOP.
+_END_MARK = -2
+
+Adjacency = list[set[tuple[int, int]]]
+
+
+# ---- helpers on adjacency sets -------------------------------------------------------------------
+def _adjacency(lts: LTS) -> Adjacency:
+    """For each state, the set of its (action index, target) moves."""
+    adj: Adjacency = [set() for _ in range(lts.n_states)]
+    for s, a, d in lts.transitions:
+        adj[s].add((a, d))
+    return adj
+
+
+def _build(lts: LTS, names: Sequence[str], adj: Adjacency, end_states, state_spans=None) -> LTS:
+    """An LTS with `lts`'s name, actions and metadata over the given states and moves."""
+    transitions = tuple(sorted((s, a, d) for s, moves in enumerate(adj) for a, d in moves))
+    return LTS(lts.name, tuple(names), lts.actions, transitions, frozenset(end_states),
+               state_spans=state_spans, span=lts.span, is_property=lts.is_property)
+
+
+def _reachable_order(adj: Adjacency) -> list[int]:
+    """LTSA's `reachable()` numbering: iterative DFS from 0, a state numbered when popped unvisited,
+    its successors pushed in ascending (action, target) order, so the last pushed is explored first."""
+    order: list[int] = []
+    seen: set[int] = set()
+    stack = [0]
+    while stack:
+        s = stack.pop()
+        if s in seen:
+            continue
+        seen.add(s)
+        order.append(s)
+        for a, d in sorted(adj[s]):
+            if d >= 0 and d not in seen:
+                stack.append(d)
+    return order
+
+
+def _renumber(adj: Adjacency, order: Sequence[int]) -> Adjacency:
+    """The moves of the states in `order`, renumbered by their position in it (ERROR kept)."""
+    new_index = {old: i for i, old in enumerate(order)}
+    return [{(a, new_index[d] if d >= 0 else ERROR) for a, d in adj[old]} for old in order]
+
+
+def _tau_closures(adj: Adjacency) -> list[frozenset[int]]:
+    """For each state, the states (ERROR included) reachable by zero or more tau moves."""
+    n = len(adj)
+    closure: list[frozenset[int] | None] = [None] * n
+    for root in range(n):
+        if closure[root] is not None:
+            continue
+        seen = {root}
+        stack = [root]
+        while stack:
+            s = stack.pop()
+            if s == ERROR:
+                continue
+            done = closure[s]
+            if done is not None and s != root:
+                seen |= done  # an already closed state contributes its whole closure
+                continue
+            for a, d in adj[s]:
+                if a == TAU_INDEX and d not in seen:
+                    seen.add(d)
+                    stack.append(d)
+        closure[root] = frozenset(seen)
+    return closure  # type: ignore[return-value]
+
+
+def _saturate(adj: Adjacency) -> Adjacency:
+    """The observational relation: s =a=> t iff s tau* a tau* t (a visible), s =tau=> t iff s tau* t."""
+    closure = _tau_closures(adj)
+    sat: Adjacency = []
+    for s in range(len(adj)):
+        moves: set[tuple[int, int]] = {(TAU_INDEX, t) for t in closure[s]}
+        for u in closure[s]:
+            if u == ERROR:
+                continue
+            for a, d in adj[u]:
+                if a == TAU_INDEX:
+                    continue
+                if d == ERROR:
+                    moves.add((a, ERROR))
+                else:
+                    moves.update((a, t) for t in closure[d])
+        sat.append(moves)
+    return sat
+
+
+def _remove_nondet_tau(adj: Adjacency) -> tuple[Adjacency, list[int]]:
+    """LTSA's `removeNonDetTau`: drop tau self-loops and bypass states (other than 0) whose only moves
+    are tau, repeating while that makes states unreachable. Turns a->(tau->P|tau->Q) into
+    a->P|a->Q and a->tau->P into a->P. Returns the new moves and, for each new state, its old number."""
+    ids = list(range(len(adj)))
+    if not any(a == TAU_INDEX for moves in adj for a, _ in moves):
+        return adj, ids
+    adj = [set(m) for m in adj]
+    while True:
+        for s, moves in enumerate(adj):
+            moves.discard((TAU_INDEX, s))
+        tau_only = {s for s in range(1, len(adj))
+                    if adj[s] and all(a == TAU_INDEX for a, _ in adj[s])}
+        if not tau_only:
+            return adj, ids
+        for s in range(len(adj)):
+            if s in tau_only:
+                continue
+            new: set[tuple[int, int]] = set()
+            for a, d in adj[s]:
+                if d > 0 and d in tau_only:
+                    new.update((a, t) for _, t in adj[d])
+                else:
+                    new.add((a, d))
+            adj[s] = new
+        before = len(adj)
+        order = _reachable_order(adj)
+        adj = _renumber(adj, order)
+        ids = [ids[o] for o in order]
+        if len(adj) == before:
+            return adj, ids
+
+
+def bisimulation_classes(adj: Adjacency, end_states=frozenset()) -> list[int]:
+    """The coarsest strong bisimulation of the moves `adj`: class ids numbered by smallest member.
+
+    Signature refinement: each round a state's signature is its set of (action, class of target)
+    pairs (ERROR's class is ERROR); the partition only splits, so it stops when the count holds.
+    """
+    n = len(adj)
+    cls = [0] * n
+    count = 1
+    while True:
+        sig_ids: dict[frozenset, int] = {}
+        new = [0] * n
+        for s in range(n):
+            sig = frozenset((a, cls[d] if d >= 0 else ERROR) for a, d in adj[s])
+            if s in end_states:
+                sig = sig | {(_END_MARK, 0)}
+            key = (cls[s], sig)
+            new[s] = sig_ids.setdefault(key, len(sig_ids))
+        if len(sig_ids) == count:
+            break
+        cls, count = new, len(sig_ids)
+    return _number_by_smallest(new)
+
+
+def _number_by_smallest(cls: Sequence[int]) -> list[int]:
+    """Renumber class ids so that classes are numbered in order of their smallest member."""
+    remap: dict[int, int] = {}
+    return [remap.setdefault(c, len(remap)) for c in cls]
+
+
+def _quotient(lts: LTS, adj: Adjacency, cls: Sequence[int], end_states, names: Sequence[str],
+              drop_tau_loops: bool, spans=None) -> LTS:
+    """The LTS whose states are the classes, with the moves of their members renumbered."""
+    n_cls = max(cls) + 1
+    rep = [-1] * n_cls
+    for s in range(len(cls) - 1, -1, -1):
+        rep[cls[s]] = s  # ends as the smallest member
+    q_adj: Adjacency = [set() for _ in range(n_cls)]
+    for s, moves in enumerate(adj):
+        c = cls[s]
+        for a, d in moves:
+            t = cls[d] if d >= 0 else ERROR
+            if drop_tau_loops and a == TAU_INDEX and t == c:
+                continue
+            q_adj[c].add((a, t))
+    q_names = [names[r] for r in rep]
+    q_spans = tuple(spans[r] for r in rep) if spans is not None else None
+    return _build(lts, q_names, q_adj, {cls[e] for e in end_states}, q_spans)
+
+
+# ---- the public operations -----------------------------------------------------------------------
+def strong(lts: LTS) -> LTS:
+    """The quotient of `lts` by strong bisimulation, tau treated as an ordinary action."""
+    adj = _adjacency(lts)
+    cls = bisimulation_classes(adj, lts.end_states)
+    return _quotient(lts, adj, cls, lts.end_states, lts.state_names, False, lts.state_spans)
+
+
+def weak(lts: LTS) -> LTS:
+    """LTSA's `minimal`: tau reduction, then the quotient by observational (weak) bisimulation."""
+    adj, ids = _remove_nondet_tau(_adjacency(lts))
+    names, ends, spans = _carry_over(lts, ids)
+    sat = _saturate(adj)
+    cls = bisimulation_classes(sat, ends)
+    return _quotient(lts, adj, cls, ends, names, True, spans)
+
+
+def _carry_over(lts: LTS, order: Sequence[int]):
+    """Names, END states and spans of `lts` for the states kept, in their new order."""
+    names = [lts.state_names[o] for o in order]
+    new_index = {old: i for i, old in enumerate(order)}
+    ends = {new_index[e] for e in lts.end_states if e in new_index}
+    spans = tuple(lts.state_spans[o] for o in order) if lts.state_spans is not None else None
+    return names, ends, spans
+
+
+def _is_deterministic(adj: Adjacency) -> bool:
+    """No tau move and no state with two moves on one action."""
+    for moves in adj:
+        actions = [a for a, _ in moves]
+        if TAU_INDEX in actions or len(actions) != len(set(actions)):
+            return False
+    return True
+
+
+def determinise(lts: LTS) -> LTS:
+    """LTSA's `deterministic`: tau saturation, subset construction, then minimisation.
+
+    An LTS that is already deterministic and tau-free is returned as it is (LTSA does the same).
+    A DFA state is END when its subset is exactly one END state, as in LTSA's Determinizer.
+    """
+    adj = _adjacency(lts)
+    if _is_deterministic(adj):
+        return lts
+    if any(a == TAU_INDEX for moves in adj for a, _ in moves):
+        sat = _saturate(adj)
+        adj = [{(a, d) for a, d in moves if a != TAU_INDEX} for moves in sat]
+    subsets: list[frozenset[int]] = [frozenset({0})]
+    index = {subsets[0]: 0}
+    d_adj: Adjacency = []
+    i = 0
+    while i < len(subsets):  # breadth first: subsets numbered in order of discovery
+        by_action: dict[int, set[int]] = {}
+        for s in subsets[i]:
+            for a, d in adj[s]:
+                by_action.setdefault(a, set()).add(d)
+        moves: set[tuple[int, int]] = set()
+        for a in sorted(by_action):
+            targets = by_action[a]
+            if ERROR in targets:
+                moves.add((a, ERROR))
+                continue
+            key = frozenset(targets)
+            if key not in index:
+                index[key] = len(subsets)
+                subsets.append(key)
+            moves.add((a, index[key]))
+        d_adj.append(moves)
+        i += 1
+    names = ["{" + ",".join(lts.state_names[s] for s in sorted(sub)) + "}" if len(sub) > 1
+             else lts.state_names[next(iter(sub))] for sub in subsets]
+    ends = {index[frozenset({e})] for e in lts.end_states if frozenset({e}) in index}
+    dfa = _build(lts, names, d_adj, ends)
+    cls = bisimulation_classes(d_adj, ends)
+    return _quotient(dfa, d_adj, cls, ends, names, True)
