@@ -1,0 +1,520 @@
+"""The FSP abstract syntax tree: frozen dataclasses, each with a Span that equality ignores."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Union
+
+from ..diagnostics import Span
+
+_NOSPAN = Span.unknown()
+
+
+def _span() -> Span:
+    return field(default=_NOSPAN, compare=False, repr=False)
+
+
+# ---- expressions -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Int:
+    """An integer literal."""
+    value: int
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Label:
+    """A quoted label constant such as 'pat1 (its value is the string 'pat1' without the quote)."""
+    value: str
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Var:
+    """A lower-case bound variable (an index variable)."""
+    name: str
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Name:
+    """An upper-case name in an expression: a constant, a parameter, or a range/set (in an index)."""
+    name: str
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Unary:
+    """`-e` or `!e`."""
+    op: str
+    operand: "Expr"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Binary:
+    """`l op r` for the arithmetic, comparison, logical and bitwise operators."""
+    op: str
+    left: "Expr"
+    right: "Expr"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Count:
+    """`#S`: the number of elements of set S."""
+    set_name: str
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class At:
+    """`@(S, i)`: the i-th element of set S."""
+    set_name: str
+    index: "Expr"
+    span: Span = _span()
+
+
+Expr = Union[Int, Label, Var, Name, Unary, Binary, Count, At]
+
+
+# ---- ranges, sets and action labels ------------------------------------------------------------
+@dataclass(frozen=True)
+class RangeLit:
+    """`lo..hi`."""
+    lo: Expr
+    hi: Expr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class RangeRef:
+    """A named range or set used as an index domain (`R`)."""
+    name: str
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class SetElem:
+    """One element of a set literal: labels, minus others (`Value\\{[c]}`)."""
+    labels: "Labels"
+    minus: tuple["Labels", ...] = ()
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class SetLit:
+    """`{a, b[1..2], S}`."""
+    elems: tuple[SetElem, ...]
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class SetRef:
+    """A set named by a `set` declaration."""
+    name: str
+    span: Span = _span()
+
+
+SetExpr = Union[SetLit, SetRef]
+
+
+@dataclass(frozen=True)
+class IndexExpr:
+    """`[e]`: a single value (or, when e is a range/set name, all of it)."""
+    expr: Expr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class IndexRange:
+    """`[lo..hi]`: every value of an anonymous range."""
+    lo: Expr
+    hi: Expr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class IndexBind:
+    """`[v:D]`: binds v to each value of the domain D (a range literal, a name, or a set)."""
+    var: str
+    domain: Union[RangeLit, RangeRef, SetLit]
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class IndexSet:
+    """`[{a,b}]`: each element of a set literal."""
+    set: SetLit
+    span: Span = _span()
+
+
+Index = Union[IndexExpr, IndexRange, IndexBind, IndexSet]
+
+
+@dataclass(frozen=True)
+class PName:
+    """A lower-case name part of a label (`a`, or `b` in `a.b`)."""
+    name: str
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class PUpper:
+    """An upper-case name part: a set name in a label, or the process name of a reference."""
+    name: str
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class PSet:
+    """A set literal part (`{a,b}` or `.{a,b}`)."""
+    set: SetLit
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class PIndex:
+    """An index part (`[i]`, `[i:R]`)."""
+    index: Index
+    span: Span = _span()
+
+
+Part = Union[PName, PUpper, PSet, PIndex]
+
+
+@dataclass(frozen=True)
+class Labels:
+    """An action-label expression denoting one or more actions: `a[i:R].b`, `{a,b}.c`, `S`."""
+    parts: tuple[Part, ...]
+    span: Span = _span()
+
+
+# ---- sequential processes ----------------------------------------------------------------------
+@dataclass(frozen=True)
+class Stop:
+    """STOP: no action is possible (a deadlock)."""
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class End:
+    """END: successful termination."""
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Error:
+    """ERROR: the error state (-1)."""
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Ref:
+    """A reference to a local or top-level process: `P`, `P[i+1]`, `P(3)`."""
+    name: str
+    indices: tuple[Expr, ...] = ()
+    args: tuple[Expr, ...] | None = None
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Seq:
+    """Sequential composition `P;Q;R`: each but the last must terminate (END)."""
+    parts: tuple["Term", ...]
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class ChoiceItem:
+    """`when g a -> b -> P`: optional guard, the action labels in order, the continuation."""
+    guard: Expr | None
+    actions: tuple[Labels, ...]
+    then: "Term"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Choice:
+    """`(item | item | ...)`."""
+    items: tuple[ChoiceItem, ...]
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class If:
+    """`if e then P else Q` (else optional: then STOP... as LTSA, no else means no behaviour)."""
+    cond: Expr
+    then: "Term"
+    orelse: "Term | None"
+    span: Span = _span()
+
+
+Term = Union[Stop, End, Error, Ref, Seq, Choice, If]
+
+
+@dataclass(frozen=True)
+class RelabelPair:
+    """`new/old` in a relabelling."""
+    new: Labels
+    old: Labels
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class RelabelForall:
+    """`forall [i:R] {new/old, ...}` in a relabelling."""
+    indices: tuple[Index, ...]
+    defs: tuple["RelabelDef", ...]
+    span: Span = _span()
+
+
+RelabelDef = Union[RelabelPair, RelabelForall]
+
+
+@dataclass(frozen=True)
+class Hiding:
+    """`\\S` (hide S) or `@S` (interface: hide all but S)."""
+    interface: bool
+    set: SetExpr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class Param:
+    """`N=3` in a process head."""
+    name: str
+    default: Expr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class LocalDef:
+    """`NAME[i:R][j:S] = body` inside a process definition."""
+    name: str
+    indices: tuple[Index, ...]
+    body: Term
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class ProcessDef:
+    """A sequential process definition, its local definitions and its suffix operators."""
+    name: str
+    params: tuple[Param, ...]
+    body: Term
+    locals: tuple[LocalDef, ...]
+    alpha_ext: SetExpr | None = None
+    relabel: tuple[RelabelDef, ...] | None = None
+    hiding: Hiding | None = None
+    modifiers: frozenset[str] = frozenset()
+    span: Span = _span()
+    name_span: Span = _span()
+
+
+# ---- composites --------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class CRef:
+    """A process or composite named in a composition, with arguments."""
+    name: str
+    args: tuple[Expr, ...] | None = None
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class CParallel:
+    """`(A || B || ...)`."""
+    items: tuple["CompExpr", ...]
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class CLabel:
+    """`a:P` (or `{a,b}:P`: one labelled copy per label, in parallel)."""
+    labels: Labels
+    body: "CompExpr"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class CShare:
+    """`{a,b}::P`: every action of P shared under each prefix."""
+    labels: Labels
+    body: "CompExpr"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class CForall:
+    """`forall [i:R] body`: the parallel composition of body for each binding."""
+    indices: tuple[Index, ...]
+    body: "CompExpr"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class CIf:
+    """`if e then A else B` in a composition."""
+    cond: Expr
+    then: "CompExpr"
+    orelse: "CompExpr | None"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class CRelabel:
+    """`body /{new/old, ...}`."""
+    body: "CompExpr"
+    defs: tuple[RelabelDef, ...]
+    span: Span = _span()
+
+
+CompExpr = Union[CRef, CParallel, CLabel, CShare, CForall, CIf, CRelabel]
+
+
+@dataclass(frozen=True)
+class CompositeDef:
+    """`||NAME(params) = body << S \\ H.`"""
+    name: str
+    params: tuple[Param, ...]
+    body: CompExpr
+    priority: tuple[bool, SetExpr] | None = None  # (high?, set): `<<` high, `>>` low
+    hiding: Hiding | None = None
+    modifiers: frozenset[str] = frozenset()
+    span: Span = _span()
+    name_span: Span = _span()
+
+
+# ---- declarations and analyses -----------------------------------------------------------------
+@dataclass(frozen=True)
+class ConstDef:
+    """`const N = e`."""
+    name: str
+    expr: Expr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class RangeDef:
+    """`range R = lo..hi`."""
+    name: str
+    lo: Expr
+    hi: Expr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class SetDef:
+    """`set S = {...}`."""
+    name: str
+    set: SetExpr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class ProgressDef:
+    """`progress P[i:R] = {a}` or `progress P = if {c} then {a}`."""
+    name: str
+    indices: tuple[Index, ...]
+    actions: SetExpr
+    condition: SetExpr | None = None
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class MenuDef:
+    """`menu M = {...}` (steers LTSA's animator; kept)."""
+    name: str
+    set: SetExpr
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class FluentDef:
+    """`fluent F[i:R] = <initiating, terminating> initially e`."""
+    name: str
+    indices: tuple[Index, ...]
+    initiating: Labels
+    terminating: Labels
+    initially: Expr | None = None
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class LNot:
+    """`!f`."""
+    operand: "Formula"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class LUnary:
+    """`[]f`, `<>f` or `X f` (op is '[]', '<>' or 'X')."""
+    op: str
+    operand: "Formula"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class LBinary:
+    """`f op g` with op in && || -> <-> U W."""
+    op: str
+    left: "Formula"
+    right: "Formula"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class LQuant:
+    """`forall [i:R] f` or `exists [i:R] f`."""
+    forall: bool
+    indices: tuple[Index, ...]
+    body: "Formula"
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class LRef:
+    """An atom: a fluent or assertion name (upper case) or action labels (lower case)."""
+    labels: Labels
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class LRigid:
+    """`rigid(e)`: a constant truth value."""
+    expr: Expr
+    span: Span = _span()
+
+
+Formula = Union[LNot, LUnary, LBinary, LQuant, LRef, LRigid]
+
+
+@dataclass(frozen=True)
+class AssertDef:
+    """`assert NAME = formula` (kind also 'constraint' or 'ltl_property')."""
+    kind: str
+    name: str
+    indices: tuple[Index, ...]
+    formula: Formula
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class AnimationDef:
+    """`animation NAME = "file" target T compose {...} ...` (kept for LTSA's animator)."""
+    name: str
+    file: str
+    clauses: tuple[tuple[str, object], ...]
+    span: Span = _span()
+
+
+Definition = Union[ConstDef, RangeDef, SetDef, ProcessDef, CompositeDef, ProgressDef, MenuDef,
+                   FluentDef, AssertDef, AnimationDef]
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A whole FSP file: its definitions in text order."""
+    definitions: tuple[Definition, ...]
+    path: str = field(default="<string>", compare=False)

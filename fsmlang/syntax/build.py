@@ -1,0 +1,408 @@
+"""Lark parse tree -> AST. Builds only; the few shape errors it finds raise BuildError (a lark error)."""
+
+from __future__ import annotations
+
+from lark import Token, Transformer, v_args
+from lark.exceptions import LarkError
+
+from ..diagnostics import Span
+from . import ast as A
+
+
+class BuildError(LarkError):
+    """A construct that parses but has the wrong shape (e.g. `a -> b` ending in a label)."""
+
+    def __init__(self, message: str, line: int, column: int, end_line: int, end_column: int):
+        super().__init__(message)
+        self.message = message
+        self.line, self.column, self.end_line, self.end_column = line, column, end_line, end_column
+
+
+def _tok_span(t: Token, path: str) -> Span:
+    return Span(t.line, t.column, t.end_line or t.line, t.end_column or t.column + len(t), path)
+
+
+@v_args(meta=True)
+class AstBuilder(Transformer):
+    """Transformer from the grammar's tree to fsmlang.syntax.ast; every node gets its Span."""
+
+    def __init__(self, path: str = "<string>"):
+        super().__init__()
+        self.path = path
+
+    def _span(self, meta) -> Span:
+        if getattr(meta, "empty", True):
+            return Span.unknown(self.path)
+        return Span(meta.line, meta.column, meta.end_line, meta.end_column, self.path)
+
+    def _fail(self, message: str, span: Span):
+        raise BuildError(message, span.line, span.column, span.end_line, span.end_column)
+
+    # ---- top level ------------------------------------------------------------------------------
+    def start(self, meta, children):
+        return A.Spec(tuple(children), self.path)
+
+    def const_def(self, meta, c):
+        return A.ConstDef(str(c[0]), c[1], self._span(meta))
+
+    def range_def(self, meta, c):
+        return A.RangeDef(str(c[0]), c[1], c[2], self._span(meta))
+
+    def set_def(self, meta, c):
+        return A.SetDef(str(c[0]), c[1], self._span(meta))
+
+    def modifier(self, meta, c):
+        return str(c[0])
+
+    def params(self, meta, c):
+        return tuple(c)
+
+    def param(self, meta, c):
+        return A.Param(str(c[0]), c[1], self._span(meta))
+
+    def process_def(self, meta, c):
+        mods = frozenset(x for x in c if isinstance(x, str) and not isinstance(x, Token))
+        rest = [x for x in c if not (isinstance(x, str) and not isinstance(x, Token))]
+        name_tok = rest[0]
+        i = 1
+        params: tuple = ()
+        if isinstance(rest[i], tuple) and (not rest[i] or isinstance(rest[i][0], A.Param)):
+            params = rest[i]
+            i += 1
+        elif rest[i] is None:
+            i += 1
+        body = self._as_process(rest[i])
+        i += 1
+        locals_ = []
+        while i < len(rest) and isinstance(rest[i], A.LocalDef):
+            locals_.append(rest[i])
+            i += 1
+        alpha, relabel, hiding = rest[i]
+        return A.ProcessDef(str(name_tok), params, body, tuple(locals_), alpha, relabel, hiding, mods,
+                            self._span(meta), _tok_span(name_tok, self.path))
+
+    def local_def(self, meta, c):
+        name, indices, body = c
+        return A.LocalDef(str(name), tuple(indices or ()), self._as_process(body), self._span(meta))
+
+    def suffix(self, meta, c):
+        return tuple(c)
+
+    def alpha_ext(self, meta, c):
+        return c[0]
+
+    def hide(self, meta, c):
+        return A.Hiding(False, c[1], self._span(meta))
+
+    def interface(self, meta, c):
+        return A.Hiding(True, c[0], self._span(meta))
+
+    # ---- process terms --------------------------------------------------------------------------
+    def _as_process(self, x) -> A.Term:
+        """Interpret a label-shaped element as a process reference where a process must stand."""
+        if isinstance(x, Token):
+            span = _tok_span(x, self.path)
+            return {"STOP": A.Stop, "END": A.End, "ERROR": A.Error}[x.type](span)
+        if isinstance(x, A.Labels):
+            parts = x.parts
+            if not isinstance(parts[0], A.PUpper):
+                self._fail(f"'{_labels_text(x)}' is an action, but a process is expected here "
+                           "(a process name starts with an upper-case letter)", x.span)
+            indices = []
+            for p in parts[1:]:
+                if not isinstance(p, A.PIndex) or not isinstance(p.index, A.IndexExpr):
+                    self._fail(f"'{_labels_text(x)}' is not a process reference: after the process "
+                               "name only indices such as [i+1] may follow", x.span)
+                indices.append(p.index.expr)
+            return A.Ref(parts[0].name, tuple(indices), None, x.span)
+        return x
+
+    def call(self, meta, c):
+        ref = self._as_process(c[0])
+        return A.Ref(ref.name, ref.indices, tuple(c[1]), self._span(meta))
+
+    def args(self, meta, c):
+        return tuple(c)
+
+    def seq(self, meta, c):
+        return A.Seq(tuple(self._as_process(x) for x in c), self._span(meta))
+
+    def if_term(self, meta, c):
+        cond, then, orelse = c
+        return A.If(cond, self._as_process(then),
+                    None if orelse is None else self._as_process(orelse), self._span(meta))
+
+    def choice(self, meta, c):
+        return A.Choice(tuple(c), self._span(meta))
+
+    def guard(self, meta, c):
+        return c[0]
+
+    def choice_item(self, meta, c):
+        guard, (actions, then) = c
+        return A.ChoiceItem(guard, actions, then, self._span(meta))
+
+    def prefix(self, meta, c):
+        *actions, last = c
+        for a in actions:
+            if not isinstance(a, A.Labels):
+                what = "a process" if isinstance(a, (A.Ref, A.Seq, A.Choice, A.If, Token)) else "this"
+                span = getattr(a, "span", None) or (_tok_span(a, self.path) if isinstance(a, Token)
+                                                    else self._span(meta))
+                self._fail(f"{what} cannot be followed by '->': only action labels can", span)
+        return tuple(actions), self._as_process(last)
+
+    # ---- composites -----------------------------------------------------------------------------
+    def composite_def(self, meta, c):
+        mods = frozenset(x for x in c if isinstance(x, str) and not isinstance(x, Token))
+        rest = [x for x in c if not (isinstance(x, str) and not isinstance(x, Token))]
+        name_tok, params, body, priority, hiding = rest[:5]
+        return A.CompositeDef(str(name_tok), tuple(params or ()), body, priority, hiding, mods,
+                              self._span(meta), _tok_span(name_tok, self.path))
+
+    def comp_expr(self, meta, c):
+        body, relabel = c
+        if relabel is not None:
+            return A.CRelabel(body, relabel, self._span(meta))
+        return body
+
+    def comp_forall(self, meta, c):
+        return A.CForall(tuple(c[0]), c[1], self._span(meta))
+
+    def comp_if(self, meta, c):
+        return A.CIf(c[0], c[1], c[2], self._span(meta))
+
+    def comp_label(self, meta, c):
+        return A.CLabel(c[0], c[1], self._span(meta))
+
+    def comp_share(self, meta, c):
+        return A.CShare(c[0], c[1], self._span(meta))
+
+    def comp_ref(self, meta, c):
+        return A.CRef(str(c[0]), None if c[1] is None else tuple(c[1]), self._span(meta))
+
+    def comp_parallel(self, meta, c):
+        return A.CParallel(tuple(c), self._span(meta))
+
+    def priority_low(self, meta, c):
+        return (False, c[0])
+
+    def priority_high(self, meta, c):
+        return (True, c[0])
+
+    # ---- relabelling ----------------------------------------------------------------------------
+    def relabel(self, meta, c):
+        return tuple(c)
+
+    def relabel_pair(self, meta, c):
+        return A.RelabelPair(c[0], c[1], self._span(meta))
+
+    def relabel_forall(self, meta, c):
+        return A.RelabelForall(tuple(c[0]), tuple(c[1:]), self._span(meta))
+
+    # ---- labels and sets ------------------------------------------------------------------------
+    def labels(self, meta, c):
+        return A.Labels(tuple(c), self._span(meta))
+
+    def lab_name(self, meta, c):
+        return A.PName(str(c[0]), self._span(meta))
+
+    def lab_upper(self, meta, c):
+        return A.PUpper(str(c[0]), self._span(meta))
+
+    def lab_set(self, meta, c):
+        return A.PSet(c[0], self._span(meta))
+
+    def lab_index(self, meta, c):
+        return A.PIndex(c[-1], self._span(meta))
+
+    def lab_dot_name(self, meta, c):
+        return A.PName(str(c[1]), self._span(meta))
+
+    def lab_dot_upper(self, meta, c):
+        return A.PUpper(str(c[1]), self._span(meta))
+
+    def lab_dot_set(self, meta, c):
+        return A.PSet(c[1], self._span(meta))
+
+    def brackets(self, meta, c):
+        return tuple(c)
+
+    def bracket(self, meta, c):
+        return c[0]
+
+    def index_expr(self, meta, c):
+        return A.IndexExpr(c[0], self._span(meta))
+
+    def index_range(self, meta, c):
+        return A.IndexRange(c[0], c[1], self._span(meta))
+
+    def index_bind(self, meta, c):
+        return A.IndexBind(str(c[0]), c[1], self._span(meta))
+
+    def index_set(self, meta, c):
+        return A.IndexSet(c[0], self._span(meta))
+
+    def range_literal(self, meta, c):
+        return A.RangeLit(c[0], c[1], self._span(meta))
+
+    def range_named(self, meta, c):
+        return A.RangeRef(str(c[0]), self._span(meta))
+
+    def range_set(self, meta, c):
+        return c[0]
+
+    def set_expr(self, meta, c):
+        x = c[0]
+        if isinstance(x, Token):
+            return A.SetRef(str(x), _tok_span(x, self.path))
+        return x
+
+    def set_literal(self, meta, c):
+        return A.SetLit(tuple(e for e in c if e is not None), self._span(meta))
+
+    def set_elem(self, meta, c):
+        labels = [x for x in c if isinstance(x, A.Labels)]
+        return A.SetElem(labels[0], tuple(labels[1:]), self._span(meta))
+
+    # ---- analyses -------------------------------------------------------------------------------
+    def progress_def(self, meta, c):
+        name, indices, body = c
+        actions, condition = body
+        return A.ProgressDef(str(name), tuple(indices or ()), actions, condition, self._span(meta))
+
+    def progress_simple(self, meta, c):
+        return (c[0], None)
+
+    def progress_conditional(self, meta, c):
+        return (c[1], c[0])
+
+    def menu_def(self, meta, c):
+        return A.MenuDef(str(c[0]), c[1], self._span(meta))
+
+    def fluent_def(self, meta, c):
+        name, indices, init, term, initially = c
+        return A.FluentDef(str(name), tuple(indices or ()), init, term, initially, self._span(meta))
+
+    def initially(self, meta, c):
+        return c[0]
+
+    def _assertion(self, kind, meta, c):
+        name, indices, formula = c
+        return A.AssertDef(kind, str(name), tuple(indices or ()), formula, self._span(meta))
+
+    def assert_def(self, meta, c):
+        return self._assertion("assert", meta, c)
+
+    def constraint_def(self, meta, c):
+        return self._assertion("constraint", meta, c)
+
+    def ltl_property_def(self, meta, c):
+        return self._assertion("ltl_property", meta, c)
+
+    def ltl_iff(self, meta, c):
+        return A.LBinary("<->", c[0], c[1], self._span(meta))
+
+    def ltl_implies(self, meta, c):
+        return A.LBinary("->", c[0], c[1], self._span(meta))
+
+    def ltl_or(self, meta, c):
+        return A.LBinary("||", c[0], c[1], self._span(meta))
+
+    def ltl_and(self, meta, c):
+        return A.LBinary("&&", c[0], c[1], self._span(meta))
+
+    def ltl_until(self, meta, c):
+        return A.LBinary("U", c[0], c[2], self._span(meta))
+
+    def ltl_weak_until(self, meta, c):
+        return A.LBinary("W", c[0], c[2], self._span(meta))
+
+    def ltl_not(self, meta, c):
+        return A.LNot(c[0], self._span(meta))
+
+    def ltl_always(self, meta, c):
+        return A.LUnary("[]", c[0], self._span(meta))
+
+    def ltl_eventually(self, meta, c):
+        return A.LUnary("<>", c[0], self._span(meta))
+
+    def ltl_next(self, meta, c):
+        return A.LUnary("X", c[1], self._span(meta))
+
+    def ltl_forall(self, meta, c):
+        return A.LQuant(True, tuple(c[0]), c[1], self._span(meta))
+
+    def ltl_exists(self, meta, c):
+        return A.LQuant(False, tuple(c[0]), c[1], self._span(meta))
+
+    def ltl_ref(self, meta, c):
+        return A.LRef(c[0], self._span(meta))
+
+    def ltl_rigid(self, meta, c):
+        return A.LRigid(c[0], self._span(meta))
+
+    def animation_def(self, meta, c):
+        name, file, *clauses = c
+        return A.AnimationDef(str(name), str(file)[1:-1], tuple(clauses), self._span(meta))
+
+    def anim_target(self, meta, c):
+        return ("target", str(c[0]))
+
+    def anim_compose(self, meta, c):
+        return ("compose", c[0])
+
+    def anim_actions(self, meta, c):
+        return ("actions", c[0])
+
+    def anim_controls(self, meta, c):
+        return ("controls", c[0])
+
+    # ---- expressions ----------------------------------------------------------------------------
+    def e_int(self, meta, c):
+        return A.Int(int(c[0]), self._span(meta))
+
+    def e_var(self, meta, c):
+        return A.Var(str(c[0]), self._span(meta))
+
+    def e_name(self, meta, c):
+        return A.Name(str(c[0]), self._span(meta))
+
+    def e_label(self, meta, c):
+        return A.Label(str(c[0])[1:], self._span(meta))
+
+    def e_count(self, meta, c):
+        return A.Count(str(c[0]), self._span(meta))
+
+    def e_at(self, meta, c):
+        return A.At(str(c[0]), c[1], self._span(meta))
+
+    def e_neg(self, meta, c):
+        return A.Unary("-", c[0], self._span(meta))
+
+    def e_not(self, meta, c):
+        return A.Unary("!", c[0], self._span(meta))
+
+    def unary_expr(self, meta, c):  # unary plus
+        return c[0]
+
+
+def _binary(op: str):
+    def callback(self, meta, c):
+        return A.Binary(op, c[0], c[1], self._span(meta))
+    callback.__doc__ = f"`l {op} r`."
+    return callback
+
+
+for _name, _op in {"e_or": "||", "e_and": "&&", "e_bor": "|", "e_xor": "^", "e_band": "&",
+                   "e_eq": "==", "e_ne": "!=", "e_lt": "<", "e_le": "<=", "e_gt": ">", "e_ge": ">=",
+                   "e_shl": "<<", "e_shr": ">>", "e_add": "+", "e_sub": "-", "e_mul": "*",
+                   "e_div": "/", "e_mod": "%"}.items():
+    setattr(AstBuilder, _name, v_args(meta=True)(_binary(_op)))
+
+
+def _labels_text(labels: A.Labels) -> str:
+    """A short rendering of labels for messages."""
+    from .printer import print_labels
+
+    return print_labels(labels)

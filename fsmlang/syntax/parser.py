@@ -1,0 +1,203 @@
+"""The lark facade: source bytes or text -> AST, and the only place lark's errors become fsmlang's."""
+
+from __future__ import annotations
+
+import re
+import sys
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+from ..diagnostics import FspSyntaxError, SourceError, Span, error, warning
+from . import ast as A
+
+MAX_NESTING = 200  # deeper bracket nesting is refused with a positioned error (no recursion blow-up)
+
+# Grammar terminal names -> how a person would say them.
+_WORDS = {
+    "END_DOT": "'.'", "LABEL_DOT": "'.'", "DOT": "'.'", "DOTDOT": "'..'", "COMMA": "','",
+    "LPAR": "'('", "RPAR": "')'", "LSQB": "'['", "RSQB": "']'", "LBRACE": "'{'", "RBRACE": "'}'",
+    "EQUAL": "'='", "COLON": "':'", "SEMICOLON": "';'", "VBAR": "'|'", "OROR": "'||'",
+    "__ANON_0": "'->'", "UPPERID": "a name starting with an upper-case letter",
+    "LOWERID": "an action label", "INT": "a number", "QUOTED": "a quoted label", "STRING": "a string",
+    "PLUS": "'+'", "MINUS": "'-'", "STAR": "'*'", "SLASH": "'/'", "HIDE": "'\\'", "AT": "'@'",
+    "STOP": "STOP", "END": "END", "ERROR": "ERROR", "LESSTHAN": "'<'", "MORETHAN": "'>'",
+    "BANG": "'!'", "PERCENT": "'%'", "HASH": "'#'",
+}
+
+_DEF_HEAD = re.compile(
+    r"(?m)^[ \t]*(?:(?:property|minimal|deterministic)\s+)*(?:\|\|\s*)?([A-Z][A-Za-z0-9_]*)"
+    r"(?:\s*\[[^\]\n]*\])*\s*(?:\([^)\n]*\))?\s*=")
+
+
+@lru_cache(maxsize=1)
+def grammar_parser():
+    """The LALR parser for FSP, built once per process (positions on, contextual lexer)."""
+    from lark import Lark
+
+    text = resources.files(__package__).joinpath("fsp.lark").read_text(encoding="utf-8")
+    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
+                maybe_placeholders=True, cache=False)
+
+
+def decode_source(data: bytes, path: str, warnings: list | None = None) -> str:
+    """UTF-8 text from file bytes, or a SourceError naming the place of the first bad byte.
+
+    Bytes that are not UTF-8 but stand only inside comments (LTSA reads files in the platform's
+    encoding, and public specs carry such comments) are replaced by U+FFFD with a warning appended
+    to `warnings`; anywhere else they are an error.
+    """
+    if b"\x00" in data:
+        off = data.index(b"\x00")
+        line = data.count(b"\n", 0, off) + 1
+        col = off - (data.rfind(b"\n", 0, off) + 1) + 1
+        raise SourceError([error("binary", "this is not a text file (it contains NUL bytes)",
+                                 Span(line, col, line, col + 1, path))])
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        text = data.decode("utf-8", "surrogateescape")
+        code = _strip_comments(text)
+        bad = [i for i, ch in enumerate(code) if "\udc80" <= ch <= "\udcff"]
+        first = [i for i, ch in enumerate(text) if "\udc80" <= ch <= "\udcff"][0]
+        line, col = _line_col(text, bad[0] if bad else first)
+        where = Span(line, col, line, col + 1, path)
+        byte = data[e.start]
+        if bad:
+            raise SourceError([error("encoding", f"this file is not UTF-8 text (byte 0x{byte:02x} "
+                                                 "cannot be decoded)", where,
+                                     hint="save the file as UTF-8")]) from None
+        text = "".join("\ufffd" if "\udc80" <= ch <= "\udcff" else ch for ch in text)
+        if warnings is not None:
+            warnings.append(warning("encoding", f"bytes that are not UTF-8 (first 0x{byte:02x}) "
+                                                "in comments were replaced", where,
+                                    hint="save the file as UTF-8"))
+    return text[1:] if text.startswith("\ufeff") else text
+
+
+def read_source(path: str | Path, warnings: list | None = None) -> str:
+    """The text of a spec file (UTF-8), with fsmlang's errors for unreadable or non-text files."""
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except IsADirectoryError:
+        raise SourceError([error("io", "is a directory, not a spec file", Span(0, 0, 0, 0, str(p)))])
+    except OSError as e:
+        raise SourceError([error("io", f"cannot read: {e.strerror}", Span(0, 0, 0, 0, str(p)))])
+    return decode_source(data, str(p), warnings)
+
+
+def _line_col(text: str, offset: int) -> tuple[int, int]:
+    line = text.count("\n", 0, offset) + 1
+    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
+
+
+def _strip_comments(text: str) -> str:
+    """The text with comments blanked out (same length, newlines kept) for the pre-parse scans."""
+    def blank(m):
+        return re.sub(r"[^\n]", " ", m.group(0))
+    return re.sub(r"//[^\n]*|/\*(?:.|\n)*?\*/", blank, text)
+
+
+def _check_nesting(text: str, path: str) -> None:
+    """Refuse absurd nesting before parsing, so no recursion limit can be hit later."""
+    depth = 0
+    for i, ch in enumerate(_strip_comments(text)):
+        if ch in "([{":
+            depth += 1
+            if depth > MAX_NESTING:
+                line, col = _line_col(text, i)
+                raise FspSyntaxError([error("nesting", f"brackets nested more than {MAX_NESTING} "
+                                                       "levels deep", Span(line, col, line, col + 1, path),
+                                            hint="split the definition into named local processes")])
+        elif ch in ")]}":
+            depth = max(0, depth - 1)
+
+
+def _definition_before(text: str, offset: int) -> str | None:
+    """The name of the definition that the text at `offset` belongs to."""
+    last = None
+    for m in _DEF_HEAD.finditer(_strip_comments(text), 0, offset):
+        last = m.group(1)
+    return last
+
+
+def _describe_expected(expected) -> str:
+    words = sorted({_WORDS.get(t, t if not t.startswith("__") else None) or "" for t in expected} - {""})
+    if not words:
+        return ""
+    if len(words) > 6:
+        words = words[:6] + ["..."]
+    return "expected " + ", ".join(words)
+
+
+def _token_text(tok) -> str:
+    if tok.type == "$END":
+        return "the end of the file"
+    return f"'{tok}'"
+
+
+def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
+    """Translate a lark exception into a positioned FspSyntaxError with a message in words."""
+    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
+
+    from .build import BuildError
+
+    if isinstance(exc, BuildError):
+        span = Span(exc.line, exc.column, exc.end_line, exc.end_column, path)
+        return FspSyntaxError([error("syntax", exc.message, span)])
+    if isinstance(exc, UnexpectedCharacters):
+        line, col = exc.line, exc.column
+        ch = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else "?"
+        return FspSyntaxError([error("syntax", f"unexpected character '{ch}'",
+                                     Span(line, col, line, col + 1, path))])
+    if isinstance(exc, (UnexpectedToken, UnexpectedEOF)):
+        tok = getattr(exc, "token", None)
+        expected = set(getattr(exc, "expected", ()) or getattr(exc, "accepts", ()) or ())
+        at_end = tok is None or tok.type == "$END"
+        offset = len(text) if at_end else tok.start_pos
+        if "END_DOT" in expected:
+            # the definition before this token is not finished: point just after its last character
+            back = len(_strip_comments(text)[:offset].rstrip())
+            name = _definition_before(text, back)
+            line, col = _line_col(text, back)
+            what = f"the definition of {name}" if name else "the definition"
+            found = "the end of the file" if at_end else f"'{tok}'"
+            return FspSyntaxError([error("syntax", f"missing '.' at the end of {what} (found {found})",
+                                         Span(line, col, line, col + 1, path))])
+        line, col = _line_col(text, offset)
+        found = "the end of the file" if at_end else _token_text(tok)
+        width = 1 if at_end else max(1, len(str(tok)))
+        msg = f"unexpected {found}"
+        exp = _describe_expected(expected)
+        if exp:
+            msg += f"; {exp}"
+        return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path))])
+    return FspSyntaxError([error("syntax", str(exc).splitlines()[0], Span(1, 1, 1, 2, path))])
+
+
+def parse(text: str, path: str = "<string>") -> A.Spec:
+    """Parse FSP text into an AST; raises FspSyntaxError (positioned) on the first syntax error."""
+    from lark.exceptions import LarkError, VisitError
+
+    from .build import AstBuilder, BuildError
+
+    if not _strip_comments(text).strip():
+        raise FspSyntaxError([error("empty", "the file has no definitions", Span(1, 1, 1, 2, path),
+                                    hint="a spec defines at least one process, e.g. P = (a -> P).")])
+    _check_nesting(text, path)
+    parser = grammar_parser()
+    try:
+        tree = parser.parse(text)
+    except LarkError as e:
+        raise _syntax_error(text, path, e) from None
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old, 20000))
+    try:
+        return AstBuilder(path).transform(tree)
+    except VisitError as e:
+        if isinstance(e.orig_exc, BuildError):
+            raise _syntax_error(text, path, e.orig_exc) from None
+        raise
+    finally:
+        sys.setrecursionlimit(old)

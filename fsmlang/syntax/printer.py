@@ -1,0 +1,268 @@
+"""AST -> canonical FSP text, so that parse(print(ast)) == ast (round-trip tests) and messages quote code."""
+
+from __future__ import annotations
+
+from functools import singledispatch
+
+from . import ast as A
+
+# Binding strength of expression operators (higher binds tighter), as in the grammar.
+_PREC = {"||": 1, "&&": 2, "|": 3, "^": 4, "&": 5, "==": 6, "!=": 6, "<": 7, "<=": 7, ">": 7,
+         ">=": 7, "<<": 8, ">>": 8, "+": 9, "-": 9, "*": 10, "/": 10, "%": 10}
+_LTL_PREC = {"<->": 1, "->": 2, "||": 3, "&&": 4, "U": 5, "W": 5}
+
+
+def print_expr(e: A.Expr, parent: int = 0) -> str:
+    """An expression, parenthesised only where precedence needs it."""
+    if isinstance(e, A.Int):
+        return str(e.value)
+    if isinstance(e, A.Label):
+        return "'" + e.value
+    if isinstance(e, (A.Var, A.Name)):
+        return e.name
+    if isinstance(e, A.Count):
+        return "#" + e.set_name
+    if isinstance(e, A.At):
+        return f"@({e.set_name}, {print_expr(e.index)})"
+    if isinstance(e, A.Unary):
+        return e.op + print_expr(e.operand, 11)
+    if isinstance(e, A.Binary):
+        p = _PREC[e.op]
+        # left-associative: the right operand needs parentheses at equal precedence
+        text = f"{print_expr(e.left, p)} {e.op} {print_expr(e.right, p + 1)}"
+        return f"({text})" if p < parent else text
+    raise TypeError(f"not an expression: {e!r}")
+
+
+def print_index(ix: A.Index) -> str:
+    """The inside of `[...]`."""
+    if isinstance(ix, A.IndexExpr):
+        return print_expr(ix.expr)
+    if isinstance(ix, A.IndexRange):
+        return f"{print_expr(ix.lo)}..{print_expr(ix.hi)}"
+    if isinstance(ix, A.IndexBind):
+        return f"{ix.var}:{print_domain(ix.domain)}"
+    if isinstance(ix, A.IndexSet):
+        return print_set(ix.set)
+    raise TypeError(f"not an index: {ix!r}")
+
+
+def print_domain(d) -> str:
+    """A range literal, a range/set name, or a set literal."""
+    if isinstance(d, A.RangeLit):
+        return f"{print_expr(d.lo)}..{print_expr(d.hi)}"
+    if isinstance(d, A.RangeRef):
+        return d.name
+    return print_set(d)
+
+
+def print_labels(labels: A.Labels) -> str:
+    """`a[i:R].b`, `{a,b}.c`, ..."""
+    out = []
+    for k, p in enumerate(labels.parts):
+        if isinstance(p, A.PIndex):
+            out.append(f"[{print_index(p.index)}]")
+            continue
+        if k:
+            out.append(".")
+        if isinstance(p, (A.PName, A.PUpper)):
+            out.append(p.name)
+        else:
+            out.append(print_set(p.set))
+    return "".join(out)
+
+
+def print_set(s) -> str:
+    """A set literal or set name."""
+    if isinstance(s, A.SetRef):
+        return s.name
+    elems = []
+    for e in s.elems:
+        elems.append("\\".join([print_labels(e.labels), *(print_labels(m) for m in e.minus)]))
+    return "{" + ", ".join(elems) + "}"
+
+
+def print_term(t: A.Term, indent: str = "") -> str:
+    """A local process term."""
+    if isinstance(t, A.Stop):
+        return "STOP"
+    if isinstance(t, A.End):
+        return "END"
+    if isinstance(t, A.Error):
+        return "ERROR"
+    if isinstance(t, A.Ref):
+        text = t.name + "".join(f"[{print_expr(i)}]" for i in t.indices)
+        if t.args is not None:
+            text += "(" + ", ".join(print_expr(a) for a in t.args) + ")"
+        return text
+    if isinstance(t, A.Seq):
+        return "; ".join(print_term(p, indent) for p in t.parts)
+    if isinstance(t, A.If):
+        text = f"if {print_expr(t.cond)} then {print_term(t.then, indent)}"
+        if t.orelse is not None:
+            text += f" else {print_term(t.orelse, indent)}"
+        return text
+    if isinstance(t, A.Choice):
+        items = []
+        for it in t.items:
+            guard = f"when ({print_expr(it.guard)}) " if it.guard is not None else ""
+            chain = " -> ".join(print_labels(a) for a in it.actions)
+            items.append(f"{guard}{chain} -> {print_term(it.then, indent + '    ')}")
+        sep = "\n" + indent + "  | "
+        return "(" + sep.join(items) + ")"
+    raise TypeError(f"not a process term: {t!r}")
+
+
+def print_relabel(defs) -> str:
+    """`/{new/old, ...}`."""
+    def one(d):
+        if isinstance(d, A.RelabelPair):
+            return f"{print_labels(d.new)}/{print_labels(d.old)}"
+        head = "".join(f"[{print_index(i)}]" for i in d.indices)
+        return f"forall {head} {{" + ", ".join(one(x) for x in d.defs) + "}"
+    return "/{" + ", ".join(one(d) for d in defs) + "}"
+
+
+def print_comp(c: A.CompExpr) -> str:
+    """A composition expression."""
+    if isinstance(c, A.CRef):
+        args = "" if c.args is None else "(" + ", ".join(print_expr(a) for a in c.args) + ")"
+        return c.name + args
+    if isinstance(c, A.CParallel):
+        return "(" + " || ".join(print_comp(x) for x in c.items) + ")"
+    if isinstance(c, A.CLabel):
+        return f"{print_labels(c.labels)}:{print_comp(c.body)}"
+    if isinstance(c, A.CShare):
+        return f"{print_labels(c.labels)}::{print_comp(c.body)}"
+    if isinstance(c, A.CForall):
+        return "forall " + "".join(f"[{print_index(i)}]" for i in c.indices) + " " + print_comp(c.body)
+    if isinstance(c, A.CIf):
+        text = f"if {print_expr(c.cond)} then {print_comp(c.then)}"
+        return text + (f" else {print_comp(c.orelse)}" if c.orelse is not None else "")
+    if isinstance(c, A.CRelabel):
+        body = print_comp(c.body)
+        if isinstance(c.body, (A.CForall, A.CIf)):
+            body = f"({body})"
+        return f"{body}{print_relabel(c.defs)}"
+    raise TypeError(f"not a composition: {c!r}")
+
+
+def print_formula(f: A.Formula, parent: int = 0) -> str:
+    """An LTL formula."""
+    if isinstance(f, A.LRef):
+        return print_labels(f.labels)
+    if isinstance(f, A.LRigid):
+        return f"rigid({print_expr(f.expr)})"
+    if isinstance(f, A.LNot):
+        return "!" + print_formula(f.operand, 9)
+    if isinstance(f, A.LUnary):
+        sep = " " if f.op == "X" else ""
+        return f.op + sep + print_formula(f.operand, 9)
+    if isinstance(f, A.LQuant):
+        head = ("forall " if f.forall else "exists ") + "".join(f"[{print_index(i)}]" for i in f.indices)
+        text = f"{head} {print_formula(f.body, 9)}"
+        return f"({text})" if parent > 0 else text
+    if isinstance(f, A.LBinary):
+        p = _LTL_PREC[f.op]
+        right_assoc = f.op in ("->", "U", "W")
+        lp, rp = (p + 1, p) if right_assoc else (p, p + 1)
+        if f.op == "<->":
+            lp = rp = p + 1
+        text = f"{print_formula(f.left, lp)} {f.op} {print_formula(f.right, rp)}"
+        return f"({text})" if p < parent else text
+    raise TypeError(f"not a formula: {f!r}")
+
+
+def _head(mods, name, params) -> str:
+    text = "".join(m + " " for m in sorted(mods))
+    if params:
+        name += "(" + ", ".join(f"{p.name}={print_expr(p.default)}" for p in params) + ")"
+    return text + name
+
+
+@singledispatch
+def print_definition(d) -> str:
+    """One top-level definition as canonical text."""
+    raise TypeError(f"not a definition: {d!r}")
+
+
+@print_definition.register
+def _(d: A.ConstDef) -> str:
+    return f"const {d.name} = {print_expr(d.expr)}"
+
+
+@print_definition.register
+def _(d: A.RangeDef) -> str:
+    return f"range {d.name} = {print_expr(d.lo)}..{print_expr(d.hi)}"
+
+
+@print_definition.register
+def _(d: A.SetDef) -> str:
+    return f"set {d.name} = {print_set(d.set)}"
+
+
+@print_definition.register
+def _(d: A.ProcessDef) -> str:
+    lines = [f"{_head(d.modifiers, d.name, d.params)} = {print_term(d.body, '    ')}"]
+    for loc in d.locals:
+        head = loc.name + "".join(f"[{print_index(i)}]" for i in loc.indices)
+        lines.append(f"{head} = {print_term(loc.body, '    ')}")
+    text = ",\n".join(lines)
+    if d.alpha_ext is not None:
+        text += " + " + print_set(d.alpha_ext)
+    if d.relabel is not None:
+        text += " " + print_relabel(d.relabel)
+    if d.hiding is not None:
+        text += (" @" if d.hiding.interface else " \\") + print_set(d.hiding.set)
+    return text + "."
+
+
+@print_definition.register
+def _(d: A.CompositeDef) -> str:
+    text = f"{_head(d.modifiers, '||' + d.name, d.params)} = {print_comp(d.body)}"
+    if d.priority is not None:
+        text += (" << " if d.priority[0] else " >> ") + print_set(d.priority[1])
+    if d.hiding is not None:
+        text += (" @" if d.hiding.interface else " \\") + print_set(d.hiding.set)
+    return text + "."
+
+
+@print_definition.register
+def _(d: A.ProgressDef) -> str:
+    head = d.name + "".join(f"[{print_index(i)}]" for i in d.indices)
+    if d.condition is not None:
+        return f"progress {head} = if {print_set(d.condition)} then {print_set(d.actions)}"
+    return f"progress {head} = {print_set(d.actions)}"
+
+
+@print_definition.register
+def _(d: A.MenuDef) -> str:
+    return f"menu {d.name} = {print_set(d.set)}"
+
+
+@print_definition.register
+def _(d: A.FluentDef) -> str:
+    head = d.name + "".join(f"[{print_index(i)}]" for i in d.indices)
+    text = f"fluent {head} = <{print_labels(d.initiating)}, {print_labels(d.terminating)}>"
+    if d.initially is not None:
+        text += f" initially {print_expr(d.initially)}"
+    return text
+
+
+@print_definition.register
+def _(d: A.AssertDef) -> str:
+    head = d.name + "".join(f"[{print_index(i)}]" for i in d.indices)
+    return f"{d.kind} {head} = {print_formula(d.formula)}"
+
+
+@print_definition.register
+def _(d: A.AnimationDef) -> str:
+    text = f'animation {d.name} = "{d.file}"'
+    for key, value in d.clauses:
+        text += f" {key} " + (value if isinstance(value, str) else print_set(value))
+    return text
+
+
+def print_spec(spec: A.Spec) -> str:
+    """The whole spec, one definition per paragraph."""
+    return "\n\n".join(print_definition(d) for d in spec.definitions) + "\n"
