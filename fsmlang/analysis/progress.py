@@ -1,0 +1,174 @@
+"""Progress (liveness) checks as LTSA does them, on the terminal sets of states of a system.
+
+A terminal set is a strongly connected set of reachable states with no transition leaving it (to
+another set or to ERROR); a state without successors (deadlock or END) is one, with no actions.
+`progress P = {a, b}` is violated by a terminal set containing none of a, b; `progress P = if {c}
+then {a}` by one containing c but not a; with no progress declared, LTSA requires every visible action
+of the alphabet in every terminal set. Hidden actions are tau and never count. When ERROR is
+reachable LTSA stops with "Safety property violation detected - check safety." (a progress failure
+in its verdict).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import breadth_first_order, connected_components
+
+from ..diagnostics import Span
+from ..model.compose import StateGraph
+from .findings import Finding
+
+__all__ = ["ProgressSpec", "TerminalSet", "terminal_sets", "progress_findings", "SAFETY_FIRST"]
+
+SAFETY_FIRST = "Safety property violation detected - check safety."
+
+
+@dataclass(frozen=True)
+class ProgressSpec:
+    """`progress name = actions` or, with a condition, `progress name = if condition then actions`."""
+
+    name: str
+    actions: frozenset[str]
+    condition: frozenset[str] | None = None
+    span: Span | None = None
+
+    def violated_by(self, present: frozenset[str]) -> bool:
+        """Whether a terminal set whose actions are `present` violates this progress property."""
+        if self.condition is None:
+            return not (present & self.actions)
+        return bool(present & self.condition) and not (present & self.actions)
+
+
+@dataclass(frozen=True)
+class TerminalSet:
+    """One terminal strongly connected set: its states (graph ids, BFS order) and its visible action ids."""
+
+    states: np.ndarray
+    actions: frozenset[int]
+
+    @property
+    def root(self) -> int:
+        """The member closest to the start (the smallest BFS id): where the reported trace leads."""
+        return int(self.states[0])
+
+
+def _csr(g: StateGraph) -> csr_matrix:
+    """The reachable graph without ERROR; data holds edge index + 1 so that edges can be named."""
+    n = g.n_reached
+    ok = g.edge_dst >= 0
+    src, dst = g.edge_src[ok].astype(np.int64), g.edge_dst[ok].astype(np.int64)
+    idx = np.flatnonzero(ok) + 1
+    indptr = np.searchsorted(src, np.arange(n + 1))
+    return csr_matrix((idx.astype(np.int64), dst, indptr), shape=(n, n))
+
+
+def terminal_sets(g: StateGraph) -> list[TerminalSet]:
+    """The terminal sets of the explored graph, ordered by their root's BFS id."""
+    if g.edge_src is None:
+        raise ValueError("progress needs a StateGraph explored with record_edges=True")
+    n = g.n_reached
+    _, label = connected_components(_csr(g), directed=True, connection="strong")
+    src = g.edge_src.astype(np.int64)
+    dst = g.edge_dst.astype(np.int64)
+    leaves = (dst < 0) | (label[src] != label[np.maximum(dst, 0)])
+    open_sets = np.zeros(label.max() + 1 if n else 0, dtype=bool)
+    open_sets[label[src[leaves]]] = True
+    terminal_state = ~open_sets[label]
+    members = np.flatnonzero(terminal_state)
+    if not len(members):
+        return []
+    lab = label[members]
+    order = np.lexsort((members, lab))
+    members, lab = members[order], lab[order]
+    cuts = np.flatnonzero(np.r_[True, lab[1:] != lab[:-1]])
+    groups = np.split(members, cuts[1:])
+    # visible actions inside each terminal set
+    vis = g.tables.visible
+    inside = terminal_state[src] & vis[g.edge_act]
+    pairs = np.unique(np.stack([label[src[inside]], g.edge_act[inside].astype(np.int64)], axis=1), axis=0)
+    acts: dict[int, set[int]] = {}
+    for lb, a in pairs.tolist():
+        acts.setdefault(lb, set()).add(a)
+    out = [TerminalSet(grp, frozenset(acts.get(int(label[grp[0]]), ()))) for grp in groups]
+    out.sort(key=lambda ts: ts.root)
+    return out
+
+
+def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
+    """Action ids of a cycle through the root: its first transition, then a shortest way back."""
+    root = ts.root
+    start, stop = graph.indptr[root], graph.indptr[root + 1]
+    if start == stop:
+        return []
+    first_edge = int(graph.data[start]) - 1
+    act, nxt = int(g.edge_act[first_edge]), int(g.edge_dst[first_edge])
+    if nxt == root:
+        return [act]
+    order, pred = breadth_first_order(graph, nxt, directed=True, return_predecessors=True)
+    path: list[int] = []
+    v = root
+    while v != nxt:
+        u = int(pred[v])
+        lo, hi = graph.indptr[u], graph.indptr[u + 1]
+        k = lo + int(np.flatnonzero(graph.indices[lo:hi] == v)[0])
+        path.append(int(g.edge_act[int(graph.data[k]) - 1]))
+        v = u
+    path.reverse()
+    return [act, *path]
+
+
+def _names(g: StateGraph, ids) -> tuple[str, ...]:
+    return tuple(g.action_names(ids))
+
+
+def _set_text(names) -> str:
+    return "{" + ", ".join(names) + "}"
+
+
+def progress_findings(g: StateGraph, specs: Sequence[ProgressSpec] = ()) -> list[Finding]:
+    """Progress findings: one per violated progress property (LTSA's default check when none given).
+
+    Each names the terminal set nearest the start that violates it: the trace to it, a cycle in it, and
+    the actions it contains. ERROR reachable gives LTSA's "check safety" warning (the property finding
+    itself comes from the safety check).
+    """
+    out: list[Finding] = []
+    if len(g.error_edges):
+        out.append(Finding(check="progress", severity="warning", message=SAFETY_FIRST,
+                           details={"reason": "error-reachable"}))
+    sets = terminal_sets(g)
+    if not sets:
+        return out
+    graph = _csr(g)
+    acts = g.tables.actions
+    vis_ids = [i for i in range(1, len(acts)) if g.tables.visible[i]]
+
+    def finding(ts: TerminalSet, message: str, span: Span | None, **details) -> Finding:
+        present = sorted(ts.actions)
+        return Finding(
+            check="progress", severity="error", message=message,
+            trace=_names(g, g.trace_to(ts.root)), cycle=_names(g, _cycle(g, ts, graph)),
+            state=g.state_label(ts.root), span=span,
+            details={"terminal_set_states": int(len(ts.states)),
+                     "actions_in_terminal_set": [acts[a] for a in present], **details},
+        )
+
+    if not specs:
+        for ts in sets:
+            missing = [acts[a] for a in vis_ids if a not in ts.actions]
+            if missing:
+                out.append(finding(ts, "Progress violation for actions: " + _set_text(missing), None,
+                                   missing=missing))
+                break
+        return out
+    for spec in specs:
+        for ts in sets:
+            present = frozenset(acts[a] for a in ts.actions)
+            if spec.violated_by(present):
+                out.append(finding(ts, f"Progress violation: {spec.name}", spec.span, progress=spec.name))
+                break
+    return out

@@ -1,0 +1,95 @@
+"""Explicit-state search of a system: reachable states, deadlocks and ERROR, with LTSA's shortest traces.
+
+The breadth-first exploration itself is `fsmlang.model.compose.explore` (whole layers at a time on
+packed integer states, parent pointers, interned actions); this module reads its answer: the counts
+LTSA prints, the deadlock states, which property went to ERROR first and on which trace, and which of
+the two LTSA's own breadth-first search meets first (its verdict).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..model.compose import DEFAULT_MAX_STATES, Product, StateGraph, explore
+from ..model.lts import LTS
+
+__all__ = ["PropertyViolation", "SearchResult", "search", "as_product"]
+
+
+@dataclass(frozen=True)
+class PropertyViolation:
+    """A component that can reach ERROR, with the shortest trace that takes it there."""
+
+    component: str
+    trace: tuple[str, ...]
+    is_property: bool
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """What the search found: LTSA's counts, deadlocks and ERROR reachability, each with a trace."""
+
+    name: str
+    states: int
+    transitions: int
+    depth: int
+    deadlock_count: int
+    deadlock_trace: tuple[str, ...] | None
+    deadlock_state: str | None
+    violations: tuple[PropertyViolation, ...]
+    # LTSA's verdict: "DEADLOCK" or "PROPERTY_VIOLATION" by what its BFS meets first, else "OK".
+    verdict: str
+    graph: StateGraph = field(repr=False, compare=False)
+
+
+def as_product(system: LTS | Product) -> Product:
+    """A Product view of a system: an LTS is the composition of itself alone."""
+    if isinstance(system, Product):
+        return system
+    return Product((system,), system.name, span=system.span)
+
+
+def search(
+    system: LTS | Product,
+    *,
+    record_edges: bool = True,
+    max_states: int = DEFAULT_MAX_STATES,
+    on_progress: Callable[[int, int, int], None] | None = None,
+) -> SearchResult:
+    """Explore `system` breadth first and report deadlocks and ERROR as LTSA's safety check does.
+
+    `on_progress(states, transitions, depth)` is called after each BFS layer; StateExplosionError is
+    raised past `max_states`. Keep `record_edges` when progress checks or export follow.
+    """
+    product = as_product(system)
+    g = explore(product, record_edges=record_edges, max_states=max_states, on_progress=on_progress)
+    deadlock_trace = deadlock_state = None
+    first_dl: tuple[int, int] | None = None
+    if len(g.deadlocks):
+        d = int(g.deadlocks.min())  # ids are LTSA's queue order: the smallest is met first
+        depth = g.depth_of(d)
+        first_dl = (depth, d - g.layers[depth])
+        deadlock_trace = tuple(g.action_names(g.trace_to(d)))
+        deadlock_state = g.state_label(d)
+    violations: list[PropertyViolation] = []
+    if len(g.error_edges):
+        machines = g.error_edges[:, 2]
+        _, first_rows = np.unique(machines, return_index=True)
+        for row in np.sort(first_rows).tolist():  # error edges are in queue order: LTSA's first first
+            i = int(machines[row])
+            src, act = int(g.error_edges[row, 0]), int(g.error_edges[row, 1])
+            trace = tuple(g.action_names([*g.trace_to(src), act]))
+            violations.append(PropertyViolation(g.tables.comp_names[i], trace, g.tables.is_property[i]))
+    verdict = "OK"
+    if first_dl is not None and (g.first_error is None or first_dl < g.first_error):
+        verdict = "DEADLOCK"
+    elif g.first_error is not None:
+        verdict = "PROPERTY_VIOLATION"
+    return SearchResult(
+        name=product.name, states=g.n_states, transitions=g.n_transitions, depth=len(g.layers) - 2,
+        deadlock_count=len(g.deadlocks), deadlock_trace=deadlock_trace, deadlock_state=deadlock_state,
+        violations=tuple(violations), verdict=verdict, graph=g,
+    )

@@ -1,0 +1,71 @@
+"""One entry per target: explore once, then the safety and progress checks LTSA runs, with its verdicts."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+from ..model.compose import DEFAULT_MAX_STATES, Product, materialise
+from ..model.lts import LTS
+from .findings import Finding
+from .progress import ProgressSpec, progress_findings
+from .safety import NO_ERRORS, safety_findings
+from .search import SearchResult, search
+
+__all__ = ["SystemResult", "check_system"]
+
+
+@dataclass
+class SystemResult:
+    """The checks of one system: LTSA's counts, the findings, LTSA's verdicts, and the explored graph.
+
+    `safety` is "OK", "DEADLOCK" or "PROPERTY_VIOLATION" (what LTSA's safety check prints first);
+    `progress` is "OK" or "VIOLATION" (ERROR reachable counts as a violation, as in LTSA).
+    """
+
+    name: str
+    states: int
+    transitions: int
+    findings: list[Finding]
+    safety: str
+    progress: str
+    search: SearchResult = field(repr=False)
+    _system: LTS | Product = field(repr=False, default=None)
+    _lts: LTS | None = field(repr=False, default=None)
+
+    @property
+    def safety_text(self) -> str:
+        """LTSA's heading for the safety answer."""
+        first = next((f for f in self.findings if f.check in ("deadlock", "property")), None)
+        return first.message if first else NO_ERRORS
+
+    def lts(self) -> LTS:
+        """The system as an LTS (a composition materialised with LTSA's numbering), for export."""
+        if self._lts is None:
+            if isinstance(self._system, LTS):
+                self._lts = self._system
+            else:
+                self._lts = materialise(self.search.graph, self.name)
+        return self._lts
+
+
+def check_system(
+    system: LTS | Product,
+    *,
+    progress: Sequence[ProgressSpec] = (),
+    max_states: int = DEFAULT_MAX_STATES,
+    on_progress: Callable[[int, int, int], None] | None = None,
+) -> SystemResult:
+    """Explore `system` once and run LTSA's checks on it: deadlock, property violation, progress.
+
+    With no `progress` specs LTSA's default progress check applies (every visible action occurs in
+    every terminal set). Raises StateExplosionError past `max_states`.
+    """
+    result = search(system, record_edges=True, max_states=max_states, on_progress=on_progress)
+    findings = safety_findings(result)
+    prog = progress_findings(result.graph, progress)
+    findings.extend(prog)
+    return SystemResult(
+        name=result.name, states=result.states, transitions=result.transitions, findings=findings,
+        safety=result.verdict, progress="VIOLATION" if prog else "OK", search=result, _system=system,
+    )
