@@ -1,0 +1,364 @@
+"""Canonical FSP layout (`fsmlang fmt`) on a small tokenizer shared with the Pygments lexer.
+
+The formatter changes only the whitespace between tokens, so a formatted spec is the same token
+sequence as the original and means the same thing; comments and blank lines between definitions are
+kept. The layout is a function of the tokens, comments and kept blank lines alone, which makes
+formatting idempotent.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Iterator
+
+from .diagnostics import Diagnostic, FspSyntaxError, Span
+
+KEYWORDS = frozenset(
+    "const range set property progress menu fluent assert minimal deterministic animation when "
+    "if then else forall exists STOP END ERROR initially import constraint ltl_property rigid "
+    "compose safe target actions controls".split())
+# Keywords that start a top-level definition.
+DECLARATION_KEYWORDS = frozenset(
+    "const range set property progress menu fluent assert minimal deterministic animation "
+    "import constraint ltl_property".split())
+# Definitions ended by '.' (processes and composites); the others end where the next one starts.
+_DOT_TERMINATED_STARTS = frozenset({"property", "minimal", "deterministic", "||"})
+
+# Operators, longest first so that the alternation takes the longest match.
+OPERATORS = ("<->", "->", "::", "..", "||", "&&", "==", "!=", "<=", ">=", "<<", ">>", "<>",
+             "+", "-", "*", "/", "%", "<", ">", "=", "!", "|", "&", "^", "~", "\\", "@", "#",
+             "'", "?", ":", ";", ",", ".", "(", ")", "[", "]", "{", "}", "$")
+
+_TOKEN_RE = re.compile(
+    r"(?P<ws>[ \t\r\n\f\v]+)"
+    r"|(?P<line_comment>//[^\n]*)"
+    r"|(?P<block_comment>/\*.*?\*/)"
+    r"|(?P<unclosed_comment>/\*.*)"
+    r"|(?P<string>\"(?:[^\"\\\n]|\\.)*\")"
+    r"|(?P<number>\d+)"
+    r"|(?P<ident>[A-Za-z_][A-Za-z0-9_]*)"
+    r"|(?P<op>" + "|".join(re.escape(o) for o in OPERATORS) + r")"
+    r"|(?P<error>.)",
+    re.S,
+)
+
+
+@dataclass(frozen=True)
+class Token:
+    """One lexeme: its kind, its text and where it starts (offset, 1-based line and column).
+
+    Kinds: `ws`, `comment`, `string`, `number`, `keyword`, `process` (upper-case identifier),
+    `action` (lower-case identifier), `op`, `error` (a character FSP does not use).
+    """
+
+    kind: str
+    text: str
+    offset: int
+    line: int
+    column: int
+
+
+def tokenize(text: str) -> Iterator[Token]:
+    """Every lexeme of `text`, whitespace and comments included, covering the text exactly."""
+    line, line_start = 1, 0
+    for m in _TOKEN_RE.finditer(text):
+        kind = m.lastgroup
+        value = m.group()
+        if kind in ("line_comment", "block_comment", "unclosed_comment"):
+            kind = "comment" if kind != "unclosed_comment" else "error"
+        elif kind == "ident":
+            kind = ("keyword" if value in KEYWORDS
+                    else "process" if value[0].isupper() else "action")
+        yield Token(kind, value, m.start(), line, m.start() - line_start + 1)
+        newlines = value.count("\n")
+        if newlines:
+            line += newlines
+            line_start = m.start() + value.rindex("\n") + 1
+
+
+def significant_tokens(text: str, path: str = "<string>") -> list[Token]:
+    """The tokens that carry meaning (no whitespace, no comments); raises on a stray character."""
+    out = []
+    for t in tokenize(text):
+        if t.kind == "error":
+            what = "unclosed comment" if t.text.startswith("/*") else f"unexpected character {t.text!r}"
+            span = Span(t.line, t.column, t.line, t.column + 1, path)
+            raise FspSyntaxError([Diagnostic("error", "syntax", what, span)])
+        if t.kind not in ("ws", "comment"):
+            out.append(t)
+    return out
+
+
+@dataclass
+class _Lexeme:
+    """A significant token or comment, with the layout facts of the original text before it."""
+
+    token: Token
+    blank_before: bool  # a blank line separated it from what came before
+    newline_before: bool  # it started a line (for comments: own-line rather than trailing)
+
+
+def _lexemes(text: str, path: str) -> list[_Lexeme]:
+    """Tokens and comments in order, each with the whitespace facts in front of it."""
+    significant_tokens(text, path)  # reject stray characters with a positioned error
+    out: list[_Lexeme] = []
+    newlines = 1  # the start of the file counts as the start of a line
+    for t in tokenize(text):
+        if t.kind == "ws":
+            newlines += t.text.count("\n")
+            continue
+        out.append(_Lexeme(t, blank_before=newlines >= 2 and bool(out), newline_before=newlines > 0))
+        newlines = 0
+    return out
+
+
+BODY_INDENT = 4  # [columns] a body or relabelling that does not fit after its head
+LONG_HEAD = 24  # [columns] a choice body starts on its own line when its head is longer
+RELABEL_LIST_MIN = 4  # a relabelling of this many pairs or more is written one pair a line
+
+
+def _broken_groups(lexemes: list[_Lexeme]) -> set[int]:
+    """Indices of the opening brackets whose contents are laid out one item a line.
+
+    A '(' holding a '|' directly (not in a nested bracket) is a choice, one alternative a line; a
+    relabelling '/{...}' of RELABEL_LIST_MIN pairs or more is one pair a line.
+    """
+    broken: set[int] = set()
+    commas: dict[int, int] = {}
+    stack: list[int] = []
+    for i, lx in enumerate(lexemes):
+        text = lx.token.text if lx.token.kind == "op" else ""
+        if text in ("(", "[", "{"):
+            stack.append(i)
+            commas[i] = 0
+        elif text in (")", "]", "}") and stack:
+            opener = stack.pop()
+            if (text == "}" and commas[opener] + 1 >= RELABEL_LIST_MIN and opener > 0
+                    and lexemes[opener - 1].token.text == "/"):
+                broken.add(opener)
+        elif text == "|" and stack and lexemes[stack[-1]].token.text == "(":
+            broken.add(stack[-1])
+        elif text == "," and stack:
+            commas[stack[-1]] += 1
+    return broken
+
+
+_OPEN = {"(", "[", "{"}
+_CLOSE = {")", "]", "}"}
+_TIGHT_BOTH = {".", "..", ":", "::", "\\", "@", "#", "'", "*", "/", "%"}
+_SPACED = {"->", "<->", "||", "&&", "==", "!=", "<=", ">=", "<<", ">>", "=", "<", ">", "&", "^",
+           "|", "+", "-"}
+_PREFIX = {"!", "<>", "~", "#", "'"}
+
+
+class _Writer:
+    """Builds the output line by line; breaks are requested and made when the next text arrives."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+        self.current = ""
+        self.pending_break = False
+        self.pending_blank = False
+        self.indent = 0
+
+    @property
+    def at_line_start(self) -> bool:
+        return self.current == ""
+
+    @property
+    def column(self) -> int:
+        """0-based column where the next character would go on the current line."""
+        return len(self.current.rsplit("\n", 1)[-1])
+
+    def request_break(self, indent: int, blank: bool = False) -> None:
+        self.pending_break = True
+        self.pending_blank = self.pending_blank or blank
+        self.indent = indent
+
+    def ensure_break(self, indent: int) -> None:
+        """Request a break at `indent` unless one is already requested (keeping its indent)."""
+        if not self.pending_break:
+            self.request_break(indent)
+
+    def write(self, text: str, space: bool) -> None:
+        """Append text, first making any requested break; `space` puts one blank before it."""
+        if self.pending_break and not self.at_line_start:
+            self.lines.append(self.current.rstrip())
+            self.current = ""
+        if self.at_line_start:
+            if self.pending_blank and self.lines and self.lines[-1] != "":
+                self.lines.append("")
+            self.current = " " * self.indent
+        elif space:
+            self.current += " "
+        self.pending_break = self.pending_blank = False
+        self.current += text
+
+    def append_trailing(self, text: str) -> None:
+        """Put a trailing comment on the current line, before any requested break."""
+        if self.at_line_start and self.lines:
+            self.lines[-1] += " " + text
+        else:
+            self.current += " " + text
+
+    def text(self) -> str:
+        if self.current.strip():
+            self.lines.append(self.current.rstrip())
+        while self.lines and self.lines[-1] == "":
+            self.lines.pop()
+        return "\n".join(self.lines) + "\n" if self.lines else ""
+
+
+def _space_between(prev: Token | None, tok: Token, nxt: Token | None, in_parens: bool) -> bool:
+    """Whether one space separates `prev` and `tok` on a line."""
+    if prev is None:
+        return False
+    p, t = prev.text if prev.kind == "op" else None, tok.text if tok.kind == "op" else None
+    if p in _OPEN:
+        return False
+    if t in _CLOSE or t in (",", ";"):
+        return False
+    if p in _TIGHT_BOTH or t in _TIGHT_BOTH:
+        return False
+    if p in _PREFIX:
+        return False
+    if t == "=" or p == "=":
+        return not in_parens
+    if t in ("+", "-"):
+        # arithmetic stays tight; alphabet extension '(...) + {x}' is spaced
+        return t == "+" and nxt is not None and nxt.text == "{"
+    if p in ("+", "-"):
+        return p == "+" and t == "{"
+    if t == "[":
+        return prev.kind in ("keyword", "op") and p not in ("]", ")", "}") or p == ")"
+    if t == "(":
+        return not (prev.kind == "process" or p in ("(", "[", "!", "<>"))
+    if t == "{":
+        return p not in ("/", "\\", "@", ".", "+") or p == "+"
+    return True
+
+
+_MODIFIERS = frozenset({"property", "minimal", "deterministic"})
+
+
+def format_source(text: str, path: str = "<string>") -> str:
+    """The canonical layout of an FSP text (see the module docstring); raises on a stray character."""
+    lexemes = _lexemes(text, path)
+    broken = _broken_groups(lexemes)
+    w = _Writer()
+    # Open groups: (index of the opening lexeme, output column of the bracket, is a choice).
+    groups: list[tuple[int, int, bool]] = []
+    angle_depth = 0  # fluent brackets < ... >
+    in_def = False  # inside a top-level definition
+    dot_terminated = False  # that definition ends with '.'
+    def_keyword = ""  # the keyword that started it ('' for a process or composite)
+    in_head = False  # only modifiers (property, minimal, deterministic) seen so far in it
+    prev: Token | None = None
+    tight_next = False  # the previous token binds to the next one (a composite's '||', '<')
+    after_comment = False  # an own-line comment or a '//' comment came just before
+
+    def continuation_indent() -> int:
+        if groups:
+            return groups[-1][1] + 1
+        return BODY_INDENT if in_def else 0
+
+    for i, lx in enumerate(lexemes):
+        tok = lx.token
+        if tok.kind == "comment":
+            own_line = lx.newline_before or prev is None
+            if own_line:
+                w.request_break(groups[-1][1] + 1 if groups else 0, lx.blank_before)
+                w.write(tok.text, False)
+            else:
+                w.append_trailing(tok.text)
+            after_comment = own_line or tok.text.startswith("//")
+            if after_comment:
+                w.ensure_break(continuation_indent())
+            continue
+        op = tok.text if tok.kind == "op" else None
+        depth = len(groups) + angle_depth
+
+        # Does this token start a new top-level definition?
+        starts_def = depth == 0 and (not in_def or (not dot_terminated and (
+            (tok.kind == "keyword" and tok.text in DECLARATION_KEYWORDS)
+            or (prev is not None and _ends_operand(prev, def_keyword)
+                and (tok.kind in ("process", "action") or op == "||")))))
+        if starts_def:
+            w.request_break(0, lx.blank_before)
+            in_def, in_head = True, tok.text in _MODIFIERS or op == "||"
+            def_keyword = tok.text if tok.kind == "keyword" and tok.text not in _MODIFIERS else ""
+            dot_terminated = not def_keyword
+            space = False
+        else:
+            in_parens = any(lexemes[g[0]].token.text == "(" for g in groups)
+            nxt = lexemes[i + 1].token if i + 1 < len(lexemes) else None
+            space = not tight_next and _space_between(prev, tok, nxt, in_parens)
+            if op == "|" and groups and groups[-1][2]:
+                w.request_break(groups[-1][1])
+                space = False
+            elif (op == "/" and not groups and dot_terminated and i + 1 < len(lexemes)
+                  and i + 1 in broken):
+                w.request_break(BODY_INDENT)  # a long relabelling starts its own line
+                space = False
+            elif def_keyword == "fluent" and op == ">" and angle_depth:
+                space = False
+
+            elif after_comment:
+                w.ensure_break(continuation_indent())
+        if lx.blank_before and w.pending_break:
+            w.pending_blank = True
+        w.write(tok.text, space)
+        col = w.column - len(tok.text)
+        after_comment = False
+
+        # A composite's '||' binds to its name, a choice's '|' to its alternative.
+        tight_next = (op == "||" and in_head) or (op == "|" and bool(groups) and groups[-1][2])
+        if not starts_def:
+            in_head = in_head and (tok.text in _MODIFIERS or op == "||")
+
+        # Bracket bookkeeping.
+        if op in _OPEN:
+            groups.append((i, col, i in broken))
+        elif op in _CLOSE and groups:
+            groups.pop()
+        elif def_keyword == "fluent" and op == "<":
+            angle_depth += 1
+            tight_next = True
+        elif def_keyword == "fluent" and op == ">" and angle_depth:
+            angle_depth -= 1
+
+        # Breaks after the token.
+        if (op == "=" and not groups and dot_terminated and i + 1 in broken
+                and w.column > LONG_HEAD):
+            w.request_break(BODY_INDENT)  # a long head puts its choice on the next line
+        if op == "," and groups and groups[-1][2]:  # a relabelling laid out one pair a line
+            w.request_break(groups[-1][1] + 1)
+        if len(groups) + angle_depth == 0 and in_def:
+            if op == "," and dot_terminated:
+                w.request_break(0)
+            elif op == "." and (dot_terminated or _next_starts_definition(lexemes, i)):
+                w.request_break(0)
+                in_def = False
+        prev = tok
+    return w.text()
+
+
+def _ends_operand(tok: Token, def_keyword: str) -> bool:
+    """Whether `tok` can end an expression, so that a name after it starts something new."""
+    if tok.kind in ("number", "string", "process", "action"):
+        return not (def_keyword == "assert" and tok.text == "X")
+    if tok.kind == "keyword":
+        return tok.text in ("STOP", "END", "ERROR")
+    return tok.text in (")", "]", "}", ">")
+
+
+def _next_starts_definition(lexemes: list[_Lexeme], i: int) -> bool:
+    """Whether the lexeme after a '.' at depth 0 begins a definition (or the file ends)."""
+    for lx in lexemes[i + 1:]:
+        if lx.token.kind == "comment":
+            continue
+        t = lx.token
+        return (t.kind == "process" or t.text == "||"
+                or (t.kind == "keyword" and t.text in DECLARATION_KEYWORDS))
+    return True
