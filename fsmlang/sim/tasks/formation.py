@@ -1,0 +1,205 @@
+"""Formation keeping (Balch & Arkin 1998): line, column, diamond, wedge, moving to a goal past obstacles.
+
+Each robot's slot is an offset in the formation frame (x forward toward the goal, y to the left),
+placed relative to a reference: the unit centre (mean of all robots), the leader (robot 0) or the
+robot's neighbour (the nearest slot among lower-numbered robots). Bindings of the FORMATION spec:
+  OFF stop; FORM_UP maintain-formation + avoid; MOVE_IN_FORMATION move-to the formation's goal slot +
+  maintain-formation + avoid-obstacle + swirl + noise + Ge & Cui repulsion; AT_GOAL the same, settled.
+  on always; in_formation: every robot within FORMED_TOL of its slot; out_of_formation: some robot
+  beyond BROKEN_TOL; at_goal: the reference point within GOAL_RADIUS of the goal; off never.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...diagnostics import UsageError
+from ...model.lts import LTS, lts_from_labelled
+from ..schemas import Percepts, behaviours_from_table
+from ..world import Arena, RepulsionGains, RobotSpec
+from .base import Group, TaskSim, check_binding
+
+SHAPES = ("line", "column", "diamond", "wedge")
+REFERENCES = ("unit-centre", "leader", "neighbour")
+SPACING = 1.0  # [m] distance between neighbouring slots
+FORMED_TOL = 0.1  # [spacing] every robot this close to its slot: in formation
+BROKEN_TOL = 0.5  # [spacing] some robot this far from its slot: out of formation
+OUT_TOL = 0.25  # [spacing] a robot further than this is out of formation for the metric
+GOAL_RADIUS = 0.5  # [m]
+CRUISE_SPEED = 0.3  # [m/s] move-to-goal speed (below v_max so robots can catch up with their slots)
+CREEP_SPEED = 0.05  # [m/s] move-to-goal while forming up
+FORM_SPEED = 0.4  # [m/s] maintain-formation at full strength
+FORM_DEAD_ZONE = 0.02  # [m] maintain-formation dead zone
+FORM_CONTROLLED_ZONE = 0.5  # [m] beyond this maintain-formation is ballistic (full speed)
+AVOID_SPHERE = 0.6  # [m] avoid-obstacle sphere of influence (surface gap)
+AVOID_SAFETY = 0.05  # [m] avoid-obstacle safety margin
+AVOID_GAIN = 0.5  # [m/s]
+SWIRL_GAIN = 0.3  # [m/s]
+NOISE_SPEED = 0.02  # [m/s]
+ARENA = (0.0, 30.0, 0.0, 16.0)  # [m] x_min, x_max, y_min, y_max
+START = np.array([3.0, 8.0])  # [m] centre of the start area
+GOAL = np.array([27.0, 8.0])  # [m]
+OBSTACLES = np.array([[11.0, 10.2, 0.5], [16.0, 5.6, 0.6], [21.0, 10.6, 0.5]])  # (x, y, r) [m]
+
+STATES = ("OFF", "FORM_UP", "MOVE_IN_FORMATION", "AT_GOAL")
+TRANSITIONS = ((0, "on", 1), (1, "in_formation", 2), (1, "off", 0), (2, "at_goal", 3),
+               (2, "out_of_formation", 1), (2, "off", 0), (3, "off", 0))
+RELEASERS = ("on", "in_formation", "off", "at_goal", "out_of_formation")
+
+
+def default_lts() -> LTS:
+    """The FORMATION assemblage of specs/formation.fsp."""
+    return lts_from_labelled("FORMATION", STATES, TRANSITIONS)
+
+
+def slot_offsets(shape: str, n: int, spacing: float = SPACING) -> np.ndarray:
+    """Slot offsets (n, 2) in the formation frame, robot 0 (the leader) at the origin."""
+    if shape not in SHAPES:
+        raise UsageError(f"unknown formation shape {shape!r}; choose one of {', '.join(SHAPES)}")
+    k = np.arange(n)
+    a = spacing / np.sqrt(2.0)
+    if shape == "column":
+        return np.stack([-k * spacing, np.zeros(n)], 1)
+    if shape == "line":
+        side = np.where(k % 2 == 1, -1.0, 1.0) * ((k + 1) // 2)  # 0, -1, +1, -2, +2, ...
+        return np.stack([np.zeros(n), side * spacing], 1)
+    if shape == "wedge":
+        rank = (k + 1) // 2
+        side = np.where(k % 2 == 1, -1.0, 1.0)  # odd robots to the right, even to the left
+        return np.stack([-rank * a, side * rank * a], 1)
+    base = np.array([[0.0, 0.0], [-a, -a], [-a, a], [-2 * a, 0.0]])[: min(n, 4)]
+    tail = np.stack([-2 * a - np.arange(1, n - 3) * spacing, np.zeros(max(0, n - 4))], 1)
+    return np.concatenate([base, tail.reshape(-1, 2)])
+
+
+def neighbour_parents(offsets: np.ndarray) -> np.ndarray:
+    """For each slot the lower-numbered slot nearest to it (robot 0 is its own parent)."""
+    parents = np.zeros(len(offsets), dtype=np.intp)
+    for i in range(1, len(offsets)):
+        parents[i] = int(np.argmin(np.linalg.norm(offsets[:i] - offsets[i], axis=1)))
+    return parents
+
+
+class Formation(TaskSim):
+    """A unit of robots that forms up, then travels to GOAL in formation."""
+
+    name = "formation"
+
+    def __init__(self, lts: LTS | None, n_robots: int, rng: np.random.Generator,
+                 shape: str = "wedge", reference: str = "unit-centre",
+                 spacing: float = SPACING) -> None:
+        lts = default_lts() if lts is None else lts
+        if reference not in REFERENCES:
+            raise UsageError(f"unknown formation reference {reference!r}; choose one of "
+                             f"{', '.join(REFERENCES)}")
+        table = {
+            "OFF": [(1.0, "stop", {})],
+            # FORM_UP creeps on toward the goal, so a slot that falls inside an obstacle moves out.
+            "FORM_UP": [self._go(CREEP_SPEED), self._form(), self._avoid(), self._swirl("slot"),
+                        (1.0, "repel", {})],
+            "MOVE_IN_FORMATION": self._travel(),
+            "AT_GOAL": self._travel(),
+        }
+        behaviours = behaviours_from_table(table)
+        check_binding(self.name, lts, tuple(behaviours), RELEASERS)
+        self.shape, self.reference, self.spacing = shape, reference, float(spacing)
+        self.offsets = slot_offsets(shape, n_robots, self.spacing)
+        self.parents = neighbour_parents(self.offsets)
+        pos = START + rng.uniform(-1.5, 1.5, (n_robots, 2))
+        super().__init__(Arena(*ARENA, obstacles=OBSTACLES), RobotSpec(), RepulsionGains(), pos, rng)
+        self.heading = np.array([1.0, 0.0])
+        self.errors = np.zeros(n_robots)
+        self.formed_at: int | None = None
+        self.goal_at: int | None = None
+        self.error_sum = 0.0
+        self.error_count = 0
+        self.out_steps = 0
+        self.groups = [Group(lts, np.arange(n_robots), behaviours)]
+
+    @staticmethod
+    def _form() -> tuple:
+        return (1.0, "maintain_formation", {"slot": "slot", "speed": FORM_SPEED,
+                                            "dead_zone": FORM_DEAD_ZONE,
+                                            "controlled_zone": FORM_CONTROLLED_ZONE})
+
+    @staticmethod
+    def _avoid() -> tuple:
+        return (1.0, "avoid_obstacle", {"sphere": AVOID_SPHERE, "safety": AVOID_SAFETY,
+                                        "gain": AVOID_GAIN})
+
+    @staticmethod
+    def _go(speed: float) -> tuple:
+        return (1.0, "move_to", {"target": "goal_slot", "speed": speed, "dead_zone": 0.0,
+                                 "controlled_zone": 1.0})
+
+    @staticmethod
+    def _swirl(target: str) -> tuple:
+        return (1.0, "swirl", {"target": target, "sphere": AVOID_SPHERE, "gain": SWIRL_GAIN})
+
+    def _travel(self) -> list:
+        return [self._go(CRUISE_SPEED), self._form(), self._avoid(),
+                self._swirl("goal_slot"),
+                (1.0, "noise", {"speed": NOISE_SPEED}), (1.0, "repel", {})]
+
+    def reference_point(self) -> np.ndarray:
+        """The point the formation is placed from: unit centre, or the leader's position."""
+        return self.pos.mean(axis=0) if self.reference == "unit-centre" else self.pos[0]
+
+    def slots(self) -> np.ndarray:
+        """World position (n, 2) of every robot's slot now."""
+        h = self.heading
+        rot = np.array([[h[0], -h[1]], [h[1], h[0]]])  # formation frame -> world
+        if self.reference == "unit-centre":
+            rel = self.offsets - self.offsets.mean(axis=0)
+            return self.pos.mean(axis=0) + rel @ rot.T
+        if self.reference == "leader":
+            return self.pos[0] + (self.offsets - self.offsets[0]) @ rot.T
+        par = self.parents
+        out = self.pos[par] + (self.offsets - self.offsets[par]) @ rot.T
+        out[0] = self.pos[0]
+        return out
+
+    def perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
+        """Team-level releasers from the slot errors; slot and goal-slot targets."""
+        ref = self.reference_point()
+        to_goal = GOAL - ref
+        dist = float(np.linalg.norm(to_goal))
+        if dist > 1.0:  # near the goal the heading is held, so the formation does not spin
+            self.heading = to_goal / dist
+        slots = self.slots()
+        self.errors = np.linalg.norm(self.pos - slots, axis=1)
+        worst = float(self.errors.max())
+        ones = np.ones(self.n, bool)
+        rel = {"on": ones, "off": ~ones,
+               "in_formation": ones & (worst <= FORMED_TOL * self.spacing),
+               "out_of_formation": ones & (worst > BROKEN_TOL * self.spacing),
+               "at_goal": ones & (dist <= GOAL_RADIUS)}
+        if self.formed_at is None and worst <= FORMED_TOL * self.spacing:
+            self.formed_at = self.step_count
+        if self.goal_at is None and dist <= GOAL_RADIUS:
+            self.goal_at = self.step_count
+        if self.formed_at is not None:
+            counted = self.errors[1:] if self.reference != "unit-centre" else self.errors
+            self.error_sum += float(counted.sum())
+            self.error_count += len(counted)
+            self.out_steps += int(worst > OUT_TOL * self.spacing)
+        pc.targets["slot"] = slots
+        pc.targets["goal_slot"] = GOAL + (slots - ref)
+        return rel
+
+    def sample(self) -> dict:
+        """Mean slot error now [m]."""
+        return {"mean_error": float(self.errors.mean())}
+
+    def metrics(self) -> dict:
+        """Mean slot error and percent of time out of formation since first formed, time to goal."""
+        counted = max(1, self.step_count - (self.formed_at or 0))
+        return {"shape": self.shape, "reference": self.reference, "spacing": self.spacing,
+                "mean_position_error": (round(self.error_sum / self.error_count, 6)
+                                        if self.error_count else None),
+                "percent_out_of_formation": (round(100.0 * self.out_steps / counted, 3)
+                                             if self.formed_at is not None else 100.0),
+                "formed_after_s": None if self.formed_at is None else self.formed_at * self.dt,
+                "time_to_goal_s": None if self.goal_at is None else self.goal_at * self.dt,
+                "state_visits": self.state_visits(), "nan_events": self.nan_events,
+                "unavoidable_events": self.unavoidable_events}
