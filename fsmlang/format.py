@@ -9,19 +9,16 @@ formatting idempotent.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Iterator
 
 from .diagnostics import Diagnostic, FspSyntaxError, Span
 
 KEYWORDS = frozenset(
-    "const range set property progress menu fluent assert minimal deterministic animation when "
-    "if then else forall exists STOP END ERROR initially import constraint ltl_property rigid "
-    "compose safe target actions controls".split())
+    ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal", "deterministic", "animation", "when", "if", "then", "else", "forall", "exists", "STOP", "END", "ERROR", "initially", "import", "constraint", "ltl_property", "rigid", "compose", "safe", "target", "actions", "controls"])
 # Keywords that start a top-level definition.
 DECLARATION_KEYWORDS = frozenset(
-    "const range set property progress menu fluent assert minimal deterministic animation "
-    "import constraint ltl_property".split())
+    ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal", "deterministic", "animation", "import", "constraint", "ltl_property"])
 # Definitions ended by '.' (processes and composites); the others end where the next one starts.
 _DOT_TERMINATED_STARTS = frozenset({"property", "minimal", "deterministic", "||"})
 
@@ -40,7 +37,7 @@ _TOKEN_RE = re.compile(
     r"|(?P<ident>[A-Za-z_][A-Za-z0-9_]*)"
     r"|(?P<op>" + "|".join(re.escape(o) for o in OPERATORS) + r")"
     r"|(?P<error>.)",
-    re.S,
+    re.DOTALL,
 )
 
 

@@ -7,7 +7,7 @@ check that reported something too); a file that cannot be read or compiled is on
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from typing import Sequence
+from collections.abc import Sequence
 
 from ..analysis.findings import CHECKS, FileResult, Finding, TargetResult
 from ..diagnostics import render as render_diagnostic

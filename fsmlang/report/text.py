@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from ..analysis.findings import FileResult, Finding, TargetResult
 from ..diagnostics import render as render_diagnostic
@@ -65,8 +65,9 @@ def target_lines(t: TargetResult) -> list[str]:
 
     Like LTSA, safety (deadlock and property) is reported first; progress and the rest follow.
     """
-    lines = [f"{t.name} ({t.kind}): {_plural(t.states, 'state')}, "
-             f"{_plural(t.transitions, 'transition')}"]
+    head = (f"{t.name} ({t.kind}): {_plural(t.states, 'state')}, "
+            f"{_plural(t.transitions, 'transition')}")
+    lines = [head]
     if not any(f.check in ("deadlock", "property") for f in t.findings):
         lines.append("  No deadlocks/errors")
     for f in sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property")):

@@ -13,8 +13,8 @@ from fsmlang.report.mermaid import escape_label, lts_to_mermaid
 def test_dot_has_every_state_and_transition(hom_for_lts):
     dot = lts_to_dot(hom_for_lts)
     assert dot.startswith('digraph "HOM_FOR" {')
-    assert len(re.findall(r"^  s\d+ \[label=", dot, re.M)) == 6
-    assert len(re.findall(r"^  s\d+ -> s\d+ ", dot, re.M)) == 10
+    assert len(re.findall(r"^  s\d+ \[label=", dot, re.MULTILINE)) == 6
+    assert len(re.findall(r"^  s\d+ -> s\d+ ", dot, re.MULTILINE)) == 10
     assert '  s0 -> s1 [label="on"];' in dot
     assert "__start -> s0;" in dot
 

@@ -49,6 +49,6 @@ def test_output_validates_against_schema(clean, violating, bad_syntax):
 def test_documented_schema_is_the_code_schema():
     if not DOC.exists():
         pytest.fail(f"{DOC} is missing")
-    blocks = re.findall(r"```json\n(.*?)```", DOC.read_text(encoding="utf-8"), re.S)
+    blocks = re.findall(r"```json\n(.*?)```", DOC.read_text(encoding="utf-8"), re.DOTALL)
     documented = [json.loads(b) for b in blocks]
     assert jsonreport.SCHEMA in documented
