@@ -1,0 +1,350 @@
+"""Fluent linear temporal logic over an LTS, with LTSA's semantics.
+
+Formulas are frozen dataclasses (the lead lowers FSP `assert`s into them, `forall`/`exists` and
+indexed fluents already expanded). An `Atom` names a fluent when one of that name is given, else an
+action: the action atom holds exactly when that action was the last one taken.
+
+LTSA's semantics, which `check_ltl` reproduces (from its ltl package, ProgressCheck and Analyser):
+  * The formula is read on the sequence of states *after* each step: position 0 is the state after
+    the first action (LTSA's SYNC process lets the Büchi automaton read a valuation only after an
+    action), so e.g. a state formula `QUIESCENT` fails with a one-action trace.
+  * Every step counts, tau included: a step by an action named in no fluent and no atom is LTSA's
+    '*' move. Fluents change on their initiating / terminating actions and hold otherwise.
+  * Fair choice (LTSA's default `strongFairFlag`): the negated formula's automaton, made complete by
+    a non-accepting sink, is composed with the system; a violation is a reachable *terminal*
+    strongly connected set of product states (no way out) that contains an accepting state. So an
+    execution that could always leave a loop is assumed to leave it eventually.
+  * A state with no successor (deadlock or END) is such a terminal set by itself: the execution
+    ends there and violates the formula when the automaton's state at its end is accepting.
+  * When every accepting state of the automaton accepts whatever follows (a safety formula), the
+    counterexample is the shortest trace that enters such a state, with no cycle, as LTSA reports
+    it after turning the automaton into a safety property.
+  * Transitions into ERROR are ignored here: a safety violation is the safety check's finding.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from ..diagnostics import Diagnostic, Span, StateExplosionError
+from ..model.lts import ERROR, LTS
+from .findings import Finding
+
+
+# ---- formulas ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class TrueF:
+    """true"""
+
+
+@dataclass(frozen=True)
+class FalseF:
+    """false"""
+
+
+@dataclass(frozen=True)
+class Atom:
+    """A fluent name, or an action name meaning 'that action just happened'."""
+
+    name: str
+
+
+@dataclass(frozen=True)
+class Not:
+    """!operand"""
+
+    operand: "Formula"
+
+
+@dataclass(frozen=True)
+class And:
+    """left && right"""
+
+    left: "Formula"
+    right: "Formula"
+
+
+@dataclass(frozen=True)
+class Or:
+    """left || right"""
+
+    left: "Formula"
+    right: "Formula"
+
+
+@dataclass(frozen=True)
+class Implies:
+    """left -> right"""
+
+    left: "Formula"
+    right: "Formula"
+
+
+@dataclass(frozen=True)
+class Iff:
+    """left <-> right"""
+
+    left: "Formula"
+    right: "Formula"
+
+
+@dataclass(frozen=True)
+class Next:
+    """X operand"""
+
+    operand: "Formula"
+
+
+@dataclass(frozen=True)
+class Always:
+    """[] operand"""
+
+    operand: "Formula"
+
+
+@dataclass(frozen=True)
+class Eventually:
+    """<> operand"""
+
+    operand: "Formula"
+
+
+@dataclass(frozen=True)
+class Until:
+    """left U right (strong: right must happen)"""
+
+    left: "Formula"
+    right: "Formula"
+
+
+@dataclass(frozen=True)
+class WeakUntil:
+    """left W right (left U right, or left forever)"""
+
+    left: "Formula"
+    right: "Formula"
+
+
+Formula = (TrueF | FalseF | Atom | Not | And | Or | Implies | Iff | Next | Always | Eventually
+           | Until | WeakUntil)
+
+
+@dataclass(frozen=True)
+class Fluent:
+    """LTSA's `fluent NAME = <{initiating}, {terminating}> initially B`."""
+
+    name: str
+    initiating: frozenset[str]
+    terminating: frozenset[str]
+    initially: bool = False
+
+    def __post_init__(self) -> None:
+        both = self.initiating & self.terminating
+        if both:
+            raise ValueError(f"fluent {self.name}: initiating and terminating sets share "
+                             f"{', '.join(sorted(both))} (LTSA: 'True & False sets must be disjoint')")
+
+
+def atoms_of(formula) -> frozenset[str]:
+    """The atom names a formula uses."""
+    if isinstance(formula, Atom):
+        return frozenset({formula.name})
+    out: frozenset[str] = frozenset()
+    for attr in ("operand", "left", "right"):
+        sub = getattr(formula, attr, None)
+        if sub is not None:
+            out |= atoms_of(sub)
+    return out
+
+
+# ---- the check -----------------------------------------------------------------------------------
+DEFAULT_MAX_STATES = 2_000_000
+
+
+def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
+              max_states: int = DEFAULT_MAX_STATES) -> Finding | None:
+    """The violation of `formula` by `system` as LTSA finds it (see the module doc), or None.
+
+    The finding's `trace` leads from the start to the violation; for a liveness violation `cycle`
+    is a cycle in the terminal set of states the execution stays in.
+    """
+    from .buchi import buchi_automaton
+
+    ba = buchi_automaton(Not(formula))
+    product = _Product(system, ba, fluents, max_states)
+    if ba.is_safety:
+        hit = product.first_doomed()
+        if hit is None:
+            return None
+        return _finding(system, name, product, hit, (), "safety")
+    found = product.accepting_terminal_set()
+    if found is None:
+        return None
+    entry, cycle = found
+    return _finding(system, name, product, entry, cycle, "liveness")
+
+
+def _finding(system: LTS, name: str, product: "_Product", state: int, cycle, kind: str) -> Finding:
+    """The finding for a violation reached at product `state`."""
+    trace = product.trace_to(state)
+    return Finding(
+        check="ltl",
+        severity="error",
+        message=f"Violation of LTL property: {name}",
+        trace=tuple(system.actions[a] for a in trace),
+        cycle=tuple(system.actions[a] for a in cycle),
+        state=system.state_name(product.states[state][0]),
+        details={"assertion": name, "kind": kind},
+    )
+
+
+class _Product:
+    """The reachable product of the system, its fluents and the automaton, explored breadth first.
+
+    A product state is (system state, fluent bits, automaton state); the automaton state `sink`
+    is the completion: entered when no automaton move accepts the valuation, never left.
+    """
+
+    def __init__(self, system: LTS, ba, fluents: Mapping[str, Fluent], max_states: int):
+        self.system, self.ba = system, ba
+        used = sorted(ba.atoms)
+        fluent_names = [x for x in used if x in fluents]
+        action_names = [x for x in used if x not in fluents]
+        bit = {x: i for i, x in enumerate(fluent_names + action_names)}
+        n_act = len(system.actions)
+        self.set_mask = [0] * n_act
+        self.clear_mask = [0] * n_act
+        self.act_bits = [0] * n_act
+        for i, act in enumerate(system.actions):
+            for f in fluent_names:
+                if act in fluents[f].initiating:
+                    self.set_mask[i] |= 1 << bit[f]
+                elif act in fluents[f].terminating:
+                    self.clear_mask[i] |= 1 << bit[f]
+            if act in bit and act not in fluents:
+                self.act_bits[i] = 1 << bit[act]
+        f0 = sum(1 << bit[f] for f in fluent_names if fluents[f].initially)
+        self.pos = [sum(1 << bit[x] for x in ba.positive[q]) for q in range(ba.n_states)]
+        self.neg = [sum(1 << bit[x] for x in ba.negative[q]) for q in range(ba.n_states)]
+        self.sink = ba.n_states
+        self._explore((0, f0, 0), max_states)
+
+    def _ba_moves(self, q: int, val: int, cache: dict) -> tuple[int, ...]:
+        key = (q, val)
+        got = cache.get(key)
+        if got is None:
+            if q == self.sink:
+                got = (self.sink,)
+            else:
+                got = tuple(r for r in self.ba.successors[q]
+                            if val & self.pos[r] == self.pos[r] and not val & self.neg[r])
+                got = got or (self.sink,)
+            cache[key] = got
+        return got
+
+    def _explore(self, start: tuple[int, int, int], max_states: int) -> None:
+        table = self.system.out_table()
+        index = {start: 0}
+        states = [start]
+        parent = [-1]
+        via = [-1]
+        src: list[int] = []
+        dst: list[int] = []
+        eact: list[int] = []
+        cache: dict = {}
+        i = 0
+        while i < len(states):
+            m, f, q = states[i]
+            for act, d in table[m]:
+                if d == ERROR:
+                    continue
+                f2 = (f | self.set_mask[act]) & ~self.clear_mask[act]
+                val = f2 | self.act_bits[act]
+                for r in self._ba_moves(q, val, cache):
+                    key = (d, f2, r)
+                    j = index.get(key)
+                    if j is None:
+                        j = len(states)
+                        if j >= max_states:
+                            raise StateExplosionError([Diagnostic(
+                                "error", "state-explosion",
+                                f"LTL check of {self.system.name}: more than {max_states} product "
+                                f"states", self.system.span or Span.unknown())])
+                        index[key] = j
+                        states.append(key)
+                        parent.append(i)
+                        via.append(act)
+                    src.append(i)
+                    dst.append(j)
+                    eact.append(act)
+            i += 1
+        self.states, self.parent, self.via = states, parent, via
+        self.src = np.asarray(src, dtype=np.int64)
+        self.dst = np.asarray(dst, dtype=np.int64)
+        self.edge_act = eact
+
+    def trace_to(self, state: int) -> list[int]:
+        """The action indices of the breadth-first (shortest) path from the start to `state`."""
+        out = []
+        while state > 0:
+            out.append(self.via[state])
+            state = self.parent[state]
+        return out[::-1]
+
+    def first_doomed(self) -> int | None:
+        """The product state reached first (so by a shortest trace) whose automaton state is doomed."""
+        doomed = self.ba.doomed
+        return next((i for i, s in enumerate(self.states) if s[2] in doomed), None)
+
+    def accepting_terminal_set(self) -> tuple[int, list[int]] | None:
+        """The terminal strongly connected set with an accepting state nearest the start: its first
+        reached state and a shortest cycle through it (empty when the set is one dead state)."""
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        n = len(self.states)
+        graph = coo_matrix((np.ones(len(self.src), dtype=np.int8), (self.src, self.dst)),
+                           shape=(n, n)).tocsr()
+        _, comp = connected_components(graph, directed=True, connection="strong")
+        leaves = np.ones(comp.max() + 1, dtype=bool)  # components with no edge leaving them
+        crossing = comp[self.src] != comp[self.dst]
+        leaves[comp[self.src[crossing]]] = False
+        accepting = np.fromiter((s[2] in self.ba.accepting for s in self.states), bool, n)
+        has_accept = np.zeros_like(leaves)
+        has_accept[comp[accepting]] = True
+        bad = leaves & has_accept
+        # states are numbered breadth first, so the smallest number is the nearest entry
+        hits = np.flatnonzero(bad[comp])
+        if len(hits) == 0:
+            return None
+        entry = int(hits[0])
+        return entry, self._cycle_through(entry, comp)
+
+    def _cycle_through(self, entry: int, comp) -> list[int]:
+        """A shortest cycle from `entry` back to itself inside its component, as action indices."""
+        order = np.argsort(self.src, kind="stable")
+        starts = np.searchsorted(self.src[order], np.arange(len(self.states) + 1))
+        acts = self.edge_act
+        parent = {entry: (-1, -1)}
+        queue = deque([entry])
+        target_comp = comp[entry]
+        while queue:
+            u = queue.popleft()
+            for e in order[starts[u]:starts[u + 1]]:
+                v = int(self.dst[e])
+                if comp[v] != target_comp:
+                    continue
+                if v == entry:
+                    path = [acts[e]]
+                    while u != entry:
+                        u, a = parent[u]
+                        path.append(a)
+                    return path[::-1]
+                if v not in parent:
+                    parent[v] = (u, acts[e])
+                    queue.append(v)
+        return []
