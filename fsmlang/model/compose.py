@@ -150,6 +150,8 @@ class _Tables:
             self.high = ~marked if product.priority_low else marked
             self.high[0] = product.priority_low  # tau is high exactly under `>>`
         self.visible = product.visible_mask()
+        self.emit_order = [g for g in range(1, self.n_actions) if not self.visible[g]] + \
+            [g for g in range(1, self.n_actions) if self.visible[g]]
         self.names = [c.state_names for c in comps]
         self.comp_names = [c.name for c in comps]
         self.is_property = [c.is_property for c in comps]
@@ -198,14 +200,14 @@ class _CodeTable:
         if need > len(self.codes):
             cap = len(self.codes)
             while cap < need:
-                cap *= 2
+                cap *= 4
             codes = np.zeros((cap, self.n_words), dtype=np.int64)
             codes[: self.n] = self.codes[: self.n]
             self.codes = codes
         if need * 2 > len(self.slots):
             size = len(self.slots)
             while need * 2 > size:
-                size *= 2
+                size *= 4
             self.slots = np.full(size, -1, dtype=np.int64)
             ids = np.arange(self.n, dtype=np.int64)
             self._place(self.codes[: self.n], ids)
@@ -231,18 +233,23 @@ class _CodeTable:
         mask = len(self.slots) - 1
         pos = self._hash(keys)
         out = np.full(len(keys), -1, dtype=np.int64)
+        single = self.n_words == 1
+        flat_codes = self.codes[:, 0] if single else None
+        flat_keys = keys[:, 0] if single else None
         todo = np.arange(len(keys))
         while len(todo):
             p = pos[todo]
             s = self.slots[p]
             occupied = s >= 0
-            hit = np.zeros(len(todo), dtype=bool)
-            if occupied.any():
-                occ = np.flatnonzero(occupied)
+            occ = np.flatnonzero(occupied)
+            if single:
+                same = flat_codes[s[occ]] == flat_keys[todo[occ]]
+            else:
                 same = np.all(self.codes[s[occ]] == keys[todo[occ]], axis=1)
-                hit[occ[same]] = True
-                out[todo[occ[same]]] = s[occ[same]]
-            keep = occupied & ~hit
+            hit = occ[same]
+            out[todo[hit]] = s[hit]
+            keep = occupied
+            keep[hit] = False
             todo = todo[keep]
             pos[todo] = (pos[todo] + 1) & mask
         return out
@@ -256,6 +263,24 @@ class _CodeTable:
         self.n += m
         self._place(keys, ids)
         return ids
+
+
+def _unique_first(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Distinct rows of `keys`, the index of each one's first occurrence, and the inverse map."""
+    if keys.shape[1] != 1:
+        u, first, inv = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+        return u, first, inv.reshape(-1)
+    flat = keys[:, 0]
+    idx = np.argsort(flat)  # unstable is enough: first occurrences come from a min per group
+    srt = flat[idx]
+    head = np.empty(len(srt), dtype=bool)
+    head[:1] = True
+    np.not_equal(srt[1:], srt[:-1], out=head[1:])
+    starts = np.flatnonzero(head)
+    first = np.minimum.reduceat(idx, starts) if len(starts) else idx[:0]
+    inv = np.empty(len(flat), dtype=np.int64)
+    inv[idx] = np.cumsum(head) - 1
+    return srt[starts][:, None], first, inv
 
 
 # ---- exploration ---------------------------------------------------------------------------------
@@ -326,9 +351,11 @@ class StateGraph:
 def _expand(t: _Tables, codes: np.ndarray):
     """All transitions out of the packed states `codes`, in no particular order.
 
-    Returns (row, action, sub, dst_codes, err_machine): row indexes `codes`; sub orders the alternatives of
-    one action as LTSA generates them; err_machine is -1 for an ordinary step, else the first component
-    that went to ERROR (dst_codes of such a row is meaningless).
+    Returns (row, action, dst_codes, err_machine): row indexes `codes`; err_machine is -1 for an ordinary
+    step, else the first component that went to ERROR (dst_codes of such a row is meaningless). Edges
+    come grouped by action in the composed LTS's order (tau, by component descending, then hidden, then
+    visible actions), each group by ascending row with one row's alternatives in LTSA's order, so a
+    stable sort by row yields LTSA's transition order.
     """
     m = len(codes)
     local_cache: dict[int, np.ndarray] = {}
@@ -375,17 +402,16 @@ def _expand(t: _Tables, codes: np.ndarray):
         if high_tau:
             highs = highs + has_tau
         drop_low = highs > 0
-    out_rows, out_act, out_sub, out_dst, out_err = [], [], [], [], []
+    out_rows, out_act, out_dst, out_err = [], [], [], []
 
-    def emit(rows, g, sub, dst, err):
+    def emit(rows, g, dst, err):
         out_rows.append(rows)
         out_act.append(np.full(len(rows), g, dtype=np.int32))
-        out_sub.append(sub)
         out_dst.append(dst)
         out_err.append(err)
 
     # tau: components in descending order, each one's alternatives in order (LTSA's trs[0] chain).
-    for order, (p, r) in enumerate(reversed(tau_rows)):
+    for p, r in reversed(tau_rows):
         if tau_ok is not None:
             r = r[tau_ok[r]]
             if not len(r):
@@ -401,9 +427,10 @@ def _expand(t: _Tables, codes: np.ndarray):
         err = np.where(tgt < 0, i, -1).astype(np.int32)
         w = t.word[i]
         dst[:, w] += (np.maximum(tgt, 0) - loc(i)[rr]) * t.base[i]
-        emit(rr, 0, order * (1 << 32) + j, dst, err)
+        emit(rr, 0, dst, err)
     # Visible actions: every participant moves; nondeterminism expands with the last machine outermost.
-    for g in range(1, t.n_actions):
+    # Emitted hidden first, then visible, each in action order: the composed LTS's transition order.
+    for g in t.emit_order:
         rows = enabled[g]
         if rows is None:
             continue
@@ -422,10 +449,9 @@ def _expand(t: _Tables, codes: np.ndarray):
                 bad = tgt < 0
                 err[bad] = i
                 dst[:, t.word[i]] += (np.maximum(tgt, 0) - li) * t.base[i]
-            emit(rows, g, np.zeros(len(rows), dtype=np.int64), dst, err)
+            emit(rows, g, dst, err)
             continue
         rr = rows
-        sub = np.zeros(len(rr), dtype=np.int64)
         dst = codes[rr].copy()
         err = np.full(len(rr), -1, dtype=np.int32)
         for p in reversed(parts):  # last machine first: its choice is the most significant
@@ -436,16 +462,15 @@ def _expand(t: _Tables, codes: np.ndarray):
             j = np.arange(len(rep)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
             tgt = p.targets[np.repeat(p.start[li], cnt) + j].astype(np.int64)
             rr, dst, err = rr[rep], dst[rep], err[rep]
-            sub = sub[rep] * (int(cnt.max(initial=1)) + 1) + j
             li = li[rep]
             err = np.where((tgt < 0) & ((err < 0) | (err > i)), i, err)
             dst[:, t.word[i]] += (np.maximum(tgt, 0) - li) * t.base[i]
-        emit(rr, g, sub, dst, err.astype(np.int32))
+        emit(rr, g, dst, err.astype(np.int32))
     if not out_rows:
         z = np.zeros(0, dtype=np.int64)
-        return z, z.astype(np.int32), z, np.zeros((0, t.n_words), dtype=np.int64), z.astype(np.int32)
-    return (np.concatenate(out_rows), np.concatenate(out_act), np.concatenate(out_sub),
-            np.concatenate(out_dst), np.concatenate(out_err))
+        return z, z.astype(np.int32), np.zeros((0, t.n_words), dtype=np.int64), z.astype(np.int32)
+    return (np.concatenate(out_rows), np.concatenate(out_act), np.concatenate(out_dst),
+            np.concatenate(out_err))
 
 
 def explore(
@@ -472,14 +497,12 @@ def explore(
     first_error: tuple[int, int] | None = None
     es, ea, ed = [], [], []
     n_trans = 0
-    # Sorting key for an action: hidden actions and tau are tau in the composed LTS, so they come first.
-    act_key = np.where(t.visible, np.arange(t.n_actions), np.arange(t.n_actions) - t.n_actions).astype(np.int64)
     lo, hi = 0, 1
     while lo < hi:
         for c0 in range(lo, hi, _CHUNK):
             c1 = min(hi, c0 + _CHUNK)
             codes = table.codes[c0:c1]
-            rows, act, sub, dst, err = _expand(t, codes)
+            rows, act, dst, err = _expand(t, codes)
             n_trans += len(rows)
             has_succ = np.zeros(c1 - c0, dtype=bool)
             has_succ[rows] = True
@@ -488,26 +511,22 @@ def explore(
                 end = t.is_end(codes[stuck])
                 ends.append(stuck[end] + c0)
                 deadlocks.append(stuck[~end] + c0)
-            order = np.lexsort((sub, act_key[act], rows))
+            # stable by source: each action's edges were emitted in row order, actions in LTSA's order
+            order = np.argsort(rows, kind="stable")
             rows, act, dst, err = rows[order], act[order], dst[order], err[order]
             src = rows + c0
             ok = err < 0
             ids = np.full(len(rows), ERROR, dtype=np.int64)
             n_before = table.n
             if ok.any():
-                okd = dst[ok]
-                found = table.lookup(okd)
+                okidx = np.flatnonzero(ok)
+                uniq, first, inv = _unique_first(dst[okidx])
+                found = table.lookup(uniq)
                 miss = np.flatnonzero(found < 0)
                 if len(miss):
-                    # distinct new codes, in order of their first edge
-                    uniq, first, inv = np.unique(okd[miss], axis=0, return_index=True, return_inverse=True)
-                    inv = inv.reshape(-1)
-                    by_first = np.argsort(first, kind="stable")
-                    new_ids = np.empty(len(uniq), dtype=np.int64)
-                    new_ids[by_first] = table.add(uniq[by_first])
-                    found[miss] = new_ids[inv]
-                    okidx = np.flatnonzero(ok)
-                    first_edge = okidx[miss[first[by_first]]]
+                    miss = miss[np.argsort(first[miss], kind="stable")]  # in order of their first edge
+                    found[miss] = table.add(uniq[miss])
+                    first_edge = okidx[first[miss]]
                     parent.append(src[first_edge])
                     via.append(act[first_edge].astype(np.int32))
                     if table.n > max_states:
@@ -518,7 +537,7 @@ def explore(
                             product.span or Span.unknown(),
                             hint="raise --max-states, or compose smaller parts and hide or minimise them",
                         )])
-                ids[ok] = found
+                ids[okidx] = found[inv]
             if (~ok).any():
                 bad = np.flatnonzero(~ok)
                 if first_error is None:
