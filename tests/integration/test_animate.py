@@ -1,0 +1,100 @@
+"""The animator replays a scripted session: numbered choices, names, back, trace, reset, quit."""
+
+from __future__ import annotations
+
+import io
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import fsmlang
+from fsmlang.commands.animate import Animator, run_session
+from fsmlang.model.lts import lts_from_labelled
+
+HOM_FOR = """\
+HOM_FOR       = OFF,
+OFF           = (on->WANDER),
+WANDER        = (red_visible->ACQUIRE_RED
+                |blue_visible->ACQUIRE_BLUE
+                |off->OFF),
+ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
+                |not_red_visible->WANDER),
+DELIVER_RED   = (close_to_red_bin->WANDER),
+ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
+                |not_blue_visible->WANDER),
+DELIVER_BLUE  = (close_to_blue_bin->WANDER).
+"""
+
+
+@pytest.fixture
+def hom_for():
+    names = ["OFF", "WANDER", "ACQUIRE_BLUE", "DELIVER_BLUE", "ACQUIRE_RED", "DELIVER_RED"]
+    labelled = [(0, "on", 1), (1, "red_visible", 4), (1, "blue_visible", 2), (1, "off", 0),
+                (4, "red_in_gripper", 5), (4, "not_red_visible", 1), (5, "close_to_red_bin", 1),
+                (2, "blue_in_gripper", 3), (2, "not_blue_visible", 1),
+                (3, "close_to_blue_bin", 1)]
+    return lts_from_labelled("HOM_FOR", names, labelled)
+
+
+def _session(lts, script: str) -> str:
+    out = io.StringIO()
+    assert run_session(lts, io.StringIO(script), out, echo=True) == 0
+    return out.getvalue()
+
+
+def test_scripted_session_replays(hom_for):
+    out = _session(hom_for, "on\nred_visible\nback\ntrace\nquit\n")
+    assert out.splitlines()[:4] == [
+        "Animating HOM_FOR: 6 states, 10 transitions",
+        "commands: a number or an action name, back, trace, reset, help, quit",
+        "state 0 OFF",
+        "  1 on",
+    ]
+    assert "> on\n-> on\nstate 1 WANDER\n  1 red_visible\n  2 blue_visible\n  3 off\n" in out
+    assert "> red_visible\n-> red_visible\nstate 4 ACQUIRE_RED\n" in out
+    assert "> back\nstate 1 WANDER\n" in out
+    assert "> trace\ntrace:\n    on\n> quit\n" in out
+
+
+def test_numbers_reset_and_errors(hom_for):
+    assert "> trace\ntrace:\n    (empty)\n" in _session(hom_for, "trace\n")
+    out = _session(hom_for, "1\n2\n9\nfly\nblue_visibl\nreset\nback\n")
+    assert "-> blue_visible\nstate 2 ACQUIRE_BLUE" in out
+    assert "no action numbered 9 here (1..2)" in out
+    assert "'fly' is not enabled here (not in the alphabet)" in out
+    assert ("'blue_visibl' is not enabled here (not in the alphabet); "
+            "did you mean 'not_blue_visible'?") in out
+    assert "> reset\nstate 0 OFF\n" in out
+    assert "already at the start state" in out  # back after reset
+    assert out.endswith("> \n")  # end of input ends the session
+
+
+def test_deadlock_error_and_nondeterminism_are_shown():
+    lts = lts_from_labelled("N", ["S", "A", "B"], [(0, "a", 1), (0, "a", 2), (1, "bad", -1)],
+                            end_states=[2])
+    out = _session(lts, "a\n1\nbad\nback\nback\n2\n")
+    assert "  1 a (-> A)\n  2 a (-> B)" in out
+    assert "'a' leads to 2 states here; choose by number: 1, 2" in out
+    assert "state -1 ERROR\n  ERROR: a property was violated" in out
+    assert "state 2 B\n  no action is enabled: END: terminated" in out
+
+
+def test_animator_trace_follows_steps(hom_for):
+    anim = Animator(hom_for)
+    anim.step(1)
+    anim.step(anim.resolve("off"))
+    assert anim.trace == ["on", "off"] and anim.state == 0
+
+
+@pytest.mark.skipif(not hasattr(fsmlang, "compile_lts"), reason="fsmlang.compile_lts not built yet")
+def test_cli_scripted_from_a_pipe(tmp_path):
+    spec = tmp_path / "hom_for.fsp"
+    spec.write_text(HOM_FOR)
+    proc = subprocess.run([sys.executable, "-m", "fsmlang.cli", "animate", str(spec)],
+                          input="on\nred_visible\nback\ntrace\nquit\n", capture_output=True,
+                          text=True, timeout=60, check=False, cwd=Path(__file__).resolve().parents[2])
+    assert proc.returncode == 0, proc.stderr
+    assert "> trace\ntrace:\n    on\n" in proc.stdout
+    assert "state 1 WANDER" in proc.stdout
