@@ -15,6 +15,8 @@ from ..model.lts import LTS
 from .standalone import NOT_ENABLED, TableController, TransitionError
 from .table import ControllerTable, controller_table
 
+_BIT_CODED_MAX = 16  # up to this many releasers, step() finds the first by a bit-code table look-up
+
 __all__ = ["NOT_ENABLED", "Controller", "TeamController", "TransitionError"]
 
 
@@ -68,13 +70,24 @@ class TeamController:
         self.next_table = np.array(table.next_state, dtype=np.intp).reshape(
             table.n_states, len(self.releasers))
         self.enabled_table = self.next_table != NOT_ENABLED
+        self._next_flat = self.next_table.ravel()
+        k = len(self.releasers)
+        if 0 < k <= _BIT_CODED_MAX:
+            # a row of released-and-enabled flags read as the number sum(2**a); its lowest set bit is
+            # the first releaser in spec order (float32 is exact: the sums stay below 2**16)
+            self._weights = (2.0 ** np.arange(k)).astype(np.float32)
+            codes = np.arange(1 << k)
+            self._lowest = np.zeros(1 << k, dtype=np.intp)
+            self._lowest[1:] = np.log2(codes[1:] & -codes[1:]).astype(np.intp)
+        else:
+            self._lowest = None
         self.states = np.zeros(self.n_robots, dtype=np.intp)
         # last_actions[i]: releaser index robot i fired at the last step, -1 when it stayed
         self.last_actions = np.full(self.n_robots, -1, dtype=np.intp)
         # one (n,) array of fired releaser indices per step, newest last
         self.history: deque = deque(maxlen=history_limit)
         self._observers: list = []
-        self._rows = np.arange(self.n_robots)
+        self._row_offsets = np.arange(self.n_robots) * k
 
     # ---- moves -------------------------------------------------------------------------------
     def step(self, releasers: np.ndarray) -> np.ndarray:
@@ -86,11 +99,17 @@ class TeamController:
                 f"({self.n_robots}, {len(self.releasers)}), got {r.shape}")
         if not self.releasers:
             return self._moved(np.full(self.n_robots, -1, dtype=np.intp), self.states.copy())
-        live = self.enabled_table[self.states] & r  # (n, n_rel): enabled and released
-        first = live.argmax(axis=1)  # first True column in spec order (0 when none)
-        fired = live[self._rows, first]
+        k = len(self.releasers)
+        live = self.enabled_table.take(self.states, axis=0)  # (n, k): enabled ...
+        live &= r  # ... and released
+        if self._lowest is not None:
+            code = (live.view(np.uint8).astype(np.float32) @ self._weights).astype(np.intp)
+            first, fired = self._lowest.take(code), code != 0
+        else:  # wide alphabets: the first True column by argmax (0 when none)
+            first = live.argmax(axis=1)
+            fired = live.ravel().take(self._row_offsets + first)
         actions = np.where(fired, first, -1)
-        targets = np.where(fired, self.next_table[self.states, first], self.states)
+        targets = np.where(fired, self._next_flat.take(self.states * k + first), self.states)
         return self._moved(actions, targets)
 
     def fire_all(self, action: str, where: np.ndarray | None = None) -> np.ndarray:
@@ -119,13 +138,14 @@ class TeamController:
 
     def _moved(self, actions: np.ndarray, targets: np.ndarray) -> np.ndarray:
         """Commit one move of the team: record it, update states in place, notify observers."""
-        previous = self.states.copy()
+        previous = self.states.copy() if self._observers else None
         self.states[:] = targets  # in place: arrays others hold on to stay current
         self.last_actions[:] = actions
-        self.history.append(actions.astype(np.int32))
+        if self.history.maxlen != 0:
+            self.history.append(actions.astype(np.int16 if len(self.releasers) < 2**15 else np.int32))
         for observer in self._observers:
             observer(actions, previous, self.states)
-        return self.states.copy()
+        return targets
 
     def reset(self) -> None:
         """All robots back to the start state; history forgotten."""

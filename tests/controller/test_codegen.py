@@ -58,8 +58,8 @@ def test_module_runs_isolated_without_site(module_path):
                          text=True, check=True).stdout
     assert out.splitlines() == [
         "ACQUIRE_RED",
-        "ValueError HOM_FOR: 'off' is not enabled in state ACQUIRE_RED; "
-        "enabled: red_in_gripper, not_red_visible"]
+        ("ValueError HOM_FOR: 'off' is not enabled in state ACQUIRE_RED; "
+         "enabled: red_in_gripper, not_red_visible")]
 
 
 def test_generated_controller_agrees_with_lts_on_a_5000_step_walk(module_path, hom_for):
@@ -74,15 +74,15 @@ def test_generated_controller_agrees_with_lts_on_a_5000_step_walk(module_path, h
 def test_generated_module_passes_ruff(module_path):
     for extra in (["--isolated"], ["--config", str(REPO / "pyproject.toml")]):
         r = subprocess.run([RUFF, "check", "--no-cache", *extra, str(module_path)],
-                           capture_output=True, text=True)
+                           capture_output=True, text=True, check=False)
         assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_output_is_byte_identical_across_processes_and_hash_seeds(tmp_path):
-    code = ("import sys; sys.path.insert(0, %r); from _support import hom_for_by_hand; "
+    here = os.path.dirname(__file__)
+    code = (f"import sys; sys.path.insert(0, {here!r}); from _support import hom_for_by_hand; "
             "from fsmlang.controller import generate; "
-            "sys.stdout.write(''.join(generate(hom_for_by_hand(), f) for f in ('python', 'json', 'c')))"
-            % os.path.dirname(__file__))
+            "sys.stdout.write(''.join(generate(hom_for_by_hand(), f) for f in ('python', 'json', 'c')))")
     outs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                            env={**os.environ, "PYTHONHASHSEED": seed}).stdout
             for seed in ("0", "1", "12345")}

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from fsmlang.controller import Controller, TeamController, TransitionError
+from fsmlang.model.lts import make_lts
 
 from ._support import hom_for_by_hand
 
@@ -72,3 +73,22 @@ def test_team_equals_scalar_controllers(data):
         out = team.step(r)
         expect = [c.step(dict(zip(team.releasers, row.tolist()))) for c, row in zip(singles, r)]
         assert [team.state_names[s] for s in out] == expect
+
+
+@pytest.mark.parametrize("n_actions", [1, 16, 17, 24])  # both sides of the bit-coded fast path
+def test_team_equals_scalar_on_wide_alphabets(n_actions):
+    rng = np.random.default_rng(n_actions)
+    n_states = 5
+    moves = [(s, a, int(rng.integers(n_states))) for s in range(n_states) for a in range(n_actions)
+             if rng.random() < 0.5]
+    lts = make_lts("W", [f"S{i}" for i in range(n_states)], [f"a{j}" for j in range(n_actions)],
+                   moves)
+    team, singles = TeamController(lts, 8), [Controller(lts) for _ in range(8)]
+    for _ in range(30):
+        r = rng.random((8, n_actions)) < 0.15
+        before = [len(c.history) for c in singles]
+        out = team.step(r)
+        expect = [c.step(dict(zip(team.releasers, row.tolist()))) for c, row in zip(singles, r)]
+        assert [team.state_names[s] for s in out] == expect
+        fired = [c.history[-1] if len(c.history) > b else None for c, b in zip(singles, before)]
+        assert [team.releasers[a] if a >= 0 else None for a in team.last_actions] == fired
