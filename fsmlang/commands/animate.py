@@ -153,11 +153,12 @@ def run_session(lts: LTS, stdin: TextIO, stdout: TextIO, echo: bool = False) -> 
 
 def run(args: argparse.Namespace) -> int:
     """Compile the target and animate it on stdin/stdout."""
-    from .. import compile_lts
     from ..diagnostics import UsageError
 
     path = Path(args.file)
     if not path.is_file():
         raise UsageError(f"{path}: no such file")
+    from .. import compile_lts
+
     lts = compile_lts(path, target=args.target)
     return run_session(lts, sys.stdin, sys.stdout, echo=not sys.stdin.isatty())
