@@ -16,6 +16,7 @@ import numpy as np
 from ..diagnostics import UsageError, did_you_mean
 from ..model.lts import LTS
 from .runtime import Controller, TeamController
+from .standalone import TableController
 from .table import ControllerTable
 
 
@@ -93,7 +94,7 @@ def _binding_report(spec: str, missing_states: list[str], extra_states: list[str
 class Binding:
     """A controller with a behaviour for every state and a predicate for every releaser."""
 
-    def __init__(self, controller: Controller | TeamController,
+    def __init__(self, controller: TableController | TeamController,
                  behaviours: dict[str, Behaviour], releasers: dict[str, Predicate]) -> None:
         self.controller = controller
         self.state_names: tuple[str, ...] = controller.state_names
@@ -106,7 +107,7 @@ class Binding:
     def behaviour(self, state: str | None = None) -> Behaviour:
         """The behaviour bound to `state` (the scalar controller's current state by default)."""
         if state is None:
-            if not isinstance(self.controller, Controller):
+            if isinstance(self.controller, TeamController):
                 raise UsageError("a team has no single current state; pass state=")
             state = self.controller.state
         return self.behaviours[state]
@@ -150,12 +151,15 @@ def bind(lts_or_controller: LTS | ControllerTable | Controller | TeamController,
          releasers: Mapping[str, Predicate]) -> Binding:
     """Bind every state to a behaviour and every releaser to a predicate; BindingError lists all mismatches.
 
-    An LTS or table is wrapped in a new `Controller`; a Controller or TeamController is used as is.
+    An LTS or table is wrapped in a new `Controller`; a Controller, TeamController or the Controller
+    of a generated module is used as is.
     """
-    if isinstance(lts_or_controller, (Controller, TeamController)):
-        controller = lts_or_controller
-    else:
+    if isinstance(lts_or_controller, (LTS, ControllerTable)):
         controller = Controller(lts_or_controller)
+    else:  # a runtime, team or generated controller: anything with this interface
+        controller = lts_or_controller
+        if not all(hasattr(controller, a) for a in ("state_names", "releasers", "step")):
+            raise TypeError(f"bind() needs an LTS or a controller, got {type(controller).__name__}")
     states, alphabet = list(controller.state_names), list(controller.releasers)
     missing_s = [s for s in states if s not in behaviours]
     extra_s = sorted(s for s in behaviours if s not in set(states))

@@ -70,3 +70,17 @@ def test_team_binding_builds_the_releaser_matrix(hom_for):
     assert b.behaviour(state="WANDER")["avoid_obstacles"] == 2.0
     with pytest.raises(UsageError, match="no single current state"):
         b.behaviour()
+
+
+def test_a_generated_controller_binds_too(tmp_path, hom_for):
+    from fsmlang.controller import generate
+
+    from ._support import import_generated
+
+    path = tmp_path / "m.py"
+    path.write_text(generate(hom_for))
+    c = import_generated(path).Controller()
+    b = bind(c, behaviours={s: SCHEMAS for s in HOM_FOR_STATES}, releasers=_releasers(hom_for))
+    assert b.step({"on": True}) == "WANDER" and b.controller is c
+    with pytest.raises(TypeError, match="needs an LTS or a controller"):
+        bind(42, behaviours={}, releasers={})
