@@ -51,8 +51,14 @@ def load_lts(source_or_path_or_lts: str | os.PathLike | LTS, target: str | None 
     """The LTS itself, or the one `fsmlang.compile_lts` builds for `target` of an FSP source or file."""
     if isinstance(source_or_path_or_lts, LTS):
         return source_or_path_or_lts
-    from .. import compile_lts  # lazily: the front end imports far more than a controller needs
+    import fsmlang  # lazily: the front end imports far more than a controller needs
 
+    compile_lts = getattr(fsmlang, "compile_lts", None)
+    if compile_lts is None:
+        from ..diagnostics import UsageError
+
+        raise UsageError("this fsmlang build cannot compile FSP text (fsmlang.compile_lts is "
+                         "missing); pass an LTS instead")
     return compile_lts(source_or_path_or_lts, target)
 
 
