@@ -1,0 +1,135 @@
+"""pytest plugin: every `*.fsp` and `*.lts` file is collected and each of its targets is a test.
+
+A target's test fails when `fsmlang check` reports an error on it (or a warning, with
+`fsmlang_strict = true`); the failure shows each finding with its position and trace in LTSA's words.
+A file that does not compile is one failing item showing the diagnostics.
+
+Switch it off with `-p no:fsmlang`, `--no-fsmlang`, or `fsmlang = false` in the ini file; choose the
+files with `fsmlang_patterns` (glob patterns matched against file names).
+"""
+
+from __future__ import annotations
+
+from fnmatch import fnmatch
+from pathlib import Path
+
+import pytest
+
+DEFAULT_PATTERNS = ["*.fsp", "*.lts"]
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    """The plugin's command-line switch and ini options."""
+    group = parser.getgroup("fsmlang", "FSP specifications checked by fsmlang")
+    group.addoption("--no-fsmlang", action="store_true", default=False,
+                    help="do not collect FSP specifications")
+    parser.addini("fsmlang", type="bool", default=True,
+                  help="collect FSP specifications as tests (default: true)")
+    parser.addini("fsmlang_patterns", type="args", default=DEFAULT_PATTERNS,
+                  help="file name patterns of FSP specifications (default: *.fsp *.lts)")
+    parser.addini("fsmlang_strict", type="bool", default=False,
+                  help="warnings fail a target too, as with `fsmlang check --strict`")
+
+
+def _enabled(config: pytest.Config) -> bool:
+    """Whether collection of specs is on for this run."""
+    return not config.getoption("no_fsmlang") and bool(config.getini("fsmlang"))
+
+
+def pytest_collect_file(file_path: Path, parent: pytest.Collector):
+    """An FspFile for each file whose name matches `fsmlang_patterns`."""
+    config = parent.config
+    if not _enabled(config):
+        return None
+    if any(fnmatch(file_path.name, pattern) for pattern in config.getini("fsmlang_patterns")):
+        return FspFile.from_parent(parent, path=file_path)
+    return None
+
+
+class FspCheckFailed(Exception):
+    """A target's check found errors; carries the lines to show."""
+
+
+class FspFile(pytest.File):
+    """One specification: checked once at collection, one item per target."""
+
+    def collect(self):
+        """Items for the file's diagnostics (when it does not compile) and for each target."""
+        from . import check_paths
+        from .analysis.findings import FileResult
+        from .diagnostics import FsmlangError
+
+        strict = bool(self.config.getini("fsmlang_strict"))
+        try:
+            results = check_paths([str(self.path)], strict=strict)
+        except FsmlangError as e:  # a file that cannot even be read is one failing item
+            results = [FileResult(str(self.path), None, e.diagnostics, ())]
+        for fr in results:
+            if fr.diagnostics:
+                yield FspDiagnosticsItem.from_parent(self, name="compile", file_result=fr)
+            for t in fr.targets:
+                yield FspTargetItem.from_parent(self, name=t.name, file_result=fr, target=t,
+                                                strict=strict)
+
+
+class FspDiagnosticsItem(pytest.Item):
+    """The file itself: fails when it has error diagnostics, showing them with caret lines."""
+
+    def __init__(self, *, file_result, **kwargs):
+        super().__init__(**kwargs)
+        self.file_result = file_result
+
+    def runtest(self) -> None:
+        from .diagnostics import render
+
+        fr = self.file_result
+        if fr.has_errors:
+            raise FspCheckFailed([render(d, fr.source) for d in fr.diagnostics])
+
+    def repr_failure(self, excinfo, style=None):
+        if isinstance(excinfo.value, FspCheckFailed):
+            return "\n".join(excinfo.value.args[0])
+        return super().repr_failure(excinfo, style)
+
+    def reportinfo(self):
+        return self.path, 0, f"fsmlang: {self.path.name} compiles"
+
+
+class FspTargetItem(pytest.Item):
+    """One target (process or composite) of a specification and its findings."""
+
+    def __init__(self, *, file_result, target, strict: bool, **kwargs):
+        super().__init__(**kwargs)
+        self.file_result = file_result
+        self.target = target
+        self.strict = strict
+
+    def _failing(self):
+        return [f for f in self.target.findings
+                if f.severity == "error" or (self.strict and f.severity == "warning")]
+
+    def runtest(self) -> None:
+        from .report.text import finding_lines
+
+        failing = self._failing()
+        if not failing:
+            return
+        t, path = self.target, self.file_result.path
+        head = (f"fsmlang check: {t.name} ({t.kind}) in {path}: {t.states} states, "
+                f"{t.transitions} transitions")
+        lines = [head]
+        for f in failing:
+            span = f.span if f.span is not None and f.span.line > 0 else t.span
+            where = f"{path}:{span.line}:{span.column}" if span and span.line > 0 else path
+            lines.append(f"{where}: {f.severity}: {f.check}: {f.message}")
+            lines += [f"    {line}" for line in finding_lines(f)]
+        raise FspCheckFailed(lines)
+
+    def repr_failure(self, excinfo, style=None):
+        if isinstance(excinfo.value, FspCheckFailed):
+            return "\n".join(excinfo.value.args[0])
+        return super().repr_failure(excinfo, style)
+
+    def reportinfo(self):
+        line = self.target.span.line - 1 if self.target.span and self.target.span.line > 0 else 0
+        return self.path, line, f"fsmlang: {self.target.name}"

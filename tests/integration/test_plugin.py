@@ -1,0 +1,123 @@
+"""The pytest plugin: FSP files become tests, one per target; failures show findings and traces."""
+
+from __future__ import annotations
+
+import importlib.metadata
+
+import pytest
+
+import fsmlang
+
+pytest_plugins = ["pytester"]
+
+CLEAN = """\
+HOM_FOR       = OFF,
+OFF           = (on->WANDER),
+WANDER        = (red_visible->ACQUIRE_RED
+                |blue_visible->ACQUIRE_BLUE
+                |off->OFF),
+ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
+                |not_red_visible->WANDER),
+DELIVER_RED   = (close_to_red_bin->WANDER),
+ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
+                |not_blue_visible->WANDER),
+DELIVER_BLUE  = (close_to_blue_bin->WANDER).
+"""
+
+VIOLATING = """\
+STUCK = (on -> WANDER),
+WANDER = (red_visible -> STOP).
+"""
+
+# A stand-in for fsmlang.check_paths with the lead's signature, so the plugin is tested on its own:
+# a process whose text reaches STOP deadlocks after `on, red_visible`; `???` is a syntax error.
+FAKE_CHECK = '''
+import fsmlang
+from fsmlang.analysis.findings import FileResult, Finding, TargetResult
+from fsmlang.diagnostics import Diagnostic, Span
+
+def fake_check_paths(paths, *, target=None, strict=False, max_states=None):
+    out = []
+    for p in paths:
+        src = open(p).read()
+        if "???" in src:
+            d = Diagnostic("error", "syntax", "unexpected '?'", Span(1, src.index("?") + 1, 1, 5, p))
+            out.append(FileResult(p, src, (d,), ()))
+            continue
+        name = src.split("=")[0].strip()
+        findings = ()
+        if "STOP" in src:
+            findings = (Finding("deadlock", "error", "deadlock in state STOP",
+                                ("on", "red_visible"), state="STOP", span=Span(2, 11, 2, 31, p)),)
+        out.append(FileResult(p, src, (), (TargetResult(name, "process", 3, 2, findings,
+                                                        Span(1, 1, 1, 6, p)),)))
+    return out
+
+_saved = {}
+
+def pytest_configure(config):
+    _saved["check_paths"] = getattr(fsmlang, "check_paths", None)
+    fsmlang.check_paths = fake_check_paths
+
+def pytest_unconfigure(config):
+    if _saved["check_paths"] is None:
+        del fsmlang.check_paths
+    else:
+        fsmlang.check_paths = _saved["check_paths"]
+'''
+
+
+def _plugin_args() -> list[str]:
+    """`-p fsmlang.pytest_plugin` unless the installed entry point already loads it."""
+    eps = importlib.metadata.entry_points(group="pytest11")
+    return [] if any(ep.name == "fsmlang" for ep in eps) else ["-p", "fsmlang.pytest_plugin"]
+
+
+@pytest.fixture
+def specs(pytester):
+    pytester.makefile(".fsp", clean=CLEAN, broken=VIOLATING)
+    pytester.makeconftest(FAKE_CHECK)
+    return pytester
+
+
+def test_one_failed_one_passed_with_trace(specs):
+    result = specs.runpytest(*_plugin_args(), "-p", "no:cacheprovider")
+    result.assert_outcomes(passed=1, failed=1)
+    result.stdout.fnmatch_lines([
+        "*broken.fsp:2:11: error: deadlock: deadlock in state STOP*",
+        "*Trace to DEADLOCK:*",
+        "*on",
+        "*red_visible",
+    ])
+    assert result.ret == 1
+
+
+def test_items_are_named_after_targets(specs):
+    result = specs.runpytest(*_plugin_args(), "--collect-only", "-q")
+    result.stdout.fnmatch_lines(["broken.fsp::STUCK", "clean.fsp::HOM_FOR"])
+
+
+def test_off_switches(specs):
+    specs.runpytest(*_plugin_args(), "--no-fsmlang").assert_outcomes()
+    specs.makeini("[pytest]\nfsmlang = false\n")
+    specs.runpytest(*_plugin_args()).assert_outcomes()
+
+
+def test_patterns_choose_files(specs):
+    specs.makeini("[pytest]\nfsmlang_patterns = clean.*\n")
+    specs.runpytest(*_plugin_args()).assert_outcomes(passed=1)
+
+
+def test_file_that_does_not_compile_fails_with_caret(specs):
+    specs.makefile(".lts", typo="P = ??? STOP.\n")
+    result = specs.runpytest(*_plugin_args(), "typo.lts")
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*typo.lts:1:5: error: unexpected '?'*", "*^*"])
+
+
+@pytest.mark.skipif(not hasattr(fsmlang, "check_paths"), reason="fsmlang.check_paths not built yet")
+def test_real_checker_one_failed_one_passed(pytester):
+    pytester.makefile(".fsp", clean=CLEAN, broken=VIOLATING)
+    result = pytester.runpytest(*_plugin_args())
+    result.assert_outcomes(passed=1, failed=1)
+    result.stdout.fnmatch_lines(["*Trace to DEADLOCK:*"])
