@@ -240,3 +240,26 @@ def wander_directions(direction: np.ndarray, timer: np.ndarray, rng: np.random.G
         timer = timer.copy()
         timer[renew] = persistence
     return direction, timer
+
+
+def probe_repulsion(points: np.ndarray, vel: np.ndarray, others: np.ndarray,
+                    others_vel: np.ndarray, arena: Arena, robot: RobotSpec,
+                    gains: RepulsionGains) -> np.ndarray:
+    """Ge & Cui repulsion a robot moving at `vel` would feel at each of `points` (k, 2) from robots at
+    `others`, the walls and the obstacles; for force maps such as the paper's Fig. 4."""
+    k = len(points)
+    vel = np.broadcast_to(np.asarray(vel, float), (k, 2))
+    reach = neighbour_radius(gains.rho_0, 2.0 * robot.v_max, robot.a_max)
+    force = np.zeros((k, 2))
+    if len(others):
+        rows, cols = np.nonzero(np.ones((k, len(others)), bool))
+        gap = np.linalg.norm(points[rows] - others[cols], axis=1) - 2.0 * robot.radius
+        rep = repulsive_force(points[rows], vel[rows], others[cols], others_vel[cols], gap,
+                              gains.eta, gains.rho_0, robot.a_max)
+        np.add.at(force, rows, rep.force)
+    for rows, pts, gap in (_wall_contacts(points, arena, robot.radius, reach),
+                           _obstacle_contacts(points, arena.obstacles, robot.radius, reach)):
+        rep = repulsive_force(points[rows], vel[rows], pts, 0.0, gap, gains.eta, gains.rho_0,
+                              robot.a_max)
+        np.add.at(force, rows, rep.force)
+    return force

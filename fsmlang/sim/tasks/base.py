@@ -116,6 +116,7 @@ class TaskSim(ABC):
         self.groups: list[Group] = []
         self.radius = search_radius(robot, gains)
         self.history: list[dict] = []
+        self.last_percepts: Percepts | None = None
 
     @property
     def n(self) -> int:
@@ -160,6 +161,7 @@ class TaskSim(ABC):
         pc = Percepts(self.pos, self.vel, self.robot.v_max, self.robot.radius, rep.force,
                       self.wander, self.arena.obstacles, pairs)
         releasers = self.perceive(pc)
+        self.last_percepts = pc  # what the behaviours saw this step (force maps read it)
         acc = np.zeros((self.n, 2))
         for g in self.groups:
             ctl = g.controller
