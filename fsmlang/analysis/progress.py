@@ -11,8 +11,8 @@ in its verdict).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -22,7 +22,7 @@ from ..diagnostics import Span
 from ..model.compose import StateGraph
 from .findings import Finding
 
-__all__ = ["ProgressSpec", "TerminalSet", "terminal_sets", "progress_findings", "SAFETY_FIRST"]
+__all__ = ["SAFETY_FIRST", "ProgressSpec", "TerminalSet", "progress_findings", "terminal_sets"]
 
 SAFETY_FIRST = "Safety property violation detected - check safety."
 
@@ -108,7 +108,7 @@ def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
     act, nxt = int(g.edge_act[first_edge]), int(g.edge_dst[first_edge])
     if nxt == root:
         return [act]
-    order, pred = breadth_first_order(graph, nxt, directed=True, return_predecessors=True)
+    _, pred = breadth_first_order(graph, nxt, directed=True, return_predecessors=True)
     path: list[int] = []
     v = root
     while v != nxt:
@@ -153,7 +153,7 @@ def progress_findings(g: StateGraph, specs: Sequence[ProgressSpec] = ()) -> list
             check="progress", severity="error", message=message,
             trace=_names(g, g.trace_to(ts.root)), cycle=_names(g, _cycle(g, ts, graph)),
             state=g.state_label(ts.root), span=span,
-            details={"terminal_set_states": int(len(ts.states)),
+            details={"terminal_set_states": len(ts.states),
                      "actions_in_terminal_set": [acts[a] for a in present], **details},
         )
 

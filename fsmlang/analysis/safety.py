@@ -5,7 +5,7 @@ from __future__ import annotations
 from .findings import Finding
 from .search import SearchResult
 
-__all__ = ["safety_findings", "safety_summary", "NO_ERRORS"]
+__all__ = ["NO_ERRORS", "safety_findings", "safety_summary"]
 
 NO_ERRORS = "No deadlocks/errors"
 

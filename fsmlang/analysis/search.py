@@ -8,15 +8,15 @@ the two LTSA's own breadth-first search meets first (its verdict).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
 from ..model.compose import DEFAULT_MAX_STATES, Product, StateGraph, explore
 from ..model.lts import LTS
 
-__all__ = ["PropertyViolation", "SearchResult", "search", "as_product"]
+__all__ = ["PropertyViolation", "SearchResult", "as_product", "search"]
 
 
 @dataclass(frozen=True)

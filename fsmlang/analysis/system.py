@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 from ..model.compose import DEFAULT_MAX_STATES, Product, materialise
 from ..model.lts import LTS

@@ -18,15 +18,15 @@ parentheses: "(OFF,WANDER)"; numbering follows LTSA's composition (see `parallel
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
 from ..diagnostics import Span, StateExplosionError, error
 from .lts import ERROR, LTS, TAU
 
-__all__ = ["Product", "StateGraph", "explore", "parallel", "DEFAULT_MAX_STATES"]
+__all__ = ["DEFAULT_MAX_STATES", "Product", "StateGraph", "explore", "parallel"]
 
 DEFAULT_MAX_STATES = 50_000_000  # about 2.5 GiB of tables at the worst: safe on a 24 GiB machine
 _CHUNK = 1 << 19                 # frontier rows expanded together (bounds the temporary arrays)

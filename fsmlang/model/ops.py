@@ -11,14 +11,23 @@ never `ab`).
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 
 from ..diagnostics import FsmlangError, Span, error
 from .lts import ERROR, LTS, TAU
 
 __all__ = [
-    "relabel", "hide", "interface", "prefix", "share", "extend_alphabet", "priority",
-    "make_property", "reachable_part", "label_prefixes", "covered_by",
+    "covered_by",
+    "extend_alphabet",
+    "hide",
+    "interface",
+    "label_prefixes",
+    "make_property",
+    "prefix",
+    "priority",
+    "reachable_part",
+    "relabel",
+    "share",
 ]
 
 
@@ -68,11 +77,11 @@ def _remap(lts: LTS, new_actions: Sequence[str], action_map: Sequence[Sequence[i
             out.add(key)
             if new_spans is not None and t in spans and key not in new_spans:
                 new_spans[key] = spans[t]
-    fields = dict(
-        name=lts.name, state_names=lts.state_names, actions=actions,
-        transitions=tuple(sorted(out)), end_states=lts.end_states, state_spans=lts.state_spans,
-        transition_spans=new_spans, span=lts.span, is_property=lts.is_property,
-    )
+    fields = {
+        "name": lts.name, "state_names": lts.state_names, "actions": actions,
+        "transitions": tuple(sorted(out)), "end_states": lts.end_states, "state_spans": lts.state_spans,
+        "transition_spans": new_spans, "span": lts.span, "is_property": lts.is_property,
+    }
     fields.update(changes)
     return LTS(**fields)
 

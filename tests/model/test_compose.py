@@ -152,7 +152,6 @@ def test_composition_associates(p, q, r):
 @settings(max_examples=30, deadline=None)
 @given(small_lts("P"), small_lts("Q"))
 def test_composite_traces_are_the_synchronised_product_of_component_traces(p, q):
-    shared = set(p.alphabet) & set(q.alphabet)
     c = parallel([p, q], "C")
     tp, tq = traces(p), traces(q)
     for t in traces(c, 3):
