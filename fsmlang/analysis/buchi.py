@@ -223,8 +223,7 @@ def buchi_automaton(formula) -> Buchi:
     g.add_edges_from((j, t) for j, out in enumerate(edges) for t in out)
     good: set[int] = set()
     for comp in nx.strongly_connected_components(g):
-        cyclic = len(comp) > 1 or any(g.has_edge(v, v) for v in comp)
-        if cyclic and comp & accepting:
+        if (len(comp) > 1 or any(g.has_edge(v, v) for v in comp)) and comp & accepting:
             good |= comp
     useful = set(good)
     for v in good:
@@ -242,11 +241,47 @@ def buchi_automaton(formula) -> Buchi:
             return frozenset(x.name for x in old if isinstance(x, Atom))
         return frozenset(x.operand.name for x in old if isinstance(x, Not) and isinstance(x.operand, Atom))
 
-    return Buchi(
+    return _minimised(
         atoms=tuple(atoms),
-        positive=tuple(lits(order[j][0], True) for j in keep),
-        negative=tuple(lits(order[j][0], False) for j in keep),
-        successors=tuple(tuple(renum[t] for t in edges[j] if t in renum) for j in keep),
-        accepting=frozenset(renum[j] for j in accepting if j in renum),
-        doomed=frozenset(renum[j] for j in keep if j != 0 and order[j][0] in doomed_nodes),
+        positive=[lits(order[j][0], True) for j in keep],
+        negative=[lits(order[j][0], False) for j in keep],
+        successors=[[renum[t] for t in edges[j] if t in renum] for j in keep],
+        accepting={renum[j] for j in accepting if j in renum},
+        doomed={renum[j] for j in keep if j != 0 and order[j][0] in doomed_nodes},
+    )
+
+
+def _minimised(atoms, positive, negative, successors, accepting, doomed) -> Buchi:
+    """The quotient by bisimulation (same label, acceptance and successor classes), as LTSA
+    minimises its property automaton; state 0 stays alone and first, classes by smallest member."""
+    n = len(successors)
+    first: dict = {}
+    cls = [first.setdefault((j == 0, positive[j], negative[j], j in accepting, j in doomed), len(first))
+           for j in range(n)]
+    count = -1
+    while True:
+        ids: dict = {}
+        new = [ids.setdefault((cls[j], frozenset(cls[t] for t in successors[j])), len(ids))
+               for j in range(n)]
+        if len(ids) == count:
+            break
+        cls, count = new, len(ids)
+    remap: dict[int, int] = {}
+    cls = [remap.setdefault(c, len(remap)) for c in cls]
+    rep = {}
+    for j in range(n):
+        rep.setdefault(cls[j], j)
+    order = sorted(rep, key=lambda c: rep[c])
+    succ = tuple(tuple(sorted({cls[t] for t in successors[rep[c]]})) for c in order)
+    # an accepting state on no cycle accepts no infinite run: it does not count (nor at a dead end)
+    g = nx.DiGraph([(c, t) for c, out in enumerate(succ) for t in out])
+    cyclic = {v for comp in nx.strongly_connected_components(g)
+              for v in comp if len(comp) > 1 or g.has_edge(v, v)}
+    return Buchi(
+        atoms=atoms,
+        positive=tuple(positive[rep[c]] for c in order),
+        negative=tuple(negative[rep[c]] for c in order),
+        successors=succ,
+        accepting=frozenset(cls[j] for j in accepting) & cyclic,
+        doomed=frozenset(cls[j] for j in doomed),
     )

@@ -19,6 +19,9 @@ LTSA's semantics, which `check_ltl` reproduces (from its ltl package, ProgressCh
   * When every accepting state of the automaton accepts whatever follows (a safety formula), the
     counterexample is the shortest trace that enters such a state, with no cycle, as LTSA reports
     it after turning the automaton into a safety property.
+  * The property is composed with the system as one more process, so an action the formula names
+    (in a fluent or as an atom) that is not in the system's alphabet is unconstrained: it may
+    happen at any time. (LTSA: `CONVOY` fails `[]!(RED && BLUE)` by `red.1.enter, blue.1.enter`.)
   * Transitions into ERROR are ignored here: a safety violation is the safety check's finding.
 """
 
@@ -195,8 +198,8 @@ def _finding(system: LTS, name: str, product: "_Product", state: int, cycle, kin
         check="ltl",
         severity="error",
         message=f"Violation of LTL property: {name}",
-        trace=tuple(system.actions[a] for a in trace),
-        cycle=tuple(system.actions[a] for a in cycle),
+        trace=tuple(product.names[a] for a in trace),
+        cycle=tuple(product.names[a] for a in cycle),
         state=system.state_name(product.states[state][0]),
         details={"assertion": name, "kind": kind},
     )
@@ -215,11 +218,17 @@ class _Product:
         fluent_names = [x for x in used if x in fluents]
         action_names = [x for x in used if x not in fluents]
         bit = {x: i for i, x in enumerate(fluent_names + action_names)}
-        n_act = len(system.actions)
+        # The formula's own actions that the system's alphabet lacks are free: LTSA composes the
+        # property with the system, and an action in one machine's alphabet only is unconstrained.
+        named = set(action_names).union(*(fluents[f].initiating | fluents[f].terminating
+                                          for f in fluent_names))
+        self.free = sorted(named - set(system.actions))
+        self.names = (*system.actions, *self.free)
+        n_act = len(self.names)
         self.set_mask = [0] * n_act
         self.clear_mask = [0] * n_act
         self.act_bits = [0] * n_act
-        for i, act in enumerate(system.actions):
+        for i, act in enumerate(self.names):
             for f in fluent_names:
                 if act in fluents[f].initiating:
                     self.set_mask[i] |= 1 << bit[f]
@@ -247,6 +256,8 @@ class _Product:
         return got
 
     def _explore(self, start: tuple[int, int, int], max_states: int) -> None:
+        base = len(self.system.actions)
+        free_moves = [(base + k, None) for k in range(len(self.free))]
         table = self.system.out_table()
         index = {start: 0}
         states = [start]
@@ -259,9 +270,11 @@ class _Product:
         i = 0
         while i < len(states):
             m, f, q = states[i]
-            for act, d in table[m]:
+            for act, d in (*table[m], *free_moves):
                 if d == ERROR:
                     continue
+                if d is None:  # a free action: the system stays where it is
+                    d = m
                 f2 = (f | self.set_mask[act]) & ~self.clear_mask[act]
                 val = f2 | self.act_bits[act]
                 for r in self._ba_moves(q, val, cache):

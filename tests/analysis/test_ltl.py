@@ -1,0 +1,212 @@
+"""Fluent LTL on hand-built LTSs: LTSA's reading after each action, fair choice, deadlock, free actions."""
+
+from __future__ import annotations
+
+import itertools
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fsmlang.analysis.buchi import buchi_automaton, nnf
+from fsmlang.analysis.ltl import (Always, And, Atom, Eventually, FalseF, Fluent, Iff, Implies,
+                                  Next, Not, Or, TrueF, Until, WeakUntil, atoms_of, check_ltl)
+from fsmlang.model.lts import ERROR, lts_from_labelled
+
+a, b, c, p = Atom("a"), Atom("b"), Atom("c"), Atom("P")
+
+
+def lts(moves, n=None, ends=()):
+    n = n if n is not None else 1 + max([0] + [max(s, d) for s, _, d in moves])
+    return lts_from_labelled("S", [str(i) for i in range(n)], moves, end_states=ends)
+
+
+# 0 -a-> 0, 0 -b-> 1 -c-> 0: a fair execution does a, b and c infinitely often
+CHOICE = lts([(0, "a", 0), (0, "b", 1), (1, "c", 0)])
+P_FLUENT = {"P": Fluent("P", frozenset({"b"}), frozenset({"c"}))}
+
+
+CASES = [
+    # (system, formula, fluents, violated, trace + cycle length or None)
+    (CHOICE, Always(Eventually(a)), {}, False, None),          # fair choice: a recurs
+    (CHOICE, Always(Eventually(c)), {}, False, None),
+    (CHOICE, Always(Not(b)), {}, True, 1),
+    (CHOICE, Eventually(Always(a)), {}, True, None),
+    (CHOICE, p, P_FLUENT, True, 1),                            # read after the first action
+    (CHOICE, Not(p), P_FLUENT, True, 1),
+    (CHOICE, Always(Implies(p, Eventually(Not(p)))), P_FLUENT, False, None),
+    (CHOICE, Always(Implies(b, Next(c))), {}, False, None),
+    (CHOICE, Always(Implies(b, Next(a))), {}, True, 2),
+    (CHOICE, Always(Iff(p, b)), P_FLUENT, False, None),          # P holds exactly after b here
+    (CHOICE, Always(Or(Not(b), p)), P_FLUENT, False, None),
+    (CHOICE, Until(Not(c), b), {}, False, None),
+    (CHOICE, Until(a, c), {}, True, None),   # b before any c; a U c is liveness: trace + cycle
+    (CHOICE, WeakUntil(Or(a, b), c), {}, False, None),
+    (CHOICE, Until(Or(a, b), c), {}, False, None),               # fair: c eventually
+    (CHOICE, TrueF(), {}, False, None),
+    (CHOICE, FalseF(), {}, True, 1),
+    # a -> b -> STOP: the run ends after b; []<>a fails there, []<>b holds (the last action)
+    (lts([(0, "a", 1), (1, "b", 2)]), Always(Eventually(a)), {}, True, 2),
+    (lts([(0, "a", 1), (1, "b", 2)]), Always(Eventually(b)), {}, False, None),
+    # the system's alphabet lacks x: the property may do x whenever it likes (LTSA composes it)
+    (CHOICE, Always(Not(Atom("x"))), {}, True, 1),
+    (CHOICE, Eventually(Atom("x")), {}, False, None),
+]
+
+
+@pytest.mark.parametrize("system,formula,fluents,violated,length", CASES)
+def test_verdicts(system, formula, fluents, violated, length):
+    found = check_ltl(system, formula, fluents, "PROP")
+    assert (found is not None) is violated
+    if found is not None:
+        assert found.check == "ltl" and found.severity == "error"
+        assert found.message == "Violation of LTL property: PROP"
+        assert found.details["assertion"] == "PROP"
+        if length is not None:
+            assert len(found.trace) + len(found.cycle) == length
+
+
+def test_liveness_counterexample_has_a_cycle_in_a_terminal_set():
+    # 0 -a-> 1 -b-> 1: <>[] ... ; []<>a fails on the b loop
+    system = lts([(0, "a", 1), (1, "b", 1)])
+    found = check_ltl(system, Always(Eventually(a)), {}, "LIVE")
+    assert found.trace == ("a", "b") and found.cycle == ("b",)
+    assert found.details["kind"] == "liveness"
+
+
+def test_safety_counterexample_is_a_shortest_trace():
+    system = lts([(0, "a", 1), (1, "a", 2), (2, "b", 0), (0, "c", 3), (3, "b", 0)])
+    found = check_ltl(system, Always(Not(b)), {}, "NOB")
+    assert found.trace == ("c", "b") and found.cycle == ()
+    assert found.details["kind"] == "safety"
+
+
+def test_tau_is_a_step_that_clears_action_atoms():
+    system = lts([(0, "a", 1), (1, "tau", 0)])
+    assert check_ltl(system, Always(Implies(a, Next(a))), {}, "AA") is not None
+    assert check_ltl(system, Always(Implies(a, Next(Not(a)))), {}, "AN") is None
+
+
+def test_fluent_initially_true():
+    system = lts([(0, "x", 0)])
+    on = {"P": Fluent("P", frozenset({"b"}), frozenset({"c"}), initially=True)}
+    off = {"P": Fluent("P", frozenset({"b"}), frozenset({"c"}), initially=False)}
+    assert check_ltl(system, Always(p), on, "P") is not None      # b and c are free actions
+    only_x = lts([(0, "x", 0)])
+    sealed = {"P": Fluent("P", frozenset({"x"}), frozenset({"y"}), initially=False)}
+    assert check_ltl(only_x, Always(p), sealed, "P") is None or "y" in check_ltl(
+        only_x, Always(p), sealed, "P").trace
+    assert check_ltl(system, Eventually(p), off, "P") is None
+
+
+def test_error_moves_are_left_to_the_safety_check():
+    system = lts([(0, "a", ERROR), (0, "b", 0)], n=1)
+    assert check_ltl(system, Always(Not(a)), {}, "NA") is None
+
+
+def test_fluent_sets_must_be_disjoint():
+    with pytest.raises(ValueError, match="share a"):
+        Fluent("F", frozenset({"a"}), frozenset({"a"}))
+
+
+def test_atoms_of():
+    assert atoms_of(Always(Implies(a, Until(b, Not(c))))) == {"a", "b", "c"}
+
+
+# ---- the automaton against a direct evaluation on lasso words -----------------------------------
+def holds(f, word, i, loop):
+    """Whether f holds at position i of the lasso word word[:loop] (word[loop:])^omega."""
+    n = len(word)
+
+    def succ(j):
+        return j + 1 if j + 1 < n else loop
+
+    # positions reachable from i, in order, each once (the lasso unrolled until it repeats)
+    def future(j):
+        seen, out = set(), []
+        while j not in seen:
+            seen.add(j)
+            out.append(j)
+            j = succ(j)
+        return out
+
+    if isinstance(f, TrueF):
+        return True
+    if isinstance(f, FalseF):
+        return False
+    if isinstance(f, Atom):
+        return f.name in word[i]
+    if isinstance(f, Not):
+        return not holds(f.operand, word, i, loop)
+    if isinstance(f, And):
+        return holds(f.left, word, i, loop) and holds(f.right, word, i, loop)
+    if isinstance(f, Or):
+        return holds(f.left, word, i, loop) or holds(f.right, word, i, loop)
+    if isinstance(f, Implies):
+        return not holds(f.left, word, i, loop) or holds(f.right, word, i, loop)
+    if isinstance(f, Next):
+        return holds(f.operand, word, succ(i), loop)
+    if isinstance(f, Always):
+        return all(holds(f.operand, word, j, loop) for j in future(i))
+    if isinstance(f, Eventually):
+        return any(holds(f.operand, word, j, loop) for j in future(i))
+    if isinstance(f, (Until, WeakUntil)):
+        for j in future(i):
+            if holds(f.right, word, j, loop):
+                return True
+            if not holds(f.left, word, j, loop):
+                return False
+        return isinstance(f, WeakUntil)
+    raise TypeError(f)
+
+
+def accepts(ba, word, loop):
+    """Whether the Büchi automaton accepts the lasso word (search over (state, position) pairs)."""
+    import networkx as nx
+
+    n = len(word)
+    g = nx.DiGraph()
+    start = (0, -1)
+    g.add_node(start)
+    frontier = [start]
+    while frontier:
+        q, i = frontier.pop()
+        j = 0 if i == -1 else (i + 1 if i + 1 < n else loop)
+        for r in ba.successors[q]:
+            if ba.positive[r] <= word[j] and not (ba.negative[r] & word[j]):
+                node = (r, j)
+                if node not in g:
+                    g.add_node(node)
+                    frontier.append(node)
+                g.add_edge((q, i), node)
+    for comp in nx.strongly_connected_components(g):
+        v = next(iter(comp))
+        cyclic = len(comp) > 1 or g.has_edge(v, v)
+        if cyclic and any(q in ba.accepting for q, _ in comp):
+            return True
+    return False
+
+
+formulas = st.recursive(
+    st.sampled_from([Atom("a"), Atom("b"), TrueF()]),
+    lambda sub: st.one_of(
+        st.builds(Not, sub), st.builds(And, sub, sub), st.builds(Or, sub, sub),
+        st.builds(Implies, sub, sub), st.builds(Next, sub), st.builds(Always, sub),
+        st.builds(Eventually, sub), st.builds(Until, sub, sub), st.builds(WeakUntil, sub, sub)),
+    max_leaves=5)
+letters = st.sampled_from([frozenset(x) for x in itertools.chain.from_iterable(
+    itertools.combinations("ab", k) for k in range(3))])
+
+
+@settings(max_examples=200, deadline=None)
+@given(formulas, st.lists(letters, min_size=1, max_size=4), st.data())
+def test_automaton_accepts_exactly_the_words_that_satisfy_the_formula(f, word, data):
+    loop = data.draw(st.integers(0, len(word) - 1))
+    assert accepts(buchi_automaton(f), word, loop) == holds(f, word, 0, loop)
+
+
+def test_nnf_pushes_negation_to_atoms():
+    f = nnf(Not(Always(Implies(a, Eventually(b)))))
+    text = repr(f)
+    assert "Implies" not in text and "Always" not in text
+    assert "Not(operand=Atom(name='b'))" in text
