@@ -135,3 +135,50 @@ def _has_weak_trace(p, trace):
         if not current:
             return False
     return True
+
+
+# ---- the `fsmlang equiv` command -----------------------------------------------------------------
+SPEC = """
+A = (a -> (b -> STOP | c -> STOP)).
+B = (a -> b -> STOP | a -> c -> STOP).
+C = (a -> H), H = (b -> STOP | c -> STOP).
+"""
+
+
+@pytest.fixture
+def spec(tmp_path):
+    path = tmp_path / "pair.fsp"
+    path.write_text(SPEC)
+    return path
+
+
+def run_cli(*argv):
+    from fsmlang.cli import main
+
+    return main([str(x) for x in argv])
+
+
+def test_equiv_command_exit_codes(spec, capsys):
+    assert run_cli("equiv", spec, "A", "C") == 0
+    assert run_cli("equiv", spec, "A", "B") == 1
+    assert run_cli("equiv", spec, "A", "B", "--relation", "trace") == 0
+    out = capsys.readouterr().out
+    assert "A and B are not equivalent (strong)" in out
+    assert "distinguishing trace: a, b" in out or "distinguishing trace: a, c" in out
+
+
+def test_equiv_command_json_and_other_file(spec, tmp_path, capsys):
+    other = tmp_path / "other.fsp"
+    other.write_text("D = (a -> b -> STOP).\n")
+    assert run_cli("equiv", spec, "A", f"{other}:D", "--format", "json") == 1
+    import json
+
+    report = json.loads(capsys.readouterr().out)
+    assert report["equivalent"] is False
+    assert report["distinguishing_trace"] == ["a", "c"]
+    assert report["explanation"] == "after a: A can do c, D cannot"
+
+
+def test_equiv_command_unknown_target_is_bad_input(spec, capsys):
+    assert run_cli("equiv", spec, "A", "NOPE") == 2
+    assert "no process or composite named 'NOPE'" in capsys.readouterr().err
