@@ -4,6 +4,43 @@ The pipeline, one direction::
 
     text --parse--> AST --elaborate--> LTS --compose--> composite LTS --analyse--> findings
                                          \\--compile--> Controller --bind--> simulator
+
+>>> import fsmlang
+>>> lts = fsmlang.compile_lts("P = (on -> Q), Q = (off -> P).")
+>>> lts.state_names, lts.alphabet
+(('P', 'Q'), ('on', 'off'))
 """
 
+from __future__ import annotations
+
 __version__ = "0.1.0"
+
+__all__ = ["load", "compile_lts", "compile_controller", "check_paths", "__version__"]
+
+
+def load(source):
+    """Parse and index a spec (a path or FSP text): a `Loaded` with `.program`, `.text`, `.path`."""
+    from .loading import load as _load
+
+    return _load(source)
+
+
+def compile_lts(source, target: str | None = None):
+    """The LTS of a process or composite of a spec, compiled exactly as LTSA compiles it."""
+    from .loading import compile_target, load as _load
+
+    return compile_target(_load(source), target)
+
+
+def compile_controller(source, target: str | None = None):
+    """A runtime `Controller` for a deterministic process of a spec (see fsmlang.controller)."""
+    from .controller import compile_controller as _cc
+
+    return _cc(source, target)
+
+
+def check_paths(paths, *, target=None, strict=False, max_states=None, engine="explicit"):
+    """Check spec files and folders; returns one `FileResult` per file (see fsmlang.check)."""
+    from .check import check_paths as _cp
+
+    return _cp(paths, target=target, strict=strict, max_states=max_states, engine=engine)

@@ -1,0 +1,71 @@
+"""Source (a path or FSP text) -> checked Program; the front end in three steps: read, parse, index."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .diagnostics import Diagnostic, FsmlangError, SourceError, Span, UsageError, error
+from .semantics.program import Program
+
+SPEC_SUFFIXES = (".fsp", ".lts")
+
+
+@dataclass
+class Loaded:
+    """A spec as read: its path, its text, the program, and warnings found while reading it."""
+
+    path: str
+    text: str
+    program: Program
+    warnings: list[Diagnostic] = field(default_factory=list)
+
+
+def _looks_like_path(source: str | Path) -> bool:
+    if isinstance(source, Path):
+        return True
+    return "\n" not in source and "=" not in source and (
+        source.endswith(SPEC_SUFFIXES) or Path(source).exists())
+
+
+def read(source: str | Path) -> tuple[str, str, list[Diagnostic]]:
+    """(path, text, warnings) of a path or of FSP text given directly."""
+    from .syntax.parser import read_source
+
+    warnings: list[Diagnostic] = []
+    if _looks_like_path(source):
+        path = str(source)
+        if not Path(path).exists():
+            raise SourceError([error("io", "no such file", Span(0, 0, 0, 0, path))])
+        return path, read_source(path, warnings), warnings
+    return "<string>", str(source), warnings
+
+
+def load(source: str | Path) -> Loaded:
+    """Read, parse and index a spec; errors carry the source text for caret rendering."""
+    from .syntax.parser import parse
+
+    path, text, warnings = read(source)
+    try:
+        program = Program.of(parse(text, path))
+    except FsmlangError as e:
+        e.source = text
+        raise
+    return Loaded(path, text, program, warnings)
+
+
+def compile_target(loaded: Loaded, target: str | None):
+    """The LTS of `target` (default: the file's first default target)."""
+    prog = loaded.program
+    name = target or prog.targets()[0].name
+    if name not in prog.target_names():
+        from .diagnostics import did_you_mean
+
+        hint = did_you_mean(name, prog.target_names())
+        raise UsageError(f"{loaded.path}: no process or composite named '{name}'"
+                         + (f"; {hint}" if hint else f" (targets: {', '.join(prog.target_names())})"))
+    try:
+        return prog.compile(name)
+    except FsmlangError as e:
+        e.source = loaded.text
+        raise

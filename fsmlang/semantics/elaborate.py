@@ -1,0 +1,381 @@
+"""Sequential process definition -> LTS, following LTSA's StateMachine compiler step by step.
+
+The steps, as LTSA takes them: (1) number the explicit states (the process and its local
+definitions, indexed ones expanded in range order) in text order; (2) resolve aliases (`P = Q`,
+`P = if c then Q else R`, `P = A;B;Q`) in text order; (3) add the transitions of every choice in
+text order, giving each prefix step a fresh state; (4) collapse aliases, and renumber by LTSA's
+depth-first search from the start state, dropping what is unreachable.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Iterator
+
+from ..diagnostics import Diagnostic, Span, did_you_mean, warning
+from ..model.lts import ERROR, LTS, TAU
+from ..syntax import ast as A
+from .scope import Scope, Value, as_int, evaluate, expand_labels, fail, index_values
+
+if TYPE_CHECKING:
+    from .program import Program
+
+StateKey = str  # LTSA's flattened name of an explicit state: "PORT.3.1.2" (values joined by '.')
+
+
+def state_key(name: str, values=()) -> StateKey:
+    """LTSA identifies `P[3][1.2]` and `P[3.1][2]`: both are the state named "P.3.1.2"."""
+    return ".".join([name, *(str(v) for v in values)])
+
+
+@dataclass
+class _Machine:
+    """The StateMachine under construction: pre-numbered states and named transitions."""
+
+    names: list[str] = field(default_factory=list)          # pre-number -> display name
+    spans: list[Span | None] = field(default_factory=list)
+    explicit: dict[StateKey, int] = field(default_factory=dict)
+    aliases: dict[int, int] = field(default_factory=dict)
+    alias_spans: dict[int, Span] = field(default_factory=dict)
+    transitions: list[tuple[int, str, int]] = field(default_factory=list)
+    trans_spans: dict[tuple[int, str, int], Span] = field(default_factory=dict)
+    alphabet: dict[str, None] = field(default_factory=dict)  # first-occurrence order
+    end_states: set[int] = field(default_factory=set)
+    stop_state: int | None = None
+    end_state: int | None = None
+
+    def new_state(self, name: str, span: Span | None = None) -> int:
+        self.names.append(name)
+        self.spans.append(span)
+        return len(self.names) - 1
+
+    def add(self, src: int, action: str, dst: int, span: Span | None) -> None:
+        if action != TAU:
+            self.alphabet.setdefault(action, None)
+        t = (src, action, dst)
+        self.transitions.append(t)
+        if span is not None:
+            self.trans_spans.setdefault(t, span)
+
+
+def state_display_name(key: StateKey) -> str:
+    """`C[2]`, `NODE[red][0]`: the FSP spelling of an explicit state."""
+    name, *values = key.split(".")
+    return name + "".join(f"[{v}]" for v in values)
+
+
+class SequentialCompiler:
+    """Compiles one sequential process definition (with given parameter values) to an LTS."""
+
+    def __init__(self, program: "Program", pdef: A.ProcessDef, params: dict[str, Value],
+                 instance_name: str):
+        self.program = program
+        self.pdef = pdef
+        self.scope = Scope(program.globals, params, {})
+        self.name = instance_name
+        self.m = _Machine()
+        self.warnings: list[Diagnostic] = []
+        self.local_names = {pdef.name} | {d.name for d in pdef.locals}
+        self._definitions: list[tuple[StateKey, A.Term, Scope, Span]] = []
+
+    # ---- step 1: explicit states ----------------------------------------------------------------
+    def _bindings(self, indices, scope: Scope) -> Iterator[tuple[tuple[Value, ...], Scope]]:
+        """Every combination of values of a local definition's indices, in range order."""
+        if not indices:
+            yield (), scope
+            return
+        first, rest = indices[0], indices[1:]
+        for v, sc in index_values(first, scope):
+            for vs, sc2 in self._bindings(rest, sc):
+                yield (v, *vs), sc2
+
+    def _explicit_states(self) -> None:
+        pdef = self.pdef
+        key = state_key(pdef.name)
+        self.m.explicit[key] = self.m.new_state(pdef.name, pdef.name_span)
+        self._definitions.append((key, pdef.body, self.scope, pdef.name_span))
+        for loc in pdef.locals:
+            if loc.name in ("STOP", "END", "ERROR"):
+                fail(f"'{loc.name}' is reserved and cannot name a local process", loc.span)
+            for values, sc in self._bindings(loc.indices, self.scope):
+                key = state_key(loc.name, values)
+                if key in self.m.explicit:
+                    fail(f"{state_display_name(key)} is defined twice in {pdef.name}", loc.span,
+                         code="duplicate")
+                self.m.explicit[key] = self.m.new_state(state_display_name(key), loc.span)
+                self._definitions.append((key, loc.body, sc, loc.span))
+
+    # ---- states named by references -------------------------------------------------------------
+    def _special(self, term) -> int | None:
+        m = self.m
+        if isinstance(term, A.Stop):
+            if m.stop_state is None:
+                m.stop_state = m.new_state("STOP", term.span)
+            return m.stop_state
+        if isinstance(term, A.End):
+            if m.end_state is None:
+                m.end_state = m.new_state("END", term.span)
+                m.end_states.add(m.end_state)
+            return m.end_state
+        if isinstance(term, A.Error):
+            return ERROR
+        return None
+
+    def _ref_state(self, ref: A.Ref, scope: Scope) -> int:
+        """The state a reference names; an index outside the defined range leads to ERROR."""
+        values = tuple(evaluate(e, scope) for e in ref.indices)
+        key = state_key(ref.name, values)
+        if key in self.m.explicit:
+            return self.m.explicit[key]
+        if ref.name in self.local_names:
+            self.warnings.append(warning(
+                "undefined_state", f"{state_display_name(key)} is not defined (an index outside the "
+                "range of its definition): it is taken to be ERROR, as LTSA does", ref.span))
+            return ERROR
+        if ref.name in self.program.processes or ref.name in self.program.composites:
+            fail(f"'{ref.name}' is a top-level process, not a local process of {self.pdef.name}",
+                 ref.span, hint=f"to run it as a sub-task write {ref.name};NEXT where {ref.name} "
+                                "ends in END, or compose it with ||", code="undefined")
+        fail(f"the process '{ref.name}' is not defined", ref.span,
+             did_you_mean(ref.name, [*self.local_names, *self.program.processes]), code="undefined")
+
+    def _target(self, term: A.Term, scope: Scope, origin: str, span: Span | None) -> int:
+        """The state that a prefix leads to: a named state, or a fresh state for a choice."""
+        special = self._special(term)
+        if special is not None:
+            return special
+        if isinstance(term, A.Ref):
+            if term.args is not None:
+                return self._insert([term], None, scope, origin)
+            return self._ref_state(term, scope)
+        if isinstance(term, A.Seq):
+            return self._insert(list(term.parts[:-1]), term.parts[-1], scope, origin)
+        if isinstance(term, A.If):
+            chosen = term.then if as_int(evaluate(term.cond, scope), term.cond) else term.orelse
+            if chosen is None:
+                return self._special(A.Stop(term.span))
+            return self._target(chosen, scope, origin, span)
+        if isinstance(term, A.Choice):
+            state = self.m.new_state(origin, span)
+            self._choice(state, term, scope)
+            return state
+        raise TypeError(f"not a process term: {term!r}")
+
+    # ---- sequential composition -----------------------------------------------------------------
+    def _insert(self, parts: list, last, scope: Scope, origin: str, start: int | None = None) -> int:
+        """Insert the machines of `A;B;...` before the state `last` names; returns the entry state."""
+        machines: list[LTS] = []
+        for p in parts:
+            if not isinstance(p, A.Ref) or p.indices:
+                fail("only top-level processes (with arguments if they take them) may stand before "
+                     "';' in a sequential composition", p.span)
+            args = None if p.args is None else tuple(evaluate(a, scope) for a in p.args)
+            lts = self.program.compile_sequential(p.name, args, p.span)
+            if not lts.end_states:
+                fail(f"{p.name} never terminates (it has no END), so nothing can follow it in "
+                     "a sequential composition", p.span)
+            if lts.n_transitions == 0 and 0 in lts.end_states:
+                continue  # a machine that is just END contributes nothing, as in LTSA
+            machines.append(lts)
+        if last is None:
+            after = self._special(A.End(Span.unknown()))
+        else:
+            after = self._target(last, scope, origin, None) if not isinstance(last, A.Ref) or \
+                last.args is not None else self._ref_state(last, scope)
+        if not machines:
+            if start is not None:
+                self._alias(start, after, None)
+            return after
+        # chain the machines: each END goes to the next machine's start, the last to `after`
+        entry = None
+        blocks = []
+        for k, lts in enumerate(machines):
+            ids = []
+            for i, nm in enumerate(lts.state_names):
+                if k == 0 and i == 0 and start is not None:
+                    ids.append(start)
+                else:
+                    ids.append(self.m.new_state(f"{lts.name}.{nm}", None))
+            blocks.append(ids)
+            if entry is None:
+                entry = ids[0]
+        for k, lts in enumerate(machines):
+            ids = blocks[k]
+            nxt = blocks[k + 1][0] if k + 1 < len(machines) else after
+            for s, a, d in lts.transitions:
+                action = lts.actions[a]
+                if d == ERROR:
+                    dst = ERROR
+                elif d in lts.end_states:
+                    dst = nxt
+                else:
+                    dst = ids[d]
+                self.m.add(ids[s], action, dst, None)
+            for action in lts.alphabet:  # an inserted machine brings its whole alphabet
+                self.m.alphabet.setdefault(action, None)
+        return entry
+
+    # ---- step 2: aliases --------------------------------------------------------------------------
+    def _alias(self, state: int, target: int, span: Span | None) -> None:
+        if state != target:
+            self.m.aliases[state] = target
+            if span is not None:
+                self.m.alias_spans[state] = span
+
+    def _crunch(self, key: StateKey, body: A.Term, scope: Scope, span: Span) -> None:
+        state = self.m.explicit[key]
+        origin = state_display_name(key)
+        while isinstance(body, A.If):
+            chosen = body.then if as_int(evaluate(body.cond, scope), body.cond) else body.orelse
+            body = chosen if chosen is not None else A.Stop(body.span)
+        if isinstance(body, A.Choice):
+            return
+        if isinstance(body, A.Seq):
+            self._insert(list(body.parts[:-1]), body.parts[-1], scope, origin, start=state)
+            return
+        if isinstance(body, A.Ref) and body.args is not None:
+            self._insert([body], None, scope, origin, start=state)
+            return
+        target = self._special(body)
+        if target is None:
+            target = self._ref_state(body, scope)
+        if target == state:
+            fail(f"{origin} is defined as itself: a process must do an action before recursing",
+                 span, code="unguarded_recursion")
+        self._alias(state, target, span)
+
+    # ---- step 3: transitions ----------------------------------------------------------------------
+    def _choice(self, state: int, choice: A.Choice, scope: Scope) -> None:
+        origin = self.m.names[state]
+        for item in choice.items:
+            if item.guard is not None and not as_int(evaluate(item.guard, scope), item.guard):
+                continue
+            self._chain(state, list(item.actions), item.then, scope, origin, item.span)
+
+    def _chain(self, state: int, actions: list[A.Labels], then: A.Term, scope: Scope,
+               origin: str, span: Span) -> None:
+        first, rest = actions[0], actions[1:]
+        for name, sc in expand_labels(first, scope):
+            step_origin = f"{origin}.{name}"
+            if rest:
+                nxt = self.m.new_state(step_origin, first.span)
+                self.m.add(state, name, nxt, first.span)
+                self._chain(nxt, rest, then, sc, step_origin, span)
+            else:
+                dst = self._target(then, sc, step_origin, first.span)
+                self.m.add(state, name, dst, first.span)
+
+    def _transitions(self, key: StateKey, body: A.Term, scope: Scope) -> None:
+        state = self.m.explicit[key]
+        while isinstance(body, A.If):
+            chosen = body.then if as_int(evaluate(body.cond, scope), body.cond) else body.orelse
+            if chosen is None:
+                return
+            body = chosen
+        if isinstance(body, A.Choice):
+            self._choice(state, body, scope)
+
+    # ---- step 4: collapse and renumber ----------------------------------------------------------
+    def _resolve(self, s: int) -> int:
+        seen = []
+        while s in self.m.aliases:
+            if s in seen:
+                cycle = " = ".join(self.m.names[x] for x in [*seen[seen.index(s):], s])
+                fail(f"unguarded recursion: {cycle} never does an action",
+                     self.m.alias_spans.get(s) or self.pdef.span, code="unguarded_recursion")
+            seen.append(s)
+            s = self.m.aliases[s]
+        return s
+
+    def compile(self) -> tuple[LTS, list[Diagnostic], list[tuple[str, Span]]]:
+        """The LTS, the warnings, and the explicit states that are never reached (name, span)."""
+        self._explicit_states()
+        for key, body, scope, span in self._definitions:
+            self._crunch(key, body, scope, span)
+        for key, body, scope, span in self._definitions:
+            self._transitions(key, body, scope)
+        m = self.m
+        for s in list(m.aliases):
+            self._resolve(s)
+
+        def res(s: int) -> int:
+            return s if s == ERROR else self._resolve(s)
+
+        start = res(0)
+        actions = (TAU, *m.alphabet)
+        index = {a: i for i, a in enumerate(actions)}
+        out: dict[int, list[tuple[int, int]]] = {}
+        spans: dict[tuple[int, int, int], Span] = {}
+        for (s, a, d) in m.transitions:
+            s2, d2 = res(s), res(d)
+            out.setdefault(s2, []).append((index[a], d2))
+            sp = m.trans_spans.get((s, a, d))
+            if sp is not None:
+                spans.setdefault((s2, index[a], d2), sp)
+        for lst in out.values():
+            lst.sort()
+        # LTSA's renumbering: iterative DFS, successors pushed in ascending action order
+        number: dict[int, int] = {}
+        stack = [start]
+        while stack:
+            s = stack.pop()
+            if s in number:
+                continue
+            number[s] = len(number)
+            for _, d in out.get(s, ()):
+                if d != ERROR and d not in number:
+                    stack.append(d)
+        order = sorted(number, key=number.get)
+        names = _unique_names([m.names[s] for s in order])
+        trans = sorted({(number[s], a, ERROR if d == ERROR else number[d])
+                        for s in order for a, d in out.get(s, ())})
+        tspans = {}
+        for (s, a, d), sp in spans.items():
+            if s in number:
+                tspans[(number[s], a, ERROR if d == ERROR else number[d])] = sp
+        ends = frozenset(number[e] for e in m.end_states if e in number)
+        lts = LTS(self.name, tuple(names), actions, tuple(trans), ends,
+                  state_spans=tuple(m.spans[s] for s in order), transition_spans=tspans,
+                  span=self.pdef.name_span)
+        unreachable = []
+        reported: set[str] = set()
+        for key, pre in m.explicit.items():
+            target = res(pre)
+            if target != ERROR and target not in number and pre not in number:
+                label = state_display_name(key)
+                if label not in reported:
+                    reported.add(label)
+                    unreachable.append((label, m.spans[pre]))
+        return lts, self.warnings, unreachable
+
+
+def _unique_names(names: list[str]) -> list[str]:
+    """Names made unique by a '#k' suffix (fresh prefix states can share an origin)."""
+    seen: dict[str, int] = {}
+    out = []
+    for n in names:
+        k = seen.get(n, 0)
+        seen[n] = k + 1
+        out.append(n if k == 0 else f"{n}#{k + 1}")
+    return out
+
+
+def parameter_values(pdef, args: tuple[Value, ...] | None, scope: Scope, span: Span) -> dict[str, Value]:
+    """Parameter values: defaults, overridden by the actual arguments (arity checked)."""
+    params = {}
+    if args is not None and len(args) != len(pdef.params):
+        fail(f"{pdef.name} takes {len(pdef.params)} argument(s), {len(args)} given", span,
+             code="arity")
+    for k, p in enumerate(pdef.params):
+        params[p.name] = args[k] if args is not None else evaluate(p.default, scope.with_params(params))
+    return params
+
+
+def instance_name(name: str, args: tuple[Value, ...] | None) -> str:
+    """LTSA's name for a compiled instance: `BIN(2)` when arguments were given."""
+    if not args:
+        return name
+    return f"{name}({','.join(str(a) for a in args)})"
+
+
+__all__ = ["SequentialCompiler", "parameter_values", "instance_name", "state_display_name"]

@@ -1,0 +1,392 @@
+"""A checked FSP file: its symbol tables, and the compilation of any process or composite in it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterable, Sequence
+
+from ..diagnostics import Diagnostic, FspSemanticError, Span, did_you_mean, error
+from ..model.lts import LTS
+from ..syntax import ast as A
+from .elaborate import SequentialCompiler, instance_name, parameter_values
+from .scope import Globals, Scope, Value, as_int, evaluate, expand_labels, fail, label_names, \
+    range_values, set_values
+
+DEFAULT = "DEFAULT"
+
+
+@dataclass(frozen=True)
+class Target:
+    """Something `check` can verify: a process, a composite, or LTSA's DEFAULT composition."""
+
+    name: str
+    kind: str  # "process" | "composite" | "property"
+    span: Span | None
+
+
+@dataclass
+class Program:
+    """Definitions by name (duplicates refused, all errors collected), and compilation with a cache."""
+
+    spec: A.Spec
+    globals: Globals = field(default_factory=Globals)
+    processes: dict[str, A.ProcessDef] = field(default_factory=dict)
+    composites: dict[str, A.CompositeDef] = field(default_factory=dict)
+    progress: list[A.ProgressDef] = field(default_factory=list)
+    fluents: list[A.FluentDef] = field(default_factory=list)
+    assertions: list[A.AssertDef] = field(default_factory=list)
+    menus: list[A.MenuDef] = field(default_factory=list)
+    animations: list[A.AnimationDef] = field(default_factory=list)
+    warnings: list[Diagnostic] = field(default_factory=list)
+    unreachable: dict[str, list[tuple[str, Span | None]]] = field(default_factory=dict)
+    _cache: dict = field(default_factory=dict)
+    _in_progress: set = field(default_factory=set)
+
+    # ---- building ---------------------------------------------------------------------------------
+    @staticmethod
+    def of(spec: A.Spec) -> "Program":
+        """Index the definitions and evaluate the declarations; semantic errors are collected."""
+        prog = Program(spec)
+        errors: list[Diagnostic] = []
+        seen: dict[str, Span] = {}
+        for d in spec.definitions:
+            try:
+                prog._declare(d, seen)
+            except FspSemanticError as e:
+                errors.extend(e.diagnostics)
+        errors.extend(prog._static_checks())
+        if errors:
+            raise FspSemanticError(errors)
+        return prog
+
+    def _declare(self, d, seen: dict[str, Span]) -> None:
+        g = self.globals
+        name = getattr(d, "name", None)
+        if isinstance(d, (A.ConstDef, A.RangeDef, A.SetDef, A.ProcessDef, A.CompositeDef)):
+            if name in seen:
+                first = seen[name]
+                fail(f"'{name}' is defined twice (first at line {first.line})", d.span,
+                     code="duplicate")
+            seen[name] = getattr(d, "name_span", None) or d.span
+        scope = Scope(g)
+        if isinstance(d, A.ConstDef):
+            g.consts[name] = evaluate(d.expr, scope)
+        elif isinstance(d, A.RangeDef):
+            r = range_values(d.lo, d.hi, scope, d.span)
+            g.ranges[name] = (r.start, r.stop - 1)
+        elif isinstance(d, A.SetDef):
+            g.sets[name] = set_values(d.set, scope)
+        elif isinstance(d, A.ProcessDef):
+            self.processes[name] = d
+        elif isinstance(d, A.CompositeDef):
+            self.composites[name] = d
+        elif isinstance(d, A.ProgressDef):
+            self.progress.append(d)
+        elif isinstance(d, A.FluentDef):
+            self.fluents.append(d)
+        elif isinstance(d, A.AssertDef):
+            self.assertions.append(d)
+        elif isinstance(d, A.MenuDef):
+            self.menus.append(d)
+        elif isinstance(d, A.AnimationDef):
+            self.animations.append(d)
+
+    def _static_checks(self) -> list[Diagnostic]:
+        """Undefined process names, found before any compilation, all at once."""
+        errs: list[Diagnostic] = []
+        top = set(self.processes) | set(self.composites)
+        for p in self.processes.values():
+            local = {p.name} | {loc.name for loc in p.locals}
+            seen_locals: dict[str, Span] = {}
+            for loc in p.locals:
+                if loc.name == p.name and not loc.indices:
+                    errs.append(error("duplicate", f"the local process {loc.name} has the name of "
+                                                   "its process", loc.span))
+                if loc.name in seen_locals and not loc.indices:
+                    errs.append(error("duplicate", f"{loc.name} is defined twice in {p.name}",
+                                      loc.span))
+                seen_locals.setdefault(loc.name, loc.span)
+            for ref in _refs_of_process(p):
+                if ref.name not in local and ref.name not in top:
+                    errs.append(error("undefined", f"the process '{ref.name}' is not defined",
+                                      ref.span, did_you_mean(ref.name, [*local, *top])))
+        for c in self.composites.values():
+            for ref in _refs_of_comp(c.body):
+                if ref.name not in top:
+                    errs.append(error("undefined", f"the process '{ref.name}' is not defined",
+                                      ref.span, did_you_mean(ref.name, top)))
+        return errs
+
+    # ---- compiling --------------------------------------------------------------------------------
+    def compile_sequential(self, name: str, args: tuple[Value, ...] | None, span: Span) -> LTS:
+        """A top-level sequential process (for `A;B`): composites are refused, as in LTSA."""
+        if name in self.composites:
+            fail(f"'{name}' is a composite; only sequential processes can be composed with ';'", span)
+        if name not in self.processes:
+            fail(f"the process '{name}' is not defined", span,
+                 did_you_mean(name, self.processes), code="undefined")
+        return self.compile_process(name, args, span)
+
+    def compile_process(self, name: str, args: tuple[Value, ...] | None = None,
+                        span: Span | None = None) -> LTS:
+        """The LTS of a sequential process definition, with its suffix operators and modifiers."""
+        key = ("process", name, args)
+        if key in self._cache:
+            return self._cache[key]
+        pdef = self.processes[name]
+        if key in self._in_progress:
+            fail(f"{name} uses itself in a sequential composition: it would never be finished",
+                 span or pdef.span, code="recursion")
+        self._in_progress.add(key)
+        try:
+            params = parameter_values(pdef, args, Scope(self.globals), span or pdef.span)
+            comp = SequentialCompiler(self, pdef, params, instance_name(name, args))
+            lts, warns, unreachable = comp.compile()
+            self._note(warns)
+            if args is None:
+                self.unreachable[name] = unreachable
+            lts = self._suffix(lts, pdef, Scope(self.globals, params, {}))
+            lts = self._modifiers(lts, pdef.modifiers, pdef.span)
+        finally:
+            self._in_progress.discard(key)
+        self._cache[key] = lts
+        return lts
+
+    def _note(self, warns: Iterable[Diagnostic]) -> None:
+        for w in warns:
+            if w not in self.warnings:
+                self.warnings.append(w)
+
+    def _suffix(self, lts: LTS, pdef: A.ProcessDef, scope: Scope) -> LTS:
+        from ..model import ops
+
+        if pdef.alpha_ext is not None:
+            lts = ops.extend_alphabet(lts, set_values(pdef.alpha_ext, scope))
+        if pdef.relabel is not None:
+            lts = ops.relabel(lts, self.relabel_pairs(pdef.relabel, scope))
+        if pdef.hiding is not None:
+            labels = set_values(pdef.hiding.set, scope)
+            lts = ops.interface(lts, labels) if pdef.hiding.interface else ops.hide(lts, labels)
+        return lts
+
+    def _modifiers(self, lts: LTS, modifiers: frozenset[str], span: Span) -> LTS:
+        from ..model import minimise, ops
+
+        if "property" in modifiers:
+            lts = ops.make_property(lts)
+        if "minimal" in modifiers:
+            lts = minimise.weak(lts)
+        if "deterministic" in modifiers:
+            lts = minimise.determinise(lts)
+        return lts
+
+    def relabel_pairs(self, defs: Sequence, scope: Scope) -> list[tuple[str, str]]:
+        """(new, old) action pairs of a relabelling; variables bound on the new side scope the old."""
+        pairs: list[tuple[str, str]] = []
+        for d in defs:
+            if isinstance(d, A.RelabelForall):
+                for sc in _index_scopes(d.indices, scope):
+                    pairs.extend(self.relabel_pairs(d.defs, sc))
+                continue
+            for new, sc in expand_labels(d.new, scope):
+                for old in label_names(d.old, sc):
+                    pairs.append((new, old))
+        return pairs
+
+    def system(self, name: str, args: tuple[Value, ...] | None = None, *, span: Span | None = None):
+        """What `check` explores for a target: an LTS for a process or a minimised composite, else a
+        lazy Product (so that large compositions are searched without being materialised)."""
+        if name in self.processes:
+            return self.compile_process(name, args, span)
+        cdef = self.composites.get(name)
+        if cdef is not None and cdef.modifiers:
+            return self.compile(name, args, span=span)
+        return self._product(name, args, span)
+
+    def _product(self, name: str, args: tuple[Value, ...] | None, span: Span | None):
+        from ..model.compose import Product
+
+        if name == DEFAULT and name not in self.composites:
+            machines = [self.compile_process(p) for p in self.default_members()]
+            return Product(tuple(machines), DEFAULT)
+        if name not in self.composites:
+            raise KeyError(name)
+        cdef = self.composites[name]
+        key = ("system", name, args)
+        if key in self._cache:
+            return self._cache[key]
+        params = parameter_values(cdef, args, Scope(self.globals), span or cdef.span)
+        scope = Scope(self.globals, params, {})
+        machines = self._comp_machines(cdef.body, scope)
+        if not machines:
+            fail(f"the composition {name} has no components", cdef.span)
+        hidden = expose = None
+        if cdef.hiding is not None:
+            hidden = frozenset(set_values(cdef.hiding.set, scope))
+            expose = cdef.hiding.interface
+        prio = low = None
+        if cdef.priority is not None:
+            high, pset = cdef.priority
+            prio, low = frozenset(set_values(pset, scope)), not high
+        product = Product(tuple(machines), instance_name(name, args), hidden=hidden,
+                          expose=bool(expose), priority=prio, priority_low=bool(low),
+                          span=cdef.name_span)
+        self._cache[key] = product
+        return product
+
+    def compile(self, name: str, args: tuple[Value, ...] | None = None, *,
+                span: Span | None = None, max_states: int | None = None) -> LTS:
+        """The LTS of any process or composite (a composite is composed and materialised)."""
+        from ..model.compose import DEFAULT_MAX_STATES, explore, materialise
+
+        if name in self.processes:
+            return self.compile_process(name, args, span)
+        key = ("lts", name, args)
+        if key in self._cache:
+            return self._cache[key]
+        product = self._product(name, args, span)
+        graph = explore(product, record_edges=True, max_states=max_states or DEFAULT_MAX_STATES)
+        lts = materialise(graph, product.name)
+        cdef = self.composites.get(name)
+        if cdef is not None:
+            lts = self._modifiers(lts, cdef.modifiers, cdef.span)
+        self._cache[key] = lts
+        return lts
+
+    def progress_specs(self) -> list:
+        """The file's `progress` declarations, indexed ones expanded (`ANNOUNCE[pat1]`)."""
+        from ..analysis.progress import ProgressSpec
+
+        out = []
+        for p in self.progress:
+            for values, sc in _index_bindings(p.indices, Scope(self.globals)):
+                name = p.name + "".join(f"[{v}]" for v in values)
+                actions = frozenset(set_values(p.actions, sc))
+                cond = None if p.condition is None else frozenset(set_values(p.condition, sc))
+                out.append(ProgressSpec(name, actions, cond, p.span))
+        return out
+
+    def _comp_machines(self, c: A.CompExpr, scope: Scope) -> list[LTS]:
+        """The component machines of a composition expression, flattened in composition order."""
+        from ..model import ops
+
+        if isinstance(c, A.CRef):
+            args = None if c.args is None else tuple(evaluate(a, scope) for a in c.args)
+            if c.name in self.processes:
+                return [self.compile_process(c.name, args, c.span)]
+            if (c.name, args) in self._in_progress:
+                fail(f"the composition {c.name} contains itself", c.span, code="recursion")
+            self._in_progress.add((c.name, args))
+            try:
+                return [self.compile(c.name, args, span=c.span)]
+            finally:
+                self._in_progress.discard((c.name, args))
+        if isinstance(c, A.CParallel):
+            out: list[LTS] = []
+            for item in c.items:
+                out.extend(self._comp_machines(item, scope))
+            return out
+        if isinstance(c, A.CLabel):
+            out = []
+            for label, sc in expand_labels(c.labels, scope):
+                out.extend(ops.prefix(m, label) for m in self._comp_machines(c.body, sc))
+            return out
+        if isinstance(c, A.CShare):
+            labels = label_names(c.labels, scope)
+            return [ops.share(m, labels) for m in self._comp_machines(c.body, scope)]
+        if isinstance(c, A.CForall):
+            out = []
+            for sc in _index_scopes(c.indices, scope):
+                out.extend(self._comp_machines(c.body, sc))
+            return out
+        if isinstance(c, A.CIf):
+            if as_int(evaluate(c.cond, scope), c.cond):
+                return self._comp_machines(c.then, scope)
+            return [] if c.orelse is None else self._comp_machines(c.orelse, scope)
+        if isinstance(c, A.CRelabel):
+            pairs = self.relabel_pairs(c.defs, scope)
+            return [ops.relabel(m, pairs) for m in self._comp_machines(c.body, scope)]
+        raise TypeError(f"not a composition: {c!r}")
+
+    # ---- targets ----------------------------------------------------------------------------------
+    def default_members(self) -> list[str]:
+        """LTSA's DEFAULT: every top-level process of the file, in text order."""
+        return list(self.processes)
+
+    def targets(self) -> list[Target]:
+        """What `check FILE` verifies by default, as LTSA offers it: every composite, else DEFAULT.
+
+        A file with one (non-property) process and no composite has that process as its target.
+        """
+        if self.composites:
+            return [Target(n, "composite", c.name_span) for n, c in self.composites.items()]
+        plain = [p for p in self.processes.values() if "property" not in p.modifiers]
+        if len(self.processes) == 1 and plain:
+            return [Target(plain[0].name, "process", plain[0].name_span)]
+        return [Target(DEFAULT, "composite", None)]
+
+    def target_names(self) -> list[str]:
+        """Every name `--target` accepts."""
+        names = [*self.processes, *self.composites]
+        if not self.composites:
+            names.append(DEFAULT)
+        return names
+
+
+def _index_bindings(indices, scope: Scope):
+    """Every (values, scope) an index header such as `[i:R][j:S]` produces, in order."""
+    from .scope import index_values
+
+    if not indices:
+        yield (), scope
+        return
+    for v, sc in index_values(indices[0], scope):
+        for vs, sc2 in _index_bindings(indices[1:], sc):
+            yield (v, *vs), sc2
+
+
+def _index_scopes(indices, scope: Scope):
+    """Every scope a `forall [i:R][j:S]` header produces, in order."""
+    from .scope import index_values
+
+    if not indices:
+        yield scope
+        return
+    for _, sc in index_values(indices[0], scope):
+        yield from _index_scopes(indices[1:], sc)
+
+
+def _refs_of_term(t) -> Iterable[A.Ref]:
+    if isinstance(t, A.Ref):
+        yield t
+    elif isinstance(t, A.Seq):
+        for p in t.parts:
+            yield from _refs_of_term(p)
+    elif isinstance(t, A.If):
+        yield from _refs_of_term(t.then)
+        if t.orelse is not None:
+            yield from _refs_of_term(t.orelse)
+    elif isinstance(t, A.Choice):
+        for it in t.items:
+            yield from _refs_of_term(it.then)
+
+
+def _refs_of_process(p: A.ProcessDef) -> Iterable[A.Ref]:
+    yield from _refs_of_term(p.body)
+    for loc in p.locals:
+        yield from _refs_of_term(loc.body)
+
+
+def _refs_of_comp(c) -> Iterable[A.CRef]:
+    if isinstance(c, A.CRef):
+        yield c
+    elif isinstance(c, A.CParallel):
+        for it in c.items:
+            yield from _refs_of_comp(it)
+    elif isinstance(c, (A.CLabel, A.CShare, A.CForall, A.CRelabel)):
+        yield from _refs_of_comp(c.body)
+    elif isinstance(c, A.CIf):
+        yield from _refs_of_comp(c.then)
+        if c.orelse is not None:
+            yield from _refs_of_comp(c.orelse)
+
