@@ -9,13 +9,27 @@ States from which no accepting cycle can be reached are removed (LTSA's SCC redu
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Iterable
 
 import networkx as nx
 
-from .ltl import (Always, And, Atom, Eventually, FalseF, Formula, Iff, Implies, Next, Not, Or,
-                  TrueF, Until, WeakUntil)
+from .ltl import (
+    Always,
+    And,
+    Atom,
+    Eventually,
+    FalseF,
+    Formula,
+    Iff,
+    Implies,
+    Next,
+    Not,
+    Or,
+    TrueF,
+    Until,
+    WeakUntil,
+)
 
 
 @dataclass(frozen=True)

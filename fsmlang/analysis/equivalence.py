@@ -12,8 +12,8 @@ down to a move one side has and the other lacks.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 from ..diagnostics import UsageError
 from ..model.lts import ERROR, LTS, TAU

@@ -28,8 +28,8 @@ LTSA's semantics, which `check_ltl` reproduces (from its ltl package, ProgressCh
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
@@ -60,76 +60,76 @@ class Atom:
 class Not:
     """!operand"""
 
-    operand: "Formula"
+    operand: Formula
 
 
 @dataclass(frozen=True)
 class And:
     """left && right"""
 
-    left: "Formula"
-    right: "Formula"
+    left: Formula
+    right: Formula
 
 
 @dataclass(frozen=True)
 class Or:
     """left || right"""
 
-    left: "Formula"
-    right: "Formula"
+    left: Formula
+    right: Formula
 
 
 @dataclass(frozen=True)
 class Implies:
     """left -> right"""
 
-    left: "Formula"
-    right: "Formula"
+    left: Formula
+    right: Formula
 
 
 @dataclass(frozen=True)
 class Iff:
     """left <-> right"""
 
-    left: "Formula"
-    right: "Formula"
+    left: Formula
+    right: Formula
 
 
 @dataclass(frozen=True)
 class Next:
     """X operand"""
 
-    operand: "Formula"
+    operand: Formula
 
 
 @dataclass(frozen=True)
 class Always:
     """[] operand"""
 
-    operand: "Formula"
+    operand: Formula
 
 
 @dataclass(frozen=True)
 class Eventually:
     """<> operand"""
 
-    operand: "Formula"
+    operand: Formula
 
 
 @dataclass(frozen=True)
 class Until:
     """left U right (strong: right must happen)"""
 
-    left: "Formula"
-    right: "Formula"
+    left: Formula
+    right: Formula
 
 
 @dataclass(frozen=True)
 class WeakUntil:
     """left W right (left U right, or left forever)"""
 
-    left: "Formula"
-    right: "Formula"
+    left: Formula
+    right: Formula
 
 
 Formula = (TrueF | FalseF | Atom | Not | And | Or | Implies | Iff | Next | Always | Eventually
@@ -191,7 +191,7 @@ def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
     return _finding(system, name, product, entry, cycle, "liveness")
 
 
-def _finding(system: LTS, name: str, product: "_Product", state: int, cycle, kind: str) -> Finding:
+def _finding(system: LTS, name: str, product: _Product, state: int, cycle, kind: str) -> Finding:
     """The finding for a violation reached at product `state`."""
     trace = product.trace_to(state)
     return Finding(

@@ -17,7 +17,7 @@ told apart from deadlocked ones (LTSA marks END with a private action while it m
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from .lts import ERROR, LTS
 
@@ -235,7 +235,8 @@ def determinise(lts: LTS) -> LTS:
     """LTSA's `deterministic`: tau saturation, subset construction, then minimisation.
 
     An LTS that is already deterministic and tau-free is returned as it is (LTSA does the same).
-    A DFA state is END when its subset is exactly one END state, as in LTSA's Determinizer.
+    A DFA state is END when its subset is exactly one END state, as in LTSA's Determinizer; a
+    silent move into ERROR is lost with the tau moves, as in LTSA's trace minimisation.
     """
     adj = _adjacency(lts)
     if _is_deterministic(adj):

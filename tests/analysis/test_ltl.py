@@ -9,8 +9,24 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fsmlang.analysis.buchi import buchi_automaton, nnf
-from fsmlang.analysis.ltl import (Always, And, Atom, Eventually, FalseF, Fluent, Iff, Implies,
-                                  Next, Not, Or, TrueF, Until, WeakUntil, atoms_of, check_ltl)
+from fsmlang.analysis.ltl import (
+    Always,
+    And,
+    Atom,
+    Eventually,
+    FalseF,
+    Fluent,
+    Iff,
+    Implies,
+    Next,
+    Not,
+    Or,
+    TrueF,
+    Until,
+    WeakUntil,
+    atoms_of,
+    check_ltl,
+)
 from fsmlang.model.lts import ERROR, lts_from_labelled
 
 a, b, c, p = Atom("a"), Atom("b"), Atom("c"), Atom("P")

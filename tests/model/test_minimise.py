@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from fsmlang.analysis.equivalence import equivalent
@@ -129,6 +129,7 @@ def test_weak_minimisation_without_tau_is_strong_minimisation(p):
 @settings(max_examples=60, deadline=None)
 @given(random_lts())
 def test_determinise_keeps_traces_and_is_deterministic(p):
+    assume(not any(a == 0 and d == ERROR for _, a, d in p.transitions))  # LTSA drops tau->ERROR
     d = minimise.determinise(p)
     assert equivalent(p, d, "trace").equivalent
     seen = set()
