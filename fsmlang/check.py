@@ -1,0 +1,222 @@
+"""`fsmlang check`: files -> FileResults, with every check the targets call for.
+
+Per file: the front end's diagnostics (errors stop the file); per sequential process the static
+checks (nondeterminism, states never reached); per target (the composites, else LTSA's DEFAULT, or
+the one named) the explored checks (deadlock, property violation, progress, LTL assertions).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Iterable, Sequence
+
+from .analysis.findings import FileResult, Finding, TargetResult
+from .diagnostics import Diagnostic, FsmlangError, Span, StateExplosionError, did_you_mean, error
+from .loading import SPEC_SUFFIXES, Loaded, load
+from .model.lts import LTS
+
+
+def spec_files(paths: Iterable[str | Path]) -> list[tuple[str, Diagnostic | None]]:
+    """The spec files named by `paths` (folders searched recursively for .fsp and .lts), in order."""
+    out: list[tuple[str, Diagnostic | None]] = []
+    for p in paths:
+        path = Path(p)
+        if path.is_dir():
+            found = sorted(f for f in path.rglob("*") if f.suffix in SPEC_SUFFIXES and f.is_file())
+            if not found:
+                out.append((str(path), error("io", "this folder holds no .fsp or .lts files",
+                                             Span(0, 0, 0, 0, str(path)))))
+            out.extend((str(f), None) for f in found)
+        elif path.exists():
+            out.append((str(path), None))
+        else:
+            out.append((str(path), error("io", "no such file or folder", Span(0, 0, 0, 0, str(path)))))
+    return out
+
+
+def nondeterminism_findings(lts: LTS, severity: str) -> list[Finding]:
+    """Every state with two transitions on one action, naming both successors and the choice's place."""
+    out = []
+    by_key: dict[tuple[int, int], list[int]] = {}
+    for s, a, d in lts.transitions:
+        by_key.setdefault((s, a), []).append(d)
+    spans = lts.transition_spans or {}
+    for (s, a), dests in sorted(by_key.items()):
+        if len(dests) < 2 or a == 0:
+            continue
+        first, second = dests[0], dests[1]
+        span = spans.get((s, a, second)) or spans.get((s, a, first))
+        out.append(Finding(
+            check="nondeterminism", severity=severity,
+            message=(f"state {lts.state_name(s)} has two transitions on {lts.actions[a]}: to "
+                     f"{lts.state_name(first)} and to {lts.state_name(second)}"),
+            state=lts.state_name(s), span=span,
+            details={"action": lts.actions[a],
+                     "successors": [lts.state_name(d) for d in dests]}))
+    return out
+
+
+def _unreachable_findings(name: str, loaded: Loaded) -> list[Finding]:
+    return [Finding(check="unreachable", severity="warning",
+                    message=f"{state} is never reached from the start of {name}",
+                    state=state, span=span)
+            for state, span in loaded.program.unreachable.get(name, [])]
+
+
+def _process_result(name: str, loaded: Loaded, lts: LTS, extra: Sequence[Finding] = ()) -> TargetResult:
+    kind = "property" if lts.is_property else "process"
+    static = nondeterminism_findings(lts, "warning" if lts.is_property else "error")
+    static += _unreachable_findings(name, loaded)
+    return TargetResult(name, kind, lts.n_states, lts.n_transitions, (*static, *extra), lts.span)
+
+
+def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
+    from .analysis.ltl import check_ltl
+    from .semantics.temporal import Lowering, fluents
+
+    prog = loaded.program
+    if not prog.assertions:
+        return []
+    flu = fluents(prog)
+    lower = Lowering(prog)
+    out = []
+    for a in prog.assertions:
+        if a.kind != "assert":
+            continue
+        f = check_ltl(lts, lower.assertion(a.name), flu, a.name)
+        if f is not None:
+            out.append(Finding(f.check, f.severity, f.message, f.trace, f.cycle, f.state, a.span,
+                               {**f.details, "assertion": a.name}))
+    return out
+
+
+def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None,
+              engine: str) -> TargetResult:
+    """Deadlock, safety, progress and LTL on one target."""
+    from .analysis.system import check_system
+    from .model.compose import DEFAULT_MAX_STATES, Product
+
+    prog = loaded.program
+    system = prog.system(name)
+    if engine != "explicit" and isinstance(system, Product):
+        symbolic = _symbolic(system, engine, max_states)
+        if symbolic is not None:
+            return TargetResult(name, kind, symbolic[0], -1, tuple(symbolic[1]), span)
+    result = check_system(system, progress=prog.progress_specs(),
+                          max_states=max_states or DEFAULT_MAX_STATES)
+    findings = list(result.findings)
+    findings += _ltl_findings(loaded, result.lts())
+    return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span)
+
+
+def _symbolic(product, engine: str, max_states: int | None):
+    """(states, findings) from the BDD engine, or None where it does not apply or `auto` declines."""
+    from .analysis.symbolic import choose_engine, symbolic_check
+
+    if product.hidden is not None or product.priority is not None:
+        if engine == "symbolic":
+            return None  # hiding/priority: the explicit engine answers (documented)
+    if engine == "auto" and choose_engine(product.components) == "explicit":
+        return None
+    r = symbolic_check(product.components)
+    findings = []
+    if r.error:
+        where = r.error_component if r.error_is_property else "the system"
+        findings.append(Finding("property", "error", f"Trace to property violation in {where}:",
+                                tuple(r.error_trace or ()), details={"property": r.error_component}))
+    if r.deadlock:
+        findings.append(Finding("deadlock", "error", "Trace to DEADLOCK:",
+                                tuple(r.deadlock_trace or ()),
+                                state="(" + ",".join(r.deadlock_state or ()) + ")"))
+    return r.states, findings
+
+
+def check_file(path: str, *, target: str | None = None, max_states: int | None = None,
+               engine: str = "explicit", controllers: bool = False) -> FileResult:
+    """Every check of one spec file; errors in the input become diagnostics, not exceptions."""
+    try:
+        loaded = load(path)
+    except FsmlangError as e:
+        return FileResult(path, getattr(e, "source", None), e.diagnostics, ())
+    prog = loaded.program
+    diagnostics: list[Diagnostic] = list(loaded.warnings)
+    results: list[TargetResult] = []
+    try:
+        if target is not None and target not in prog.target_names():
+            hint = did_you_mean(target, prog.target_names())
+            diagnostics.append(error("unknown_target", f"no process or composite named '{target}'",
+                                     Span(1, 1, 1, 2, path),
+                                     hint or f"targets: {', '.join(prog.target_names())}"))
+            return FileResult(path, loaded.text, tuple(diagnostics), ())
+        chosen = prog.targets() if target is None else \
+            [next(t for t in _all_targets(prog) if t.name == target)]
+        chosen_names = {t.name for t in chosen}
+        for name in prog.processes:  # static checks of every sequential process
+            if name in chosen_names:
+                continue
+            lts = prog.compile_process(name)
+            result = _process_result(name, loaded, lts, _conflicts(loaded, lts) if controllers else ())
+            if result.findings:
+                results.append(result)
+        for t in chosen:
+            explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine)
+            if t.name in prog.processes:
+                lts = prog.compile_process(t.name)
+                static = _process_result(t.name, loaded, lts,
+                                         _conflicts(loaded, lts) if controllers else ())
+                explored = TargetResult(t.name, static.kind, explored.states, explored.transitions,
+                                        (*static.findings, *explored.findings), t.span)
+            results.append(explored)
+    except StateExplosionError as e:
+        diagnostics.extend(e.diagnostics)
+    except FsmlangError as e:
+        diagnostics.extend(e.diagnostics)
+    for w in prog.warnings:
+        if w not in diagnostics:
+            diagnostics.append(w)
+    return FileResult(path, loaded.text, tuple(diagnostics), tuple(results))
+
+
+def _conflicts(loaded: Loaded, lts: LTS) -> list[Finding]:
+    from .controller.conflicts import releaser_conflicts
+
+    sets = {k: frozenset(v) for k, v in loaded.program.globals.sets.items()}
+    return releaser_conflicts(lts, sets)
+
+
+def _all_targets(prog):
+    from .semantics.program import DEFAULT, Target
+
+    out = [Target(n, "process", p.name_span) for n, p in prog.processes.items()]
+    out += [Target(n, "composite", c.name_span) for n, c in prog.composites.items()]
+    if not prog.composites:
+        out.append(Target(DEFAULT, "composite", None))
+    return out
+
+
+def check_paths(paths: Iterable[str | Path], *, target: str | None = None, strict: bool = False,
+                max_states: int | None = None, engine: str = "explicit",
+                controllers: bool = False) -> list[FileResult]:
+    """Check every spec file named by `paths`; one FileResult per file, in order."""
+    out = []
+    for path, problem in spec_files(paths):
+        if problem is not None:
+            out.append(FileResult(path, None, (problem,), ()))
+            continue
+        out.append(check_file(path, target=target, max_states=max_states, engine=engine,
+                              controllers=controllers))
+    return out
+
+
+def exit_code(results: Sequence[FileResult], strict: bool = False) -> int:
+    """0 nothing failed; 1 a violation (or, with strict, a warning); 2 a file could not be checked."""
+    if any(r.has_errors for r in results):
+        return 2
+    for r in results:
+        for t in r.targets:
+            for f in t.findings:
+                if f.severity == "error" or strict:
+                    return 1
+        if strict and any(d.severity == "warning" for d in r.diagnostics):
+            return 1
+    return 0

@@ -1,0 +1,46 @@
+"""`fsmlang check PATH...`: verify specs and report in text, JSON, SARIF or JUnit."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+FORMATS = ("text", "json", "sarif", "junit")
+
+
+def register(p: argparse.ArgumentParser) -> None:
+    """Arguments of `check`."""
+    p.add_argument("paths", nargs="+", metavar="PATH", help="spec files or folders (.fsp, .lts)")
+    p.add_argument("--target", "-t", help="check only this process or composite")
+    p.add_argument("--format", "-f", choices=FORMATS, default="text", help="report format")
+    p.add_argument("--strict", action="store_true", help="warnings (e.g. unreachable states) fail too")
+    p.add_argument("--max-states", type=int, default=None, metavar="N",
+                   help="stop a search past N states (default 50,000,000)")
+    p.add_argument("--engine", choices=("explicit", "symbolic", "auto"), default="explicit",
+                   help="explicit-state search, BDDs, or chosen by size")
+    p.add_argument("--controllers", action="store_true",
+                   help="also report releaser conflicts (which releaser step() lets win)")
+    p.add_argument("--output", "-o", metavar="FILE", help="write the report here (atomically)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Check, print the report, return the exit code (0 ok, 1 violation, 2 bad input)."""
+    import importlib
+
+    from ..check import check_paths, exit_code
+    from ..diagnostics import UsageError
+
+    if args.max_states is not None and args.max_states <= 0:
+        raise UsageError("--max-states must be a positive number")
+    results = check_paths(args.paths, target=args.target, strict=args.strict,
+                          max_states=args.max_states, engine=args.engine,
+                          controllers=args.controllers)
+    module = {"text": "text", "json": "jsonreport", "sarif": "sarif", "junit": "junit"}[args.format]
+    text = importlib.import_module(f"fsmlang.report.{module}").render(results, strict=args.strict)
+    if args.output:
+        from ..fileio import write_atomically
+
+        write_atomically(args.output, text if text.endswith("\n") else text + "\n")
+    else:
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+    return exit_code(results, args.strict)

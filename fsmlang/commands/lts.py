@@ -1,0 +1,59 @@
+"""`fsmlang lts FILE`: export a process or composite LTS (json, aut, dot, mermaid)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from ..model.lts import ERROR, LTS
+
+
+def to_aut(lts: LTS) -> str:
+    """Aldebaran format (mCRL2, CADP): `des (0, T, S)`; ERROR gets the extra state number S."""
+    n = lts.n_states + (1 if lts.has_error else 0)
+    lines = [f"des (0, {lts.n_transitions}, {n})"]
+    for s, a, d in lts.transitions:
+        dst = lts.n_states if d == ERROR else d
+        action = lts.actions[a].replace('"', '\\"')
+        lines.append(f'({s}, "{action}", {dst})')
+    return "\n".join(lines) + "\n"
+
+
+def register(p: argparse.ArgumentParser) -> None:
+    """Arguments of `lts`."""
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--target", "-t", help="process or composite (default: the file's target)")
+    p.add_argument("--format", "-f", choices=("json", "aut", "dot", "mermaid"), default="json")
+    p.add_argument("--max-states", type=int, default=None, metavar="N")
+    p.add_argument("--output", "-o", metavar="FILE", help="write here (atomically)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Export; 0, or 2 on bad input."""
+    from ..loading import load
+    from ..diagnostics import UsageError, did_you_mean
+
+    loaded = load(args.file)
+    prog = loaded.program
+    name = args.target or prog.targets()[0].name
+    if name not in prog.target_names():
+        hint = did_you_mean(name, prog.target_names())
+        raise UsageError(f"no process or composite named '{name}'" + (f"; {hint}" if hint else ""))
+    lts = prog.compile(name, max_states=args.max_states)
+    if args.format == "json":
+        text = json.dumps(lts.to_json(), indent=1) + "\n"
+    elif args.format == "aut":
+        text = to_aut(lts)
+    elif args.format == "dot":
+        from ..report.dot import lts_to_dot
+        text = lts_to_dot(lts)
+    else:
+        from ..report.mermaid import lts_to_mermaid
+        text = lts_to_mermaid(lts)
+    if args.output:
+        from ..fileio import write_atomically
+        write_atomically(args.output, text)
+    else:
+        sys.stdout.write(text)
+    return 0

@@ -1,0 +1,134 @@
+"""Fluents and `assert` formulas lowered to the plain formulas of fsmlang.analysis.ltl.
+
+Quantifiers and indexed names are expanded here: `forall [i:R] F[i]` becomes a conjunction,
+`RED[ID]` (a fluent indexed by a whole range) a disjunction, an action set a disjunction of actions,
+and an assertion named inside another (`assert CROSS = (REDCROSS && BLUECROSS)`) is substituted.
+"""
+
+from __future__ import annotations
+
+from functools import reduce
+from typing import TYPE_CHECKING
+
+from ..diagnostics import did_you_mean
+from ..syntax import ast as A
+from .scope import Scope, as_int, evaluate, expand_labels, fail, label_names
+
+if TYPE_CHECKING:
+    from .program import Program
+
+
+def instance_name(name: str, dotted_values: str) -> str:
+    """`RED[1]` from the fluent name and LTSA's dotted index values ("1")."""
+    if not dotted_values:
+        return name
+    return name + "".join(f"[{v}]" for v in dotted_values.split("."))
+
+
+def _index_suffixes(parts, scope: Scope) -> list[tuple[str, Scope]]:
+    """The dotted values of index parts (`[i][c]`), with the bindings they make."""
+    if not parts:
+        return [("", scope)]
+    probe = A.Labels((A.PName("x"), *parts))
+    return [(name[2:], sc) for name, sc in expand_labels(probe, scope)]
+
+
+def fluents(program: "Program"):
+    """Every fluent instance of the file, by name, as fsmlang.analysis.ltl.Fluent."""
+    from ..analysis.ltl import Fluent
+
+    out = {}
+    for f in program.fluents:
+        for values, sc in _index_suffixes([A.PIndex(ix) for ix in f.indices], Scope(program.globals)):
+            name = instance_name(f.name, values)
+            init = frozenset(label_names(f.initiating, sc))
+            term = frozenset(label_names(f.terminating, sc))
+            initially = bool(as_int(evaluate(f.initially, sc), f.initially)) if f.initially else False
+            try:
+                out[name] = Fluent(name, init, term, initially)
+            except ValueError as e:
+                fail(str(e), f.span)
+    return out
+
+
+def _any(items):
+    from ..analysis.ltl import FalseF, Or
+
+    items = list(items)
+    if not items:
+        return FalseF()
+    return reduce(Or, items)
+
+
+def _all(items):
+    from ..analysis.ltl import And, TrueF
+
+    items = list(items)
+    if not items:
+        return TrueF()
+    return reduce(And, items)
+
+
+class Lowering:
+    """Lowers the assertions of one program; assertion references are substituted (cycles refused)."""
+
+    def __init__(self, program: "Program"):
+        self.program = program
+        self.asserts = {a.name: a for a in program.assertions}
+        self.fluent_names = {f.name for f in program.fluents}
+        self._stack: list[str] = []
+
+    def assertion(self, name: str):
+        """The lowered formula of the assertion `name`."""
+        a = self.asserts[name]
+        if name in self._stack:
+            fail(f"the assertion {name} refers to itself", a.span)
+        self._stack.append(name)
+        try:
+            return self.formula(a.formula, Scope(self.program.globals))
+        finally:
+            self._stack.pop()
+
+    def formula(self, f: A.Formula, scope: Scope):
+        """One formula node, lowered in `scope`."""
+        from ..analysis import ltl as L
+
+        if isinstance(f, A.LNot):
+            return L.Not(self.formula(f.operand, scope))
+        if isinstance(f, A.LUnary):
+            op = {"[]": L.Always, "<>": L.Eventually, "X": L.Next}[f.op]
+            return op(self.formula(f.operand, scope))
+        if isinstance(f, A.LBinary):
+            op = {"&&": L.And, "||": L.Or, "->": L.Implies, "<->": L.Iff, "U": L.Until,
+                  "W": L.WeakUntil}[f.op]
+            return op(self.formula(f.left, scope), self.formula(f.right, scope))
+        if isinstance(f, A.LQuant):
+            parts = [A.PIndex(ix) for ix in f.indices]
+            bodies = [self.formula(f.body, sc) for _, sc in _index_suffixes(parts, scope)]
+            return _all(bodies) if f.forall else _any(bodies)
+        if isinstance(f, A.LRigid):
+            return L.TrueF() if as_int(evaluate(f.expr, scope), f.expr) else L.FalseF()
+        if isinstance(f, A.LRef):
+            return self._ref(f, scope)
+        raise TypeError(f"not a formula: {f!r}")
+
+    def _ref(self, f: A.LRef, scope: Scope):
+        from ..analysis import ltl as L
+
+        head, rest = f.labels.parts[0], f.labels.parts[1:]
+        if isinstance(head, A.PUpper):
+            name = head.name
+            if name in self.asserts and not rest:
+                return self.assertion(name)
+            if name in self.fluent_names:
+                return _any(L.Atom(instance_name(name, v)) for v, _ in _index_suffixes(rest, scope))
+            if name in {"True", "TRUE"} and not rest:
+                return L.TrueF()
+            if name in {"False", "FALSE"} and not rest:
+                return L.FalseF()
+            if name in self.program.globals.consts and not rest:
+                return L.TrueF() if self.program.globals.consts[name] else L.FalseF()
+            if name not in self.program.globals.sets:
+                fail(f"'{name}' is not a fluent, an assertion or a set", head.span,
+                     did_you_mean(name, [*self.fluent_names, *self.asserts]), code="undefined")
+        return _any(L.Atom(a) for a in label_names(f.labels, scope))
