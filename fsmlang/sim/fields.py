@@ -21,9 +21,8 @@ def _norms(x: np.ndarray) -> np.ndarray:
 def _unit_and_norm(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(unit vectors, norms) of the rows of `x`; the unit vector of a zero row is 0."""
     n = _norms(x)
-    safe = np.where(n > _EPS, n, 1.0)
-    u = np.where((n > _EPS)[..., None], x / safe[..., None], 0.0)
-    return u, n
+    inv = np.divide(1.0, n, out=np.zeros_like(n), where=n > _EPS)
+    return x * inv[..., None], n
 
 
 def attractive_force(

@@ -7,6 +7,7 @@ step is reproducible from its inputs. Units: metres, seconds, m/s, m/s^2.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -76,6 +77,15 @@ def search_radius(robot: RobotSpec, gains: RepulsionGains) -> float:
     return 2.0 * robot.radius + neighbour_radius(gains.rho_0, 2.0 * robot.v_max, robot.a_max)
 
 
+@lru_cache(maxsize=64)
+def _all_pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every pair i < j of n robots (cached: the dense search reuses it each step)."""
+    i, j = np.triu_indices(n, 1)
+    i.flags.writeable = False
+    j.flags.writeable = False
+    return i, j
+
+
 def neighbour_pairs(pos: np.ndarray, radius: float) -> Pairs:
     """All robot pairs whose centres are within `radius`; dense for few robots, cKDTree otherwise."""
     n = len(pos)
@@ -83,7 +93,7 @@ def neighbour_pairs(pos: np.ndarray, radius: float) -> Pairs:
         empty = np.zeros(0, dtype=np.intp)
         return Pairs(empty, empty)
     if n <= DENSE_MAX_ROBOTS:
-        i, j = np.triu_indices(n, 1)
+        i, j = _all_pairs(n)
         d = pos[j] - pos[i]
         keep = np.einsum("ij,ij->i", d, d) <= radius * radius
         return Pairs(i[keep], j[keep])
@@ -93,14 +103,17 @@ def neighbour_pairs(pos: np.ndarray, radius: float) -> Pairs:
 
 def _wall_contacts(pos: np.ndarray, arena: Arena, radius: float, reach: float):
     """Nearest wall points within `reach` of each robot surface: (robot index, point, surface gap)."""
-    x, y = pos[:, 0], pos[:, 1]
-    gaps = np.stack([x - arena.x_min, arena.x_max - x, y - arena.y_min, arena.y_max - y], 1) - radius
+    gaps = np.empty((len(pos), 4))
+    gaps[:, 0] = pos[:, 0] - arena.x_min
+    gaps[:, 1] = arena.x_max - pos[:, 0]
+    gaps[:, 2] = pos[:, 1] - arena.y_min
+    gaps[:, 3] = arena.y_max - pos[:, 1]
+    gaps -= radius
     rows, walls = np.nonzero(gaps < reach)
-    points = pos[rows].copy()
-    points[walls == 0, 0] = arena.x_min
-    points[walls == 1, 0] = arena.x_max
-    points[walls == 2, 1] = arena.y_min
-    points[walls == 3, 1] = arena.y_max
+    points = pos[rows]
+    wall_xy = np.array([arena.x_min, arena.x_max, arena.y_min, arena.y_max])[walls]
+    axis = walls // 2  # walls 0, 1 fix x; walls 2, 3 fix y
+    points[np.arange(len(rows)), axis] = wall_xy
     return rows, points, gaps[rows, walls]
 
 
@@ -131,27 +144,29 @@ def total_repulsion(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena
     n = len(pos)
     reach = neighbour_radius(gains.rho_0, 2.0 * robot.v_max, robot.a_max)
     i, j = pairs
+    wr, wp, wg = _wall_contacts(pos, arena, robot.radius, reach)
+    orow, op, og = _obstacle_contacts(pos, arena.obstacles, robot.radius, reach)
     d_ij = pos[j] - pos[i]
     rho_pair = np.sqrt(np.einsum("ij,ij->i", d_ij, d_ij)) - 2.0 * robot.radius
-    rep = repulsive_force(pos[i], vel[i], pos[j], vel[j], rho_pair, gains.eta, gains.rho_0,
-                          robot.a_max)
-    wr, wp, wg = _wall_contacts(pos, arena, robot.radius, reach)
-    wrep = repulsive_force(pos[wr], vel[wr], wp, 0.0, wg, gains.eta, gains.rho_0, robot.a_max)
-    orow, op, og = _obstacle_contacts(pos, arena.obstacles, robot.radius, reach)
-    orep = repulsive_force(pos[orow], vel[orow], op, 0.0, og, gains.eta, gains.rho_0, robot.a_max)
-
-    idx = np.concatenate([i, j, wr, orow])
-    f = np.concatenate([rep.force, -rep.force, wrep.force, orep.force])
-    hit = np.concatenate([rep.unavoidable, rep.unavoidable, wrep.unavoidable, orep.unavoidable])
+    # One field evaluation for all terms: robot pairs (from i's side), then walls, then obstacles.
+    rows = np.concatenate([i, wr, orow])
+    static = len(wr) + len(orow)
+    rep = repulsive_force(pos[rows], vel[rows], np.concatenate([pos[j], wp, op]),
+                          np.concatenate([vel[j], np.zeros((static, 2))]),
+                          np.concatenate([rho_pair, wg, og]), gains.eta, gains.rho_0, robot.a_max)
+    k = len(i)
+    idx = np.concatenate([rows, j])
+    f = np.concatenate([rep.force, -rep.force[:k]])  # the pair force is antisymmetric
+    hit = np.concatenate([rep.unavoidable, rep.unavoidable[:k]])
     force = np.stack([np.bincount(idx, f[:, 0], n), np.bincount(idx, f[:, 1], n)], 1)
     unavoidable = np.bincount(idx[hit], minlength=n)
     if hit.any():
         braking = np.stack([np.bincount(idx[hit], f[hit, 0], n),
                             np.bincount(idx[hit], f[hit, 1], n)], 1)
-        rows = unavoidable > 0
-        b = braking[rows]
+        sat = unavoidable > 0
+        b = braking[sat]
         norms = np.sqrt(np.einsum("ij,ij->i", b, b))[:, None]
-        force[rows] = np.where(norms > 1e-12, b / np.maximum(norms, 1e-12), 0.0) * robot.a_max
+        force[sat] = np.where(norms > 1e-12, b / np.maximum(norms, 1e-12), 0.0) * robot.a_max
     return RepulsionResult(force, unavoidable)
 
 
@@ -165,7 +180,7 @@ def clip_norm(x: np.ndarray, limit: float) -> np.ndarray:
 def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float,
               robot: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
     """Semi-implicit Euler with |a| <= a_max and |v| <= v_max; returns new (pos, vel)."""
-    acc = clip_norm(np.nan_to_num(acc, nan=0.0, posinf=0.0, neginf=0.0), robot.a_max)
+    acc = clip_norm(acc, robot.a_max)  # callers zero non-finite commands (and count them)
     vel = clip_norm(vel + acc * dt, robot.v_max)
     return pos + vel * dt, vel
 
