@@ -277,10 +277,11 @@ def format_source(text: str, path: str = "<string>") -> str:
         depth = len(groups) + angle_depth
 
         # Does this token start a new top-level definition?
-        starts_def = depth == 0 and (not in_def or (not dot_terminated and (
-            (tok.kind == "keyword" and tok.text in DECLARATION_KEYWORDS)
-            or (prev is not None and _ends_operand(prev, def_keyword)
-                and (tok.kind in ("process", "action") or op == "||")))))
+        starts_def = depth == 0 and (
+            not in_def
+            or (tok.kind == "keyword" and tok.text in DECLARATION_KEYWORDS and not in_head)
+            or (not dot_terminated and prev is not None and _ends_operand(prev, def_keyword)
+                and _looks_like_definition_head(lexemes, i)))
         if starts_def:
             w.request_break(0, lx.blank_before)
             in_def, in_head = True, tok.text in _MODIFIERS or op == "||"
@@ -305,6 +306,8 @@ def format_source(text: str, path: str = "<string>") -> str:
                 w.ensure_break(continuation_indent())
         if lx.blank_before and w.pending_break:
             w.pending_blank = True
+        if not space and prev is not None and not w.pending_break and _would_merge(prev, tok):
+            space = True  # e.g. '.' '.' must not become '..', nor '/' '/' a comment
         w.write(tok.text, space)
         col = w.column - len(tok.text)
         after_comment = False
@@ -348,6 +351,30 @@ def _ends_operand(tok: Token, def_keyword: str) -> bool:
     if tok.kind == "keyword":
         return tok.text in ("STOP", "END", "ERROR")
     return tok.text in (")", "]", "}", ">")
+
+
+def _would_merge(prev: Token, tok: Token) -> bool:
+    """Whether writing the two tokens with nothing between them would read as other tokens."""
+    m = _TOKEN_RE.match(prev.text + tok.text)
+    return m is None or m.end() != len(prev.text)
+
+
+def _looks_like_definition_head(lexemes: list[_Lexeme], i: int) -> bool:
+    """Whether lexemes[i:] read `NAME [..](..) =` or `||NAME ... =`: the head of a process."""
+    toks = [lx.token for lx in lexemes[i:] if lx.token.kind != "comment"]
+    k = 1 if toks and toks[0].text == "||" else 0
+    if k >= len(toks) or toks[k].kind != "process":
+        return False
+    k += 1
+    while k < len(toks) and toks[k].text in ("[", "("):
+        depth = 0
+        while k < len(toks):
+            depth += toks[k].text in ("[", "(", "{") and 1 or 0
+            depth -= toks[k].text in ("]", ")", "}") and 1 or 0
+            k += 1
+            if depth == 0:
+                break
+    return k < len(toks) and toks[k].text == "="
 
 
 def _next_starts_definition(lexemes: list[_Lexeme], i: int) -> bool:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import fsmlang
@@ -100,23 +100,36 @@ def test_corpus_idempotent_same_tokens_same_comments(path):
     assert _comments(once) == _comments(src)
 
 
+def _parse_or_skip(text: str):
+    """The AST of `text` by fsmlang's parser (equality ignores positions)."""
+    parser = pytest.importorskip("fsmlang.syntax.parser")
+    return parser.parse(text, "<string>")
+
+
 @needs_corpus
-@pytest.mark.skipif(not hasattr(fsmlang, "compile_lts"), reason="fsmlang.compile_lts not built yet")
-@pytest.mark.parametrize("path", CORPUS_FILES[:12], ids=lambda p: p.name)
-def test_corpus_formatted_compiles_to_same_lts(path):
+@pytest.mark.parametrize("path", CORPUS_FILES, ids=lambda p: p.name)
+def test_corpus_formatted_parses_to_same_ast(path):
     src = path.read_text(encoding="utf-8", errors="replace")
     try:
-        before = fsmlang.compile_lts(src)
+        before = _parse_or_skip(src)
     except FsmlangError as e:
-        pytest.skip(f"the compiler does not take this file yet: {e}")
-    after = fsmlang.compile_lts(format_source(src))
+        pytest.skip(f"the parser does not take this file: {e}")
+    assert _parse_or_skip(format_source(src)) == before
+
+
+def test_formatted_hom_for_compiles_to_same_lts():
+    if not hasattr(fsmlang, "compile_lts"):
+        pytest.skip("fsmlang.compile_lts not built yet")
+    before, after = fsmlang.compile_lts(HOM_FOR), fsmlang.compile_lts(format_source(HOM_FOR))
     assert (after.state_names, after.actions, after.transitions) == (
         before.state_names, before.actions, before.transitions)
+    assert before.n_states == 6 and before.n_transitions == 10
 
 
 _atoms = st.sampled_from(["P", "Q", "a", "b.c", "x[i]", "STOP", "(a -> P | b -> Q)", "{a, b}",
                           "N", "1", "// note\n", "/* c */", "\n\n", "when (i < N)", "||", "->",
-                          ",", ".", "=", "|", "(", ")", "+", "{", "}", "const", "range", ":"])
+                          ",", ".", "=", "|", "(", ")", "+", "{", "}", "const", "range", ":",
+                          "/", "*", "-", ">", "<", "fluent", "assert", "X"])
 
 
 @settings(max_examples=150, deadline=None)
@@ -124,6 +137,10 @@ _atoms = st.sampled_from(["P", "Q", "a", "b.c", "x[i]", "STOP", "(a -> P | b -> 
                                                 min_size=30, max_size=30))
 def test_fmt_is_idempotent_on_token_soup(atoms, gaps):
     src = "".join(a + g for a, g in zip(atoms, gaps))
+    try:
+        significant_tokens(src)
+    except FsmlangError:
+        assume(False)  # e.g. '/' then '*' with no gap: an unclosed comment, not FSP
     once = format_source(src)
     assert format_source(once) == once
     assert _meaning(once) == _meaning(src)

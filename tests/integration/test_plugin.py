@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.metadata
+import importlib.util
 
 import pytest
 
@@ -115,7 +116,12 @@ def test_file_that_does_not_compile_fails_with_caret(specs):
     result.stdout.fnmatch_lines(["*typo.lts:1:5: error: unexpected '?'*", "*^*"])
 
 
-@pytest.mark.skipif(not hasattr(fsmlang, "check_paths"), reason="fsmlang.check_paths not built yet")
+def _checker_available() -> bool:
+    """Whether fsmlang's real checker is importable (check_paths delegates to fsmlang.check)."""
+    return hasattr(fsmlang, "check_paths") and importlib.util.find_spec("fsmlang.check") is not None
+
+
+@pytest.mark.skipif(not _checker_available(), reason="fsmlang.check_paths not built yet")
 def test_real_checker_one_failed_one_passed(pytester):
     pytester.makefile(".fsp", clean=CLEAN, broken=VIOLATING)
     result = pytester.runpytest(*_plugin_args())
