@@ -47,3 +47,21 @@ def test_cli_writes_picture(tmp_path):
     assert main(["draw", str(spec), "-o", str(out), "--engine", "python"]) == 0
     assert out.read_bytes().startswith(PNG_MAGIC)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.fsp", "p.png"]
+
+
+def test_atomic_write_permissions(tmp_path):
+    import os
+
+    from fsmlang.commands.fmt import write_atomically
+
+    new = tmp_path / "new.svg"
+    write_atomically(new, b"<svg/>")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert new.stat().st_mode & 0o777 == 0o666 & ~umask
+    old = tmp_path / "old.fsp"
+    old.write_text("x")
+    old.chmod(0o640)
+    write_atomically(old, b"y")
+    assert old.read_bytes() == b"y" and old.stat().st_mode & 0o777 == 0o640
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["new.svg", "old.fsp"]
