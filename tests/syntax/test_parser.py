@@ -1,0 +1,194 @@
+"""The grammar and the AST builder: the corpus parses, the printer round-trips, errors read well."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from fsmlang.diagnostics import FsmlangError, FspSyntaxError, SourceError, render
+from fsmlang.syntax import ast as A
+from fsmlang.syntax.parser import decode_source, parse, read_source
+from fsmlang.syntax.printer import print_spec
+from tests.corpus import corpus_files, needs_corpus
+
+HOM_FOR = """HOM_FOR       = OFF,
+OFF           = (on->WANDER),
+WANDER        = (red_visible->ACQUIRE_RED
+                |blue_visible->ACQUIRE_BLUE
+                |off->OFF),
+ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
+                |not_red_visible->WANDER),
+DELIVER_RED   = (close_to_red_bin->WANDER),
+ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
+                |not_blue_visible->WANDER),
+DELIVER_BLUE  = (close_to_blue_bin->WANDER).
+"""
+
+
+def test_paper_spec_builds_the_expected_ast():
+    spec = parse(HOM_FOR)
+    (p,) = spec.definitions
+    assert isinstance(p, A.ProcessDef) and p.name == "HOM_FOR"
+    assert p.body == A.Ref("OFF")
+    assert [loc.name for loc in p.locals] == ["OFF", "WANDER", "ACQUIRE_RED", "DELIVER_RED",
+                                              "ACQUIRE_BLUE", "DELIVER_BLUE"]
+    wander = p.locals[1].body
+    assert [it.actions[0].parts[0].name for it in wander.items] == ["red_visible", "blue_visible", "off"]
+
+
+def test_spans_point_at_the_text():
+    spec = parse(HOM_FOR, "hom_for.fsp")
+    wander = spec.definitions[0].locals[1]
+    assert (wander.span.line, wander.span.column, wander.span.path) == (3, 1, "hom_for.fsp")
+
+
+@pytest.mark.parametrize("text", [
+    "set S = {a, b}\nP = (S -> P).",                       # a set name as the action
+    "P = (a -> S.b -> P).\nset S = {x}",                     # label dot vs definition dot
+    "P = ([x:{a,b}].go -> P).",
+    "P = (jets. tieRed -> P).",                              # a space after a label dot
+    "||S = ({a,b}::value:P || Q) >> {a.x} @ {a, b}.",
+    "P(N=2) = Q[N], Q[i:0..N] = (when (i > 0) d -> Q[i-1] | when (i < N) u -> Q[i+1]).",
+    "P = (a -> if 1 == 1 then P else STOP).",
+    "P = A;B;P.",
+    "fluent F[i:0..1] = <a[i], {b, c}> initially 1\nassert X = [](F[0] -> <>b) && forall[i:0..1] !F[i] U c",
+    "progress G = if {a} then {b}",
+    "P = (a -> P) + {b} / {c/a} \\ {b}.",
+    "const X = (3 << 1) >> 1 & 7 | 1 ^ 2\nP = (a[X % 2] -> P).",
+    'animation A = "x.xml" target T compose {a} actions {b} controls {c}',
+])
+def test_constructs_parse_and_round_trip(text):
+    spec = parse(text)
+    again = parse(print_spec(spec))
+    assert again.definitions == spec.definitions
+
+
+@needs_corpus
+@pytest.mark.parametrize("path", corpus_files(), ids=lambda p: p.name)
+def test_every_corpus_file_parses_and_round_trips(path):
+    try:
+        text = read_source(path)
+        spec = parse(text, str(path))
+    except FsmlangError as e:
+        # coursework q2 holds only a comment: LTSA fails on it too (expected.tsv says LTSA_FAILED)
+        assert path.name == "coursework__q2.lts", render(e.diagnostics[0])
+        assert e.diagnostics[0].message == "the file has no definitions"
+        return
+    assert parse(print_spec(spec)).definitions == spec.definitions
+
+
+def _error_text(text: str, path: str = "t.fsp") -> str:
+    with pytest.raises(FsmlangError) as info:
+        parse(text, path)
+    return render(info.value.diagnostics[0], text)
+
+
+def test_missing_dot_names_the_definition():
+    assert _error_text("P = (a -> P)\nQ = (b -> Q).\n") == (
+        "t.fsp:1:13: error: missing '.' at the end of the definition of P (found 'Q')\n"
+        "    P = (a -> P)\n"
+        "                ^")
+
+
+def test_missing_dot_at_end_of_file():
+    assert _error_text("WANDER = (a -> WANDER)").startswith(
+        "t.fsp:1:23: error: missing '.' at the end of the definition of WANDER (found the end of the file)")
+
+
+def test_unexpected_character():
+    assert _error_text("P = (a -> $ P).") == (
+        "t.fsp:1:11: error: unexpected character '$'\n"
+        "    P = (a -> $ P).\n"
+        "              ^")
+
+
+def test_action_where_a_process_must_stand():
+    assert _error_text("P = (a -> b).").startswith(
+        "t.fsp:1:11: error: 'b' is an action, but a process is expected here")
+
+
+def test_empty_file_and_comment_only_file():
+    for text in ("", "   \n", "// nothing here\n/* at all */"):
+        with pytest.raises(FspSyntaxError) as info:
+            parse(text, "e.fsp")
+        assert info.value.diagnostics[0].message == "the file has no definitions"
+
+
+def test_deep_nesting_is_refused_with_a_position():
+    text = "P = " + "(" * 3000 + "a -> P" + ")" * 3000 + "."
+    with pytest.raises(FspSyntaxError) as info:
+        parse(text, "deep.fsp")
+    d = info.value.diagnostics[0]
+    assert (d.span.line, d.span.column) == (1, 205)
+    assert d.message == "brackets nested more than 200 levels deep"
+
+
+def test_binary_and_non_utf8_files():
+    with pytest.raises(SourceError, match="not a text file"):
+        decode_source(b"P = (a -> P).\x00", "b.fsp")
+    with pytest.raises(SourceError) as info:
+        decode_source("P = (caf\u00e9 -> P).".encode("latin-1"), "l.fsp")
+    assert (info.value.diagnostics[0].span.line, info.value.diagnostics[0].span.column) == (1, 9)
+    warnings: list = []
+    text = decode_source(b"// caf\xe9\nP = (a -> P).", "c.fsp", warnings)
+    assert text.endswith("P = (a -> P).") and warnings[0].code == "encoding"
+
+
+# ---- property tests ----------------------------------------------------------------------------
+lower = st.sampled_from(["a", "b", "c", "go", "red_visible"])
+upper = st.sampled_from(["P", "Q", "R"])
+
+
+@st.composite
+def labels(draw):
+    parts = [A.PName(draw(lower))]
+    for _ in range(draw(st.integers(0, 2))):
+        parts.append(draw(st.one_of(
+            st.builds(A.PName, lower),
+            st.builds(lambda n: A.PIndex(A.IndexExpr(A.Int(n))), st.integers(0, 3)))))
+    return A.Labels(tuple(parts))
+
+
+@st.composite
+def terms(draw, depth=0):
+    if depth > 2 or draw(st.booleans()):
+        return draw(st.one_of(st.builds(A.Ref, upper), st.just(A.Stop()), st.just(A.End())))
+    items = []
+    for _ in range(draw(st.integers(1, 3))):
+        actions = tuple(draw(labels()) for _ in range(draw(st.integers(1, 2))))
+        guard = draw(st.one_of(st.none(), st.builds(lambda a, b: A.Binary("<", A.Int(a), A.Int(b)),
+                                                    st.integers(0, 3), st.integers(0, 3))))
+        items.append(A.ChoiceItem(guard, actions, draw(terms(depth + 1))))
+    return A.Choice(tuple(items))
+
+
+@st.composite
+def specs(draw):
+    locs = tuple(A.LocalDef(n, (), draw(terms())) for n in ("Q", "R"))
+    return A.Spec((A.ProcessDef("P", (), draw(terms()), locs),))
+
+
+@settings(max_examples=60, deadline=None)
+@given(specs())
+def test_print_then_parse_is_the_identity(spec):
+    assert parse(print_spec(spec)).definitions == spec.definitions
+
+
+_tokens = st.sampled_from(["P", "Q", "a", "b", "(", ")", "->", "|", ",", "=", ".", "[", "]", "0",
+                           "..", "i", ":", "when", "||", "{", "}", "+", "\\", "/", "@", "STOP",
+                           "const", "N", "range", "set", "property", ";", "if", "then", "else"])
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(_tokens, min_size=1, max_size=25))
+def test_random_token_soup_raises_only_fsmlang_errors(tokens):
+    import fsmlang
+
+    text = " ".join(tokens)
+    try:
+        fsmlang.compile_lts(text + "\n")
+    except FsmlangError:
+        pass
+    except Exception as e:  # UsageError for a missing target is also ours
+        from fsmlang.diagnostics import UsageError
+        assert isinstance(e, UsageError), f"{type(e).__name__}: {e} on {text!r}"
