@@ -7,8 +7,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
@@ -104,7 +104,7 @@ class SimEnv:
 
     def __init__(self, task: str, spec=None, robots: int | None = None, seed: int = 0,
                  shape: str = "wedge", max_steps: int | None = None) -> None:
-        self._args = dict(task=task, spec=spec, robots=robots, shape=shape)
+        self._args = {"task": task, "spec": spec, "robots": robots, "shape": shape}
         self.seed = seed
         self.max_steps = DEFAULT_STEPS[check_task(task)] if max_steps is None else \
             check_count("max_steps", max_steps)
@@ -140,6 +140,6 @@ class SimEnv:
 
     def render(self, path: str | Path | None = None) -> np.ndarray:
         """The current scene as an RGB array (H, W, 3); also saved as PNG when `path` is given."""
-        from .render import snapshot, scene_image
+        from .render import scene_image, snapshot
 
         return scene_image(self.sim, snapshot(self.sim), path)

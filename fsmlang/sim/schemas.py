@@ -9,8 +9,8 @@ A behaviour (one FSM state) is a weighted sum of schemas; `Behaviour.command` re
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
 
 import numpy as np
 

@@ -3,8 +3,13 @@
 import numpy as np
 import pytest
 
-from fsmlang.sim.fields import (attractive_force, neighbour_radius, repulsive_force,
-                                repulsive_potential, stopping_distance)
+from fsmlang.sim.fields import (
+    attractive_force,
+    neighbour_radius,
+    repulsive_force,
+    repulsive_potential,
+    stopping_distance,
+)
 
 
 def test_attractive_pd_case_by_hand():

@@ -3,8 +3,15 @@
 import numpy as np
 import pytest
 
-from fsmlang.sim.schemas import (STEER_TIME, Percepts, behaviour, clay_linear_attraction,
-                                 make_schema, register_schema, schema_names)
+from fsmlang.sim.schemas import (
+    STEER_TIME,
+    Percepts,
+    behaviour,
+    clay_linear_attraction,
+    make_schema,
+    register_schema,
+    schema_names,
+)
 
 
 def _percepts(pos, vel=None, **targets):

@@ -3,9 +3,17 @@
 import numpy as np
 import pytest
 
-from fsmlang.sim.tasks.sectors import (FIELD_LENGTH as L, FIELD_WIDTH as W, ROLE_SECTORS, ROLES,
-                                       in_sectors, role_rectangle, sector_of, team_frame,
-                                       world_rectangles)
+from fsmlang.sim.tasks.sectors import FIELD_LENGTH as L
+from fsmlang.sim.tasks.sectors import FIELD_WIDTH as W
+from fsmlang.sim.tasks.sectors import (
+    ROLE_SECTORS,
+    ROLES,
+    in_sectors,
+    role_rectangle,
+    sector_of,
+    team_frame,
+    world_rectangles,
+)
 
 
 @pytest.mark.parametrize("role, lo, hi", [

@@ -82,14 +82,14 @@ def test_gym_like_api():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(task="fooraging"), "did you mean 'foraging'"),
-    (dict(task="foraging", robots=0), "robots must be an integer >= 1"),
-    (dict(task="foraging", robots=-3), "robots must be an integer >= 1"),
-    (dict(task="foraging", steps=float("nan")), "steps must be a finite number"),
-    (dict(task="soccer", robots=6), "two teams of five"),
-    (dict(task="formation", shape="circle"), "unknown formation shape"),
-    (dict(task="foraging", render_path="x.png"), "needs a .gif"),
-    (dict(task="foraging", spec="/no/such/file.fsp"), "does not exist"),
+    ({"task": "fooraging"}, "did you mean 'foraging'"),
+    ({"task": "foraging", "robots": 0}, "robots must be an integer >= 1"),
+    ({"task": "foraging", "robots": -3}, "robots must be an integer >= 1"),
+    ({"task": "foraging", "steps": float("nan")}, "steps must be a finite number"),
+    ({"task": "soccer", "robots": 6}, "two teams of five"),
+    ({"task": "formation", "shape": "circle"}, "unknown formation shape"),
+    ({"task": "foraging", "render_path": "x.png"}, "needs a .gif"),
+    ({"task": "foraging", "spec": "/no/such/file.fsp"}, "does not exist"),
 ])
 def test_bad_arguments_are_usage_errors(kwargs, message):
     with pytest.raises(UsageError, match=message):
@@ -104,3 +104,19 @@ def test_spec_that_does_not_fit_the_bindings_is_rejected_with_what_is_off():
     text = str(e.value)
     assert "state 'DANCE' of HOM_FOR has no foraging binding" in text
     assert "releaser 'music'" in text and "ACQUIRE_RED" in text
+
+
+def test_tree_and_dense_attractor_searches_agree(monkeypatch):
+    from fsmlang.sim.tasks import foraging
+
+    sim = foraging.Foraging(None, 200, np.random.default_rng(0))  # 500 attractors a colour: tree
+    for _ in range(30):
+        sim.step()
+    for c in foraging.COLOURS:
+        idx, dist = sim._nearest_free(c)
+        monkeypatch.setattr(foraging, "DENSE_QUERY_MAX", 10**12)
+        idx_dense, dist_dense = sim._nearest_free(c)
+        monkeypatch.undo()
+        seen = dist <= foraging.SENSOR_RANGE
+        assert np.array_equal(seen, dist_dense <= foraging.SENSOR_RANGE)
+        assert np.array_equal(idx[seen], idx_dense[seen])

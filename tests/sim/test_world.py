@@ -4,8 +4,16 @@ import numpy as np
 import pytest
 
 from fsmlang.sim.fields import attractive_force
-from fsmlang.sim.world import (Arena, RepulsionGains, RobotSpec, integrate, neighbour_pairs,
-                               resolve_contacts, search_radius, total_repulsion)
+from fsmlang.sim.world import (
+    Arena,
+    RepulsionGains,
+    RobotSpec,
+    integrate,
+    neighbour_pairs,
+    resolve_contacts,
+    search_radius,
+    total_repulsion,
+)
 
 ROBOT = RobotSpec(radius=0.15, v_max=0.5, a_max=1.0)
 GAINS = RepulsionGains()

@@ -8,17 +8,26 @@ task events (pick-ups, kicks, goals). Robots driven by different specs form sepa
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
 from ...diagnostics import UsageError, did_you_mean
 from ...model.lts import LTS
 from ..schemas import Behaviour, Percepts
-from ..world import (Arena, RepulsionGains, RobotSpec, integrate, neighbour_pairs,
-                     resolve_contacts, search_radius, total_repulsion, wander_directions)
+from ..world import (
+    Arena,
+    RepulsionGains,
+    RobotSpec,
+    integrate,
+    neighbour_pairs,
+    resolve_contacts,
+    search_radius,
+    total_repulsion,
+    wander_directions,
+)
 
 WANDER_PERSISTENCE = 2.0  # [s] how long the noise schema keeps one heading
 

@@ -32,6 +32,8 @@ BIN_RADIUS = 0.6  # [m] delivery area around a bin centre
 ALPHA_P = 0.5  # [1/s^2] Ge & Cui position gain α_p (m = 2: force 2α_p·distance)
 ALPHA_V = 0.7  # [1/s] Ge & Cui velocity gain α_v (n = 2: force 2α_v·relative speed)
 WANDER_SPEED = 0.4  # [m/s]
+ROBOT = RobotSpec()  # radius 0.15 m, 0.5 m/s, 1 m/s^2
+GAINS = RepulsionGains()  # eta 0.02 m^2/s^2, rho_0 0.5 m
 DENSE_QUERY_MAX = 20_000  # robots x attractors below which nearest attractors are found densely
 
 # The paper's HOM_FOR (Table 1), used when no spec is given: (src, action, dst) in spec order.
@@ -69,13 +71,13 @@ class Foraging(TaskSim):
     name = "foraging"
 
     def __init__(self, lts: LTS | None, n_robots: int, rng: np.random.Generator,
-                 robot: RobotSpec = RobotSpec(), gains: RepulsionGains = RepulsionGains()) -> None:
+                 robot: RobotSpec = ROBOT, gains: RepulsionGains = GAINS) -> None:
         lts = default_lts() if lts is None else lts
         behaviours = behaviours_from_table(_behaviour_table())
         check_binding(self.name, lts, tuple(behaviours), RELEASERS)
         side = max(MIN_SIDE, float(np.sqrt(n_robots * AREA_PER_ROBOT)))
         arena = Arena(0.0, side, 0.0, side)
-        m = max(MIN_ATTRACTORS, int(round(ATTRACTORS_PER_COLOUR_PER_ROBOT * n_robots)))
+        m = max(MIN_ATTRACTORS, round(ATTRACTORS_PER_COLOUR_PER_ROBOT * n_robots))
         margin = 1.0
         # Bins in opposite corners; robots start in a block round the centre.
         self.bins = {"red": np.array([margin, margin]), "blue": np.array([side - margin, side - margin])}
@@ -98,7 +100,8 @@ class Foraging(TaskSim):
         self.switched_on[slice(None) if rows is None else rows] = False
 
     def _nearest_free(self, colour: str) -> tuple[np.ndarray, np.ndarray]:
-        """Per robot: index of the nearest free attractor of `colour` (-1 if none) and its distance."""
+        """Per robot: index of the nearest free attractor of `colour` (-1 if none) and its distance
+        (inf when none lies within SENSOR_RANGE and the search was bounded)."""
         free = np.nonzero(self.attractor_status[colour] == 0)[0]
         if len(free) == 0:
             return np.full(self.n, -1), np.full(self.n, np.inf)
@@ -111,8 +114,10 @@ class Foraging(TaskSim):
         if version != self._version[colour] or tree is None:
             tree, idx = cKDTree(pts), free
             self._trees[colour] = (self._version[colour], tree, idx)
-        dist, k = tree.query(self.pos, k=1)
-        return idx[k], dist
+        # Only visibility matters: a bounded query is much cheaper; misses come back as (inf, m).
+        dist, k = tree.query(self.pos, k=1, distance_upper_bound=SENSOR_RANGE * 1.0001)
+        hit = np.isfinite(dist)
+        return np.where(hit, idx[np.minimum(k, len(idx) - 1)], -1), dist
 
     def perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
         """Releasers from what each robot sees; targets: nearest attractors and the bins."""
