@@ -77,7 +77,7 @@ def test_exit_codes_for_violation_and_clean(tmp_path):
 
 
 def test_unreachable_is_a_warning_that_fails_only_with_strict(tmp_path):
-    (tmp_path / "u.fsp").write_text("P = (a -> P),\nQ = (b -> P).\n")
+    (tmp_path / "u.fsp").write_text("P = (a -> P),\nQ = (a -> P).\n")
     relaxed = fsmlang("check", "u.fsp", cwd=tmp_path)
     strict = fsmlang("check", "u.fsp", "--strict", cwd=tmp_path)
     assert relaxed.returncode == 0 and "Q is never reached" in relaxed.stdout
