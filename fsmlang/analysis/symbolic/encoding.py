@@ -21,6 +21,8 @@ class ComponentVars:
     index: int
     cur: tuple[str, ...]
     nxt: tuple[str, ...]
+    # Set on a move into ERROR; only transition counting reads it (ERROR is no local state code).
+    err_next: str
 
     def assignment(self, value: int, next_state: bool = False) -> dict[str, bool]:
         """The literal values that encode local state `value` on the current (or next) bits."""
@@ -39,7 +41,8 @@ class ComponentVars:
 class Encoding:
     """Variables for a list of components, declared in composition order.
 
-    Invariant: the order is comp0.bit0, comp0.bit0', comp0.bit1, comp0.bit1', ..., comp1.bit0, ...:
+    Invariant: the order is comp0.bit0, comp0.bit0', comp0.bit1, comp0.bit1', ..., comp0.err',
+    comp1.bit0, ...:
     one component's bits are contiguous, each current bit directly above its next-state twin, and
     components keep the order they are composed in (specifications compose interacting processes
     side by side, as LTSA's `forall [i] (phil[i]:PHIL || fork[i]:FORK)` does).
@@ -54,9 +57,10 @@ class Encoding:
             width = bits_for(lts.n_states)
             cur = tuple(f"s{i}_{j}" for j in range(width))
             nxt = tuple(f"s{i}_{j}'" for j in range(width))
-            self.vars.append(ComponentVars(i, cur, nxt))
+            self.vars.append(ComponentVars(i, cur, nxt, f"e{i}'"))
             for c, n in zip(cur, nxt):
                 names += [c, n]
+            names.append(f"e{i}'")
         manager.declare(names)
         self.cur_vars: tuple[str, ...] = tuple(v for cv in self.vars for v in cv.cur)
         self.n_cur = len(self.cur_vars)

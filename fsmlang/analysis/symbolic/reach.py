@@ -6,8 +6,9 @@ to ERROR is found by walking back from the first layer that holds one, a predece
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Iterator, Sequence
 
 from ...diagnostics import Span, StateExplosionError, UsageError, error
 from ...model.lts import LTS
@@ -20,9 +21,10 @@ from .relation import PartitionedRelation
 class SymbolicResult:
     """What the symbolic search found.
 
-    `states` counts reachable states, ERROR excluded (an exact int: counts pass 2**64); `layers` is
+    `states` counts reachable states as LTSA does, ERROR excluded and all END states (terminated,
+    without successors) as one (an exact int: counts pass 2**64); `layers` is
     the number of BFS layers (the start state is layer 0, so the depth is layers - 1). A deadlock is a
-    reachable state with no successor where some component is not in an END state. Traces are
+    reachable state with no successor that is not END by LTSA's rule (relation._end_states). Traces are
     shortest from the start; `error_trace` ends with the action into ERROR, taken by
     `error_component` (a property when `error_is_property`). `deadlock_state` names each component's
     local state in the deadlock, in composition order. `transitions` is counted only when asked for.
@@ -58,15 +60,19 @@ class _Search:
         self.want_trace = want_trace
         self.mgr = Manager(backend, max_memory)
         self.enc = Encoding(self.mgr, self.components)
-        self.rel = PartitionedRelation(self.enc)
+        self.rel: PartitionedRelation | None = None
+        with self.memory_capped():
+            self.rel = PartitionedRelation(self.enc)
         self.layers: list[Any] = []
         self.reach = self.mgr.false
         self.depth = 0
 
     # ---- limits ------------------------------------------------------------------------------
     def states_so_far(self) -> int:
-        """Exact count of the states reached so far."""
-        return self.mgr.count(self.reach, self.enc.n_cur)
+        """Exact count of the states reached so far, END states counted once as LTSA does."""
+        reached = self.mgr.count(self.reach, self.enc.n_cur)
+        ends = self.mgr.count(self.reach & ~self.rel.enabled & self.rel.end, self.enc.n_cur)
+        return reached - max(0, ends - 1)
 
     def guard(self) -> None:
         """Raise StateExplosionError when the manager holds more nodes than allowed."""
@@ -82,14 +88,32 @@ class _Search:
             )
 
     def out_of_memory(self, cause: Exception) -> StateExplosionError:
-        """The error for CUDD refusing to allocate past its memory cap."""
+        """The error for CUDD refusing to allocate past its memory cap (builds no new BDD)."""
         cap = self.mgr.max_memory
-        cap_text = f"{cap / 2**30:.1f} GiB" if cap else "the available memory"
+        cap_text = f"its memory cap of {cap / 2**20:,.0f} MiB" if cap else "the available memory"
+        if self.rel is None:
+            where = "while building the transition relation"
+        else:
+            reached = self.mgr.count(self.reach, self.enc.n_cur)
+            where = f"after {self.depth + 1} BFS layers and {reached:,} reachable states"
         return _explosion(
-            f"symbolic search stopped: CUDD ran out of room within {cap_text} after "
-            f"{self.depth + 1} BFS layers and {self.states_so_far():,} reachable states ({cause})",
-            "check a smaller model, or raise the memory cap",
+            f"symbolic search stopped: CUDD ran out of room within {cap_text} {where} ({cause})",
+            "check a smaller model, order interacting components side by side, or raise the cap",
         )
+
+    @contextmanager
+    def memory_capped(self) -> Iterator[None]:
+        """Turn CUDD's refusal to allocate past the memory cap into StateExplosionError."""
+        try:
+            yield
+        except (RuntimeError, ValueError, MemoryError) as exc:
+            # dd.cudd reports an allocation CUDD refused as a NULL result (or a failed swap).
+            text = str(exc)
+            refused = isinstance(exc, MemoryError) or any(
+                mark in text for mark in ("NULL", "out of memory", "swap failed"))
+            if refused and self.mgr.name == "cudd":
+                raise self.out_of_memory(exc) from exc
+            raise
 
     # ---- search ------------------------------------------------------------------------------
     def run(self) -> tuple[Any, Any]:
@@ -111,15 +135,10 @@ class _Search:
                 if err != mgr.false:
                     err_hit = (self.depth, err)
             new = mgr.false
-            try:
-                for cluster in rel.clusters:
-                    new |= rel.image(cluster, frontier)
-                    self.guard()
-                new &= ~self.reach
-            except (RuntimeError, ValueError, MemoryError) as exc:
-                if mgr.name == "cudd" and mgr.max_memory is not None:
-                    raise self.out_of_memory(exc) from exc
-                raise
+            for cluster in rel.clusters:
+                new |= rel.image(cluster, frontier)
+                self.guard()
+            new &= ~self.reach
             if new == mgr.false:
                 return dead_hit, err_hit
             self.reach |= new
@@ -159,11 +178,12 @@ class _Search:
         raise AssertionError("state has no step into ERROR")
 
     def transitions(self) -> int:
-        """Reachable transitions, those into ERROR counted once per (state, action)."""
+        """Reachable transitions as LTSA counts them: one per joint alternative of each action,
+        ERROR alternatives included, each component's tau move on its own."""
         total = 0
         for step in self.rel.steps:
-            total += self.mgr.count(self.reach & step.relation, self.enc.n_cur + len(step.next_vars))
-            total += self.mgr.count(self.reach & step.error_pre, self.enc.n_cur)
+            total += self.mgr.count(self.reach & step.alternatives,
+                                    self.enc.n_cur + len(step.alternative_vars))
         return total
 
 
@@ -181,7 +201,7 @@ def symbolic_check(
     `max_nodes` bounds the BDD manager's live nodes (StateExplosionError past it); CUDD's memory is
     always capped (`max_memory` bytes, default half the memory available) so an exploding run raises
     StateExplosionError instead of being killed. `backend` is "cudd" or "autoref" (default: cudd when
-    importable). Tau self-loops of two components in one state count as one transition each.
+    importable).
     """
     components = tuple(components)
     if not components:
@@ -192,38 +212,39 @@ def symbolic_check(
     if max_nodes is not None and max_nodes <= 0:
         raise UsageError(f"symbolic_check: max_nodes must be positive, got {max_nodes}")
     search = _Search(components, max_nodes, want_trace, backend, max_memory)
-    dead_hit, err_hit = search.run()
+    with search.memory_capped():
+        dead_hit, err_hit = search.run()
 
-    deadlock_trace = deadlock_state = None
-    if dead_hit is not None:
-        depth, dead = dead_hit
-        state = search.enc.pick_state(dead)
-        deadlock_state = search.state_names(state)
-        if want_trace:
-            deadlock_trace = search.trace_to(depth, state)
+        deadlock_trace = deadlock_state = None
+        if dead_hit is not None:
+            depth, dead = dead_hit
+            state = search.enc.pick_state(dead)
+            deadlock_state = search.state_names(state)
+            if want_trace:
+                deadlock_trace = search.trace_to(depth, state)
 
-    error_trace = error_component = None
-    error_is_property = False
-    if err_hit is not None:
-        depth, err = err_hit
-        state = search.enc.pick_state(err)
-        label, culprit = search.error_step(state)
-        error_component = components[culprit].name
-        error_is_property = components[culprit].is_property
-        if want_trace:
-            error_trace = search.trace_to(depth, state) + (label,)
-
-    return SymbolicResult(
-        states=search.states_so_far(),
-        layers=search.depth + 1,
-        deadlock=dead_hit is not None,
-        deadlock_trace=deadlock_trace,
-        deadlock_state=deadlock_state,
-        error=err_hit is not None,
-        error_trace=error_trace,
-        error_component=error_component,
-        error_is_property=error_is_property,
-        transitions=search.transitions() if count_transitions else None,
-        bdd_nodes=search.mgr.peak_nodes(),
-        backend=search.mgr.name,
-    )
+        error_trace = error_component = None
+        error_is_property = False
+        if err_hit is not None:
+            depth, err = err_hit
+            state = search.enc.pick_state(err)
+            label, culprit = search.error_step(state)
+            error_component = components[culprit].name
+            error_is_property = components[culprit].is_property
+            if want_trace:
+                error_trace = search.trace_to(depth, state) + (label,)
+        result = SymbolicResult(
+            states=search.states_so_far(),
+            layers=search.depth + 1,
+            deadlock=dead_hit is not None,
+            deadlock_trace=deadlock_trace,
+            deadlock_state=deadlock_state,
+            error=err_hit is not None,
+            error_trace=error_trace,
+            error_component=error_component,
+            error_is_property=error_is_property,
+            transitions=search.transitions() if count_transitions else None,
+            bdd_nodes=search.mgr.peak_nodes(),
+            backend=search.mgr.name,
+        )
+    return result

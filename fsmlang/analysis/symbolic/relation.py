@@ -32,6 +32,10 @@ class ActionStep:
     local_error: tuple[Any, ...]
     cur_to_next: dict[str, str]
     next_vars: tuple[str, ...]
+    # Every joint alternative, a participant's move into ERROR marked by its err_next bit (next
+    # bits 0): its models per source state are the product of the local alternatives' counts.
+    alternatives: Any
+    alternative_vars: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -90,9 +94,27 @@ class PartitionedRelation:
         for s in self.steps:
             self.enabled |= s.enabled
             self.error_pre |= s.error_pre
-        self.end = mgr.true
-        for i, lts in enumerate(comps):
-            self.end &= enc.local_set(i, lts.end_states)
+        self.end = self._end_states()
+
+    def _end_states(self) -> Any:
+        """LTSA's END rule (Analyser.isEND), for states without successors.
+
+        A terminating component (one with an END state) must be at its END state; the others may
+        be anywhere, provided their alphabets lie within the terminating components' alphabets;
+        with no terminating component nothing is END.
+        """
+        enc, mgr = self.encoding, self.encoding.manager
+        terminating: set[str] = set()
+        others: set[str] = set()
+        for lts in enc.components:
+            (terminating if lts.end_states else others).update(lts.alphabet)
+        if not any(lts.end_states for lts in enc.components) or not others <= terminating:
+            return mgr.false
+        end = mgr.true
+        for i, lts in enumerate(enc.components):
+            if lts.end_states:
+                end &= enc.local_state(i, min(lts.end_states))
+        return end
 
     def _local(self, i: int, a: int, tables) -> tuple[Any, Any, Any]:
         """Component i's (moves relation, enabled set, error sources) on its action index a."""
@@ -118,7 +140,8 @@ class PartitionedRelation:
     def _step(self, name: str, pairs: tuple[tuple[int, int], ...], tables) -> ActionStep:
         """The joint step of the (component, action index) pairs."""
         mgr = self.encoding.manager
-        rel, enabled, any_error = mgr.true, mgr.true, mgr.false
+        enc = self.encoding
+        rel, enabled, any_error, alternatives = mgr.true, mgr.true, mgr.false, mgr.true
         local_error = []
         for i, a in pairs:
             r, e, x = self._local(i, a, tables)
@@ -126,8 +149,10 @@ class PartitionedRelation:
             enabled &= e
             any_error |= x
             local_error.append(x)
+            flag = mgr.cube({enc.vars[i].err_next: True})
+            alternatives &= (r & ~flag) | (x & flag & enc.local_state(i, 0, next_state=True))
         participants = tuple(i for i, _ in pairs)
-        cv = [self.encoding.vars[i] for i in participants]
+        cv = [enc.vars[i] for i in participants]
         return ActionStep(
             name=name,
             participants=participants,
@@ -137,6 +162,8 @@ class PartitionedRelation:
             local_error=tuple(local_error),
             cur_to_next={c: n for v in cv for c, n in zip(v.cur, v.nxt)},
             next_vars=tuple(n for v in cv for n in v.nxt),
+            alternatives=alternatives,
+            alternative_vars=tuple(n for v in cv for n in (*v.nxt, v.err_next)),
         )
 
     def _clusters(self) -> tuple[Cluster, ...]:
