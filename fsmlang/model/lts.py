@@ -107,6 +107,11 @@ class LTS:
         return LTS(name, self.state_names, self.actions, self.transitions, self.end_states,
                    self.state_spans, self.transition_spans, self.span, self.is_property)
 
+    def with_end_states(self, end_states: frozenset[int]) -> "LTS":
+        """The same LTS with other END states."""
+        return LTS(self.name, self.state_names, self.actions, self.transitions, frozenset(end_states),
+                   self.state_spans, self.transition_spans, self.span, self.is_property)
+
     def to_digraph(self):
         """A networkx MultiDiGraph of the LTS (ERROR as node -1 when reachable); edges carry 'action'."""
         import networkx as nx

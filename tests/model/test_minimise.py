@@ -131,7 +131,9 @@ def test_weak_minimisation_without_tau_is_strong_minimisation(p):
 def test_determinise_keeps_traces_and_is_deterministic(p):
     assume(not any(a == 0 and d == ERROR for _, a, d in p.transitions))  # LTSA drops tau->ERROR
     d = minimise.determinise(p)
-    assert equivalent(p, d, "trace").equivalent
+    # LTSA's Determinizer marks a subset END only when it is exactly one END state, so termination
+    # after a nondeterministic step is not kept: compare the action traces, END aside.
+    assert equivalent(p.with_end_states(frozenset()), d.with_end_states(frozenset()), "trace").equivalent
     seen = set()
     for s, a, _ in d.transitions:
         assert a != 0 and (s, a) not in seen
