@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import os
 import warnings
-from typing import Any, Iterable
+from collections.abc import Iterable
+from typing import Any
 
 # CUDD's own hard memory cap is set to this share of the memory available when the search starts,
 # so a run that explodes raises StateExplosionError instead of being killed by the OS.
@@ -42,13 +43,13 @@ class Manager:
         module = None
         if backend in (None, "cudd"):
             try:
-                import dd.cudd as module  # noqa: F811
+                import dd.cudd as module
             except ImportError:
                 if backend == "cudd":
                     raise
                 module = None
         if module is None:
-            import dd.autoref as module  # noqa: F811
+            import dd.autoref as module
         self.module = module
         self.name = "cudd" if module.__name__ == "dd.cudd" else "autoref"
         if self.name == "cudd":
@@ -79,6 +80,10 @@ class Manager:
     @property
     def false(self) -> Any:
         return self.bdd.false
+
+    def var(self, name: str) -> Any:
+        """The BDD of one variable."""
+        return self.bdd.var(name)
 
     def cube(self, assignment: dict[str, bool]) -> Any:
         """The conjunction of literals that fixes each variable of `assignment` to its value."""

@@ -6,9 +6,10 @@ to ERROR is found by walking back from the first layer that holds one, a predece
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, Iterator, Sequence
+from typing import Any
 
 from ...diagnostics import Span, StateExplosionError, UsageError, error
 from ...model.lts import LTS

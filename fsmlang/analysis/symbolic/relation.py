@@ -13,6 +13,10 @@ from typing import Any
 from ...model.lts import ERROR, LTS
 from .encoding import Encoding
 
+# The largest merged cluster relation [BDD nodes] (see PartitionedRelation._clusters): on dining
+# philosophers, 1,000 makes N=20 1.8x slower than 5,000 and 50,000 gains nothing (docs/performance.md).
+CLUSTER_NODES = 5_000
+
 
 @dataclass(frozen=True)
 class ActionStep:
@@ -167,23 +171,61 @@ class PartitionedRelation:
         )
 
     def _clusters(self) -> tuple[Cluster, ...]:
-        """Steps grouped by participant set, in order of first appearance."""
+        """Clusters of steps: the fewer images per BFS layer the better, while each stays small.
+
+        Every image costs a relational product and a rename of the whole frontier, so clusters are
+        made as wide as CLUSTER_NODES allows: steps are first grouped by their first participant
+        (a component's own steps and those it shares with later neighbours), then neighbouring
+        groups are merged in composition order while the merged relation has at most
+        CLUSTER_NODES nodes (NuSMV's threshold clustering). A step is framed (next bits equal
+        current bits) on the cluster's participants it does not move.
+        """
         mgr = self.encoding.manager
-        groups: dict[tuple[int, ...], Any] = {}
-        for s in self.steps:
-            groups[s.participants] = groups.get(s.participants, mgr.false) | s.relation
-        out = []
-        for participants, rel in groups.items():
-            if rel == mgr.false:
-                continue
-            cv = [self.encoding.vars[i] for i in participants]
-            out.append(Cluster(
-                participants=participants,
-                relation=rel,
-                cur_vars=tuple(c for v in cv for c in v.cur),
-                next_to_cur={n: c for v in cv for c, n in zip(v.cur, v.nxt)},
-            ))
+        groups: dict[int, list[ActionStep]] = {}
+        for step in self.steps:
+            if step.relation != mgr.false:
+                groups.setdefault(step.participants[0], []).append(step)
+        out: list[Cluster] = []
+        for steps in groups.values():
+            union = tuple(sorted({i for step in steps for i in step.participants}))
+            rel = mgr.false
+            for step in steps:
+                rel |= step.relation & self._frame(set(union) - set(step.participants))
+            cluster = self._cluster(rel, union)
+            if out:
+                wider = self._merge(out[-1], cluster)
+                if wider.relation.dag_size <= CLUSTER_NODES:
+                    out[-1] = wider
+                    continue
+            out.append(cluster)
         return tuple(out)
+
+    def _merge(self, a: Cluster, b: Cluster) -> Cluster:
+        """One cluster doing what a or b does, over both participant sets."""
+        union = tuple(sorted(set(a.participants) | set(b.participants)))
+        rel = (a.relation & self._frame(set(b.participants) - set(a.participants))) | (
+            b.relation & self._frame(set(a.participants) - set(b.participants)))
+        return self._cluster(rel, union)
+
+    def _cluster(self, relation: Any, participants: tuple[int, ...]) -> Cluster:
+        """The cluster of `relation` over `participants`."""
+        cv = [self.encoding.vars[i] for i in participants]
+        return Cluster(
+            participants=participants,
+            relation=relation,
+            cur_vars=tuple(c for v in cv for c in v.cur),
+            next_to_cur={n: c for v in cv for c, n in zip(v.cur, v.nxt)},
+        )
+
+    def _frame(self, components) -> Any:
+        """The listed components keep their local states: each next bit equals its current bit."""
+        mgr = self.encoding.manager
+        frame = mgr.true
+        for i in components:
+            cv = self.encoding.vars[i]
+            for c, n in zip(cv.cur, cv.nxt):
+                frame &= mgr.var(c).equiv(mgr.var(n))
+        return frame
 
     def image(self, cluster: Cluster, states: Any) -> Any:
         """The states reached from `states` by one step of `cluster` (current bits)."""
