@@ -59,10 +59,12 @@ def reference(components: list[LTS]) -> dict:
                 out.append((label, tuple(nxt)))
         return out
 
-    terminating = [c for c in components if c.end_states]
-    term_alpha = {a for c in terminating for a in c.alphabet}
-    other_alpha = {a for c in components if not c.end_states for a in c.alphabet}
-    can_end = bool(terminating) and other_alpha <= term_alpha
+    def terminates(c):  # LTSA's endseq > 0
+        return bool(c.end_states) and min(c.end_states) > 0
+
+    term_alpha = {a for c in components if terminates(c) for a in c.alphabet}
+    other_alpha = {a for c in components if not terminates(c) for a in c.alphabet}
+    can_end = any(c.end_states for c in components) and other_alpha <= term_alpha
 
     def is_end(state):
         return can_end and all(s == min(c.end_states) for c, s in zip(components, state) if c.end_states)
@@ -271,3 +273,31 @@ def test_choose_engine_by_product_of_sizes():
     assert choose_engine(diners(5)) == "explicit"
     assert math.prod(c.n_states for c in diners(9)) > SYMBOLIC_THRESHOLD
     assert choose_engine(diners(9)) == "symbolic"
+
+
+# ---- against the explicit engine -----------------------------------------------------------------
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(composition())
+def test_symbolic_matches_explicit_engine(components):
+    search = pytest.importorskip("fsmlang.analysis.search")
+    compose = pytest.importorskip("fsmlang.model.compose")
+    explicit = search.search(compose.Product(tuple(components)))
+    got = symbolic_check(components, count_transitions=True)
+    assert (got.states, got.transitions) == (explicit.states, explicit.transitions)
+    assert got.deadlock == (explicit.deadlock_trace is not None)
+    if got.deadlock:
+        assert len(got.deadlock_trace) == len(explicit.deadlock_trace)
+    assert got.error == bool(explicit.violations)
+    if got.error:
+        assert len(got.error_trace) == min(len(v.trace) for v in explicit.violations)
+
+
+@pytest.mark.parametrize("n", [3, 5])
+def test_dining_philosophers_match_explicit_engine(n):
+    search = pytest.importorskip("fsmlang.analysis.search")
+    compose = pytest.importorskip("fsmlang.model.compose")
+    explicit = search.search(compose.Product(tuple(diners(n))))
+    got = symbolic_check(diners(n), count_transitions=True)
+    assert (got.states, got.transitions) == (explicit.states, explicit.transitions)
+    assert len(got.deadlock_trace) == len(explicit.deadlock_trace)

@@ -111,7 +111,9 @@ class PartitionedRelation:
         terminating: set[str] = set()
         others: set[str] = set()
         for lts in enc.components:
-            (terminating if lts.end_states else others).update(lts.alphabet)
+            # As fsmlang.model.compose classifies them (LTSA's endseq > 0): a component whose END
+            # is its start state counts among the others for the alphabet test.
+            (terminating if lts.end_states and min(lts.end_states) > 0 else others).update(lts.alphabet)
         if not any(lts.end_states for lts in enc.components) or not others <= terminating:
             return mgr.false
         end = mgr.true
