@@ -74,7 +74,8 @@ class SequentialCompiler:
         self.scope = Scope(program.globals, params, {})
         self.name = instance_name
         self.m = _Machine()
-        self.warnings: list[Diagnostic] = []
+        # out-of-range references, one entry per place in the text: (first state named, count)
+        self._undefined: dict[Span, list] = {}
         self.local_names = {pdef.name} | {d.name for d in pdef.locals}
         self._definitions: list[tuple[StateKey, A.Term, Scope, Span]] = []
 
@@ -128,9 +129,8 @@ class SequentialCompiler:
         if key in self.m.explicit:
             return self.m.explicit[key]
         if ref.name in self.local_names:
-            self.warnings.append(warning(
-                "undefined_state", f"{state_display_name(key)} is not defined (an index outside the "
-                "range of its definition): it is taken to be ERROR, as LTSA does", ref.span))
+            entry = self._undefined.setdefault(ref.span, [state_display_name(key), 0])
+            entry[1] += 1
             return ERROR
         if ref.name in self.program.processes or ref.name in self.program.composites:
             fail(f"'{ref.name}' is a top-level process, not a local process of {self.pdef.name}",
@@ -346,7 +346,17 @@ class SequentialCompiler:
                 if label not in reported:
                     reported.add(label)
                     unreachable.append((label, m.spans[pre]))
-        return lts, self.warnings, unreachable
+        return lts, self._warnings(), unreachable
+
+    def _warnings(self) -> list[Diagnostic]:
+        """One warning per reference that named undefined states, however many it named."""
+        out = []
+        for span, (first, count) in self._undefined.items():
+            more = f" (and {count - 1} more states from this reference)" if count > 1 else ""
+            out.append(warning("undefined_state", f"{first} is not defined (an index outside the "
+                               f"range of its definition){more}: taken to be ERROR, as LTSA does",
+                               span))
+        return out
 
 
 def _unique_names(names: list[str]) -> list[str]:

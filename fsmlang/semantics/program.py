@@ -153,8 +153,10 @@ class Program:
         return lts
 
     def _note(self, warns: Iterable[Diagnostic]) -> None:
+        known = set(self.warnings)
         for w in warns:
-            if w not in self.warnings:
+            if w not in known:
+                known.add(w)
                 self.warnings.append(w)
 
     def _suffix(self, lts: LTS, pdef: A.ProcessDef, scope: Scope) -> LTS:
@@ -268,6 +270,14 @@ class Program:
 
     def _comp_machines(self, c: A.CompExpr, scope: Scope) -> list[LTS]:
         """The component machines of a composition expression, flattened in composition order."""
+        out: list[LTS] = []
+        for item in self._comp_items(c, scope):
+            out.extend(item.machines if isinstance(item, _Group) else [item])
+        return out
+
+    def _comp_items(self, c: A.CompExpr, scope: Scope) -> list:
+        """Machines and, for a referenced plain composite, a _Group of its machines (LTSA keeps
+        such a sub-composite uncomposed unless a relabelling merges its labels)."""
         from ..model import ops
 
         if isinstance(c, A.CRef):
@@ -278,35 +288,60 @@ class Program:
                 fail(f"the composition {c.name} contains itself", c.span, code="recursion")
             self._in_progress.add((c.name, args))
             try:
+                sub = self.composites[c.name]
+                if sub.hiding is None and sub.priority is None and not sub.modifiers:
+                    # LTSA's needNotCreate: a plain sub-composite contributes its machines
+                    params = parameter_values(sub, args, Scope(self.globals), c.span)
+                    machines = self._comp_machines(sub.body, Scope(self.globals, params, {}))
+                    return [_Group(instance_name(c.name, args), machines)]
                 return [self.compile(c.name, args, span=c.span)]
             finally:
                 self._in_progress.discard((c.name, args))
         if isinstance(c, A.CParallel):
-            out: list[LTS] = []
+            out: list = []
             for item in c.items:
-                out.extend(self._comp_machines(item, scope))
+                out.extend(self._comp_items(item, scope))
             return out
         if isinstance(c, A.CLabel):
             out = []
             for label, sc in expand_labels(c.labels, scope):
-                out.extend(ops.prefix(m, label) for m in self._comp_machines(c.body, sc))
+                out.extend(_each(item, lambda m: ops.prefix(m, label))
+                           for item in self._comp_items(c.body, sc))
             return out
         if isinstance(c, A.CShare):
             labels = label_names(c.labels, scope)
-            return [ops.share(m, labels) for m in self._comp_machines(c.body, scope)]
+            return [_each(item, lambda m: ops.share(m, labels))
+                    for item in self._comp_items(c.body, scope)]
         if isinstance(c, A.CForall):
             out = []
             for sc in _index_scopes(c.indices, scope):
-                out.extend(self._comp_machines(c.body, sc))
+                out.extend(self._comp_items(c.body, sc))
             return out
         if isinstance(c, A.CIf):
             if as_int(evaluate(c.cond, scope), c.cond):
-                return self._comp_machines(c.then, scope)
-            return [] if c.orelse is None else self._comp_machines(c.orelse, scope)
+                return self._comp_items(c.then, scope)
+            return [] if c.orelse is None else self._comp_items(c.orelse, scope)
         if isinstance(c, A.CRelabel):
             pairs = self.relabel_pairs(c.defs, scope)
-            return [ops.relabel(m, pairs) for m in self._comp_machines(c.body, scope)]
+            return [self._relabel_item(item, pairs) for item in self._comp_items(c.body, scope)]
         raise TypeError(f"not a composition: {c!r}")
+
+    def _relabel_item(self, item, pairs):
+        """Relabel a machine, or a group: machine by machine unless the relabelling merges two of
+        the group's labels into one, in which case LTSA composes the group first."""
+        from ..model import ops
+        from ..model.compose import parallel
+
+        if isinstance(item, LTS):
+            return ops.relabel(item, pairs)
+        union: dict[str, None] = {}
+        for m in item.machines:
+            for a in m.alphabet:
+                union.setdefault(a, None)
+        probe = ops.relabel(LTS("alpha", ("S",), ("tau", *union), ()), pairs)
+        if len(item.machines) > 1 and len(probe.alphabet) < len(union) + _added(pairs, union):
+            return ops.relabel(parallel(item.machines, item.name), pairs)
+        return _Group(item.name, [ops.relabel(m, pairs) for m in item.machines])
 
     # ---- targets ----------------------------------------------------------------------------------
     def default_members(self) -> list[str]:
@@ -331,6 +366,29 @@ class Program:
         if not self.composites:
             names.append(DEFAULT)
         return names
+
+
+@dataclass
+class _Group:
+    """A referenced composite kept as its machines (LTSA's uncomposed CompositeState)."""
+
+    name: str
+    machines: list
+
+
+def _each(item, f):
+    """Apply a machine operation to a machine, or to every machine of a group."""
+    return _Group(item.name, [f(m) for m in item.machines]) if isinstance(item, _Group) else f(item)
+
+
+def _added(pairs, alphabet) -> int:
+    """How many extra labels one-to-many relabelling adds to `alphabet` (they are not merges)."""
+    from collections import Counter
+
+    from ..model.ops import covered_by
+
+    olds = Counter(old for _, old in pairs)
+    return sum(n - 1 for old, n in olds.items() if any(covered_by(a, [old]) for a in alphabet))
 
 
 def _index_bindings(indices, scope: Scope):
