@@ -8,17 +8,23 @@ Bindings of the HOM_FOR spec:
             close_to_x_bin (carrying x within BIN_RADIUS of the x bin).
 An ACQUIRE_x robot touching its attractor grasps it; leaving DELIVER_x by close_to_x_bin drops it in
 the bin, where it counts as delivered and stays.
+
+A spec may bind a subset of these names (a specialist that collects one colour), and a team may mix
+specs: `Foraging(None, n, rng, team=[(red_lts, 2), (blue_lts, 2)])` (heterogeneous teams).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from scipy.spatial import cKDTree
 
+from ...diagnostics import UsageError, did_you_mean
 from ...model.lts import LTS, lts_from_labelled
 from ..schemas import Percepts, behaviours_from_table
 from ..world import Arena, RepulsionGains, RobotSpec
-from .base import Group, TaskSim, check_binding
+from .base import Group, TaskSim
 
 COLOURS = ("red", "blue")
 AREA_PER_ROBOT = 25.0  # [m^2] arena area per robot (the arena grows with the team)
@@ -52,6 +58,25 @@ def default_lts() -> LTS:
     return lts_from_labelled("HOM_FOR", HOM_FOR_STATES, HOM_FOR_TRANSITIONS)
 
 
+def check_subset_binding(task: str, lts: LTS, states: Sequence[str], releasers: Sequence[str]) -> None:
+    """Raise UsageError unless every state and releaser of the spec is one the task binds.
+
+    Unlike base.check_binding a spec may leave names out: a specialist binds part of the task.
+    """
+    problems = []
+    for kind, have, bound in (("state", lts.state_names, states),
+                              ("releaser", lts.alphabet, releasers)):
+        for name in have:
+            if name not in bound:
+                hint = did_you_mean(name, bound)
+                problems.append(f"{kind} {name!r} of {lts.name} has no {task} binding"
+                                + (f" ({hint})" if hint else ""))
+    if problems:
+        raise UsageError(f"spec {lts.name} does not match the {task} task: " + "; ".join(problems)
+                         + f". The {task} task binds states {', '.join(states)} and releasers "
+                         + f"{', '.join(releasers)}")
+
+
 def _behaviour_table() -> dict:
     repel = (1.0, "repel", {})
     table = {"OFF": [(1.0, "stop", {})],
@@ -71,10 +96,18 @@ class Foraging(TaskSim):
     name = "foraging"
 
     def __init__(self, lts: LTS | None, n_robots: int, rng: np.random.Generator,
-                 robot: RobotSpec = ROBOT, gains: RepulsionGains = GAINS) -> None:
-        lts = default_lts() if lts is None else lts
+                 robot: RobotSpec = ROBOT, gains: RepulsionGains = GAINS,
+                 team: Sequence[tuple[LTS, int]] | None = None) -> None:
         behaviours = behaviours_from_table(_behaviour_table())
-        check_binding(self.name, lts, tuple(behaviours), RELEASERS)
+        if team is None:
+            team = [(default_lts() if lts is None else lts, n_robots)]
+        elif lts is not None:
+            raise UsageError("foraging takes either one spec or a team of (spec, count), not both")
+        if any(int(k) < 0 for _, k in team) or sum(int(k) for _, k in team) != n_robots:
+            raise UsageError(f"the team's counts {[int(k) for _, k in team]} must be >= 0 and add "
+                             f"up to the {n_robots} robots")
+        for member, _ in team:
+            check_subset_binding(self.name, member, tuple(behaviours), RELEASERS)
         side = max(MIN_SIDE, float(np.sqrt(n_robots * AREA_PER_ROBOT)))
         arena = Arena(0.0, side, 0.0, side)
         m = max(MIN_ATTRACTORS, round(ATTRACTORS_PER_COLOUR_PER_ROBOT * n_robots))
@@ -93,7 +126,10 @@ class Foraging(TaskSim):
         self._nearest: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self._trees: dict[str, tuple[int, cKDTree | None, np.ndarray]] = {}
         self._version = {c: 0 for c in COLOURS}
-        self.groups = [Group(lts, np.arange(n_robots), behaviours)]
+        # robots are dealt to the team's specs in order: rows [0, k0) run the first, and so on
+        bounds = np.cumsum([0] + [int(k) for _, k in team])
+        self.groups = [Group(member, np.arange(lo, hi), behaviours)
+                       for (member, _), lo, hi in zip(team, bounds[:-1], bounds[1:]) if hi > lo]
 
     def switch_off(self, rows: np.ndarray | None = None) -> None:
         """Make `off` true (and `on` false) for the given robots, all by default."""
@@ -152,16 +188,19 @@ class Foraging(TaskSim):
 
     def after_move(self) -> None:
         """ACQUIRE_x robots grasp the x attractor they touch; carried attractors move with robots."""
-        g = self.groups[0]
-        names = g.controller.state_names
-        states = g.controller.states
+        acquiring = np.full(self.n, -1, dtype=np.int8)  # per robot: colour index it acquires, or -1
+        for g in self.groups:
+            names = g.controller.state_names
+            for ci, c in enumerate(COLOURS):
+                if f"ACQUIRE_{c.upper()}" in names:
+                    sid = names.index(f"ACQUIRE_{c.upper()}")
+                    acquiring[g.rows[g.controller.states == sid]] = ci
         reach = self.robot.radius + ATTRACTOR_RADIUS + GRASP_MARGIN
         for ci, c in enumerate(COLOURS):
-            sid = names.index(f"ACQUIRE_{c.upper()}") if f"ACQUIRE_{c.upper()}" in names else -1
             idx, _ = self._nearest.get(c, (None, None))
             if idx is None:
                 continue
-            cand = np.nonzero((states == sid) & (self.carrying < 0) & (idx >= 0))[0]
+            cand = np.nonzero((acquiring == ci) & (self.carrying < 0) & (idx >= 0))[0]
             if len(cand):
                 d = np.linalg.norm(self.pos[cand] - self.attractors[c][idx[cand]], axis=1)
                 cand = cand[d <= reach]
