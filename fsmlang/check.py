@@ -90,6 +90,20 @@ def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
     return out
 
 
+def _ltl_system(result, system, max_states: int | None) -> LTS:
+    """The LTS assertions are checked on: LTSA checks them with the target's own top-level hiding
+    undone (priority kept), so actions the formula names stay visible."""
+    from dataclasses import replace
+
+    from .model.compose import DEFAULT_MAX_STATES, Product, explore, materialise
+
+    if isinstance(system, Product) and system.hidden is not None:
+        bare = replace(system, hidden=None, expose=False)
+        return materialise(explore(bare, record_edges=True,
+                                   max_states=max_states or DEFAULT_MAX_STATES), system.name)
+    return result.lts()
+
+
 def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None,
               engine: str) -> TargetResult:
     """Deadlock, safety, progress and LTL on one target."""
@@ -105,7 +119,8 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
     result = check_system(system, progress=prog.progress_specs(),
                           max_states=max_states or DEFAULT_MAX_STATES)
     findings = list(result.findings)
-    findings += _ltl_findings(loaded, result.lts())
+    if prog.assertions:
+        findings += _ltl_findings(loaded, _ltl_system(result, system, max_states))
     return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span)
 
 
