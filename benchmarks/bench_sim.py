@@ -20,6 +20,7 @@ from fsmlang.sim.world import search_radius
 
 DT = 0.1  # [s]
 STEPS = {10: 400, 100: 200, 1000: 40, 10_000: 6}  # timed steps per run
+AREA_PER_ROBOT = 1.25  # [m^2] benchmark arena area per robot (see foraging_world)
 
 
 def _median_rate(step, steps: int, repeats: int) -> float:
@@ -35,7 +36,7 @@ def _median_rate(step, steps: int, repeats: int) -> float:
 
 def foraging_world(n: int, seed: int = 0) -> Foraging:
     """A foraging world of n robots, a few steps in (robots moving, some states changed)."""
-    sim = Foraging(None, n, np.random.default_rng(seed))
+    sim = Foraging(None, n, np.random.default_rng(seed), area_per_robot=AREA_PER_ROBOT)
     for _ in range(3):
         sim.step()
     return sim

@@ -18,6 +18,9 @@ from .fields import neighbour_radius, repulsive_force
 DENSE_MAX_ROBOTS = 48  # below this many robots all pairs are tested directly; above, cKDTree pays
 CONTACT_PASSES = 6  # overlap-resolution sweeps per step; each removes most of the remaining overlap
 CONTACT_TOL = 1e-9  # [m] overlap below which a contact counts as resolved
+CONTACT_SLACK = 0.05  # [m] contact sweeps test only pairs within 2R + this (re-found after robots
+#                      have drifted half of it), instead of every pair of the repulsion search
+_FILTER_REL = 1e-9  # relative margin of the pair pre-filters, far above float rounding (~1e-16)
 
 
 @dataclass(frozen=True)
@@ -94,11 +97,58 @@ def neighbour_pairs(pos: np.ndarray, radius: float) -> Pairs:
         return Pairs(empty, empty)
     if n <= DENSE_MAX_ROBOTS:
         i, j = _all_pairs(n)
-        d = pos[j] - pos[i]
+        d = pos.take(j, axis=0) - pos.take(i, axis=0)
         keep = np.einsum("ij,ij->i", d, d) <= radius * radius
         return Pairs(i[keep], j[keep])
     ij = cKDTree(pos).query_pairs(radius, output_type="ndarray")
     return Pairs(ij[:, 0].astype(np.intp), ij[:, 1].astype(np.intp))
+
+
+def _columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The x and y columns of an (n, 2) array as two contiguous 1-D arrays (fast to gather)."""
+    t = np.ascontiguousarray(a.T)
+    return t[0], t[1]
+
+
+def _pair_distances(pos: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Centre distances |pos[j] - pos[i]| of pairs, from 1-D column gathers (a pre-filter: may differ
+    from the einsum distances of the field code by float rounding)."""
+    x, y = _columns(pos)
+    dx = x.take(j)
+    dx -= x.take(i)
+    dy = y.take(j)
+    dy -= y.take(i)
+    dx *= dx
+    dy *= dy
+    dx += dy
+    return np.sqrt(dx, out=dx)
+
+
+def pairs_in_field(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, robot: RobotSpec,
+                   gains: RepulsionGains) -> Pairs:
+    """The pairs whose Ge & Cui repulsion can be non-zero (or saturated) now: approaching, and with
+    ρ_s − ρ_m < ρ_0 possible; a superset by a margin, so leaving the others out changes no force.
+
+    Excluded pairs satisfy either (v_i − v_j)·(p_j − p_i) < 0 by a margin (receding: v_RO < 0), or
+    ρ_s >= ρ_0 + |v_i − v_j|² / (2 a_max) by a margin (ρ_m <= that bound, so ρ_s − ρ_m >= ρ_0).
+    """
+    i, j = pairs
+    if len(i) == 0:
+        return Pairs(i, j)
+    x, y = _columns(pos)
+    vx, vy = _columns(vel)
+    dx = x.take(j) - x.take(i)
+    dy = y.take(j) - y.take(i)
+    ux = vx.take(i) - vx.take(j)
+    uy = vy.take(i) - vy.take(j)
+    d2 = dx * dx + dy * dy
+    s2 = ux * ux + uy * uy
+    dot = ux * dx + uy * dy
+    # |u||d| <= (s2 + d2) / 2, so this margin dwarfs the rounding of v_RO = u·d/|d|
+    approaching = dot > -_FILTER_REL * (s2 + d2)
+    reach = 2.0 * robot.radius + gains.rho_0 + s2 * ((1.0 + _FILTER_REL) / (2.0 * robot.a_max))
+    keep = approaching & (np.sqrt(d2) < reach + _FILTER_REL)
+    return Pairs(i[keep], j[keep])
 
 
 def _wall_contacts(pos: np.ndarray, arena: Arena, radius: float, reach: float):
@@ -143,16 +193,19 @@ def total_repulsion(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena
     """
     n = len(pos)
     reach = neighbour_radius(gains.rho_0, 2.0 * robot.v_max, robot.a_max)
-    i, j = pairs
+    # Pairs out of the field add exact zeros to the sums, so dropping them changes no bit of the result.
+    i, j = pairs_in_field(pos, vel, pairs, robot, gains)
     wr, wp, wg = _wall_contacts(pos, arena, robot.radius, reach)
     orow, op, og = _obstacle_contacts(pos, arena.obstacles, robot.radius, reach)
-    d_ij = pos[j] - pos[i]
+    p_j = pos.take(j, axis=0)
+    d_ij = p_j - pos.take(i, axis=0)
     rho_pair = np.sqrt(np.einsum("ij,ij->i", d_ij, d_ij)) - 2.0 * robot.radius
     # One field evaluation for all terms: robot pairs (from i's side), then walls, then obstacles.
     rows = np.concatenate([i, wr, orow])
     static = len(wr) + len(orow)
-    rep = repulsive_force(pos[rows], vel[rows], np.concatenate([pos[j], wp, op]),
-                          np.concatenate([vel[j], np.zeros((static, 2))]),
+    rep = repulsive_force(pos.take(rows, axis=0), vel.take(rows, axis=0),
+                          np.concatenate([p_j, wp, op]),
+                          np.concatenate([vel.take(j, axis=0), np.zeros((static, 2))]),
                           np.concatenate([rho_pair, wg, og]), gains.eta, gains.rho_0, robot.a_max)
     k = len(i)
     idx = np.concatenate([rows, j])
@@ -191,20 +244,31 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
 
     `pairs` must contain every pair that can touch now (the pre-move search radius covers the move).
     Invariant on return: robots lie inside the walls; overlaps are below CONTACT_TOL after the sweeps
-    converge (crowds may need all CONTACT_PASSES sweeps).
+    converge (crowds may need all CONTACT_PASSES sweeps). The sweeps test only `close`, the pairs
+    within 2R + CONTACT_SLACK when found; no other pair can touch while every robot has drifted less
+    than half the slack since, and beyond that `close` is found again (same pairs touch, same order).
     """
     pos = pos.copy()
     vel = vel.copy()
     r = robot.radius
     n = len(pos)
-    i, j = pairs
+    all_i, all_j = pairs
     obstacles = arena.obstacles
     lo = np.array([arena.x_min + r, arena.y_min + r])
     hi = np.array([arena.x_max - r, arena.y_max - r])
+    anchor = None  # positions when `close` was found
+    within = 2.0 * r + CONTACT_SLACK
     for _ in range(CONTACT_PASSES):
         moved = False
-        if len(i):
-            d = pos[j] - pos[i]
+        if len(all_i):
+            if anchor is not None:
+                away = pos - anchor
+                drift = float(np.sqrt(np.max(np.einsum("ij,ij->i", away, away))))
+            if anchor is None or 2.0 * drift * (1.0 + _FILTER_REL) >= CONTACT_SLACK - _FILTER_REL:
+                close = _pair_distances(pos, all_i, all_j) < within + _FILTER_REL
+                i, j = all_i[close], all_j[close]
+                anchor = pos.copy()
+            d = pos.take(j, axis=0) - pos.take(i, axis=0)
             dist = np.sqrt(np.einsum("ij,ij->i", d, d))
             over = 2.0 * r - dist
             touch = over > CONTACT_TOL
@@ -217,7 +281,8 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
                 shift = np.stack([np.bincount(tj, push[:, 0], n) - np.bincount(ti, push[:, 0], n),
                                   np.bincount(tj, push[:, 1], n) - np.bincount(ti, push[:, 1], n)], 1)
                 pos += shift
-                closing = np.einsum("ij,ij->i", vel[ti] - vel[tj], normal)
+                closing = np.einsum("ij,ij->i", vel.take(ti, axis=0) - vel.take(tj, axis=0),
+                                    normal)
                 dv = np.where(closing > 0, 0.5 * closing, 0.0)[:, None] * normal
                 vel -= np.stack([np.bincount(ti, dv[:, 0], n) - np.bincount(tj, dv[:, 0], n),
                                  np.bincount(ti, dv[:, 1], n) - np.bincount(tj, dv[:, 1], n)], 1)

@@ -97,6 +97,7 @@ class Foraging(TaskSim):
 
     def __init__(self, lts: LTS | None, n_robots: int, rng: np.random.Generator,
                  robot: RobotSpec = ROBOT, gains: RepulsionGains = GAINS,
+                 area_per_robot: float = AREA_PER_ROBOT,
                  team: Sequence[tuple[LTS, int]] | None = None) -> None:
         behaviours = behaviours_from_table(_behaviour_table())
         if team is None:
@@ -108,7 +109,7 @@ class Foraging(TaskSim):
                              f"up to the {n_robots} robots")
         for member, _ in team:
             check_subset_binding(self.name, member, tuple(behaviours), RELEASERS)
-        side = max(MIN_SIDE, float(np.sqrt(n_robots * AREA_PER_ROBOT)))
+        side = max(MIN_SIDE, float(np.sqrt(n_robots * area_per_robot)))
         arena = Arena(0.0, side, 0.0, side)
         m = max(MIN_ATTRACTORS, round(ATTRACTORS_PER_COLOUR_PER_ROBOT * n_robots))
         margin = 1.0
