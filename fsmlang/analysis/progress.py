@@ -15,8 +15,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from ..diagnostics import Span
 from ..model.compose import StateGraph
@@ -56,8 +54,10 @@ class TerminalSet:
         return int(self.states[0])
 
 
-def _csr(g: StateGraph) -> csr_matrix:
+def _csr(g: StateGraph) -> "csr_matrix":
     """The reachable graph without ERROR; data holds edge index + 1 so that edges can be named."""
+    from scipy.sparse import csr_matrix  # imported here: scipy costs 0.1 s of CLI start-up
+
     n = g.n_reached
     ok = g.edge_dst >= 0
     src, dst = g.edge_src[ok].astype(np.int64), g.edge_dst[ok].astype(np.int64)
@@ -71,6 +71,8 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     if g.edge_src is None:
         raise ValueError("progress needs a StateGraph explored with record_edges=True")
     n = g.n_reached
+    from scipy.sparse.csgraph import connected_components
+
     _, label = connected_components(_csr(g), directed=True, connection="strong")
     src = g.edge_src.astype(np.int64)
     dst = g.edge_dst.astype(np.int64)
@@ -98,7 +100,7 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     return out
 
 
-def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
+def _cycle(g: StateGraph, ts: TerminalSet, graph: "csr_matrix") -> list[int]:
     """Action ids of a cycle through the root: its first transition, then a shortest way back."""
     root = ts.root
     start, stop = graph.indptr[root], graph.indptr[root + 1]
@@ -108,6 +110,8 @@ def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
     act, nxt = int(g.edge_act[first_edge]), int(g.edge_dst[first_edge])
     if nxt == root:
         return [act]
+    from scipy.sparse.csgraph import breadth_first_order
+
     _, pred = breadth_first_order(graph, nxt, directed=True, return_predecessors=True)
     path: list[int] = []
     v = root

@@ -36,8 +36,10 @@ def grammar_parser():
     from lark import Lark
 
     text = resources.files(__package__).joinpath("fsp.lark").read_text(encoding="utf-8")
+    # cache=True keeps lark's grammar analysis in a temporary file keyed by the grammar's hash:
+    # the CLI starts in a fraction of the time it takes to build the LALR tables
     return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=True, cache=False)
+                maybe_placeholders=True, cache=True)
 
 
 def decode_source(data: bytes, path: str, warnings: list | None = None) -> str:

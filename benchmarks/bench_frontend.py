@@ -1,0 +1,88 @@
+"""Front-end speed: parse throughput on a generated 1 MB spec, full compile of it, and the cold start
+of `fsmlang check specs/` (a fresh interpreter each time). Medians of several runs.
+
+    python benchmarks/bench_frontend.py [--runs 5] [--size-mb 1]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def generated_spec(target_bytes: int) -> str:
+    """Many indexed, guarded, parameterised processes: every construct the parser meets daily."""
+    parts = ["const N = 4\nrange R = 0..N\nset Colours = {red, blue, green}\n"]
+    k = 0
+    while sum(map(len, parts)) < target_bytes:
+        parts.append(
+            f"// robot assemblage {k}\n"
+            f"ROBOT{k}(M=N) = OFF,\n"
+            f"OFF = (on -> WANDER[0]),\n"
+            f"WANDER[i:R] = (when (i < M) tick -> WANDER[i+1]\n"
+            f"              |when (i == M) timeout -> OFF\n"
+            f"              |see[c:Colours] -> ACQUIRE[c]),\n"
+            f"ACQUIRE[c:Colours] = (grip[c] -> DELIVER[c] | lost[c] -> WANDER[0]),\n"
+            f"DELIVER[c:Colours] = (at_bin[c] -> drop[c] -> WANDER[0]) + {{off}}.\n\n")
+        k += 1
+    return "".join(parts)
+
+
+def median_time(f, runs: int) -> float:
+    times = []
+    for _ in range(runs):
+        t = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--size-mb", type=float, default=1.0)
+    args = ap.parse_args()
+
+    from fsmlang.semantics.program import Program
+    from fsmlang.syntax.parser import grammar_parser, parse
+
+    text = generated_spec(int(args.size_mb * 1_000_000))
+    grammar_parser()  # built once per process; not part of the throughput
+    n_bytes = len(text.encode())
+    t_parse = median_time(lambda: parse(text, "gen.fsp"), args.runs)
+    spec = parse(text, "gen.fsp")
+
+    def compile_all():
+        prog = Program.of(spec)
+        for name in prog.processes:
+            prog.compile_process(name)
+
+    t_compile = median_time(compile_all, max(1, args.runs // 2))
+    n_proc = sum(1 for d in spec.definitions if type(d).__name__ == "ProcessDef")
+
+    cmd = [sys.executable, "-m", "fsmlang.cli", "check", str(ROOT / "specs")]
+    t_cold = median_time(lambda: subprocess.run(cmd, capture_output=True), args.runs)
+    cmd_table = [sys.executable, "-m", "fsmlang.cli", "table", str(ROOT / "specs" / "hom_for.fsp")]
+    t_table = median_time(lambda: subprocess.run(cmd_table, capture_output=True), args.runs)
+    t_python = median_time(lambda: subprocess.run([sys.executable, "-c", "pass"]), args.runs)
+
+    print(f"front end (medians of {args.runs} runs)")
+    print(f"{'measure':<44}{'value':>14}")
+    print(f"{'generated spec size':<44}{n_bytes / 1e6:>11.2f} MB")
+    print(f"{'processes in it':<44}{n_proc:>14,}")
+    print(f"{'parse (text -> AST)':<44}{t_parse:>12.2f} s")
+    print(f"{'parse throughput':<44}{n_bytes / 1e6 / t_parse:>9.2f} MB/s")
+    print(f"{'compile every process (AST -> LTS)':<44}{t_compile:>12.2f} s")
+    print(f"{'cold start: fsmlang check specs/':<44}{t_cold:>12.3f} s")
+    print(f"{'cold start: fsmlang table hom_for.fsp':<44}{t_table:>12.3f} s")
+    print(f"{'bare python start (for the ratio)':<44}{t_python:>12.3f} s")
+
+
+if __name__ == "__main__":
+    main()
