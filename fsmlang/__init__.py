@@ -15,7 +15,22 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-__all__ = ["load", "compile_lts", "compile_controller", "check_paths", "__version__"]
+__all__ = ["load", "compile_lts", "compile_controller", "check_paths", "TeamController", "bind",
+           "Monitor", "__version__"]
+
+# Names resolved on first use, so that `import fsmlang` stays cheap (numpy only when needed).
+_LAZY = {"TeamController": "fsmlang.controller", "bind": "fsmlang.controller",
+         "Monitor": "fsmlang.controller", "Controller": "fsmlang.controller",
+         "TransitionError": "fsmlang.controller", "run_simulation": "fsmlang.sim"}
+
+
+def __getattr__(name: str):
+    """Lazily imported parts of the public API."""
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'fsmlang' has no attribute '{name}'")
 
 
 def load(source):
