@@ -1,0 +1,247 @@
+"""The grid of a sweep: teams x parameters x team sizes x seeds, parsed from the command line and expanded
+in one fixed order (the order of the rows of results.csv).
+
+A *team* is a list of (spec, share): `--spec FILE` is a team of one spec, `--team A.fsp:1,B.fsp:1` a
+heterogeneous one whose shares are scaled to each team size (1:1 with 4 robots is 2 + 2).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..diagnostics import UsageError, did_you_mean
+from ..model.lts import LTS
+
+TASKS = ("foraging", "soccer", "formation")
+DEFAULT_ROBOTS = {"foraging": 4, "soccer": 10, "formation": 4}
+DEFAULT_STEPS = {"foraging": 3000, "soccer": 12000, "formation": 3000}
+DEFAULT_SPEC_LABEL = "default"  # the `specs` column when the task's built-in spec is used
+SHAPES = ("line", "column", "diamond", "wedge")
+REFERENCES = ("unit-centre", "leader", "neighbour")
+
+
+def _positive(name: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"--param {name}: {text!r} is not a number") from None
+    if not math.isfinite(value) or value <= 0:
+        raise UsageError(f"--param {name}: {text!r} must be a positive finite number")
+    return value
+
+
+def _choice(choices: Sequence[str]):
+    def parse(name: str, text: str) -> str:
+        if text not in choices:
+            hint = did_you_mean(text, choices)
+            raise UsageError(f"--param {name}: {text!r} is not one of {', '.join(choices)}"
+                             + (f" ({hint})" if hint else ""))
+        return text
+    return parse
+
+
+# task -> parameter -> parser(name, text) -> value; each reaches the task's constructor (runner.py)
+PARAMETERS = {
+    "foraging": {"radius": _positive, "v_max": _positive, "a_max": _positive, "eta": _positive,
+                 "rho_0": _positive},
+    "formation": {"shape": _choice(SHAPES), "reference": _choice(REFERENCES),
+                  "spacing": _positive},
+    "soccer": {},
+}
+
+
+def format_value(value: object) -> str:
+    """The canonical CSV text of a value: ints plainly, floats to 12 significant digits, None empty.
+
+    12 digits drop the last bits of float noise (0.20249999999999999 is written 0.2025).
+    """
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return str(value)
+    if isinstance(value, float):
+        return format(value, ".12g")
+    return str(value)
+
+
+def check_task(task: str) -> str:
+    """`task` if known, else UsageError with a hint."""
+    if task not in TASKS:
+        hint = did_you_mean(str(task), TASKS)
+        raise UsageError(f"unknown task {task!r}; choose one of {', '.join(TASKS)}"
+                         + (f" ({hint})" if hint else ""))
+    return task
+
+
+def parse_int_list(option: str, text: str, minimum: int = 1) -> tuple[int, ...]:
+    """'2,4,8' -> (2, 4, 8); every item an integer >= minimum, none repeated."""
+    items = [t.strip() for t in str(text).split(",")]
+    out: list[int] = []
+    for item in items:
+        try:
+            value = int(item)
+        except ValueError:
+            raise UsageError(f"{option}: {item!r} is not an integer (in {text!r})") from None
+        if value < minimum:
+            raise UsageError(f"{option}: {value} must be >= {minimum} (in {text!r})")
+        if value in out:
+            raise UsageError(f"{option}: {value} is given twice (in {text!r})")
+        out.append(value)
+    return tuple(out)
+
+
+def parse_count(option: str, value: object, minimum: int = 1) -> int:
+    """An integer option >= minimum, or UsageError naming the option."""
+    if isinstance(value, bool):
+        raise UsageError(f"{option} must be an integer >= {minimum}, got {value!r}")
+    try:
+        number = int(str(value))
+    except ValueError:
+        raise UsageError(f"{option} must be an integer >= {minimum}, got {value!r}") from None
+    if number < minimum:
+        raise UsageError(f"{option} must be an integer >= {minimum}, got {value!r}")
+    return number
+
+
+def parse_params(task: str, texts: Sequence[str]) -> tuple[tuple[str, tuple[object, ...]], ...]:
+    """['v_max=0.4,0.5'] -> (('v_max', (0.4, 0.5)),), in the order given, each value checked."""
+    known = PARAMETERS[task]
+    out: list[tuple[str, tuple[object, ...]]] = []
+    for text in texts:
+        name, sep, values = str(text).partition("=")
+        name = name.strip()
+        if not sep or not name or not values.strip():
+            raise UsageError(f"--param needs NAME=V1,V2,..., got {text!r}")
+        if name not in known:
+            hint = did_you_mean(name, tuple(known))
+            options = ", ".join(known) if known else "none"
+            raise UsageError(f"--param: {task} has no parameter {name!r} (it has: {options})"
+                             + (f"; {hint}" if hint else ""))
+        if name in (n for n, _ in out):
+            raise UsageError(f"--param {name} is given twice")
+        parsed = tuple(known[name](name, v.strip()) for v in values.split(","))
+        if len(set(parsed)) != len(parsed):
+            raise UsageError(f"--param {name}: a value is given twice (in {text!r})")
+        out.append((name, parsed))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class TeamMember:
+    """One spec of a team: the file as given (its label), its compiled LTS, its share of the team."""
+
+    label: str
+    lts: LTS | None
+    share: int
+
+
+@dataclass(frozen=True)
+class Team:
+    """A team composition; `specs` is its label in results.csv."""
+
+    members: tuple[TeamMember, ...]
+
+    @property
+    def specs(self) -> str:
+        """'a.fsp' for one spec, 'a.fsp:1,b.fsp:1' for a mixed team, 'default' for the built-in."""
+        if len(self.members) == 1:
+            return self.members[0].label
+        return ",".join(f"{m.label}:{m.share}" for m in self.members)
+
+    @property
+    def total(self) -> int:
+        """Sum of the shares."""
+        return sum(m.share for m in self.members)
+
+    def counts_for(self, robots: int) -> tuple[int, ...]:
+        """Robots per member for a team of `robots`, the shares scaled exactly, else UsageError."""
+        total = self.total
+        if any(robots * m.share % total for m in self.members):
+            raise UsageError(f"--robots {robots} cannot be split as the team {self.specs} "
+                             f"(shares {':'.join(str(m.share) for m in self.members)} must scale "
+                             f"to whole robots)")
+        return tuple(robots * m.share // total for m in self.members)
+
+
+def _spec_label(path: str) -> str:
+    return Path(path).as_posix()
+
+
+def compile_spec(path: str) -> LTS:
+    """The LTS of a spec file, or UsageError when the file is missing."""
+    import fsmlang
+
+    if not Path(path).is_file():
+        raise UsageError(f"spec file {path!r} does not exist")
+    return fsmlang.compile_lts(path)
+
+
+def parse_team(text: str) -> Team:
+    """'a.fsp:2,b.fsp:2' -> a Team with each spec compiled; shares are integers >= 1."""
+    members = []
+    for item in str(text).split(","):
+        path, sep, share = item.strip().rpartition(":")
+        if not sep or not path:
+            raise UsageError(f"--team needs SPEC:COUNT,..., got {item.strip()!r} (in {text!r})")
+        count = parse_count(f"--team {path}", share.strip())
+        members.append(TeamMember(_spec_label(path), compile_spec(path), count))
+    labels = [m.label for m in members]
+    if len(set(labels)) != len(labels):
+        raise UsageError(f"--team names a spec twice (in {text!r})")
+    return Team(tuple(members))
+
+
+def spec_team(path: str | None) -> Team:
+    """The team of one spec (the task's built-in spec when `path` is None)."""
+    if path is None:
+        return Team((TeamMember(DEFAULT_SPEC_LABEL, None, 1),))
+    return Team((TeamMember(_spec_label(path), compile_spec(path), 1),))
+
+
+@dataclass(frozen=True, eq=False)
+class Run:
+    """One simulation of the grid; `key()` identifies it in results.csv (resumption)."""
+
+    task: str
+    team: Team
+    robots: int
+    seed: int
+    steps: int
+    params: tuple[tuple[str, object], ...]
+
+    def key_fields(self) -> dict[str, str]:
+        """The identifying columns as written in results.csv."""
+        fields = {"task": self.task, "specs": self.team.specs, "robots": str(self.robots),
+                  "seed": str(self.seed), "steps": str(self.steps)}
+        fields.update({name: format_value(v) for name, v in self.params})
+        return fields
+
+    def key(self, param_names: Sequence[str]) -> tuple[str, ...]:
+        """The identity of the run over the key columns and the given parameter columns."""
+        f = self.key_fields()
+        return tuple(f[c] for c in ("task", "specs", "robots", "seed", "steps")) + tuple(
+            f.get(p, "") for p in param_names)
+
+    def counts(self) -> tuple[int, ...]:
+        """Robots per team member."""
+        return self.team.counts_for(self.robots)
+
+
+def expand_grid(task: str, teams: Sequence[Team], robots: Sequence[int] | None, seeds: int,
+                steps: int, params: Sequence[tuple[str, Sequence[object]]]) -> list[Run]:
+    """Every run, in the grid's order: team, then parameter values, then team size, then seed."""
+    names = [n for n, _ in params]
+    runs = []
+    for team in teams:
+        sizes = tuple(robots) if robots else (
+            team.total if len(team.members) > 1 else DEFAULT_ROBOTS[task],)
+        for values in itertools.product(*(v for _, v in params)):
+            for n in sizes:
+                team.counts_for(n)  # a size the team cannot be split into fails before any run
+                for seed in range(seeds):
+                    runs.append(Run(task, team, n, seed, steps, tuple(zip(names, values))))
+    return runs
