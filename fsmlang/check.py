@@ -105,7 +105,7 @@ def _ltl_system(result, system, max_states: int | None) -> LTS:
 
 
 def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None,
-              engine: str) -> TargetResult:
+              engine: str, max_nodes: int | None, notes: list) -> TargetResult:
     """Deadlock, safety, progress and LTL on one target."""
     from .analysis.system import check_system
     from .model.compose import DEFAULT_MAX_STATES, Product
@@ -113,9 +113,13 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
     prog = loaded.program
     system = prog.system(name)
     if engine != "explicit" and isinstance(system, Product):
-        symbolic = _symbolic(system, engine, max_states)
+        symbolic = _symbolic(system, engine, max_nodes)
         if symbolic is not None:
-            return TargetResult(name, kind, symbolic[0], -1, tuple(symbolic[1]), span)
+            states, transitions, found = symbolic
+            notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock and "
+                                    "safety); progress and LTL need the explicit engine",
+                                    span or Span.unknown(loaded.path)))
+            return TargetResult(name, kind, states, transitions, tuple(found), span)
     result = check_system(system, progress=prog.progress_specs(),
                           max_states=max_states or DEFAULT_MAX_STATES)
     findings = list(result.findings)
@@ -124,30 +128,38 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
     return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span)
 
 
-def _symbolic(product, engine: str, max_states: int | None):
-    """(states, findings) from the BDD engine, or None where it does not apply or `auto` declines."""
+def _symbolic(product, engine: str, max_nodes: int | None):
+    """(states, transitions, findings) from the BDD engine, or None where the explicit engine answers:
+    priority (`<<`, `>>`) needs the explicit engine, and `auto` chooses it for small products."""
     from .analysis.symbolic import choose_engine, symbolic_check
+    from .model.ops import covered_by
 
-    if product.hidden is not None or product.priority is not None:
-        if engine == "symbolic":
-            return None  # hiding/priority: the explicit engine answers (documented)
+    if product.priority is not None:
+        return None
     if engine == "auto" and choose_engine(product.components) == "explicit":
         return None
-    r = symbolic_check(product.components)
+    r = symbolic_check(product.components, max_nodes=max_nodes, count_transitions=True)
+
+    def shown(trace) -> tuple[str, ...]:  # hiding renames, it never changes the state space
+        if product.hidden is None:
+            return tuple(trace or ())
+        return tuple(a if covered_by(a, product.hidden) != product.expose else "tau"
+                     for a in (trace or ()))
+
     findings = []
     if r.error:
         where = r.error_component if r.error_is_property else "the system"
         findings.append(Finding("property", "error", f"Trace to property violation in {where}:",
-                                tuple(r.error_trace or ()), details={"property": r.error_component}))
+                                shown(r.error_trace), details={"property": r.error_component}))
     if r.deadlock:
-        findings.append(Finding("deadlock", "error", "Trace to DEADLOCK:",
-                                tuple(r.deadlock_trace or ()),
+        findings.append(Finding("deadlock", "error", "Trace to DEADLOCK:", shown(r.deadlock_trace),
                                 state="(" + ",".join(r.deadlock_state or ()) + ")"))
-    return r.states, findings
+    return r.states, r.transitions if r.transitions is not None else -1, findings
 
 
 def check_file(path: str, *, target: str | None = None, max_states: int | None = None,
-               engine: str = "explicit", controllers: bool = False) -> FileResult:
+               engine: str = "explicit", controllers: bool = False,
+               max_nodes: int | None = None) -> FileResult:
     """Every check of one spec file; errors in the input become diagnostics, not exceptions."""
     try:
         loaded = load(path)
@@ -174,7 +186,8 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
             if result.findings:
                 results.append(result)
         for t in chosen:
-            explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine)
+            explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
+                                 diagnostics)
             if t.name in prog.processes:
                 lts = prog.compile_process(t.name)
                 static = _process_result(t.name, loaded, lts,
@@ -211,7 +224,7 @@ def _all_targets(prog):
 
 def check_paths(paths: Iterable[str | Path], *, target: str | None = None, strict: bool = False,
                 max_states: int | None = None, engine: str = "explicit",
-                controllers: bool = False) -> list[FileResult]:
+                controllers: bool = False, max_nodes: int | None = None) -> list[FileResult]:
     """Check every spec file named by `paths`; one FileResult per file, in order."""
     out = []
     for path, problem in spec_files(paths):
@@ -219,7 +232,7 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
             out.append(FileResult(path, None, (problem,), ()))
             continue
         out.append(check_file(path, target=target, max_states=max_states, engine=engine,
-                              controllers=controllers))
+                              controllers=controllers, max_nodes=max_nodes))
     return out
 
 

@@ -18,6 +18,8 @@ def register(p: argparse.ArgumentParser) -> None:
                    help="stop a search past N states (default 50,000,000)")
     p.add_argument("--engine", choices=("explicit", "symbolic", "auto"), default="explicit",
                    help="explicit-state search, BDDs, or chosen by size")
+    p.add_argument("--max-nodes", type=int, default=None, metavar="N",
+                   help="symbolic engine: stop past N live BDD nodes")
     p.add_argument("--controllers", action="store_true",
                    help="also report releaser conflicts (which releaser step() lets win)")
     p.add_argument("--output", "-o", metavar="FILE", help="write the report here (atomically)")
@@ -34,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--max-states must be a positive number")
     results = check_paths(args.paths, target=args.target, strict=args.strict,
                           max_states=args.max_states, engine=args.engine,
-                          controllers=args.controllers)
+                          controllers=args.controllers, max_nodes=args.max_nodes)
     module = {"text": "text", "json": "jsonreport", "sarif": "sarif", "junit": "junit"}[args.format]
     text = importlib.import_module(f"fsmlang.report.{module}").render(results, strict=args.strict)
     if args.output:
