@@ -90,6 +90,26 @@ def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
     return out
 
 
+def _progress_line(name: str):
+    """A callback that shows a long search's progress on a terminal (stderr), or None."""
+    import sys
+    import time
+
+    if not sys.stderr.isatty():
+        return None
+    start = time.monotonic()
+
+    def report(states: int, transitions: int, depth: int) -> None:
+        if time.monotonic() - start < 1.0:  # quiet for searches that finish quickly
+            return
+        report.shown = True
+        sys.stderr.write(f"\r  {name}: {states:,} states, {transitions:,} transitions, depth {depth}")
+        sys.stderr.flush()
+
+    report.shown = False
+    return report
+
+
 def _ltl_system(result, system, max_states: int | None) -> LTS:
     """The LTS assertions are checked on: LTSA checks them with the target's own top-level hiding
     undone (priority kept), so actions the formula names stay visible."""
@@ -120,8 +140,15 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
                                     "safety); progress and LTL need the explicit engine",
                                     span or Span.unknown(loaded.path)))
             return TargetResult(name, kind, states, transitions, tuple(found), span)
-    result = check_system(system, progress=prog.progress_specs(),
-                          max_states=max_states or DEFAULT_MAX_STATES)
+    line = _progress_line(name)
+    try:
+        result = check_system(system, progress=prog.progress_specs(),
+                              max_states=max_states or DEFAULT_MAX_STATES, on_progress=line)
+    finally:
+        if line is not None and line.shown:
+            import sys
+
+            sys.stderr.write("\n")
     findings = list(result.findings)
     if prog.assertions:
         findings += _ltl_findings(loaded, _ltl_system(result, system, max_states))
