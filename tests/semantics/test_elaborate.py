@@ -174,3 +174,26 @@ def test_counts_and_verdicts_equal_ltsa(row):
                           progress=loaded.program.progress_specs())
     got = (result.states, result.transitions, result.safety, result.progress)
     assert got == (int(row["states"]), int(row["transitions"]), row["safety"], row["progress"])
+
+
+from hypothesis import given, settings  # noqa: E402
+
+from tests.syntax.test_parser import specs  # noqa: E402
+
+
+@settings(max_examples=80, deadline=None)
+@given(specs())
+def test_generated_programs_compile_or_fail_with_fsmlang_errors(spec):
+    from fsmlang.diagnostics import FsmlangError
+    from fsmlang.semantics.program import Program
+    from fsmlang.syntax.printer import print_spec
+
+    text = print_spec(spec)
+    try:
+        prog = Program.of(spec)
+        lts = prog.compile("P")
+    except FsmlangError:
+        return
+    # what compiles is an LTS whose start state is P (or where P's alias leads)
+    assert lts.n_states >= 1 and lts.actions[0] == "tau", text
+    assert fsmlang.compile_lts(text).n_states == lts.n_states
