@@ -18,10 +18,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from ...diagnostics import UsageError, did_you_mean
 from ...model.lts import LTS, lts_from_labelled
+from ..nearest import NearestFreeIndex
 from ..schemas import Percepts, behaviours_from_table
 from ..world import Arena, RepulsionGains, RobotSpec
 from .base import Group, TaskSim
@@ -90,6 +90,23 @@ def _behaviour_table() -> dict:
     return table
 
 
+def _states_reading(group: Group, colour: str) -> np.ndarray:
+    """Bool per state of `group`: a step begun there reads the nearest free `colour` attractor.
+
+    It does when the state enables `colour_visible` or `not_colour_visible`, or when the state itself
+    or one a transition away (entered this step, its behaviour uses this step's percepts) is
+    ACQUIRE_COLOUR, whose attraction targets that attractor and whose gripper grasps it. A robot in
+    any other state would compute a search nobody reads, so it is left out.
+    """
+    ctl = group.controller
+    reads = {f"{colour}_visible", f"not_{colour}_visible"}
+    columns = [a for a, r in enumerate(ctl.releasers) if r in reads]
+    acquiring = np.array([name == f"ACQUIRE_{colour.upper()}" for name in ctl.state_names])
+    nxt = ctl.next_table  # (states, releasers): next state, negative when not enabled
+    leads_to = (acquiring[np.maximum(nxt, 0)] & (nxt >= 0)).any(axis=1)
+    return ctl.enabled_table[:, columns].any(axis=1) | acquiring | leads_to
+
+
 class Foraging(TaskSim):
     """Foraging world: robots, red/blue attractors, two colour-coded bins."""
 
@@ -125,42 +142,56 @@ class Foraging(TaskSim):
         self.switched_on = np.ones(n_robots, dtype=bool)
         self.delivered = {c: 0 for c in COLOURS}
         self._nearest: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-        self._trees: dict[str, tuple[int, cKDTree | None, np.ndarray]] = {}
-        self._version = {c: 0 for c in COLOURS}
+        self._index = {c: NearestFreeIndex() for c in COLOURS}  # attractor trees kept across steps
         # robots are dealt to the team's specs in order: rows [0, k0) run the first, and so on
         bounds = np.cumsum([0] + [int(k) for _, k in team])
         self.groups = [Group(member, np.arange(lo, hi), behaviours)
                        for (member, _), lo, hi in zip(team, bounds[:-1], bounds[1:]) if hi > lo]
+        self._reading = [{c: _states_reading(g, c) for c in COLOURS} for g in self.groups]
 
     def switch_off(self, rows: np.ndarray | None = None) -> None:
         """Make `off` true (and `on` false) for the given robots, all by default."""
         self.switched_on[slice(None) if rows is None else rows] = False
 
-    def _nearest_free(self, colour: str) -> tuple[np.ndarray, np.ndarray]:
+    def _robots_reading(self, colour: str) -> np.ndarray | None:
+        """Robots whose step reads the `colour` attractor search (None: all of them)."""
+        rows = [g.rows[reading[colour].take(g.controller.states)]
+                for g, reading in zip(self.groups, self._reading)]
+        rows = np.concatenate(rows) if rows else np.zeros(0, dtype=np.intp)
+        return None if len(rows) == self.n else rows
+
+    def _nearest_free(self, colour: str, rows: np.ndarray | None = None
+                      ) -> tuple[np.ndarray, np.ndarray]:
         """Per robot: index of the nearest free attractor of `colour` (-1 if none) and its distance
-        (inf when none lies within SENSOR_RANGE and the search was bounded)."""
-        free = np.nonzero(self.attractor_status[colour] == 0)[0]
+        (inf when none lies within SENSOR_RANGE and the search was bounded). Only `rows` are searched
+        (all by default); the others get (-1, inf)."""
+        if rows is not None:
+            idx, dist = np.full(self.n, -1, dtype=np.intp), np.full(self.n, np.inf)
+            if len(rows):
+                idx[rows], dist[rows] = self._search_free(colour, self.pos.take(rows, axis=0))
+            return idx, dist
+        return self._search_free(colour, self.pos)
+
+    def _search_free(self, colour: str, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Nearest free `colour` attractor of each point of `pos`: (index or -1, distance or inf)."""
+        is_free = self.attractor_status[colour] == 0
+        free = np.flatnonzero(is_free)
         if len(free) == 0:
-            return np.full(self.n, -1), np.full(self.n, np.inf)
-        pts = self.attractors[colour][free]
-        if len(free) * self.n <= DENSE_QUERY_MAX:
-            d = np.linalg.norm(self.pos[:, None, :] - pts[None], axis=2)
+            return np.full(len(pos), -1), np.full(len(pos), np.inf)
+        if len(free) * len(pos) <= DENSE_QUERY_MAX:
+            pts = self.attractors[colour][free]
+            d = np.linalg.norm(pos[:, None, :] - pts[None], axis=2)
             k = np.argmin(d, axis=1)
-            return free[k], d[np.arange(self.n), k]
-        version, tree, idx = self._trees.get(colour, (-1, None, free))
-        if version != self._version[colour] or tree is None:
-            tree, idx = cKDTree(pts), free
-            self._trees[colour] = (self._version[colour], tree, idx)
-        # Only visibility matters: a bounded query is much cheaper; misses come back as (inf, m).
-        dist, k = tree.query(self.pos, k=1, distance_upper_bound=SENSOR_RANGE * 1.0001)
-        hit = np.isfinite(dist)
-        return np.where(hit, idx[np.minimum(k, len(idx) - 1)], -1), dist
+            return free[k], d[np.arange(len(pos)), k]
+        # Only visibility matters: a bounded query is much cheaper; misses come back as (-1, inf).
+        return self._index[colour].query(self.attractors[colour], is_free, pos,
+                                         SENSOR_RANGE * 1.0001)
 
     def perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
         """Releasers from what each robot sees; targets: nearest attractors and the bins."""
         rel = {"on": self.switched_on, "off": ~self.switched_on}
         for ci, c in enumerate(COLOURS):
-            idx, dist = self._nearest_free(c)
+            idx, dist = self._nearest_free(c, self._robots_reading(c))
             self._nearest[c] = (idx, dist)
             visible = dist <= SENSOR_RANGE
             carrying = self.carrying_colour == ci
@@ -213,7 +244,6 @@ class Foraging(TaskSim):
                         self.attractor_status[c][k] = 1
                         self.carrying[r] = k
                         self.carrying_colour[r] = ci
-                        self._version[c] += 1
             held = np.nonzero(self.carrying_colour == ci)[0]
             if len(held):
                 self.attractors[c][self.carrying[held]] = self.pos[held]
