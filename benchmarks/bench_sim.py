@@ -1,14 +1,25 @@
 """Simulator speed: full foraging steps per second at 10 to 10,000 robots, and the overhead of the
 full step over a bare vectorised numpy step of the same Ge & Cui fields with cKDTree neighbours.
 
-    python benchmarks/bench_sim.py [--repeats 5]
+    python benchmarks/bench_sim.py [--repeats 5] [--area-per-robot 1.25] [--profile 1000]
 
-Prints medians of several timed runs. Targets: full/bare <= 2 at 1,000 robots; >= 10 steps/s at 10,000.
+Prints medians of several timed runs, each on a freshly built world (same seed), so the crowd has no
+time to thin out. Targets: full/bare <= 2 at 1,000 robots; >= 10 steps/s at 10,000.
+
+Density. The speed reference of shared/potential-fields.md §6 (a numpy prototype) has about 12
+neighbour pairs per robot within the pair-search radius 2R + ρ_0 + (2 v_max)²/(2 a_max) = 1.3 m. The
+foraging task's own arena (25 m² per robot, robots starting in its central 16%) gives under 1 pair
+per robot, which makes the bare step (almost no pair work) artificially cheap and the ratio
+pessimistic. So the benchmark arena has AREA_PER_ROBOT = 1.25 m² per robot: the starting block then
+holds 5 robots per m² (robots cover about a third of its floor) and the search finds about 12 pairs
+per robot; the figure measured during the timed steps is printed with each row.
 """
 
 from __future__ import annotations
 
 import argparse
+import cProfile
+import pstats
 import statistics
 import time
 
@@ -19,36 +30,38 @@ from fsmlang.sim.tasks.foraging import ALPHA_P, ALPHA_V, Foraging
 from fsmlang.sim.world import search_radius
 
 DT = 0.1  # [s]
-STEPS = {10: 400, 100: 200, 1000: 40, 10_000: 6}  # timed steps per run
-AREA_PER_ROBOT = 1.25  # [m^2] benchmark arena area per robot (see foraging_world)
+STEPS = {10: 400, 100: 200, 1000: 40, 10_000: 8}  # timed steps per run
+AREA_PER_ROBOT = 1.25  # [m^2] benchmark arena area per robot (about 12 pairs per robot; see above)
+TARGET_REACH = 2.0  # [m] distance of each bare-step robot's target from its start
+WARM_UP = 3  # steps run before timing (initial overlaps resolved, states changed)
+PROFILED = ("perceive", "neighbour_pairs", "total_repulsion", "command", "step",
+            "resolve_contacts", "after_move", "integrate")  # functions the profile table lists
 
 
-def _median_rate(step, steps: int, repeats: int) -> float:
-    """Median steps per second of `repeats` runs of `steps` calls."""
-    rates = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for _ in range(steps):
-            step()
-        rates.append(steps / (time.perf_counter() - t))
-    return statistics.median(rates)
-
-
-def foraging_world(n: int, seed: int = 0) -> Foraging:
+def foraging_world(n: int, seed: int = 0, area_per_robot: float = AREA_PER_ROBOT) -> Foraging:
     """A foraging world of n robots, a few steps in (robots moving, some states changed)."""
-    sim = Foraging(None, n, np.random.default_rng(seed), area_per_robot=AREA_PER_ROBOT)
-    for _ in range(3):
+    sim = Foraging(None, n, np.random.default_rng(seed), area_per_robot=area_per_robot)
+    for _ in range(WARM_UP):
         sim.step()
     return sim
 
 
+def pairs_per_robot(pos: np.ndarray, radius: float) -> float:
+    """Neighbour pairs within `radius` per robot."""
+    return len(cKDTree(pos).query_pairs(radius)) / len(pos)
+
+
 class BareStep:
     """Ge & Cui attraction (m = n = 2) to a fixed target per robot plus pairwise Ge & Cui repulsion
-    over cKDTree pairs, clipped and integrated: the least a full step must do, in plain numpy."""
+    over cKDTree pairs, clipped and integrated: the least a full step must do, in plain numpy.
 
-    def __init__(self, sim: Foraging) -> None:
+    Each target lies TARGET_REACH away in a random direction, so the crowd spreads about as the
+    foraging one does and keeps its density (targets through the crowd would pack it)."""
+
+    def __init__(self, sim: Foraging, seed: int = 0) -> None:
         self.pos, self.vel = sim.pos.copy(), sim.vel.copy()
-        self.target = sim.pos[::-1].copy()
+        angle = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, len(sim.pos))
+        self.target = sim.pos + TARGET_REACH * np.stack([np.cos(angle), np.sin(angle)], 1)
         self.radius = search_radius(sim.robot, sim.gains)
         self.r, self.v_max, self.a_max = sim.robot.radius, sim.robot.v_max, sim.robot.a_max
         self.eta, self.rho_0 = sim.gains.eta, sim.gains.rho_0
@@ -80,27 +93,80 @@ class BareStep:
         self.pos = p + self.vel * DT
 
 
+def _rate(step, steps: int) -> float:
+    """Steps per second of `steps` calls of `step`."""
+    t = time.perf_counter()
+    for _ in range(steps):
+        step()
+    return steps / (time.perf_counter() - t)
+
+
+def speed_row(n: int, repeats: int, area: float) -> tuple[float, float]:
+    """(median full steps/s, mean pairs per robot over the timed steps) for n robots."""
+    rates, density = [], []
+    for _ in range(repeats):
+        sim = foraging_world(n, area_per_robot=area)
+        density.append(pairs_per_robot(sim.pos, sim.radius))
+        rates.append(_rate(sim.step, STEPS[n]))
+        density.append(pairs_per_robot(sim.pos, sim.radius))
+    return statistics.median(rates), float(np.mean(density))
+
+
+def ratio_row(n: int, repeats: int, area: float) -> tuple[float, float, float, float]:
+    """Medians of full and bare steps/s at n robots, timed interleaved on fresh worlds (both see the
+    same machine load), and the mean pairs per robot of the full and the bare runs."""
+    full, bare, full_pairs, bare_pairs = [], [], [], []
+    for _ in range(repeats):
+        sim = foraging_world(n, area_per_robot=area)
+        ref = BareStep(sim)
+        full.append(_rate(sim.step, STEPS[n]))
+        bare.append(_rate(ref, STEPS[n]))
+        full_pairs.append(pairs_per_robot(sim.pos, sim.radius))
+        bare_pairs.append(pairs_per_robot(ref.pos, ref.radius))
+    return (statistics.median(full), statistics.median(bare), float(np.mean(full_pairs)),
+            float(np.mean(bare_pairs)))
+
+
+def profile_table(n: int, area: float) -> None:
+    """cProfile of the full step at n robots: cumulative time of its stages, share of the step."""
+    sim = foraging_world(n, area_per_robot=area)
+    prof = cProfile.Profile()
+    prof.enable()
+    for _ in range(STEPS[n]):
+        sim.step()
+    prof.disable()
+    stats = pstats.Stats(prof).stats
+    total = max(v[3] for (path, _, name), v in stats.items() if name == "step" and "base.py" in path)
+    print(f"\nprofile of {STEPS[n]} full steps at {n} robots ({1e3 * total / STEPS[n]:.1f} ms a "
+          "step under cProfile):")
+    rows = {}
+    for (path, _, name), v in stats.items():
+        if name in PROFILED and "fsmlang/sim" in path:
+            key = f"{path.split('fsmlang/sim/')[-1]}:{name}"
+            rows[key] = rows.get(key, 0.0) + v[3]
+    for key, t in sorted(rows.items(), key=lambda kv: -kv[1]):
+        print(f"  {key:<34} {1e3 * t / STEPS[n]:8.2f} ms  {100 * t / total:5.1f} %")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--area-per-robot", type=float, default=AREA_PER_ROBOT,
+                    help="benchmark arena area per robot [m^2] (the foraging task's own: 25)")
+    ap.add_argument("--profile", type=int, choices=sorted(STEPS), default=None,
+                    help="also print a stage profile of the full step at this many robots")
     args = ap.parse_args()
-    print(f"{'robots':>8} {'steps/s':>10} {'robot-steps/s':>14}   (full foraging step, median of "
-          f"{args.repeats})")
-    for n, steps in STEPS.items():
-        sim = foraging_world(n)
-        rate = _median_rate(sim.step, steps, args.repeats)
-        print(f"{n:>8} {rate:>10.1f} {rate * n:>14.0f}")
-    n = 1000
-    sim = foraging_world(n)
-    bare = BareStep(sim)
-    full_rate, bare_rate = [], []
-    for _ in range(args.repeats):  # interleaved, so both see the same machine load
-        full_rate.append(_median_rate(sim.step, STEPS[n], 1))
-        bare_rate.append(_median_rate(bare, STEPS[n], 1))
-    f, b = statistics.median(full_rate), statistics.median(bare_rate)
-    pairs = len(cKDTree(sim.pos).query_pairs(search_radius(sim.robot, sim.gains)))
-    print(f"\n1,000 robots ({pairs / n:.1f} neighbour pairs per robot): full {f:.1f} steps/s, "
-          f"bare numpy {b:.1f} steps/s, ratio full/bare = {b / f:.2f} (target <= 2)")
+    area = args.area_per_robot
+    print(f"arena {area:g} m^2 per robot; full foraging step, median of {args.repeats} runs")
+    print(f"{'robots':>8} {'pairs/robot':>12} {'steps/s':>10} {'robot-steps/s':>14}")
+    for n in STEPS:
+        rate, density = speed_row(n, args.repeats, area)
+        print(f"{n:>8} {density:>12.1f} {rate:>10.1f} {rate * n:>14.0f}")
+    f, b, fp, bp = ratio_row(1000, args.repeats, area)
+    print(f"\n1,000 robots: full {f:.1f} steps/s ({fp:.1f} pairs per robot), bare numpy {b:.1f} "
+          f"steps/s ({bp:.1f} pairs per robot), ratio full/bare = {b / f:.2f} (target <= 2)")
+    if args.profile:
+        profile_table(args.profile, area)
 
 
 if __name__ == "__main__":
