@@ -34,6 +34,35 @@ def generated_spec(target_bytes: int) -> str:
     return "".join(parts)
 
 
+BAD_INPUTS = {  # each must exit 2 with file:line:col (tests/cli/test_bad_input.py pins the texts)
+    "syntax.fsp": b"P = (a -> P)\nQ = (b -> Q).\n",
+    "undefined.fsp": b"P = (a -> Q).\n",
+    "divzero.fsp": b"const N = 3/0\nP = (a -> P).\n",
+    "unguarded.fsp": b"P = Q,\nQ = P.\n",
+    "latin1.fsp": "P = (caf\u00e9 -> P).\n".encode("latin-1"),
+    "binary.fsp": b"\x7fELF\x00\x00\x01",
+    "empty.fsp": b"",
+    "deep.fsp": b"P = " + b"(" * 3000 + b"a -> P" + b")" * 3000 + b".\n",
+    "explosion.fsp": b"P = (a -> b -> c -> P).\n||S = forall[i:1..30] p[i]:P.\n",
+}
+
+
+def bad_input_times(runs: int) -> list[tuple[str, int, float]]:
+    """(file, exit code, median seconds) of `fsmlang check` on each bad input."""
+    import tempfile
+
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, data in BAD_INPUTS.items():
+            path = Path(tmp) / name
+            path.write_bytes(data)
+            cmd = [sys.executable, "-m", "fsmlang.cli", "check", str(path), "--max-states", "100000"]
+            code = subprocess.run(cmd, capture_output=True).returncode
+            out.append((name, code, median_time(lambda: subprocess.run(cmd, capture_output=True),
+                                                runs)))
+    return out
+
+
 def median_time(f, runs: int) -> float:
     times = []
     for _ in range(runs):
@@ -82,6 +111,9 @@ def main() -> None:
     print(f"{'cold start: fsmlang check specs/':<44}{t_cold:>12.3f} s")
     print(f"{'cold start: fsmlang table hom_for.fsp':<44}{t_table:>12.3f} s")
     print(f"{'bare python start (for the ratio)':<44}{t_python:>12.3f} s")
+    print("\nbad input: `fsmlang check FILE` (exit code, wall time)")
+    for name, code, t in bad_input_times(args.runs):
+        print(f"  {name:<42}{code:>4}{t:>10.3f} s")
 
 
 if __name__ == "__main__":
