@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from lark import Token, Transformer, v_args
+from lark import Token, Transformer
 from lark.exceptions import LarkError
 
 from ..diagnostics import Span
@@ -22,45 +22,64 @@ def _tok_span(t: Token, path: str) -> Span:
     return Span(t.line, t.column, t.end_line or t.line, t.end_column or t.column + len(t), path)
 
 
-@v_args(meta=True)
 class AstBuilder(Transformer):
-    """Transformer from the grammar's tree to fsmlang.syntax.ast; every node gets its Span."""
+    """Callbacks from the grammar's rules to fsmlang.syntax.ast; every node gets its Span.
+
+    The builder runs inside the LALR parser (lark's `transformer=`), so no parse tree is built;
+    a node's span runs from its first to its last positioned child (named tokens and sub-nodes;
+    the grammar's anonymous punctuation is not passed to callbacks, so `(a -> P)` spans `a -> P`).
+    """
 
     def __init__(self, path: str = "<string>"):
         super().__init__()
         self.path = path
 
-    def _span(self, meta) -> Span:
-        if getattr(meta, "empty", True):
+    def _ends(self, x) -> tuple[Span, Span] | None:
+        """The first and last positioned spans inside a child (a token, a node, or a tuple)."""
+        if isinstance(x, Token):
+            sp = _tok_span(x, self.path)
+            return sp, sp
+        if isinstance(x, (tuple, list)):
+            found = [e for e in (self._ends(y) for y in x) if e is not None]
+            return (found[0][0], found[-1][1]) if found else None
+        sp = getattr(x, "span", None)
+        if isinstance(sp, Span) and sp.line > 0:
+            return sp, sp
+        return None
+
+    def _span(self, children) -> Span:
+        ends = self._ends(children)
+        if ends is None:
             return Span.unknown(self.path)
-        return Span(meta.line, meta.column, meta.end_line, meta.end_column, self.path)
+        first, last = ends
+        return Span(first.line, first.column, last.end_line, last.end_column, self.path)
 
     def _fail(self, message: str, span: Span):
         raise BuildError(message, span.line, span.column, span.end_line, span.end_column)
 
     # ---- top level ------------------------------------------------------------------------------
-    def start(self, meta, children):
+    def start(self, children):
         return A.Spec(tuple(children), self.path)
 
-    def const_def(self, meta, c):
-        return A.ConstDef(str(c[0]), c[1], self._span(meta))
+    def const_def(self, c):
+        return A.ConstDef(str(c[0]), c[1], self._span(c))
 
-    def range_def(self, meta, c):
-        return A.RangeDef(str(c[0]), c[1], c[2], self._span(meta))
+    def range_def(self, c):
+        return A.RangeDef(str(c[0]), c[1], c[2], self._span(c))
 
-    def set_def(self, meta, c):
-        return A.SetDef(str(c[0]), c[1], self._span(meta))
+    def set_def(self, c):
+        return A.SetDef(str(c[0]), c[1], self._span(c))
 
-    def modifier(self, meta, c):
+    def modifier(self, c):
         return str(c[0])
 
-    def params(self, meta, c):
+    def params(self, c):
         return tuple(c)
 
-    def param(self, meta, c):
-        return A.Param(str(c[0]), c[1], self._span(meta))
+    def param(self, c):
+        return A.Param(str(c[0]), c[1], self._span(c))
 
-    def process_def(self, meta, c):
+    def process_def(self, c):
         mods = frozenset(x for x in c if isinstance(x, str) and not isinstance(x, Token))
         rest = [x for x in c if not (isinstance(x, str) and not isinstance(x, Token))]
         name_tok = rest[0]
@@ -79,23 +98,23 @@ class AstBuilder(Transformer):
             i += 1
         alpha, relabel, hiding = rest[i]
         return A.ProcessDef(str(name_tok), params, body, tuple(locals_), alpha, relabel, hiding, mods,
-                            self._span(meta), _tok_span(name_tok, self.path))
+                            self._span(c), _tok_span(name_tok, self.path))
 
-    def local_def(self, meta, c):
+    def local_def(self, c):
         name, indices, body = c
-        return A.LocalDef(str(name), tuple(indices or ()), self._as_process(body), self._span(meta))
+        return A.LocalDef(str(name), tuple(indices or ()), self._as_process(body), self._span(c))
 
-    def suffix(self, meta, c):
+    def suffix(self, c):
         return tuple(c)
 
-    def alpha_ext(self, meta, c):
+    def alpha_ext(self, c):
         return c[0]
 
-    def hide(self, meta, c):
-        return A.Hiding(False, c[1], self._span(meta))
+    def hide(self, c):
+        return A.Hiding(False, c[1], self._span(c))
 
-    def interface(self, meta, c):
-        return A.Hiding(True, c[0], self._span(meta))
+    def interface(self, c):
+        return A.Hiding(True, c[0], self._span(c))
 
     # ---- process terms --------------------------------------------------------------------------
     def _as_process(self, x) -> A.Term:
@@ -117,279 +136,279 @@ class AstBuilder(Transformer):
             return A.Ref(parts[0].name, tuple(indices), None, x.span)
         return x
 
-    def call(self, meta, c):
+    def call(self, c):
         ref = self._as_process(c[0])
-        return A.Ref(ref.name, ref.indices, tuple(c[1]), self._span(meta))
+        return A.Ref(ref.name, ref.indices, tuple(c[1]), self._span(c))
 
-    def args(self, meta, c):
+    def args(self, c):
         return tuple(c)
 
-    def seq(self, meta, c):
-        return A.Seq(tuple(self._as_process(x) for x in c), self._span(meta))
+    def seq(self, c):
+        return A.Seq(tuple(self._as_process(x) for x in c), self._span(c))
 
-    def if_term(self, meta, c):
+    def if_term(self, c):
         cond, then, orelse = c
         return A.If(cond, self._as_process(then),
-                    None if orelse is None else self._as_process(orelse), self._span(meta))
+                    None if orelse is None else self._as_process(orelse), self._span(c))
 
-    def choice(self, meta, c):
-        return A.Choice(tuple(c), self._span(meta))
+    def choice(self, c):
+        return A.Choice(tuple(c), self._span(c))
 
-    def guard(self, meta, c):
+    def guard(self, c):
         return c[0]
 
-    def choice_item(self, meta, c):
+    def choice_item(self, c):
         guard, (actions, then) = c
-        return A.ChoiceItem(guard, actions, then, self._span(meta))
+        return A.ChoiceItem(guard, actions, then, self._span(c))
 
-    def prefix(self, meta, c):
+    def prefix(self, c):
         *actions, last = c
         for a in actions:
             if not isinstance(a, A.Labels):
                 what = "a process" if isinstance(a, (A.Ref, A.Seq, A.Choice, A.If, Token)) else "this"
                 span = getattr(a, "span", None) or (_tok_span(a, self.path) if isinstance(a, Token)
-                                                    else self._span(meta))
+                                                    else self._span(c))
                 self._fail(f"{what} cannot be followed by '->': only action labels can", span)
         return tuple(actions), self._as_process(last)
 
     # ---- composites -----------------------------------------------------------------------------
-    def composite_def(self, meta, c):
+    def composite_def(self, c):
         mods = frozenset(x for x in c if isinstance(x, str) and not isinstance(x, Token))
         rest = [x for x in c if not (isinstance(x, str) and not isinstance(x, Token))]
         name_tok, params, body, priority, hiding = rest[:5]
         return A.CompositeDef(str(name_tok), tuple(params or ()), body, priority, hiding, mods,
-                              self._span(meta), _tok_span(name_tok, self.path))
+                              self._span(c), _tok_span(name_tok, self.path))
 
-    def comp_expr(self, meta, c):
+    def comp_expr(self, c):
         body, relabel = c
         if relabel is not None:
-            return A.CRelabel(body, relabel, self._span(meta))
+            return A.CRelabel(body, relabel, self._span(c))
         return body
 
-    def comp_forall(self, meta, c):
-        return A.CForall(tuple(c[0]), c[1], self._span(meta))
+    def comp_forall(self, c):
+        return A.CForall(tuple(c[0]), c[1], self._span(c))
 
-    def comp_if(self, meta, c):
-        return A.CIf(c[0], c[1], c[2], self._span(meta))
+    def comp_if(self, c):
+        return A.CIf(c[0], c[1], c[2], self._span(c))
 
-    def comp_label(self, meta, c):
-        return A.CLabel(c[0], c[1], self._span(meta))
+    def comp_label(self, c):
+        return A.CLabel(c[0], c[1], self._span(c))
 
-    def comp_share(self, meta, c):
-        return A.CShare(c[0], c[1], self._span(meta))
+    def comp_share(self, c):
+        return A.CShare(c[0], c[1], self._span(c))
 
-    def comp_ref(self, meta, c):
-        return A.CRef(str(c[0]), None if c[1] is None else tuple(c[1]), self._span(meta))
+    def comp_ref(self, c):
+        return A.CRef(str(c[0]), None if c[1] is None else tuple(c[1]), self._span(c))
 
-    def comp_parallel(self, meta, c):
-        return A.CParallel(tuple(c), self._span(meta))
+    def comp_parallel(self, c):
+        return A.CParallel(tuple(c), self._span(c))
 
-    def priority_low(self, meta, c):
+    def priority_low(self, c):
         return (False, c[0])
 
-    def priority_high(self, meta, c):
+    def priority_high(self, c):
         return (True, c[0])
 
     # ---- relabelling ----------------------------------------------------------------------------
-    def relabel(self, meta, c):
+    def relabel(self, c):
         return tuple(c)
 
-    def relabel_pair(self, meta, c):
-        return A.RelabelPair(c[0], c[1], self._span(meta))
+    def relabel_pair(self, c):
+        return A.RelabelPair(c[0], c[1], self._span(c))
 
-    def relabel_forall(self, meta, c):
-        return A.RelabelForall(tuple(c[0]), tuple(c[1:]), self._span(meta))
+    def relabel_forall(self, c):
+        return A.RelabelForall(tuple(c[0]), tuple(c[1:]), self._span(c))
 
     # ---- labels and sets ------------------------------------------------------------------------
-    def labels(self, meta, c):
-        return A.Labels(tuple(c), self._span(meta))
+    def labels(self, c):
+        return A.Labels(tuple(c), self._span(c))
 
-    def lab_name(self, meta, c):
-        return A.PName(str(c[0]), self._span(meta))
+    def lab_name(self, c):
+        return A.PName(str(c[0]), self._span(c))
 
-    def lab_upper(self, meta, c):
-        return A.PUpper(str(c[0]), self._span(meta))
+    def lab_upper(self, c):
+        return A.PUpper(str(c[0]), self._span(c))
 
-    def lab_set(self, meta, c):
-        return A.PSet(c[0], self._span(meta))
+    def lab_set(self, c):
+        return A.PSet(c[0], self._span(c))
 
-    def lab_index(self, meta, c):
-        return A.PIndex(c[-1], self._span(meta))
+    def lab_index(self, c):
+        return A.PIndex(c[-1], self._span(c))
 
-    def lab_dot_name(self, meta, c):
-        return A.PName(str(c[1]), self._span(meta))
+    def lab_dot_name(self, c):
+        return A.PName(str(c[1]), self._span(c))
 
-    def lab_dot_upper(self, meta, c):
-        return A.PUpper(str(c[1]), self._span(meta))
+    def lab_dot_upper(self, c):
+        return A.PUpper(str(c[1]), self._span(c))
 
-    def lab_dot_set(self, meta, c):
-        return A.PSet(c[1], self._span(meta))
+    def lab_dot_set(self, c):
+        return A.PSet(c[1], self._span(c))
 
-    def brackets(self, meta, c):
+    def brackets(self, c):
         return tuple(c)
 
-    def bracket(self, meta, c):
+    def bracket(self, c):
         return c[0]
 
-    def index_expr(self, meta, c):
-        return A.IndexExpr(c[0], self._span(meta))
+    def index_expr(self, c):
+        return A.IndexExpr(c[0], self._span(c))
 
-    def index_range(self, meta, c):
-        return A.IndexRange(c[0], c[1], self._span(meta))
+    def index_range(self, c):
+        return A.IndexRange(c[0], c[1], self._span(c))
 
-    def index_bind(self, meta, c):
-        return A.IndexBind(str(c[0]), c[1], self._span(meta))
+    def index_bind(self, c):
+        return A.IndexBind(str(c[0]), c[1], self._span(c))
 
-    def index_set(self, meta, c):
-        return A.IndexSet(c[0], self._span(meta))
+    def index_set(self, c):
+        return A.IndexSet(c[0], self._span(c))
 
-    def range_literal(self, meta, c):
-        return A.RangeLit(c[0], c[1], self._span(meta))
+    def range_literal(self, c):
+        return A.RangeLit(c[0], c[1], self._span(c))
 
-    def range_named(self, meta, c):
-        return A.RangeRef(str(c[0]), self._span(meta))
+    def range_named(self, c):
+        return A.RangeRef(str(c[0]), self._span(c))
 
-    def range_set(self, meta, c):
+    def range_set(self, c):
         return c[0]
 
-    def set_expr(self, meta, c):
+    def set_expr(self, c):
         x = c[0]
         if isinstance(x, Token):
             return A.SetRef(str(x), _tok_span(x, self.path))
         return x
 
-    def set_literal(self, meta, c):
-        return A.SetLit(tuple(e for e in c if e is not None), self._span(meta))
+    def set_literal(self, c):
+        return A.SetLit(tuple(e for e in c if e is not None), self._span(c))
 
-    def set_elem(self, meta, c):
+    def set_elem(self, c):
         labels = [x for x in c if isinstance(x, A.Labels)]
-        return A.SetElem(labels[0], tuple(labels[1:]), self._span(meta))
+        return A.SetElem(labels[0], tuple(labels[1:]), self._span(c))
 
     # ---- analyses -------------------------------------------------------------------------------
-    def progress_def(self, meta, c):
+    def progress_def(self, c):
         name, indices, body = c
         actions, condition = body
-        return A.ProgressDef(str(name), tuple(indices or ()), actions, condition, self._span(meta))
+        return A.ProgressDef(str(name), tuple(indices or ()), actions, condition, self._span(c))
 
-    def progress_simple(self, meta, c):
+    def progress_simple(self, c):
         return (c[0], None)
 
-    def progress_conditional(self, meta, c):
+    def progress_conditional(self, c):
         return (c[1], c[0])
 
-    def menu_def(self, meta, c):
-        return A.MenuDef(str(c[0]), c[1], self._span(meta))
+    def menu_def(self, c):
+        return A.MenuDef(str(c[0]), c[1], self._span(c))
 
-    def fluent_def(self, meta, c):
+    def fluent_def(self, c):
         name, indices, init, term, initially = c
-        return A.FluentDef(str(name), tuple(indices or ()), init, term, initially, self._span(meta))
+        return A.FluentDef(str(name), tuple(indices or ()), init, term, initially, self._span(c))
 
-    def initially(self, meta, c):
+    def initially(self, c):
         return c[0]
 
-    def _assertion(self, kind, meta, c):
+    def _assertion(self, kind, c):
         name, indices, formula = c
-        return A.AssertDef(kind, str(name), tuple(indices or ()), formula, self._span(meta))
+        return A.AssertDef(kind, str(name), tuple(indices or ()), formula, self._span(c))
 
-    def assert_def(self, meta, c):
-        return self._assertion("assert", meta, c)
+    def assert_def(self, c):
+        return self._assertion("assert", c)
 
-    def constraint_def(self, meta, c):
-        return self._assertion("constraint", meta, c)
+    def constraint_def(self, c):
+        return self._assertion("constraint", c)
 
-    def ltl_property_def(self, meta, c):
-        return self._assertion("ltl_property", meta, c)
+    def ltl_property_def(self, c):
+        return self._assertion("ltl_property", c)
 
-    def ltl_iff(self, meta, c):
-        return A.LBinary("<->", c[0], c[1], self._span(meta))
+    def ltl_iff(self, c):
+        return A.LBinary("<->", c[0], c[1], self._span(c))
 
-    def ltl_implies(self, meta, c):
-        return A.LBinary("->", c[0], c[1], self._span(meta))
+    def ltl_implies(self, c):
+        return A.LBinary("->", c[0], c[1], self._span(c))
 
-    def ltl_or(self, meta, c):
-        return A.LBinary("||", c[0], c[1], self._span(meta))
+    def ltl_or(self, c):
+        return A.LBinary("||", c[0], c[1], self._span(c))
 
-    def ltl_and(self, meta, c):
-        return A.LBinary("&&", c[0], c[1], self._span(meta))
+    def ltl_and(self, c):
+        return A.LBinary("&&", c[0], c[1], self._span(c))
 
-    def ltl_until(self, meta, c):
-        return A.LBinary("U", c[0], c[2], self._span(meta))
+    def ltl_until(self, c):
+        return A.LBinary("U", c[0], c[2], self._span(c))
 
-    def ltl_weak_until(self, meta, c):
-        return A.LBinary("W", c[0], c[2], self._span(meta))
+    def ltl_weak_until(self, c):
+        return A.LBinary("W", c[0], c[2], self._span(c))
 
-    def ltl_not(self, meta, c):
-        return A.LNot(c[0], self._span(meta))
+    def ltl_not(self, c):
+        return A.LNot(c[0], self._span(c))
 
-    def ltl_always(self, meta, c):
-        return A.LUnary("[]", c[0], self._span(meta))
+    def ltl_always(self, c):
+        return A.LUnary("[]", c[0], self._span(c))
 
-    def ltl_eventually(self, meta, c):
-        return A.LUnary("<>", c[0], self._span(meta))
+    def ltl_eventually(self, c):
+        return A.LUnary("<>", c[0], self._span(c))
 
-    def ltl_next(self, meta, c):
-        return A.LUnary("X", c[1], self._span(meta))
+    def ltl_next(self, c):
+        return A.LUnary("X", c[1], self._span(c))
 
-    def ltl_forall(self, meta, c):
-        return A.LQuant(True, tuple(c[0]), c[1], self._span(meta))
+    def ltl_forall(self, c):
+        return A.LQuant(True, tuple(c[0]), c[1], self._span(c))
 
-    def ltl_exists(self, meta, c):
-        return A.LQuant(False, tuple(c[0]), c[1], self._span(meta))
+    def ltl_exists(self, c):
+        return A.LQuant(False, tuple(c[0]), c[1], self._span(c))
 
-    def ltl_ref(self, meta, c):
-        return A.LRef(c[0], self._span(meta))
+    def ltl_ref(self, c):
+        return A.LRef(c[0], self._span(c))
 
-    def ltl_rigid(self, meta, c):
-        return A.LRigid(c[0], self._span(meta))
+    def ltl_rigid(self, c):
+        return A.LRigid(c[0], self._span(c))
 
-    def animation_def(self, meta, c):
+    def animation_def(self, c):
         name, file, *clauses = c
-        return A.AnimationDef(str(name), str(file)[1:-1], tuple(clauses), self._span(meta))
+        return A.AnimationDef(str(name), str(file)[1:-1], tuple(clauses), self._span(c))
 
-    def anim_target(self, meta, c):
+    def anim_target(self, c):
         return ("target", str(c[0]))
 
-    def anim_compose(self, meta, c):
+    def anim_compose(self, c):
         return ("compose", c[0])
 
-    def anim_actions(self, meta, c):
+    def anim_actions(self, c):
         return ("actions", c[0])
 
-    def anim_controls(self, meta, c):
+    def anim_controls(self, c):
         return ("controls", c[0])
 
     # ---- expressions ----------------------------------------------------------------------------
-    def e_int(self, meta, c):
-        return A.Int(int(c[0]), self._span(meta))
+    def e_int(self, c):
+        return A.Int(int(c[0]), self._span(c))
 
-    def e_var(self, meta, c):
-        return A.Var(str(c[0]), self._span(meta))
+    def e_var(self, c):
+        return A.Var(str(c[0]), self._span(c))
 
-    def e_name(self, meta, c):
-        return A.Name(str(c[0]), self._span(meta))
+    def e_name(self, c):
+        return A.Name(str(c[0]), self._span(c))
 
-    def e_label(self, meta, c):
-        return A.Label(str(c[0])[1:], self._span(meta))
+    def e_label(self, c):
+        return A.Label(str(c[0])[1:], self._span(c))
 
-    def e_count(self, meta, c):
-        return A.Count(str(c[0]), self._span(meta))
+    def e_count(self, c):
+        return A.Count(str(c[0]), self._span(c))
 
-    def e_at(self, meta, c):
-        return A.At(str(c[0]), c[1], self._span(meta))
+    def e_at(self, c):
+        return A.At(str(c[0]), c[1], self._span(c))
 
-    def e_neg(self, meta, c):
-        return A.Unary("-", c[0], self._span(meta))
+    def e_neg(self, c):
+        return A.Unary("-", c[0], self._span(c))
 
-    def e_not(self, meta, c):
-        return A.Unary("!", c[0], self._span(meta))
+    def e_not(self, c):
+        return A.Unary("!", c[0], self._span(c))
 
-    def unary_expr(self, meta, c):  # unary plus
+    def unary_expr(self, c):  # unary plus
         return c[0]
 
 
 def _binary(op: str):
-    def callback(self, meta, c):
-        return A.Binary(op, c[0], c[1], self._span(meta))
+    def callback(self, c):
+        return A.Binary(op, c[0], c[1], self._span(c))
     callback.__doc__ = f"`l {op} r`."
     return callback
 
@@ -398,7 +417,7 @@ for _name, _op in {"e_or": "||", "e_and": "&&", "e_bor": "|", "e_xor": "^", "e_b
                    "e_eq": "==", "e_ne": "!=", "e_lt": "<", "e_le": "<=", "e_gt": ">", "e_ge": ">=",
                    "e_shl": "<<", "e_shr": ">>", "e_add": "+", "e_sub": "-", "e_mul": "*",
                    "e_div": "/", "e_mod": "%"}.items():
-    setattr(AstBuilder, _name, v_args(meta=True)(_binary(_op)))
+    setattr(AstBuilder, _name, _binary(_op))
 
 
 def _labels_text(labels: A.Labels) -> str:

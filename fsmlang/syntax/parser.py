@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 import sys
+import threading
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -30,16 +31,31 @@ _DEF_HEAD = re.compile(
     r"(?:\s*\[[^\]\n]*\])*\s*(?:\([^)\n]*\))?\s*=")
 
 
+_LOCK = threading.Lock()
+
+
 @lru_cache(maxsize=1)
-def grammar_parser():
-    """The LALR parser for FSP, built once per process (positions on, contextual lexer)."""
+def _parser_and_builder():
+    """The LALR parser for FSP, built once per process, with the AST builder run inside it.
+
+    Building the AST while parsing (lark's `transformer=` for LALR) means no parse tree and no
+    second pass; positions come from the tokens. cache=True keeps lark's grammar analysis in a
+    temporary file keyed by the grammar's hash, so the CLI does not rebuild the LALR tables.
+    """
     from lark import Lark
 
+    from .build import AstBuilder
+
+    builder = AstBuilder("<string>")
     text = resources.files(__package__).joinpath("fsp.lark").read_text(encoding="utf-8")
-    # cache=True keeps lark's grammar analysis in a temporary file keyed by the grammar's hash:
-    # the CLI starts in a fraction of the time it takes to build the LALR tables
-    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=True, cache=True)
+    parser = Lark(text, parser="lalr", lexer="contextual", maybe_placeholders=True, cache=True,
+                  transformer=builder)
+    return parser, builder
+
+
+def grammar_parser():
+    """The cached LALR parser (its output is the AST)."""
+    return _parser_and_builder()[0]
 
 
 def decode_source(data: bytes, path: str, warnings: list | None = None) -> str:
@@ -182,24 +198,26 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
     """Parse FSP text into an AST; raises FspSyntaxError (positioned) on the first syntax error."""
     from lark.exceptions import LarkError, VisitError
 
-    from .build import AstBuilder, BuildError
+    from .build import BuildError
 
     if not _strip_comments(text).strip():
         raise FspSyntaxError([error("empty", "the file has no definitions", Span(1, 1, 1, 2, path),
                                     hint="a spec defines at least one process, e.g. P = (a -> P).")])
     _check_nesting(text, path)
-    parser = grammar_parser()
-    try:
-        tree = parser.parse(text)
-    except LarkError as e:
-        raise _syntax_error(text, path, e) from None
+    parser, builder = _parser_and_builder()
     old = sys.getrecursionlimit()
     sys.setrecursionlimit(max(old, 20000))
     try:
-        return AstBuilder(path).transform(tree)
+        with _LOCK:  # the builder's path is per parse
+            builder.path = path
+            return parser.parse(text)
+    except BuildError as e:
+        raise _syntax_error(text, path, e) from None
     except VisitError as e:
         if isinstance(e.orig_exc, BuildError):
             raise _syntax_error(text, path, e.orig_exc) from None
         raise
+    except LarkError as e:
+        raise _syntax_error(text, path, e) from None
     finally:
         sys.setrecursionlimit(old)
