@@ -100,7 +100,7 @@ class Behaviour:
                 steering = True
         if steering:
             desired = clip_norm(desired, percepts.v_max)
-            force += (desired - percepts.vel[rows]) / STEER_TIME
+            force += (desired - percepts.vel.take(rows, axis=0)) / STEER_TIME
         return force
 
 
@@ -132,16 +132,16 @@ def _attract(target: str, alpha_p: float, alpha_v: float, m: float = 2.0, n: flo
     """Ge & Cui attraction to the named target, tracking its velocity when one is perceived."""
     def fn(pc: Percepts, rows: np.ndarray) -> np.ndarray:
         v_tar = pc.target_vel.get(target)
-        v_tar = np.zeros((len(rows), 2)) if v_tar is None else v_tar[rows]
-        return attractive_force(pc.pos[rows], pc.vel[rows], pc.targets[target][rows], v_tar,
-                                alpha_p, alpha_v, m, n)
+        v_tar = np.zeros((len(rows), 2)) if v_tar is None else v_tar.take(rows, axis=0)
+        return attractive_force(pc.pos.take(rows, axis=0), pc.vel.take(rows, axis=0),
+                                pc.targets[target].take(rows, axis=0), v_tar, alpha_p, alpha_v, m, n)
     return fn
 
 
 @register_schema("repel", "force")
 def _repel() -> SchemaFn:
     """Ge & Cui repulsion from robots, walls and obstacles (computed once per step for everyone)."""
-    return lambda pc, rows: pc.repulsion[rows]
+    return lambda pc, rows: pc.repulsion.take(rows, axis=0)
 
 
 @register_schema("stop", "velocity")
@@ -156,7 +156,7 @@ def _move_to(target: str, speed: float, dead_zone: float = 0.0, controlled_zone:
              ) -> SchemaFn:
     """Toward the named target at `speed` [m/s], scaled by Clay's linear attraction."""
     def fn(pc: Percepts, rows: np.ndarray) -> np.ndarray:
-        u, d = _unit(pc.targets[target][rows] - pc.pos[rows])
+        u, d = _unit(pc.targets[target].take(rows, axis=0) - pc.pos.take(rows, axis=0))
         return speed * clay_linear_attraction(d, dead_zone, controlled_zone)[:, None] * u
     return fn
 
@@ -174,7 +174,7 @@ def _avoid_obstacle(sphere: float, safety: float, gain: float) -> SchemaFn:
         out = np.zeros((len(rows), 2))
         if len(pc.obstacles) == 0:
             return out
-        d = pc.pos[rows][:, None, :] - pc.obstacles[None, :, :2]
+        d = pc.pos.take(rows, axis=0)[:, None, :] - pc.obstacles[None, :, :2]
         dist = np.linalg.norm(d, axis=2)
         gap = dist - pc.radius - pc.obstacles[None, :, 2]
         mag = _avoid_magnitude(gap, sphere, safety, gain)
@@ -194,14 +194,14 @@ def _avoid_robot(sphere: float, safety: float, gain: float) -> SchemaFn:
         mag = _avoid_magnitude(dist - 2 * pc.radius, sphere, safety, gain)[:, None] * u
         total = np.stack([np.bincount(i, mag[:, 0], n) - np.bincount(j, mag[:, 0], n),
                           np.bincount(i, mag[:, 1], n) - np.bincount(j, mag[:, 1], n)], 1)
-        return total[rows]
+        return total.take(rows, axis=0)
     return fn
 
 
 @register_schema("noise", "velocity")
 def _noise(speed: float) -> SchemaFn:
     """Wander: the robot's persistent random heading at `speed` [m/s]."""
-    return lambda pc, rows: speed * pc.wander[rows]
+    return lambda pc, rows: speed * pc.wander.take(rows, axis=0)
 
 
 @register_schema("swirl", "velocity")
@@ -211,14 +211,14 @@ def _swirl(target: str, sphere: float, gain: float) -> SchemaFn:
         out = np.zeros((len(rows), 2))
         if len(pc.obstacles) == 0:
             return out
-        p = pc.pos[rows]
+        p = pc.pos.take(rows, axis=0)
         d = p[:, None, :] - pc.obstacles[None, :, :2]
         gap = np.linalg.norm(d, axis=2) - pc.radius - pc.obstacles[None, :, 2]
         k = np.argmin(gap, axis=1)
         near = gap[np.arange(len(rows)), k] < sphere
         away, _ = _unit(d[np.arange(len(rows)), k])
         tangent = np.stack([-away[:, 1], away[:, 0]], 1)
-        to_goal, _ = _unit(pc.targets[target][rows] - p)
+        to_goal, _ = _unit(pc.targets[target].take(rows, axis=0) - p)
         side = np.where(np.einsum("ij,ij->i", tangent, to_goal) >= 0, 1.0, -1.0)
         out[near] = gain * side[near, None] * tangent[near]
         return out
@@ -231,10 +231,10 @@ def _maintain_formation(slot: str, speed: float, dead_zone: float, controlled_zo
     """Toward the robot's formation slot: still in the dead zone, proportional in the controlled
     zone, full `speed` beyond it (ballistic); adds the slot's own velocity so a moving slot is held."""
     def fn(pc: Percepts, rows: np.ndarray) -> np.ndarray:
-        u, d = _unit(pc.targets[slot][rows] - pc.pos[rows])
+        u, d = _unit(pc.targets[slot].take(rows, axis=0) - pc.pos.take(rows, axis=0))
         out = speed * clay_linear_attraction(d, dead_zone, controlled_zone)[:, None] * u
         v_slot = pc.target_vel.get(slot)
-        return out if v_slot is None else out + v_slot[rows]
+        return out if v_slot is None else out + v_slot.take(rows, axis=0)
     return fn
 
 

@@ -137,17 +137,31 @@ def pairs_in_field(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, robot: RobotS
         return Pairs(i, j)
     x, y = _columns(pos)
     vx, vy = _columns(vel)
-    dx = x.take(j) - x.take(i)
-    dy = y.take(j) - y.take(i)
-    ux = vx.take(i) - vx.take(j)
-    uy = vy.take(i) - vy.take(j)
-    d2 = dx * dx + dy * dy
-    s2 = ux * ux + uy * uy
-    dot = ux * dx + uy * dy
+    dx = x.take(j)
+    dx -= x.take(i)
+    dy = y.take(j)
+    dy -= y.take(i)
+    ux = vx.take(i)
+    ux -= vx.take(j)
+    uy = vy.take(i)
+    uy -= vy.take(j)
+    dot = ux * dx
+    dot += uy * dy  # (v_i - v_j)·(p_j - p_i)
+    dx *= dx
+    dy *= dy
+    d2 = dx
+    d2 += dy  # |p_j - p_i|²
+    ux *= ux
+    uy *= uy
+    s2 = ux
+    s2 += uy  # |v_i - v_j|²
     # |u||d| <= (s2 + d2) / 2, so this margin dwarfs the rounding of v_RO = u·d/|d|
-    approaching = dot > -_FILTER_REL * (s2 + d2)
-    reach = 2.0 * robot.radius + gains.rho_0 + s2 * ((1.0 + _FILTER_REL) / (2.0 * robot.a_max))
-    keep = approaching & (np.sqrt(d2) < reach + _FILTER_REL)
+    keep = dot > -_FILTER_REL * (s2 + d2)
+    reach = s2
+    reach *= (1.0 + _FILTER_REL) / (2.0 * robot.a_max)
+    reach += 2.0 * robot.radius + gains.rho_0 + _FILTER_REL  # >= 2R + ρ_0 + ρ_m, by the margin
+    reach *= reach
+    keep &= d2 < reach
     return Pairs(i[keep], j[keep])
 
 
@@ -298,8 +312,8 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
                 into = np.einsum("ij,ij->i", vel[rows], normal)
                 np.add.at(vel, rows, -np.minimum(into, 0.0)[:, None] * normal)
         clamped = np.clip(pos, lo, hi)
-        if np.any(clamped != pos):
-            hit = clamped != pos
+        hit = clamped != pos
+        if hit.any():
             vel = np.where(hit, 0.0, vel)
             pos = clamped
         if not moved:
