@@ -34,25 +34,27 @@ class AstBuilder(Transformer):
         super().__init__()
         self.path = path
 
-    def _ends(self, x) -> tuple[Span, Span] | None:
-        """The first and last positioned spans inside a child (a token, a node, or a tuple)."""
+    def _edge(self, x, last: bool):
+        """(line, column) of the first, or (end_line, end_column) of the last, positioned item."""
         if isinstance(x, Token):
-            sp = _tok_span(x, self.path)
-            return sp, sp
+            return (x.end_line, x.end_column) if last else (x.line, x.column)
         if isinstance(x, (tuple, list)):
-            found = [e for e in (self._ends(y) for y in x) if e is not None]
-            return (found[0][0], found[-1][1]) if found else None
+            for y in (reversed(x) if last else x):
+                found = self._edge(y, last)
+                if found is not None:
+                    return found
+            return None
         sp = getattr(x, "span", None)
-        if isinstance(sp, Span) and sp.line > 0:
-            return sp, sp
+        if sp is not None and sp.line > 0:
+            return (sp.end_line, sp.end_column) if last else (sp.line, sp.column)
         return None
 
     def _span(self, children) -> Span:
-        ends = self._ends(children)
-        if ends is None:
+        first = self._edge(children, False)
+        if first is None:
             return Span.unknown(self.path)
-        first, last = ends
-        return Span(first.line, first.column, last.end_line, last.end_column, self.path)
+        end = self._edge(children, True)
+        return Span(first[0], first[1], end[0], end[1], self.path)
 
     def _fail(self, message: str, span: Span):
         raise BuildError(message, span.line, span.column, span.end_line, span.end_column)
