@@ -89,6 +89,7 @@ SCHEMA: dict = {
                 "targets": {"type": "integer", "minimum": 0},
                 "errors": {"type": "integer", "minimum": 0},
                 "warnings": {"type": "integer", "minimum": 0},
+                "notes": {"type": "integer", "minimum": 0},
                 "failed": {"type": "boolean"},
             },
         },
@@ -97,23 +98,25 @@ SCHEMA: dict = {
 
 
 def summary(results: Sequence[FileResult], *, strict: bool = False) -> dict:
-    """Counts over all files: errors and warnings count findings and diagnostics alike.
+    """Counts over all files: errors, warnings and notes count findings and diagnostics alike.
 
-    `failed` is what the exit code follows: an error anywhere, or a warning when `strict`.
+    `failed` is what the exit code follows (`fsmlang.check.exit_code` is non-zero exactly then): an
+    error anywhere, or a warning when `strict`. Notes (e.g. which engine answered) never fail.
     """
-    errors = warnings = targets = 0
+    counts = {"error": 0, "warning": 0, "note": 0}
+    targets = 0
     for fr in results:
         targets += len(fr.targets)
-        severities = [d.severity for d in fr.diagnostics]
-        severities += [f.severity for t in fr.targets for f in t.findings]
-        errors += severities.count("error")
-        warnings += severities.count("warning")
+        for severity in [d.severity for d in fr.diagnostics] + \
+                [f.severity for t in fr.targets for f in t.findings]:
+            counts[severity] = counts.get(severity, 0) + 1
     return {
         "files": len(results),
         "targets": targets,
-        "errors": errors,
-        "warnings": warnings,
-        "failed": errors > 0 or (strict and warnings > 0),
+        "errors": counts["error"],
+        "warnings": counts["warning"],
+        "notes": counts["note"],
+        "failed": counts["error"] > 0 or (strict and counts["warning"] > 0),
     }
 
 

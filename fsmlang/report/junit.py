@@ -1,7 +1,8 @@
 """JUnit XML output of `fsmlang check`: CI systems show each target's checks as test cases.
 
 A testsuite per file; a testcase per target and check (deadlock, property and progress always, any other
-check that reported something too); a file that cannot be read or compiled is one error testcase.
+check that reported something too); a file with diagnostics has a `compile` testcase: an error when it
+cannot be read or compiled, a failure for warnings under --strict, passing (notes as its output) else.
 """
 
 from __future__ import annotations
@@ -10,8 +11,7 @@ import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
 from ..analysis.findings import CHECKS, FileResult, Finding, TargetResult
-from ..diagnostics import render as render_diagnostic
-from .text import finding_lines
+from .text import diagnostic_text, finding_lines
 
 # The checks every target answers, whether or not they found anything.
 BASE_CHECKS = ("deadlock", "property", "progress")
@@ -39,17 +39,36 @@ def _case(suite: ET.Element, fr: FileResult, t: TargetResult, check: str, strict
     return 1 if failing else 0
 
 
+def _file_case(suite: ET.Element, fr: FileResult, strict: bool) -> tuple[int, int]:
+    """The `compile` testcase of a file with diagnostics; returns (failures, errors) it adds.
+
+    Error diagnostics make it an error (the file could not be checked); warnings fail it under
+    --strict, as they fail the run; notes (and warnings without --strict) are its system-out.
+    """
+    case = ET.SubElement(suite, "testcase", classname=fr.path, name="compile", file=fr.path,
+                         time="0")
+    if fr.has_errors:
+        first = next(d for d in fr.diagnostics if d.severity == "error")
+        err = ET.SubElement(case, "error", message=first.message, type=first.code)
+        err.text = "\n\n".join(diagnostic_text(d, fr) for d in fr.diagnostics)
+        return 0, 1
+    failing = [d for d in fr.diagnostics if strict and d.severity == "warning"]
+    if failing:
+        failure = ET.SubElement(case, "failure", message=failing[0].message, type=failing[0].code)
+        failure.text = "\n\n".join(diagnostic_text(d, fr) for d in failing)
+    others = [d for d in fr.diagnostics if d not in failing]
+    if others:
+        ET.SubElement(case, "system-out").text = "\n\n".join(diagnostic_text(d, fr) for d in others)
+    return (1 if failing else 0), 0
+
+
 def _suite(root: ET.Element, fr: FileResult, strict: bool) -> None:
     """Add the testsuite of one file, with its counts."""
     suite = ET.SubElement(root, "testsuite", name=fr.path, file=fr.path)
     tests = failures = errors = 0
-    if fr.has_errors:
-        case = ET.SubElement(suite, "testcase", classname=fr.path, name="compile", file=fr.path,
-                             time="0")
-        first = next(d for d in fr.diagnostics if d.severity == "error")
-        err = ET.SubElement(case, "error", message=first.message, type=first.code)
-        err.text = "\n\n".join(render_diagnostic(d, fr.source) for d in fr.diagnostics)
-        tests, errors = 1, 1
+    if fr.diagnostics:
+        failures, errors = _file_case(suite, fr, strict)
+        tests = 1
     for t in fr.targets:
         present = {f.check for f in t.findings}
         checks = [c for c in CHECKS if c in BASE_CHECKS or c in present]

@@ -34,11 +34,23 @@ RULES: dict[str, tuple[str, str]] = {
     "syntax": ("Syntax error", "The text does not follow the FSP grammar."),
     "semantic": ("Semantic error",
                  "The text parses but names, ranges, guards or alphabets are wrong."),
+    "input": ("Unreadable input",
+              "The file cannot be read, is not UTF-8 text, or holds no definitions."),
+    "limit": ("State space limit",
+              "A state space grew past --max-states (or the BDD engine past --max-nodes)."),
+    "note": ("Note", "How a target was checked, e.g. which engine answered and what it leaves out."),
 }
 assert set(CHECKS) <= set(RULES), "every check kind needs a SARIF rule"
 _RULE_INDEX = {rule: i for i, rule in enumerate(RULES)}
+# Rules whose results are not errors unless a run says otherwise (--strict raises warnings).
+_DEFAULT_LEVEL = {"unreachable": "warning", "releaser_conflict": "warning", "note": "note"}
 _LEVEL = {"error": "error", "warning": "warning", "note": "note"}
-_SYNTAX_CODE_PREFIXES = ("syntax", "parse", "lex", "source")
+_SYNTAX_CODE_PREFIXES = ("syntax", "parse", "lex", "source", "nesting")
+_INPUT_CODES = frozenset({"io", "binary", "encoding", "empty"})
+_LIMIT_CODES = frozenset({"state-explosion"})
+# The finding's own subject, which tells apart findings that share a trace (two progress
+# properties violated by one terminal set, two assertions failing on one prefix).
+_SUBJECT_KEYS = ("property", "progress", "assertion", "action", "process")
 
 
 def artifact_uri(path: str) -> str:
@@ -83,10 +95,17 @@ def _location(uri: str, span: Span | None, message: str | None = None) -> dict:
     return loc
 
 
+def finding_subject(f: Finding) -> str:
+    """What the finding is about beyond its trace: the property, progress property or assertion
+    violated, the action of a nondeterministic choice, the process of a releaser conflict."""
+    return "\x1f".join(f"{k}={f.details[k]}" for k in _SUBJECT_KEYS if k in f.details)
+
+
 def fingerprint(path: str, target: str, f: Finding) -> str:
-    """A stable identity of a finding across runs: hash of path, target, check, state and trace."""
-    key = "\x1f".join([Path(path).as_posix(), target, f.check, f.state or "", *f.trace,
-                       "\x1e", *f.cycle])
+    """A stable identity of a finding across runs: hash of path, target, check, subject, state and
+    trace (not the message, so rewording a message keeps the alert)."""
+    key = "\x1f".join([Path(path).as_posix(), target, f.check, finding_subject(f), f.state or "",
+                       *f.trace, "\x1e", *f.cycle])
     return hashlib.sha256(key.encode("utf-8")).hexdigest()[:32]
 
 
@@ -129,8 +148,16 @@ def _finding_result(fr: FileResult, t: TargetResult, f: Finding, uri: str) -> di
 
 
 def diagnostic_rule(d: Diagnostic) -> str:
-    """`syntax` for diagnostics of reading and parsing, `semantic` for the rest."""
-    return "syntax" if d.code.lower().startswith(_SYNTAX_CODE_PREFIXES) else "semantic"
+    """The SARIF rule of a diagnostic: `note` for notes, `input` for files that cannot be read,
+    `limit` for state spaces past their bound, `syntax` for parse errors, `semantic` for the rest."""
+    code = d.code.lower()
+    if d.severity == "note":
+        return "note"
+    if code in _INPUT_CODES:
+        return "input"
+    if code in _LIMIT_CODES:
+        return "limit"
+    return "syntax" if code.startswith(_SYNTAX_CODE_PREFIXES) else "semantic"
 
 
 def _diagnostic_result(fr: FileResult, d: Diagnostic, uri: str) -> dict:
@@ -173,8 +200,7 @@ def sarif_log(results: Sequence[FileResult], *, strict: bool = False) -> dict:
         "name": short.title().replace(" ", ""),
         "shortDescription": {"text": short},
         "fullDescription": {"text": full},
-        "defaultConfiguration": {"level": "warning" if rule in (
-            "nondeterminism", "unreachable", "releaser_conflict") else "error"},
+        "defaultConfiguration": {"level": _DEFAULT_LEVEL.get(rule, "error")},
         "helpUri": f"{INFORMATION_URI}/blob/main/docs/cli.md#check",
     } for rule, (short, full) in RULES.items()]
     return {

@@ -5,10 +5,15 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..analysis.findings import FileResult, Finding, TargetResult
+from ..diagnostics import Diagnostic
 from ..diagnostics import render as render_diagnostic
 from .jsonreport import summary
 
 INDENT = "    "  # trace actions sit one level below their heading, as in LTSA's output
+
+# How a finding's severity is marked at the start of its first line; errors carry no mark (LTSA's
+# own answers are errors), fsmlang's own checks say what they are.
+_MARKS = {"error": "", "warning": "warning: ", "note": "note: "}
 
 
 def _plural(n: int, word: str) -> str:
@@ -17,47 +22,86 @@ def _plural(n: int, word: str) -> str:
 
 
 def _actions(title: str, actions: Sequence[str]) -> list[str]:
-    """A titled block with one action a line, indented as LTSA does."""
+    """A titled block with one action a line, indented as LTSA does (the title stays when empty)."""
     return [title, *(f"{INDENT}{a}" for a in actions)]
 
 
+def _set_text(actions: Sequence[str]) -> str:
+    """An action set as LTSA prints it: `{a, b}`."""
+    return "{" + ", ".join(actions) + "}"
+
+
+def _where(f: Finding) -> str:
+    """` (line N)` when the finding points at a line of the spec."""
+    return f" (line {f.span.line})" if f.span and f.span.line > 0 else ""
+
+
+def _progress_lines(f: Finding, mark: str) -> list[str]:
+    """LTSA's four blocks: the violation, the trace to the terminal set, a cycle in it, its actions.
+
+    The "check safety" answer (ERROR reachable, details["reason"]) has no terminal set: one line.
+    """
+    if f.details.get("reason") == "error-reachable":
+        return [f"{mark}{f.message}{_where(f)}"]
+    if "progress" in f.details:
+        lines = [f"{mark}Progress violation: {f.details['progress']}{_where(f)}"]
+    elif "missing" in f.details:
+        lines = [f"{mark}Progress violation for actions:{_where(f)}",
+                 f"{INDENT}{_set_text(f.details['missing'])}"]
+    else:
+        lines = [f"{mark}{f.message}{_where(f)}"]
+    lines += _actions("Trace to terminal set of states:", f.trace)
+    lines += _actions("Cycle in terminal set:", f.cycle)
+    present = f.details.get("actions_in_terminal_set")
+    if present is not None:
+        lines += ["Actions in terminal set:", f"{INDENT}{_set_text(present)}"]
+    return lines
+
+
+def _ltl_lines(f: Finding, mark: str) -> list[str]:
+    """A liveness violation as LTSA prints it (trace and cycle); a safety one as a property trace."""
+    name = f.details.get("assertion") or f.state or "?"
+    lines = [f"{mark}Violation of LTL property: {name}{_where(f)}"]
+    if f.cycle or f.details.get("kind") == "liveness":
+        lines += _actions("Trace to terminal set of states:", f.trace)
+        lines += _actions("Cycle in terminal set:", f.cycle)
+    else:
+        lines += _actions(f"Trace to property violation in {name}:", f.trace)
+    return lines
+
+
+def _own_check_lines(f: Finding, mark: str) -> list[str]:
+    """fsmlang's own checks (nondeterminism, unreachable, releaser_conflict), in its own wording."""
+    lines = [f"{mark or 'error: '}{f.check}: {f.message}{_where(f)}"]
+    successors = f.details.get("successors") or ()
+    if f.check == "nondeterminism" and len(successors) > 2:  # the message names only two
+        lines.append(f"{INDENT}on {f.details.get('action', '?')} to: {', '.join(successors)}")
+    if f.check == "releaser_conflict" and f.details.get("reachable") is False:
+        lines.append(f"{INDENT}(this state is never reached from the start)")
+    if f.trace:
+        lines += _actions("Trace:", f.trace)
+    if f.details.get("hint"):
+        lines.append(f"hint: {f.details['hint']}")
+    return lines
+
+
 def finding_lines(f: Finding) -> list[str]:
-    """The lines LTSA would print for one finding; warnings are marked with `warning:`."""
-    mark = "warning: " if f.severity == "warning" else ""
-    where = f" (line {f.span.line})" if f.span and f.span.line > 0 else ""
+    """The lines LTSA would print for one finding; warnings and notes are marked as such."""
+    mark = _MARKS.get(f.severity, f"{f.severity}: ")
     if f.check == "deadlock":
-        lines = [f"{mark}Trace to DEADLOCK:{where}", *(f"{INDENT}{a}" for a in f.trace)]
+        lines = [f"{mark}Trace to DEADLOCK:{_where(f)}", *(f"{INDENT}{a}" for a in f.trace)]
         if f.state:
             lines.append(f"{INDENT}(deadlocked in state {f.state})")
         return lines
     if f.check == "property":
         name = f.details.get("property") or f.state or "?"
-        return [f"{mark}Trace to property violation in {name}:{where}",
+        return [f"{mark}Trace to property violation in {name}:{_where(f)}",
                 *(f"{INDENT}{a}" for a in f.trace)]
     if f.check == "progress":
-        name = f.details.get("progress")
-        head = f"Progress violation: {name}" if name else f"Progress violation: {f.message}"
-        lines = [f"{mark}{head}{where}"]
-        lines += _actions("Trace to terminal set of states:", f.trace)
-        lines += _actions("Cycle in terminal set:", f.cycle)
-        actions = f.details.get("terminal_actions")
-        if actions:
-            lines.append(f"Actions in terminal set:\n{INDENT}{{{', '.join(sorted(actions))}}}")
-        return lines
+        return _progress_lines(f, mark)
     if f.check == "ltl":
-        name = f.details.get("assert") or f.state or "?"
-        lines = [f"{mark}Violation of LTL property: {name}{where}"]
-        if f.cycle:
-            lines += _actions("Trace to terminal set of states:", f.trace)
-            lines += _actions("Cycle in terminal set:", f.cycle)
-        else:
-            lines += _actions(f"Trace to property violation in {name}:", f.trace)
-        return lines
-    # nondeterminism, unreachable, releaser_conflict: fsmlang's own checks, its own wording
-    lines = [f"{mark or 'error: '}{f.check}: {f.message}{where}"]
-    if f.trace:
-        lines += _actions("Trace:", f.trace)
-    return lines
+        return _ltl_lines(f, mark)
+    return _own_check_lines(f, mark)
 
 
 def target_lines(t: TargetResult) -> list[str]:
@@ -75,19 +119,29 @@ def target_lines(t: TargetResult) -> list[str]:
     return lines
 
 
+def diagnostic_text(d: Diagnostic, fr: FileResult) -> str:
+    """A diagnostic with its caret line; one without a position (a missing file, a search past its
+    limit) is said of the file, `path: error: message`, rather than at a made-up line 0."""
+    if d.span.line > 0:
+        return render_diagnostic(d, fr.source)
+    hint = f"\n  hint: {d.hint}" if d.hint else ""
+    return f"{fr.path}: {d.severity}: {d.message}{hint}"
+
+
 def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
     """The whole report: each file, its diagnostics, its targets, then one summary line."""
     out: list[str] = []
     for fr in results:
         out.append(f"== {fr.path}")
         for d in fr.diagnostics:
-            out.append(render_diagnostic(d, fr.source))
+            out.append(diagnostic_text(d, fr))
         for t in fr.targets:
             out += target_lines(t)
         out.append("")
     s = summary(results, strict=strict)
     verdict = "FAILED" if s["failed"] else "OK"
+    notes = f", {_plural(s['notes'], 'note')}" if s["notes"] else ""
     out.append(f"{verdict}: {_plural(s['files'], 'file')}, {_plural(s['targets'], 'target')}, "
-               f"{_plural(s['errors'], 'error')}, {_plural(s['warnings'], 'warning')}"
+               f"{_plural(s['errors'], 'error')}, {_plural(s['warnings'], 'warning')}{notes}"
                + (" (warnings fail with --strict)" if strict and s["warnings"] else ""))
     return "\n".join(out) + "\n"

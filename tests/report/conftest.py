@@ -59,14 +59,18 @@ def clean(path: str = "specs/hom_for.fsp") -> FileResult:
 def violating(path: str = "specs/broken.fsp") -> FileResult:
     """A file with a deadlock, a property violation, a progress violation and a warning."""
     span = Span(2, 11, 2, 32, path)
+    # wording and details keys as fsmlang.analysis (safety.py, progress.py) and fsmlang.check set them
     findings = (
-        Finding("deadlock", "error", "deadlock in state STOP", ("on", "red_visible"),
-                state="STOP", span=span),
-        Finding("property", "error", "property SAFE violated", ("on", "on"),
+        Finding("deadlock", "error", "Trace to DEADLOCK:", ("on", "red_visible"),
+                state="STOP", span=span, details={"deadlock_states": 1}),
+        Finding("property", "error", "Trace to property violation in SAFE:", ("on", "on"),
                 span=Span(3, 1, 3, 37, path), details={"property": "SAFE"}),
-        Finding("progress", "error", "no progress on {off}", ("on",), ("red_visible",),
-                details={"progress": "OFF_AGAIN", "terminal_actions": {"red_visible"}}),
-        Finding("unreachable", "warning", "state NEVER is unreachable", state="NEVER"),
+        Finding("progress", "error", "Progress violation: OFF_AGAIN", ("on",), ("red_visible",),
+                state="WANDER",
+                details={"progress": "OFF_AGAIN", "terminal_set_states": 1,
+                         "actions_in_terminal_set": ["red_visible"]}),
+        Finding("unreachable", "warning", "NEVER is never reached from the start of STUCK",
+                state="NEVER"),
     )
     t = TargetResult("STUCK", "process", 3, 2, findings, Span(1, 1, 1, 6, path))
     return FileResult(path, BROKEN_SOURCE, (), (t,))
@@ -78,3 +82,12 @@ def bad_syntax(path: str = "specs/typo.fsp") -> FileResult:
     d = Diagnostic("error", "syntax", "unexpected '->'", Span(1, 7, 1, 9, path),
                    hint="a process definition starts with NAME =")
     return FileResult(path, "P = ( -> STOP).\n", (d,), ())
+
+
+@pytest.fixture
+def noted(path: str = "specs/team.fsp") -> FileResult:
+    """A file checked by the symbolic engine: a note diagnostic, and a clean composite."""
+    d = Diagnostic("note", "symbolic", "TEAM: checked with BDDs (deadlock and safety); progress and "
+                   "LTL need the explicit engine", Span(1, 3, 1, 7, path))
+    t = TargetResult("TEAM", "composite", 36, 120, (), Span(1, 3, 1, 7, path))
+    return FileResult(path, "||TEAM = (A || B).\n", (d,), (t,))

@@ -16,7 +16,7 @@ def test_report_shape_and_key_order(clean, violating, bad_syntax):
     assert list(data) == ["schema", "files", "summary"]
     assert data["schema"] == "fsmlang.check/1"
     assert list(data["files"][0]) == ["path", "diagnostics", "targets"]
-    assert data["summary"] == {"files": 3, "targets": 2, "errors": 4, "warnings": 1,
+    assert data["summary"] == {"files": 3, "targets": 2, "errors": 4, "warnings": 1, "notes": 0,
                                "failed": True}
     deadlock = data["files"][1]["targets"][0]["findings"][0]
     assert deadlock["check"] == "deadlock" and deadlock["trace"] == ["on", "red_visible"]

@@ -25,7 +25,7 @@ def test_failure_carries_message_and_trace(violating):
     suite = ET.fromstring(junit.render([violating])).find("testsuite")
     deadlock = suite.find("testcase[@name='deadlock']")
     failure = deadlock.find("failure")
-    assert failure.get("message") == "deadlock in state STOP"
+    assert failure.get("message") == "Trace to DEADLOCK:"
     assert "Trace to DEADLOCK:" in failure.text and "red_visible" in failure.text
     unreachable = suite.find("testcase[@name='unreachable']")
     assert unreachable.find("failure") is None

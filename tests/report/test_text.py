@@ -19,14 +19,15 @@ def test_property_and_progress_use_ltsa_headings(violating):
     out = text.render([violating])
     assert "Trace to property violation in SAFE:" in out
     assert ("  Progress violation: OFF_AGAIN\n  Trace to terminal set of states:\n      on\n"
-            "  Cycle in terminal set:\n      red_visible\n") in out
+            "  Cycle in terminal set:\n      red_visible\n"
+            "  Actions in terminal set:\n      {red_visible}\n") in out
 
 
 def test_warnings_are_marked_and_strict_fails_on_them(violating):
     only_warning = violating.targets[0].findings[-1]
     target = violating.targets[0].__class__("W", "process", 1, 0, (only_warning,))
     result = violating.__class__("w.fsp", "", (), (target,))
-    assert "warning: unreachable: state NEVER is unreachable" in text.render([result])
+    assert "warning: unreachable: NEVER is never reached from the start of STUCK" in text.render([result])
     assert text.render([result]).splitlines()[-1].startswith("OK:")
     assert text.render([result], strict=True).splitlines()[-1].startswith("FAILED:")
 
