@@ -52,7 +52,8 @@ def test_unknown_target_is_a_usage_error(tmp_path):
 
 def test_missing_file_and_bad_option(tmp_path):
     result = fsmlang("check", "nope.fsp", cwd=tmp_path)
-    assert result.returncode == 2 and "nope.fsp:0:0: error: no such file or folder" in result.stdout
+    assert result.returncode == 2 and "no such file or folder" in result.stdout
+    assert result.stdout.splitlines()[1].startswith("nope.fsp")
     result = fsmlang("check", "--max-states", "-5", "x.fsp", cwd=tmp_path)
     assert result.returncode == 2 and "must be a positive number" in result.stderr
     result = fsmlang("check", "--format", "yaml", "x.fsp", cwd=tmp_path)

@@ -1,0 +1,114 @@
+"""A hash set of packed product-state codes in numpy arrays: whole BFS layers interned at once."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["CodeTable", "unique_first"]
+
+
+_HASH_MUL = np.uint64(0x9E3779B97F4A7C15)
+
+
+class CodeTable:
+    """Interned packed states: ids in insertion order, an open-addressing hash table over numpy arrays."""
+
+    def __init__(self, n_words: int, capacity: int = 1 << 12):
+        self.n_words = n_words
+        self.codes = np.zeros((capacity, n_words), dtype=np.int64)
+        self.n = 0
+        self.slots = np.full(capacity * 2, -1, dtype=np.int64)
+
+    def _hash(self, keys: np.ndarray) -> np.ndarray:
+        h = np.zeros(len(keys), dtype=np.uint64)
+        with np.errstate(over="ignore"):
+            for w in range(self.n_words):
+                h = (h ^ keys[:, w].view(np.uint64)) * _HASH_MUL
+            h ^= h >> np.uint64(31)
+        return (h & np.uint64(len(self.slots) - 1)).astype(np.int64)
+
+    def _grow(self, need: int) -> None:
+        if need > len(self.codes):
+            cap = len(self.codes)
+            while cap < need:
+                cap *= 4
+            codes = np.zeros((cap, self.n_words), dtype=np.int64)
+            codes[: self.n] = self.codes[: self.n]
+            self.codes = codes
+        if need * 2 > len(self.slots):
+            size = len(self.slots)
+            while need * 2 > size:
+                size *= 4
+            self.slots = np.full(size, -1, dtype=np.int64)
+            ids = np.arange(self.n, dtype=np.int64)
+            self._place(self.codes[: self.n], ids)
+
+    def _place(self, keys: np.ndarray, ids: np.ndarray) -> None:
+        """Write known-distinct, absent keys with their ids into the slot table (rehash / insert)."""
+        mask = len(self.slots) - 1
+        pos = self._hash(keys)
+        todo = np.arange(len(keys))
+        while len(todo):
+            p = pos[todo]
+            free = self.slots[p] < 0
+            cand = todo[free]
+            self.slots[p[free]] = ids[cand]
+            won = self.slots[p[free]] == ids[cand]
+            done = np.zeros(len(todo), dtype=bool)
+            done[np.flatnonzero(free)[won]] = True
+            todo = todo[~done]
+            pos[todo] = (pos[todo] + 1) & mask
+
+    def lookup(self, keys: np.ndarray) -> np.ndarray:
+        """The id of each key row, or -1 where the key is not interned."""
+        mask = len(self.slots) - 1
+        pos = self._hash(keys)
+        out = np.full(len(keys), -1, dtype=np.int64)
+        single = self.n_words == 1
+        flat_codes = self.codes[:, 0] if single else None
+        flat_keys = keys[:, 0] if single else None
+        todo = np.arange(len(keys))
+        while len(todo):
+            p = pos[todo]
+            s = self.slots[p]
+            occupied = s >= 0
+            occ = np.flatnonzero(occupied)
+            if single:
+                same = flat_codes[s[occ]] == flat_keys[todo[occ]]
+            else:
+                same = np.all(self.codes[s[occ]] == keys[todo[occ]], axis=1)
+            hit = occ[same]
+            out[todo[hit]] = s[hit]
+            keep = occupied
+            keep[hit] = False
+            todo = todo[keep]
+            pos[todo] = (pos[todo] + 1) & mask
+        return out
+
+    def add(self, keys: np.ndarray) -> np.ndarray:
+        """Intern distinct, absent keys (in order); returns their new ids."""
+        m = len(keys)
+        self._grow(self.n + m)
+        ids = np.arange(self.n, self.n + m, dtype=np.int64)
+        self.codes[self.n: self.n + m] = keys
+        self.n += m
+        self._place(keys, ids)
+        return ids
+
+
+def unique_first(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Distinct rows of `keys`, the index of each one's first occurrence, and the inverse map."""
+    if keys.shape[1] != 1:
+        u, first, inv = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+        return u, first, inv.reshape(-1)
+    flat = keys[:, 0]
+    idx = np.argsort(flat)  # unstable is enough: first occurrences come from a min per group
+    srt = flat[idx]
+    head = np.empty(len(srt), dtype=bool)
+    head[:1] = True
+    np.not_equal(srt[1:], srt[:-1], out=head[1:])
+    starts = np.flatnonzero(head)
+    first = np.minimum.reduceat(idx, starts) if len(starts) else idx[:0]
+    inv = np.empty(len(flat), dtype=np.int64)
+    inv[idx] = np.cumsum(head) - 1
+    return srt[starts][:, None], first, inv
