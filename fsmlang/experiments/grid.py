@@ -44,7 +44,9 @@ def _choice(choices: Sequence[str]):
     return parse
 
 
-# task -> parameter -> parser(name, text) -> value; each reaches the task's constructor (runner.py)
+# task -> parameter -> parser(name, text) -> value; each reaches the task's constructor (runner.py).
+# Every run carries every parameter of its task (the default when not swept), so a row says exactly
+# what it ran and resumption never confuses a default run with a swept one.
 PARAMETERS = {
     "foraging": {"radius": _positive, "v_max": _positive, "a_max": _positive, "eta": _positive,
                  "rho_0": _positive},
@@ -52,6 +54,20 @@ PARAMETERS = {
                   "spacing": _positive},
     "soccer": {},
 }
+
+
+def default_params(task: str) -> dict[str, object]:
+    """The value each parameter of `task` has when it is not swept (the simulator's defaults)."""
+    if task == "foraging":
+        from ..sim.tasks.foraging import GAINS, ROBOT
+
+        return {"radius": ROBOT.radius, "v_max": ROBOT.v_max, "a_max": ROBOT.a_max,
+                "eta": GAINS.eta, "rho_0": GAINS.rho_0}
+    if task == "formation":
+        from ..sim.tasks.formation import SPACING
+
+        return {"shape": "wedge", "reference": "unit-centre", "spacing": float(SPACING)}
+    return {}
 
 
 def format_value(value: object) -> str:
@@ -214,17 +230,15 @@ class Run:
     params: tuple[tuple[str, object], ...]
 
     def key_fields(self) -> dict[str, str]:
-        """The identifying columns as written in results.csv."""
+        """The identifying columns as written in results.csv: key columns, then every parameter."""
         fields = {"task": self.task, "specs": self.team.specs, "robots": str(self.robots),
                   "seed": str(self.seed), "steps": str(self.steps)}
         fields.update({name: format_value(v) for name, v in self.params})
         return fields
 
-    def key(self, param_names: Sequence[str]) -> tuple[str, ...]:
-        """The identity of the run over the key columns and the given parameter columns."""
-        f = self.key_fields()
-        return tuple(f[c] for c in ("task", "specs", "robots", "seed", "steps")) + tuple(
-            f.get(p, "") for p in param_names)
+    def key(self) -> tuple[str, ...]:
+        """The identity of the run: the values of its key_fields, in order."""
+        return tuple(self.key_fields().values())
 
     def counts(self) -> tuple[int, ...]:
         """Robots per team member."""
@@ -233,8 +247,12 @@ class Run:
 
 def expand_grid(task: str, teams: Sequence[Team], robots: Sequence[int] | None, seeds: int,
                 steps: int, params: Sequence[tuple[str, Sequence[object]]]) -> list[Run]:
-    """Every run, in the grid's order: team, then parameter values, then team size, then seed."""
+    """Every run, in the grid's order: team, then parameter values, then team size, then seed.
+
+    Each run's params hold every parameter of the task in PARAMETERS order, unswept ones at default.
+    """
     names = [n for n, _ in params]
+    defaults = default_params(task)
     runs = []
     for team in teams:
         sizes = tuple(robots) if robots else (
@@ -242,6 +260,8 @@ def expand_grid(task: str, teams: Sequence[Team], robots: Sequence[int] | None, 
         for values in itertools.product(*(v for _, v in params)):
             for n in sizes:
                 team.counts_for(n)  # a size the team cannot be split into fails before any run
+                chosen = {**defaults, **dict(zip(names, values))}
+                full = tuple((p, chosen[p]) for p in PARAMETERS[task])
                 for seed in range(seeds):
-                    runs.append(Run(task, team, n, seed, steps, tuple(zip(names, values))))
+                    runs.append(Run(task, team, n, seed, steps, full))
     return runs

@@ -13,6 +13,7 @@ from ..diagnostics import UsageError
 from .cluster import CONNECT_TIMEOUT, DEFAULT_WORKERS, Executor, ProgressBar, dask_executor
 from .grid import (
     DEFAULT_STEPS,
+    PARAMETERS,
     Run,
     Team,
     check_task,
@@ -90,7 +91,8 @@ def run_sweep(task: str, out_dir: str | Path, specs: Sequence[str] = (), teams: 
     seeds = parse_count("--seeds", seeds)
     steps = DEFAULT_STEPS[task] if steps is None else parse_count("--steps", steps)
     param_grid = parse_params(task, params)
-    param_names = [n for n, _ in param_grid]
+    swept = [n for n, _ in param_grid]  # shown in plot labels; every parameter is a column
+    param_names = list(PARAMETERS[task])
     grid = expand_grid(task, _teams(specs, teams), sizes, seeds, steps, param_grid)
     metric = default_metric(task) if metric is None else metric
     known = _metric_names(grid)
@@ -108,7 +110,7 @@ def run_sweep(task: str, out_dir: str | Path, specs: Sequence[str] = (), teams: 
         return tuple(row.get(c, "") for c in columns)
 
     done = {key_of_row(r): r for r in old_rows}
-    grid_keys = [run.key(param_names) for run in grid]
+    grid_keys = [run.key() for run in grid]
     in_grid = set(grid_keys)
     extras = [r for r in old_rows if key_of_row(r) not in in_grid]  # older runs, kept after the grid
     slots: list[dict[str, str] | None] = [done.get(k) for k in grid_keys]
@@ -129,6 +131,6 @@ def run_sweep(task: str, out_dir: str | Path, specs: Sequence[str] = (), teams: 
         bar.close()
     write_rows(results_path, current_rows(), param_names, header)
     rows = [s for s in slots if s is not None]
-    plot_path = plot_sweep(rows, metric, param_names, out / f"{metric}_vs_robots.png")
+    plot_path = plot_sweep(rows, metric, swept, out / f"{metric}_vs_robots.png")
     return SweepResult(results_path, plot_path, len(pending), len(grid) - len(pending), rows,
-                       summary_table(rows, metric, param_names))
+                       summary_table(rows, metric, swept))

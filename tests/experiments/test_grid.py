@@ -74,7 +74,9 @@ def test_bad_teams(text, message):
 def test_grid_order_is_team_params_size_seed():
     teams = [spec_team(None), parse_team(f"{RED}:1,{BLUE}:1")]
     runs = expand_grid("foraging", teams, (4, 2), 2, 10, (("v_max", (0.5, 0.4)),))
-    keys = [(r.team.specs, r.params[0][1], r.robots, r.seed) for r in runs]
+    keys = [(r.team.specs, dict(r.params)["v_max"], r.robots, r.seed) for r in runs]
+    assert [n for n, _ in runs[0].params] == ["radius", "v_max", "a_max", "eta", "rho_0"]
+    assert dict(runs[0].params)["rho_0"] == 0.5  # unswept parameters carry the default
     assert len(keys) == 16
     assert keys[:5] == [("default", 0.5, 4, 0), ("default", 0.5, 4, 1), ("default", 0.5, 2, 0),
                         ("default", 0.5, 2, 1), ("default", 0.4, 4, 0)]

@@ -98,8 +98,19 @@ def test_parameters_are_columns_and_part_of_the_key(tmp_path):
                        seeds=1, steps=40, params=["v_max=0.4,0.5"])
     rows = rows_of(result.results_path)
     assert [r["v_max"] for r in rows] == ["0.4", "0.5"]
-    assert list(rows[0])[:6] == ["task", "specs", "robots", "seed", "steps", "v_max"]
+    assert list(rows[0])[:10] == ["task", "specs", "robots", "seed", "steps", "radius", "v_max",
+                                  "a_max", "eta", "rho_0"]
     assert "v_max=0.4" in result.summary
+    assert rows[0]["delivered"] != "" and rows[0]["rho_0"] == "0.5"
+    # the default run is the swept run at the default value (0.5), not the one at 0.4
+    rec = Recorder()
+    again = run_sweep("foraging", tmp_path, specs=[HOM], executor=rec, robots="2", seeds=1,
+                      steps=40)
+    assert rec.ran == [] and again.rows == rows[1:]
+    rec = Recorder()
+    run_sweep("foraging", tmp_path, specs=[HOM], executor=rec, robots="2", seeds=1, steps=40,
+              params=["v_max=0.3"])
+    assert rec.ran == [(2, 0)]
 
 
 @pytest.mark.parametrize("kwargs, message", [
