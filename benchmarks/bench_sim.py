@@ -30,7 +30,7 @@ from fsmlang.sim.tasks.foraging import ALPHA_P, ALPHA_V, Foraging
 from fsmlang.sim.world import search_radius
 
 DT = 0.1  # [s]
-STEPS = {10: 400, 100: 200, 1000: 40, 10_000: 8}  # timed steps per run
+STEPS = {10: 400, 100: 200, 1000: 80, 10_000: 8}  # timed steps per run
 AREA_PER_ROBOT = 1.25  # [m^2] benchmark arena area per robot (about 12 pairs per robot; see above)
 TARGET_REACH = 2.0  # [m] distance of each bare-step robot's target from its start
 WARM_UP = 3  # steps run before timing (initial overlaps resolved, states changed)
