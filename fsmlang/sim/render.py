@@ -15,8 +15,6 @@ import numpy as np
 from .tasks.base import TaskSim
 from .world import probe_repulsion
 
-STATE_COLOURS = ("#7f7f7f", "#1f77b4", "#d62728", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b",
-                 "#e377c2", "#17becf", "#bcbd22")
 OBJECT_COLOURS = {"red": "#e41a1c", "blue": "#377eb8"}
 FRAME_DPI = 80
 MAX_FRAMES = 150  # a GIF keeps at most this many frames, evenly spaced over the run
@@ -52,11 +50,32 @@ def snapshot(sim: TaskSim) -> dict:
     return snap
 
 
+# A state named after a colour is drawn in that colour (ACQUIRE_RED light red, DELIVER_RED dark red),
+# so that a picture of a foraging run reads at a glance; OFF is grey; other states take NEUTRALS.
+_HUES = {"RED": ("#ef9a9a", "#c62828"), "BLUE": ("#90caf9", "#1565c0"),
+         "GREEN": ("#a5d6a7", "#2e7d32"), "YELLOW": ("#fff59d", "#f9a825")}
+_NEUTRALS = ("#7e57c2", "#26a69a", "#8d6e63", "#ec407a", "#9e9d24", "#5c6bc0", "#ff7043")
+
+
 def _state_colours(sim: TaskSim) -> dict[str, str]:
+    """A colour for every state of the run's specs, stable by name."""
     names: list[str] = []
     for g in sim.groups:
         names += [s for s in g.controller.state_names if s not in names]
-    return {s: STATE_COLOURS[i % len(STATE_COLOURS)] for i, s in enumerate(names)}
+    out: dict[str, str] = {}
+    k = 0
+    for s in names:
+        up = s.upper()
+        hue = next((h for h in _HUES if h in up.split("_") or up.endswith(h)), None)
+        if up == "OFF":
+            out[s] = "#9e9e9e"
+        elif hue is not None:
+            light, dark = _HUES[hue]
+            out[s] = dark if "DELIVER" in up or "CARRY" in up else light
+        else:
+            out[s] = _NEUTRALS[k % len(_NEUTRALS)]
+            k += 1
+    return out
 
 
 def _figure(sim: TaskSim, width: float = 6.0):
