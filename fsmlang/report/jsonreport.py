@@ -136,7 +136,7 @@ def report(results: Sequence[FileResult], *, strict: bool = False) -> dict:
     }
 
 
-def _jsonable(value: object) -> object:
+def jsonable(value: object) -> object:
     """Finding details may hold sets or spans: sets become sorted lists, anything else its text."""
     if isinstance(value, (set, frozenset)):
         return sorted(value, key=str)
@@ -146,4 +146,4 @@ def _jsonable(value: object) -> object:
 def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
     """The report as indented JSON text ending in a newline."""
     return json.dumps(report(results, strict=strict), indent=2, ensure_ascii=False,
-                      default=_jsonable) + "\n"
+                      default=jsonable) + "\n"

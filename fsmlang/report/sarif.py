@@ -14,6 +14,7 @@ from pathlib import Path
 from .. import __version__
 from ..analysis.findings import CHECKS, FileResult, Finding, TargetResult
 from ..diagnostics import Diagnostic, Span
+from .jsonreport import jsonable
 
 SARIF_SCHEMA = "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
 INFORMATION_URI = "https://github.com/fsmlang/fsmlang"
@@ -128,8 +129,8 @@ def _finding_result(fr: FileResult, t: TargetResult, f: Finding, uri: str) -> di
     """A SARIF result for a finding, located at its own span or, failing that, its target's."""
     span = f.span if f.span and f.span.line > 0 else t.span
     text = f"{t.name}: {f.message}"
-    if f.trace:
-        text += " Trace: " + " -> ".join(f.trace)
+    if f.trace:  # LTSA's headings ("Trace to DEADLOCK:") already announce the trace
+        text += (" " if f.message.endswith(":") else " Trace: ") + " -> ".join(f.trace)
     if f.cycle:
         text += " Cycle: " + " -> ".join(f.cycle)
     result = {
@@ -142,6 +143,8 @@ def _finding_result(fr: FileResult, t: TargetResult, f: Finding, uri: str) -> di
         "properties": {"target": t.name, "targetKind": t.kind, "state": f.state,
                        "trace": list(f.trace), "cycle": list(f.cycle)},
     }
+    if f.details:
+        result["properties"]["details"] = json.loads(json.dumps(f.details, default=jsonable))
     if f.trace or f.cycle:
         result["codeFlows"] = [_code_flow(uri, span, f)]
     return result
