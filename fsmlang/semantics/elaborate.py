@@ -352,7 +352,8 @@ class SequentialCompiler:
         """One warning per reference that named undefined states, however many it named."""
         out = []
         for span, (first, count) in self._undefined.items():
-            more = f" (and {count - 1} more states from this reference)" if count > 1 else ""
+            rest = count - 1
+            more = f" (and {rest} more state{'s' if rest > 1 else ''} from this reference)" if rest else ""
             out.append(warning("undefined_state", f"{first} is not defined (an index outside the "
                                f"range of its definition){more}: taken to be ERROR, as LTSA does",
                                span))

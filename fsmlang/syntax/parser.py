@@ -181,6 +181,14 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
             line, col = _line_col(text, back)
             what = f"the definition of {name}" if name else "the definition"
             found = "the end of the file" if at_end else f"'{tok}'"
+            hint = None
+            if not at_end and str(tok) in ("+", "/", "\\", "@", ">>", "<<"):
+                line, col = _line_col(text, offset)
+                hint = ("a process's suffixes come in LTSA's order: + {extra alphabet}, then "
+                        "/{relabelling}, then \\{hidden} or @{interface}; a composite's: "
+                        "/{relabelling}, then << or >> {priority}, then \\ or @")
+                return FspSyntaxError([error("syntax", f"'{tok}' is out of place at the end of {what}",
+                                             Span(line, col, line, col + len(str(tok)), path), hint)])
             return FspSyntaxError([error("syntax", f"missing '.' at the end of {what} (found {found})",
                                          Span(line, col, line, col + 1, path))])
         line, col = _line_col(text, offset)

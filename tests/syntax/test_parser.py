@@ -192,3 +192,11 @@ def test_random_token_soup_raises_only_fsmlang_errors(tokens):
     except Exception as e:  # UsageError for a missing target is also ours
         from fsmlang.diagnostics import UsageError
         assert isinstance(e, UsageError), f"{type(e).__name__}: {e} on {text!r}"
+
+
+def test_suffixes_out_of_order_get_a_hint():
+    with pytest.raises(FspSyntaxError) as info:
+        parse("P = (a -> P)\\{a}/{b/a}.", "s.fsp")
+    d = info.value.diagnostics[0]
+    assert d.message == "'/' is out of place at the end of the definition of P"
+    assert (d.span.line, d.span.column) == (1, 17) and "relabelling" in d.hint
