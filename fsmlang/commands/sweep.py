@@ -72,8 +72,8 @@ def run(args: argparse.Namespace) -> int:
                        executor=in_process if workers == 0 else None, progress=args.progress,
                        metric=args.metric, connect_timeout=_timeout(args.connect_timeout))
     total = result.ran + result.resumed
-    print(f"sweep {args.task}: {total} runs, {result.ran} run now, {result.resumed} already in "
-          f"{result.results_path}")
+    print(f"sweep {args.task}: {total} run{'s' if total != 1 else ''}, {result.ran} run now, "
+          f"{result.resumed} already in {result.results_path}")
     print(f"wrote {result.results_path} and {result.plot_path}")
     sys.stdout.write("\n" + result.summary)
     return 0
