@@ -35,8 +35,8 @@ class NearestFreeIndex:
         if np.any(free & ~self._in_tree):
             return False
         still = free.take(self._idx)
-        moved = points.take(self._idx[still], axis=0) != self._pts[still]
-        if moved.any():
+        moved = (points.take(self._idx, axis=0) != self._pts).any(axis=1)
+        if (moved & still).any():
             return False
         taken = len(self._idx) - int(np.count_nonzero(still))
         return taken <= self.rebuild_fraction * len(self._idx)

@@ -311,7 +311,7 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
                 np.add.at(pos, rows, over[rows, cols][:, None] * normal)
                 into = np.einsum("ij,ij->i", vel[rows], normal)
                 np.add.at(vel, rows, -np.minimum(into, 0.0)[:, None] * normal)
-        clamped = np.clip(pos, lo, hi)
+        clamped = np.minimum(np.maximum(pos, lo), hi)  # np.clip's result, without its overhead
         hit = clamped != pos
         if hit.any():
             vel = np.where(hit, 0.0, vel)
