@@ -32,7 +32,7 @@ from fsmlang.sim.world import search_radius
 DT = 0.1  # [s]
 STEPS = {10: 400, 100: 200, 1000: 80, 10_000: 8}  # timed steps per run
 AREA_PER_ROBOT = 1.25  # [m^2] benchmark arena area per robot (about 12 pairs per robot; see above)
-TARGET_REACH = 2.0  # [m] distance of each bare-step robot's target from its start
+TARGET_REACH = 0.5  # [m] bare-step target distance: its crowd keeps the full step's pair density
 WARM_UP = 3  # steps run before timing (initial overlaps resolved, states changed)
 PROFILED = ("perceive", "neighbour_pairs", "total_repulsion", "command", "step",
             "resolve_contacts", "after_move", "integrate")  # functions the profile table lists
@@ -56,7 +56,8 @@ class BareStep:
     over cKDTree pairs, clipped and integrated: the least a full step must do, in plain numpy.
 
     Each target lies TARGET_REACH away in a random direction, so the crowd spreads about as the
-    foraging one does and keeps its density (targets through the crowd would pack it)."""
+    foraging one does and keeps its pair density (both are printed; targets through the crowd would
+    pack it, far targets would thin it and make the reference cheaper)."""
 
     def __init__(self, sim: Foraging, seed: int = 0) -> None:
         self.pos, self.vel = sim.pos.copy(), sim.vel.copy()
