@@ -102,10 +102,11 @@ def finding_subject(f: Finding) -> str:
     return "\x1f".join(f"{k}={f.details[k]}" for k in _SUBJECT_KEYS if k in f.details)
 
 
-def fingerprint(path: str, target: str, f: Finding) -> str:
-    """A stable identity of a finding across runs: hash of path, target, check, subject, state and
-    trace (not the message, so rewording a message keeps the alert)."""
-    key = "\x1f".join([Path(path).as_posix(), target, f.check, finding_subject(f), f.state or "",
+def fingerprint(uri: str, target: str, f: Finding) -> str:
+    """A stable identity of a finding across runs: hash of the file's artifact URI (so `specs/a.fsp`
+    and its absolute path agree), target, check, subject, state and trace (not the message, so
+    rewording a message keeps the alert)."""
+    key = "\x1f".join([uri, target, f.check, finding_subject(f), f.state or "",
                        *f.trace, "\x1e", *f.cycle])
     return hashlib.sha256(key.encode("utf-8")).hexdigest()[:32]
 
@@ -139,7 +140,7 @@ def _finding_result(fr: FileResult, t: TargetResult, f: Finding, uri: str) -> di
         "level": _LEVEL.get(f.severity, "warning"),
         "message": {"text": text},
         "locations": [_location(uri, span)],
-        "partialFingerprints": {"fsmlangFinding/v1": fingerprint(fr.path, t.name, f)},
+        "partialFingerprints": {"fsmlangFinding/v1": fingerprint(uri, t.name, f)},
         "properties": {"target": t.name, "targetKind": t.kind, "state": f.state,
                        "trace": list(f.trace), "cycle": list(f.cycle)},
     }
@@ -167,7 +168,7 @@ def _diagnostic_result(fr: FileResult, d: Diagnostic, uri: str) -> dict:
     """A SARIF result for a diagnostic about the spec text."""
     rule = diagnostic_rule(d)
     text = d.message + (f" ({d.hint})" if d.hint else "")
-    key = "\x1f".join([Path(fr.path).as_posix(), rule, d.code, d.message])
+    key = "\x1f".join([uri, rule, d.code, d.message])
     return {
         "ruleId": rule,
         "ruleIndex": _RULE_INDEX[rule],

@@ -88,3 +88,14 @@ def test_validates_against_official_schema(clean, violating, bad_syntax):
     jsonschema = pytest.importorskip("jsonschema")
     log = json.loads(sarif.render([clean, violating, bad_syntax]))
     jsonschema.Draft4Validator(schema).validate(log)
+
+
+def test_fingerprints_do_not_depend_on_how_the_path_was_written(violating, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    relative = violating.__class__("specs/broken.fsp", violating.source, violating.diagnostics,
+                                   violating.targets)
+    absolute = violating.__class__(str(tmp_path / "specs" / "broken.fsp"), violating.source,
+                                   violating.diagnostics, violating.targets)
+    prints = [[r["partialFingerprints"] for r in json.loads(sarif.render([fr]))["runs"][0]["results"]]
+              for fr in (relative, absolute)]
+    assert prints[0] == prints[1]
