@@ -168,7 +168,7 @@ def _diagnostic_result(fr: FileResult, d: Diagnostic, uri: str) -> dict:
     """A SARIF result for a diagnostic about the spec text."""
     rule = diagnostic_rule(d)
     text = d.message + (f" ({d.hint})" if d.hint else "")
-    key = "\x1f".join([uri, rule, d.code, d.message])
+    key = f"{uri}\x1f{rule}\x1f{d.code}\x1f{d.message}"
     return {
         "ruleId": rule,
         "ruleIndex": _RULE_INDEX[rule],
