@@ -11,7 +11,7 @@ import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
 from ..analysis.findings import CHECKS, FileResult, Finding, TargetResult
-from .text import diagnostic_text, finding_lines
+from .text import diagnostic_text, finding_lines, is_explored
 
 # The checks every target answers, whether or not they found anything.
 BASE_CHECKS = ("deadlock", "property", "progress")
@@ -71,7 +71,8 @@ def _suite(root: ET.Element, fr: FileResult, strict: bool) -> None:
         tests = 1
     for t in fr.targets:
         present = {f.check for f in t.findings}
-        checks = [c for c in CHECKS if c in BASE_CHECKS or c in present]
+        base = BASE_CHECKS if is_explored(t) else ()  # no passing case for a search not run
+        checks = [c for c in CHECKS if c in base or c in present]
         checks += sorted(present - set(CHECKS))  # kinds a newer analysis may add
         for check in checks:
             tests += 1

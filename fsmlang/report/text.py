@@ -104,6 +104,12 @@ def finding_lines(f: Finding) -> list[str]:
     return _own_check_lines(f, mark)
 
 
+def is_explored(t: TargetResult) -> bool:
+    """Whether deadlock, safety and progress were searched on `t`: false for a process listed only
+    for its static findings (nondeterminism, unreachable states), which `check` marks `explored`."""
+    return bool(getattr(t, "explored", True))
+
+
 def target_lines(t: TargetResult) -> list[str]:
     """The header of a target, `No deadlocks/errors` when its safety holds, then its findings.
 
@@ -112,7 +118,9 @@ def target_lines(t: TargetResult) -> list[str]:
     head = (f"{t.name} ({t.kind}): {_plural(t.states, 'state')}, "
             f"{_plural(t.transitions, 'transition')}")
     lines = [head]
-    if not any(f.check in ("deadlock", "property") for f in t.findings):
+    if not is_explored(t):
+        lines.append("  (not a target: only its own static checks ran)")
+    elif not any(f.check in ("deadlock", "property") for f in t.findings):
         lines.append("  No deadlocks/errors")
     for f in sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property")):
         lines += [f"  {line}" for block in finding_lines(f) for line in block.split("\n")]

@@ -137,3 +137,20 @@ def test_default_progress_lists_the_missing_actions():
     assert text.finding_lines(f) == [
         "Progress violation for actions:", "    {on}", "Trace to terminal set of states:", "    on",
         "Cycle in terminal set:", "    tick", "Actions in terminal set:", "    {tick}"]
+
+
+def test_process_listed_for_static_findings_claims_no_search(violating):
+    """A result marked `explored=False` (a process that is not a target) gets no verdict it did not
+    earn: no "No deadlocks/errors" line, no passing deadlock/property/progress cases."""
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class StaticOnly(TargetResult):
+        explored: bool = False
+
+    warn = violating.targets[0].findings[-1]
+    fr = FileResult("s.fsp", "", (), (StaticOnly("W", "process", 4, 3, (warn,)),))
+    out = text.render([fr])
+    assert "No deadlocks/errors" not in out and "only its own static checks ran" in out
+    names = [c.get("name") for c in ET.fromstring(junit.render([fr])).iter("testcase")]
+    assert names == ["unreachable"]
