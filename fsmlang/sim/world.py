@@ -21,6 +21,7 @@ CONTACT_TOL = 1e-9  # [m] overlap below which a contact counts as resolved
 CONTACT_SLACK = 0.05  # [m] contact sweeps test only pairs within 2R + this (re-found after robots
 #                      have drifted half of it), instead of every pair of the repulsion search
 _FILTER_REL = 1e-9  # relative margin of the pair pre-filters, far above float rounding (~1e-16)
+FILTER_MIN_PAIRS = 256  # fewer pairs than this skip the pre-filters (they would cost more than save)
 
 
 @dataclass(frozen=True)
@@ -208,7 +209,9 @@ def total_repulsion(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena
     n = len(pos)
     reach = neighbour_radius(gains.rho_0, 2.0 * robot.v_max, robot.a_max)
     # Pairs out of the field add exact zeros to the sums, so dropping them changes no bit of the result.
-    i, j = pairs_in_field(pos, vel, pairs, robot, gains)
+    i, j = pairs
+    if len(i) >= FILTER_MIN_PAIRS:
+        i, j = pairs_in_field(pos, vel, pairs, robot, gains)
     wr, wp, wg = _wall_contacts(pos, arena, robot.radius, reach)
     orow, op, og = _obstacle_contacts(pos, arena.obstacles, robot.radius, reach)
     p_j = pos.take(j, axis=0)
@@ -258,8 +261,8 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
 
     `pairs` must contain every pair that can touch now (the pre-move search radius covers the move).
     Invariant on return: robots lie inside the walls; overlaps are below CONTACT_TOL after the sweeps
-    converge (crowds may need all CONTACT_PASSES sweeps). The sweeps test only `close`, the pairs
-    within 2R + CONTACT_SLACK when found; no other pair can touch while every robot has drifted less
+    converge (crowds may need all CONTACT_PASSES sweeps). From FILTER_MIN_PAIRS pairs on, the sweeps
+    test only `close`, the pairs within 2R + CONTACT_SLACK when found; no other pair can touch while every robot has drifted less
     than half the slack since, and beyond that `close` is found again (same pairs touch, same order).
     """
     pos = pos.copy()
@@ -272,9 +275,11 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
     hi = np.array([arena.x_max - r, arena.y_max - r])
     anchor = None  # positions when `close` was found
     within = 2.0 * r + CONTACT_SLACK
+    narrow = len(all_i) >= FILTER_MIN_PAIRS  # else every pair is swept
+    i, j = all_i, all_j
     for _ in range(CONTACT_PASSES):
         moved = False
-        if len(all_i):
+        if narrow:
             if anchor is not None:
                 away = pos - anchor
                 drift = float(np.sqrt(np.max(np.einsum("ij,ij->i", away, away))))
@@ -282,6 +287,7 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
                 close = _pair_distances(pos, all_i, all_j) < within + _FILTER_REL
                 i, j = all_i[close], all_j[close]
                 anchor = pos.copy()
+        if len(i):
             d = pos.take(j, axis=0) - pos.take(i, axis=0)
             dist = np.sqrt(np.einsum("ij,ij->i", d, d))
             over = 2.0 * r - dist
