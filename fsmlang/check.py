@@ -67,7 +67,8 @@ def _process_result(name: str, loaded: Loaded, lts: LTS, extra: Sequence[Finding
     kind = "property" if lts.is_property else "process"
     static = nondeterminism_findings(lts, "warning" if lts.is_property else "error")
     static += _unreachable_findings(name, loaded)
-    return TargetResult(name, kind, lts.n_states, lts.n_transitions, (*static, *extra), lts.span)
+    return TargetResult(name, kind, lts.n_states, lts.n_transitions, (*static, *extra), lts.span,
+                        explored=False)
 
 
 def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
@@ -199,7 +200,7 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
         if target is not None and target not in prog.target_names():
             hint = did_you_mean(target, prog.target_names())
             diagnostics.append(error("unknown_target", f"no process or composite named '{target}'",
-                                     Span(1, 1, 1, 2, path),
+                                     Span(0, 0, 0, 0, path),
                                      hint or f"targets: {', '.join(prog.target_names())}"))
             return FileResult(path, loaded.text, tuple(diagnostics), ())
         chosen = prog.targets() if target is None else \
@@ -213,8 +214,12 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
             if result.findings:
                 results.append(result)
         for t in chosen:
-            explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
-                                 diagnostics)
+            try:
+                explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
+                                     diagnostics)
+            except FsmlangError as e:  # one target's failure (e.g. its state space) spares the rest
+                diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
+                continue
             if t.name in prog.processes:
                 lts = prog.compile_process(t.name)
                 static = _process_result(t.name, loaded, lts,
@@ -230,6 +235,16 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
         if w not in diagnostics:
             diagnostics.append(w)
     return FileResult(path, loaded.text, tuple(diagnostics), tuple(results))
+
+
+def _about_target(d: Diagnostic, t) -> Diagnostic:
+    """A diagnostic raised while checking target `t`, placed at the target and naming it."""
+    from dataclasses import replace
+
+    if d.span.line > 0:
+        return d  # already placed in the text
+    message = d.message if d.message.startswith(f"{t.name}:") else f"{t.name}: {d.message}"
+    return replace(d, span=t.span or d.span, message=message)
 
 
 def _conflicts(loaded: Loaded, lts: LTS) -> list[Finding]:
@@ -270,7 +285,7 @@ def exit_code(results: Sequence[FileResult], strict: bool = False) -> int:
     for r in results:
         for t in r.targets:
             for f in t.findings:
-                if f.severity == "error" or strict:
+                if f.severity == "error" or (strict and f.severity == "warning"):
                     return 1
         if strict and any(d.severity == "warning" for d in r.diagnostics):
             return 1

@@ -66,7 +66,8 @@ class FspFile(pytest.File):
             results = [FileResult(str(self.path), None, e.diagnostics, ())]
         for fr in results:
             if fr.diagnostics:
-                yield FspDiagnosticsItem.from_parent(self, name="compile", file_result=fr)
+                yield FspDiagnosticsItem.from_parent(self, name="compile", file_result=fr,
+                                                     strict=strict)
             for t in fr.targets:
                 yield FspTargetItem.from_parent(self, name=t.name, file_result=fr, target=t,
                                                 strict=strict)
@@ -75,15 +76,17 @@ class FspFile(pytest.File):
 class FspDiagnosticsItem(pytest.Item):
     """The file itself: fails when it has error diagnostics, showing them with caret lines."""
 
-    def __init__(self, *, file_result, **kwargs):
+    def __init__(self, *, file_result, strict: bool = False, **kwargs):
         super().__init__(**kwargs)
         self.file_result = file_result
+        self.strict = strict
 
     def runtest(self) -> None:
         from .diagnostics import render
 
         fr = self.file_result
-        if fr.has_errors:
+        warned = self.strict and any(d.severity == "warning" for d in fr.diagnostics)
+        if fr.has_errors or warned:  # as `fsmlang check --strict` exits 1 on warnings
             raise FspCheckFailed([render(d, fr.source) for d in fr.diagnostics])
 
     def repr_failure(self, excinfo, style=None):

@@ -55,6 +55,9 @@ class TargetResult:
     transitions: int
     findings: tuple[Finding, ...]
     span: Span | None = None
+    # False for a process listed only for its static findings (nondeterminism, unreachable states):
+    # nothing searched it, so reports must not say "No deadlocks/errors" for it.
+    explored: bool = True
 
     @property
     def failed(self) -> bool:

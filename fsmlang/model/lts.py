@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Iterator, Mapping, Sequence
 
 from ..diagnostics import Span
 
@@ -102,12 +102,12 @@ class LTS:
         for s, a, d in self.transitions:
             yield s, self.actions[a], d
 
-    def with_name(self, name: str) -> "LTS":
+    def with_name(self, name: str) -> LTS:
         """The same LTS under another name."""
         return LTS(name, self.state_names, self.actions, self.transitions, self.end_states,
                    self.state_spans, self.transition_spans, self.span, self.is_property)
 
-    def with_end_states(self, end_states: frozenset[int]) -> "LTS":
+    def with_end_states(self, end_states: frozenset[int]) -> LTS:
         """The same LTS with other END states."""
         return LTS(self.name, self.state_names, self.actions, self.transitions, frozenset(end_states),
                    self.state_spans, self.transition_spans, self.span, self.is_property)
@@ -197,7 +197,7 @@ class Automaton:
     F: frozenset[str]
 
     @staticmethod
-    def of(lts: LTS) -> "Automaton":
+    def of(lts: LTS) -> Automaton:
         """The paper's 5-tuple for `lts`."""
         delta: dict[tuple[str, str], set[str]] = {}
         for s, a, d in lts.iter_labelled():
