@@ -90,3 +90,14 @@ def test_nondeterminism_fails_a_sequential_process(tmp_path):
     result = fsmlang("check", "n.fsp", "--format", "json", cwd=tmp_path)
     assert result.returncode == 1
     assert "state P has two transitions on a: to P and to Q" in result.stdout
+
+
+def test_one_exploding_target_spares_the_others(tmp_path):
+    from fsmlang.check import check_file
+
+    (tmp_path / "two.fsp").write_text("P = (a -> b -> P).\n||SMALL = (x:P || y:P).\n"
+                                      "||BIG = forall[i:1..12] p[i]:P.\n")
+    result = check_file(str(tmp_path / "two.fsp"), max_states=100)
+    assert [t.name for t in result.targets] == ["SMALL"]
+    (d,) = [d for d in result.diagnostics if d.severity == "error"]
+    assert d.message.startswith("BIG: more than 100 states") and d.span.line == 3
