@@ -58,7 +58,7 @@ def bad_input_times(runs: int) -> list[tuple[str, int, float]]:
             path.write_bytes(data)
             cmd = [sys.executable, "-m", "fsmlang.cli", "check", str(path), "--max-states", "100000"]
             code = subprocess.run(cmd, capture_output=True).returncode
-            out.append((name, code, median_time(lambda: subprocess.run(cmd, capture_output=True),
+            out.append((name, code, median_time(lambda cmd=cmd: subprocess.run(cmd, capture_output=True),
                                                 runs)))
     return out
 

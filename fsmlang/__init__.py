@@ -42,7 +42,8 @@ def load(source):
 
 def compile_lts(source, target: str | None = None):
     """The LTS of a process or composite of a spec, compiled exactly as LTSA compiles it."""
-    from .loading import compile_target, load as _load
+    from .loading import compile_target
+    from .loading import load as _load
 
     return compile_target(_load(source), target)
 

@@ -7,8 +7,8 @@ the one named) the explored checks (deadlock, property violation, progress, LTL 
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Iterable, Sequence
 
 from .analysis.findings import FileResult, Finding, TargetResult
 from .diagnostics import Diagnostic, FsmlangError, Span, StateExplosionError, did_you_mean, error

@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 # verb -> one-line help; the module fsmlang.commands.<verb> has register(parser) and run(args) -> int.
 # Modules are imported only to register their arguments; heavy imports stay inside run().

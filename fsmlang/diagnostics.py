@@ -1,10 +1,10 @@
-"""Source positions, diagnostics and the error hierarchy: how fsmlang tells a person what is wrong and where."""
+"""Source positions, diagnostics and the error hierarchy: how fsmlang says what is wrong and where."""
 
 from __future__ import annotations
 
 import difflib
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
 
 
 @dataclass(frozen=True, order=True)
@@ -18,7 +18,7 @@ class Span:
     path: str = field(default="<string>", compare=False)
 
     @staticmethod
-    def unknown(path: str = "<string>") -> "Span":
+    def unknown(path: str = "<string>") -> Span:
         """A span for things that have no place in the text (generated or built in)."""
         return Span(0, 0, 0, 0, path)
 

@@ -15,10 +15,14 @@ from dataclasses import dataclass
 from .diagnostics import Diagnostic, FspSyntaxError, Span
 
 KEYWORDS = frozenset(
-    ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal", "deterministic", "animation", "when", "if", "then", "else", "forall", "exists", "STOP", "END", "ERROR", "initially", "import", "constraint", "ltl_property", "rigid", "compose", "safe", "target", "actions", "controls"])
+    ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal",
+     "deterministic", "animation", "when", "if", "then", "else", "forall", "exists", "STOP", "END",
+     "ERROR", "initially", "import", "constraint", "ltl_property", "rigid", "compose", "safe",
+     "target", "actions", "controls"])
 # Keywords that start a top-level definition.
 DECLARATION_KEYWORDS = frozenset(
-    ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal", "deterministic", "animation", "import", "constraint", "ltl_property"])
+    ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal",
+     "deterministic", "animation", "import", "constraint", "ltl_property"])
 # Definitions ended by '.' (processes and composites); the others end where the next one starts.
 _DOT_TERMINATED_STARTS = frozenset({"property", "minimal", "deterministic", "||"})
 

@@ -12,8 +12,8 @@ SHARED = (ROOT / ".." / "shared").resolve()
 CORPUS = SHARED / "corpus"
 SPECS = ROOT / "specs"
 
-needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(),
-                                  reason="../shared/corpus (the LTSA test files) is not beside the repository")
+needs_corpus = pytest.mark.skipif(
+    not CORPUS.is_dir(), reason="../shared/corpus (the LTSA test files) is not beside the repository")
 
 
 def corpus_files() -> list[Path]:

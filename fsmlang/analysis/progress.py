@@ -13,12 +13,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..diagnostics import Span
 from ..model.compose import StateGraph
 from .findings import Finding
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
 
 __all__ = ["SAFETY_FIRST", "ProgressSpec", "TerminalSet", "progress_findings", "terminal_sets"]
 
@@ -54,7 +58,7 @@ class TerminalSet:
         return int(self.states[0])
 
 
-def _csr(g: StateGraph) -> "csr_matrix":
+def _csr(g: StateGraph) -> csr_matrix:
     """The reachable graph without ERROR; data holds edge index + 1 so that edges can be named."""
     from scipy.sparse import csr_matrix  # imported here: scipy costs 0.1 s of CLI start-up
 
@@ -100,7 +104,7 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     return out
 
 
-def _cycle(g: StateGraph, ts: TerminalSet, graph: "csr_matrix") -> list[int]:
+def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
     """Action ids of a cycle through the root: its first transition, then a shortest way back."""
     root = ts.root
     start, stop = graph.indptr[root], graph.indptr[root + 1]

@@ -12,7 +12,8 @@ _SUFFIX_FORMAT = {".py": "python", ".json": "json", ".h": "c"}
 def register(parser: argparse.ArgumentParser) -> None:
     """The verb's arguments."""
     parser.add_argument("file", metavar="FILE", help="the FSP spec (.fsp or .lts)")
-    parser.add_argument("-t", "--target", help="the process or composite to compile (default: the spec's default target)")
+    parser.add_argument("-t", "--target",
+                        help="the process or composite to compile (default: the spec's default target)")
     parser.add_argument("-o", "--output", metavar="OUT",
                         help="where to write the code (atomically); standard output when absent or -")
     parser.add_argument("--format", choices=("python", "json", "c"),

@@ -31,8 +31,8 @@ def register(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Export; 0, or 2 on bad input."""
-    from ..loading import load
     from ..diagnostics import UsageError, did_you_mean
+    from ..loading import load
 
     loaded = load(args.file)
     prog = loaded.program

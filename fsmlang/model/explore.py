@@ -61,7 +61,7 @@ class _Tables:
             gmap = np.array([index[a] for a in c.actions], dtype=np.int64)
             tr = np.array(c.transitions, dtype=np.int64).reshape(-1, 3)
             ga = gmap[tr[:, 1]] if len(tr) else np.zeros(0, dtype=np.int64)
-            for la, g in enumerate(gmap.tolist()):
+            for _la, g in enumerate(gmap.tolist()):
                 sel = tr[ga == g] if len(tr) else tr
                 if g == 0 and len(sel) == 0:
                     continue  # tau is nobody's to share: only components that have a tau step
@@ -376,7 +376,8 @@ def explore(
                     prior = ids[: bad[0]]
                     fresh = len(np.unique(prior[prior >= n_before]))
                     first_error = (len(layers) - 1, (n_before - hi) + fresh)
-                errors.append(np.stack([src[bad], act[bad].astype(np.int64), err[bad].astype(np.int64)], axis=1))
+                errors.append(np.stack([src[bad], act[bad].astype(np.int64),
+                                        err[bad].astype(np.int64)], axis=1))
             if record_edges:
                 es.append(src.astype(np.int32))
                 ea.append(act.astype(np.int16 if t.n_actions < 32000 else np.int32))
@@ -386,7 +387,8 @@ def explore(
         if on_progress is not None:
             on_progress(hi, n_trans, len(layers) - 2)
     layers.pop()  # the last layer bound repeats: no new states
-    cat = (lambda xs, dt: np.concatenate(xs) if xs else np.zeros(0, dtype=dt))
+    def cat(xs, dt):
+        return np.concatenate(xs) if xs else np.zeros(0, dtype=dt)
     err_arr = np.concatenate(errors) if errors else np.zeros((0, 3), dtype=np.int64)
     return StateGraph(
         product=product, tables=t, codes=table.codes[: table.n],

@@ -56,7 +56,7 @@ def _reachable_order(adj: Adjacency) -> list[int]:
             continue
         seen.add(s)
         order.append(s)
-        for a, d in sorted(adj[s]):
+        for _a, d in sorted(adj[s]):
             if d >= 0 and d not in seen:
                 stack.append(d)
     return order

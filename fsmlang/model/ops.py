@@ -89,7 +89,7 @@ def _remap(lts: LTS, new_actions: Sequence[str], action_map: Sequence[Sequence[i
 # ---- relabelling ---------------------------------------------------------------------------------
 
 def relabel(lts: LTS, pairs: Sequence[tuple[str, str]]) -> LTS:
-    """`P/{new/old, ...}`: rename by exact label or longest boundary prefix; one-to-many duplicates transitions.
+    """`P/{new/old, ...}`: rename by exact label or longest boundary prefix (one-to-many copies edges).
 
     An old label mapped to several new ones keeps the first in place and appends the others to the
     alphabet (in pair order), each a copy of the old action's transitions; labels that coincide after
@@ -213,7 +213,8 @@ def make_property(lts: LTS) -> LTS:
             raise FsmlangError([error(
                 "property-nondeterministic",
                 f"property {lts.name} must be deterministic: state {lts.state_name(s)} has two "
-                f"transitions on '{lts.actions[a]}' (to {lts.state_name(seen[s, a])} and {lts.state_name(d)})",
+                f"transitions on '{lts.actions[a]}' "
+                f"(to {lts.state_name(seen[s, a])} and {lts.state_name(d)})",
                 where,
             )])
         seen[(s, a)] = d

@@ -9,8 +9,9 @@ depth-first search from the start state, dropping what is unreachable.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Iterator
+from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
 from ..model.lts import ERROR, LTS, TAU
@@ -67,7 +68,7 @@ def state_display_name(key: StateKey) -> str:
 class SequentialCompiler:
     """Compiles one sequential process definition (with given parameter values) to an LTS."""
 
-    def __init__(self, program: "Program", pdef: A.ProcessDef, params: dict[str, Value],
+    def __init__(self, program: Program, pdef: A.ProcessDef, params: dict[str, Value],
                  instance_name: str):
         self.program = program
         self.pdef = pdef
@@ -292,7 +293,7 @@ class SequentialCompiler:
         self._explicit_states()
         for key, body, scope, span in self._definitions:
             self._crunch(key, body, scope, span)
-        for key, body, scope, span in self._definitions:
+        for key, body, scope, _span in self._definitions:
             self._transitions(key, body, scope)
         m = self.m
         for s in list(m.aliases):

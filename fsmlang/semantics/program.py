@@ -2,15 +2,25 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
 
 from ..diagnostics import Diagnostic, FspSemanticError, Span, did_you_mean, error
 from ..model.lts import LTS
 from ..syntax import ast as A
 from .elaborate import SequentialCompiler, instance_name, parameter_values
-from .scope import Globals, Scope, Value, as_int, evaluate, expand_labels, fail, label_names, \
-    range_values, set_values
+from .scope import (
+    Globals,
+    Scope,
+    Value,
+    as_int,
+    evaluate,
+    expand_labels,
+    fail,
+    label_names,
+    range_values,
+    set_values,
+)
 
 DEFAULT = "DEFAULT"
 
@@ -44,7 +54,7 @@ class Program:
 
     # ---- building ---------------------------------------------------------------------------------
     @staticmethod
-    def of(spec: A.Spec) -> "Program":
+    def of(spec: A.Spec) -> Program:
         """Index the definitions and evaluate the declarations; semantic errors are collected."""
         prog = Program(spec)
         errors: list[Diagnostic] = []
@@ -305,7 +315,7 @@ class Program:
         if isinstance(c, A.CLabel):
             out = []
             for label, sc in expand_labels(c.labels, scope):
-                out.extend(_each(item, lambda m: ops.prefix(m, label))
+                out.extend(_each(item, lambda m, label=label: ops.prefix(m, label))
                            for item in self._comp_items(c.body, sc))
             return out
         if isinstance(c, A.CShare):

@@ -7,8 +7,9 @@ what LTSA prints in traces) and writes state names FSP-style (`C[2]`).
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Iterator, Mapping, Union
+from typing import Union
 
 from ..diagnostics import FspSemanticError, Span, did_you_mean, error
 from ..syntax import ast as A
@@ -43,11 +44,11 @@ class Scope:
     params: Mapping[str, Value] = field(default_factory=dict)
     vars: Mapping[str, Value] = field(default_factory=dict)
 
-    def bind(self, name: str, value: Value) -> "Scope":
+    def bind(self, name: str, value: Value) -> Scope:
         """A scope with one more bound variable."""
         return Scope(self.globals, self.params, {**self.vars, name: value})
 
-    def with_params(self, params: Mapping[str, Value]) -> "Scope":
+    def with_params(self, params: Mapping[str, Value]) -> Scope:
         """A scope for a process body with these parameter values."""
         return Scope(self.globals, params, {})
 

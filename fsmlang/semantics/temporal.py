@@ -33,7 +33,7 @@ def _index_suffixes(parts, scope: Scope) -> list[tuple[str, Scope]]:
     return [(name[2:], sc) for name, sc in expand_labels(probe, scope)]
 
 
-def fluents(program: "Program"):
+def fluents(program: Program):
     """Every fluent instance of the file, by name, as fsmlang.analysis.ltl.Fluent."""
     from ..analysis.ltl import Fluent
 
@@ -72,7 +72,7 @@ def _all(items):
 class Lowering:
     """Lowers the assertions of one program; assertion references are substituted (cycles refused)."""
 
-    def __init__(self, program: "Program"):
+    def __init__(self, program: Program):
         self.program = program
         self.asserts = {a.name: a for a in program.assertions}
         self.fluent_names = {f.name for f in program.fluents}

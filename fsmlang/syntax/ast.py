@@ -47,7 +47,7 @@ class Name:
 class Unary:
     """`-e` or `!e`."""
     op: str
-    operand: "Expr"
+    operand: Expr
     span: Span = _span()
 
 
@@ -55,8 +55,8 @@ class Unary:
 class Binary:
     """`l op r` for the arithmetic, comparison, logical and bitwise operators."""
     op: str
-    left: "Expr"
-    right: "Expr"
+    left: Expr
+    right: Expr
     span: Span = _span()
 
 
@@ -71,7 +71,7 @@ class Count:
 class At:
     """`@(S, i)`: the i-th element of set S."""
     set_name: str
-    index: "Expr"
+    index: Expr
     span: Span = _span()
 
 
@@ -97,8 +97,8 @@ class RangeRef:
 @dataclass(frozen=True)
 class SetElem:
     """One element of a set literal: labels, minus others (`Value\\{[c]}`)."""
-    labels: "Labels"
-    minus: tuple["Labels", ...] = ()
+    labels: Labels
+    minus: tuple[Labels, ...] = ()
     span: Span = _span()
 
 
@@ -221,7 +221,7 @@ class Ref:
 @dataclass(frozen=True)
 class Seq:
     """Sequential composition `P;Q;R`: each but the last must terminate (END)."""
-    parts: tuple["Term", ...]
+    parts: tuple[Term, ...]
     span: Span = _span()
 
 
@@ -230,7 +230,7 @@ class ChoiceItem:
     """`when g a -> b -> P`: optional guard, the action labels in order, the continuation."""
     guard: Expr | None
     actions: tuple[Labels, ...]
-    then: "Term"
+    then: Term
     span: Span = _span()
 
 
@@ -245,8 +245,8 @@ class Choice:
 class If:
     """`if e then P else Q` (else optional: then STOP... as LTSA, no else means no behaviour)."""
     cond: Expr
-    then: "Term"
-    orelse: "Term | None"
+    then: Term
+    orelse: Term | None
     span: Span = _span()
 
 
@@ -265,7 +265,7 @@ class RelabelPair:
 class RelabelForall:
     """`forall [i:R] {new/old, ...}` in a relabelling."""
     indices: tuple[Index, ...]
-    defs: tuple["RelabelDef", ...]
+    defs: tuple[RelabelDef, ...]
     span: Span = _span()
 
 
@@ -324,7 +324,7 @@ class CRef:
 @dataclass(frozen=True)
 class CParallel:
     """`(A || B || ...)`."""
-    items: tuple["CompExpr", ...]
+    items: tuple[CompExpr, ...]
     span: Span = _span()
 
 
@@ -332,7 +332,7 @@ class CParallel:
 class CLabel:
     """`a:P` (or `{a,b}:P`: one labelled copy per label, in parallel)."""
     labels: Labels
-    body: "CompExpr"
+    body: CompExpr
     span: Span = _span()
 
 
@@ -340,7 +340,7 @@ class CLabel:
 class CShare:
     """`{a,b}::P`: every action of P shared under each prefix."""
     labels: Labels
-    body: "CompExpr"
+    body: CompExpr
     span: Span = _span()
 
 
@@ -348,7 +348,7 @@ class CShare:
 class CForall:
     """`forall [i:R] body`: the parallel composition of body for each binding."""
     indices: tuple[Index, ...]
-    body: "CompExpr"
+    body: CompExpr
     span: Span = _span()
 
 
@@ -356,15 +356,15 @@ class CForall:
 class CIf:
     """`if e then A else B` in a composition."""
     cond: Expr
-    then: "CompExpr"
-    orelse: "CompExpr | None"
+    then: CompExpr
+    orelse: CompExpr | None
     span: Span = _span()
 
 
 @dataclass(frozen=True)
 class CRelabel:
     """`body /{new/old, ...}`."""
-    body: "CompExpr"
+    body: CompExpr
     defs: tuple[RelabelDef, ...]
     span: Span = _span()
 
@@ -443,7 +443,7 @@ class FluentDef:
 @dataclass(frozen=True)
 class LNot:
     """`!f`."""
-    operand: "Formula"
+    operand: Formula
     span: Span = _span()
 
 
@@ -451,7 +451,7 @@ class LNot:
 class LUnary:
     """`[]f`, `<>f` or `X f` (op is '[]', '<>' or 'X')."""
     op: str
-    operand: "Formula"
+    operand: Formula
     span: Span = _span()
 
 
@@ -459,8 +459,8 @@ class LUnary:
 class LBinary:
     """`f op g` with op in && || -> <-> U W."""
     op: str
-    left: "Formula"
-    right: "Formula"
+    left: Formula
+    right: Formula
     span: Span = _span()
 
 
@@ -469,7 +469,7 @@ class LQuant:
     """`forall [i:R] f` or `exists [i:R] f`."""
     forall: bool
     indices: tuple[Index, ...]
-    body: "Formula"
+    body: Formula
     span: Span = _span()
 
 

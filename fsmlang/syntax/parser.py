@@ -99,9 +99,10 @@ def read_source(path: str | Path, warnings: list | None = None) -> str:
     try:
         data = p.read_bytes()
     except IsADirectoryError:
-        raise SourceError([error("io", "is a directory, not a spec file", Span(0, 0, 0, 0, str(p)))])
+        raise SourceError([error("io", "is a directory, not a spec file",
+                                 Span(0, 0, 0, 0, str(p)))]) from None
     except OSError as e:
-        raise SourceError([error("io", f"cannot read: {e.strerror}", Span(0, 0, 0, 0, str(p)))])
+        raise SourceError([error("io", f"cannot read: {e.strerror}", Span(0, 0, 0, 0, str(p)))]) from None
     return decode_source(data, str(p), warnings)
 
 

@@ -79,7 +79,8 @@ def bridge_systems():
 def test_single_lane_bridge():
     systems = bridge_systems()
     assert [(systems[n].n_states, systems[n].n_transitions) for n in
-            ("CONVOY", "CARS", "SingleLaneBridge", "CongestedBridge")] == [(6, 8), (36, 96), (20, 32), (9, 10)]
+            ("CONVOY", "CARS", "SingleLaneBridge", "CongestedBridge")] == \
+        [(6, 8), (36, 96), (20, 32), (9, 10)]
     fluents = {f"{f}.{i}": Fluent(f"{f}.{i}", frozenset({f"{c}.{i}.enter"}), frozenset({f"{c}.{i}.exit"}))
                for f, c in (("RED", "red"), ("BLUE", "blue")) for i in (1, 2)}
     oneway = Always(Not(And(disj([Atom("RED.1"), Atom("RED.2")]),

@@ -54,7 +54,8 @@ def replay(components, trace):
 def test_diners_deadlock_is_the_book_trace():
     r = search(diners(5))
     assert (r.states, r.transitions, r.verdict) == (7774, 34240, "DEADLOCK")
-    assert r.deadlock_trace == tuple(x for i in range(5) for x in (f"phil.{i}.sitdown", f"phil.{i}.right.get"))
+    assert r.deadlock_trace == tuple(x for i in range(5)
+                                     for x in (f"phil.{i}.sitdown", f"phil.{i}.right.get"))
     assert r.deadlock_count == 1
     f, = safety_findings(r)
     assert (f.check, f.message) == ("deadlock", "Trace to DEADLOCK:")

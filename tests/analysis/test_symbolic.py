@@ -19,7 +19,7 @@ from fsmlang.model.lts import LTS, lts_from_labelled, make_lts
 REPO = Path(__file__).resolve().parents[2]
 CORPUS = REPO / ".." / "shared" / "corpus"
 sys.path.insert(0, str(REPO))
-from benchmarks.models import diners
+from benchmarks.models import diners  # noqa: E402 (after the path set-up / importorskip above)
 
 ERROR = -1
 

@@ -145,7 +145,8 @@ def test_composition_associates(p, q, r):
     left = parallel([parallel([p, q], "PQ"), r], "L")
     right = parallel([p, parallel([q, r], "QR")], "R")
     flat = parallel([p, q, r], "F")
-    assert {(x.n_states, x.n_transitions) for x in (left, right, flat)} == {(flat.n_states, flat.n_transitions)}
+    sizes = {(x.n_states, x.n_transitions) for x in (left, right, flat)}
+    assert sizes == {(flat.n_states, flat.n_transitions)}
     assert traces(left) == traces(right) == traces(flat)
 
 

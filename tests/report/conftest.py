@@ -31,7 +31,7 @@ property SAFE = (on -> off -> SAFE).
 
 @pytest.fixture
 def hom_for_lts():
-    """HOM_FOR as LTSA numbers it: 0 OFF, 1 WANDER, 2 ACQUIRE_BLUE, 3 DELIVER_BLUE, 4 ACQUIRE_RED, 5 DELIVER_RED."""
+    """HOM_FOR as LTSA numbers it: 0 OFF, 1 WANDER, 2 ACQUIRE_BLUE, 3 DELIVER_BLUE, 4 ACQUIRE_RED, ..."""
     names = ["OFF", "WANDER", "ACQUIRE_BLUE", "DELIVER_BLUE", "ACQUIRE_RED", "DELIVER_RED"]
     labelled = [(0, "on", 1), (1, "red_visible", 4), (1, "blue_visible", 2), (1, "off", 0),
                 (4, "red_in_gripper", 5), (4, "not_red_visible", 1), (5, "close_to_red_bin", 1),

@@ -84,7 +84,7 @@ class PartitionedRelation:
                 order.setdefault(label, []).append(i)
         self._local_cache: dict[tuple[int, int], tuple[Any, Any, Any]] = {}
         steps: list[ActionStep] = []
-        for i, lts in enumerate(comps):
+        for i in range(len(comps)):
             if 0 in tables[i][0] or 0 in tables[i][1]:
                 steps.append(self._step("tau", ((i, 0),), tables))
         for label, members in order.items():
