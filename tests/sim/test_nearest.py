@@ -41,6 +41,25 @@ def test_masked_tree_agrees_with_brute_force_while_points_are_taken(fraction):
         assert index.builds == 1  # masking alone, never rebuilt
 
 
+def test_remembered_answers_of_moving_queries_agree_with_brute_force():
+    rng = np.random.default_rng(6)
+    points = rng.uniform(0, 15, (300, 2))
+    free = np.ones(300, bool)
+    walkers = rng.uniform(0, 15, (200, 2))
+    index = NearestFreeIndex(capacity=200)
+    for step in range(60):
+        walkers += rng.normal(0, 0.05, walkers.shape)  # robots drift a few cm a step
+        ids = np.sort(rng.choice(200, 150, replace=False))  # a varying subset reads
+        idx, dist = index.query(points, free, walkers[ids], 2.0, ids)
+        want_idx, want_dist = _brute(points, free, walkers[ids], 2.0)
+        assert np.array_equal(idx, want_idx)
+        assert np.allclose(dist[idx >= 0], want_dist[idx >= 0])
+        free[idx[idx >= 0][:3]] = False
+        if step == 30:
+            free[:40] = True  # points free again: what was remembered is forgotten
+    assert index.searched < 0.6 * 60 * 150  # most answers were kept, not searched
+
+
 def test_refreed_or_moved_points_force_a_rebuild():
     rng = np.random.default_rng(5)
     points = rng.uniform(0, 10, (200, 2))

@@ -142,7 +142,8 @@ class Foraging(TaskSim):
         self.switched_on = np.ones(n_robots, dtype=bool)
         self.delivered = {c: 0 for c in COLOURS}
         self._nearest: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-        self._index = {c: NearestFreeIndex() for c in COLOURS}  # attractor trees kept across steps
+        # attractor trees kept across steps; answers remembered per robot
+        self._index = {c: NearestFreeIndex(n_robots) for c in COLOURS}
         # robots are dealt to the team's specs in order: rows [0, k0) run the first, and so on
         bounds = np.cumsum([0] + [int(k) for _, k in team])
         self.groups = [Group(member, np.arange(lo, hi), behaviours)
@@ -168,12 +169,13 @@ class Foraging(TaskSim):
         if rows is not None:
             idx, dist = np.full(self.n, -1, dtype=np.intp), np.full(self.n, np.inf)
             if len(rows):
-                idx[rows], dist[rows] = self._search_free(colour, self.pos.take(rows, axis=0))
+                idx[rows], dist[rows] = self._search_free(colour, self.pos.take(rows, axis=0), rows)
             return idx, dist
-        return self._search_free(colour, self.pos)
+        return self._search_free(colour, self.pos, np.arange(self.n))
 
-    def _search_free(self, colour: str, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Nearest free `colour` attractor of each point of `pos`: (index or -1, distance or inf)."""
+    def _search_free(self, colour: str, pos: np.ndarray, robots: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray]:
+        """Nearest free `colour` attractor of robots `robots` at `pos`: (index or -1, distance or inf)."""
         is_free = self.attractor_status[colour] == 0
         free = np.flatnonzero(is_free)
         if len(free) == 0:
@@ -185,7 +187,7 @@ class Foraging(TaskSim):
             return free[k], d[np.arange(len(pos)), k]
         # Only visibility matters: a bounded query is much cheaper; misses come back as (-1, inf).
         return self._index[colour].query(self.attractors[colour], is_free, pos,
-                                         SENSOR_RANGE * 1.0001)
+                                         SENSOR_RANGE * 1.0001, robots)
 
     def perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
         """Releasers from what each robot sees; targets: nearest attractors and the bins."""
