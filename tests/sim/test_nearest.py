@@ -108,3 +108,16 @@ def test_searching_only_robots_that_read_changes_no_trajectory(monkeypatch, spec
     assert gated.trace == everyone.trace and gated.trace
     assert np.array_equal(gated.pos, everyone.pos)
     assert np.array_equal(gated.carrying, everyone.carrying) and (gated.carrying >= 0).any()
+
+
+def test_a_point_free_again_is_seen_by_remembered_queries():
+    points = np.array([[0.5, 0.0], [1.0, 0.0]])
+    query, ids = np.zeros((1, 2)), np.array([0])
+    index = NearestFreeIndex(capacity=1, rebuild_fraction=1.0)
+    free = np.array([True, True])
+    assert index.query(points, free, query, 2.0, ids)[0][0] == 0
+    free[0] = False
+    assert index.query(points, free, query, 2.0, ids)[0][0] == 1
+    free[0] = True  # back where it was: the tree stays valid, the remembered answer does not
+    assert index.query(points, free, query, 2.0, ids)[0][0] == 0
+    assert index.builds == 1
