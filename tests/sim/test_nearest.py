@@ -111,13 +111,14 @@ def test_searching_only_robots_that_read_changes_no_trajectory(monkeypatch, spec
 
 
 def test_a_point_free_again_is_seen_by_remembered_queries():
-    points = np.array([[0.5, 0.0], [1.0, 0.0]])
+    # taken A, B before the answer C, and D after it: C is remembered with D's distance as bound
+    points = np.array([[0.5, 0.0], [0.7, 0.0], [1.0, 0.0], [1.2, 0.0], [1.5, 0.0]])
     query, ids = np.zeros((1, 2)), np.array([0])
     index = NearestFreeIndex(capacity=1, rebuild_fraction=1.0)
-    free = np.array([True, True])
+    free = np.ones(5, bool)
     assert index.query(points, free, query, 2.0, ids)[0][0] == 0
-    free[0] = False
-    assert index.query(points, free, query, 2.0, ids)[0][0] == 1
+    free[[0, 1, 3]] = False
+    assert index.query(points, free, query, 2.0, ids)[0][0] == 2
     free[0] = True  # back where it was: the tree stays valid, the remembered answer does not
     assert index.query(points, free, query, 2.0, ids)[0][0] == 0
     assert index.builds == 1
