@@ -101,7 +101,8 @@ def repulsive_force(
 def repulsive_potential(
     rho_s: np.ndarray, v_ro: np.ndarray, eta: float, rho_0: float, a_max: float,
 ) -> np.ndarray:
-    """U_rep (Ge & Cui eq. 3): 0 out of range or receding, η(1/(ρ_s−ρ_m) − 1/ρ_0) in range, inf if unavoidable."""
+    """U_rep (Ge & Cui eq. 3): 0 out of range or receding, η(1/(ρ_s−ρ_m) − 1/ρ_0) in range, inf if
+    unavoidable."""
     rho_s = np.asarray(rho_s, float)
     v_ro = np.asarray(v_ro, float)
     gap = rho_s - stopping_distance(v_ro, a_max)

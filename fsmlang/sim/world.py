@@ -262,8 +262,9 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
     `pairs` must contain every pair that can touch now (the pre-move search radius covers the move).
     Invariant on return: robots lie inside the walls; overlaps are below CONTACT_TOL after the sweeps
     converge (crowds may need all CONTACT_PASSES sweeps). From FILTER_MIN_PAIRS pairs on, the sweeps
-    test only `close`, the pairs within 2R + CONTACT_SLACK when found; no other pair can touch while every robot has drifted less
-    than half the slack since, and beyond that `close` is found again (same pairs touch, same order).
+    test only `close`, the pairs within 2R + CONTACT_SLACK when found; no other pair can touch while
+    every robot has drifted less than half the slack since, and beyond that `close` is found again
+    (same pairs touch, same order).
     """
     pos = pos.copy()
     vel = vel.copy()

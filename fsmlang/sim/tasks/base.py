@@ -147,9 +147,11 @@ class TaskSim(ABC):
 
     def on_transition(self, group: Group, rows: np.ndarray, old: list[str], new: list[str]) -> None:
         """React to state changes of `rows` (old -> new names); default: nothing."""
+        return None  # an optional hook, not an abstract one
 
     def after_move(self) -> None:
         """Task events after the physics step (grasping, kicking, scoring); default: nothing."""
+        return None  # an optional hook, not an abstract one
 
     def metrics(self) -> dict:
         """The task's metrics so far."""

@@ -26,8 +26,9 @@ ROLE_SECTORS: dict[str, tuple[tuple[int, int], ...]] = {
 }
 ROLES = tuple(ROLE_SECTORS)
 
-_X_EDGES = np.array([FIELD_LENGTH / 2, FIELD_LENGTH / 6, -FIELD_LENGTH / 6, -FIELD_LENGTH / 2])  # row r: [X[r], X[r-1]]
-_Y_EDGES = np.array([-FIELD_WIDTH / 2, -FIELD_WIDTH / 6, FIELD_WIDTH / 6, FIELD_WIDTH / 2])  # col c: [Y[c-1], Y[c]]
+# row r spans [X[r], X[r-1]], column c spans [Y[c-1], Y[c]]
+_X_EDGES = np.array([FIELD_LENGTH / 2, FIELD_LENGTH / 6, -FIELD_LENGTH / 6, -FIELD_LENGTH / 2])
+_Y_EDGES = np.array([-FIELD_WIDTH / 2, -FIELD_WIDTH / 6, FIELD_WIDTH / 6, FIELD_WIDTH / 2])
 
 
 def team_frame(points: np.ndarray, team: np.ndarray | int) -> np.ndarray:

@@ -148,7 +148,9 @@ class Soccer(TaskSim):
         }
         self.kicked[:] = False
         # Targets stay a robot radius inside the sectors, so a robot holding one stays inside too.
-        clamp = lambda p: np.clip(p, self.lo + ROBOT.radius, self.hi - ROBOT.radius)
+        def clamp(p: np.ndarray) -> np.ndarray:
+            return np.clip(p, self.lo + ROBOT.radius, self.hi - ROBOT.radius)
+
         pc.targets["ball"] = clamp(ball)
         pc.target_vel["ball"] = np.where(ball_in_sector[:, None], self.ball_vel, 0.0)
         u = _unit(self.opp_goal - self.ball)
