@@ -85,9 +85,11 @@ class Group:
     behaviours: Mapping[str, Behaviour]
     controller: object = None
     visits: dict[str, int] = field(default_factory=dict)
+    covers_all: bool = field(default=False, init=False)  # rows are 0, 1, ..., len(rows) - 1
 
     def __post_init__(self) -> None:
         self.controller = make_team_controller(self.lts, len(self.rows))
+        self.covers_all = bool(np.array_equal(self.rows, np.arange(len(self.rows))))
         names = tuple(self.controller.state_names)
         self.visits = {s: 0 for s in names}
         for s in self.controller.states:
@@ -176,7 +178,10 @@ class TaskSim(ABC):
         acc = np.zeros((self.n, 2))
         for g in self.groups:
             ctl = g.controller
-            matrix = np.stack([releasers[a][g.rows] for a in ctl.releasers], axis=1)
+            if g.covers_all and len(g.rows) == self.n:  # rows 0..n-1 in order: no gathers needed
+                matrix = np.stack([releasers[a] for a in ctl.releasers], axis=1)
+            else:
+                matrix = np.stack([releasers[a][g.rows] for a in ctl.releasers], axis=1)
             before = ctl.states.copy()
             ctl.step(matrix)
             after = ctl.states

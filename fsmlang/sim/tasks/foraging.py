@@ -149,6 +149,7 @@ class Foraging(TaskSim):
         self.groups = [Group(member, np.arange(lo, hi), behaviours)
                        for (member, _), lo, hi in zip(team, bounds[:-1], bounds[1:]) if hi > lo]
         self._reading = [{c: _states_reading(g, c) for c in COLOURS} for g in self.groups]
+        self._bin_targets = {c: np.broadcast_to(self.bins[c], (n_robots, 2)) for c in COLOURS}
 
     def switch_off(self, rows: np.ndarray | None = None) -> None:
         """Make `off` true (and `on` false) for the given robots, all by default."""
@@ -200,12 +201,16 @@ class Foraging(TaskSim):
             rel[f"{c}_visible"] = visible
             rel[f"not_{c}_visible"] = ~visible & ~carrying
             rel[f"{c}_in_gripper"] = carrying
-            near_bin = np.linalg.norm(self.pos - self.bins[c], axis=1) <= BIN_RADIUS
-            rel[f"close_to_{c}_bin"] = carrying & near_bin
+            # only robots carrying x can be close_to_x_bin, so only they are measured
+            held = np.flatnonzero(carrying)
+            close = np.zeros(self.n, dtype=bool)
+            close[held] = np.linalg.norm(self.pos.take(held, axis=0) - self.bins[c],
+                                         axis=1) <= BIN_RADIUS
+            rel[f"close_to_{c}_bin"] = close
             target = self.pos.copy()
             target[visible] = self.attractors[c][idx[visible]]
             pc.targets[c] = target
-            pc.targets[f"{c}_bin"] = np.broadcast_to(self.bins[c], self.pos.shape)
+            pc.targets[f"{c}_bin"] = self._bin_targets[c]
         return rel
 
     def on_transition(self, group: Group, rows: np.ndarray, old: list[str], new: list[str]) -> None:
@@ -236,7 +241,8 @@ class Foraging(TaskSim):
                 continue
             cand = np.nonzero((acquiring == ci) & (self.carrying < 0) & (idx >= 0))[0]
             if len(cand):
-                d = np.linalg.norm(self.pos[cand] - self.attractors[c][idx[cand]], axis=1)
+                d = np.linalg.norm(self.pos.take(cand, axis=0)
+                                   - self.attractors[c].take(idx.take(cand), axis=0), axis=1)
                 cand = cand[d <= reach]
                 # one attractor, one robot: the lowest robot index wins a tie
                 _, first = np.unique(idx[cand], return_index=True)
