@@ -55,9 +55,11 @@ class BareStep:
     """Ge & Cui attraction (m = n = 2) to a fixed target per robot plus pairwise Ge & Cui repulsion
     over cKDTree pairs, clipped and integrated: the least a full step must do, in plain numpy.
 
-    Each target lies TARGET_REACH away in a random direction, so the crowd spreads about as the
-    foraging one does and keeps its pair density (both are printed; targets through the crowd would
-    pack it, far targets would thin it and make the reference cheaper)."""
+    Row gathers use take(), the fastest plain numpy has (fancy indexing p[j] of (n, 2) rows is
+    several times slower and would flatter the ratio). Each target lies TARGET_REACH away in a
+    random direction, so the crowd spreads about as the foraging one does and keeps its pair density
+    (both are printed; targets through the crowd would pack it, far ones would thin it and make the
+    reference cheaper)."""
 
     def __init__(self, sim: Foraging, seed: int = 0) -> None:
         self.pos, self.vel = sim.pos.copy(), sim.vel.copy()
@@ -71,11 +73,11 @@ class BareStep:
         p, v, n = self.pos, self.vel, len(self.pos)
         f = 2 * ALPHA_P * (self.target - p) - 2 * ALPHA_V * v
         ij = cKDTree(p).query_pairs(self.radius, output_type="ndarray")
-        i, j = ij[:, 0], ij[:, 1]
-        d = p[j] - p[i]
+        i, j = np.ascontiguousarray(ij.T)
+        d = p.take(j, axis=0) - p.take(i, axis=0)  # take(): several times faster than p[j]
         dist = np.sqrt((d * d).sum(1))
         nro = d / dist[:, None]
-        vrel = v[i] - v[j]
+        vrel = v.take(i, axis=0) - v.take(j, axis=0)
         vro = (vrel * nro).sum(1)
         rho_s = dist - 2 * self.r
         gap = rho_s - np.maximum(vro, 0) ** 2 / (2 * self.a_max)
