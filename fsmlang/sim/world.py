@@ -255,6 +255,15 @@ def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float,
     return pos + vel * dt, vel
 
 
+_XY = np.array([0, 1], dtype=np.intp)
+
+
+def _slots(rows: np.ndarray) -> np.ndarray:
+    """Flat (x, y) slots 2r, 2r + 1 of each robot r in `rows`: np.bincount over them with the
+    raveled (k, 2) weights sums each column in the order np.bincount(rows, w[:, c]) does."""
+    return ((2 * rows)[:, None] + _XY).ravel()
+
+
 def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena,
                      robot: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
     """Push overlapping robots apart, out of obstacles and inside the walls; cancel closing speeds.
@@ -292,21 +301,23 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
             d = pos.take(j, axis=0) - pos.take(i, axis=0)
             dist = np.sqrt(np.einsum("ij,ij->i", d, d))
             over = 2.0 * r - dist
-            touch = over > CONTACT_TOL
-            if touch.any():
+            touch = np.flatnonzero(over > CONTACT_TOL)
+            if len(touch):
                 moved = True
-                ti, tj, dd, dist_t, ov = i[touch], j[touch], d[touch], dist[touch], over[touch]
-                normal = np.where(dist_t[:, None] > 1e-12, dd / np.maximum(dist_t, 1e-12)[:, None],
-                                  np.array([1.0, 0.0]))
-                push = 0.5 * ov[:, None] * normal
-                shift = np.stack([np.bincount(tj, push[:, 0], n) - np.bincount(ti, push[:, 0], n),
-                                  np.bincount(tj, push[:, 1], n) - np.bincount(ti, push[:, 1], n)], 1)
-                pos += shift
+                ti, tj, dist_t, ov = i.take(touch), j.take(touch), dist.take(touch), over.take(touch)
+                dd = d.take(touch, axis=0)
+                if dist_t.min() > 1e-12:  # no coincident centres: the division alone
+                    normal = dd / dist_t[:, None]
+                else:
+                    normal = np.where(dist_t[:, None] > 1e-12,
+                                      dd / np.maximum(dist_t, 1e-12)[:, None], np.array([1.0, 0.0]))
+                push = (0.5 * ov[:, None] * normal).ravel()
+                si, sj = _slots(ti), _slots(tj)
+                pos += (np.bincount(sj, push, 2 * n) - np.bincount(si, push, 2 * n)).reshape(n, 2)
                 closing = np.einsum("ij,ij->i", vel.take(ti, axis=0) - vel.take(tj, axis=0),
                                     normal)
-                dv = np.where(closing > 0, 0.5 * closing, 0.0)[:, None] * normal
-                vel -= np.stack([np.bincount(ti, dv[:, 0], n) - np.bincount(tj, dv[:, 0], n),
-                                 np.bincount(ti, dv[:, 1], n) - np.bincount(tj, dv[:, 1], n)], 1)
+                dv = (np.where(closing > 0, 0.5 * closing, 0.0)[:, None] * normal).ravel()
+                vel -= (np.bincount(si, dv, 2 * n) - np.bincount(sj, dv, 2 * n)).reshape(n, 2)
         if len(obstacles):
             d = pos[:, None, :] - obstacles[None, :, :2]
             dist = np.linalg.norm(d, axis=2)
