@@ -12,6 +12,21 @@ SHARED = (ROOT / ".." / "shared").resolve()
 CORPUS = SHARED / "corpus"
 SPECS = ROOT / "specs"
 
+# The seed paper's HOM_FOR exactly as printed (section 3.1); specs/hom_for.fsp is this text under a
+# comment header. Tests that pin positions use this text, so line 1 is the process head.
+PAPER_HOM_FOR = """HOM_FOR       = OFF,
+OFF           = (on->WANDER),
+WANDER        = (red_visible->ACQUIRE_RED
+                |blue_visible->ACQUIRE_BLUE
+                |off->OFF),
+ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
+                |not_red_visible->WANDER),
+DELIVER_RED   = (close_to_red_bin->WANDER),
+ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
+                |not_blue_visible->WANDER),
+DELIVER_BLUE  = (close_to_blue_bin->WANDER).
+"""
+
 needs_corpus = pytest.mark.skipif(
     not CORPUS.is_dir(), reason="../shared/corpus (the LTSA test files) is not beside the repository")
 

@@ -14,21 +14,11 @@ import fsmlang.controller
 from fsmlang.cli import main
 from fsmlang.diagnostics import Span
 from fsmlang.model.lts import make_lts
+from tests.corpus import PAPER_HOM_FOR
 
 from ._support import REPO, hom_for_by_hand, hom_for_from_spec, import_generated
 
-PAPER_TEXT = """HOM_FOR       = OFF,
-OFF           = (on->WANDER),
-WANDER        = (red_visible->ACQUIRE_RED
-                |blue_visible->ACQUIRE_BLUE
-                |off->OFF),
-ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
-                |not_red_visible->WANDER),
-DELIVER_RED   = (close_to_red_bin->WANDER),
-ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
-                |not_blue_visible->WANDER),
-DELIVER_BLUE  = (close_to_blue_bin->WANDER).
-"""
+PAPER_TEXT = PAPER_HOM_FOR
 
 
 @pytest.fixture

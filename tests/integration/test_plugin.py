@@ -8,22 +8,11 @@ import importlib.util
 import pytest
 
 import fsmlang
+from tests.corpus import PAPER_HOM_FOR
 
 pytest_plugins = ["pytester"]
 
-CLEAN = """\
-HOM_FOR       = OFF,
-OFF           = (on->WANDER),
-WANDER        = (red_visible->ACQUIRE_RED
-                |blue_visible->ACQUIRE_BLUE
-                |off->OFF),
-ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
-                |not_red_visible->WANDER),
-DELIVER_RED   = (close_to_red_bin->WANDER),
-ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
-                |not_blue_visible->WANDER),
-DELIVER_BLUE  = (close_to_blue_bin->WANDER).
-"""
+CLEAN = PAPER_HOM_FOR
 
 VIOLATING = """\
 STUCK = (on -> WANDER),

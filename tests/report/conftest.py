@@ -7,20 +7,9 @@ import pytest
 from fsmlang.analysis.findings import FileResult, Finding, TargetResult
 from fsmlang.diagnostics import Diagnostic, Span
 from fsmlang.model.lts import lts_from_labelled
+from tests.corpus import PAPER_HOM_FOR
 
-HOM_FOR_SOURCE = """\
-HOM_FOR       = OFF,
-OFF           = (on->WANDER),
-WANDER        = (red_visible->ACQUIRE_RED
-                |blue_visible->ACQUIRE_BLUE
-                |off->OFF),
-ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
-                |not_red_visible->WANDER),
-DELIVER_RED   = (close_to_red_bin->WANDER),
-ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
-                |not_blue_visible->WANDER),
-DELIVER_BLUE  = (close_to_blue_bin->WANDER).
-"""
+HOM_FOR_SOURCE = PAPER_HOM_FOR
 
 BROKEN_SOURCE = """\
 STUCK = (on -> WANDER),

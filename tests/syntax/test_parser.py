@@ -10,20 +10,8 @@ from fsmlang.diagnostics import FsmlangError, FspSyntaxError, SourceError, rende
 from fsmlang.syntax import ast as A
 from fsmlang.syntax.parser import decode_source, parse, read_source
 from fsmlang.syntax.printer import print_spec
+from tests.corpus import PAPER_HOM_FOR as HOM_FOR
 from tests.corpus import corpus_files, needs_corpus
-
-HOM_FOR = """HOM_FOR       = OFF,
-OFF           = (on->WANDER),
-WANDER        = (red_visible->ACQUIRE_RED
-                |blue_visible->ACQUIRE_BLUE
-                |off->OFF),
-ACQUIRE_RED   = (red_in_gripper->DELIVER_RED
-                |not_red_visible->WANDER),
-DELIVER_RED   = (close_to_red_bin->WANDER),
-ACQUIRE_BLUE  = (blue_in_gripper->DELIVER_BLUE
-                |not_blue_visible->WANDER),
-DELIVER_BLUE  = (close_to_blue_bin->WANDER).
-"""
 
 
 def test_paper_spec_builds_the_expected_ast():
