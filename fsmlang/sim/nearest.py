@@ -26,6 +26,11 @@ LOOK_BEYOND = 1.0  # [m] remembered queries search this much past the range, so 
 _MARGIN = 1e-9  # [m] slack of the keep test, far above the rounding of the distances (~1e-15)
 
 
+def _as_complex(xy: np.ndarray) -> np.ndarray:
+    """(k, 2) float points as k complex numbers x + iy (a view when contiguous): one compare a row."""
+    return np.ascontiguousarray(xy, dtype=np.float64).view(np.complex128)[:, 0]
+
+
 class NearestFreeIndex:
     """Answers "nearest free point within `bound` of each query" over one set of points.
 
@@ -55,7 +60,7 @@ class NearestFreeIndex:
         if np.any(free & ~self._in_tree):
             return False
         still = free.take(self._idx)
-        moved = (points.take(self._idx, axis=0) != self._pts).any(axis=1)
+        moved = _as_complex(points).take(self._idx) != _as_complex(self._pts)  # x or y differs
         if (moved & still).any():
             return False
         taken = len(self._idx) - int(np.count_nonzero(still))

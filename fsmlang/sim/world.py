@@ -111,6 +111,15 @@ def _columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t[0], t[1]
 
 
+_XY = np.array([0, 1], dtype=np.intp)
+
+
+def _slots(rows: np.ndarray) -> np.ndarray:
+    """Flat (x, y) slots 2r, 2r + 1 of each robot r in `rows`: np.bincount over them with the
+    raveled (k, 2) weights sums each column in the order np.bincount(rows, w[:, c]) does."""
+    return ((2 * rows)[:, None] + _XY).ravel()
+
+
 def _pair_distances(pos: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     """Centre distances |pos[j] - pos[i]| of pairs, from 1-D column gathers (a pre-filter: may differ
     from the einsum distances of the field code by float rounding)."""
@@ -163,7 +172,8 @@ def pairs_in_field(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, robot: RobotS
     reach += 2.0 * robot.radius + gains.rho_0 + _FILTER_REL  # >= 2R + ρ_0 + ρ_m, by the margin
     reach *= reach
     keep &= d2 < reach
-    return Pairs(i[keep], j[keep])
+    sel = np.flatnonzero(keep)
+    return Pairs(i.take(sel), j.take(sel))
 
 
 def _wall_contacts(pos: np.ndarray, arena: Arena, radius: float, reach: float):
@@ -228,11 +238,12 @@ def total_repulsion(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena
     idx = np.concatenate([rows, j])
     f = np.concatenate([rep.force, -rep.force[:k]])  # the pair force is antisymmetric
     hit = np.concatenate([rep.unavoidable, rep.unavoidable[:k]])
-    force = np.stack([np.bincount(idx, f[:, 0], n), np.bincount(idx, f[:, 1], n)], 1)
-    unavoidable = np.bincount(idx[hit], minlength=n)
-    if hit.any():
-        braking = np.stack([np.bincount(idx[hit], f[hit, 0], n),
-                            np.bincount(idx[hit], f[hit, 1], n)], 1)
+    force = np.bincount(_slots(idx), f.ravel(), 2 * n).reshape(n, 2)
+    hits = np.flatnonzero(hit)
+    unavoidable = np.bincount(idx.take(hits), minlength=n)
+    if len(hits):
+        braking = np.bincount(_slots(idx.take(hits)), f.take(hits, axis=0).ravel(),
+                              2 * n).reshape(n, 2)
         sat = unavoidable > 0
         b = braking[sat]
         norms = np.sqrt(np.einsum("ij,ij->i", b, b))[:, None]
@@ -253,15 +264,6 @@ def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float,
     acc = clip_norm(acc, robot.a_max)  # callers zero non-finite commands (and count them)
     vel = clip_norm(vel + acc * dt, robot.v_max)
     return pos + vel * dt, vel
-
-
-_XY = np.array([0, 1], dtype=np.intp)
-
-
-def _slots(rows: np.ndarray) -> np.ndarray:
-    """Flat (x, y) slots 2r, 2r + 1 of each robot r in `rows`: np.bincount over them with the
-    raveled (k, 2) weights sums each column in the order np.bincount(rows, w[:, c]) does."""
-    return ((2 * rows)[:, None] + _XY).ravel()
 
 
 def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena,
@@ -294,8 +296,8 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
                 away = pos - anchor
                 drift = float(np.sqrt(np.max(np.einsum("ij,ij->i", away, away))))
             if anchor is None or 2.0 * drift * (1.0 + _FILTER_REL) >= CONTACT_SLACK - _FILTER_REL:
-                close = _pair_distances(pos, all_i, all_j) < within + _FILTER_REL
-                i, j = all_i[close], all_j[close]
+                close = np.flatnonzero(_pair_distances(pos, all_i, all_j) < within + _FILTER_REL)
+                i, j = all_i.take(close), all_j.take(close)
                 anchor = pos.copy()
         if len(i):
             d = pos.take(j, axis=0) - pos.take(i, axis=0)
