@@ -4,7 +4,10 @@ full step over a bare vectorised numpy step of the same Ge & Cui fields with cKD
     python benchmarks/bench_sim.py [--repeats 5] [--area-per-robot 1.25] [--profile 1000]
 
 Prints medians of several timed runs, each on a freshly built world (same seed), so the crowd has no
-time to thin out. Targets: full/bare <= 2 at 1,000 robots; >= 10 steps/s at 10,000.
+time to thin out. Targets: full/bare <= 2 at 1,000 robots; >= 10 steps/s at 10,000. The ratio is
+timed after the table, with the allocator in its steady state: until a large array has been freed,
+glibc hands out every temporary above 128 kB as fresh mmap'ed pages, which slows the bare step (its
+temporaries are that size) by about a third and would flatter the ratio.
 
 Density. The speed reference of shared/potential-fields.md §6 (a numpy prototype) has about 12
 neighbour pairs per robot within the pair-search radius 2R + ρ_0 + (2 v_max)²/(2 a_max) = 1.3 m. The
@@ -61,7 +64,8 @@ class BareStep:
     (both are printed; targets through the crowd would pack it, far ones would thin it and make the
     reference cheaper)."""
 
-    def __init__(self, sim: Foraging, seed: int = 0) -> None:
+    def __init__(self, sim: Foraging, seed: int = 0, fancy: bool = False) -> None:
+        self.fancy = fancy  # gather rows by p[j], as the reference was first written (slower)
         self.pos, self.vel = sim.pos.copy(), sim.vel.copy()
         angle = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, len(sim.pos))
         self.target = sim.pos + TARGET_REACH * np.stack([np.cos(angle), np.sin(angle)], 1)
@@ -74,10 +78,11 @@ class BareStep:
         f = 2 * ALPHA_P * (self.target - p) - 2 * ALPHA_V * v
         ij = cKDTree(p).query_pairs(self.radius, output_type="ndarray")
         i, j = np.ascontiguousarray(ij.T)
-        d = p.take(j, axis=0) - p.take(i, axis=0)  # take(): several times faster than p[j]
+        rows = (lambda a, k: a[k]) if self.fancy else (lambda a, k: a.take(k, axis=0))
+        d = rows(p, j) - rows(p, i)  # take(): several times faster than p[j]
         dist = np.sqrt((d * d).sum(1))
         nro = d / dist[:, None]
-        vrel = v.take(i, axis=0) - v.take(j, axis=0)
+        vrel = rows(v, i) - rows(v, j)
         vro = (vrel * nro).sum(1)
         rho_s = dist - 2 * self.r
         gap = rho_s - np.maximum(vro, 0) ** 2 / (2 * self.a_max)
@@ -115,19 +120,21 @@ def speed_row(n: int, repeats: int, area: float) -> tuple[float, float]:
     return statistics.median(rates), float(np.mean(density))
 
 
-def ratio_row(n: int, repeats: int, area: float) -> tuple[float, float, float, float]:
-    """Medians of full and bare steps/s at n robots, timed interleaved on fresh worlds (both see the
-    same machine load), and the mean pairs per robot of the full and the bare runs."""
-    full, bare, full_pairs, bare_pairs = [], [], [], []
+def ratio_row(n: int, repeats: int, area: float) -> tuple[float, float, float, float, float]:
+    """Medians of full, bare (take) and bare (fancy indexing) steps/s at n robots, timed interleaved
+    on fresh worlds (all see the same machine load), and the mean pairs per robot of the full and the
+    bare runs."""
+    full, bare, fancy, full_pairs, bare_pairs = [], [], [], [], []
     for _ in range(repeats):
         sim = foraging_world(n, area_per_robot=area)
-        ref = BareStep(sim)
+        ref, old = BareStep(sim), BareStep(sim, fancy=True)
         full.append(_rate(sim.step, STEPS[n]))
         bare.append(_rate(ref, STEPS[n]))
+        fancy.append(_rate(old, STEPS[n]))
         full_pairs.append(pairs_per_robot(sim.pos, sim.radius))
         bare_pairs.append(pairs_per_robot(ref.pos, ref.radius))
-    return (statistics.median(full), statistics.median(bare), float(np.mean(full_pairs)),
-            float(np.mean(bare_pairs)))
+    return (statistics.median(full), statistics.median(bare), statistics.median(fancy),
+            float(np.mean(full_pairs)), float(np.mean(bare_pairs)))
 
 
 def profile_table(n: int, area: float) -> None:
@@ -165,9 +172,11 @@ def main() -> None:
     for n in STEPS:
         rate, density = speed_row(n, args.repeats, area)
         print(f"{n:>8} {density:>12.1f} {rate:>10.1f} {rate * n:>14.0f}")
-    f, b, fp, bp = ratio_row(1000, args.repeats, area)
+    f, b, old, fp, bp = ratio_row(1000, args.repeats, area)
     print(f"\n1,000 robots: full {f:.1f} steps/s ({fp:.1f} pairs per robot), bare numpy {b:.1f} "
           f"steps/s ({bp:.1f} pairs per robot), ratio full/bare = {b / f:.2f} (target <= 2)")
+    print(f"  (bare with fancy-index gathers, as first written: {old:.1f} steps/s, ratio "
+          f"{old / f:.2f})")
     if args.profile:
         profile_table(args.profile, area)
 
