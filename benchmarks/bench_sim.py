@@ -7,7 +7,8 @@ Prints medians of several timed runs, each on a freshly built world (same seed),
 time to thin out. Targets: full/bare <= 2 at 1,000 robots; >= 10 steps/s at 10,000. The ratio is
 timed after the table, with the allocator in its steady state: until a large array has been freed,
 glibc hands out every temporary above 128 kB as fresh mmap'ed pages, which slows the bare step (its
-temporaries are that size) by about a third and would flatter the ratio.
+temporaries are that size) much more than the full one (once measured: bare 377 against 673 steps/s,
+full 231 against 314) and would flatter the ratio.
 
 Density. The speed reference of shared/potential-fields.md §6 (a numpy prototype) has about 12
 neighbour pairs per robot within the pair-search radius 2R + ρ_0 + (2 v_max)²/(2 a_max) = 1.3 m. The
