@@ -172,11 +172,12 @@ class StateGraph:
         return [acts[a] if (vis[a] or not hide) else TAU for a in ids]
 
     def state_label(self, state: int) -> str:
-        """The composite state name: component state names in parentheses."""
+        """The composite state name: component state names in parentheses (a lone component's name
+        as it is, as `materialise` names it)."""
         t = self.tables
         row = self.codes[state: state + 1]
         parts = [t.names[i][int(t.decode(row, i)[0])] for i in range(t.k)]
-        return "(" + ",".join(parts) + ")"
+        return parts[0] if t.k == 1 else "(" + ",".join(parts) + ")"
 
 
 def _expand(t: _Tables, codes: np.ndarray):
