@@ -175,6 +175,14 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
         expected = set(getattr(exc, "expected", ()) or getattr(exc, "accepts", ()) or ())
         at_end = tok is None or tok.type == "$END"
         offset = len(text) if at_end else tok.start_pos
+        if "END_DOT" in expected and tok is not None and tok.type == "LABEL_DOT":
+            line, col = _line_col(text, offset)
+            before = text[:offset].rsplit("\n", 1)[-1]
+            hint = ("a set is declared with one pair of braces: write set S = {{a, b}.c}"
+                    if re.match(r"\s*set\b", before) else
+                    "a definition ends with '.' and a line break; a '.' followed by a name joins labels")
+            return FspSyntaxError([error("syntax", "a '.' that joins labels cannot follow here",
+                                         Span(line, col, line, col + 1, path), hint)])
         if "END_DOT" in expected:
             # the definition before this token is not finished: point just after its last character
             back = len(_strip_comments(text)[:offset].rstrip())

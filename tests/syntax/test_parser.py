@@ -189,3 +189,11 @@ def test_suffixes_out_of_order_get_a_hint():
     d = info.value.diagnostics[0]
     assert d.message == "'/' is out of place at the end of the definition of P"
     assert (d.span.line, d.span.column) == (1, 17) and "relabelling" in d.hint
+
+
+def test_set_written_as_a_label_expression_gets_a_hint():
+    with pytest.raises(FspSyntaxError) as info:
+        parse("set S = {a,b}.{c}\nP = (S -> P).", "s.fsp")
+    d = info.value.diagnostics[0]
+    assert d.message == "a '.' that joins labels cannot follow here"
+    assert (d.span.line, d.span.column) == (1, 14) and "{{a, b}.c}" in d.hint
