@@ -111,13 +111,14 @@ def _columns(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t[0], t[1]
 
 
-_XY = np.array([0, 1], dtype=np.intp)
-
-
 def _slots(rows: np.ndarray) -> np.ndarray:
     """Flat (x, y) slots 2r, 2r + 1 of each robot r in `rows`: np.bincount over them with the
     raveled (k, 2) weights sums each column in the order np.bincount(rows, w[:, c]) does."""
-    return ((2 * rows)[:, None] + _XY).ravel()
+    out = np.empty(2 * len(rows), dtype=np.intp)
+    x = out[0::2]
+    np.multiply(rows, 2, out=x)
+    np.add(x, 1, out=out[1::2])
+    return out
 
 
 def _pair_distances(pos: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
@@ -283,8 +284,11 @@ def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Aren
     n = len(pos)
     all_i, all_j = pairs
     obstacles = arena.obstacles
-    lo = np.array([arena.x_min + r, arena.y_min + r])
-    hi = np.array([arena.x_max - r, arena.y_max - r])
+    # wall bounds as full (n, 2) arrays: broadcasting a (2,) row costs numpy a short loop per robot
+    lo = np.empty((n, 2))
+    lo[:] = (arena.x_min + r, arena.y_min + r)
+    hi = np.empty((n, 2))
+    hi[:] = (arena.x_max - r, arena.y_max - r)
     anchor = None  # positions when `close` was found
     within = 2.0 * r + CONTACT_SLACK
     narrow = len(all_i) >= FILTER_MIN_PAIRS  # else every pair is swept
