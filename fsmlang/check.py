@@ -7,6 +7,8 @@ the one named) the explored checks (deadlock, property violation, progress, LTL 
 
 from __future__ import annotations
 
+import sys
+import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
@@ -93,9 +95,6 @@ def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
 
 def _progress_line(name: str):
     """A callback that shows a long search's progress on a terminal (stderr), or None."""
-    import sys
-    import time
-
     if not sys.stderr.isatty():
         return None
     start = time.monotonic()
@@ -147,8 +146,6 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
                               max_states=max_states or DEFAULT_MAX_STATES, on_progress=line)
     finally:
         if line is not None and line.shown:
-            import sys
-
             sys.stderr.write("\n")
     findings = list(result.findings)
     if prog.assertions:
