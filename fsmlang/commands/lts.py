@@ -26,6 +26,9 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--target", "-t", help="process or composite (default: the file's target)")
     p.add_argument("--format", "-f", choices=("json", "aut", "dot", "mermaid"), default="json")
     p.add_argument("--max-states", type=int, default=None, metavar="N")
+    p.add_argument("--minimise", choices=("strong", "weak", "deterministic"), default=None,
+                   help="export the LTS reduced by strong or weak bisimulation (LTSA's minimal), "
+                        "or determinised")
     p.add_argument("--output", "-o", metavar="FILE", help="write here (atomically)")
 
 
@@ -41,6 +44,12 @@ def run(args: argparse.Namespace) -> int:
         hint = did_you_mean(name, prog.target_names())
         raise UsageError(f"no process or composite named '{name}'" + (f"; {hint}" if hint else ""))
     lts = prog.compile(name, max_states=args.max_states)
+    if args.minimise is not None:
+        from ..model import minimise
+
+        reduce = {"strong": minimise.strong, "weak": minimise.weak,
+                  "deterministic": minimise.determinise}[args.minimise]
+        lts = reduce(lts)
     if args.format == "json":
         text = json.dumps(lts.to_json(), indent=1) + "\n"
     elif args.format == "aut":

@@ -101,3 +101,15 @@ def test_one_exploding_target_spares_the_others(tmp_path):
     assert [t.name for t in result.targets] == ["SMALL"]
     (d,) = [d for d in result.diagnostics if d.severity == "error"]
     assert d.message.startswith("BIG: more than 100 states") and d.span.line == 3
+
+
+def test_lts_export_formats_and_minimisation(tmp_path):
+    import json
+
+    spec = tmp_path / "m.fsp"
+    spec.write_text("P = (a -> Q | a -> R),\nQ = (b -> P),\nR = (b -> P).\n")
+    plain = json.loads(fsmlang("lts", "m.fsp", cwd=tmp_path).stdout)
+    strong = json.loads(fsmlang("lts", "m.fsp", "--minimise", "strong", cwd=tmp_path).stdout)
+    assert (len(plain["states"]), len(strong["states"])) == (3, 2)
+    aut = fsmlang("lts", "m.fsp", "--format", "aut", cwd=tmp_path).stdout.splitlines()
+    assert aut[0] == "des (0, 4, 3)" and '(0, "a", 1)' in aut
