@@ -13,19 +13,11 @@ from fsmlang.diagnostics import StateExplosionError
 from fsmlang.model import ops
 from fsmlang.model.compose import Product
 from fsmlang.model.lts import ERROR, lts_from_labelled
-
-PHIL = lts_from_labelled("PHIL", [f"P{i}" for i in range(7)], [
-    (0, "sitdown", 1), (1, "right.get", 2), (2, "left.get", 3), (3, "eat", 4),
-    (4, "left.put", 5), (5, "right.put", 6), (6, "arise", 0)])
-FORK = lts_from_labelled("FORK", ["F0", "F1"], [(0, "get", 1), (1, "put", 0)])
+from tests.models import diners_components
 
 
 def diners(n):
-    comps = []
-    for i in range(n):
-        comps.append(ops.prefix(PHIL, f"phil.{i}"))
-        comps.append(ops.share(FORK, [f"phil.{i}.left", f"phil.{(i - 1 + n) % n}.right"]))
-    return Product(tuple(comps), "DINERS")
+    return Product(tuple(diners_components(n)), "DINERS")
 
 
 def replay(components, trace):
