@@ -27,45 +27,45 @@ def paper_table(rows, names):
     return trans
 
 
-def test_table1_homogeneous_foraging():
+# Table 1 of the paper: (spec, its "i = NAME" lines, its transitions as printed, its alphabet)
+TABLE1 = {
+    "hom_for.fsp": (
+        [(0, "OFF"), (1, "DELIVER_BLUE"), (2, "DELIVER_RED"), (3, "ACQUIRE_BLUE"), (4, "WANDER"),
+         (5, "ACQUIRE_RED")],
+        "0 on 4|1 close_to_blue_bin 4|2 close_to_red_bin 4|3 blue_in_gripper 1|"
+        "3 not_blue_visible 4|4 red_visible 5|4 blue_visible 3|4 off 0|5 red_in_gripper 2|"
+        "5 not_red_visible 4",
+        {"on", "red_visible", "blue_visible", "off", "red_in_gripper", "not_red_visible",
+         "close_to_red_bin", "blue_in_gripper", "not_blue_visible", "close_to_blue_bin"}),
+    "soccer_forward.fsp": (
+        [(0, "OFF"), (1, "GO_TO_BALL"), (2, "BEHIND_BALL"), (3, "WANDER")],
+        "0 on 3|1 close_to_ball 2|2 hit_ball 3|3 ball_visible 1|3 close_to_ball 2|3 off 0",
+        {"ball_visible", "close_to_ball", "hit_ball", "off", "on"}),
+    "soccer_goalkeeper.fsp": (
+        [(0, "OFF"), (1, "GO_TO_BALL"), (2, "DEFEND"), (3, "WANDER")],
+        "0 on 3|1 hit_ball 3|2 ball_close 1|3 ball_visible 2|3 ball_close 1|3 off 0",
+        {"on", "ball_visible", "ball_close", "off", "hit_ball"}),
+}
+
+
+@pytest.mark.parametrize("spec", sorted(TABLE1))
+def test_table1_of_the_paper_up_to_renumbering(spec):
+    names, rows, alphabet = TABLE1[spec]
+    states, got_alphabet, trans, state_names = table(fsmlang.compile_lts(SPECS / spec))
+    assert states == len(names)
+    assert got_alphabet == alphabet
+    assert trans == paper_table(rows, names)
+    assert state_names == {n for _, n in names}
+
+
+def test_hom_for_alphabet_order_and_ltsa_numbering():
     lts = fsmlang.compile_lts(SPECS / "hom_for.fsp")
-    names = [(0, "OFF"), (1, "DELIVER_BLUE"), (2, "DELIVER_RED"), (3, "ACQUIRE_BLUE"),
-             (4, "WANDER"), (5, "ACQUIRE_RED")]
-    rows = ("0 on 4|1 close_to_blue_bin 4|2 close_to_red_bin 4|3 blue_in_gripper 1|"
-            "3 not_blue_visible 4|4 red_visible 5|4 blue_visible 3|4 off 0|5 red_in_gripper 2|"
-            "5 not_red_visible 4")
-    states, alphabet, trans, state_names = table(lts)
-    assert states == 6
     assert lts.alphabet == ("on", "red_visible", "blue_visible", "off", "red_in_gripper",
                             "not_red_visible", "close_to_red_bin", "blue_in_gripper",
                             "not_blue_visible", "close_to_blue_bin")
-    assert trans == paper_table(rows, names)
-    assert state_names == {n for _, n in names}
     # LTSA's own numbering (fsp-reference.md): 0 OFF, 1 WANDER, 2 ACQUIRE_BLUE, ...
     assert lts.state_names == ("OFF", "WANDER", "ACQUIRE_BLUE", "DELIVER_BLUE", "ACQUIRE_RED",
                                "DELIVER_RED")
-
-
-def test_table1_soccer_forward():
-    lts = fsmlang.compile_lts(SPECS / "soccer_forward.fsp")
-    names = [(0, "OFF"), (1, "GO_TO_BALL"), (2, "BEHIND_BALL"), (3, "WANDER")]
-    rows = "0 on 3|1 close_to_ball 2|2 hit_ball 3|3 ball_visible 1|3 close_to_ball 2|3 off 0"
-    states, alphabet, trans, state_names = table(lts)
-    assert states == 4
-    assert alphabet == {"ball_visible", "close_to_ball", "hit_ball", "off", "on"}
-    assert trans == paper_table(rows, names)
-    assert state_names == {n for _, n in names}
-
-
-def test_table1_goal_keeper():
-    lts = fsmlang.compile_lts(SPECS / "soccer_goalkeeper.fsp")
-    names = [(0, "OFF"), (1, "GO_TO_BALL"), (2, "DEFEND"), (3, "WANDER")]
-    rows = "0 on 3|1 hit_ball 3|2 ball_close 1|3 ball_visible 2|3 ball_close 1|3 off 0"
-    states, alphabet, trans, state_names = table(lts)
-    assert states == 4
-    assert alphabet == {"on", "ball_visible", "ball_close", "off", "hit_ball"}
-    assert trans == paper_table(rows, names)
-    assert state_names == {n for _, n in names}
 
 
 def test_automaton_five_tuple_of_the_paper():
