@@ -165,8 +165,7 @@ def test_did_you_mean():
 
 
 @needs_corpus
-@pytest.mark.parametrize("row", [r for r in expected_rows() if r["safety"] != "LTSA_FAILED"
-                                 and "GolfClub" not in r["file"]],
+@pytest.mark.parametrize("row", [r for r in expected_rows() if r["safety"] != "LTSA_FAILED"],
                          ids=lambda r: f"{r['file']}:{r['target']}")
 def test_counts_and_verdicts_equal_ltsa(row):
     loaded = fsmlang.load(CORPUS / row["file"])
