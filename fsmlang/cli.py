@@ -54,7 +54,12 @@ def build_parser() -> argparse.ArgumentParser:
     """The full command-line parser."""
     from . import __version__
 
-    parser = _Parser(prog="fsmlang", description=__doc__.splitlines()[0])
+    parser = _Parser(
+        prog="fsmlang",
+        description="FSP specifications of robot behaviour assemblages: verify them as LTSA does, "
+                    "compile them into controllers, simulate robot teams that run them.",
+        epilog="exit codes: 0 no violation, 1 a violation was found, 2 the spec or the command "
+               "line is wrong, 3 an internal error. `fsmlang VERB --help` for a verb's options.")
     parser.add_argument("--version", action="version", version=f"fsmlang {__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
     sub.required = True
