@@ -196,3 +196,13 @@ def test_generated_programs_compile_or_fail_with_fsmlang_errors(spec):
     # what compiles is an LTS whose start state is P (or where P's alias leads)
     assert lts.n_states >= 1 and lts.actions[0] == "tau", text
     assert fsmlang.compile_lts(text).n_states == lts.n_states
+
+
+def test_shipped_specs_are_in_canonical_layout():
+    from fsmlang.format import format_source
+
+    for spec in sorted(SPECS.glob("*.fsp")):
+        if spec.name == "hom_for.fsp":
+            continue  # the paper's text, kept exactly as printed
+        text = spec.read_text()
+        assert format_source(text, str(spec)) == text, f"run: fsmlang fmt {spec}"
