@@ -22,10 +22,10 @@ class Loaded:
 
 
 def _looks_like_path(source: str | Path) -> bool:
+    """A Path, or a one-line string without '=' (every FSP definition has one), names a file."""
     if isinstance(source, Path):
         return True
-    return "\n" not in source and "=" not in source and (
-        source.endswith(SPEC_SUFFIXES) or Path(source).exists())
+    return "\n" not in source and "=" not in source
 
 
 def read(source: str | Path) -> tuple[str, str, list[Diagnostic]]:
