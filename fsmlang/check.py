@@ -59,10 +59,22 @@ def nondeterminism_findings(lts: LTS, severity: str) -> list[Finding]:
 
 
 def _unreachable_findings(name: str, loaded: Loaded) -> list[Finding]:
-    return [Finding(check="unreachable", severity="warning",
-                    message=f"{state} is never reached from the start of {name}",
-                    state=state, span=span)
-            for state, span in loaded.program.unreachable.get(name, [])]
+    """One warning per definition with states never reached (an indexed one names a few of them)."""
+    by_place: dict = {}
+    for state, span in loaded.program.unreachable.get(name, []):
+        by_place.setdefault(span, []).append(state)
+    out = []
+    for span, states in by_place.items():
+        if len(states) == 1:
+            what = f"{states[0]} is"
+        else:
+            shown = ", ".join(states[:3])
+            what = f"{shown} and {len(states) - 3} more are" if len(states) > 3 else \
+                f"{', '.join(states[:-1])} and {states[-1]} are"
+        out.append(Finding(check="unreachable", severity="warning",
+                           message=f"{what} never reached from the start of {name}",
+                           state=states[0], span=span, details={"states": states}))
+    return out
 
 
 def _process_result(name: str, loaded: Loaded, lts: LTS, extra: Sequence[Finding] = ()) -> TargetResult:

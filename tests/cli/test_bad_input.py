@@ -113,3 +113,18 @@ def test_lts_export_formats_and_minimisation(tmp_path):
     assert (len(plain["states"]), len(strong["states"])) == (3, 2)
     aut = fsmlang("lts", "m.fsp", "--format", "aut", cwd=tmp_path).stdout.splitlines()
     assert aut[0] == "des (0, 4, 3)" and '(0, "a", 1)' in aut
+
+
+def test_unreachable_states_of_one_definition_are_one_warning():
+    import pathlib
+    import tempfile
+
+    from fsmlang.check import check_file
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = pathlib.Path(tmp) / "c.fsp"
+        path.write_text("P = (a -> P),\nQ[i:0..4] = (a -> P).\n")
+        (t,) = check_file(str(path)).targets
+    (f,) = [f for f in t.findings if f.check == "unreachable"]
+    assert f.message == "Q[0], Q[1], Q[2] and 2 more are never reached from the start of P"
+    assert f.details["states"] == ["Q[0]", "Q[1]", "Q[2]", "Q[3]", "Q[4]"] and f.span.line == 2
