@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 from pathlib import Path
+
+from ..fileio import write_atomically
 
 SUFFIXES = (".fsp", ".lts")
 
@@ -17,31 +17,6 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="FSP files, or folders searched for *.fsp and *.lts")
     parser.add_argument("--check", action="store_true",
                         help="write nothing; list the files that would change and exit 1 if any")
-
-
-def write_atomically(path: Path, data: bytes) -> None:
-    """Replace `path` with `data` so that readers see the old file or the new one, never a part.
-
-    The temporary file lives in the same folder (os.replace is atomic only within a file system) and
-    takes the old file's permissions (a new file: 0666 less the umask).
-    """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        if path.exists():
-            os.chmod(tmp, path.stat().st_mode & 0o7777)
-        else:  # mkstemp makes 0600; a new file gets the usual 0666 less the umask
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def spec_files(args: list[str]) -> list[Path]:

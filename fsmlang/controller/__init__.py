@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import os
 
+from ..fileio import write_atomically
 from ..model.lts import LTS
 from .binding import Binding, BindingError, SchemaBlend, bind
-from .codegen import FORMATS, SpecOrigin, generate, write_atomically
+from .codegen import FORMATS, SpecOrigin, generate
 from .conflicts import EXCLUSIVE_PREFIX, exclusive_pairs, releaser_conflicts
 from .monitor import Monitor, MonitorViolation, SafetyViolation, TeamMonitor
 from .runtime import Controller, TeamController, TransitionError

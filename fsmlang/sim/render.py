@@ -6,33 +6,17 @@ state); Pillow assembles the GIF. Files are written atomically (temp file + rena
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from ..fileio import write_atomically
 from .tasks.base import TaskSim
 from .world import probe_repulsion
 
 OBJECT_COLOURS = {"red": "#e41a1c", "blue": "#377eb8"}
 FRAME_DPI = 80
 MAX_FRAMES = 150  # a GIF keeps at most this many frames, evenly spaced over the run
-
-
-def atomic_write_bytes(path: str | Path, data: bytes) -> None:
-    """Write `data` to `path` through a temp file in the same folder and a rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def snapshot(sim: TaskSim) -> dict:
@@ -160,7 +144,7 @@ def _save_png(rgb: np.ndarray, path: str | Path) -> None:
 
     buf = io.BytesIO()
     Image.fromarray(rgb).save(buf, format="PNG")
-    atomic_write_bytes(path, buf.getvalue())
+    write_atomically(path, buf.getvalue())
 
 
 def write_gif(sim: TaskSim, snaps: list[dict], path: str | Path, fps: int = 10) -> int:
@@ -176,7 +160,7 @@ def write_gif(sim: TaskSim, snaps: list[dict], path: str | Path, fps: int = 10) 
     buf = io.BytesIO()
     frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:],
                    duration=int(1000 / fps), loop=0)
-    atomic_write_bytes(path, buf.getvalue())
+    write_atomically(path, buf.getvalue())
     return len(frames)
 
 

@@ -9,8 +9,9 @@ import sys
 from pathlib import Path
 
 from ..diagnostics import UsageError
+from ..fileio import write_atomically
 from .env import DEFAULT_STEPS, check_count, check_task, make_task
-from .render import MAX_FRAMES, atomic_write_bytes, snapshot
+from .render import MAX_FRAMES, snapshot
 
 SHAPES = ("line", "column", "diamond", "wedge")
 
@@ -96,12 +97,12 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
     metrics = {"task": task, **sim.metrics(), "steps": sim.step_count, "seed": seed}
     if out_dir is not None:
         out = Path(out_dir)
-        atomic_write_bytes(out / "metrics.json",
+        write_atomically(out / "metrics.json",
                            (json.dumps(metrics, indent=2, sort_keys=True) + "\n").encode())
         lines = io.StringIO()
         for entry in sim.trace:
             lines.write(json.dumps(entry) + "\n")
-        atomic_write_bytes(out / "trace.jsonl", lines.getvalue().encode())
+        write_atomically(out / "trace.jsonl", lines.getvalue().encode())
     if render_path is not None:
         from .render import metric_plot, write_gif
 

@@ -52,7 +52,7 @@ def test_cli_writes_picture(tmp_path):
 def test_atomic_write_permissions(tmp_path):
     import os
 
-    from fsmlang.commands.fmt import write_atomically
+    from fsmlang.fileio import write_atomically
 
     new = tmp_path / "new.svg"
     write_atomically(new, b"<svg/>")
