@@ -135,12 +135,11 @@ class LTS:
             "final": sorted(self.end_states) if self.end_states else [0],
         }
 
-    def _repr_svg_(self) -> str | None:  # Jupyter rich display; uses Graphviz when present
-        try:
-            from ..report.dot import lts_to_svg
-        except ImportError:
-            return None
-        return lts_to_svg(self)
+    def _repr_svg_(self) -> str:
+        """Jupyter's rich display: Graphviz's layout when installed, else networkx + matplotlib."""
+        from ..report.picture import picture
+
+        return picture(self, "svg").decode("utf-8")
 
 
 def make_lts(

@@ -7,8 +7,8 @@ import pytest
 
 import fsmlang
 from fsmlang.cli import main
-from fsmlang.commands.draw import picture
 from fsmlang.diagnostics import UsageError
+from fsmlang.report.picture import picture
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -65,3 +65,11 @@ def test_atomic_write_permissions(tmp_path):
     write_atomically(old, b"y")
     assert old.read_bytes() == b"y" and old.stat().st_mode & 0o777 == 0o640
     assert sorted(p.name for p in tmp_path.iterdir()) == ["new.svg", "old.fsp"]
+
+
+def test_jupyter_rich_display_is_an_svg():
+    import fsmlang
+    from tests.corpus import SPECS
+
+    svg = fsmlang.compile_lts(SPECS / "hom_for.fsp")._repr_svg_()
+    assert svg.lstrip().startswith("<?xml") and "<svg" in svg and "WANDER" in svg
