@@ -43,3 +43,15 @@ def expected_rows() -> list[dict]:
         return []
     lines = [ln for ln in path.read_text().splitlines() if ln and not ln.startswith("#")]
     return list(csv.DictReader(lines, delimiter="\t"))
+
+
+def hom_for_lts():
+    """HOM_FOR built by hand, numbered as LTSA numbers it, for tests that must not use the parser."""
+    from fsmlang.model.lts import lts_from_labelled
+
+    names = ["OFF", "WANDER", "ACQUIRE_BLUE", "DELIVER_BLUE", "ACQUIRE_RED", "DELIVER_RED"]
+    labelled = [(0, "on", 1), (1, "red_visible", 4), (1, "blue_visible", 2), (1, "off", 0),
+                (4, "red_in_gripper", 5), (4, "not_red_visible", 1), (5, "close_to_red_bin", 1),
+                (2, "blue_in_gripper", 3), (2, "not_blue_visible", 1),
+                (3, "close_to_blue_bin", 1)]
+    return lts_from_labelled("HOM_FOR", names, labelled)

@@ -12,19 +12,15 @@ import pytest
 import fsmlang
 from fsmlang.commands.animate import Animator, run_session
 from fsmlang.model.lts import lts_from_labelled
-from tests.corpus import PAPER_HOM_FOR
+from tests.corpus import PAPER_HOM_FOR, hom_for_lts
 
 HOM_FOR = PAPER_HOM_FOR
 
 
 @pytest.fixture
 def hom_for():
-    names = ["OFF", "WANDER", "ACQUIRE_BLUE", "DELIVER_BLUE", "ACQUIRE_RED", "DELIVER_RED"]
-    labelled = [(0, "on", 1), (1, "red_visible", 4), (1, "blue_visible", 2), (1, "off", 0),
-                (4, "red_in_gripper", 5), (4, "not_red_visible", 1), (5, "close_to_red_bin", 1),
-                (2, "blue_in_gripper", 3), (2, "not_blue_visible", 1),
-                (3, "close_to_blue_bin", 1)]
-    return lts_from_labelled("HOM_FOR", names, labelled)
+    """HOM_FOR as LTSA numbers it (hand-built: no parser)."""
+    return hom_for_lts()
 
 
 def _session(lts, script: str) -> str:

@@ -8,6 +8,7 @@ from fsmlang.analysis.findings import FileResult, Finding, TargetResult
 from fsmlang.diagnostics import Diagnostic, Span
 from fsmlang.model.lts import lts_from_labelled
 from tests.corpus import PAPER_HOM_FOR
+from tests.corpus import hom_for_lts as _hand_built_hom_for
 
 HOM_FOR_SOURCE = PAPER_HOM_FOR
 
@@ -20,13 +21,8 @@ property SAFE = (on -> off -> SAFE).
 
 @pytest.fixture
 def hom_for_lts():
-    """HOM_FOR as LTSA numbers it: 0 OFF, 1 WANDER, 2 ACQUIRE_BLUE, 3 DELIVER_BLUE, 4 ACQUIRE_RED, ..."""
-    names = ["OFF", "WANDER", "ACQUIRE_BLUE", "DELIVER_BLUE", "ACQUIRE_RED", "DELIVER_RED"]
-    labelled = [(0, "on", 1), (1, "red_visible", 4), (1, "blue_visible", 2), (1, "off", 0),
-                (4, "red_in_gripper", 5), (4, "not_red_visible", 1), (5, "close_to_red_bin", 1),
-                (2, "blue_in_gripper", 3), (2, "not_blue_visible", 1),
-                (3, "close_to_blue_bin", 1)]
-    return lts_from_labelled("HOM_FOR", names, labelled)
+    """HOM_FOR as LTSA numbers it (hand-built: no parser)."""
+    return _hand_built_hom_for()
 
 
 @pytest.fixture

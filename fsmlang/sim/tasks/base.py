@@ -47,8 +47,10 @@ def load_spec(spec: str | Path | LTS) -> LTS:
     return compile_lts(path)
 
 
-def check_binding(task: str, lts: LTS, states: Sequence[str], releasers: Sequence[str]) -> None:
-    """Raise UsageError unless the spec's states and alphabet are exactly those the task binds."""
+def check_binding(task: str, lts: LTS, states: Sequence[str], releasers: Sequence[str], *,
+                  subset: bool = False) -> None:
+    """Raise UsageError unless the spec's states and alphabet are exactly those the task binds
+    (with `subset`, only some of them: a specialist binds part of the task)."""
     problems = []
     for kind, have, bound in (("state", lts.state_names, states),
                               ("releaser", lts.alphabet, releasers)):
@@ -57,7 +59,7 @@ def check_binding(task: str, lts: LTS, states: Sequence[str], releasers: Sequenc
                 hint = did_you_mean(name, bound)
                 problems.append(f"{kind} {name!r} of {lts.name} has no {task} binding"
                                 + (f" ({hint})" if hint else ""))
-        for name in bound:
+        for name in () if subset else bound:
             if name not in have:
                 problems.append(f"{task} binds {kind} {name!r}, which {lts.name} does not have")
     if problems:

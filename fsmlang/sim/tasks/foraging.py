@@ -19,12 +19,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ...diagnostics import UsageError, did_you_mean
+from ...diagnostics import UsageError
 from ...model.lts import LTS, lts_from_labelled
 from ..nearest import NearestFreeIndex
 from ..schemas import Percepts, behaviours_from_table
 from ..world import Arena, RepulsionGains, RobotSpec
-from .base import Group, TaskSim
+from .base import Group, TaskSim, check_binding
 
 COLOURS = ("red", "blue")
 AREA_PER_ROBOT = 25.0  # [m^2] arena area per robot (the arena grows with the team)
@@ -56,25 +56,6 @@ RELEASERS = ("on", "red_visible", "blue_visible", "off", "red_in_gripper", "not_
 def default_lts() -> LTS:
     """HOM_FOR as printed in the paper."""
     return lts_from_labelled("HOM_FOR", HOM_FOR_STATES, HOM_FOR_TRANSITIONS)
-
-
-def check_subset_binding(task: str, lts: LTS, states: Sequence[str], releasers: Sequence[str]) -> None:
-    """Raise UsageError unless every state and releaser of the spec is one the task binds.
-
-    Unlike base.check_binding a spec may leave names out: a specialist binds part of the task.
-    """
-    problems = []
-    for kind, have, bound in (("state", lts.state_names, states),
-                              ("releaser", lts.alphabet, releasers)):
-        for name in have:
-            if name not in bound:
-                hint = did_you_mean(name, bound)
-                problems.append(f"{kind} {name!r} of {lts.name} has no {task} binding"
-                                + (f" ({hint})" if hint else ""))
-    if problems:
-        raise UsageError(f"spec {lts.name} does not match the {task} task: " + "; ".join(problems)
-                         + f". The {task} task binds states {', '.join(states)} and releasers "
-                         + f"{', '.join(releasers)}")
 
 
 def _behaviour_table() -> dict:
@@ -125,7 +106,7 @@ class Foraging(TaskSim):
             raise UsageError(f"the team's counts {[int(k) for _, k in team]} must be >= 0 and add "
                              f"up to the {n_robots} robots")
         for member, _ in team:
-            check_subset_binding(self.name, member, tuple(behaviours), RELEASERS)
+            check_binding(self.name, member, tuple(behaviours), RELEASERS, subset=True)
         side = max(MIN_SIDE, float(np.sqrt(n_robots * area_per_robot)))
         arena = Arena(0.0, side, 0.0, side)
         m = max(MIN_ATTRACTORS, round(ATTRACTORS_PER_COLOUR_PER_ROBOT * n_robots))
