@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
 from ..model.lts import ERROR, LTS, TAU
 from ..syntax import ast as A
-from .scope import Scope, Value, as_int, evaluate, expand_labels, fail, index_values
+from .scope import Scope, Value, as_int, evaluate, expand_labels, fail, index_bindings
 
 if TYPE_CHECKING:
     from .program import Program
@@ -83,13 +83,7 @@ class SequentialCompiler:
     # ---- step 1: explicit states ----------------------------------------------------------------
     def _bindings(self, indices, scope: Scope) -> Iterator[tuple[tuple[Value, ...], Scope]]:
         """Every combination of values of a local definition's indices, in range order."""
-        if not indices:
-            yield (), scope
-            return
-        first, rest = indices[0], indices[1:]
-        for v, sc in index_values(first, scope):
-            for vs, sc2 in self._bindings(rest, sc):
-                yield (v, *vs), sc2
+        return index_bindings(indices, scope)
 
     def _explicit_states(self) -> None:
         pdef = self.pdef
@@ -152,10 +146,12 @@ class SequentialCompiler:
         if isinstance(term, A.Seq):
             return self._insert(list(term.parts[:-1]), term.parts[-1], scope, origin)
         if isinstance(term, A.If):
-            chosen = term.then if as_int(evaluate(term.cond, scope), term.cond) else term.orelse
-            if chosen is None:
-                return self._special(A.Stop(term.span))
-            return self._target(chosen, scope, origin, span)
+            while isinstance(term, A.If):  # a chain of `if`s is walked, not recursed into
+                chosen = term.then if as_int(evaluate(term.cond, scope), term.cond) else term.orelse
+                if chosen is None:
+                    return self._special(A.Stop(term.span))
+                term = chosen
+            return self._target(term, scope, origin, span)
         if isinstance(term, A.Choice):
             state = self.m.new_state(origin, span)
             self._choice(state, term, scope)
@@ -255,16 +251,30 @@ class SequentialCompiler:
 
     def _chain(self, state: int, actions: list[A.Labels], then: A.Term, scope: Scope,
                origin: str, span: Span) -> None:
-        first, rest = actions[0], actions[1:]
-        for name, sc in expand_labels(first, scope):
-            step_origin = f"{origin}.{name}"
-            if rest:
-                nxt = self.m.new_state(step_origin, first.span)
-                self.m.add(state, name, nxt, first.span)
-                self._chain(nxt, rest, then, sc, step_origin, span)
+        """The transitions of `a -> b -> ... -> then` from `state`, each step to a fresh state.
+
+        Depth first in LTSA's order (every value of the first label with all of its continuations
+        before the next value), on an explicit stack so that a chain of 100,000 steps needs no
+        recursion; prefix-state names are kept short (see _step_name).
+        """
+        n = len(actions)
+        stack = [(expand_labels(actions[0], scope), state, 0, origin)]
+        while stack:
+            values, src, k, org = stack[-1]
+            try:
+                name, sc = next(values)
+            except StopIteration:
+                stack.pop()
+                continue
+            step_origin = _step_name(org, name)
+            label = actions[k]
+            if k + 1 < n:
+                nxt = self.m.new_state(step_origin, label.span)
+                self.m.add(src, name, nxt, label.span)
+                stack.append((expand_labels(actions[k + 1], sc), nxt, k + 1, step_origin))
             else:
-                dst = self._target(then, sc, step_origin, first.span)
-                self.m.add(state, name, dst, first.span)
+                dst = self._target(then, sc, step_origin, label.span)
+                self.m.add(src, name, dst, label.span)
 
     def _transitions(self, key: StateKey, body: A.Term, scope: Scope) -> None:
         state = self.m.explicit[key]
@@ -359,6 +369,18 @@ class SequentialCompiler:
                                f"range of its definition){more}: taken to be ERROR, as LTSA does",
                                span))
         return out
+
+
+_NAME_LIMIT = 240  # longer prefix-state names keep their head and tail (no quadratic growth)
+
+
+def _step_name(origin: str, action: str) -> str:
+    """The name of the state after `action` from a state named `origin`: `P.a.b`, kept short."""
+    name = f"{origin}.{action}"
+    if len(name) <= _NAME_LIMIT:
+        return name
+    half = _NAME_LIMIT // 2 - 2
+    return f"{name[:half]}...{name[-half:]}"
 
 
 def _unique_names(names: list[str]) -> list[str]:

@@ -287,54 +287,84 @@ class Program:
 
     def _comp_items(self, c: A.CompExpr, scope: Scope) -> list:
         """Machines and, for a referenced plain composite, a _Group of its machines (LTSA keeps
-        such a sub-composite uncomposed unless a relabelling merges its labels)."""
+        such a sub-composite uncomposed unless a relabelling merges its labels).
+
+        Evaluated on an explicit stack of tasks (a chain of 100,000 `a:` prefixes needs no
+        recursion): ("eval", expr, scope) pushes its result list on `results`; ("post", f, k)
+        pops the k latest results, in order, and pushes f of them.
+        """
         from ..model import ops
 
-        if isinstance(c, A.CRef):
-            args = None if c.args is None else tuple(evaluate(a, scope) for a in c.args)
-            if c.name in self.processes:
-                return [self.compile_process(c.name, args, c.span)]
-            if (c.name, args) in self._in_progress:
-                fail(f"the composition {c.name} contains itself", c.span, code="recursion")
-            self._in_progress.add((c.name, args))
-            try:
-                sub = self.composites[c.name]
-                if sub.hiding is None and sub.priority is None and not sub.modifiers:
-                    # LTSA's needNotCreate: a plain sub-composite contributes its machines
-                    params = parameter_values(sub, args, Scope(self.globals), c.span)
-                    machines = self._comp_machines(sub.body, Scope(self.globals, params, {}))
-                    return [_Group(instance_name(c.name, args), machines)]
-                return [self.compile(c.name, args, span=c.span)]
-            finally:
-                self._in_progress.discard((c.name, args))
-        if isinstance(c, A.CParallel):
-            out: list = []
-            for item in c.items:
-                out.extend(self._comp_items(item, scope))
-            return out
-        if isinstance(c, A.CLabel):
-            out = []
-            for label, sc in expand_labels(c.labels, scope):
-                out.extend(_each(item, lambda m, label=label: ops.prefix(m, label))
-                           for item in self._comp_items(c.body, sc))
-            return out
-        if isinstance(c, A.CShare):
-            labels = label_names(c.labels, scope)
-            return [_each(item, lambda m: ops.share(m, labels))
-                    for item in self._comp_items(c.body, scope)]
-        if isinstance(c, A.CForall):
-            out = []
-            for sc in _index_scopes(c.indices, scope):
-                out.extend(self._comp_items(c.body, sc))
-            return out
-        if isinstance(c, A.CIf):
-            if as_int(evaluate(c.cond, scope), c.cond):
-                return self._comp_items(c.then, scope)
-            return [] if c.orelse is None else self._comp_items(c.orelse, scope)
-        if isinstance(c, A.CRelabel):
-            pairs = self.relabel_pairs(c.defs, scope)
-            return [self._relabel_item(item, pairs) for item in self._comp_items(c.body, scope)]
-        raise TypeError(f"not a composition: {c!r}")
+        tasks: list[tuple] = [("eval", c, scope)]
+        results: list[list] = []
+        while tasks:
+            task = tasks.pop()
+            if task[0] == "post":
+                _, combine, k = task
+                parts = results[len(results) - k:]
+                del results[len(results) - k:]
+                results.append(combine(parts))
+                continue
+            _, c, scope = task
+            if isinstance(c, A.CRef):
+                results.append(self._comp_ref(c, scope))
+            elif isinstance(c, A.CParallel):
+                tasks.append(("post", _concat, len(c.items)))
+                tasks.extend(("eval", item, scope) for item in reversed(c.items))
+            elif isinstance(c, A.CLabel):
+                named = list(expand_labels(c.labels, scope))
+
+                def labelled(parts, names=[n for n, _ in named]):
+                    return [_each(item, lambda m, label=label: ops.prefix(m, label))
+                            for label, items in zip(names, parts) for item in items]
+                tasks.append(("post", labelled, len(named)))
+                tasks.extend(("eval", c.body, sc) for _, sc in reversed(named))
+            elif isinstance(c, A.CShare):
+                labels = label_names(c.labels, scope)
+
+                def shared(parts, labels=labels):
+                    return [_each(item, lambda m: ops.share(m, labels)) for item in parts[0]]
+                tasks.append(("post", shared, 1))
+                tasks.append(("eval", c.body, scope))
+            elif isinstance(c, A.CForall):
+                scopes = list(_index_scopes(c.indices, scope))
+                tasks.append(("post", _concat, len(scopes)))
+                tasks.extend(("eval", c.body, sc) for sc in reversed(scopes))
+            elif isinstance(c, A.CIf):
+                branch = c.then if as_int(evaluate(c.cond, scope), c.cond) else c.orelse
+                if branch is None:
+                    results.append([])
+                else:
+                    tasks.append(("eval", branch, scope))
+            elif isinstance(c, A.CRelabel):
+                pairs = self.relabel_pairs(c.defs, scope)
+
+                def relabelled(parts, pairs=pairs):
+                    return [self._relabel_item(item, pairs) for item in parts[0]]
+                tasks.append(("post", relabelled, 1))
+                tasks.append(("eval", c.body, scope))
+            else:
+                raise TypeError(f"not a composition: {c!r}")
+        return results[0]
+
+    def _comp_ref(self, c: A.CRef, scope: Scope) -> list:
+        """The items of one reference in a composition: a machine, a group, or a composed LTS."""
+        args = None if c.args is None else tuple(evaluate(a, scope) for a in c.args)
+        if c.name in self.processes:
+            return [self.compile_process(c.name, args, c.span)]
+        if (c.name, args) in self._in_progress:
+            fail(f"the composition {c.name} contains itself", c.span, code="recursion")
+        self._in_progress.add((c.name, args))
+        try:
+            sub = self.composites[c.name]
+            if sub.hiding is None and sub.priority is None and not sub.modifiers:
+                # LTSA's needNotCreate: a plain sub-composite contributes its machines
+                params = parameter_values(sub, args, Scope(self.globals), c.span)
+                machines = self._comp_machines(sub.body, Scope(self.globals, params, {}))
+                return [_Group(instance_name(c.name, args), machines)]
+            return [self.compile(c.name, args, span=c.span)]
+        finally:
+            self._in_progress.discard((c.name, args))
 
     def _relabel_item(self, item, pairs):
         """Relabel a machine, or a group: machine by machine unless the relabelling merges two of
@@ -386,6 +416,11 @@ class _Group:
     machines: list
 
 
+def _concat(parts: list[list]) -> list:
+    """The items of several sub-expressions, in order."""
+    return [item for items in parts for item in items]
+
+
 def _each(item, f):
     """Apply a machine operation to a machine, or to every machine of a group."""
     return _Group(item.name, [f(m) for m in item.machines]) if isinstance(item, _Group) else f(item)
@@ -403,40 +438,31 @@ def _added(pairs, alphabet) -> int:
 
 def _index_bindings(indices, scope: Scope):
     """Every (values, scope) an index header such as `[i:R][j:S]` produces, in order."""
-    from .scope import index_values
+    from .scope import index_bindings
 
-    if not indices:
-        yield (), scope
-        return
-    for v, sc in index_values(indices[0], scope):
-        for vs, sc2 in _index_bindings(indices[1:], sc):
-            yield (v, *vs), sc2
+    return index_bindings(indices, scope)
 
 
 def _index_scopes(indices, scope: Scope):
     """Every scope a `forall [i:R][j:S]` header produces, in order."""
-    from .scope import index_values
-
-    if not indices:
-        yield scope
-        return
-    for _, sc in index_values(indices[0], scope):
-        yield from _index_scopes(indices[1:], sc)
+    return (sc for _, sc in _index_bindings(indices, scope))
 
 
 def _refs_of_term(t) -> Iterable[A.Ref]:
-    if isinstance(t, A.Ref):
-        yield t
-    elif isinstance(t, A.Seq):
-        for p in t.parts:
-            yield from _refs_of_term(p)
-    elif isinstance(t, A.If):
-        yield from _refs_of_term(t.then)
-        if t.orelse is not None:
-            yield from _refs_of_term(t.orelse)
-    elif isinstance(t, A.Choice):
-        for it in t.items:
-            yield from _refs_of_term(it.then)
+    """The process references in a term, in text order (an explicit stack: no recursion)."""
+    stack = [t]
+    while stack:
+        t = stack.pop()
+        if isinstance(t, A.Ref):
+            yield t
+        elif isinstance(t, A.Seq):
+            stack.extend(reversed(t.parts))
+        elif isinstance(t, A.If):
+            if t.orelse is not None:
+                stack.append(t.orelse)
+            stack.append(t.then)
+        elif isinstance(t, A.Choice):
+            stack.extend(reversed([it.then for it in t.items]))
 
 
 def _refs_of_process(p: A.ProcessDef) -> Iterable[A.Ref]:
@@ -446,15 +472,17 @@ def _refs_of_process(p: A.ProcessDef) -> Iterable[A.Ref]:
 
 
 def _refs_of_comp(c) -> Iterable[A.CRef]:
-    if isinstance(c, A.CRef):
-        yield c
-    elif isinstance(c, A.CParallel):
-        for it in c.items:
-            yield from _refs_of_comp(it)
-    elif isinstance(c, (A.CLabel, A.CShare, A.CForall, A.CRelabel)):
-        yield from _refs_of_comp(c.body)
-    elif isinstance(c, A.CIf):
-        yield from _refs_of_comp(c.then)
-        if c.orelse is not None:
-            yield from _refs_of_comp(c.orelse)
-
+    """The composite references in a composition expression, in text order (no recursion)."""
+    stack = [c]
+    while stack:
+        c = stack.pop()
+        if isinstance(c, A.CRef):
+            yield c
+        elif isinstance(c, A.CParallel):
+            stack.extend(reversed(c.items))
+        elif isinstance(c, (A.CLabel, A.CShare, A.CForall, A.CRelabel)):
+            stack.append(c.body)
+        elif isinstance(c, A.CIf):
+            if c.orelse is not None:
+                stack.append(c.orelse)
+            stack.append(c.then)

@@ -63,10 +63,13 @@ def _wrap(v: int) -> int:
     return (v + 2 ** 31) % 2 ** 32 - 2 ** 31
 
 
-def evaluate(e: A.Expr, scope: Scope) -> Value:
-    """The value of an expression: an int, or a label string ('pat1 or a set-bound variable)."""
+def _leaf(e: A.Expr, scope: Scope) -> Value:
+    """The value of an expression without sub-expressions."""
     if isinstance(e, A.Int):
-        return _wrap(e.value)
+        if not INT_MIN <= e.value <= INT_MAX:
+            fail(f"the number {_short(e.value)} does not fit in 32 bits (LTSA's integers run from "
+                 f"{INT_MIN} to {INT_MAX})", e.span, code="int_range")
+        return e.value
     if isinstance(e, A.Label):
         return e.value
     if isinstance(e, A.Var):
@@ -86,32 +89,68 @@ def evaluate(e: A.Expr, scope: Scope) -> Value:
              did_you_mean(e.name, [*scope.params, *g.consts]), code="undefined")
     if isinstance(e, A.Count):
         return len(set_named(e.set_name, scope, e.span))
-    if isinstance(e, A.At):
-        items = set_named(e.set_name, scope, e.span)
-        i = as_int(evaluate(e.index, scope), e.index)
-        if not 0 <= i < len(items):
-            fail(f"@({e.set_name}, {i}): index out of range 0..{len(items) - 1}", e.span)
-        return items[i]
-    if isinstance(e, A.Unary):
-        v = evaluate(e.operand, scope)
-        if e.op == "!":
-            return int(not as_int(v, e.operand))
-        return _wrap(-as_int(v, e.operand))
-    if isinstance(e, A.Binary):
-        return _binary(e, scope)
     raise TypeError(f"not an expression: {e!r}")
 
 
-def _binary(e: A.Binary, scope: Scope) -> Value:
+def _short(n: int) -> str:
+    """A number for a message: its digits, or its first digits and length when it is huge."""
+    text = str(n) if n.bit_length() < 4000 else None
+    if text is not None and len(text) <= 30:
+        return text
+    return f"{str(n)[:12] if text else ''}... ({len(text) if text else 'over 1200'} digits)"
+
+
+def evaluate(e: A.Expr, scope: Scope) -> Value:
+    """The value of an expression: an int, or a label string ('pat1 or a set-bound variable).
+
+    Iterative (an explicit stack of (node, stage)), so a 100,000-term sum or a long chain of unary
+    operators cannot reach Python's recursion limit. Operands are evaluated left to right, and
+    `&&`/`||` short-circuit as in Java.
+    """
+    stack: list[tuple[A.Expr, int]] = [(e, 0)]
+    values: list[Value] = []
+    while stack:
+        node, stage = stack.pop()
+        if isinstance(node, A.Unary):
+            if stage == 0:
+                stack += [(node, 1), (node.operand, 0)]
+                continue
+            v = as_int(values.pop(), node.operand)
+            values.append(int(not v) if node.op == "!" else _wrap(-v))
+        elif isinstance(node, A.Binary):
+            if stage == 0:
+                if node.op in ("&&", "||"):
+                    stack += [(node, 1), (node.left, 0)]
+                else:
+                    stack += [(node, 3), (node.right, 0), (node.left, 0)]
+            elif stage == 1:  # short-circuit: the left operand decides, or the right one is needed
+                left = as_int(values.pop(), node.left)
+                if (node.op == "&&") != bool(left):
+                    values.append(int(bool(left)))
+                else:
+                    stack += [(node, 2), (node.right, 0)]
+            elif stage == 2:
+                values.append(int(bool(as_int(values.pop(), node.right))))
+            else:
+                b = values.pop()
+                values.append(_binary(node, values.pop(), b))
+        elif isinstance(node, A.At):
+            if stage == 0:
+                stack += [(node, 1), (node.index, 0)]
+                continue
+            items = set_named(node.set_name, scope, node.span)
+            i = as_int(values.pop(), node.index)
+            if not 0 <= i < len(items):
+                fail(f"@({node.set_name}, {i}): index out of range 0..{len(items) - 1}", node.span)
+            values.append(items[i])
+        else:
+            values.append(_leaf(node, scope))
+    return values[0]
+
+
+def _binary(e: A.Binary, a: Value, b: Value) -> Value:
+    """`a op b` for an operator that is not short-circuiting."""
     op = e.op
-    if op in ("&&", "||"):  # short-circuit, as in Java
-        left = as_int(evaluate(e.left, scope), e.left)
-        if op == "&&" and not left:
-            return 0
-        if op == "||" and left:
-            return 1
-        return int(bool(as_int(evaluate(e.right, scope), e.right)))
-    a, b = evaluate(e.left, scope), evaluate(e.right, scope)
     if op in ("==", "!="):
         same = a == b
         return int(same if op == "==" else not same)
@@ -223,32 +262,71 @@ def index_values(ix: A.Index, scope: Scope) -> Iterator[tuple[Value, Scope]]:
         yield evaluate(e, scope), scope
 
 
-def expand_labels(labels: A.Labels, scope: Scope) -> Iterator[tuple[str, Scope]]:
-    """Every action a label expression denotes, in LTSA's order, with the bindings it made."""
-    parts = labels.parts
+def index_bindings(indices, scope: Scope) -> Iterator[tuple[tuple[Value, ...], Scope]]:
+    """Every (values, scope) an index header such as `[i:R][j:S]` produces, in range order.
 
-    def walk(k: int, prefix: str, sc: Scope) -> Iterator[tuple[str, Scope]]:
-        if k == len(parts):
-            yield prefix, sc
-            return
-        p = parts[k]
-
-        def join(piece: str) -> str:
-            return piece if not prefix else f"{prefix}.{piece}"
-
-        if isinstance(p, A.PName):
-            yield from walk(k + 1, join(p.name), sc)
-        elif isinstance(p, A.PUpper):
-            for v in set_named(p.name, sc, p.span):
-                yield from walk(k + 1, join(v), sc)
-        elif isinstance(p, A.PSet):
-            for v in set_values(p.set, sc):
-                yield from walk(k + 1, join(v), sc)
+    Depth first on an explicit stack (one iterator per index reached): no recursion per index.
+    """
+    n = len(indices)
+    if n == 0:
+        yield (), scope
+        return
+    stack = [((), index_values(indices[0], scope))]
+    while stack:
+        done, values = stack[-1]
+        try:
+            v, sc = next(values)
+        except StopIteration:
+            stack.pop()
+            continue
+        if len(stack) == n:
+            yield (*done, v), sc
         else:
-            for v, sc2 in index_values(p.index, sc):
-                yield from walk(k + 1, join(value_text(v)), sc2)
+            stack.append(((*done, v), index_values(indices[len(stack)], sc)))
 
-    yield from walk(0, "", scope)
+
+def expand_labels(labels: A.Labels, scope: Scope) -> Iterator[tuple[str, Scope]]:
+    """Every action a label expression denotes, in LTSA's order, with the bindings it made.
+
+    A depth-first walk over the parts with an explicit stack of iterators (one per part reached)
+    and the current piece of each part, joined only when an action is complete: a label of
+    100,000 dotted parts needs neither recursion nor quadratic memory.
+    """
+    parts = labels.parts
+    n = len(parts)
+    if n == 0:
+        yield "", scope
+        return
+    pieces: list[str] = []  # pieces[k]: the current value of part k, for k < len(stack)
+    stack: list[Iterator[tuple[str, Scope]]] = [_part_values(parts[0], scope)]
+    while stack:
+        try:
+            piece, sc = next(stack[-1])
+        except StopIteration:
+            stack.pop()
+            continue
+        depth = len(stack) - 1
+        del pieces[depth:]
+        pieces.append(piece)
+        if depth == n - 1:
+            yield ".".join(pieces), sc
+        else:
+            stack.append(_part_values(parts[depth + 1], sc))
+
+
+def _part_values(p, sc: Scope) -> Iterator[tuple[str, Scope]]:
+    """Each value of one part of a label, with the scope it leaves."""
+    if isinstance(p, A.PName):
+        yield p.name, sc
+    elif isinstance(p, A.PUpper):
+        for v in set_named(p.name, sc, p.span):
+            yield v, sc
+    elif isinstance(p, A.PSet):
+        for v in set_values(p.set, sc):
+            yield v, sc
+    else:
+        for v, sc2 in index_values(p.index, sc):
+            yield value_text(v), sc2
 
 
 def label_names(labels: A.Labels, scope: Scope) -> list[str]:

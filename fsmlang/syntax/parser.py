@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-import sys
 import threading
 from functools import lru_cache
 from importlib import resources
@@ -222,8 +221,6 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
                                     hint="a spec defines at least one process, e.g. P = (a -> P).")])
     _check_nesting(text, path)
     parser, builder = _parser_and_builder()
-    old = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old, 20000))
     try:
         with _LOCK:  # the builder's path is per parse
             builder.path = path
@@ -236,5 +233,3 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
         raise
     except LarkError as e:
         raise _syntax_error(text, path, e) from None
-    finally:
-        sys.setrecursionlimit(old)
