@@ -23,6 +23,7 @@ BENCHMARKS = [
     ("symbolic engine: dining philosophers", "bench_symbolic.py", [], ["--runs", "1"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
+    ("memory budget: 10^12-state composition", "bench_memory.py", [], ["--quick"]),
 ]
 
 

@@ -1,7 +1,8 @@
 """`fsmlang <verb>`: argument parsing and exit codes only; each verb lives in fsmlang.commands.<verb>.
 
 Exit codes: 0 no violations; 1 a violation was found; 2 the spec or the command line is wrong;
-3 an internal error (a bug in fsmlang).
+3 an internal error (a bug in fsmlang); 4 the environment failed (out of memory, a full disk, an
+I/O error, a cluster that would not start), which is not a bug and not the input's fault.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ VERBS = {
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
-EXIT_OK, EXIT_VIOLATION, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_OK, EXIT_VIOLATION, EXIT_INPUT, EXIT_INTERNAL, EXIT_ENVIRONMENT = 0, 1, 2, 3, 4
 
 
 class _Parser(argparse.ArgumentParser):
@@ -59,45 +60,120 @@ def build_parser() -> argparse.ArgumentParser:
         description="FSP specifications of robot behaviour assemblages: verify them as LTSA does, "
                     "compile them into controllers, simulate robot teams that run them.",
         epilog="exit codes: 0 no violation, 1 a violation was found, 2 the spec or the command "
-               "line is wrong, 3 an internal error. `fsmlang VERB --help` for a verb's options.")
+               "line is wrong, 3 an internal error (a bug), 4 the environment failed (out of memory, disk full, "
+               "I/O error, a cluster that would not start). `fsmlang VERB --help` for a verb's options.")
     parser.add_argument("--version", action="version", version=f"fsmlang {__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
     sub.required = True
     for verb, mod in _available_verbs().items():
         p = sub.add_parser(verb, help=VERBS[verb], description=VERBS[verb])
         mod.register(p)
+        _add_limits(p)
         p.set_defaults(_run=mod.run)
     return parser
 
 
+def _size(text: str) -> int:
+    """argparse type for sizes such as 64M or 4G."""
+    from .fileio import parse_size
+
+    try:
+        return parse_size(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def _add_limits(p: argparse.ArgumentParser) -> None:
+    """The resource limits every verb takes."""
+    g = p.add_argument_group("limits")
+    g.add_argument("--max-file-size", type=_size, default=None, metavar="SIZE",
+                   help="refuse spec files larger than this (default 64M)")
+    g.add_argument("--max-memory", type=_size, default=None, metavar="SIZE",
+                   help="stop a state space before its tables need more memory than this "
+                        "(default: a quarter of this machine's RAM, at most 4G)")
+
+
+def _apply_limits(args: argparse.Namespace) -> None:
+    from . import fileio
+    from .model import budget
+
+    if getattr(args, "max_file_size", None):
+        fileio.set_max_file_size(args.max_file_size)
+    if getattr(args, "max_memory", None):
+        budget.set_max_memory(args.max_memory)
+
+
+def _source_of(e) -> str | None:
+    """The text to show carets in: the error's own, else the file its first diagnostic names."""
+    source = getattr(e, "source", None)
+    if source is not None or not e.diagnostics:
+        return source
+    path = e.diagnostics[0].span.path
+    if not path or path.startswith("<") or e.diagnostics[0].span.line <= 0:
+        return None
+    try:
+        from .syntax.parser import read_source
+
+        return read_source(path)
+    except Exception:  # noqa: BLE001 - no caret is better than a second error
+        return None
+
+
+_ENVIRONMENT_ERRNOS = {"ENOSPC", "EDQUOT", "EIO", "ENOMEM", "EMFILE", "ENFILE", "EROFS", "EFBIG"}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
-    from .diagnostics import FsmlangError, UsageError, render
+    import errno
+
+    from .diagnostics import EnvironmentFailure, FsmlangError, UsageError, render
+    from .fileio import install_signal_cleanup
 
     parser = build_parser()
     args = parser.parse_args(argv)
+    install_signal_cleanup()
     try:
+        _apply_limits(args)
         return int(args._run(args))
     except FsmlangError as e:
+        source = _source_of(e)
         for d in e.diagnostics:
-            print(render(d, getattr(e, "source", None)), file=sys.stderr)
+            print(render(d, source), file=sys.stderr)
         return EXIT_INPUT
+    except BrokenPipeError:
+        return EXIT_OK
+    except EnvironmentFailure as e:
+        print(f"fsmlang {args.verb}: environment failure: {e}", file=sys.stderr)
+        return EXIT_ENVIRONMENT
+    except MemoryError:
+        print(f"fsmlang {args.verb}: environment failure: out of memory; lower --max-memory or "
+              "--max-states, or run on a machine with more memory", file=sys.stderr)
+        return EXIT_ENVIRONMENT
+    except OSError as e:
+        if errno.errorcode.get(e.errno or -1) not in _ENVIRONMENT_ERRNOS:
+            return _internal(e)
+        where = f" ({e.filename})" if e.filename else ""
+        print(f"fsmlang {args.verb}: environment failure: {e.strerror}{where}", file=sys.stderr)
+        return EXIT_ENVIRONMENT
     except UsageError as e:
         print(f"fsmlang {args.verb}: error: {e}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("fsmlang: interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:
-        return EXIT_OK
     except Exception as e:  # a bug: say so and where to report it
-        import traceback
+        return _internal(e)
 
-        where = traceback.extract_tb(e.__traceback__)[-1]
-        print(f"fsmlang: internal error: {type(e).__name__}: {e}\n"
-              f"  at {where.filename}:{where.lineno} in {where.name}\n"
-              f"  this is a bug in fsmlang; please report it at {ISSUES_URL}", file=sys.stderr)
-        return EXIT_INTERNAL
+
+def _internal(e: BaseException) -> int:
+    """Report a bug: what, where, and where to report it."""
+    import traceback
+
+    where = traceback.extract_tb(e.__traceback__)[-1]
+    print(f"fsmlang: internal error: {type(e).__name__}: {e}\n"
+          f"  at {where.filename}:{where.lineno} in {where.name}\n"
+          f"  this is a bug in fsmlang; please report it at {ISSUES_URL}", file=sys.stderr)
+    return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -74,6 +75,10 @@ class StateExplosionError(FsmlangError):
     """A state space grew past the configured limit."""
 
 
+class EnvironmentFailure(Exception):
+    """The machine could not do what was asked (memory, disk, a cluster): exit 4, not a bug."""
+
+
 class UsageError(Exception):
     """The command line or an API call is wrong (unknown target, bad option)."""
 
@@ -94,12 +99,21 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
     return f"did you mean '{close[0]}'?" if close else None
 
 
+_LINE_BREAKS = re.compile("\r\n|[\r\u2028\u2029\x85]")
+
+
+def normalise_newlines(text: str) -> str:
+    """CRLF, a lone CR and the Unicode line separators as '\\n', so that the parser, every verb and
+    the caret rendering count lines alike (a form feed stays blank space, as in LTSA's lexer)."""
+    return _LINE_BREAKS.sub("\n", text) if ("\r" in text or not text.isascii()) else text
+
+
 def render(diagnostic: Diagnostic, source: str | None = None) -> str:
     """`path:line:col: severity: message`, then the source line with a caret under the span and the hint."""
     d = diagnostic
     out = [f"{d.span}: {d.severity}: {d.message}"]
     if source is not None and d.span.line > 0:
-        lines = source.splitlines()
+        lines = normalise_newlines(source).split("\n")
         if d.span.line <= len(lines):
             text = lines[d.span.line - 1].expandtabs(1)
             if len(text) > 200:  # keep the caret readable on generated one-line files

@@ -1,27 +1,215 @@
-"""Atomic file output: a reader never sees a half-written report, module, GIF or CSV."""
+"""File input and output with limits: capped reads, atomic writes, outputs that never clobber inputs.
+
+Reads stop at a size cap (so /dev/zero or a multi-GB file cannot exhaust memory) and never block on
+opening a FIFO. Writes go to a temporary file in the target's folder, named
+`.NAME.fsmlang-PID.tmp` so a later run can tell a stale one (its process is gone) and remove it,
+then an atomic rename; an interrupted write (SIGINT, SIGTERM) removes its temporary file.
+"""
 
 from __future__ import annotations
 
+import atexit
+import errno
 import os
-import tempfile
+import re
+import signal
+import stat
+from collections.abc import Iterable
 from pathlib import Path
+
+from .diagnostics import SourceError, Span, UsageError, error
+
+DEFAULT_MAX_FILE_SIZE = 64 * 2 ** 20  # [bytes] the largest spec read; FSP specs are kilobytes
+_limits = {"max_file_size": DEFAULT_MAX_FILE_SIZE}
+_pending: set[str] = set()  # temporary files being written now (removed on exit or signal)
+_TMP = re.compile(r"^\.(?P<name>.+)\.fsmlang-(?P<pid>\d+)\.tmp$")
+
+
+def set_max_file_size(n: int) -> None:
+    """Set the size cap for every later read (the CLI's --max-file-size)."""
+    _limits["max_file_size"] = int(n)
+
+
+def max_file_size() -> int:
+    """The size cap in force, in bytes."""
+    return _limits["max_file_size"]
+
+
+def size_text(n: int) -> str:
+    """A byte count as people say it: 64 MiB, 1.5 GiB, 512 bytes."""
+    for unit, size in (("GiB", 2 ** 30), ("MiB", 2 ** 20), ("KiB", 2 ** 10)):
+        if n >= size:
+            v = n / size
+            return f"{v:.0f} {unit}" if v == int(v) else f"{v:.1f} {unit}"
+    return f"{n} bytes"
+
+
+def parse_size(text: str) -> int:
+    """`64M`, `4GiB`, `1000` -> bytes; ValueError on anything else."""
+    m = re.fullmatch(r"\s*(\d+(?:\.\d+)?)\s*([kKmMgGtT]?)(?:i?[bB])?\s*", text)
+    if not m:
+        raise ValueError(f"not a size: {text!r} (write e.g. 64M or 4G)")
+    scale = {"": 1, "k": 2 ** 10, "m": 2 ** 20, "g": 2 ** 30, "t": 2 ** 40}[m.group(2).lower()]
+    value = int(float(m.group(1)) * scale)
+    if value <= 0:
+        raise ValueError(f"a size must be positive: {text!r}")
+    return value
+
+
+def _io_error(path: str, message: str, hint: str | None = None) -> SourceError:
+    return SourceError([error("io", message, Span(0, 0, 0, 0, path), hint)])
+
+
+def read_limited(path: str | os.PathLike, limit: int | None = None) -> bytes:
+    """The bytes of a file, at most `limit` (default: the cap in force), or a SourceError.
+
+    A FIFO is opened without blocking (no writer means an empty file, not a hang); a character
+    device such as /dev/zero or a file past the cap stops at the cap with a clear message.
+    """
+    p = str(path)
+    limit = max_file_size() if limit is None else limit
+    try:
+        fd = os.open(p, os.O_RDONLY | os.O_NONBLOCK)
+    except IsADirectoryError:
+        raise _io_error(p, "is a directory, not a spec file") from None
+    except OSError as e:
+        if e.errno == errno.ENOENT:
+            raise _io_error(p, "no such file") from None
+        raise _io_error(p, f"cannot read: {e.strerror}") from None
+    try:
+        mode = os.fstat(fd).st_mode
+        if stat.S_ISDIR(mode):
+            raise _io_error(p, "is a directory, not a spec file")
+        os.set_blocking(fd, True)
+        chunks, total = [], 0
+        while total <= limit:
+            chunk = os.read(fd, min(1 << 20, limit + 1 - total))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+    except OSError as e:
+        raise _io_error(p, f"cannot read: {e.strerror}") from None
+    finally:
+        os.close(fd)
+    if total > limit:
+        raise _io_error(p, f"is larger than {size_text(limit)}, the limit for a spec file",
+                        hint="raise --max-file-size if this really is a spec")
+    return b"".join(chunks)
+
+
+# ---- output ---------------------------------------------------------------------------------------
+def check_output_path(output: str | os.PathLike, inputs: Iterable[str | os.PathLike] = (),
+                      *, kind: str = "file") -> None:
+    """Refuse (UsageError, exit 2) an output that names an input, or a path of the wrong kind.
+
+    `kind` is "file" for a report or module, "dir" for a folder of outputs.
+    """
+    out = Path(output)
+    for src in inputs:
+        try:
+            if out.exists() and Path(src).exists() and os.path.samefile(out, src):
+                raise UsageError(f"{output}: refusing to overwrite the input {src}; "
+                                 "choose another output path")
+        except OSError:
+            continue
+    if kind == "file" and out.is_dir():
+        raise UsageError(f"{output}: is a directory; name a file to write")
+    if kind == "dir" and out.exists() and not out.is_dir():
+        raise UsageError(f"{output}: is a file; name a folder for the outputs")
+    parent = out.parent if str(out.parent) else Path(".")
+    for up in (parent, *parent.parents):
+        if up.exists():
+            if not up.is_dir():
+                raise UsageError(f"{output}: {up} is a file, not a folder")
+            break
+
+
+def stale_temporaries(folder: str | os.PathLike) -> list[Path]:
+    """Temporary files in `folder` left by fsmlang processes that are gone (killed mid-write)."""
+    out = []
+    try:
+        entries = list(Path(folder).iterdir())
+    except OSError:
+        return out
+    for f in entries:
+        m = _TMP.match(f.name)
+        if m and not _alive(int(m.group("pid"))):
+            out.append(f)
+    return out
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _remove_pending() -> None:
+    for tmp in list(_pending):
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        _pending.discard(tmp)
+
+
+atexit.register(_remove_pending)
+
+
+def install_signal_cleanup() -> None:
+    """Make SIGTERM (and SIGHUP) unwind like SIGINT does, so interrupted writes clean up."""
+    def handler(signum, frame):
+        _remove_pending()
+        raise SystemExit(128 + signum)
+
+    for sig in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
+        if sig is None:
+            continue
+        try:
+            if signal.getsignal(sig) in (signal.SIG_DFL, None):
+                signal.signal(sig, handler)
+        except (ValueError, OSError):  # not the main thread, or not allowed here
+            pass
 
 
 def write_atomically(path: str | os.PathLike, data: str | bytes) -> None:
-    """Write `data` to `path` via a temporary file in the same folder and an atomic rename."""
+    """Write `data` to `path` via a temporary file in the same folder and an atomic rename.
+
+    Through a symlink the link's target is rewritten (the link stays a link); an existing
+    target keeps its permissions; stale temporaries of earlier killed runs are removed first.
+    """
     target = Path(path)
+    if target.is_symlink():
+        target = Path(os.path.realpath(target))
+    if target.is_dir():
+        raise UsageError(f"{path}: is a directory; name a file to write")
     folder = target.parent if str(target.parent) else Path(".")
     folder.mkdir(parents=True, exist_ok=True)
+    for old in stale_temporaries(folder):
+        if old.name.startswith(f".{target.name}."):
+            try:
+                old.unlink()
+            except OSError:
+                pass
     payload = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    tmp = str(folder / f".{target.name}.fsmlang-{os.getpid()}.tmp")
+    _pending.add(tmp)
     try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
         with os.fdopen(fd, "wb") as fh:
             fh.write(payload)
             fh.flush()
             os.fsync(fh.fileno())
         if target.exists():  # a rewritten file keeps its permissions
             os.chmod(tmp, target.stat().st_mode & 0o7777)
-        else:  # mkstemp makes 0600; a new file gets the usual 0666 less the umask
+        else:  # a new file gets the usual 0666 less the umask
             umask = os.umask(0)
             os.umask(umask)
             os.chmod(tmp, 0o666 & ~umask)
@@ -32,3 +220,10 @@ def write_atomically(path: str | os.PathLike, data: str | bytes) -> None:
         except FileNotFoundError:
             pass
         raise
+    finally:
+        _pending.discard(tmp)
+
+
+__all__ = ["DEFAULT_MAX_FILE_SIZE", "check_output_path", "install_signal_cleanup", "max_file_size",
+           "parse_size", "read_limited", "set_max_file_size", "size_text", "stale_temporaries",
+           "write_atomically"]

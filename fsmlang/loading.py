@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .diagnostics import Diagnostic, FsmlangError, SourceError, Span, UsageError, error
+from .diagnostics import Diagnostic, FsmlangError, UsageError
 from .semantics.program import Program
 
 SPEC_SUFFIXES = (".fsp", ".lts")
@@ -35,10 +35,11 @@ def read(source: str | Path) -> tuple[str, str, list[Diagnostic]]:
     warnings: list[Diagnostic] = []
     if _looks_like_path(source):
         path = str(source)
-        if not Path(path).exists():
-            raise SourceError([error("io", "no such file", Span(0, 0, 0, 0, path))])
         return path, read_source(path, warnings), warnings
-    return "<string>", str(source), warnings
+    from .diagnostics import normalise_newlines
+
+    text = str(source)
+    return "<string>", normalise_newlines(text[1:] if text.startswith("\ufeff") else text), warnings
 
 
 def load(source: str | Path) -> Loaded:

@@ -318,8 +318,17 @@ def explore(
     edges ordered by (source, tau and hidden actions first, action, LTSA's alternative order). Raises
     StateExplosionError past `max_states`; `on_progress(states, transitions, depth)` after each layer.
     """
+    from . import budget
+
     t = _Tables(product)
     table = CodeTable(t.n_words)
+    n_trans = 0
+
+    def spent(extra: int) -> None:  # the memory budget, checked before each large allocation
+        budget.check(product.name, product.span,
+                     f"{table.n:,} states reached, {n_trans:,} transitions", extra)
+
+    table.on_grow = spent
     table.add(t.start_code())
     parent = [np.array([-1], dtype=np.int64)]
     via = [np.array([0], dtype=np.int32)]
@@ -328,7 +337,6 @@ def explore(
     errors = []
     first_error: tuple[int, int] | None = None
     es, ea, ed = [], [], []
-    n_trans = 0
     lo, hi = 0, 1
     while lo < hi:
         for c0 in range(lo, hi, _CHUNK):
@@ -336,6 +344,8 @@ def explore(
             codes = table.codes[c0:c1]
             rows, act, dst, err = _expand(t, codes)
             n_trans += len(rows)
+            # the rest of this chunk makes a few copies of its edges; the budget must hold them
+            spent(3 * (rows.nbytes + act.nbytes + dst.nbytes + err.nbytes))
             has_succ = np.zeros(c1 - c0, dtype=bool)
             has_succ[rows] = True
             stuck = np.flatnonzero(~has_succ)
@@ -388,6 +398,9 @@ def explore(
         if on_progress is not None:
             on_progress(hi, n_trans, len(layers) - 2)
     layers.pop()  # the last layer bound repeats: no new states
+    if record_edges:  # joining the edge lists copies them once
+        spent(sum(x.nbytes for xs in (es, ea, ed) for x in xs))
+
     def cat(xs, dt):
         return np.concatenate(xs) if xs else np.zeros(0, dtype=dt)
     err_arr = np.concatenate(errors) if errors else np.zeros((0, 3), dtype=np.int64)

@@ -15,6 +15,8 @@ class CodeTable:
 
     def __init__(self, n_words: int, capacity: int = 1 << 12):
         self.n_words = n_words
+        # called with the bytes a growth is about to allocate (the memory budget's check)
+        self.on_grow = None
         self.codes = np.zeros((capacity, n_words), dtype=np.int64)
         self.n = 0
         self.slots = np.full(capacity * 2, -1, dtype=np.int64)
@@ -28,6 +30,14 @@ class CodeTable:
         return (h & np.uint64(len(self.slots) - 1)).astype(np.int64)
 
     def _grow(self, need: int) -> None:
+        if self.on_grow is not None and (need > len(self.codes) or need * 2 > len(self.slots)):
+            cap, size = len(self.codes), len(self.slots)
+            while cap < need:
+                cap *= 4
+            while need * 2 > size:
+                size *= 4
+            self.on_grow((cap if cap > len(self.codes) else 0) * self.n_words * 8
+                         + (size if size > len(self.slots) else 0) * 8)
         if need > len(self.codes):
             cap = len(self.codes)
             while cap < need:

@@ -219,6 +219,8 @@ class Program:
         from ..model.compose import Product
 
         if name == DEFAULT and name not in self.composites:
+            if not self.default_members():
+                self._no_process()
             machines = [self.compile_process(p) for p in self.default_members()]
             return Product(tuple(machines), DEFAULT)
         if name not in self.composites:
@@ -314,7 +316,7 @@ class Program:
             elif isinstance(c, A.CLabel):
                 named = list(expand_labels(c.labels, scope))
 
-                def labelled(parts, names=[n for n, _ in named]):
+                def labelled(parts, names=tuple(n for n, _ in named)):
                     return [_each(item, lambda m, label=label: ops.prefix(m, label))
                             for label, items in zip(names, parts) for item in items]
                 tasks.append(("post", labelled, len(named)))
@@ -395,10 +397,21 @@ class Program:
         """
         if self.composites:
             return [Target(n, "composite", c.name_span) for n, c in self.composites.items()]
+        if not self.processes:
+            self._no_process()
         plain = [p for p in self.processes.values() if "property" not in p.modifiers]
         if len(self.processes) == 1 and plain:
             return [Target(plain[0].name, "process", plain[0].name_span)]
         return [Target(DEFAULT, "composite", None)]
+
+    def _no_process(self):
+        """A positioned error for a file of declarations only: there is nothing to verify."""
+        defs = self.spec.definitions
+        first = defs[0].span if defs else Span(1, 1, 1, 2, self.spec.path)
+        kinds = sorted({type(d).__name__.removesuffix("Def").lower() for d in defs})
+        fail(f"the file defines no process or composite (only {', '.join(kinds) or 'comments'}), "
+             "so there is nothing to compile or check", first, code="no_process",
+             hint="add a process, e.g. P = (a -> P).")
 
     def target_names(self) -> list[str]:
         """Every name `--target` accepts."""

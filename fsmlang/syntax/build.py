@@ -33,6 +33,23 @@ class AstBuilder(Transformer):
     def __init__(self, path: str = "<string>"):
         super().__init__()
         self.path = path
+        self.reset(path, "")
+
+    def reset(self, path: str, text: str) -> None:
+        """Start a new parse of `text` from `path`."""
+        self.path, self.text = path, text
+        self._open_braces: list[Token] = []
+        self._empty_braces: list[tuple[Token, Token]] = []  # `{}` pairs, in text order
+
+    def on_brace(self, tok: Token) -> Token:
+        """Lexer callback for '{' and '}': remembers empty pairs, which give `{}` its position."""
+        if tok == "{":
+            self._open_braces.append(tok)
+        elif self._open_braces:
+            opening = self._open_braces.pop()
+            if not self.text[opening.end_pos:tok.start_pos].strip():
+                self._empty_braces.append((opening, tok))
+        return tok
 
     def _edge(self, x, last: bool):
         """(line, column) of the first, or (end_line, end_column) of the last, positioned item."""
@@ -280,7 +297,10 @@ class AstBuilder(Transformer):
         return x
 
     def set_literal(self, c):
-        return A.SetLit(tuple(e for e in c if e is not None), self._span(c))
+        elems = tuple(e for e in c if e is not None)
+        if not elems and self._empty_braces:  # `{}`: its braces are its only tokens
+            return A.SetLit(elems, self._span(self._empty_braces[-1]))
+        return A.SetLit(elems, self._span(c))
 
     def set_elem(self, c):
         labels = [x for x in c if isinstance(x, A.Labels)]
@@ -381,7 +401,12 @@ class AstBuilder(Transformer):
 
     # ---- expressions ----------------------------------------------------------------------------
     def e_int(self, c):
-        return A.Int(int(c[0]), self._span(c))
+        digits = str(c[0]).lstrip("0") or "0"
+        if len(digits) > 10 or int(digits) > 2 ** 31 - 1:  # never converts a huge literal
+            shown = digits if len(digits) <= 20 else f"{digits[:12]}... ({len(digits)} digits)"
+            self._fail(f"the number {shown} is too large: LTSA's integers are 32-bit "
+                       f"(at most {2 ** 31 - 1})", self._span(c))
+        return A.Int(int(digits), self._span(c))
 
     def e_var(self, c):
         return A.Var(str(c[0]), self._span(c))

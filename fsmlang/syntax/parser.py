@@ -8,7 +8,7 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
-from ..diagnostics import FspSyntaxError, SourceError, Span, error, warning
+from ..diagnostics import FspSyntaxError, SourceError, Span, error, normalise_newlines, warning
 from . import ast as A
 
 MAX_NESTING = 200  # deeper bracket nesting is refused with a positioned error (no recursion blow-up)
@@ -48,7 +48,8 @@ def _parser_and_builder():
     builder = AstBuilder("<string>")
     text = resources.files(__package__).joinpath("fsp.lark").read_text(encoding="utf-8")
     parser = Lark(text, parser="lalr", lexer="contextual", maybe_placeholders=True, cache=True,
-                  transformer=builder)
+                  transformer=builder,
+                  lexer_callbacks={"LBRACE": builder.on_brace, "RBRACE": builder.on_brace})
     return parser, builder
 
 
@@ -89,20 +90,14 @@ def decode_source(data: bytes, path: str, warnings: list | None = None) -> str:
             warnings.append(warning("encoding", f"bytes that are not UTF-8 (first 0x{byte:02x}) "
                                                 "in comments were replaced", where,
                                     hint="save the file as UTF-8"))
-    return text[1:] if text.startswith("\ufeff") else text
+    return normalise_newlines(text[1:] if text.startswith("\ufeff") else text)
 
 
 def read_source(path: str | Path, warnings: list | None = None) -> str:
-    """The text of a spec file (UTF-8), with fsmlang's errors for unreadable or non-text files."""
-    p = Path(path)
-    try:
-        data = p.read_bytes()
-    except IsADirectoryError:
-        raise SourceError([error("io", "is a directory, not a spec file",
-                                 Span(0, 0, 0, 0, str(p)))]) from None
-    except OSError as e:
-        raise SourceError([error("io", f"cannot read: {e.strerror}", Span(0, 0, 0, 0, str(p)))]) from None
-    return decode_source(data, str(p), warnings)
+    """The text of a spec file (UTF-8), with fsmlang's errors for unreadable, huge or non-text files."""
+    from ..fileio import read_limited
+
+    return decode_source(read_limited(path), str(path), warnings)
 
 
 def _line_col(text: str, offset: int) -> tuple[int, int]:
@@ -223,7 +218,7 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
     parser, builder = _parser_and_builder()
     try:
         with _LOCK:  # the builder's path is per parse
-            builder.path = path
+            builder.reset(path, text)
             return parser.parse(text)
     except BuildError as e:
         raise _syntax_error(text, path, e) from None
