@@ -203,6 +203,7 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
     except FsmlangError as e:
         return FileResult(path, getattr(e, "source", None), e.diagnostics, ())
     prog = loaded.program
+    prog.max_states = max_states  # bounds the elaboration of each process as well
     diagnostics: list[Diagnostic] = list(loaded.warnings)
     results: list[TargetResult] = []
     try:

@@ -44,19 +44,59 @@ class _Machine:
     end_states: set[int] = field(default_factory=set)
     stop_state: int | None = None
     end_state: int | None = None
+    budget: _Budget | None = None
 
     def new_state(self, name: str, span: Span | None = None) -> int:
+        if self.budget is not None:
+            self.budget.spend(len(self.names), len(self.transitions), span)
         self.names.append(name)
         self.spans.append(span)
         return len(self.names) - 1
 
     def add(self, src: int, action: str, dst: int, span: Span | None) -> None:
+        if self.budget is not None:
+            self.budget.spend(len(self.names), len(self.transitions), span)
         if action != TAU:
             self.alphabet.setdefault(action, None)
         t = (src, action, dst)
         self.transitions.append(t)
         if span is not None:
             self.trans_spans.setdefault(t, span)
+
+
+# [states + transitions] one process's default bound: a Python-object machine of this size takes about
+# 2 GiB and half a minute; a composition's components are far smaller (--max-states raises it)
+DEFAULT_MAX_ELABORATION = 5_000_000
+
+
+class _Budget:
+    """Bounds the work of elaborating one process: states plus transitions, and memory.
+
+    Invariant: every state and transition the compiler makes is counted here before it is made,
+    so an index range such as a[i:0..9999999][j:0..9999999] stops at the limit, not at MemoryError.
+    """
+
+    CHECK_EVERY = 4096  # [items] how often the resident memory is looked at
+
+    def __init__(self, name: str, span: Span | None, max_states: int):
+        self.name, self.span, self.max_states = name, span, max_states
+        self.count = 0
+
+    def spend(self, states: int, transitions: int, where: Span | None) -> None:
+        from ..diagnostics import StateExplosionError, error
+        from ..model import budget
+
+        self.count += 1
+        if states + transitions >= self.max_states:
+            span = where if where is not None and where.line > 0 else self.span
+            raise StateExplosionError([error(
+                "state-explosion", f"{self.name}: more than {self.max_states:,} states and "
+                f"transitions while elaborating the process ({states:,} states, {transitions:,} "
+                "transitions)", span or Span.unknown(),
+                hint="raise --max-states, or make the index ranges smaller")])
+        if self.count % self.CHECK_EVERY == 0:
+            budget.check(self.name, where if where is not None and where.line > 0 else self.span,
+                         f"{states:,} states and {transitions:,} transitions elaborated")
 
 
 def state_display_name(key: StateKey) -> str:
@@ -75,6 +115,8 @@ class SequentialCompiler:
         self.scope = Scope(program.globals, params, {})
         self.name = instance_name
         self.m = _Machine()
+        self.m.budget = _Budget(instance_name, pdef.name_span,
+                                getattr(program, "max_states", None) or DEFAULT_MAX_ELABORATION)
         # out-of-range references, one entry per place in the text: (first state named, count)
         self._undefined: dict[Span, list] = {}
         self.local_names = {pdef.name} | {d.name for d in pdef.locals}

@@ -51,6 +51,7 @@ class Program:
     unreachable: dict[str, list[tuple[str, Span | None]]] = field(default_factory=dict)
     _cache: dict = field(default_factory=dict)
     _in_progress: set = field(default_factory=set)
+    max_states: int | None = None  # bounds elaboration too (None: DEFAULT_MAX_STATES and memory)
 
     # ---- building ---------------------------------------------------------------------------------
     @staticmethod
@@ -253,6 +254,8 @@ class Program:
         """The LTS of any process or composite (a composite is composed and materialised)."""
         from ..model.compose import DEFAULT_MAX_STATES, explore, materialise
 
+        if max_states is not None:
+            self.max_states = max_states
         if name in self.processes:
             return self.compile_process(name, args, span)
         key = ("lts", name, args)
