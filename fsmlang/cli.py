@@ -60,8 +60,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="FSP specifications of robot behaviour assemblages: verify them as LTSA does, "
                     "compile them into controllers, simulate robot teams that run them.",
         epilog="exit codes: 0 no violation, 1 a violation was found, 2 the spec or the command "
-               "line is wrong, 3 an internal error (a bug), 4 the environment failed (out of memory, disk full, "
-               "I/O error, a cluster that would not start). `fsmlang VERB --help` for a verb's options.")
+               "line is wrong, 3 an internal error (a bug), 4 the environment failed (out of memory, "
+               "disk full, I/O error, a cluster that would not start). `fsmlang VERB --help` for a "
+               "verb's options.")
     parser.add_argument("--version", action="version", version=f"fsmlang {__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
     sub.required = True
@@ -103,6 +104,28 @@ def _apply_limits(args: argparse.Namespace) -> None:
         budget.set_max_memory(args.max_memory)
 
 
+_OUTPUTS = {"output": "file", "render": "file", "out": "dir"}  # option dest -> kind of path
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Refuse (exit 2) outputs that name an input spec or a path of the wrong kind, before any work."""
+    from pathlib import Path
+
+    from .fileio import check_output_path
+
+    inputs: list[str] = []
+    for key, value in vars(args).items():
+        if key in _OUTPUTS or key.startswith("_"):
+            continue
+        for v in value if isinstance(value, (list, tuple)) else [value]:
+            if isinstance(v, str) and v != "-" and Path(v).is_file():
+                inputs.append(v)
+    for key, kind in _OUTPUTS.items():
+        value = getattr(args, key, None)
+        if isinstance(value, str) and value not in ("", "-"):
+            check_output_path(value, inputs, kind=kind)
+
+
 def _source_of(e) -> str | None:
     """The text to show carets in: the error's own, else the file its first diagnostic names."""
     source = getattr(e, "source", None)
@@ -134,6 +157,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     install_signal_cleanup()
     try:
         _apply_limits(args)
+        _check_outputs(args)
         return int(args._run(args))
     except FsmlangError as e:
         source = _source_of(e)

@@ -98,6 +98,7 @@ class _Lexeme:
     token: Token
     blank_before: bool  # a blank line separated it from what came before
     newline_before: bool  # it started a line (for comments: own-line rather than trailing)
+    label_dot: bool = False  # a '.' that joins label parts (the grammar's LABEL_DOT), not an end
 
 
 def _lexemes(text: str, path: str) -> list[_Lexeme]:
@@ -109,10 +110,16 @@ def _lexemes(text: str, path: str) -> list[_Lexeme]:
         if t.kind == "ws":
             newlines += t.text.count("\n")
             continue
-        out.append(_Lexeme(t, blank_before=newlines >= 2 and bool(out), newline_before=newlines > 0))
+        out.append(_Lexeme(t, blank_before=newlines >= 2 and bool(out), newline_before=newlines > 0,
+                           label_dot=t.text == "." and t.kind == "op"
+                           and _LABEL_DOT_AFTER.match(text, t.offset + 1) is not None))
         newlines = 0
     return out
 
+
+# The grammar's LABEL_DOT: a '.' followed on the same line by a name, a brace, a bracket or a quote
+# joins label parts; any other '.' ends a definition. The layout keeps each dot what it was.
+_LABEL_DOT_AFTER = re.compile(r"[ \t]*[A-Za-z_{\[']")
 
 BODY_INDENT = 4  # [columns] a body or relabelling that does not fit after its head
 LONG_HEAD = 24  # [columns] a choice body starts on its own line when its head is longer
@@ -341,7 +348,8 @@ def format_source(text: str, path: str = "<string>") -> str:
         if len(groups) + angle_depth == 0 and in_def:
             if op == "," and dot_terminated:
                 w.request_break(0)
-            elif op == "." and (dot_terminated or _next_starts_definition(lexemes, i)):
+            elif op == "." and not lx.label_dot and (dot_terminated
+                                                     or _next_starts_definition(lexemes, i)):
                 w.request_break(0)
                 in_def = False
         prev = tok
@@ -390,3 +398,50 @@ def _next_starts_definition(lexemes: list[_Lexeme], i: int) -> bool:
         return (t.kind == "process" or t.text == "||"
                 or (t.kind == "keyword" and t.text in DECLARATION_KEYWORDS))
     return True
+
+
+def same_ast(a, b) -> bool:
+    """Whether two ASTs are equal, positions aside; iterative, so 100,000-element specs compare."""
+    import dataclasses
+
+    stack = [(a, b)]
+    while stack:
+        x, y = stack.pop()
+        if type(x) is not type(y):
+            return False
+        if dataclasses.is_dataclass(x):
+            stack.extend((getattr(x, f.name), getattr(y, f.name))
+                         for f in dataclasses.fields(x) if f.compare)
+        elif isinstance(x, (tuple, list)):
+            if len(x) != len(y):
+                return False
+            stack.extend(zip(x, y))
+        elif x != y:
+            return False
+    return True
+
+
+def verified_format(text: str, path: str = "<string>") -> str:
+    """The canonical layout of `text`, checked to parse to the same AST as `text` itself.
+
+    Raises the original's FsmlangError when it does not parse (a layout cannot be checked against
+    nothing), and an FspSyntaxError naming the first changed line when the layout would change the
+    meaning: then nothing must be written.
+    """
+    from .syntax.parser import parse
+
+    original = parse(text, path)
+    formatted = format_source(text, path)
+    try:
+        again = parse(formatted, path)
+    except FspSyntaxError as e:
+        again, why = None, e.diagnostics[0].message
+    if again is None or not same_ast(original, again):
+        line = next((k for k, (p, q) in enumerate(zip(text.split("\n"), formatted.split("\n")), 1)
+                     if p.strip() != q.strip()), 1)
+        reason = why if again is None else "it parses to a different spec"
+        raise FspSyntaxError([Diagnostic(
+            "error", "format", f"the canonical layout would change this spec's meaning ({reason}); "
+            "the file is left as it is", Span(line, 1, line, 2, path),
+            "this is a bug in fsmlang's formatter; please report it with the file")])
+    return formatted

@@ -1,4 +1,9 @@
-"""`fsmlang fmt FILE... [--check]`: rewrite FSP files in the canonical layout, atomically."""
+"""`fsmlang fmt FILE... [--check] [--diff]`: rewrite FSP files in the canonical layout, atomically.
+
+Every layout is checked before it is written: the formatted text must parse to the same AST as the
+original. A file keeps its line endings (LF, CRLF or CR) and its UTF-8 byte-order mark; through a
+symlink the link's target is rewritten; `-` formats standard input to standard output.
+"""
 
 from __future__ import annotations
 
@@ -9,14 +14,17 @@ from pathlib import Path
 from ..fileio import write_atomically
 
 SUFFIXES = (".fsp", ".lts")
+_BOM = b"\xef\xbb\xbf"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
     """The verb's arguments."""
     parser.add_argument("files", nargs="+", metavar="FILE",
-                        help="FSP files, or folders searched for *.fsp and *.lts")
+                        help="FSP files, or folders searched for *.fsp and *.lts; - for stdin")
     parser.add_argument("--check", action="store_true",
                         help="write nothing; list the files that would change and exit 1 if any")
+    parser.add_argument("--diff", action="store_true",
+                        help="write nothing; print a unified diff of the changes")
 
 
 def spec_files(args: list[str]) -> list[Path]:
@@ -31,36 +39,69 @@ def spec_files(args: list[str]) -> list[Path]:
     return out
 
 
+def layout(data: bytes, path: str) -> tuple[str, str]:
+    """(original text, formatted text) of a file's bytes, keeping its BOM and line endings.
+
+    Raises FsmlangError for a file that cannot be read as FSP, does not parse, holds bytes that are
+    not UTF-8 (rewriting would lose them), or whose layout would change its meaning.
+    """
+    from ..diagnostics import SourceError
+    from ..format import verified_format
+    from ..syntax.parser import decode_source
+
+    warnings: list = []
+    text = decode_source(data, path, warnings)
+    if warnings:
+        d = warnings[0]
+        raise SourceError([d.__class__("error", d.code, d.message + "; fmt would lose them",
+                                       d.span, d.hint)])
+    newline = "\r\n" if b"\r\n" in data else "\r" if b"\r" in data else "\n"
+    formatted = verified_format(text, path).replace("\n", newline)
+    if data.startswith(_BOM):
+        formatted = "\ufeff" + formatted
+    return data.decode("utf-8"), formatted
+
+
 def run(args: argparse.Namespace) -> int:
     """Format each file; 0 when all are (or now are) canonical, 1 when --check finds work, 2 on bad input."""
-    from ..diagnostics import FsmlangError, render
-    from ..format import format_source
+    import difflib
 
-    changed: list[Path] = []
+    from ..diagnostics import FsmlangError, render
+    from ..fileio import read_limited
+
+    changed: list[str] = []
     bad = False
-    for path in spec_files(args.files):
+    paths = ["-" if a == "-" else p for a in args.files for p in ([a] if a == "-" else spec_files([a]))]
+    for path in paths:
+        name = "<stdin>" if path == "-" else str(path)
+        data = None
         try:
-            original = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as e:
-            print(f"{path}: error: cannot read: {getattr(e, 'strerror', None) or e}",
-                  file=sys.stderr)
+            if path == "-":
+                data = sys.stdin.buffer.read()
+            else:
+                data = read_limited(path)
+            original, formatted = layout(data, name)
+        except FsmlangError as e:
+            source = None if data is None else data.decode("utf-8", "replace")
+            for d in e.diagnostics:
+                print(render(d, source), file=sys.stderr)
             bad = True
             continue
-        try:
-            formatted = format_source(original, str(path))
-        except FsmlangError as e:
-            for d in e.diagnostics:
-                print(render(d, original), file=sys.stderr)
-            bad = True
+        if path == "-" and not (args.check or args.diff):
+            sys.stdout.write(formatted)
             continue
         if formatted == original:
             continue
-        changed.append(path)
+        changed.append(name)
+        if args.diff:
+            sys.stdout.writelines(difflib.unified_diff(
+                original.splitlines(keepends=True), formatted.splitlines(keepends=True),
+                f"{name} (original)", f"{name} (formatted)"))
         if args.check:
-            print(f"would reformat {path}")
-        else:
+            print(f"would reformat {name}")
+        elif not args.diff:
             write_atomically(path, formatted.encode("utf-8"))
-            print(f"reformatted {path}", file=sys.stderr)
+            print(f"reformatted {name}", file=sys.stderr)
     if bad:
         return 2
     if args.check and changed:
