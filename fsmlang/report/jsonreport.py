@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Sequence
 
 from ..analysis.findings import FileResult
@@ -145,5 +146,7 @@ def jsonable(value: object) -> object:
 
 def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
     """The report as indented JSON text ending in a newline."""
-    return json.dumps(report(results, strict=strict), indent=2, ensure_ascii=False,
+    text = json.dumps(report(results, strict=strict), indent=2, ensure_ascii=False,
                       default=jsonable) + "\n"
+    # a lone surrogate (an undecodable byte of a path) is not UTF-8: it becomes U+FFFD
+    return re.sub("[\ud800-\udfff]", "\ufffd", text)

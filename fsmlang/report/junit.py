@@ -7,6 +7,7 @@ cannot be read or compiled, a failure for warnings under --strict, passing (note
 
 from __future__ import annotations
 
+import re
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
@@ -98,4 +99,19 @@ def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
     """The JUnit XML document, indented, with an XML declaration."""
     root = junit_tree(results, strict=strict)
     ET.indent(root)
-    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    text = ET.tostring(root, encoding="unicode")
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + xml_safe(text) + "\n"
+
+
+# Characters XML 1.0 cannot hold at all (even escaped): C0 controls but tab, LF, CR; surrogates
+# (undecodable bytes of a path); U+FFFE and U+FFFF.
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+
+
+def xml_safe(text: str) -> str:
+    """`text` with every character XML 1.0 cannot hold written as a visible `\\xNN` escape."""
+    def esc(m: re.Match) -> str:
+        c = ord(m.group())
+        return f"\\x{c - 0xdc00:02x}" if 0xdc80 <= c <= 0xdcff else f"\\u{c:04x}" if c > 0xff \
+            else f"\\x{c:02x}"
+    return _NOT_XML.sub(esc, text)

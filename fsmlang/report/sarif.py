@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -223,5 +224,7 @@ def sarif_log(results: Sequence[FileResult], *, strict: bool = False) -> dict:
 
 def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
     """The SARIF log as indented JSON text ending in a newline."""
-    return json.dumps(sarif_log(results, strict=strict), indent=2, ensure_ascii=False) + "\n"
+    text = json.dumps(sarif_log(results, strict=strict), indent=2, ensure_ascii=False) + "\n"
+    # a lone surrogate (an undecodable byte of a path) is not UTF-8: it becomes U+FFFD
+    return re.sub("[\ud800-\udfff]", "\ufffd", text)
 

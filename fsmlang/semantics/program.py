@@ -222,8 +222,10 @@ class Program:
         if name == DEFAULT and name not in self.composites:
             if not self.default_members():
                 self._no_process()
-            machines = [self.compile_process(p) for p in self.default_members()]
-            return Product(tuple(machines), DEFAULT)
+            members = self.default_members()
+            machines = [self.compile_process(p) for p in members]
+            # DEFAULT has no text of its own: its messages point at its first process
+            return Product(tuple(machines), DEFAULT, span=self.processes[members[0]].name_span)
         if name not in self.composites:
             raise KeyError(name)
         cdef = self.composites[name]
