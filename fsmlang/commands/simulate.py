@@ -49,4 +49,9 @@ def run(args: argparse.Namespace) -> int:
                 pass
         raise
     print(json.dumps(metrics, indent=2, sort_keys=True), file=sys.stdout)
+    nan = int(metrics.get("nan_events", 0) or 0)
+    if nan:  # the fields produced non-finite commands (zeroed): the run cannot be trusted
+        print(f"fsmlang simulate: {nan} motor command{'s' if nan != 1 else ''} came out NaN or "
+              "infinite and were zeroed (nan_events); the run is not trustworthy", file=sys.stderr)
+        return 1
     return 0

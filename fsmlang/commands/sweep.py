@@ -76,4 +76,10 @@ def run(args: argparse.Namespace) -> int:
           f"{result.resumed} already in {result.results_path}")
     print(f"wrote {result.results_path} and {result.plot_path}")
     sys.stdout.write("\n" + result.summary)
+    bad = [r for r in result.rows if (r.get("nan_events") or "0") not in ("0", "")]
+    if bad:  # some runs produced non-finite commands: their rows cannot be trusted
+        print(f"fsmlang sweep: {len(bad)} run{'s' if len(bad) != 1 else ''} had nan_events > 0 "
+              f"(motor commands that came out NaN or infinite); see the nan_events column of "
+              f"{result.results_path}", file=sys.stderr)
+        return 1
     return 0

@@ -34,6 +34,18 @@ def _positive(name: str, text: str) -> float:
     return value
 
 
+def _bounded(low: float, high: float, unit: str):
+    """A parser for a positive finite number in (low, high] of `unit`: outside it the potential
+    fields overflow (NaN commands) or the run means nothing physically."""
+    def parse(name: str, text: str) -> float:
+        value = _positive(name, text)
+        if not low < value <= high:
+            raise UsageError(f"--param {name}: {text!r} is out of range: {name} must be above "
+                             f"{low:g} and at most {high:g} {unit}")
+        return value
+    return parse
+
+
 def _choice(choices: Sequence[str]):
     def parse(name: str, text: str) -> str:
         if text not in choices:
@@ -48,10 +60,11 @@ def _choice(choices: Sequence[str]):
 # Every run carries every parameter of its task (the default when not swept), so a row says exactly
 # what it ran and resumption never confuses a default run with a swept one.
 PARAMETERS = {
-    "foraging": {"radius": _positive, "v_max": _positive, "a_max": _positive, "eta": _positive,
-                 "rho_0": _positive},
+    "foraging": {"radius": _bounded(0, 5, "m"), "v_max": _bounded(0, 50, "m/s"),
+                 "a_max": _bounded(0, 500, "m/s^2"), "eta": _bounded(0, 1e3, "m^2/s^2"),
+                 "rho_0": _bounded(0, 50, "m")},
     "formation": {"shape": _choice(SHAPES), "reference": _choice(REFERENCES),
-                  "spacing": _positive},
+                  "spacing": _bounded(0, 100, "m")},
     "soccer": {},
 }
 
@@ -153,6 +166,7 @@ class TeamMember:
     label: str
     lts: LTS | None
     share: int
+    sha256: str = ""  # of the file's bytes ("" for the built-in spec): what resumption matches
 
 
 @dataclass(frozen=True)
@@ -167,6 +181,13 @@ class Team:
         if len(self.members) == 1:
             return self.members[0].label
         return ",".join(f"{m.label}:{m.share}" for m in self.members)
+
+    @property
+    def content(self) -> str:
+        """The `spec_sha256` column: each member's content hash (with its share in a mixed team)."""
+        if len(self.members) == 1:
+            return self.members[0].sha256
+        return ",".join(f"{m.sha256}:{m.share}" for m in self.members)
 
     @property
     def total(self) -> int:
@@ -187,6 +208,15 @@ def _spec_label(path: str) -> str:
     return Path(path).as_posix()
 
 
+def spec_sha256(path: str) -> str:
+    """The SHA-256 of a spec file's bytes (capped read): a run is identified by what it ran."""
+    import hashlib
+
+    from ..fileio import read_limited
+
+    return hashlib.sha256(read_limited(path)).hexdigest()
+
+
 def compile_spec(path: str) -> LTS:
     """The LTS of a spec file, or UsageError when the file is missing."""
     import fsmlang
@@ -204,7 +234,7 @@ def parse_team(text: str) -> Team:
         if not sep or not path:
             raise UsageError(f"--team needs SPEC:COUNT,..., got {item.strip()!r} (in {text!r})")
         count = parse_count(f"--team {path}", share.strip())
-        members.append(TeamMember(_spec_label(path), compile_spec(path), count))
+        members.append(TeamMember(_spec_label(path), compile_spec(path), count, spec_sha256(path)))
     labels = [m.label for m in members]
     if len(set(labels)) != len(labels):
         raise UsageError(f"--team names a spec twice (in {text!r})")
@@ -215,7 +245,7 @@ def spec_team(path: str | None) -> Team:
     """The team of one spec (the task's built-in spec when `path` is None)."""
     if path is None:
         return Team((TeamMember(DEFAULT_SPEC_LABEL, None, 1),))
-    return Team((TeamMember(_spec_label(path), compile_spec(path), 1),))
+    return Team((TeamMember(_spec_label(path), compile_spec(path), 1, spec_sha256(path)),))
 
 
 @dataclass(frozen=True, eq=False)
@@ -231,14 +261,19 @@ class Run:
 
     def key_fields(self) -> dict[str, str]:
         """The identifying columns as written in results.csv: key columns, then every parameter."""
+        from .. import __version__
+
         fields = {"task": self.task, "specs": self.team.specs, "robots": str(self.robots),
-                  "seed": str(self.seed), "steps": str(self.steps)}
+                  "seed": str(self.seed), "steps": str(self.steps),
+                  "spec_sha256": self.team.content, "fsmlang": __version__}
         fields.update({name: format_value(v) for name, v in self.params})
         return fields
 
     def key(self) -> tuple[str, ...]:
-        """The identity of the run: the values of its key_fields, in order."""
-        return tuple(self.key_fields().values())
+        """The identity of the run for resumption: task, spec contents, robots, seed, steps,
+        fsmlang's version and every parameter; the spec's path text (`specs`) is not part of it."""
+        fields = self.key_fields()
+        return tuple(fields[c] for c in fields if c != "specs")
 
     def counts(self) -> tuple[int, ...]:
         """Robots per team member."""

@@ -17,6 +17,8 @@ from ..fileio import write_atomically
 from .grid import format_value
 
 KEY_COLUMNS = ("task", "specs", "robots", "seed", "steps")
+# what identifies a run for resumption (with the parameters): the spec's content, not its path text
+RUN_KEY_COLUMNS = ("task", "robots", "seed", "steps", "spec_sha256", "fsmlang")
 LEAD_COLUMNS = ("team", "social_entropy", "caste_entropy")  # after the key, before the metrics
 RESULTS_NAME = "results.csv"
 
@@ -55,7 +57,8 @@ def ordered_columns(rows: Sequence[Mapping[str, str]], param_names: Sequence[str
                     header: Sequence[str] = ()) -> list[str]:
     """The existing header, then new columns: key, parameters (grid order), lead, the rest sorted."""
     seen = {c for r in rows for c in r}
-    fixed = [c for c in (*KEY_COLUMNS, *param_names, *LEAD_COLUMNS) if c in seen or c in KEY_COLUMNS]
+    fixed = [c for c in (*KEY_COLUMNS, "spec_sha256", "fsmlang", *param_names, *LEAD_COLUMNS)
+             if c in seen or c in KEY_COLUMNS]
     fresh = fixed + sorted(seen - set(fixed))
     return list(header) + [c for c in fresh if c not in header]
 

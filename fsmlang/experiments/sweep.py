@@ -25,7 +25,7 @@ from .grid import (
     spec_team,
 )
 from .plots import default_metric, plot_sweep, summary_table
-from .results import KEY_COLUMNS, RESULTS_NAME, read_rows, row_text, write_rows
+from .results import RESULTS_NAME, RUN_KEY_COLUMNS, read_rows, row_text, write_rows
 from .runner import build_sim, flatten_metrics
 
 
@@ -104,7 +104,7 @@ def run_sweep(task: str, out_dir: str | Path, specs: Sequence[str] = (), teams: 
         raise UsageError(f"--out {str(out)!r} is a file, not a folder")
     results_path = out / RESULTS_NAME
     header, old_rows = read_rows(results_path)
-    columns = list(KEY_COLUMNS) + param_names
+    columns = list(RUN_KEY_COLUMNS) + param_names
 
     def key_of_row(row: dict[str, str]) -> tuple[str, ...]:
         return tuple(row.get(c, "") for c in columns)

@@ -98,8 +98,8 @@ def test_parameters_are_columns_and_part_of_the_key(tmp_path):
                        seeds=1, steps=40, params=["v_max=0.4,0.5"])
     rows = rows_of(result.results_path)
     assert [r["v_max"] for r in rows] == ["0.4", "0.5"]
-    assert list(rows[0])[:10] == ["task", "specs", "robots", "seed", "steps", "radius", "v_max",
-                                  "a_max", "eta", "rho_0"]
+    assert list(rows[0])[:12] == ["task", "specs", "robots", "seed", "steps", "spec_sha256",
+                                  "fsmlang", "radius", "v_max", "a_max", "eta", "rho_0"]
     assert "v_max=0.4" in result.summary
     assert rows[0]["delivered"] != "" and rows[0]["rho_0"] == "0.5"
     # the default run is the swept run at the default value (0.5), not the one at 0.4

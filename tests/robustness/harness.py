@@ -1,0 +1,177 @@
+"""The fuzzing harness shared by the suite's fuzz test and benchmarks/fuzz.py.
+
+One input is run in-process through the front end, every check (`check_file`, which compiles every
+target) and the verified formatter, under a small state budget and a wall-clock alarm. The outcome
+is one of: "ok" (accepted), "input" (a positioned FsmlangError), "unpositioned" (an error without
+line and column), "internal" (any other exception: what exit 3 would be), "hang" (past the alarm).
+"""
+
+from __future__ import annotations
+
+import random
+import re
+import signal
+import tempfile
+from collections import Counter
+from collections.abc import Iterator
+from pathlib import Path
+
+MAX_STATES = 2_000  # per target: fuzz inputs must be cheap (past it: a positioned state-explosion)
+ALARM_SECONDS = 20  # an input still running after this is a hang
+CORPUS = Path(__file__).resolve().parents[3] / "shared" / "corpus"
+_TOKEN = re.compile(r"\s+|[A-Za-z_][A-Za-z0-9_]*|\d+|->|\.\.|::|\|\||&&|[^\sA-Za-z0-9_]")
+
+
+class Hang(Exception):
+    """Raised by the alarm: the input ran too long."""
+
+
+def _alarm(signum, frame):
+    raise Hang()
+
+
+def run_one(text: str | bytes, folder: Path) -> tuple[str, str]:
+    """(outcome, detail) of one input; see the module docstring."""
+    from fsmlang.check import check_file
+    from fsmlang.diagnostics import FsmlangError
+    from fsmlang.format import verified_format
+
+    path = folder / "fuzz.fsp"
+    path.write_bytes(text if isinstance(text, bytes) else text.encode("utf-8", "surrogatepass"))
+    old = signal.signal(signal.SIGALRM, _alarm)
+    signal.alarm(ALARM_SECONDS)
+    try:
+        result = check_file(str(path), max_states=MAX_STATES)
+        for d in result.diagnostics:
+            if d.severity == "error" and d.span.line <= 0 and d.code not in ("io",):
+                return "unpositioned", f"{d.code}: {d.message}"
+        parsed = result.source and not any(d.code in ("syntax", "empty", "nesting", "binary",
+                                                       "encoding") for d in result.diagnostics)
+        try:
+            formatted = verified_format(result.source, str(path)) if parsed else None
+        except FsmlangError as e:
+            if result.targets and any(d.code == "format" for d in e.diagnostics):
+                return "internal", f"fmt changed the meaning: {e}"
+            formatted = None
+        if formatted is not None and verified_format(formatted, str(path)) != formatted:
+            return "internal", "fmt is not idempotent"
+        errors = [d for d in result.diagnostics if d.severity == "error"]
+        return ("input" if errors else "ok"), ""
+    except Hang:
+        return "hang", f"over {ALARM_SECONDS} s"
+    except FsmlangError as e:
+        if any(d.span.line <= 0 for d in e.diagnostics):
+            return "unpositioned", str(e)
+        return "input", ""
+    except RecursionError as e:
+        return "internal", f"RecursionError: {e}"
+    except Exception as e:  # noqa: BLE001 - exactly what the fuzzer looks for
+        return "internal", f"{type(e).__name__}: {e}"
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def corpus_texts() -> list[str]:
+    """The LTSA corpus specs (from ../shared/corpus) as text."""
+    return [p.read_text(encoding="utf-8", errors="replace")
+            for p in sorted(CORPUS.glob("*.lts"))] + [
+        p.read_text(encoding="utf-8", errors="replace") for p in sorted(CORPUS.glob("*.fsp"))]
+
+
+def mutate(text: str, rnd: random.Random) -> str | bytes:
+    """One mutant: a byte flip, token deletion, duplication, swap, or truncation."""
+    kind = rnd.choice(("flip", "delete", "duplicate", "swap", "truncate", "splice"))
+    if kind == "flip":
+        data = bytearray(text.encode("utf-8"))
+        for _ in range(rnd.randint(1, 3)):
+            if data:
+                data[rnd.randrange(len(data))] = rnd.randrange(256)
+        return bytes(data)
+    if kind == "truncate":
+        return text[:rnd.randrange(len(text) + 1)]
+    tokens = _TOKEN.findall(text)
+    if not tokens:
+        return text
+    i = rnd.randrange(len(tokens))
+    if kind == "delete":
+        del tokens[i:i + rnd.randint(1, 3)]
+    elif kind == "duplicate":
+        tokens[i:i] = tokens[i:i + rnd.randint(1, 4)]
+    elif kind == "swap":
+        j = rnd.randrange(len(tokens))
+        tokens[i], tokens[j] = tokens[j], tokens[i]
+    else:
+        j = rnd.randrange(len(tokens))
+        tokens[i:i] = tokens[j:j + rnd.randint(1, 8)]
+    return "".join(tokens)
+
+
+def snippets(texts: list[str]) -> list[str]:
+    """Runs of one to four consecutive definitions of the corpus (cheap inputs that still mean
+    something: a definition ends with a '.' at the end of a line)."""
+    out = []
+    for text in texts:
+        defs = [d for d in re.split(r"(?<=\.)[ \t]*\n", text) if d.strip()]
+        for i in range(len(defs)):
+            for k in (1, 2, 4):
+                if i + k <= len(defs):
+                    out.append("\n".join(defs[i:i + k]) + "\n")
+    return out
+
+
+def mutants(seed: int, whole: bool = False) -> Iterator[str | bytes]:
+    """An endless stream of corpus mutants, reproducible from `seed`: of whole files, or of
+    snippets of a few definitions (the default: a tenth of the cost)."""
+    rnd = random.Random(seed)
+    texts = corpus_texts()
+    pool = texts if whole else snippets(texts)
+    while True:
+        yield mutate(rnd.choice(pool), rnd)
+
+
+def grammar_strategy():
+    """Hypothesis strategy: strings drawn from fsmlang/syntax/fsp.lark, tokens spaced apart."""
+    from importlib import resources
+
+    from hypothesis import strategies as st
+    from hypothesis.extra.lark import from_lark
+    from lark import Lark
+
+    text = resources.files("fsmlang.syntax").joinpath("fsp.lark").read_text(encoding="utf-8")
+    lark = Lark(text, parser="lalr", lexer="contextual", maybe_placeholders=True)
+    explicit = {"UPPERID": st.sampled_from(["P", "Q", "R", "S", "N", "T"]),
+                "LOWERID": st.sampled_from(["a", "b", "c", "i", "x"]),
+                "INT": st.sampled_from(["0", "1", "2", "3", "99999999999"]),
+                "LABEL_DOT": st.just("."), "END_DOT": st.just(".\n"),
+                "QUOTED": st.just("'a"), "STRING": st.just('"f"'),
+                "WS": st.sampled_from([" ", "\n", " \r\n", "\t"]),
+                "COMMENT": st.just("// c\n"), "BLOCK_COMMENT": st.just("/* c */")}
+    for term in lark.terminals:  # keywords and operators, spaced so that neighbours never merge
+        if term.name not in explicit and term.pattern.type == "str":
+            explicit[term.name] = st.just(term.pattern.value + " ")
+    for name in ("UPPERID", "LOWERID", "INT"):
+        explicit[name] = explicit[name].map(lambda t: t + " ")
+    return from_lark(lark, start="start", explicit=explicit)
+
+
+class Tally:
+    """Counts of outcomes and the first few failing inputs."""
+
+    def __init__(self) -> None:
+        self.counts: Counter[str] = Counter()
+        self.failures: list[tuple[str, str, str | bytes]] = []
+
+    def add(self, outcome: str, detail: str, text: str | bytes) -> None:
+        self.counts[outcome] += 1
+        if outcome in ("internal", "hang", "unpositioned") and len(self.failures) < 20:
+            self.failures.append((outcome, detail, text))
+
+    @property
+    def bad(self) -> int:
+        return self.counts["internal"] + self.counts["hang"] + self.counts["unpositioned"]
+
+
+def temp_folder() -> tempfile.TemporaryDirectory:
+    """A folder for the input file."""
+    return tempfile.TemporaryDirectory(prefix="fsmlang-fuzz-")
