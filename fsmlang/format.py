@@ -103,10 +103,11 @@ class _Lexeme:
 
 def _lexemes(text: str, path: str) -> list[_Lexeme]:
     """Tokens and comments in order, each with the whitespace facts in front of it."""
-    significant_tokens(text, path)  # reject stray characters with a positioned error
     out: list[_Lexeme] = []
     newlines = 1  # the start of the file counts as the start of a line
     for t in tokenize(text):
+        if t.kind == "error":  # a stray character: a positioned error (as significant_tokens)
+            significant_tokens(text, path)
         if t.kind == "ws":
             newlines += t.text.count("\n")
             continue
@@ -165,19 +166,37 @@ class _Writer:
 
     def __init__(self) -> None:
         self.lines: list[str] = []
-        self.current = ""
+        # the current line as pieces, and the column after them: appending stays O(1) however
+        # long a line grows (a 100,000-step prefix is one line)
+        self._parts: list[str] = []
+        self._column = 0
         self.pending_break = False
         self.pending_blank = False
         self.indent = 0
 
     @property
+    def current(self) -> str:
+        return "".join(self._parts)
+
+    def _append(self, text: str) -> None:
+        if not text:
+            return
+        self._parts.append(text)
+        nl = text.rfind("\n")
+        self._column = len(text) - nl - 1 if nl >= 0 else self._column + len(text)
+
+    def _flush(self) -> None:
+        self.lines.append(self.current.rstrip())
+        self._parts, self._column = [], 0
+
+    @property
     def at_line_start(self) -> bool:
-        return self.current == ""
+        return not self._parts
 
     @property
     def column(self) -> int:
         """0-based column where the next character would go on the current line."""
-        return len(self.current.rsplit("\n", 1)[-1])
+        return self._column
 
     def request_break(self, indent: int, blank: bool = False) -> None:
         self.pending_break = True
@@ -192,23 +211,22 @@ class _Writer:
     def write(self, text: str, space: bool) -> None:
         """Append text, first making any requested break; `space` puts one blank before it."""
         if self.pending_break and not self.at_line_start:
-            self.lines.append(self.current.rstrip())
-            self.current = ""
+            self._flush()
         if self.at_line_start:
             if self.pending_blank and self.lines and self.lines[-1] != "":
                 self.lines.append("")
-            self.current = " " * self.indent
+            self._append(" " * self.indent)
         elif space:
-            self.current += " "
+            self._append(" ")
         self.pending_break = self.pending_blank = False
-        self.current += text
+        self._append(text)
 
     def append_trailing(self, text: str) -> None:
         """Put a trailing comment on the current line, before any requested break."""
         if self.at_line_start and self.lines:
             self.lines[-1] += " " + text
         else:
-            self.current += " " + text
+            self._append(" " + text)
 
     def text(self) -> str:
         if self.current.strip():
@@ -372,26 +390,32 @@ def _would_merge(prev: Token, tok: Token) -> bool:
 
 
 def _looks_like_definition_head(lexemes: list[_Lexeme], i: int) -> bool:
-    """Whether lexemes[i:] read `NAME [..](..) =` or `||NAME ... =`: the head of a process."""
-    toks = [lx.token for lx in lexemes[i:] if lx.token.kind != "comment"]
-    k = 1 if toks and toks[0].text == "||" else 0
-    if k >= len(toks) or toks[k].kind != "process":
+    """Whether lexemes[i:] read `NAME [..](..) =` or `||NAME ... =`: the head of a process.
+
+    Reads only as far as the head can reach (no copy of the rest: linear formatting overall).
+    """
+    toks = (lexemes[j].token for j in range(i, len(lexemes)) if lexemes[j].token.kind != "comment")
+    tok = next(toks, None)
+    if tok is not None and tok.text == "||":
+        tok = next(toks, None)
+    if tok is None or tok.kind != "process":
         return False
-    k += 1
-    while k < len(toks) and toks[k].text in ("[", "("):
+    tok = next(toks, None)
+    while tok is not None and tok.text in ("[", "("):
         depth = 0
-        while k < len(toks):
-            depth += toks[k].text in ("[", "(", "{") and 1 or 0
-            depth -= toks[k].text in ("]", ")", "}") and 1 or 0
-            k += 1
+        while tok is not None:
+            depth += tok.text in ("[", "(", "{") and 1 or 0
+            depth -= tok.text in ("]", ")", "}") and 1 or 0
+            tok = next(toks, None)
             if depth == 0:
                 break
-    return k < len(toks) and toks[k].text == "="
+    return tok is not None and tok.text == "="
 
 
 def _next_starts_definition(lexemes: list[_Lexeme], i: int) -> bool:
     """Whether the lexeme after a '.' at depth 0 begins a definition (or the file ends)."""
-    for lx in lexemes[i + 1:]:
+    for j in range(i + 1, len(lexemes)):
+        lx = lexemes[j]
         if lx.token.kind == "comment":
             continue
         t = lx.token
