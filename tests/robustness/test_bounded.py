@@ -1,7 +1,6 @@
 """Classes 1-3 of issue 12: bounded elaboration, an honest memory budget, no recursion limits."""
 
 import re
-import resource
 import subprocess
 import sys
 from pathlib import Path
