@@ -69,3 +69,25 @@ def compile_target(loaded: Loaded, target: str | None):
     except FsmlangError as e:
         e.source = loaded.text
         raise
+
+
+def load_lts(path: str | Path, target: str | None = None):
+    """The LTS of a spec file's `target` (default: its first); UsageError when the file is missing.
+
+    The one door through which controller, sim and experiments get an LTS from a file: they take an
+    LTS and never call the parser themselves.
+    """
+    if not Path(path).is_file():
+        raise UsageError(f"spec file {str(path)!r} does not exist")
+    return compile_target(load(Path(path)), target)
+
+
+SHIPPED_SPECS = Path(__file__).resolve().parent.parent / "specs"  # the repository's specs/ folder
+
+
+def shipped_lts(name: str):
+    """The LTS of a spec shipped in specs/ (the tasks' default assemblages: one source, the file)."""
+    path = SHIPPED_SPECS / name
+    if not path.is_file():
+        raise UsageError(f"the shipped spec {name} is missing (looked in {SHIPPED_SPECS})")
+    return load_lts(path)

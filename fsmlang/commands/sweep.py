@@ -6,12 +6,13 @@ from __future__ import annotations
 import argparse
 import sys
 
-TASKS = ("foraging", "soccer", "formation")
 
 
 def register(parser: argparse.ArgumentParser) -> None:
     """The verb's arguments (numbers are parsed in run(), so bad ones exit 2 with one line)."""
-    parser.add_argument("task", metavar="TASK", help=f"one of: {', '.join(TASKS)}")
+    from ..sim.tasks.registry import TASK_NAMES
+
+    parser.add_argument("task", metavar="TASK", help=f"one of: {', '.join(TASK_NAMES)}")
     parser.add_argument("--spec", action="append", default=[], metavar="FILE",
                         help="a spec every robot runs (repeat for more configurations; default: "
                              "the task's built-in spec when no --spec or --team is given)")

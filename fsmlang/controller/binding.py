@@ -173,3 +173,55 @@ def bind(lts_or_controller: LTS | ControllerTable | Controller | TeamController,
     if missing_s or extra_s or missing_r or extra_r or invalid:
         raise BindingError(controller.name, missing_s, extra_s, missing_r, extra_r, invalid)
     return Binding(controller, bound, dict(releasers))
+
+
+class ReleaserPolicy:
+    """Which releaser fires when several are true at once in a state: the binding's priority, made explicit.
+
+    "spec-order" (the default, what `Controller.step` does): the first releaser in the spec's alphabet
+    order, or in `order` when given (releasers not named keep spec order after the named ones).
+    "fair": one of the true, enabled releasers chosen uniformly at random, from a generator seeded by
+    `seed`, so a run stays reproducible. `select` turns a team's (robots, releasers) truth matrix into
+    one where at most the chosen releaser of each robot is true.
+    """
+
+    def __init__(self, kind: str = "spec-order", order: tuple[str, ...] = (), seed: int | None = None
+                 ) -> None:
+        if kind not in ("spec-order", "fair"):
+            raise UsageError(f"releaser policy must be 'spec-order' or 'fair', got {kind!r}")
+        self.kind, self.order = kind, tuple(order)
+        self._rng = np.random.default_rng(seed) if kind == "fair" else None
+
+    @property
+    def is_plain(self) -> bool:
+        """True when the controller's own first-in-spec-order choice is the policy (no work needed)."""
+        return self.kind == "spec-order" and not self.order
+
+    def ranking(self, releasers: tuple[str, ...]) -> tuple[str, ...]:
+        """The releasers from highest to lowest priority (spec order for the fair policy's ties)."""
+        named = [r for r in self.order if r in releasers]
+        return tuple(named) + tuple(r for r in releasers if r not in named)
+
+    def describe(self, releasers: tuple[str, ...]) -> str:
+        """One line for reports: 'fair (seeded random among the true releasers)' or 'a > b > c'."""
+        if self.kind == "fair":
+            return "fair (seeded random choice among the true releasers)"
+        return " > ".join(self.ranking(releasers))
+
+    def select(self, live: np.ndarray, releasers: tuple[str, ...]) -> np.ndarray:
+        """`live` (robots, releasers: true and enabled) reduced to the one releaser each robot fires."""
+        if self.is_plain or not live.size:
+            return live
+        out = np.zeros_like(live)
+        rows = np.flatnonzero(live.any(axis=1))
+        if not len(rows):
+            return out
+        if self.kind == "fair":
+            # a uniform key per true releaser; the largest key among a robot's true ones wins
+            keys = np.where(live[rows], self._rng.random((len(rows), live.shape[1])), -1.0)
+            out[rows, keys.argmax(axis=1)] = True
+            return out
+        rank = np.array([releasers.index(r) for r in self.ranking(releasers)], dtype=np.intp)
+        first = live[rows][:, rank].argmax(axis=1)  # position in the ranking of the first true one
+        out[rows, rank[first]] = True
+        return out

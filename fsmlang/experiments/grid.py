@@ -15,13 +15,16 @@ from pathlib import Path
 
 from ..diagnostics import UsageError, did_you_mean
 from ..model.lts import LTS
+from ..sim.tasks.registry import REFERENCES, SHAPES, TASK_NAMES, check_task, get_task
+from ..sim.tasks.registry import TASKS as REGISTRY
 
-TASKS = ("foraging", "soccer", "formation")
-DEFAULT_ROBOTS = {"foraging": 4, "soccer": 10, "formation": 4}
-DEFAULT_STEPS = {"foraging": 3000, "soccer": 12000, "formation": 3000}
+__all__ = ["DEFAULT_STEPS", "PARAMETERS", "REFERENCES", "SHAPES", "Run", "Team", "check_task",
+           "expand_grid", "parse_count", "parse_int_list", "parse_params", "parse_team", "spec_team"]
+
+TASKS = TASK_NAMES
+DEFAULT_ROBOTS = {name: t.robots for name, t in REGISTRY.items()}
+DEFAULT_STEPS = {name: t.steps for name, t in REGISTRY.items()}
 DEFAULT_SPEC_LABEL = "default"  # the `specs` column when the task's built-in spec is used
-SHAPES = ("line", "column", "diamond", "wedge")
-REFERENCES = ("unit-centre", "leader", "neighbour")
 
 
 def _positive(name: str, text: str) -> float:
@@ -44,30 +47,37 @@ def _choice(choices: Sequence[str]):
     return parse
 
 
-# task -> parameter -> parser(name, text) -> value; each reaches the task's constructor (runner.py).
+def _count(name: str, text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise UsageError(f"--param {name}: {text!r} is not a whole number") from None
+    if value < 0:
+        raise UsageError(f"--param {name}: {text!r} must be >= 0")
+    return value
+
+
+def _non_negative(name: str, text: str) -> float:
+    return 0.0 if text.strip() in ("0", "0.0") else _positive(name, text)
+
+
+def _parser(kind):
+    """The --param parser of a registry parameter kind."""
+    if isinstance(kind, tuple):
+        return _choice(kind)
+    return {"positive": _positive, "non-negative": _non_negative, "count": _count}[kind]
+
+
+# task -> parameter -> parser(name, text) -> value; each reaches the task's world (the registry).
 # Every run carries every parameter of its task (the default when not swept), so a row says exactly
 # what it ran and resumption never confuses a default run with a swept one.
-PARAMETERS = {
-    "foraging": {"radius": _positive, "v_max": _positive, "a_max": _positive, "eta": _positive,
-                 "rho_0": _positive},
-    "formation": {"shape": _choice(SHAPES), "reference": _choice(REFERENCES),
-                  "spacing": _positive},
-    "soccer": {},
-}
+PARAMETERS = {name: {p: _parser(param.kind) for p, param in t.all_params().items()}
+              for name, t in REGISTRY.items()}
 
 
 def default_params(task: str) -> dict[str, object]:
     """The value each parameter of `task` has when it is not swept (the simulator's defaults)."""
-    if task == "foraging":
-        from ..sim.tasks.foraging import GAINS, ROBOT
-
-        return {"radius": ROBOT.radius, "v_max": ROBOT.v_max, "a_max": ROBOT.a_max,
-                "eta": GAINS.eta, "rho_0": GAINS.rho_0}
-    if task == "formation":
-        from ..sim.tasks.formation import SPACING
-
-        return {"shape": "wedge", "reference": "unit-centre", "spacing": float(SPACING)}
-    return {}
+    return get_task(task).defaults()
 
 
 def format_value(value: object) -> str:
@@ -82,15 +92,6 @@ def format_value(value: object) -> str:
     if isinstance(value, float):
         return format(value, ".12g")
     return str(value)
-
-
-def check_task(task: str) -> str:
-    """`task` if known, else UsageError with a hint."""
-    if task not in TASKS:
-        hint = did_you_mean(str(task), TASKS)
-        raise UsageError(f"unknown task {task!r}; choose one of {', '.join(TASKS)}"
-                         + (f" ({hint})" if hint else ""))
-    return task
 
 
 def parse_int_list(option: str, text: str, minimum: int = 1) -> tuple[int, ...]:
@@ -188,12 +189,10 @@ def _spec_label(path: str) -> str:
 
 
 def compile_spec(path: str) -> LTS:
-    """The LTS of a spec file, or UsageError when the file is missing."""
-    import fsmlang
+    """The LTS of a spec file through the one loader, or UsageError when the file is missing."""
+    from ..loading import load_lts
 
-    if not Path(path).is_file():
-        raise UsageError(f"spec file {path!r} does not exist")
-    return fsmlang.compile_lts(path)
+    return load_lts(path)
 
 
 def parse_team(text: str) -> Team:
@@ -241,8 +240,8 @@ class Run:
         return tuple(self.key_fields().values())
 
     def counts(self) -> tuple[int, ...]:
-        """Robots per team member."""
-        return self.team.counts_for(self.robots)
+        """Robots per team member (soccer deals a team over one side's five roles)."""
+        return self.team.counts_for(get_task(self.task).side or self.robots)
 
 
 def expand_grid(task: str, teams: Sequence[Team], robots: Sequence[int] | None, seeds: int,
@@ -256,10 +255,11 @@ def expand_grid(task: str, teams: Sequence[Team], robots: Sequence[int] | None, 
     runs = []
     for team in teams:
         sizes = tuple(robots) if robots else (
-            team.total if len(team.members) > 1 else DEFAULT_ROBOTS[task],)
+            get_task(task).fixed_robots or (team.total if len(team.members) > 1
+                                            else DEFAULT_ROBOTS[task]),)
         for values in itertools.product(*(v for _, v in params)):
             for n in sizes:
-                team.counts_for(n)  # a size the team cannot be split into fails before any run
+                team.counts_for(get_task(task).side or n)  # a split that fails, fails before any run
                 chosen = {**defaults, **dict(zip(names, values))}
                 full = tuple((p, chosen[p]) for p in PARAMETERS[task])
                 for seed in range(seeds):

@@ -105,7 +105,8 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
 
 
 def default_metric(task: str) -> str:
-    """The headline metric of a task's plot."""
-    return {"foraging": "delivered", "soccer": "goals_west", "formation": "mean_position_error"}.get(
-        task, "steps")
+    """The headline metric of a task's plot (the registry's)."""
+    from ..sim.tasks.registry import get_task
+
+    return get_task(task).metric
 

@@ -8,39 +8,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..diagnostics import UsageError
 from .diversity import team_diversity
 from .grid import Run
 
-ROBOT_PARAMS = ("radius", "v_max", "a_max")  # foraging parameters that make the RobotSpec
-GAIN_PARAMS = ("eta", "rho_0")  # foraging parameters that make the RepulsionGains
-
-
 def build_sim(run: Run):
     """The task world of `run`, seeded as fsmlang.sim.make_task seeds it (same seed, same world)."""
-    rng = np.random.default_rng(run.seed)
-    params = dict(run.params)
-    members = run.team.members
-    counts = run.counts()
-    if run.task == "foraging":
-        from ..sim.tasks.foraging import GAINS, ROBOT, Foraging, default_lts
-        from ..sim.world import RepulsionGains, RobotSpec
-
-        robot = RobotSpec(**{k: params.get(k, getattr(ROBOT, k)) for k in ROBOT_PARAMS})
-        gains = RepulsionGains(**{k: params.get(k, getattr(GAINS, k)) for k in GAIN_PARAMS})
-        team = [(default_lts() if m.lts is None else m.lts, k) for m, k in zip(members, counts)]
-        return Foraging(None, run.robots, rng, robot=robot, gains=gains, team=team)
-    if len(members) > 1:
-        raise UsageError(f"--team (robots of one team on different specs) is supported for "
-                         f"foraging only, not {run.task}")
-    lts = members[0].lts
-    if run.task == "formation":
-        from ..sim.tasks.formation import Formation
-
-        return Formation(lts, run.robots, rng, **params)
     from ..sim.env import make_task
 
-    return make_task(run.task, lts, run.robots, run.seed)
+    members = run.team.members
+    team = None
+    if any(m.lts is not None for m in members):
+        team = [(m.lts, k) for m, k in zip(members, run.counts())]
+    return make_task(run.task, robots=run.robots, seed=run.seed, team=team, **dict(run.params))
 
 
 def flatten_metrics(metrics: dict, prefix: str = "") -> dict[str, object]:

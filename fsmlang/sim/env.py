@@ -12,14 +12,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..diagnostics import UsageError, did_you_mean
+from ..diagnostics import UsageError
 from ..model.lts import LTS
 from .tasks.base import TaskSim, load_spec
+from .tasks.registry import check_task, get_task
 
-TASKS = ("foraging", "soccer", "formation")
-DEFAULT_ROBOTS = {"foraging": 4, "soccer": 10, "formation": 4}
-DEFAULT_STEPS = {"foraging": 3000, "soccer": 12000, "formation": 3000}
-SOCCER_ROBOTS = 10  # two teams of five
+__all__ = ["SimEnv", "check_count", "check_task", "make_task"]
+
 
 
 def check_count(name: str, value, minimum: int = 1) -> int:
@@ -38,61 +37,59 @@ def check_count(name: str, value, minimum: int = 1) -> int:
     return number
 
 
-def check_task(task: str) -> str:
-    """`task` if it is one of TASKS, else UsageError with a hint."""
-    if task not in TASKS:
-        hint = did_you_mean(str(task), TASKS)
-        raise UsageError(f"unknown task {task!r}; choose one of {', '.join(TASKS)}"
-                         + (f" ({hint})" if hint else ""))
-    return task
+def _soccer_team(specs: Sequence[LTS]) -> list[tuple[LTS, int]] | None:
+    """The command line's soccer specs as one side's roles: a spec with DEFEND keeps goal, the
+    other plays the field; a missing one is the paper's (read from its spec file)."""
+    from .tasks.soccer import paper_team
 
-
-def _soccer_specs(specs: Sequence[LTS]) -> tuple[LTS | None, LTS | None]:
-    """(forward, goal keeper) from up to two specs, each placed by the role whose binding it fits."""
-    from .tasks import soccer
-
-    forward = keeper = None
-    for lts in specs:
-        try:
-            soccer.check_binding("soccer goal keeper", lts, soccer.KEEPER_STATES,
-                                 soccer.KEEPER_RELEASERS)
-            keeper = lts
-            continue
-        except UsageError:
-            pass
-        soccer.check_binding("soccer forward", lts, soccer.FORWARD_STATES, soccer.FORWARD_RELEASERS)
-        forward = lts
-    return forward, keeper
+    if not specs:
+        return None
+    if len(specs) > 2:
+        raise UsageError("soccer takes at most two specs (forward and goal keeper)")
+    keepers = [s for s in specs if "DEFEND" in s.state_names]
+    fields = [s for s in specs if "DEFEND" not in s.state_names]
+    if len(keepers) > 1 or len(fields) > 1:
+        raise UsageError("soccer takes one field player spec and one goal keeper spec (the one "
+                         "with a DEFEND state)")
+    paper = paper_team()
+    keeper = keepers[0] if keepers else paper[0]
+    field = fields[0] if fields else paper[1]
+    return [(keeper, 1), (field, len(paper) - 1)]
 
 
 def make_task(task: str, spec: str | Path | LTS | Sequence | None = None, robots: int | None = None,
-              seed: int = 0, shape: str = "wedge", reference: str = "unit-centre") -> TaskSim:
-    """A ready-to-step task world from checked arguments (see run_simulation)."""
-    check_task(task)
+              seed: int = 0, shape: str | None = None, reference: str | None = None,
+              team: Sequence[tuple[LTS, int]] | None = None, **params) -> TaskSim:
+    """A ready-to-step task world from checked arguments (see run_simulation).
+
+    `spec`: one spec (file or LTS) every robot runs (soccer: up to two, field player and keeper);
+    `team`: [(LTS, count)] for a mixed team instead; `params`: the task's registry parameters.
+    """
+    info = get_task(task)
     seed = check_count("seed", seed, 0)
-    n = DEFAULT_ROBOTS[task] if robots is None else check_count("robots", robots)
+    n = info.robots if robots is None else check_count("robots", robots)
+    if info.fixed_robots is not None and n != info.fixed_robots:
+        raise UsageError(f"{task} is played by two teams of five: robots must be "
+                         f"{info.fixed_robots}, got {n}")
+    for name, value in (("shape", shape), ("reference", reference)):
+        if value is not None:
+            params[name] = value
+    unknown = [k for k in params if k not in info.all_params()]
+    if unknown:
+        raise UsageError(f"{task} has no parameter {', '.join(map(repr, unknown))} (it has: "
+                         f"{', '.join(info.all_params())})")
     specs = [] if spec is None else [spec] if isinstance(spec, (str, Path, LTS)) else list(spec)
     lts = [load_spec(s) for s in specs]
-    rng = np.random.default_rng(seed)
-    if task == "soccer":
-        if n != SOCCER_ROBOTS:
-            raise UsageError(f"soccer is played by two teams of five: robots must be "
-                             f"{SOCCER_ROBOTS}, got {n}")
-        if len(lts) > 2:
-            raise UsageError("soccer takes at most two specs (forward and goal keeper)")
-        from .tasks.soccer import Soccer
-
-        return Soccer(*_soccer_specs(lts), rng)
-    if len(lts) > 1:
-        raise UsageError(f"{task} takes one spec, got {len(lts)}")
-    one = lts[0] if lts else None
-    if task == "foraging":
-        from .tasks.foraging import Foraging
-
-        return Foraging(one, n, rng)
-    from .tasks.formation import Formation
-
-    return Formation(one, n, rng, shape=shape, reference=reference)
+    if team is not None and lts:
+        raise UsageError(f"{task} takes either specs or a team of (spec, count), not both")
+    if team is None and lts:
+        if task == "soccer":
+            team = _soccer_team(lts)
+        elif len(lts) > 1:
+            raise UsageError(f"{task} takes one spec, got {len(lts)}")
+        else:
+            team = [(lts[0], n)]
+    return info.build(team, n, np.random.default_rng(seed), **params)
 
 
 class SimEnv:
@@ -106,7 +103,7 @@ class SimEnv:
                  shape: str = "wedge", max_steps: int | None = None) -> None:
         self._args = {"task": task, "spec": spec, "robots": robots, "shape": shape}
         self.seed = seed
-        self.max_steps = DEFAULT_STEPS[check_task(task)] if max_steps is None else \
+        self.max_steps = get_task(task).steps if max_steps is None else \
             check_count("max_steps", max_steps)
         self.sim: TaskSim = make_task(seed=seed, **self._args)
 
@@ -123,12 +120,7 @@ class SimEnv:
                 "states": self.sim.states_by_robot(), "step": self.sim.step_count}
 
     def _score(self) -> float:
-        m = self.sim.metrics()
-        if "delivered" in m:
-            return float(sum(m["delivered"].values()))
-        if "goals" in m:
-            return float(m["goals"]["west"] - m["goals"]["east"])
-        return -float(self.sim.errors.mean())
+        return get_task(self._args["task"]).score(self.sim.metrics())
 
     def step(self) -> tuple[dict, float, bool, dict]:
         """One fixed time step."""

@@ -8,12 +8,14 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from ..diagnostics import UsageError
 from ..fileio import write_atomically
-from .env import DEFAULT_STEPS, check_count, check_task, make_task
-from .render import MAX_FRAMES, snapshot
-
-SHAPES = ("line", "column", "diamond", "wedge")
+from .env import check_count, make_task
+from .render import snapshot
+from .tasks.base import load_spec
+from .tasks.registry import SHAPES, get_task
 
 
 class ProgressBar:
@@ -59,34 +61,75 @@ def _draw_field(sim, gif: Path, attracted_only: bool) -> bool:
     return True
 
 
-def run_simulation(task: str, spec=None, robots: int | None = None, steps: int | None = None,
-                   seed: int = 0, shape: str = "wedge", out_dir: str | Path | None = None,
-                   render_path: str | Path | None = None, progress: bool = False) -> dict:
-    """Run `task` ("foraging" | "soccer" | "formation") for `steps` fixed steps; return its metrics.
+RENDER_SUFFIXES = (".gif", ".mp4", ".png")
+DEFAULT_FPS = 10  # frames per second of an animation
+MAX_DURATION = 20.0  # [s] an animation lasts the simulated time, at most this (then time-lapsed)
 
-    `spec`: a spec file or LTS (soccer: up to two, forward and goal keeper), default the paper's.
-    `out_dir`: writes metrics.json and trace.jsonl (state changes per robot). `render_path`: an
-    animated GIF, plus `<stem>_metrics.png` and `<stem>_field.png` (the force quiver) beside it.
+
+def _frame_steps(steps: int, dt: float, fps: float, duration: float | None) -> list[int]:
+    """The steps an animation shows: fps * duration frames, evenly spaced in simulated time."""
+    duration = min(steps * dt, MAX_DURATION) if duration is None else duration
+    k = max(2, round(fps * duration))
+    return sorted({int(round(x)) for x in np.linspace(0, steps, k)})
+
+
+def _rounded(value):
+    """Metrics without float noise (82.80000000000001 is 82.8): floats to 10 significant digits."""
+    if isinstance(value, float):
+        return float(f"{value:.10g}") if math.isfinite(value) else value
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_rounded(v) for v in value]
+    return value
+
+
+def run_simulation(task: str, spec=None, robots: int | None = None, steps: int | None = None,
+                   seed: int = 0, shape: str | None = None, out_dir: str | Path | None = None,
+                   render_path: str | Path | None = None, progress: bool = False,
+                   team=None, params: dict | None = None, fps: float = DEFAULT_FPS,
+                   duration: float | None = None) -> dict:
+    """Run a registered task for `steps` fixed steps; return its metrics.
+
+    `spec`: a spec file or LTS (soccer: up to two, field player and goal keeper), default the shipped
+    specs; `team`: [(spec, count)] for a mixed team; `params`: the task's registry parameters
+    (kinematics, sensor_noise, fov, policy, obstacles, ...). `out_dir`: writes metrics.json and
+    trace.jsonl (state changes per robot). `render_path`: .gif or .mp4 (an animation of `fps` frames
+    a second lasting `duration` seconds, frames evenly spaced in simulated time) plus
+    `<stem>_metrics.png` and `<stem>_field.png` (the force quiver) beside it, or .png (the last frame).
     Bad arguments raise UsageError; a spec that does not fit the task's bindings lists what is off.
     """
-    check_task(task)
-    for name, value in (("robots", robots), ("steps", steps), ("seed", seed)):
+    info = get_task(task)
+    for name, value in (("robots", robots), ("steps", steps), ("seed", seed), ("fps", fps),
+                        ("duration", duration)):
         _check_finite(name, value)
-    if shape not in SHAPES:
+    if shape is not None and shape not in SHAPES:
         raise UsageError(f"unknown formation shape {shape!r}; choose one of {', '.join(SHAPES)}")
-    steps = DEFAULT_STEPS[task] if steps is None else check_count("steps", steps)
+    steps = info.steps if steps is None else check_count("steps", steps)
     seed = check_count("seed", seed, 0)
-    if render_path is not None and Path(render_path).suffix.lower() != ".gif":
-        raise UsageError(f"--render needs a .gif file name, got {str(render_path)!r}")
-    sim = make_task(task, spec, robots, seed, shape)
-    every = max(1, steps // MAX_FRAMES)
-    frames = [snapshot(sim)] if render_path is not None else []
-    field_drawn = False  # the force map is drawn once, in the run's second half, on an attracted robot
+    if not fps > 0 or (duration is not None and not duration > 0):
+        raise UsageError("--fps and --duration must be positive numbers")
+    kind = None if render_path is None else Path(render_path).suffix.lower()
+    if kind is not None and kind not in RENDER_SUFFIXES:
+        raise UsageError(f"--render needs a .gif, .mp4 or .png file name, got {str(render_path)!r}")
+    params = dict(params or {})
+    if shape is not None:
+        params["shape"] = shape
+    if team is not None:
+        team = [(load_spec(s), int(k)) for s, k in team]
+    sim = make_task(task, spec, robots, seed, team=team, **params)
+    if kind == ".mp4":
+        from .render import check_mp4
+
+        check_mp4()
+    shown = set(_frame_steps(steps, sim.dt, fps, duration)) if kind in (".gif", ".mp4") else set()
+    frames = [snapshot(sim)] if 0 in shown else []
+    field_drawn = kind == ".png"  # the force map is drawn once, in the run's second half
     bar = ProgressBar(steps, True if progress else None, f"simulate {task}")
     try:
         for k in range(1, steps + 1):
             sim.step()
-            if render_path is not None and k % every == 0:
+            if k in shown:
                 frames.append(snapshot(sim))
                 if not field_drawn and 2 * k >= steps:
                     field_drawn = _draw_field(sim, Path(render_path), attracted_only=True)
@@ -94,7 +137,7 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
                 bar.update(k)
     finally:
         bar.close()
-    metrics = {"task": task, **sim.metrics(), "steps": sim.step_count, "seed": seed}
+    metrics = _rounded({"task": task, **sim.metrics(), "steps": sim.step_count, "seed": seed})
     if out_dir is not None:
         out = Path(out_dir)
         write_atomically(out / "metrics.json",
@@ -104,11 +147,17 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
             lines.write(json.dumps(entry) + "\n")
         write_atomically(out / "trace.jsonl", lines.getvalue().encode())
     if render_path is not None:
-        from .render import metric_plot, write_gif
+        from .render import metric_plot, scene_image, write_animation
 
         path = Path(render_path)
-        write_gif(sim, frames, path)
-        metric_plot(sim, path.with_name(path.stem + "_metrics.png"))
-        if not field_drawn:
-            _draw_field(sim, path, attracted_only=False)
+        if kind == ".png":
+            scene_image(sim, snapshot(sim), path)
+        else:
+            if bar.enabled or progress:
+                sys.stderr.write(f"rendering {len(frames)} frames to {path} ...\n")
+                sys.stderr.flush()
+            write_animation(sim, frames, path, fps)
+            metric_plot(sim, path.with_name(path.stem + "_metrics.png"))
+            if not field_drawn:
+                _draw_field(sim, path, attracted_only=False)
     return metrics

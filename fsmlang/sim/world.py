@@ -267,6 +267,29 @@ def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float,
     return pos + vel * dt, vel
 
 
+def integrate_unicycle(pos: np.ndarray, vel: np.ndarray, heading: np.ndarray, acc: np.ndarray,
+                       dt: float, robot: RobotSpec, turn_rate: float
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Differential-drive (unicycle) step: the wanted velocity v + a dt (|a| <= a_max) turns the
+    heading by at most turn_rate dt toward it, and the robot moves along its heading only, at the
+    wanted velocity's component on the heading (reversing allowed), |speed| <= v_max.
+    Returns new (pos, vel, heading); a robot with no wish keeps its heading."""
+    acc = clip_norm(acc, robot.a_max)
+    want = vel + acc * dt
+    speed_wanted = np.sqrt(np.einsum("ij,ij->i", want, want))
+    goal = np.arctan2(want[:, 1], want[:, 0])
+    # turn toward the wanted direction, or toward its opposite when reversing is the shorter turn
+    diff = (goal - heading + np.pi) % (2 * np.pi) - np.pi
+    back = np.abs(diff) > np.pi / 2
+    diff = np.where(back, (diff + np.pi + np.pi) % (2 * np.pi) - np.pi, diff)
+    step = np.clip(diff, -turn_rate * dt, turn_rate * dt)
+    heading = np.where(speed_wanted > 1e-9, heading + step, heading)
+    h = np.stack([np.cos(heading), np.sin(heading)], 1)
+    speed = np.clip(np.einsum("ij,ij->i", want, h), -robot.v_max, robot.v_max)
+    vel = speed[:, None] * h
+    return pos + vel * dt, vel, heading
+
+
 def resolve_contacts(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena,
                      robot: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
     """Push overlapping robots apart, out of obstacles and inside the walls; cancel closing speeds.

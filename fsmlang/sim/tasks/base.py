@@ -22,6 +22,7 @@ from ..world import (
     RepulsionGains,
     RobotSpec,
     integrate,
+    integrate_unicycle,
     neighbour_pairs,
     resolve_contacts,
     search_radius,
@@ -30,21 +31,44 @@ from ..world import (
 )
 
 WANDER_PERSISTENCE = 2.0  # [s] how long the noise schema keeps one heading
+TURN_RATE = 3.0  # [rad/s] a unicycle robot's top turning rate
 
 
 def load_spec(spec: str | Path | LTS) -> LTS:
-    """An LTS from an LTS or a spec file compiled with fsmlang.compile_lts."""
+    """An LTS as given, or the LTS of a spec file read through fsmlang.loading (the one loader)."""
     if isinstance(spec, LTS):
         return spec
-    path = Path(spec)
-    if not path.is_file():
-        raise UsageError(f"spec file {str(path)!r} does not exist")
-    import fsmlang
+    from ...loading import load_lts
 
-    compile_lts = getattr(fsmlang, "compile_lts", None)
-    if compile_lts is None:
-        raise UsageError("this fsmlang build cannot compile specs yet (fsmlang.compile_lts missing)")
-    return compile_lts(path)
+    return load_lts(spec)
+
+
+@dataclass(frozen=True)
+class SimOptions:
+    """What every task can vary: kinematics, sensing, releaser policy and extra obstacles."""
+
+    kinematics: str = "holonomic"  # or "unicycle": moves only along its heading, turns at TURN_RATE
+    sensor_noise: float = 0.0  # [m] std dev of every perceived object position
+    fov: float = 360.0  # [deg] objects outside +-fov/2 of the heading are not seen
+    policy: str = "spec-order"  # or "fair": which releaser fires when several are true
+    obstacles: int = 0  # random disc obstacles added to the task's own
+
+    def __post_init__(self) -> None:
+        if self.kinematics not in ("holonomic", "unicycle"):
+            raise UsageError(f"kinematics must be 'holonomic' or 'unicycle', got {self.kinematics!r}")
+        if not (np.isfinite(self.sensor_noise) and self.sensor_noise >= 0):
+            raise UsageError(f"sensor_noise must be a finite number >= 0, got {self.sensor_noise!r}")
+        if not (np.isfinite(self.fov) and 0 < self.fov <= 360):
+            raise UsageError(f"fov must be in (0, 360] degrees, got {self.fov!r}")
+        if int(self.obstacles) != self.obstacles or self.obstacles < 0:
+            raise UsageError(f"obstacles must be a whole number >= 0, got {self.obstacles!r}")
+
+
+def split_options(params: dict) -> tuple[dict, SimOptions]:
+    """(the task's own parameters, the common SimOptions) of a parameter dict."""
+    names = SimOptions.__dataclass_fields__
+    own = {k: v for k, v in params.items() if k not in names}
+    return own, SimOptions(**{k: v for k, v in params.items() if k in names})
 
 
 def check_binding(task: str, lts: LTS, states: Sequence[str], releasers: Sequence[str], *,
@@ -87,6 +111,7 @@ class Group:
     behaviours: Mapping[str, Behaviour]
     controller: object = None
     visits: dict[str, int] = field(default_factory=dict)
+    policy: object = None  # a controller.binding.ReleaserPolicy; None is spec order
     covers_all: bool = field(default=False, init=False)  # rows are 0, 1, ..., len(rows) - 1
 
     def __post_init__(self) -> None:
@@ -114,12 +139,16 @@ class TaskSim(ABC):
     dt = 0.1  # [s] fixed time step
 
     def __init__(self, arena: Arena, robot: RobotSpec, gains: RepulsionGains, pos: np.ndarray,
-                 rng: np.random.Generator) -> None:
+                 rng: np.random.Generator, options: SimOptions | None = None) -> None:
         self.arena, self.robot, self.gains = arena, robot, gains
         self.rng = rng
+        self.options = SimOptions() if options is None else options
+        # sensing and the fair policy draw from their own stream, so they leave the world's unchanged
+        self.sense_rng = np.random.default_rng(rng.bit_generator.seed_seq.spawn(1)[0])
         n = len(pos)
         self.pos = np.asarray(pos, float)
         self.vel = np.zeros((n, 2))
+        self.heading = np.zeros(n)  # [rad] the way each robot faces (its velocity's, when holonomic)
         self.wander = np.zeros((n, 2))
         self.wander_timer = np.zeros(n)
         self.step_count = 0
@@ -143,6 +172,49 @@ class TaskSim(ABC):
             for r, s in zip(g.rows, g.state_names_of()):
                 out[int(r)] = s
         return out
+
+    def releaser_policy(self):
+        """A new ReleaserPolicy for a group, as the options ask (fair ones seeded from the run)."""
+        from ...controller.binding import ReleaserPolicy
+
+        seed = int(self.sense_rng.integers(2**63)) if self.options.policy == "fair" else None
+        return ReleaserPolicy(self.options.policy, seed=seed)
+
+    def in_view(self, points: np.ndarray) -> np.ndarray:
+        """Whether each robot sees its row of `points` (n, 2) inside its field of view."""
+        if self.options.fov >= 360.0:
+            return np.ones(self.n, bool)
+        d = points - self.pos
+        bearing = np.arctan2(d[:, 1], d[:, 0]) - self.heading
+        off = np.abs((bearing + np.pi) % (2 * np.pi) - np.pi)
+        return off <= np.radians(self.options.fov) / 2
+
+    def sensed(self, points: np.ndarray) -> np.ndarray:
+        """Each robot's perception of its row of `points`: the true point plus sensor noise."""
+        sigma = self.options.sensor_noise
+        if sigma <= 0:
+            return points
+        return points + self.sense_rng.normal(0.0, sigma, np.shape(points))
+
+    def random_obstacles(self, k: int, keep_clear: np.ndarray, radius: tuple[float, float],
+                         clearance: float) -> np.ndarray:
+        """`k` disc obstacles (x, y, r) inside the arena, each `clearance` away from `keep_clear` points."""
+        a, out = self.arena, []
+        tries = 0
+        while len(out) < k and tries < 1000 * max(1, k):
+            tries += 1
+            r = float(self.sense_rng.uniform(*radius))
+            p = self.sense_rng.uniform([a.x_min + r + clearance, a.y_min + r + clearance],
+                                       [a.x_max - r - clearance, a.y_max - r - clearance])
+            pts = np.asarray(keep_clear, float).reshape(-1, 2)
+            if len(pts) and np.min(np.linalg.norm(pts - p, axis=1)) < r + clearance:
+                continue
+            if any(np.hypot(*(p - o[:2])) < r + o[2] + clearance for o in out):
+                continue
+            out.append(np.array([p[0], p[1], r]))
+        if len(out) < k:
+            raise UsageError(f"only {len(out)} of {k} obstacles fit in the {self.name} arena")
+        return np.array(out).reshape(-1, 3)
 
     # ---- hooks ---------------------------------------------------------------------------------
     @abstractmethod
@@ -184,6 +256,9 @@ class TaskSim(ABC):
                 matrix = np.stack([releasers[a] for a in ctl.releasers], axis=1)
             else:
                 matrix = np.stack([releasers[a][g.rows] for a in ctl.releasers], axis=1)
+            if g.policy is not None and not g.policy.is_plain:
+                matrix = g.policy.select(ctl.enabled_table.take(ctl.states, axis=0) & matrix,
+                                         ctl.releasers)
             before = ctl.states.copy()
             ctl.step(matrix)
             after = ctl.states
@@ -209,8 +284,15 @@ class TaskSim(ABC):
         if bad.any():
             self.nan_events += int(bad.sum())
             acc[bad] = 0.0
-        pos, vel = integrate(self.pos, self.vel, acc, self.dt, self.robot)
+        if self.options.kinematics == "unicycle":
+            pos, vel, self.heading = integrate_unicycle(self.pos, self.vel, self.heading, acc, self.dt,
+                                                        self.robot, TURN_RATE)
+        else:
+            pos, vel = integrate(self.pos, self.vel, acc, self.dt, self.robot)
         self.pos, self.vel = resolve_contacts(pos, vel, pairs, self.arena, self.robot)
+        if self.options.kinematics == "holonomic" and self.options.fov < 360.0:
+            moving = np.einsum("ij,ij->i", self.vel, self.vel) > 1e-12
+            self.heading[moving] = np.arctan2(self.vel[moving, 1], self.vel[moving, 0])
         self.step_count += 1
         self.after_move()
         sample = self.sample()
@@ -218,9 +300,16 @@ class TaskSim(ABC):
             self.history.append({"step": self.step_count, **sample})
 
     def reset_controllers(self) -> None:
-        """Every group's controller back to its start state."""
+        """Every group's controller back to its start state, each move written to the trace."""
         for g in self.groups:
-            g.controller.reset()
+            ctl = g.controller
+            start = ctl.state_names[0]
+            for k in np.flatnonzero(ctl.states != 0):
+                self.trace.append({"step": self.step_count, "robot": int(g.rows[k]),
+                                   "from": ctl.state_names[int(ctl.states[k])], "to": start,
+                                   "action": "reset"})
+                g.visits[start] += 1
+            ctl.reset()
 
     def state_visits(self) -> dict[str, int]:
         """Entries into each state (the start counts), summed over robots and groups."""

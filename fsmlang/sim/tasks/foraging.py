@@ -24,7 +24,7 @@ from ...model.lts import LTS, lts_from_labelled
 from ..nearest import NearestFreeIndex
 from ..schemas import Percepts, behaviours_from_table
 from ..world import Arena, RepulsionGains, RobotSpec
-from .base import Group, TaskSim, check_binding
+from .base import Group, SimOptions, TaskSim, check_binding, split_options
 
 COLOURS = ("red", "blue")
 AREA_PER_ROBOT = 25.0  # [m^2] arena area per robot (the arena grows with the team)
@@ -96,7 +96,9 @@ class Foraging(TaskSim):
     def __init__(self, lts: LTS | None, n_robots: int, rng: np.random.Generator,
                  robot: RobotSpec = ROBOT, gains: RepulsionGains = GAINS,
                  area_per_robot: float = AREA_PER_ROBOT,
-                 team: Sequence[tuple[LTS, int]] | None = None) -> None:
+                 team: Sequence[tuple[LTS, int]] | None = None,
+                 attractors: float = ATTRACTORS_PER_COLOUR_PER_ROBOT,
+                 options: SimOptions | None = None) -> None:
         behaviours = behaviours_from_table(_behaviour_table())
         if team is None:
             team = [(default_lts() if lts is None else lts, n_robots)]
@@ -109,13 +111,21 @@ class Foraging(TaskSim):
             check_binding(self.name, member, tuple(behaviours), RELEASERS, subset=True)
         side = max(MIN_SIDE, float(np.sqrt(n_robots * area_per_robot)))
         arena = Arena(0.0, side, 0.0, side)
-        m = max(MIN_ATTRACTORS, round(ATTRACTORS_PER_COLOUR_PER_ROBOT * n_robots))
+        m = max(MIN_ATTRACTORS, round(attractors * n_robots))
         margin = 1.0
         # Bins in opposite corners; robots start in a block round the centre.
         self.bins = {"red": np.array([margin, margin]), "blue": np.array([side - margin, side - margin])}
         pos = rng.uniform(side * 0.3, side * 0.7, (n_robots, 2))
-        super().__init__(arena, robot, gains, pos, rng)
+        super().__init__(arena, robot, gains, pos, rng, options)
         self.attractors = {c: rng.uniform(margin, side - margin, (m, 2)) for c in COLOURS}
+        if self.options.obstacles:  # clear of the bins and the start block; attractors moved out
+            centre = np.array([[side / 2, side / 2]])
+            obs = self.random_obstacles(self.options.obstacles,
+                                        np.concatenate([centre, [self.bins[c] for c in COLOURS]]),
+                                        (0.3, 0.8), max(BIN_RADIUS, 0.2 * side) + robot.radius)
+            self.arena = Arena(0.0, side, 0.0, side, obstacles=obs)
+            for c in COLOURS:
+                self.attractors[c] = self._outside(self.attractors[c], obs)
         # 0 free, 1 carried, 2 delivered
         self.attractor_status = {c: np.zeros(m, dtype=np.int8) for c in COLOURS}
         self.carrying = np.full(n_robots, -1, dtype=np.intp)  # attractor index carried, -1 none
@@ -127,10 +137,20 @@ class Foraging(TaskSim):
         self._index = {c: NearestFreeIndex(n_robots) for c in COLOURS}
         # robots are dealt to the team's specs in order: rows [0, k0) run the first, and so on
         bounds = np.cumsum([0] + [int(k) for _, k in team])
-        self.groups = [Group(member, np.arange(lo, hi), behaviours)
+        self.groups = [Group(member, np.arange(lo, hi), behaviours, policy=self.releaser_policy())
                        for (member, _), lo, hi in zip(team, bounds[:-1], bounds[1:]) if hi > lo]
         self._reading = [{c: _states_reading(g, c) for c in COLOURS} for g in self.groups]
         self._bin_targets = {c: np.broadcast_to(self.bins[c], (n_robots, 2)) for c in COLOURS}
+
+    def _outside(self, pts: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        """`pts` with each point inside an obstacle (plus a robot radius) pushed out radially."""
+        for x, y, r in obs:
+            d = pts - (x, y)
+            dist = np.linalg.norm(d, axis=1)
+            inside = dist < r + self.robot.radius + ATTRACTOR_RADIUS
+            away = d[inside] / np.maximum(dist[inside], 1e-9)[:, None]
+            pts[inside] = np.array([x, y]) + away * (r + 2 * self.robot.radius + ATTRACTOR_RADIUS)
+        return pts
 
     def switch_off(self, rows: np.ndarray | None = None) -> None:
         """Make `off` true (and `on` false) for the given robots, all by default."""
@@ -179,6 +199,10 @@ class Foraging(TaskSim):
             self._nearest[c] = (idx, dist)
             visible = dist <= SENSOR_RANGE
             carrying = self.carrying_colour == ci
+            seen = None
+            if self.options.fov < 360.0 or self.options.sensor_noise > 0:
+                seen = self.sensed(self.attractors[c][np.maximum(idx, 0)])
+                visible &= self.in_view(seen)
             rel[f"{c}_visible"] = visible
             rel[f"not_{c}_visible"] = ~visible & ~carrying
             rel[f"{c}_in_gripper"] = carrying
@@ -189,7 +213,7 @@ class Foraging(TaskSim):
                                          axis=1) <= BIN_RADIUS
             rel[f"close_to_{c}_bin"] = close
             target = self.pos.copy()
-            target[visible] = self.attractors[c][idx[visible]]
+            target[visible] = (self.attractors[c][idx[visible]] if seen is None else seen[visible])
             pc.targets[c] = target
             pc.targets[f"{c}_bin"] = self._bin_targets[c]
         return rel
@@ -245,3 +269,16 @@ class Foraging(TaskSim):
         """delivered per colour, state visits, NaN and saturation counts."""
         return {"delivered": dict(self.delivered), "state_visits": self.state_visits(),
                 "nan_events": self.nan_events, "unavoidable_events": self.unavoidable_events}
+
+
+def build(team, robots: int, rng: np.random.Generator, **params) -> Foraging:
+    """The registry's foraging world: robot and gain parameters, attractors per colour per robot."""
+    own, options = split_options(params)
+    robot = RobotSpec(**{k: own.pop(k, getattr(ROBOT, k)) for k in ("radius", "v_max", "a_max")})
+    gains = RepulsionGains(**{k: own.pop(k, getattr(GAINS, k)) for k in ("eta", "rho_0")})
+    attractors = own.pop("attractors", ATTRACTORS_PER_COLOUR_PER_ROBOT)
+    if own:
+        raise UsageError(f"foraging has no parameter {', '.join(own)}")
+    team = None if team is None else [(default_lts() if lts is None else lts, k) for lts, k in team]
+    return Foraging(None, robots, rng, robot=robot, gains=gains, team=team, attractors=attractors,
+                    options=options)

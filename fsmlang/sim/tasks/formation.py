@@ -11,13 +11,16 @@ robot's neighbour (the nearest slot among lower-numbered robots). Bindings of th
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from ...diagnostics import UsageError
-from ...model.lts import LTS, lts_from_labelled
+from ...loading import shipped_lts
+from ...model.lts import LTS
 from ..schemas import Percepts, behaviours_from_table
 from ..world import Arena, RepulsionGains, RobotSpec
-from .base import Group, TaskSim, check_binding
+from .base import Group, SimOptions, TaskSim, check_binding, split_options
 
 SHAPES = ("line", "column", "diamond", "wedge")
 REFERENCES = ("unit-centre", "leader", "neighbour")
@@ -39,17 +42,12 @@ NOISE_SPEED = 0.02  # [m/s]
 ARENA = (0.0, 30.0, 0.0, 16.0)  # [m] x_min, x_max, y_min, y_max
 START = np.array([3.0, 8.0])  # [m] centre of the start area
 GOAL = np.array([27.0, 8.0])  # [m]
-OBSTACLES = np.array([[11.0, 10.2, 0.5], [16.0, 5.6, 0.6], [21.0, 10.6, 0.5]])  # (x, y, r) [m]
+# (x, y, r) [m] on the way: one on the line START -> GOAL (a column, a diamond and a wedge meet it
+# head on), then a gate of two narrower than a line of four, then one on the line again
+OBSTACLES = np.array([[10.0, 8.0, 0.5], [16.0, 9.2, 0.5], [16.0, 6.8, 0.5], [22.0, 8.0, 0.5]])
 
 STATES = ("OFF", "FORM_UP", "MOVE_IN_FORMATION", "AT_GOAL")
-TRANSITIONS = ((0, "on", 1), (1, "in_formation", 2), (1, "off", 0), (2, "at_goal", 3),
-               (2, "out_of_formation", 1), (2, "off", 0), (3, "off", 0))
 RELEASERS = ("on", "in_formation", "off", "at_goal", "out_of_formation")
-
-
-def default_lts() -> LTS:
-    """The FORMATION assemblage of specs/formation.fsp."""
-    return lts_from_labelled("FORMATION", STATES, TRANSITIONS)
 
 
 def slot_offsets(shape: str, n: int, spacing: float = SPACING) -> np.ndarray:
@@ -87,8 +85,15 @@ class Formation(TaskSim):
 
     def __init__(self, lts: LTS | None, n_robots: int, rng: np.random.Generator,
                  shape: str = "wedge", reference: str = "unit-centre",
-                 spacing: float = SPACING) -> None:
-        lts = default_lts() if lts is None else lts
+                 spacing: float = SPACING, team: Sequence[tuple[LTS, int]] | None = None,
+                 options: SimOptions | None = None) -> None:
+        if team is not None and lts is not None:
+            raise UsageError("formation takes either one spec or a team of (spec, count), not both")
+        if team is None:
+            team = [(shipped_lts("formation.fsp") if lts is None else lts, n_robots)]
+        if sum(int(k) for _, k in team) != n_robots or any(int(k) < 0 for _, k in team):
+            raise UsageError(f"the team's counts {[int(k) for _, k in team]} must be >= 0 and add "
+                             f"up to the {n_robots} robots")
         if reference not in REFERENCES:
             raise UsageError(f"unknown formation reference {reference!r}; choose one of "
                              f"{', '.join(REFERENCES)}")
@@ -101,12 +106,18 @@ class Formation(TaskSim):
             "AT_GOAL": self._travel(),
         }
         behaviours = behaviours_from_table(table)
-        check_binding(self.name, lts, tuple(behaviours), RELEASERS)
+        for member, _ in team:
+            check_binding(self.name, member, tuple(behaviours), RELEASERS, subset=True)
         self.shape, self.reference, self.spacing = shape, reference, float(spacing)
         self.offsets = slot_offsets(shape, n_robots, self.spacing)
         self.parents = neighbour_parents(self.offsets)
         pos = START + rng.uniform(-1.5, 1.5, (n_robots, 2))
-        super().__init__(Arena(*ARENA, obstacles=OBSTACLES), RobotSpec(), RepulsionGains(), pos, rng)
+        super().__init__(Arena(*ARENA, obstacles=OBSTACLES), RobotSpec(), RepulsionGains(), pos, rng,
+                         options)
+        if self.options.obstacles:
+            extra = self.random_obstacles(self.options.obstacles, np.stack([START, GOAL]),
+                                          (0.3, 0.6), 3.0)
+            self.arena = Arena(*ARENA, obstacles=np.concatenate([OBSTACLES, extra]))
         self.heading = np.array([1.0, 0.0])
         self.errors = np.zeros(n_robots)
         self.formed_at: int | None = None
@@ -114,7 +125,11 @@ class Formation(TaskSim):
         self.error_sum = 0.0
         self.error_count = 0
         self.out_steps = 0
-        self.groups = [Group(lts, np.arange(n_robots), behaviours)]
+        self.travel_steps = 0
+        self.closest_obstacle = np.inf  # [m] smallest robot-obstacle surface gap while travelling
+        bounds = np.cumsum([0] + [int(k) for _, k in team])
+        self.groups = [Group(member, np.arange(lo, hi), behaviours, policy=self.releaser_policy())
+                       for (member, _), lo, hi in zip(team, bounds[:-1], bounds[1:]) if hi > lo]
 
     @staticmethod
     def _form() -> tuple:
@@ -178,7 +193,13 @@ class Formation(TaskSim):
             self.formed_at = self.step_count
         if self.goal_at is None and dist <= GOAL_RADIUS:
             self.goal_at = self.step_count
-        if self.formed_at is not None:
+        if self.formed_at is not None and self.goal_at is None:  # travelling: formed, not arrived
+            self.travel_steps += 1
+            obs = self.arena.obstacles
+            if len(obs):
+                gaps = np.linalg.norm(self.pos[:, None] - obs[None, :, :2], axis=2) - obs[:, 2]
+                self.closest_obstacle = min(self.closest_obstacle,
+                                            float(gaps.min()) - self.robot.radius)
             counted = self.errors[1:] if self.reference != "unit-centre" else self.errors
             self.error_sum += float(counted.sum())
             self.error_count += len(counted)
@@ -192,14 +213,24 @@ class Formation(TaskSim):
         return {"mean_error": float(self.errors.mean())}
 
     def metrics(self) -> dict:
-        """Mean slot error and percent of time out of formation since first formed, time to goal."""
-        counted = max(1, self.step_count - (self.formed_at or 0))
+        """Mean slot error and percent of time out of formation while travelling (first formed up to
+        the goal), the closest pass by an obstacle then, time to goal."""
+        counted = max(1, self.travel_steps)
         return {"shape": self.shape, "reference": self.reference, "spacing": self.spacing,
                 "mean_position_error": (round(self.error_sum / self.error_count, 6)
                                         if self.error_count else None),
                 "percent_out_of_formation": (round(100.0 * self.out_steps / counted, 3)
                                              if self.formed_at is not None else 100.0),
-                "formed_after_s": None if self.formed_at is None else self.formed_at * self.dt,
-                "time_to_goal_s": None if self.goal_at is None else self.goal_at * self.dt,
+                "formed_after_s": None if self.formed_at is None else round(self.formed_at * self.dt, 3),
+                "time_to_goal_s": None if self.goal_at is None else round(self.goal_at * self.dt, 3),
+                "travel_s": round(self.travel_steps * self.dt, 3),
+                "closest_obstacle_m": (round(self.closest_obstacle, 4)
+                                       if np.isfinite(self.closest_obstacle) else None),
                 "state_visits": self.state_visits(), "nan_events": self.nan_events,
                 "unavoidable_events": self.unavoidable_events}
+
+
+def build(team, robots: int, rng: np.random.Generator, **params) -> Formation:
+    """The registry's formation world: shape, reference, spacing, and a team of specs if mixed."""
+    own, options = split_options(params)
+    return Formation(None, robots, rng, team=team, options=options, **own)

@@ -1,0 +1,99 @@
+"""The one task registry: {name: Task} with each task's defaults, sweepable parameters, metric and score.
+
+Everything that used to list task names (the CLI verbs, make_task, the sweep grid, the runner, the
+gym-like score, the default plotted metric) reads this table, so adding a task is one entry here
+plus its world class. Building a world imports the task's module only then (the CLI starts fast).
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+from ...diagnostics import UsageError, did_you_mean
+
+SHAPES = ("line", "column", "diamond", "wedge")
+REFERENCES = ("unit-centre", "leader", "neighbour")
+KINEMATICS = ("holonomic", "unicycle")
+POLICIES = ("spec-order", "fair")
+
+
+@dataclass(frozen=True)
+class Param:
+    """A sweepable parameter: its default and its kind ("positive", "non-negative" or a choice tuple)."""
+
+    default: object
+    kind: str | tuple[str, ...] = "positive"
+
+
+# Parameters every task has: the robots' kinematics, their sensors and the releaser policy.
+COMMON_PARAMS: dict[str, Param] = {
+    "kinematics": Param("holonomic", KINEMATICS),
+    "sensor_noise": Param(0.0, "non-negative"),  # [m] std dev of perceived positions
+    "fov": Param(360.0, "positive"),  # [deg] field of view around the heading
+    "policy": Param("spec-order", POLICIES),
+    "obstacles": Param(0, "count"),  # random disc obstacles added to the task's own
+}
+
+
+@dataclass(frozen=True)
+class Task:
+    """One task: how to build its world and what its numbers are."""
+
+    name: str
+    world: str  # "module:function(lts_team, robots, rng, **params) -> TaskSim", relative to tasks
+    robots: int  # default team size
+    steps: int  # default run length [steps]
+    metric: str  # the sweep's default plotted metric (a flattened metrics column)
+    score: Callable[[Mapping], float]  # the gym-like score of a metrics dict (reward = its gain)
+    params: Mapping[str, Param] = field(default_factory=dict)
+    fixed_robots: int | None = None  # the only allowed team size, if any
+    side: int | None = None  # robots a mixed team's shares are dealt over (soccer: one side's five)
+
+    def all_params(self) -> dict[str, Param]:
+        """The task's own parameters, then the common ones."""
+        return {**self.params, **COMMON_PARAMS}
+
+    def defaults(self) -> dict[str, object]:
+        """Every parameter at its default."""
+        return {k: p.default for k, p in self.all_params().items()}
+
+    def build(self, team, robots: int, rng, **params):
+        """The task's world for `team` ([(LTS, count)] or None for the shipped specs)."""
+        module, _, fn = self.world.partition(":")
+        return getattr(importlib.import_module(f"{__package__}.{module}"), fn)(team, robots, rng,
+                                                                                **params)
+
+
+def _goal_difference(m: Mapping) -> float:
+    return float(m["goals"]["west"] - m["goals"]["east"])
+
+
+TASKS: dict[str, Task] = {t.name: t for t in (
+    Task("foraging", "foraging:build", 4, 3000, "delivered",
+         lambda m: float(sum(m["delivered"].values())),
+         {"radius": Param(0.15), "v_max": Param(0.5), "a_max": Param(1.0), "eta": Param(0.02),
+          "rho_0": Param(0.5), "attractors": Param(10.0)}),
+    Task("soccer", "soccer:build", 10, 12000, "goal_difference", _goal_difference,
+         {"opponent": Param("same", ("same", "paper"))}, fixed_robots=10, side=5),
+    Task("formation", "formation:build", 4, 3000, "mean_position_error",
+         lambda m: -float(m["mean_position_error"] or 0.0),
+         {"shape": Param("wedge", SHAPES), "reference": Param("unit-centre", REFERENCES),
+          "spacing": Param(1.0)}),
+)}
+TASK_NAMES = tuple(TASKS)
+
+
+def get_task(name: str) -> Task:
+    """The registered task `name`, else UsageError with a hint."""
+    if name not in TASKS:
+        hint = did_you_mean(str(name), TASK_NAMES)
+        raise UsageError(f"unknown task {name!r}; choose one of {', '.join(TASK_NAMES)}"
+                         + (f" ({hint})" if hint else ""))
+    return TASKS[name]
+
+
+def check_task(name: str) -> str:
+    """`name` if it is a registered task, else UsageError with a hint."""
+    return get_task(name).name
