@@ -1,4 +1,5 @@
-"""Pictures of runs: animated GIF (robots coloured by FSM state), metric-over-time plot, force quiver.
+"""Pictures of runs: animated GIF or MP4 and PNG snapshots (robots coloured by FSM state, with headings,
+trails, teams, ball, slots, goal, bins and a time stamp), metric-over-time plot, force quiver.
 
 matplotlib is imported inside the functions and drawn through the Agg canvas (no GUI, no pyplot
 state); Pillow assembles the GIF. Files are written atomically (temp file + rename).
@@ -14,14 +15,22 @@ from ..fileio import write_atomically
 from .tasks.base import TaskSim
 from .world import probe_repulsion
 
-OBJECT_COLOURS = {"red": "#e41a1c", "blue": "#377eb8"}
-FRAME_DPI = 80
-MAX_FRAMES = 150  # a GIF keeps at most this many frames, evenly spaced over the run
+OBJECT_COLOURS = {"red": "#d62728", "blue": "#1f77b4"}
+TEAM_COLOURS = ("#1f5fbf", "#d9480f")  # west, east
+FRAME_DPI = 100
+FRAME_WIDTH = 9.0  # [in] at FRAME_DPI: 900 px wide
+TRAIL_FRAMES = 8  # an animation draws each robot's last positions as a short trail
 
 
 def snapshot(sim: TaskSim) -> dict:
     """What a frame shows, copied out of the world now."""
-    snap = {"pos": sim.pos.copy(), "states": sim.states_by_robot(), "step": sim.step_count}
+    vel = sim.vel
+    moving = np.einsum("ij,ij->i", vel, vel) > 1e-10
+    heading = sim.heading.copy()
+    if sim.options.kinematics == "holonomic":  # a holonomic disc faces the way it moves
+        heading[moving] = np.arctan2(vel[moving, 1], vel[moving, 0])
+    snap = {"pos": sim.pos.copy(), "heading": heading, "states": sim.states_by_robot(),
+            "step": sim.step_count}
     if hasattr(sim, "attractors"):
         snap["attractors"] = {c: (a.copy(), sim.attractor_status[c].copy())
                               for c, a in sim.attractors.items()}
@@ -34,89 +43,146 @@ def snapshot(sim: TaskSim) -> dict:
     return snap
 
 
-# A state named after a colour is drawn in that colour (ACQUIRE_RED light red, DELIVER_RED dark red),
-# so that a picture of a foraging run reads at a glance; OFF is grey; other states take NEUTRALS.
-_HUES = {"RED": ("#ef9a9a", "#c62828"), "BLUE": ("#90caf9", "#1565c0"),
-         "GREEN": ("#a5d6a7", "#2e7d32"), "YELLOW": ("#fff59d", "#f9a825")}
-_NEUTRALS = ("#7e57c2", "#26a69a", "#8d6e63", "#ec407a", "#9e9d24", "#5c6bc0", "#ff7043")
+# Distinct colours for states (tab10 without its grey, red and blue, which the tasks' objects
+# use), in the order the run's specs list their states; OFF is always grey.
+_PALETTE = ("#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#bcbd22", "#17becf",
+            "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173")
 
 
-def _state_colours(sim: TaskSim) -> dict[str, str]:
-    """A colour for every state of the run's specs, stable by name."""
+def state_colours(sim: TaskSim) -> dict[str, str]:
+    """A distinct colour for every state of the run's specs."""
     names: list[str] = []
     for g in sim.groups:
         names += [s for s in g.controller.state_names if s not in names]
-    out: dict[str, str] = {}
-    k = 0
+    out, k = {}, 0
     for s in names:
-        up = s.upper()
-        hue = next((h for h in _HUES if h in up.split("_") or up.endswith(h)), None)
-        if up == "OFF":
+        if s.upper() == "OFF":
             out[s] = "#9e9e9e"
-        elif hue is not None:
-            light, dark = _HUES[hue]
-            out[s] = dark if "DELIVER" in up or "CARRY" in up else light
         else:
-            out[s] = _NEUTRALS[k % len(_NEUTRALS)]
+            out[s] = _PALETTE[k % len(_PALETTE)]
             k += 1
     return out
 
 
-def _figure(sim: TaskSim, width: float = 6.0):
+def _figure(sim: TaskSim, width: float = FRAME_WIDTH):
+    """A figure with room for tick labels, axis labels and a legend to the right of the arena."""
     from matplotlib.figure import Figure
 
     w, h = sim.arena.size
-    fig = Figure(figsize=(width, max(2.5, (width - 1.6) * h / w + 0.6)), dpi=FRAME_DPI)
-    ax = fig.add_axes((0.06, 0.06, 0.68, 0.86))
-    ax.set_xlim(sim.arena.x_min, sim.arena.x_max)
-    ax.set_ylim(sim.arena.y_min, sim.arena.y_max)
+    plot_w = width * 0.66
+    fig = Figure(figsize=(width, max(4.0, plot_w * h / w + 1.4)), dpi=FRAME_DPI)
+    ax = fig.add_axes((0.08, 0.1, 0.66, 0.8))
+    pad = 0.02 * max(w, h)
+    ax.set_xlim(sim.arena.x_min - pad, sim.arena.x_max + pad)
+    ax.set_ylim(sim.arena.y_min - pad, sim.arena.y_max + pad)
     ax.set_aspect("equal")
+    ax.set_xlabel("x [m]", fontsize=10)
+    ax.set_ylabel("y [m]", fontsize=10)
+    ax.tick_params(labelsize=9)
     return fig, ax
 
 
-def draw_scene(ax, sim: TaskSim, snap: dict) -> None:
-    """Arena, obstacles, task objects and robots (coloured by state) on a matplotlib Axes."""
+def _draw_pitch(ax, sim: TaskSim) -> list:
+    """Soccer markings: sector grid, halfway line, centre circle, goals in the colour of the team
+    that defends them; returns legend handles."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Rectangle
+
+    from .tasks.sectors import FIELD_LENGTH, FIELD_WIDTH
+    from .tasks.soccer import GOAL_HALF_WIDTH
+
+    ax.add_patch(Rectangle((-FIELD_LENGTH / 2, -FIELD_WIDTH / 2), FIELD_LENGTH, FIELD_WIDTH,
+                           color="#e8f5e9", zorder=0))
+    for k in (1, 2):
+        ax.axvline(-FIELD_LENGTH / 2 + k * FIELD_LENGTH / 3, color="#9e9e9e", lw=0.8, ls=":")
+        ax.axhline(-FIELD_WIDTH / 2 + k * FIELD_WIDTH / 3, color="#9e9e9e", lw=0.8, ls=":")
+    ax.plot([0, 0], [-FIELD_WIDTH / 2, FIELD_WIDTH / 2], color="white", lw=2, zorder=1)
+    ax.add_patch(Circle((0, 0), 0.25, fill=False, ec="white", lw=2, zorder=1))
+    for x, colour in ((sim.arena.x_min, TEAM_COLOURS[0]), (sim.arena.x_max, TEAM_COLOURS[1])):
+        depth = 0.06 if x < 0 else -0.06
+        ax.add_patch(Rectangle((x - depth if x < 0 else x, -GOAL_HALF_WIDTH), abs(depth),
+                               2 * GOAL_HALF_WIDTH, color=colour, alpha=0.6, zorder=2,
+                               clip_on=False))
+    return [Line2D([], [], marker="o", ls="", ms=10, mfc=c, mec="black", label=f"{t} team")
+            for t, c in zip(("west", "east"), TEAM_COLOURS)] + \
+        [Line2D([], [], marker="o", ls="", ms=7, mfc="white", mec="black", label="ball")]
+
+
+def draw_scene(ax, sim: TaskSim, snap: dict, trail: list[np.ndarray] | None = None) -> None:
+    """Arena, obstacles, task objects, robots (state colour, heading, trail; team colour in
+    soccer), a time stamp and a legend on a matplotlib Axes."""
+    from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, Rectangle
 
     a = sim.arena
+    handles: list = []
     ax.add_patch(Rectangle((a.x_min, a.y_min), a.x_max - a.x_min, a.y_max - a.y_min, fill=False,
-                           lw=2, ec="black"))
-    for x, y, r in a.obstacles:
-        ax.add_patch(Circle((x, y), r, color="#444444"))
+                           lw=2, ec="black", zorder=2))
+    if len(a.obstacles):
+        for x, y, r in a.obstacles:
+            ax.add_patch(Circle((x, y), r, color="#555555", zorder=2))
+        handles.append(Line2D([], [], marker="o", ls="", ms=10, color="#555555", label="obstacle"))
     if "attractors" in snap:
         for c, (pts, status) in snap["attractors"].items():
-            ax.add_patch(Circle(tuple(sim.bins[c]), 0.6, fill=False, ec=OBJECT_COLOURS[c], lw=2))
+            colour = OBJECT_COLOURS[c]
+            ax.add_patch(Circle(tuple(sim.bins[c]), 0.6, fill=True, fc=colour, alpha=0.15,
+                                ec=colour, lw=2, zorder=1))
+            ax.annotate(f"{c} bin", tuple(sim.bins[c]), ha="center", va="center", fontsize=8,
+                        color=colour, zorder=1)
             free = status == 0
-            ax.scatter(pts[free, 0], pts[free, 1], s=12, c=OBJECT_COLOURS[c], marker="s")
+            ax.scatter(pts[free, 0], pts[free, 1], s=22, c=colour, marker="s", zorder=3)
             held = status == 1
-            ax.scatter(pts[held, 0], pts[held, 1], s=30, c=OBJECT_COLOURS[c], marker="s",
-                       edgecolors="black", zorder=5)
+            ax.scatter(pts[held, 0], pts[held, 1], s=40, c=colour, marker="s",
+                       edgecolors="black", zorder=6)
+            handles.append(Line2D([], [], marker="s", ls="", ms=6, color=colour,
+                                  label=f"{c} attractor"))
     if "ball" in snap:
-        from .tasks.sectors import FIELD_LENGTH, FIELD_WIDTH
-
-        for k in (1, 2):
-            ax.axvline(-FIELD_LENGTH / 2 + k * FIELD_LENGTH / 3, color="#cccccc", lw=0.5)
-            ax.axhline(-FIELD_WIDTH / 2 + k * FIELD_WIDTH / 3, color="#cccccc", lw=0.5)
-        for x in (a.x_min, a.x_max):
-            ax.plot([x, x], [-0.25, 0.25], color="gold", lw=5)
-        ax.add_patch(Circle(tuple(snap["ball"]), 0.02, color="orange", zorder=6))
+        handles += _draw_pitch(ax, sim)
     if "slots" in snap:
-        ax.scatter(snap["slots"][:, 0], snap["slots"][:, 1], s=20, marker="x", c="black")
-    colours = _state_colours(sim)
+        from .tasks.formation import GOAL, GOAL_RADIUS
+
+        ax.add_patch(Circle(tuple(GOAL), GOAL_RADIUS, fc="#fff3bf", ec="#e67700", lw=2, zorder=1))
+        ax.annotate("goal", tuple(GOAL), ha="center", va="center", fontsize=8, zorder=1)
+        sl = snap["slots"]
+        for p, q in zip(snap["pos"], sl):
+            ax.plot([p[0], q[0]], [p[1], q[1]], color="black", lw=0.6, zorder=3)
+        ax.scatter(sl[:, 0], sl[:, 1], s=40, marker="x", c="black", zorder=5)
+        handles.append(Line2D([], [], marker="x", ls="", ms=7, color="black", label="slot"))
+    colours = state_colours(sim)
     team = getattr(sim, "team", None)
-    for i, (p, s) in enumerate(zip(snap["pos"], snap["states"])):
-        edge = "black" if team is None else ("#003399" if team[i] == 0 else "#990000")
-        ax.add_patch(Circle(tuple(p), sim.robot.radius, color=colours.get(s, "grey"), ec=edge,
-                            lw=1.0, zorder=4))
-    handles = [Circle((0, 0), 1, color=c) for c in colours.values()]
-    ax.legend(handles, list(colours), loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=6,
-              frameon=False)
-    title = f"{sim.name}  t={snap['step'] * sim.dt:.1f} s"
+    radius = sim.robot.radius
+    if trail:
+        path = np.stack(trail + [snap["pos"]])  # (frames, n, 2)
+        for i in range(path.shape[1]):
+            ax.plot(path[:, i, 0], path[:, i, 1], color="#555555", lw=1, alpha=0.5, zorder=3)
+    for i, (p, s, h) in enumerate(zip(snap["pos"], snap["states"], snap["heading"])):
+        colour = colours.get(s, "grey")
+        if team is None:
+            ax.add_patch(Circle(tuple(p), radius, fc=colour, ec="black", lw=1.0, zorder=4))
+        else:  # the body in the team's colour, the state as a disc inside it
+            ax.add_patch(Circle(tuple(p), radius, fc=TEAM_COLOURS[int(team[i])], ec="black",
+                                lw=1.0, zorder=4))
+            ax.add_patch(Circle(tuple(p), 0.55 * radius, fc=colour, ec="none", zorder=5))
+        tip = p + radius * np.array([np.cos(h), np.sin(h)])
+        ax.plot([p[0], tip[0]], [p[1], tip[1]], color="black", lw=1.5, zorder=6)
+    if "ball" in snap:
+        from .tasks.soccer import BALL_RADIUS
+
+        ax.add_patch(Circle(tuple(snap["ball"]), BALL_RADIUS, fc="white", ec="black", lw=1.2,
+                            zorder=7))
+    handles += [Line2D([], [], marker="o", ls="", ms=8, color=c, label=s) for s, c in colours.items()]
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8,
+              frameon=False, title="state / object", title_fontsize=8)
+    title = sim.name
     if "delivered" in snap:
-        title += "  delivered " + " ".join(f"{c}:{k}" for c, k in snap["delivered"].items())
+        title += "   delivered " + ", ".join(f"{c} {k}" for c, k in snap["delivered"].items())
     if "goals" in snap:
-        title += f"  goals west {snap['goals'][0]} : {snap['goals'][1]} east"
-    ax.set_title(title, fontsize=8)
+        title += f"   goals west {snap['goals'][0]} : {snap['goals'][1]} east"
+    ax.set_title(title, fontsize=10, loc="left")
+    # the time stamp sits just above the arena's top right corner, clear of anything in the arena
+    ax.text(1.0, 1.01, f"t = {snap['step'] * sim.dt:7.1f} s", transform=ax.transAxes, ha="right",
+            va="bottom", fontsize=10, family="monospace",
+            bbox={"fc": "white", "ec": "#999999"})
 
 
 def _to_rgb(fig) -> np.ndarray:
@@ -127,10 +193,11 @@ def _to_rgb(fig) -> np.ndarray:
     return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
-def scene_image(sim: TaskSim, snap: dict, path: str | Path | None = None) -> np.ndarray:
+def scene_image(sim: TaskSim, snap: dict, path: str | Path | None = None,
+                trail: list[np.ndarray] | None = None) -> np.ndarray:
     """One frame as an RGB array; also saved as PNG when `path` is given."""
     fig, ax = _figure(sim)
-    draw_scene(ax, sim, snap)
+    draw_scene(ax, sim, snap, trail)
     rgb = _to_rgb(fig)
     if path is not None:
         _save_png(rgb, path)
@@ -147,37 +214,81 @@ def _save_png(rgb: np.ndarray, path: str | Path) -> None:
     write_atomically(path, buf.getvalue())
 
 
-def write_gif(sim: TaskSim, snaps: list[dict], path: str | Path, fps: int = 10) -> int:
-    """An animated GIF of the recorded snapshots; returns the number of frames written."""
+def _frames(sim: TaskSim, snaps: list[dict]):
+    """RGB frames of the snapshots, each with the trail of the previous TRAIL_FRAMES positions."""
+    for k, snap in enumerate(snaps):
+        trail = [s["pos"] for s in snaps[max(0, k - TRAIL_FRAMES):k]]
+        yield scene_image(sim, snap, trail=trail)
+
+
+def check_mp4() -> None:
+    """UsageError unless matplotlib can write MP4 (it needs the ffmpeg program on PATH)."""
+    from matplotlib.animation import writers
+
+    from ..diagnostics import UsageError
+
+    if not writers.is_available("ffmpeg"):
+        raise UsageError("--render FILE.mp4 needs the ffmpeg program on PATH (matplotlib writes MP4 "
+                         "through it), and none was found; use --render FILE.gif instead")
+
+
+def write_animation(sim: TaskSim, snaps: list[dict], path: str | Path, fps: float = 10.0) -> int:
+    """An animated GIF, or an MP4 (through ffmpeg) for a .mp4 path; returns the frames written."""
     import io
 
     from PIL import Image
 
     if not snaps:
-        raise ValueError("write_gif: no frames recorded")
-    frames = [Image.fromarray(scene_image(sim, s)).convert("P", palette=Image.ADAPTIVE)
-              for s in snaps]
+        raise ValueError("write_animation: no frames recorded")
+    path = Path(path)
+    if path.suffix.lower() == ".mp4":
+        return _write_mp4(sim, snaps, path, fps)
+    frames = [Image.fromarray(rgb).convert("P", palette=Image.ADAPTIVE) for rgb in _frames(sim, snaps)]
     buf = io.BytesIO()
     frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:],
-                   duration=int(1000 / fps), loop=0)
+                   duration=max(20, round(1000 / fps)), loop=0)
     write_atomically(path, buf.getvalue())
     return len(frames)
+
+
+def _write_mp4(sim: TaskSim, snaps: list[dict], path: Path, fps: float) -> int:
+    """MP4 through matplotlib's ffmpeg writer, to a temporary name renamed on success."""
+    import os
+
+    from matplotlib.animation import FFMpegWriter
+
+    fig, ax = _figure(sim)
+    tmp = path.with_name(f".{path.name}.tmp.mp4")
+    writer = FFMpegWriter(fps=fps)
+    try:
+        with writer.saving(fig, str(tmp), FRAME_DPI):
+            for k, snap in enumerate(snaps):
+                ax.clear()
+                draw_scene(ax, sim, snap, [s["pos"] for s in snaps[max(0, k - TRAIL_FRAMES):k]])
+                writer.grab_frame()
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return len(snaps)
 
 
 def metric_plot(sim: TaskSim, path: str | Path) -> None:
     """Each recorded metric against simulated time, as a PNG."""
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(6, 3.2), dpi=100)
+    fig = Figure(figsize=(8, 4), dpi=100, layout="constrained")  # room for every label
     ax = fig.add_subplot(1, 1, 1)
     if sim.history:
         t = np.array([h["step"] for h in sim.history]) * sim.dt
         for key in sim.history[0]:
             if key != "step":
                 ax.plot(t, [h[key] for h in sim.history], label=key)
-        ax.legend(fontsize=7)
-    ax.set_xlabel("time [s]")
-    ax.set_title(f"{sim.name}: metrics over time", fontsize=9)
+        ax.legend(fontsize=9)
+    ax.set_xlabel("time [s]", fontsize=10)
+    ax.tick_params(labelsize=9)
+    ax.grid(alpha=0.3)
+    ax.set_title(f"{sim.name}: metrics over time", fontsize=11)
     _save_png(_to_rgb(fig), path)
 
 

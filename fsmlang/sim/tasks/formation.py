@@ -42,9 +42,10 @@ NOISE_SPEED = 0.02  # [m/s]
 ARENA = (0.0, 30.0, 0.0, 16.0)  # [m] x_min, x_max, y_min, y_max
 START = np.array([3.0, 8.0])  # [m] centre of the start area
 GOAL = np.array([27.0, 8.0])  # [m]
-# (x, y, r) [m] on the way: one on the line START -> GOAL (a column, a diamond and a wedge meet it
-# head on), then a gate of two narrower than a line of four, then one on the line again
-OBSTACLES = np.array([[10.0, 8.0, 0.5], [16.0, 9.2, 0.5], [16.0, 6.8, 0.5], [22.0, 8.0, 0.5]])
+# (x, y, r) [m] on the way, so every shape must pass some: one on the line START -> GOAL (every shape
+# of four has a robot within 0.5 m of that line), a gate whose posts a line of four brushes (its outer
+# robots pass 0.45 m from their surfaces), and one on the line again
+OBSTACLES = np.array([[10.0, 8.0, 0.5], [16.0, 10.6, 0.5], [16.0, 5.4, 0.5], [22.0, 8.0, 0.5]])
 
 STATES = ("OFF", "FORM_UP", "MOVE_IN_FORMATION", "AT_GOAL")
 RELEASERS = ("on", "in_formation", "off", "at_goal", "out_of_formation")
@@ -118,7 +119,7 @@ class Formation(TaskSim):
             extra = self.random_obstacles(self.options.obstacles, np.stack([START, GOAL]),
                                           (0.3, 0.6), 3.0)
             self.arena = Arena(*ARENA, obstacles=np.concatenate([OBSTACLES, extra]))
-        self.heading = np.array([1.0, 0.0])
+        self.direction = np.array([1.0, 0.0])
         self.errors = np.zeros(n_robots)
         self.formed_at: int | None = None
         self.goal_at: int | None = None
@@ -162,7 +163,7 @@ class Formation(TaskSim):
 
     def slots(self) -> np.ndarray:
         """World position (n, 2) of every robot's slot now."""
-        h = self.heading
+        h = self.direction
         rot = np.array([[h[0], -h[1]], [h[1], h[0]]])  # formation frame -> world
         if self.reference == "unit-centre":
             rel = self.offsets - self.offsets.mean(axis=0)
@@ -180,7 +181,7 @@ class Formation(TaskSim):
         to_goal = GOAL - ref
         dist = float(np.linalg.norm(to_goal))
         if dist > 1.0:  # near the goal the heading is held, so the formation does not spin
-            self.heading = to_goal / dist
+            self.direction = to_goal / dist
         slots = self.slots()
         self.errors = np.linalg.norm(self.pos - slots, axis=1)
         worst = float(self.errors.max())
