@@ -1,4 +1,7 @@
-"""Releaser conflicts: states where two releasers may be true at once and `step()` picks by spec order.
+"""Releaser conflicts: states where two releasers may be true at once and `step()` picks by priority.
+
+The priority is the binding's (controller.binding.ReleaserPolicy): by default the spec's alphabet
+order, first listed wins; a binding may rank releasers otherwise or choose fairly (seeded random).
 
 A spec declares releasers that can never be true together with an ordinary FSP set whose name is
 `EXCLUSIVE` or starts with `EXCLUSIVE_` (LTSA parses it as any other set):
@@ -81,13 +84,15 @@ def releaser_conflicts(lts: LTS, sets: Mapping[str, frozenset[str]] | None = Non
             check="releaser_conflict",
             severity="warning",
             message=f"state {state}: when several releasers are true at once, step() fires the "
-                    f"first in spec order: {said}",
+                    f"first in spec order: {said}; priority {' > '.join(involved)} (a binding's "
+                    f"ReleaserPolicy may rank them otherwise, or choose fairly: policy=fair)",
             trace=traces.get(s, ()),
             state=state,
             span=span or lts.span,
             details={
                 "process": lts.name,
                 "order": order,
+                "priority": involved,  # the default ReleaserPolicy's ranking, highest first
                 "wins": [list(p) for p in wins],
                 "targets": dict(offered),
                 "reachable": s in traces,

@@ -4,7 +4,8 @@
     >>> result = run_sweep("foraging", "out/", specs=["specs/hom_for.fsp"], robots="2,4", seeds=2)
     >>> result.results_path, result.plot_path                          # doctest: +SKIP
 
-`diversity` holds Balch's simple and hierarchic social entropy over state-occupancy traces.
+`diversity` holds Balch's simple and hierarchic social entropy, over the controllers (social_entropy)
+and over state-occupancy traces (occupancy_entropy).
 """
 
 from .diversity import (
@@ -12,6 +13,7 @@ from .diversity import (
     entropy_profile,
     hierarchic_social_entropy,
     occupancy_from_trace,
+    policy_differences,
     simple_social_entropy,
     team_diversity,
 )
@@ -23,6 +25,7 @@ __all__ = [
     "entropy_profile",
     "hierarchic_social_entropy",
     "occupancy_from_trace",
+    "policy_differences",
     "run_sweep",
     "simple_social_entropy",
     "team_diversity",

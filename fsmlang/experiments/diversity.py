@@ -9,13 +9,20 @@ robots that behave alike:
   behavioural difference is at most h share a group (single-linkage clustering, so the groups are the
   connected components of the graph "difference <= h").
 
-Behavioural difference used here: the total-variation distance between two robots' state-occupancy
-distributions, i.e. half the L1 distance between the fractions of the run each robot spent in each FSM
-state. Why this one: it is a metric (so single linkage on it is well defined) with values in [0, 1],
-it reads as "the share of the run one robot would have to spend differently to behave like the
-other", it needs no state ordering or weighting, and robots running different specs are compared over
-the union of their states (a red and a blue specialist differ by the time spent on their colours).
-It ignores *when* a state was occupied: two robots with the same time fractions count as identical.
+Two behavioural differences, under their own names:
+
+* ``social_entropy`` (Balch's sense: difference of *policies*): the distance between two robots'
+  controllers is the fraction of situations in which they choose different behaviours. A situation
+  is a current state (any state of the team's specs) and a truth value for every releaser of the
+  team's specs; a controller's choice there is the state it moves to under its releaser policy (or
+  stays in; a controller without that state is "elsewhere"), and with the fair policy a distribution
+  over those, compared by total variation. Identical specs are at distance 0 whatever they happened
+  to meet; a red and a blue specialist differ wherever one would collect and the other not.
+* ``occupancy_entropy`` (the earlier measure, a difference of *outcomes*): the total-variation
+  distance between two robots' state-occupancy distributions (the fractions of the run spent in each
+  state). Robots running one spec differ by what they met, so identical HOM_FOR robots score > 0.
+
+Both are metrics in [0, 1], so single linkage on them is well defined.
 """
 
 from __future__ import annotations
@@ -131,9 +138,82 @@ def hierarchic_social_entropy(differences: np.ndarray) -> float:
     return float(sum((hi - lo) * h for lo, hi, h in entropy_profile(differences)))
 
 
+MAX_EXACT_RELEASERS = 14  # up to this many releasers every truth assignment is a situation
+SAMPLED_VALUATIONS = 8192  # beyond, this many assignments drawn with a fixed seed
+
+
+def _valuations(k: int) -> np.ndarray:
+    """(m, k) bool rows: every truth assignment of k releasers, or a fixed sample of them."""
+    if k <= MAX_EXACT_RELEASERS:
+        codes = np.arange(1 << k)
+        return ((codes[:, None] >> np.arange(k)) & 1).astype(bool)
+    return np.random.default_rng(0).random((SAMPLED_VALUATIONS, k)) < 0.5
+
+
+def _choices(table, policy: str, states: Sequence[str], releasers: Sequence[str],
+             valuations: np.ndarray) -> np.ndarray:
+    """(situations, outcomes) probabilities of the next state; outcomes are `states` + elsewhere."""
+    from ..controller.runtime import NOT_ENABLED
+
+    m, n_out = len(valuations), len(states) + 1
+    out = np.zeros((len(states) * m, n_out))
+    cols = [releasers.index(r) for r in table.releasers]
+    own = {name: k for k, name in enumerate(table.state_names)}
+    nxt = np.array(table.next_state, dtype=np.intp).reshape(len(table.state_names), len(cols))
+    for si, s in enumerate(states):
+        block = out[si * m:(si + 1) * m]
+        if s not in own:
+            block[:, -1] = 1.0  # this controller is never in s
+            continue
+        row = nxt[own[s]]
+        live = valuations[:, cols] & (row != NOT_ENABLED)  # (m, k_c)
+        target = np.array([states.index(table.state_names[d]) if d >= 0 else si for d in row],
+                          dtype=np.intp)
+        count = live.sum(axis=1)
+        block[count == 0, si] = 1.0  # nothing fires: it stays
+        if policy == "fair":
+            weight = live / np.maximum(count, 1)[:, None]
+            for j in range(len(cols)):
+                np.add.at(block, (np.arange(m), np.full(m, target[j])), weight[:, j])
+        else:  # spec order: the first true enabled releaser in the controller's own order
+            first = live.argmax(axis=1)
+            fired = count > 0
+            block[np.flatnonzero(fired), target[first[fired]]] = 1.0
+    return out
+
+
+def policy_differences(specs: Sequence, policy: str = "spec-order") -> np.ndarray:
+    """(robots, robots) fraction of situations in which two robots' controllers choose differently.
+
+    `specs[i]` is robot i's LTS (or controller table); robots on one spec are at distance 0.
+    """
+    from ..controller.table import ControllerTable, controller_table
+
+    distinct = list({id(x): x for x in specs}.values())
+    tables = [x if isinstance(x, ControllerTable) else controller_table(x) for x in distinct]
+    states: list[str] = []
+    releasers: list[str] = []
+    for t in tables:
+        states += [s for s in t.state_names if s not in states]
+        releasers += [r for r in t.releasers if r not in releasers]
+    vals = _valuations(len(releasers))
+    choice = [_choices(t, policy, states, releasers, vals) for t in tables]
+    d = np.zeros((len(tables), len(tables)))
+    for i, j in itertools.combinations(range(len(tables)), 2):
+        d[i, j] = d[j, i] = 0.5 * np.abs(choice[i] - choice[j]).sum(axis=1).mean()
+    index = {id(x): k for k, x in enumerate(distinct)}
+    which = np.array([index[id(x)] for x in specs], dtype=np.intp)
+    return d[np.ix_(which, which)]
+
+
 def team_diversity(trace: Iterable[Mapping], initial_states: Sequence[str], steps: int,
-                   spec_of_robot: Sequence[str]) -> dict[str, float]:
-    """The diversity columns of one run: hierarchic entropy of the traces, simple entropy by spec."""
+                   spec_of_robot: Sequence[str], controllers: Sequence | None = None,
+                   policy: str = "spec-order") -> dict[str, float]:
+    """The diversity columns of one run: Balch's hierarchic entropy of the controllers
+    (`controllers[i]`: robot i's LTS), the same over state occupancy, simple entropy by spec."""
     _, occ = occupancy_from_trace(trace, initial_states, steps)
-    return {"social_entropy": hierarchic_social_entropy(behavioural_differences(occ)),
-            "caste_entropy": simple_social_entropy(spec_of_robot)}
+    out = {"occupancy_entropy": hierarchic_social_entropy(behavioural_differences(occ)),
+           "caste_entropy": simple_social_entropy(spec_of_robot)}
+    if controllers is not None:
+        out["social_entropy"] = hierarchic_social_entropy(policy_differences(controllers, policy))
+    return out

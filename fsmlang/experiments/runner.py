@@ -66,7 +66,12 @@ def run_one(run: Run) -> dict[str, object]:
             spec_of_robot[int(r)] = group.lts.name
     row: dict[str, object] = dict(run.key_fields())
     row["team"] = team_label(run)
-    row.update(team_diversity(sim.trace, initial, run.steps, spec_of_robot))
+    controllers = [None] * sim.n
+    for group in sim.groups:
+        for r in group.rows:
+            controllers[int(r)] = group.lts
+    row.update(team_diversity(sim.trace, initial, run.steps, spec_of_robot, controllers,
+                              sim.options.policy))
     for name, value in flatten_metrics(sim.metrics()).items():
         row.setdefault(name, value)  # a metric that repeats a parameter (formation's shape) is dropped
     return row

@@ -100,7 +100,7 @@ class SimEnv:
     """
 
     def __init__(self, task: str, spec=None, robots: int | None = None, seed: int = 0,
-                 shape: str = "wedge", max_steps: int | None = None) -> None:
+                 shape: str | None = None, max_steps: int | None = None) -> None:
         self._args = {"task": task, "spec": spec, "robots": robots, "shape": shape}
         self.seed = seed
         self.max_steps = get_task(task).steps if max_steps is None else \

@@ -14,7 +14,9 @@ def test_hom_for_conflicts_name_the_winner(hom_for):
     assert (w.check, w.severity) == ("releaser_conflict", "warning")
     assert w.message == ("state WANDER: when several releasers are true at once, step() fires the "
                          "first in spec order: red_visible (to ACQUIRE_RED) wins over blue_visible, "
-                         "off; blue_visible (to ACQUIRE_BLUE) wins over off")
+                         "off; blue_visible (to ACQUIRE_BLUE) wins over off; priority red_visible > "
+                         "blue_visible > off (a binding's ReleaserPolicy may rank them otherwise, or "
+                         "choose fairly: policy=fair)")
     assert w.trace == ("on",) and found["ACQUIRE_RED"].trace == ("on", "red_visible")
     assert w.details["hint"] == ("if they can never be true together, declare "
                                  "set EXCLUSIVE_WANDER = {red_visible, blue_visible, off}")

@@ -105,7 +105,43 @@ def test_occupancy_from_a_hand_trace():
 def test_team_diversity_of_two_castes():
     trace = [{"step": 0, "robot": 0, "to": "A"}, {"step": 0, "robot": 1, "to": "B"}]
     out = team_diversity(trace, ["S", "S"], 4, ["RED_FOR", "BLUE_FOR"])
-    assert out == {"social_entropy": pytest.approx(1.0), "caste_entropy": pytest.approx(1.0)}
+    assert out == {"occupancy_entropy": pytest.approx(1.0), "caste_entropy": pytest.approx(1.0)}
+
+
+def _forager(name, colours):
+    from fsmlang.model.lts import lts_from_labelled
+
+    states, moves = ["OFF", "WANDER"], [(0, "on", 1)]
+    for c in colours:
+        a, d = len(states), len(states) + 1
+        states += [f"ACQUIRE_{c.upper()}", f"DELIVER_{c.upper()}"]
+        moves += [(1, f"{c}_visible", a), (a, f"{c}_in_gripper", d), (d, f"close_to_{c}_bin", 1)]
+    return lts_from_labelled(name, states, moves)
+
+
+def test_identical_controllers_are_at_policy_distance_zero_whatever_they_met():
+    from fsmlang.experiments.diversity import policy_differences
+
+    hom = _forager("HOM", ["red", "blue"])
+    assert not policy_differences([hom] * 4).any()
+    assert not policy_differences([hom] * 4, "fair").any()
+    # their occupancies differ (one robot found red, the other did not): only the old measure sees it
+    trace = [{"step": 0, "robot": 0, "to": "WANDER"}, {"step": 0, "robot": 1, "to": "WANDER"},
+             {"step": 2, "robot": 0, "to": "ACQUIRE_RED"}]
+    out = team_diversity(trace, ["OFF", "OFF"], 4, ["HOM", "HOM"], [hom, hom])
+    assert out["social_entropy"] == 0.0 and out["occupancy_entropy"] > 0.0
+
+
+def test_policy_distance_counts_the_situations_where_choices_differ():
+    from fsmlang.experiments.diversity import policy_differences
+
+    red, blue = _forager("RED", ["red"]), _forager("BLUE", ["blue"])
+    d = policy_differences([red, red, blue])
+    # states OFF WANDER ACQUIRE_RED DELIVER_RED ACQUIRE_BLUE DELIVER_BLUE: OFF agrees (both fire on
+    # or both stay); WANDER differs unless neither colour is visible (3 of 4 combinations); the four
+    # colour states each exist in only one of them (differ always)
+    assert d[0, 1] == 0.0 and d[0, 2] == pytest.approx((0 + 0.75 + 4) / 6)
+    assert hierarchic_social_entropy(d) > 0
 
 
 @pytest.mark.parametrize("call, message", [

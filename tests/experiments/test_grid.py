@@ -46,7 +46,9 @@ def test_params_are_parsed_and_checked():
     ("foraging", ["v_max=1", "v_max=2"], "given twice"),
     ("foraging", ["v_max=1,1"], "given twice"),
     ("formation", ["shape=wedg"], "did you mean 'wedge'"),
-    ("soccer", ["v_max=1"], "it has: none"),
+    ("soccer", ["v_max=1"], "it has: opponent, kinematics"),
+    ("foraging", ["policy=greedy"], "not one of spec-order, fair"),
+    ("foraging", ["obstacles=1.5"], "not a whole number"),
 ])
 def test_bad_params(task, texts, message):
     with pytest.raises(UsageError, match=message):
@@ -75,7 +77,9 @@ def test_grid_order_is_team_params_size_seed():
     teams = [spec_team(None), parse_team(f"{RED}:1,{BLUE}:1")]
     runs = expand_grid("foraging", teams, (4, 2), 2, 10, (("v_max", (0.5, 0.4)),))
     keys = [(r.team.specs, dict(r.params)["v_max"], r.robots, r.seed) for r in runs]
-    assert [n for n, _ in runs[0].params] == ["radius", "v_max", "a_max", "eta", "rho_0"]
+    assert [n for n, _ in runs[0].params] == ["radius", "v_max", "a_max", "eta", "rho_0",
+                                              "attractors", "kinematics", "sensor_noise", "fov",
+                                              "policy", "obstacles"]
     assert dict(runs[0].params)["rho_0"] == 0.5  # unswept parameters carry the default
     assert len(keys) == 16
     assert keys[:5] == [("default", 0.5, 4, 0), ("default", 0.5, 4, 1), ("default", 0.5, 2, 0),

@@ -80,9 +80,13 @@ def test_formation_parameters_reach_the_world_and_are_not_repeated_as_metrics():
     assert list(row).count("shape") == 1 and "percent_out_of_formation" in row
 
 
-def test_teams_of_several_specs_are_for_foraging_only():
-    with pytest.raises(UsageError, match="foraging only"):
+def test_every_task_takes_a_mixed_team_and_checks_each_member():
+    with pytest.raises(UsageError, match="does not match the formation task"):
         run_one(Run("formation", parse_team(f"{RED}:1,{BLUE}:1"), 2, 0, 5, ()))
+    keeper, passer = SPECS / "soccer_goalkeeper.fsp", SPECS / "soccer_passer.fsp"
+    row = run_one(Run("soccer", parse_team(f"{keeper}:1,{passer}:4"), 10, 0, 20, ()))
+    assert row["team"] == "GOALKEEPER:1,PASSER:4" and row["caste_entropy"] > 0
+    assert row["social_entropy"] > 0  # a keeper and a passer choose differently
 
 
 def test_flatten_metrics():

@@ -53,7 +53,7 @@ def test_world_rectangles_mirror_for_the_east_team():
 def test_players_see_the_ball_only_in_their_sectors_and_steer_inside_them():
     from fsmlang.sim.tasks.soccer import Soccer
 
-    game = Soccer(None, None, np.random.default_rng(0))
+    game = Soccer(None, np.random.default_rng(0))
     game.ball = np.array([1.0, 0.0])  # the west forward's sector (row 1)
     game.step()
     pc = game.last_percepts

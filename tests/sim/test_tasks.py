@@ -88,7 +88,11 @@ def test_gym_like_api():
     ({"task": "foraging", "steps": float("nan")}, "steps must be a finite number"),
     ({"task": "soccer", "robots": 6}, "two teams of five"),
     ({"task": "formation", "shape": "circle"}, "unknown formation shape"),
-    ({"task": "foraging", "render_path": "x.png"}, "needs a .gif"),
+    ({"task": "foraging", "render_path": "x.bmp"}, "needs a .gif, .mp4 or .png"),
+    ({"task": "foraging", "params": {"policy": "greedy"}}, "'spec-order' or 'fair'"),
+    ({"task": "foraging", "params": {"fov": 400.0}}, r"fov must be in \(0, 360\]"),
+    ({"task": "foraging", "params": {"kinematics": "legs"}}, "kinematics must be"),
+    ({"task": "formation", "params": {"attractors": 3.0}}, "formation has no parameter 'attractors'"),
     ({"task": "foraging", "spec": "/no/such/file.fsp"}, "does not exist"),
 ])
 def test_bad_arguments_are_usage_errors(kwargs, message):
