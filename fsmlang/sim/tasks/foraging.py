@@ -29,7 +29,8 @@ from .base import Group, SimOptions, TaskSim, check_binding, split_options
 COLOURS = ("red", "blue")
 AREA_PER_ROBOT = 25.0  # [m^2] arena area per robot (the arena grows with the team)
 MIN_SIDE = 10.0  # [m] smallest arena side
-ATTRACTORS_PER_COLOUR_PER_ROBOT = 2.5  # attractors of each colour scattered per robot
+ATTRACTORS_PER_COLOUR_PER_ROBOT = 10.0  # of each colour per robot: at 2-16 robots a 5-minute run
+#                                        delivers at most ~55 % of them (no study arm saturates)
 MIN_ATTRACTORS = 10  # of each colour
 ATTRACTOR_RADIUS = 0.05  # [m]
 SENSOR_RANGE = 3.0  # [m] an attractor within this (centre to centre) is visible
@@ -267,7 +268,10 @@ class Foraging(TaskSim):
 
     def metrics(self) -> dict:
         """delivered per colour, state visits, NaN and saturation counts."""
-        return {"delivered": dict(self.delivered), "state_visits": self.state_visits(),
+        total = sum(len(s) for s in self.attractor_status.values())
+        return {"delivered": dict(self.delivered), "attractors": total,
+                "delivered_fraction": round(sum(self.delivered.values()) / total, 4),
+                "state_visits": self.state_visits(),
                 "nan_events": self.nan_events, "unavoidable_events": self.unavoidable_events}
 
 
