@@ -7,7 +7,6 @@ import argparse
 import sys
 
 
-
 def register(parser: argparse.ArgumentParser) -> None:
     """The verb's arguments (numbers are parsed in run(), so bad ones exit 2 with one line)."""
     from ..sim.tasks.registry import TASK_NAMES

@@ -17,7 +17,8 @@ from ..fileio import write_atomically
 from .grid import format_value
 
 KEY_COLUMNS = ("task", "specs", "robots", "seed", "steps")
-LEAD_COLUMNS = ("team", "social_entropy", "occupancy_entropy", "caste_entropy")  # after the key, before the metrics
+# after the key, before the metrics
+LEAD_COLUMNS = ("team", "social_entropy", "occupancy_entropy", "caste_entropy")
 RESULTS_NAME = "results.csv"
 
 Row = dict[str, str]

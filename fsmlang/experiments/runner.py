@@ -11,6 +11,7 @@ import numpy as np
 from .diversity import team_diversity
 from .grid import Run
 
+
 def build_sim(run: Run):
     """The task world of `run`, seeded as fsmlang.sim.make_task seeds it (same seed, same world)."""
     from ..sim.env import make_task
