@@ -16,7 +16,6 @@ from collections.abc import Sequence
 import numpy as np
 
 from ...diagnostics import UsageError
-from ...loading import shipped_lts
 from ...model.lts import LTS
 from ..schemas import Percepts, behaviours_from_table
 from ..world import Arena, RepulsionGains, RobotSpec
@@ -91,6 +90,8 @@ class Formation(TaskSim):
         if team is not None and lts is not None:
             raise UsageError("formation takes either one spec or a team of (spec, count), not both")
         if team is None:
+            from ...loading import shipped_lts  # the default assemblage is the shipped spec file
+
             team = [(shipped_lts("formation.fsp") if lts is None else lts, n_robots)]
         if sum(int(k) for _, k in team) != n_robots or any(int(k) < 0 for _, k in team):
             raise UsageError(f"the team's counts {[int(k) for _, k in team]} must be >= 0 and add "
