@@ -37,6 +37,7 @@ DT = 0.1  # [s]
 STEPS = {10: 400, 100: 200, 1000: 80, 10_000: 8}  # timed steps per run
 AREA_PER_ROBOT = 1.25  # [m^2] benchmark arena area per robot (about 12 pairs per robot; see above)
 TARGET_REACH = 0.5  # [m] bare-step target distance: its crowd keeps the full step's pair density
+ATTRACTORS = 2.5  # of each colour per robot (the task's default grew to 10 for the studies)
 WARM_UP = 3  # steps run before timing (initial overlaps resolved, states changed)
 PROFILED = ("perceive", "neighbour_pairs", "total_repulsion", "command", "step",
             "resolve_contacts", "after_move", "integrate")  # functions the profile table lists
@@ -44,7 +45,9 @@ PROFILED = ("perceive", "neighbour_pairs", "total_repulsion", "command", "step",
 
 def foraging_world(n: int, seed: int = 0, area_per_robot: float = AREA_PER_ROBOT) -> Foraging:
     """A foraging world of n robots, a few steps in (robots moving, some states changed)."""
-    sim = Foraging(None, n, np.random.default_rng(seed), area_per_robot=area_per_robot)
+    # 2.5 attractors of each colour per robot: the workload every earlier figure was measured on
+    sim = Foraging(None, n, np.random.default_rng(seed), area_per_robot=area_per_robot,
+                   attractors=ATTRACTORS)
     for _ in range(WARM_UP):
         sim.step()
     return sim

@@ -14,7 +14,7 @@ import os
 
 from ..fileio import write_atomically
 from ..model.lts import LTS
-from .binding import Binding, BindingError, SchemaBlend, bind
+from .binding import Binding, BindingError, ReleaserPolicy, SchemaBlend, bind
 from .codegen import FORMATS, SpecOrigin, generate
 from .conflicts import EXCLUSIVE_PREFIX, exclusive_pairs, releaser_conflicts
 from .monitor import Monitor, MonitorViolation, SafetyViolation, TeamMonitor
@@ -37,6 +37,7 @@ __all__ = [
     "TeamController",
     "TeamMonitor",
     "TransitionError",
+    "ReleaserPolicy",
     "bind",
     "compile_controller",
     "controller_table",

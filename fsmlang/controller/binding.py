@@ -95,8 +95,11 @@ class Binding:
     """A controller with a behaviour for every state and a predicate for every releaser."""
 
     def __init__(self, controller: TableController | TeamController,
-                 behaviours: dict[str, Behaviour], releasers: dict[str, Predicate]) -> None:
+                 behaviours: dict[str, Behaviour], releasers: dict[str, Predicate],
+                 policy: ReleaserPolicy | None = None) -> None:
         self.controller = controller
+        # which releaser fires when several are true: explicit, spec order unless told otherwise
+        self.policy = ReleaserPolicy() if policy is None else policy
         self.state_names: tuple[str, ...] = controller.state_names
         self.releaser_names: tuple[str, ...] = controller.releasers
         # both in spec order, so a team can index them by state / releaser number
@@ -125,10 +128,22 @@ class Binding:
         return out
 
     def step(self, perception: Any):
-        """Evaluate the releasers on `perception` and step the controller; the new state(s)."""
+        """Evaluate the releasers on `perception` and step the controller by the binding's policy;
+        the new state(s)."""
+        names = self.releaser_names
         if isinstance(self.controller, TeamController):
-            return self.controller.step(self.releaser_matrix(perception))
-        return self.controller.step(self.releaser_values(perception))
+            matrix = self.releaser_matrix(perception)
+            if not self.policy.is_plain:
+                ctl = self.controller
+                matrix = self.policy.select(ctl.enabled_table.take(ctl.states, axis=0) & matrix, names)
+            return self.controller.step(matrix)
+        values = self.releaser_values(perception)
+        if not self.policy.is_plain:
+            enabled = set(self.controller.enabled())
+            live = np.array([[values[r] and r in enabled for r in names]], dtype=bool)
+            chosen = self.policy.select(live, names)[0]
+            values = {r: bool(c) for r, c in zip(names, chosen)}
+        return self.controller.step(values)
 
 
 def _behaviour(state: str, b: Any, invalid: list[str]) -> Behaviour | None:
@@ -148,8 +163,11 @@ def _behaviour(state: str, b: Any, invalid: list[str]) -> Behaviour | None:
 
 def bind(lts_or_controller: LTS | ControllerTable | Controller | TeamController,
          behaviours: Mapping[str, Callable[..., Any] | Mapping[str, float]],
-         releasers: Mapping[str, Predicate]) -> Binding:
+         releasers: Mapping[str, Predicate], policy: ReleaserPolicy | None = None) -> Binding:
     """Bind every state to a behaviour and every releaser to a predicate; BindingError lists all mismatches.
+
+    `policy` says which releaser fires when several are true at once (default: spec order, the
+    priority `check --controllers` reports; `ReleaserPolicy(order=...)` ranks, `"fair"` randomises).
 
     An LTS or table is wrapped in a new `Controller`; a Controller, TeamController or the Controller
     of a generated module is used as is.
@@ -172,7 +190,12 @@ def bind(lts_or_controller: LTS | ControllerTable | Controller | TeamController,
             invalid.append(f"predicate of {r} must be callable, got {type(p).__name__}")
     if missing_s or extra_s or missing_r or extra_r or invalid:
         raise BindingError(controller.name, missing_s, extra_s, missing_r, extra_r, invalid)
-    return Binding(controller, bound, dict(releasers))
+    if policy is not None:
+        unknown = [r for r in policy.order if r not in set(alphabet)]
+        if unknown:
+            raise UsageError(f"releaser priority names {', '.join(unknown)}, not releasers of "
+                             f"{controller.name} ({', '.join(alphabet)})")
+    return Binding(controller, bound, dict(releasers), policy)
 
 
 class ReleaserPolicy:

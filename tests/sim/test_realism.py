@@ -98,3 +98,18 @@ def test_registry_defaults_are_the_worlds_defaults():
 def test_bad_options_are_usage_errors(kwargs, message):
     with pytest.raises(UsageError, match=message):
         make_task("soccer", **kwargs)
+
+
+def test_a_bindings_priority_decides_between_simultaneous_releasers():
+    from fsmlang.controller import ReleaserPolicy, TeamController, bind
+    from fsmlang.model.lts import lts_from_labelled
+
+    lts = lts_from_labelled("P", ["W", "A", "B"], [(0, "a", 1), (0, "b", 2)])
+    both = {"a": lambda p: True, "b": lambda p: True}
+    behaviours = {"W": {"noise": 1.0}, "A": {"stop": 1.0}, "B": {"stop": 1.0}}
+    assert bind(lts, behaviours, both).step(None) == "A"  # spec order: a first
+    assert bind(lts, behaviours, both, ReleaserPolicy(order=("b",))).step(None) == "B"
+    team = bind(TeamController(lts, 3), behaviours, both, ReleaserPolicy(order=("b",)))
+    assert team.step(None).tolist() == [2, 2, 2]
+    with pytest.raises(UsageError, match="names c, not releasers of P"):
+        bind(lts, behaviours, both, ReleaserPolicy(order=("c",)))
