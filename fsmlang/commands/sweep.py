@@ -16,8 +16,9 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="a spec every robot runs (repeat for more configurations; default: "
                              "the task's built-in spec when no --spec or --team is given)")
     parser.add_argument("--team", action="append", default=[], metavar="SPEC:COUNT,...",
-                        help="a mixed team (foraging), e.g. specs/spec_for_red.fsp:1,"
-                             "specs/spec_for_blue.fsp:1; shares are scaled to each --robots size")
+                        help="a mixed team (any task), e.g. specs/spec_for_red.fsp:1,"
+                             "specs/spec_for_blue.fsp:1; shares are scaled to each --robots size "
+                             "(soccer: dealt over one side's five roles, goal keeper first)")
     parser.add_argument("--robots", metavar="N,N,...",
                         help="team sizes, e.g. 2,4,8 (default: the task's, or the team's total)")
     parser.add_argument("--seeds", default="1", metavar="K", help="seeds 0..K-1 (default 1)")
@@ -26,7 +27,9 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "formation 3000)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=V1,V2",
                         help="sweep a task parameter too (foraging: radius, v_max, a_max, eta, "
-                             "rho_0; formation: shape, reference, spacing)")
+                             "rho_0, attractors; formation: shape, reference, spacing; soccer: "
+                             "opponent; every task: kinematics, sensor_noise, fov, policy, "
+                             "obstacles)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: a local "
                              "cluster of --workers processes)")
@@ -36,8 +39,8 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--connect-timeout", default="10", metavar="SECONDS",
                         help="how long to try reaching --scheduler (default 10)")
     parser.add_argument("--metric", metavar="NAME",
-                        help="the metric to plot (default: foraging delivered, soccer goals_west, "
-                             "formation mean_position_error)")
+                        help="the metric to plot (default: foraging delivered, soccer "
+                             "goal_difference, formation mean_position_error)")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="writes DIR/results.csv and DIR/<metric>_vs_robots.png")
     parser.add_argument("--progress", action="store_true", default=None,
