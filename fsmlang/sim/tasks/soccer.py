@@ -223,6 +223,7 @@ class Soccer(TaskSim):
         awaiting = np.zeros(self.n, bool)
         if self.pending_pass is not None:
             awaiting[self.pending_pass[1]] = True
+        self.pass_target[gap > LOST_REACH] = -1  # a receiver is kept only while the ball is near
         mate_open = self._mate_open(gap, seen)
         rel = {
             "on": np.ones(self.n, bool), "off": np.zeros(self.n, bool),
