@@ -16,21 +16,21 @@ from .tasks.base import TaskSim
 from .world import probe_repulsion
 
 OBJECT_COLOURS = {"red": "#d62728", "blue": "#1f77b4"}
-TEAM_COLOURS = ("#1f5fbf", "#d9480f")  # west, east
+TEAM_COLOURS = ("#1c3f94", "#c92a2a")  # west dark blue, east red: no state colour is either
 FRAME_DPI = 100
 FRAME_WIDTH = 9.0  # [in] at FRAME_DPI: 900 px wide
-TRAIL_FRAMES = 8  # an animation draws each robot's last positions as a short trail
+TRAIL_SECONDS = 3.0  # [s] of simulated time each robot's trail shows
 
 
-def snapshot(sim: TaskSim) -> dict:
-    """What a frame shows, copied out of the world now."""
+def snapshot(sim: TaskSim, trail: list[np.ndarray] | None = None) -> dict:
+    """What a frame shows, copied out of the world now; `trail`: the robots' recent positions."""
     vel = sim.vel
     moving = np.einsum("ij,ij->i", vel, vel) > 1e-10
     heading = sim.heading.copy()
     if sim.options.kinematics == "holonomic":  # a holonomic disc faces the way it moves
         heading[moving] = np.arctan2(vel[moving, 1], vel[moving, 0])
     snap = {"pos": sim.pos.copy(), "heading": heading, "states": sim.states_by_robot(),
-            "step": sim.step_count}
+            "step": sim.step_count, "trail": [] if trail is None else list(trail)}
     if hasattr(sim, "attractors"):
         snap["attractors"] = {c: (a.copy(), sim.attractor_status[c].copy())
                               for c, a in sim.attractors.items()}
@@ -108,7 +108,7 @@ def _draw_pitch(ax, sim: TaskSim) -> list:
         [Line2D([], [], marker="o", ls="", ms=7, mfc="white", mec="black", label="ball")]
 
 
-def draw_scene(ax, sim: TaskSim, snap: dict, trail: list[np.ndarray] | None = None) -> None:
+def draw_scene(ax, sim: TaskSim, snap: dict) -> None:
     """Arena, obstacles, task objects, robots (state colour, heading, trail; team colour in
     soccer), a time stamp and a legend on a matplotlib Axes."""
     from matplotlib.lines import Line2D
@@ -151,10 +151,14 @@ def draw_scene(ax, sim: TaskSim, snap: dict, trail: list[np.ndarray] | None = No
     colours = state_colours(sim)
     team = getattr(sim, "team", None)
     radius = sim.robot.radius
-    if trail:
-        path = np.stack(trail + [snap["pos"]])  # (frames, n, 2)
+    if snap.get("trail"):
+        path = np.stack(snap["trail"] + [snap["pos"]])  # (samples, n, 2)
+        jump = np.linalg.norm(np.diff(path, axis=0), axis=2) > 0.5 * sim.robot.v_max  # a restart
         for i in range(path.shape[1]):
-            ax.plot(path[:, i, 0], path[:, i, 1], color="#555555", lw=1, alpha=0.5, zorder=3)
+            cut = np.flatnonzero(jump[:, i])
+            start = int(cut[-1]) + 1 if len(cut) else 0  # only the part since the last jump
+            ax.plot(path[start:, i, 0], path[start:, i, 1], color="#444444", lw=1.2, alpha=0.6,
+                    zorder=3)
     for i, (p, s, h) in enumerate(zip(snap["pos"], snap["states"], snap["heading"])):
         colour = colours.get(s, "grey")
         if team is None:
@@ -162,7 +166,7 @@ def draw_scene(ax, sim: TaskSim, snap: dict, trail: list[np.ndarray] | None = No
         else:  # the body in the team's colour, the state as a disc inside it
             ax.add_patch(Circle(tuple(p), radius, fc=TEAM_COLOURS[int(team[i])], ec="black",
                                 lw=1.0, zorder=4))
-            ax.add_patch(Circle(tuple(p), 0.55 * radius, fc=colour, ec="none", zorder=5))
+            ax.add_patch(Circle(tuple(p), 0.55 * radius, fc=colour, ec="white", lw=1.0, zorder=5))
         tip = p + radius * np.array([np.cos(h), np.sin(h)])
         ax.plot([p[0], tip[0]], [p[1], tip[1]], color="black", lw=1.5, zorder=6)
     if "ball" in snap:
@@ -193,11 +197,10 @@ def _to_rgb(fig) -> np.ndarray:
     return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
-def scene_image(sim: TaskSim, snap: dict, path: str | Path | None = None,
-                trail: list[np.ndarray] | None = None) -> np.ndarray:
+def scene_image(sim: TaskSim, snap: dict, path: str | Path | None = None) -> np.ndarray:
     """One frame as an RGB array; also saved as PNG when `path` is given."""
     fig, ax = _figure(sim)
-    draw_scene(ax, sim, snap, trail)
+    draw_scene(ax, sim, snap)
     rgb = _to_rgb(fig)
     if path is not None:
         _save_png(rgb, path)
@@ -212,13 +215,6 @@ def _save_png(rgb: np.ndarray, path: str | Path) -> None:
     buf = io.BytesIO()
     Image.fromarray(rgb).save(buf, format="PNG")
     write_atomically(path, buf.getvalue())
-
-
-def _frames(sim: TaskSim, snaps: list[dict]):
-    """RGB frames of the snapshots, each with the trail of the previous TRAIL_FRAMES positions."""
-    for k, snap in enumerate(snaps):
-        trail = [s["pos"] for s in snaps[max(0, k - TRAIL_FRAMES):k]]
-        yield scene_image(sim, snap, trail=trail)
 
 
 def check_mp4() -> None:
@@ -243,7 +239,7 @@ def write_animation(sim: TaskSim, snaps: list[dict], path: str | Path, fps: floa
     path = Path(path)
     if path.suffix.lower() == ".mp4":
         return _write_mp4(sim, snaps, path, fps)
-    frames = [Image.fromarray(rgb).convert("P", palette=Image.ADAPTIVE) for rgb in _frames(sim, snaps)]
+    frames = [Image.fromarray(scene_image(sim, s)).convert("P", palette=Image.ADAPTIVE) for s in snaps]
     buf = io.BytesIO()
     frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:],
                    duration=max(20, round(1000 / fps)), loop=0)
@@ -262,9 +258,9 @@ def _write_mp4(sim: TaskSim, snaps: list[dict], path: Path, fps: float) -> int:
     writer = FFMpegWriter(fps=fps)
     try:
         with writer.saving(fig, str(tmp), FRAME_DPI):
-            for k, snap in enumerate(snaps):
+            for snap in snaps:
                 ax.clear()
-                draw_scene(ax, sim, snap, [s["pos"] for s in snaps[max(0, k - TRAIL_FRAMES):k]])
+                draw_scene(ax, sim, snap)
                 writer.grab_frame()
         os.replace(tmp, path)
     finally:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+from collections import deque
 import math
 import sys
 from pathlib import Path
@@ -123,14 +124,22 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
 
         check_mp4()
     shown = set(_frame_steps(steps, sim.dt, fps, duration)) if kind in (".gif", ".mp4") else set()
+    # recent positions for the pictures' trails: TRAIL_SECONDS of them, ten samples a trail
+    from .render import TRAIL_SECONDS
+
+    keep = max(1, round(TRAIL_SECONDS / sim.dt))
+    every = max(1, keep // 10)
+    recent: deque = deque(maxlen=keep // every + 1)
     frames = [snapshot(sim)] if 0 in shown else []
     field_drawn = kind == ".png"  # the force map is drawn once, in the run's second half
     bar = ProgressBar(steps, True if progress else None, f"simulate {task}")
     try:
         for k in range(1, steps + 1):
             sim.step()
+            if kind is not None and k % every == 0:
+                recent.append(sim.pos.copy())
             if k in shown:
-                frames.append(snapshot(sim))
+                frames.append(snapshot(sim, list(recent)[:-1] if k % every == 0 else list(recent)))
                 if not field_drawn and 2 * k >= steps:
                     field_drawn = _draw_field(sim, Path(render_path), attracted_only=True)
             if k % 50 == 0 or k == steps:
@@ -151,7 +160,7 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
 
         path = Path(render_path)
         if kind == ".png":
-            scene_image(sim, snapshot(sim), path)
+            scene_image(sim, snapshot(sim, list(recent)), path)
         else:
             if bar.enabled or progress:
                 sys.stderr.write(f"rendering {len(frames)} frames to {path} ...\n")
