@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import io
 import json
-from collections import deque
 import math
 import sys
+from collections import deque
 from pathlib import Path
 
 import numpy as np
