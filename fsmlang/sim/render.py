@@ -19,6 +19,7 @@ OBJECT_COLOURS = {"red": "#d62728", "blue": "#1f77b4"}
 TEAM_COLOURS = ("#1c3f94", "#c92a2a")  # west dark blue, east red: no state colour is either
 FRAME_DPI = 100
 FRAME_WIDTH = 9.0  # [in] at FRAME_DPI: 900 px wide
+MIN_DRAWN = 0.012  # smallest drawn robot radius, as a fraction of the arena's longer side
 TRAIL_SECONDS = 3.0  # [s] of simulated time each robot's trail shows
 
 
@@ -141,16 +142,18 @@ def draw_scene(ax, sim: TaskSim, snap: dict) -> None:
     if "slots" in snap:
         from .tasks.formation import GOAL, GOAL_RADIUS
 
-        ax.add_patch(Circle(tuple(GOAL), GOAL_RADIUS, fc="#fff3bf", ec="#e67700", lw=2, zorder=1))
+        ax.add_patch(Circle(tuple(GOAL), GOAL_RADIUS, fc="#fff3bf", ec="black", ls="--", lw=1.5,
+                            zorder=1))
         ax.annotate("goal", tuple(GOAL), ha="center", va="center", fontsize=8, zorder=1)
         sl = snap["slots"]
         for p, q in zip(snap["pos"], sl):
             ax.plot([p[0], q[0]], [p[1], q[1]], color="black", lw=0.6, zorder=3)
-        ax.scatter(sl[:, 0], sl[:, 1], s=40, marker="x", c="black", zorder=5)
+        ax.scatter(sl[:, 0], sl[:, 1], s=30, marker="x", c="black", lw=1.2, zorder=3)
         handles.append(Line2D([], [], marker="x", ls="", ms=7, color="black", label="slot"))
     colours = state_colours(sim)
     team = getattr(sim, "team", None)
-    radius = sim.robot.radius
+    # a robot is drawn at least MIN_DRAWN of the arena's size across, so its state colour reads
+    radius = max(sim.robot.radius, MIN_DRAWN * max(sim.arena.size))
     if snap.get("trail"):
         path = np.stack(snap["trail"] + [snap["pos"]])  # (samples, n, 2)
         jump = np.linalg.norm(np.diff(path, axis=0), axis=2) > 0.5 * sim.robot.v_max  # a restart
