@@ -204,9 +204,14 @@ def strong(lts: LTS) -> LTS:
     return _quotient(lts, adj, cls, lts.end_states, lts.state_names, False, lts.state_spans)
 
 
-def weak(lts: LTS) -> LTS:
-    """LTSA's `minimal`: tau reduction, then the quotient by observational (weak) bisimulation."""
-    adj, ids = _remove_nondet_tau(_adjacency(lts))
+def weak(lts: LTS, reduce_tau: bool = True) -> LTS:
+    """LTSA's `minimal`: tau reduction, then the quotient by observational (weak) bisimulation.
+
+    `reduce_tau=False` skips the tau reduction, as LTSA does for a sequential process (only a
+    `minimal ||` composite has its tau moves reduced first).
+    """
+    adj = _adjacency(lts)
+    adj, ids = _remove_nondet_tau(adj) if reduce_tau else (adj, list(range(len(adj))))
     names, ends, spans = _carry_over(lts, ids)
     sat = _saturate(adj)
     cls = bisimulation_classes(sat, ends)

@@ -75,10 +75,12 @@ class SequentialCompiler:
         self.scope = Scope(program.globals, params, {})
         self.name = instance_name
         self.m = _Machine()
-        # out-of-range references, one entry per place in the text: (first state named, count)
+        # references to undefined states, one entry per place in the text:
+        # (first state named, count, whether the name itself is undefined)
         self._undefined: dict[Span, list] = {}
         self.local_names = {pdef.name} | {d.name for d in pdef.locals}
         self._definitions: list[tuple[StateKey, A.Term, Scope, Span]] = []
+        self._accepting: set[StateKey] = set()  # `P@ = ...` (LTSA's accepting states)
 
     # ---- step 1: explicit states ----------------------------------------------------------------
     def _bindings(self, indices, scope: Scope) -> Iterator[tuple[tuple[Value, ...], Scope]]:
@@ -96,6 +98,8 @@ class SequentialCompiler:
         key = state_key(pdef.name)
         self.m.explicit[key] = self.m.new_state(pdef.name, pdef.name_span)
         self._definitions.append((key, pdef.body, self.scope, pdef.name_span))
+        if pdef.accept:
+            self._accepting.add(key)
         for loc in pdef.locals:
             if loc.name in ("STOP", "END", "ERROR"):
                 fail(f"'{loc.name}' is reserved and cannot name a local process", loc.span)
@@ -106,6 +110,8 @@ class SequentialCompiler:
                          code="duplicate")
                 self.m.explicit[key] = self.m.new_state(state_display_name(key), loc.span)
                 self._definitions.append((key, loc.body, sc, loc.span))
+                if loc.accept and not loc.indices:
+                    self._accepting.add(key)
 
     # ---- states named by references -------------------------------------------------------------
     def _special(self, term) -> int | None:
@@ -124,21 +130,17 @@ class SequentialCompiler:
         return None
 
     def _ref_state(self, ref: A.Ref, scope: Scope) -> int:
-        """The state a reference names; an index outside the defined range leads to ERROR."""
+        """The state a reference names. A state the process does not define (an index outside
+        the defined range, or a name that is no local process, even a top-level one) is ERROR
+        with a warning, as in LTSA ("Q defined to be ERROR")."""
         values = tuple(evaluate(e, scope) for e in ref.indices)
         key = state_key(ref.name, values)
         if key in self.m.explicit:
             return self.m.explicit[key]
-        if ref.name in self.local_names:
-            entry = self._undefined.setdefault(ref.span, [state_display_name(key), 0])
-            entry[1] += 1
-            return ERROR
-        if ref.name in self.program.processes or ref.name in self.program.composites:
-            fail(f"'{ref.name}' is a top-level process, not a local process of {self.pdef.name}",
-                 ref.span, hint=f"to run it as a sub-task write {ref.name};NEXT where {ref.name} "
-                                "ends in END, or compose it with ||", code="undefined")
-        fail(f"the process '{ref.name}' is not defined", ref.span,
-             did_you_mean(ref.name, [*self.local_names, *self.program.processes]), code="undefined")
+        entry = self._undefined.setdefault(
+            ref.span, [state_display_name(key), 0, ref.name not in self.local_names, ref.name])
+        entry[1] += 1
+        return ERROR
 
     def _target(self, term: A.Term, scope: Scope, origin: str, span: Span | None) -> int:
         """The state that a prefix leads to: a named state, or a fresh state for a choice."""
@@ -268,6 +270,7 @@ class SequentialCompiler:
 
     def _transitions(self, key: StateKey, body: A.Term, scope: Scope) -> None:
         state = self.m.explicit[key]
+        alias = isinstance(body, (A.Ref, A.Seq, A.Stop, A.End, A.Error))
         while isinstance(body, A.If):
             chosen = body.then if as_int(evaluate(body.cond, scope), body.cond) else body.orelse
             if chosen is None:
@@ -275,6 +278,9 @@ class SequentialCompiler:
             body = chosen
         if isinstance(body, A.Choice):
             self._choice(state, body, scope)
+        if key in self._accepting and not alias:
+            # LTSA marks an accepting state by a self-loop on `@NAME` (not on an alias)
+            self.m.add(state, "@" + self.name, state, None)
 
     # ---- step 4: collapse and renumber ----------------------------------------------------------
     def _resolve(self, s: int) -> int:
@@ -303,6 +309,11 @@ class SequentialCompiler:
             return s if s == ERROR else self._resolve(s)
 
         start = res(0)
+        if start == ERROR:
+            # `P = ERROR` (or an undefined name): LTSA makes it one state with tau to ERROR
+            m.transitions = [(0, TAU, ERROR)]
+            m.aliases.clear()
+            start = 0
         actions = (TAU, *m.alphabet)
         index = {a: i for i, a in enumerate(actions)}
         out: dict[int, list[tuple[int, int]]] = {}
@@ -352,12 +363,24 @@ class SequentialCompiler:
     def _warnings(self) -> list[Diagnostic]:
         """One warning per reference that named undefined states, however many it named."""
         out = []
-        for span, (first, count) in self._undefined.items():
+        for span, (first, count, unknown_name, name) in self._undefined.items():
             rest = count - 1
             more = f" (and {rest} more state{'s' if rest > 1 else ''} from this reference)" if rest else ""
-            out.append(warning("undefined_state", f"{first} is not defined (an index outside the "
-                               f"range of its definition){more}: taken to be ERROR, as LTSA does",
-                               span))
+            if not unknown_name:
+                out.append(warning("undefined_state", f"{first} is not defined (an index outside "
+                                   f"the range of its definition){more}: taken to be ERROR, as "
+                                   "LTSA does", span))
+                continue
+            prog = self.program
+            if name in prog.processes or name in prog.composites or name in prog.imports:
+                hint = (f"'{name}' is a top-level process, not a local process of {self.pdef.name}: "
+                        f"to run it as a sub-task write {name};NEXT where {name} ends in END, or "
+                        "compose it with ||")
+            else:
+                hint = did_you_mean(name, [*self.local_names, *prog.processes])
+            out.append(warning("undefined_state", f"{first} is not a local process of "
+                               f"{self.pdef.name}{more}: taken to be ERROR, as LTSA does", span,
+                               hint))
         return out
 
 

@@ -42,6 +42,11 @@ class Program:
     globals: Globals = field(default_factory=Globals)
     processes: dict[str, A.ProcessDef] = field(default_factory=dict)
     composites: dict[str, A.CompositeDef] = field(default_factory=dict)
+    imports: dict[str, A.ImportDef] = field(default_factory=dict)
+    # `constraint` and `ltl_property` definitions: processes built from LTL formulas
+    constraints: dict[str, A.AssertDef] = field(default_factory=dict)
+    # instances that sequential composition compiled (`P(2)` in `C = P(2);C`), LTSA's compiled table
+    seq_instances: dict[str, LTS] = field(default_factory=dict)
     progress: list[A.ProgressDef] = field(default_factory=list)
     fluents: list[A.FluentDef] = field(default_factory=list)
     assertions: list[A.AssertDef] = field(default_factory=list)
@@ -72,12 +77,17 @@ class Program:
     def _declare(self, d, seen: dict[str, Span]) -> None:
         g = self.globals
         name = getattr(d, "name", None)
-        if isinstance(d, (A.ConstDef, A.RangeDef, A.SetDef, A.ProcessDef, A.CompositeDef)):
-            if name in seen:
-                first = seen[name]
+        space = _NAMESPACE.get(type(d))
+        if isinstance(d, A.AssertDef) and d.kind != "assert":
+            space = "process"  # a constraint is referenced as a process
+        if space is not None:
+            # LTSA keeps processes and composites in separate tables: `L = (a->L). ||L = L.`
+            key = (space, name)
+            if key in seen:
+                first = seen[key]
                 fail(f"'{name}' is defined twice (first at line {first.line})", d.span,
                      code="duplicate")
-            seen[name] = getattr(d, "name_span", None) or d.span
+            seen[key] = getattr(d, "name_span", None) or d.span
         scope = Scope(g)
         if isinstance(d, A.ConstDef):
             g.consts[name] = evaluate(d.expr, scope)
@@ -96,17 +106,24 @@ class Program:
             self.fluents.append(d)
         elif isinstance(d, A.AssertDef):
             self.assertions.append(d)
+            if d.kind != "assert":
+                self.constraints[name] = d
+        elif isinstance(d, A.ImportDef):
+            self.imports[name] = d
         elif isinstance(d, A.MenuDef):
             self.menus.append(d)
         elif isinstance(d, A.AnimationDef):
             self.animations.append(d)
 
     def _static_checks(self) -> list[Diagnostic]:
-        """Undefined process names, found before any compilation, all at once."""
+        """Duplicate local definitions and undefined names in compositions, all at once.
+
+        A name a sequential process does not define locally is LTSA's warning (the reference is
+        taken to be ERROR), given when the process is compiled.
+        """
         errs: list[Diagnostic] = []
-        top = set(self.processes) | set(self.composites)
+        top = self.process_names() | set(self.composites)
         for p in self.processes.values():
-            local = {p.name} | {loc.name for loc in p.locals}
             seen_locals: dict[str, Span] = {}
             for loc in p.locals:
                 if loc.name == p.name and not loc.indices:
@@ -116,10 +133,6 @@ class Program:
                     errs.append(error("duplicate", f"{loc.name} is defined twice in {p.name}",
                                       loc.span))
                 seen_locals.setdefault(loc.name, loc.span)
-            for ref in _refs_of_process(p):
-                if ref.name not in local and ref.name not in top:
-                    errs.append(error("undefined", f"the process '{ref.name}' is not defined",
-                                      ref.span, did_you_mean(ref.name, [*local, *top])))
         for c in self.composites.values():
             for ref in _refs_of_comp(c.body):
                 if ref.name not in top:
@@ -128,21 +141,39 @@ class Program:
         return errs
 
     # ---- compiling --------------------------------------------------------------------------------
+    def process_names(self) -> set[str]:
+        """Every name a composition resolves to a machine before composites (LTSA's order:
+        processes, imported processes, constraints)."""
+        return set(self.processes) | set(self.imports) | set(self.constraints)
+
     def compile_sequential(self, name: str, args: tuple[Value, ...] | None, span: Span) -> LTS:
-        """A top-level sequential process (for `A;B`): composites are refused, as in LTSA."""
-        if name in self.composites:
-            fail(f"'{name}' is a composite; only sequential processes can be composed with ';'", span)
-        if name not in self.processes:
+        """A top-level sequential process (for `A;B`): composites are refused, as in LTSA.
+
+        The instance is remembered: LTSA's DEFAULT composes every machine it compiled, so
+        `C = P(2);C` makes DEFAULT compose P(2) too.
+        """
+        if name not in self.processes and name not in self.imports:
+            if name in self.composites:
+                fail(f"'{name}' is a composite; only sequential processes can be composed with ';'",
+                     span)
             fail(f"the process '{name}' is not defined", span,
                  did_you_mean(name, self.processes), code="undefined")
-        return self.compile_process(name, args, span)
+        lts = self.compile_process(name, args, span)
+        if args is not None:
+            self.seq_instances.setdefault(instance_name(name, args), lts)
+        return lts
 
     def compile_process(self, name: str, args: tuple[Value, ...] | None = None,
                         span: Span | None = None) -> LTS:
-        """The LTS of a sequential process definition, with its suffix operators and modifiers."""
+        """The LTS of a sequential process definition, with its suffix operators and modifiers
+        (an imported process, or a constraint / ltl_property built from its formula, too)."""
         key = ("process", name, args)
         if key in self._cache:
             return self._cache[key]
+        if name not in self.processes:
+            lts = self._compile_other(name, args, span)
+            self._cache[key] = lts
+            return lts
         pdef = self.processes[name]
         if key in self._in_progress:
             fail(f"{name} uses itself in a sequential composition: it would never be finished",
@@ -156,7 +187,7 @@ class Program:
             if args is None:
                 self.unreachable[name] = unreachable
             lts = self._suffix(lts, pdef, Scope(self.globals, params, {}))
-            lts = self._modifiers(lts, pdef.modifiers, pdef.span)
+            lts = self._process_modifiers(lts, pdef.modifiers)
         finally:
             self._in_progress.discard(key)
         self._cache[key] = lts
@@ -181,15 +212,46 @@ class Program:
             lts = ops.interface(lts, labels) if pdef.hiding.interface else ops.hide(lts, labels)
         return lts
 
-    def _modifiers(self, lts: LTS, modifiers: frozenset[str], span: Span) -> LTS:
+    def _compile_other(self, name: str, args: tuple[Value, ...] | None, span: Span | None) -> LTS:
+        """An imported process or a constraint / ltl_property, by name."""
+        if name in self.imports:
+            from .imported import read_aut
+
+            if args is not None:
+                fail(f"the imported process {name} takes no arguments", span or Span.unknown(),
+                     code="arity")
+            return read_aut(self.imports[name], self.spec.path)
+        from .ltl_process import formula_process
+
+        adef = self.constraints[name]
+        params = parameter_values(adef, args, Scope(self.globals), span or adef.span)
+        return formula_process(self, adef, params, instance_name(name, args))
+
+    def _process_modifiers(self, lts: LTS, modifiers: frozenset[str]) -> LTS:
+        """LTSA's StateMachine: `property` (which must be deterministic), then `minimal` (tau is
+        kept: a sequential process is minimised without the tau reduction), then `deterministic`."""
         from ..model import minimise, ops
 
         if "property" in modifiers:
             lts = ops.make_property(lts)
         if "minimal" in modifiers:
-            lts = minimise.weak(lts)
+            lts = minimise.weak(lts, reduce_tau=False)
         if "deterministic" in modifiers:
             lts = minimise.determinise(lts)
+        return lts
+
+    def _composite_modifiers(self, lts: LTS, modifiers: frozenset[str]) -> LTS:
+        """LTSA's CompositeState: `property` implies `deterministic` (tau removed, determinised,
+        minimised), and only then are the ERROR moves added; else `minimal` reduces tau and
+        minimises."""
+        from ..model import minimise, ops
+
+        if "property" in modifiers or "deterministic" in modifiers:
+            lts = minimise.determinise(lts)
+            if "property" in modifiers:
+                lts = ops.make_property(lts)
+        elif "minimal" in modifiers:
+            lts = minimise.weak(lts)
         return lts
 
     def relabel_pairs(self, defs: Sequence, scope: Scope) -> list[tuple[str, str]]:
@@ -208,10 +270,10 @@ class Program:
     def system(self, name: str, args: tuple[Value, ...] | None = None, *, span: Span | None = None):
         """What `check` explores for a target: an LTS for a process or a minimised composite, else a
         lazy Product (so that large compositions are searched without being materialised)."""
-        if name in self.processes:
-            return self.compile_process(name, args, span)
         cdef = self.composites.get(name)
-        if cdef is not None and cdef.modifiers:
+        if cdef is None and name in self.process_names():
+            return self.compile_process(name, args, span)
+        if cdef is not None and cdef.modifiers - {"compose"}:
             return self.compile(name, args, span=span)
         return self._product(name, args, span)
 
@@ -220,6 +282,11 @@ class Program:
 
         if name == DEFAULT and name not in self.composites:
             machines = [self.compile_process(p) for p in self.default_members()]
+            machines += [m for n, m in self.seq_instances.items() if n not in self.processes]
+            if not machines:
+                first = self.spec.definitions[0].span if self.spec.definitions else Span.unknown()
+                fail("the file defines no process to check (LTSA composes its processes into "
+                     "DEFAULT)", first, code="no_target")
             return Product(tuple(machines), DEFAULT)
         if name not in self.composites:
             raise KeyError(name)
@@ -251,7 +318,7 @@ class Program:
         """The LTS of any process or composite (a composite is composed and materialised)."""
         from ..model.compose import DEFAULT_MAX_STATES, explore, materialise
 
-        if name in self.processes:
+        if name not in self.composites and name in self.process_names():
             return self.compile_process(name, args, span)
         key = ("lts", name, args)
         if key in self._cache:
@@ -261,7 +328,7 @@ class Program:
         lts = materialise(graph, product.name)
         cdef = self.composites.get(name)
         if cdef is not None:
-            lts = self._modifiers(lts, cdef.modifiers, cdef.span)
+            lts = self._composite_modifiers(lts, cdef.modifiers)
         self._cache[key] = lts
         return lts
 
@@ -292,7 +359,7 @@ class Program:
 
         if isinstance(c, A.CRef):
             args = None if c.args is None else tuple(evaluate(a, scope) for a in c.args)
-            if c.name in self.processes:
+            if c.name in self.process_names():
                 return [self.compile_process(c.name, args, c.span)]
             if (c.name, args) in self._in_progress:
                 fail(f"the composition {c.name} contains itself", c.span, code="recursion")
@@ -300,6 +367,7 @@ class Program:
             try:
                 sub = self.composites[c.name]
                 if sub.hiding is None and sub.priority is None and not sub.modifiers:
+                    # (`compose` forces the composition, as any modifier does: needNotCreate)
                     # LTSA's needNotCreate: a plain sub-composite contributes its machines
                     params = parameter_values(sub, args, Scope(self.globals), c.span)
                     machines = self._comp_machines(sub.body, Scope(self.globals, params, {}))
@@ -355,8 +423,9 @@ class Program:
 
     # ---- targets ----------------------------------------------------------------------------------
     def default_members(self) -> list[str]:
-        """LTSA's DEFAULT: every top-level process of the file, in text order."""
-        return list(self.processes)
+        """LTSA's DEFAULT: every top-level process of the file in text order, imported processes
+        and constraints (LTSA's compileConstraints adds them to its compiled table)."""
+        return [*self.processes, *self.imports, *self.constraints]
 
     def targets(self) -> list[Target]:
         """What `check FILE` verifies by default, as LTSA offers it: every composite, else DEFAULT.
@@ -366,16 +435,22 @@ class Program:
         if self.composites:
             return [Target(n, "composite", c.name_span) for n, c in self.composites.items()]
         plain = [p for p in self.processes.values() if "property" not in p.modifiers]
-        if len(self.processes) == 1 and plain:
+        if len(self.processes) == 1 and plain and not self.imports and not self.constraints:
             return [Target(plain[0].name, "process", plain[0].name_span)]
         return [Target(DEFAULT, "composite", None)]
 
     def target_names(self) -> list[str]:
         """Every name `--target` accepts."""
-        names = [*self.processes, *self.composites]
+        names = list(dict.fromkeys([*self.processes, *self.imports, *self.constraints,
+                                    *self.composites]))
         if not self.composites:
             names.append(DEFAULT)
         return names
+
+
+# Which table a definition's name goes in (LTSA: one table per kind; duplicates only within one).
+_NAMESPACE = {A.ConstDef: "const", A.RangeDef: "range", A.SetDef: "set", A.ProcessDef: "process",
+              A.ImportDef: "process", A.CompositeDef: "composite"}
 
 
 @dataclass
@@ -422,27 +497,6 @@ def _index_scopes(indices, scope: Scope):
         return
     for _, sc in index_values(indices[0], scope):
         yield from _index_scopes(indices[1:], sc)
-
-
-def _refs_of_term(t) -> Iterable[A.Ref]:
-    if isinstance(t, A.Ref):
-        yield t
-    elif isinstance(t, A.Seq):
-        for p in t.parts:
-            yield from _refs_of_term(p)
-    elif isinstance(t, A.If):
-        yield from _refs_of_term(t.then)
-        if t.orelse is not None:
-            yield from _refs_of_term(t.orelse)
-    elif isinstance(t, A.Choice):
-        for it in t.items:
-            yield from _refs_of_term(it.then)
-
-
-def _refs_of_process(p: A.ProcessDef) -> Iterable[A.Ref]:
-    yield from _refs_of_term(p.body)
-    for loc in p.locals:
-        yield from _refs_of_term(loc.body)
 
 
 def _refs_of_comp(c) -> Iterable[A.CRef]:

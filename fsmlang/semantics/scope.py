@@ -162,12 +162,15 @@ def set_named(name: str, scope: Scope, span: Span) -> tuple[str, ...]:
     fail(f"the set '{name}' is not defined", span, hint, code="undefined")
 
 
-def set_values(s: A.SetExpr, scope: Scope) -> tuple[str, ...]:
-    """The actions of a set expression, in order, without repeats."""
+def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:
+    """The actions of a set expression (or a label element: labels, or a set minus others), in
+    order, without repeats."""
     if isinstance(s, A.SetRef):
         return set_named(s.name, scope, s.span)
+    if isinstance(s, A.Labels):
+        return tuple(dict.fromkeys(label_names(s, scope)))
     out: dict[str, None] = {}
-    for elem in s.elems:
+    for elem in (s,) if isinstance(s, A.SetElem) else s.elems:
         names = [n for n, _ in expand_labels(elem.labels, scope)]
         minus: set[str] = set()
         for m in elem.minus:
@@ -197,8 +200,7 @@ def domain_values(d, scope: Scope, span: Span) -> list[Value]:
 def index_values(ix: A.Index, scope: Scope) -> Iterator[tuple[Value, Scope]]:
     """Each value an index denotes, with the scope extended by its binding (if it binds)."""
     if isinstance(ix, A.IndexBind):
-        if ix.var in scope.vars:
-            fail(f"the variable '{ix.var}' is already bound here", ix.span)
+        # binding a bound name again rebinds it for what follows, as LTSA's locals table does
         for v in domain_values(ix.domain, scope, ix.span):
             yield v, scope.bind(ix.var, v)
     elif isinstance(ix, A.IndexRange):

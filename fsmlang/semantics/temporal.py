@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 from ..diagnostics import did_you_mean
 from ..syntax import ast as A
-from .scope import Scope, as_int, evaluate, expand_labels, fail, label_names
+from .scope import Scope, as_int, evaluate, expand_labels, fail, label_names, set_values
 
 if TYPE_CHECKING:
     from .program import Program
@@ -41,8 +41,8 @@ def fluents(program: Program):
     for f in program.fluents:
         for values, sc in _index_suffixes([A.PIndex(ix) for ix in f.indices], Scope(program.globals)):
             name = instance_name(f.name, values)
-            init = frozenset(label_names(f.initiating, sc))
-            term = frozenset(label_names(f.terminating, sc))
+            init = frozenset(set_values(f.initiating, sc))
+            term = frozenset(set_values(f.terminating, sc))
             initially = bool(as_int(evaluate(f.initially, sc), f.initially)) if f.initially else False
             try:
                 out[name] = Fluent(name, init, term, initially)

@@ -290,11 +290,12 @@ class Param:
 
 @dataclass(frozen=True)
 class LocalDef:
-    """`NAME[i:R][j:S] = body` inside a process definition."""
+    """`NAME[i:R][j:S] = body` inside a process definition (`NAME@ = ...`: an accepting state)."""
     name: str
     indices: tuple[Index, ...]
     body: Term
     span: Span = _span()
+    accept: bool = False
 
 
 @dataclass(frozen=True)
@@ -308,6 +309,16 @@ class ProcessDef:
     relabel: tuple[RelabelDef, ...] | None = None
     hiding: Hiding | None = None
     modifiers: frozenset[str] = frozenset()
+    span: Span = _span()
+    name_span: Span = _span()
+    accept: bool = False  # `P@ = ...`: the start state is accepting
+
+
+@dataclass(frozen=True)
+class ImportDef:
+    """`import P = "file.aut"`: a process read from an Aldebaran file (relative to the spec)."""
+    name: str
+    file: str
     span: Span = _span()
     name_span: Span = _span()
 
@@ -411,21 +422,26 @@ class SetDef:
     span: Span = _span()
 
 
+# Where LTSA takes one label element (progress, menu, fluent triggers): a set, labels such as
+# `{a,b}.x` or `a`, or a set minus others (`A\{p}`, a SetElem).
+LabelElem = Union[SetLit, SetRef, Labels, SetElem]
+
+
 @dataclass(frozen=True)
 class ProgressDef:
-    """`progress P[i:R] = {a}` or `progress P = if {c} then {a}`."""
+    """`progress P[i:R] = {a}` or `progress P = if {c} then {a}` (`progress P = a` too)."""
     name: str
     indices: tuple[Index, ...]
-    actions: SetExpr
-    condition: SetExpr | None = None
+    actions: LabelElem
+    condition: LabelElem | None = None
     span: Span = _span()
 
 
 @dataclass(frozen=True)
 class MenuDef:
-    """`menu M = {...}` (steers LTSA's animator; kept)."""
+    """`menu M = {...}` or `menu M = {a,b}.x` (steers LTSA's animator; kept)."""
     name: str
-    set: SetExpr
+    set: LabelElem
     span: Span = _span()
 
 
@@ -434,8 +450,8 @@ class FluentDef:
     """`fluent F[i:R] = <initiating, terminating> initially e`."""
     name: str
     indices: tuple[Index, ...]
-    initiating: Labels
-    terminating: Labels
+    initiating: Labels | SetElem
+    terminating: Labels | SetElem
     initially: Expr | None = None
     span: Span = _span()
 
@@ -492,17 +508,24 @@ Formula = Union[LNot, LUnary, LBinary, LQuant, LRef, LRigid]
 
 @dataclass(frozen=True)
 class AssertDef:
-    """`assert NAME = formula` (kind also 'constraint' or 'ltl_property')."""
+    """`assert NAME(P=1) = formula + {a}` (kind also 'constraint' or 'ltl_property')."""
     kind: str
     name: str
     indices: tuple[Index, ...]
     formula: Formula
     span: Span = _span()
+    params: tuple[Param, ...] = ()
+    alpha: SetExpr | None = None  # `+ {a}`: actions added to the formula's alphabet
+    name_span: Span = _span()
 
 
 @dataclass(frozen=True)
 class AnimationDef:
-    """`animation NAME = "file" target T compose {...} ...` (kept for LTSA's animator)."""
+    """`animation NAME = "file" target T compose {A/{..} || B} actions {x/y} controls {...}`.
+
+    Clauses: ("target", name), ("compose", ((name, relabel defs or None), ...)), ("actions",
+    relabel defs), ("controls", relabel defs); kept for LTSA's animator.
+    """
     name: str
     file: str
     clauses: tuple[tuple[str, object], ...]
@@ -510,7 +533,7 @@ class AnimationDef:
 
 
 Definition = Union[ConstDef, RangeDef, SetDef, ProcessDef, CompositeDef, ProgressDef, MenuDef,
-                   FluentDef, AssertDef, AnimationDef]
+                   FluentDef, AssertDef, AnimationDef, ImportDef]
 
 
 @dataclass(frozen=True)

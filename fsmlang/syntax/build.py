@@ -84,27 +84,25 @@ class AstBuilder(Transformer):
     def process_def(self, c):
         mods = frozenset(x for x in c if isinstance(x, str) and not isinstance(x, Token))
         rest = [x for x in c if not (isinstance(x, str) and not isinstance(x, Token))]
-        name_tok = rest[0]
-        i = 1
-        params: tuple = ()
-        if isinstance(rest[i], tuple) and (not rest[i] or isinstance(rest[i][0], A.Param)):
-            params = rest[i]
-            i += 1
-        elif rest[i] is None:
-            i += 1
-        body = self._as_process(rest[i])
-        i += 1
-        locals_ = []
-        while i < len(rest) and isinstance(rest[i], A.LocalDef):
-            locals_.append(rest[i])
-            i += 1
-        alpha, relabel, hiding = rest[i]
-        return A.ProcessDef(str(name_tok), params, body, tuple(locals_), alpha, relabel, hiding, mods,
-                            self._span(c), _tok_span(name_tok, self.path))
+        # name, params (or None), accept (True or None), body, local definitions..., suffix
+        name_tok, params, accept = rest[0], rest[1] or (), bool(rest[2])
+        body = self._as_process(rest[3])
+        locals_ = tuple(x for x in rest[4:] if isinstance(x, A.LocalDef))
+        alpha, relabel, hiding = next(x for x in rest[4:] if isinstance(x, tuple))
+        return A.ProcessDef(str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
+                            self._span(c), _tok_span(name_tok, self.path), accept)
 
     def local_def(self, c):
-        name, indices, body = c
-        return A.LocalDef(str(name), tuple(indices or ()), self._as_process(body), self._span(c))
+        name, accept, indices, body = c
+        return A.LocalDef(str(name), tuple(indices or ()), self._as_process(body), self._span(c),
+                          bool(accept))
+
+    def accept(self, c):
+        return True
+
+    def import_def(self, c):
+        name, file = c
+        return A.ImportDef(str(name), str(file)[1:-1], self._span(c), _tok_span(name, self.path))
 
     def suffix(self, c):
         return tuple(c)
@@ -213,13 +211,16 @@ class AstBuilder(Transformer):
 
     # ---- relabelling ----------------------------------------------------------------------------
     def relabel(self, c):
+        return c[0]
+
+    def relabel_set(self, c):
         return tuple(c)
 
     def relabel_pair(self, c):
         return A.RelabelPair(c[0], c[1], self._span(c))
 
     def relabel_forall(self, c):
-        return A.RelabelForall(tuple(c[0]), tuple(c[1:]), self._span(c))
+        return A.RelabelForall(tuple(c[0]), c[1], self._span(c))
 
     # ---- labels and sets ------------------------------------------------------------------------
     def labels(self, c):
@@ -286,6 +287,24 @@ class AstBuilder(Transformer):
         labels = [x for x in c if isinstance(x, A.Labels)]
         return A.SetElem(labels[0], tuple(labels[1:]), self._span(c))
 
+    def label_elem(self, c):
+        """Labels; a lone set as its SetLit/SetRef; a difference (`A\\{p}`) as a SetElem."""
+        labels = [x for x in c if isinstance(x, A.Labels)]
+        if len(labels) > 1:
+            return A.SetElem(labels[0], tuple(labels[1:]), self._span(c))
+        return labels[0]
+
+    @staticmethod
+    def _as_set(x):
+        """A label element where a set stands: `{a,b}` and `S` become the set itself."""
+        if isinstance(x, A.Labels) and len(x.parts) == 1:
+            p = x.parts[0]
+            if isinstance(p, A.PSet):
+                return p.set
+            if isinstance(p, A.PUpper):
+                return A.SetRef(p.name, p.span)
+        return x
+
     # ---- analyses -------------------------------------------------------------------------------
     def progress_def(self, c):
         name, indices, body = c
@@ -293,13 +312,13 @@ class AstBuilder(Transformer):
         return A.ProgressDef(str(name), tuple(indices or ()), actions, condition, self._span(c))
 
     def progress_simple(self, c):
-        return (c[0], None)
+        return (self._as_set(c[0]), None)
 
     def progress_conditional(self, c):
-        return (c[1], c[0])
+        return (self._as_set(c[1]), self._as_set(c[0]))
 
     def menu_def(self, c):
-        return A.MenuDef(str(c[0]), c[1], self._span(c))
+        return A.MenuDef(str(c[0]), self._as_set(c[1]), self._span(c))
 
     def fluent_def(self, c):
         name, indices, init, term, initially = c
@@ -309,8 +328,12 @@ class AstBuilder(Transformer):
         return c[0]
 
     def _assertion(self, kind, c):
-        name, indices, formula = c
-        return A.AssertDef(kind, str(name), tuple(indices or ()), formula, self._span(c))
+        name, params, indices, formula, alpha = c
+        return A.AssertDef(kind, str(name), tuple(indices or ()), formula, self._span(c),
+                           tuple(params or ()), alpha, _tok_span(name, self.path))
+
+    def ltl_alpha(self, c):
+        return c[0]
 
     def assert_def(self, c):
         return self._assertion("assert", c)
@@ -371,7 +394,10 @@ class AstBuilder(Transformer):
         return ("target", str(c[0]))
 
     def anim_compose(self, c):
-        return ("compose", c[0])
+        return ("compose", tuple(c[1:]))
+
+    def anim_part(self, c):
+        return (str(c[0]), c[1])
 
     def anim_actions(self, c):
         return ("actions", c[0])

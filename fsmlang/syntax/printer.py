@@ -76,10 +76,21 @@ def print_set(s) -> str:
     """A set literal or set name."""
     if isinstance(s, A.SetRef):
         return s.name
-    elems = []
-    for e in s.elems:
-        elems.append("\\".join([print_labels(e.labels), *(print_labels(m) for m in e.minus)]))
-    return "{" + ", ".join(elems) + "}"
+    return "{" + ", ".join(print_set_elem(e) for e in s.elems) + "}"
+
+
+def print_set_elem(e: A.SetElem) -> str:
+    """`labels` or `labels\\minus\\...`."""
+    return "\\".join([print_labels(e.labels), *(print_labels(m) for m in e.minus)])
+
+
+def print_label_elem(x) -> str:
+    """A label element (progress, menu, fluent trigger): a set, labels, or a set difference."""
+    if isinstance(x, A.Labels):
+        return print_labels(x)
+    if isinstance(x, A.SetElem):
+        return print_set_elem(x)
+    return print_set(x)
 
 
 def print_term(t: A.Term, indent: str = "") -> str:
@@ -115,12 +126,17 @@ def print_term(t: A.Term, indent: str = "") -> str:
 
 def print_relabel(defs) -> str:
     """`/{new/old, ...}`."""
+    return "/" + print_relabel_set(defs)
+
+
+def print_relabel_set(defs) -> str:
+    """`{new/old, forall [i:R] {...}, ...}`."""
     def one(d):
         if isinstance(d, A.RelabelPair):
             return f"{print_labels(d.new)}/{print_labels(d.old)}"
         head = "".join(f"[{print_index(i)}]" for i in d.indices)
-        return f"forall {head} {{" + ", ".join(one(x) for x in d.defs) + "}"
-    return "/{" + ", ".join(one(d) for d in defs) + "}"
+        return f"forall {head} " + print_relabel_set(d.defs)
+    return "{" + ", ".join(one(d) for d in defs) + "}"
 
 
 def print_comp(c: A.CompExpr) -> str:
@@ -203,9 +219,11 @@ def _(d: A.SetDef) -> str:
 
 @print_definition.register
 def _(d: A.ProcessDef) -> str:
-    lines = [f"{_head(d.modifiers, d.name, d.params)} = {print_term(d.body, '    ')}"]
+    accept = "@" if d.accept else ""
+    lines = [f"{_head(d.modifiers, d.name, d.params)}{accept} = {print_term(d.body, '    ')}"]
     for loc in d.locals:
-        head = loc.name + "".join(f"[{print_index(i)}]" for i in loc.indices)
+        head = loc.name + ("@" if loc.accept else "") + "".join(f"[{print_index(i)}]"
+                                                             for i in loc.indices)
         lines.append(f"{head} = {print_term(loc.body, '    ')}")
     text = ",\n".join(lines)
     if d.alpha_ext is not None:
@@ -231,19 +249,25 @@ def _(d: A.CompositeDef) -> str:
 def _(d: A.ProgressDef) -> str:
     head = d.name + "".join(f"[{print_index(i)}]" for i in d.indices)
     if d.condition is not None:
-        return f"progress {head} = if {print_set(d.condition)} then {print_set(d.actions)}"
-    return f"progress {head} = {print_set(d.actions)}"
+        return (f"progress {head} = if {print_label_elem(d.condition)} "
+                f"then {print_label_elem(d.actions)}")
+    return f"progress {head} = {print_label_elem(d.actions)}"
 
 
 @print_definition.register
 def _(d: A.MenuDef) -> str:
-    return f"menu {d.name} = {print_set(d.set)}"
+    return f"menu {d.name} = {print_label_elem(d.set)}"
 
+
+@print_definition.register
+def _(d: A.ImportDef) -> str:
+    return f'import {d.name} = "{d.file}"'
 
 @print_definition.register
 def _(d: A.FluentDef) -> str:
     head = d.name + "".join(f"[{print_index(i)}]" for i in d.indices)
-    text = f"fluent {head} = <{print_labels(d.initiating)}, {print_labels(d.terminating)}>"
+    text = (f"fluent {head} = <{print_label_elem(d.initiating)}, "
+            f"{print_label_elem(d.terminating)}>")
     if d.initially is not None:
         text += f" initially {print_expr(d.initially)}"
     return text
@@ -251,15 +275,24 @@ def _(d: A.FluentDef) -> str:
 
 @print_definition.register
 def _(d: A.AssertDef) -> str:
-    head = d.name + "".join(f"[{print_index(i)}]" for i in d.indices)
-    return f"{d.kind} {head} = {print_formula(d.formula)}"
+    head = _head((), d.name, d.params) + "".join(f"[{print_index(i)}]" for i in d.indices)
+    # the top of an assertion is a unary formula, as in LTSA: a binary one is parenthesised
+    top = print_formula(d.formula, 99 if isinstance(d.formula, A.LBinary) else 0)
+    alpha = "" if d.alpha is None else " + " + print_set(d.alpha)
+    return f"{d.kind} {head} = {top}{alpha}"
 
 
 @print_definition.register
 def _(d: A.AnimationDef) -> str:
     text = f'animation {d.name} = "{d.file}"'
     for key, value in d.clauses:
-        text += f" {key} " + (value if isinstance(value, str) else print_set(value))
+        if key == "target":
+            text += f" target {value}"
+        elif key == "compose":
+            parts = [name + ("" if rel is None else print_relabel(rel)) for name, rel in value]
+            text += " compose {" + " || ".join(parts) + "}"
+        else:
+            text += f" {key} " + print_relabel_set(value)
     return text
 
 
