@@ -11,7 +11,7 @@ import re
 from pathlib import Path
 
 from ..diagnostics import Span
-from ..model.lts import TAU, LTS, lts_from_labelled
+from ..model.lts import LTS, TAU, lts_from_labelled
 from ..model.ops import reachable_part
 from ..syntax import ast as A
 from .scope import fail

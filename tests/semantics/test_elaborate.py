@@ -131,7 +131,6 @@ def test_property_completes_to_error():
 
 
 @pytest.mark.parametrize("text, message", [
-    ("P = (a -> Q).", "the process 'Q' is not defined"),
     ("P = Q,\nQ = P.", "unguarded recursion: P = Q = P never does an action"),
     ("P = (a -> P).\nP = (b -> P).", "'P' is defined twice (first at line 1)"),
     ("const N = 3/0\nP = (a -> P).", "division by zero"),
@@ -148,18 +147,36 @@ def test_semantic_errors_are_positioned(text, message):
     assert d.message == message and d.span.line >= 1, render(d, text)
 
 
-def test_all_undefined_names_are_reported_at_once():
+def test_all_undefined_names_in_compositions_are_reported_at_once():
     with pytest.raises(FspSemanticError) as info:
-        fsmlang.load("P = (a -> Q | b -> R).\n||S = (P || T).")
+        fsmlang.load("P = (a -> P).\n||S = (P || T || U).")
     assert [d.message for d in info.value.diagnostics] == [
-        "the process 'Q' is not defined", "the process 'R' is not defined",
-        "the process 'T' is not defined"]
+        "the process 'T' is not defined", "the process 'U' is not defined"]
 
 
-def test_did_you_mean():
-    with pytest.raises(FspSemanticError) as info:
-        fsmlang.load("WANDER = (red -> WANDER | blue -> WANDR).")
-    assert info.value.diagnostics[0].hint == "did you mean 'WANDER'?"
+def test_undefined_local_names_are_error_with_a_warning_and_a_hint():
+    # LTSA: "WANDR defined to be ERROR" (a warning), the reference leads to ERROR
+    loaded = fsmlang.load("WANDER = (red -> WANDER | blue -> WANDR).")
+    lts = loaded.program.compile("WANDER")
+    assert (0, lts.actions.index("blue"), ERROR) in lts.transitions
+    (w,) = loaded.program.warnings
+    assert w.message == "WANDR is not a local process of WANDER: taken to be ERROR, as LTSA does"
+    assert w.severity == "warning" and w.hint == "did you mean 'WANDER'?"
+    assert (w.span.line, w.span.column) == (1, 35)
+
+
+def test_a_top_level_process_named_as_a_local_one_is_error_with_a_warning():
+    loaded = fsmlang.load("P = (a -> Q).\nQ = (b -> Q).")
+    lts = loaded.program.compile("P")
+    assert (lts.n_states, lts.n_transitions, lts.has_error) == (1, 1, True)
+    (w,) = loaded.program.warnings
+    assert w.message == "Q is not a local process of P: taken to be ERROR, as LTSA does"
+    assert "'Q' is a top-level process, not a local process of P" in w.hint
+
+
+def test_an_index_name_bound_again_rebinds_it():
+    lts = fsmlang.compile_lts("P = (a[i:1..2].b[i:0..1] -> c[i] -> P).")
+    assert "a.2.b.1" in lts.alphabet and "c.1" in lts.alphabet and "c.2" not in lts.alphabet
 
 
 

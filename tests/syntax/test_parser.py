@@ -40,11 +40,21 @@ def test_spans_point_at_the_text():
     "P(N=2) = Q[N], Q[i:0..N] = (when (i > 0) d -> Q[i-1] | when (i < N) u -> Q[i+1]).",
     "P = (a -> if 1 == 1 then P else STOP).",
     "P = A;B;P.",
-    "fluent F[i:0..1] = <a[i], {b, c}> initially 1\nassert X = [](F[0] -> <>b) && forall[i:0..1] !F[i] U c",
+    "fluent F[i:0..1] = <a[i], {b, c}> initially 1\nassert X = ([](F[0] -> <>b) && forall[i:0..1] !F[i] U c)",
     "progress G = if {a} then {b}",
     "P = (a -> P) + {b} / {c/a} \\ {b}.",
     "const X = (3 << 1) >> 1 & 7 | 1 ^ 2\nP = (a[X % 2] -> P).",
-    'animation A = "x.xml" target T compose {a} actions {b} controls {c}',
+    'animation A = "x.xml" target T compose {B/{x/y} || C} actions {b/c} controls {forall[i:{a,b}] {[i]/[i]}}',
+    'animation A = "x.xml" actions {in/begin}',
+    "P = (a->P).\ncompose ||TC = P.",
+    "P = (p->q->P).\nset A = {p,q}\nfluent F = <p, A\\{p}>\nassert X = []<>F",
+    "P = (a.x -> b.x -> P).\nmenu M = {a,b}.x",
+    "P = (a->b->P).\nprogress W = a\nprogress V = if a then {b}",
+    "assert F = [](p -> X q)  ltl_property FLTLP = F  ||C = FLTLP.",
+    "assert G(N=2) = [](a[N] -> X b) + {c}",
+    "P@ = (a -> Q), Q@ = (b -> P).",
+    'import P = "p.aut"',
+    "constraint P = [] (p -> X q)",
 ])
 def test_constructs_parse_and_round_trip(text):
     spec = parse(text)
