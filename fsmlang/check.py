@@ -229,7 +229,7 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
             except FsmlangError as e:  # one target's failure (e.g. its state space) spares the rest
                 diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
                 continue
-            if t.name in prog.processes:
+            if t.kind == "process" and t.name in prog.processes:
                 lts = prog.compile_process(t.name)
                 static = _process_result(t.name, loaded, lts,
                                          _conflicts(loaded, lts) if controllers else ())

@@ -27,7 +27,7 @@ _WORDS = {
 }
 
 _DEF_HEAD = re.compile(
-    r"(?m)^[ \t]*(?:(?:property|minimal|deterministic)\s+)*(?:\|\|\s*)?([A-Z][A-Za-z0-9_]*)"
+    r"(?m)^[ \t]*(?:(?:property|minimal|deterministic|compose)\s+)*(?:\|\|\s*)?([A-Z][A-Za-z0-9_]*)"
     r"(?:\s*\[[^\]\n]*\])*\s*(?:\([^)\n]*\))?\s*=")
 
 
