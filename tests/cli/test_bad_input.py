@@ -10,7 +10,8 @@ import pytest
 CASES = {
     "syntax.fsp": (b"P = (a -> P)\nQ = (b -> Q).\n",
                    "syntax.fsp:1:13: error: missing '.' at the end of the definition of P"),
-    "undefined.fsp": (b"P = (a -> Q).\n", "undefined.fsp:1:11: error: the process 'Q' is not defined"),
+    "undefined.fsp": (b"P = (a -> P).\n||S = (P || Q).\n",
+                      "undefined.fsp:2:13: error: the process 'Q' is not defined"),
     "const.fsp": (b"P = (a[N] -> P).\n", "const.fsp:1:8: error: 'N' is not defined"),
     "duplicate.fsp": (b"P = (a -> P).\nP = (b -> P).\n",
                       "duplicate.fsp:2:1: error: 'P' is defined twice (first at line 1)"),

@@ -44,7 +44,8 @@ def test_spans_point_at_the_text():
     "progress G = if {a} then {b}",
     "P = (a -> P) + {b} / {c/a} \\ {b}.",
     "const X = (3 << 1) >> 1 & 7 | 1 ^ 2\nP = (a[X % 2] -> P).",
-    'animation A = "x.xml" target T compose {B/{x/y} || C} actions {b/c} controls {forall[i:{a,b}] {[i]/[i]}}',
+    'animation A = "x.xml" target T compose {B/{x/y} || C} actions {b/c}'
+    ' controls {forall[i:{a,b}] {[i]/[i]}}',
     'animation A = "x.xml" actions {in/begin}',
     "P = (a->P).\ncompose ||TC = P.",
     "P = (p->q->P).\nset A = {p,q}\nfluent F = <p, A\\{p}>\nassert X = []<>F",
