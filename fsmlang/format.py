@@ -220,6 +220,8 @@ def _space_between(prev: Token | None, tok: Token, nxt: Token | None, in_parens:
         return False
     if t in _CLOSE or t in (",", ";"):
         return False
+    if p == "@" and t == "=":
+        return True  # an accepting state `P@ = ...`
     if p in _TIGHT_BOTH or t in _TIGHT_BOTH:
         return False
     if p in _PREFIX:
@@ -240,7 +242,7 @@ def _space_between(prev: Token | None, tok: Token, nxt: Token | None, in_parens:
     return True
 
 
-_MODIFIERS = frozenset({"property", "minimal", "deterministic"})
+_MODIFIERS = frozenset({"property", "minimal", "deterministic", "compose"})
 
 
 def format_source(text: str, path: str = "<string>") -> str:

@@ -11,6 +11,7 @@ import pytest
 
 import fsmlang
 from fsmlang.analysis.system import check_system
+from fsmlang.format import format_source
 from fsmlang.syntax.parser import parse
 from fsmlang.syntax.printer import print_spec
 
@@ -68,6 +69,7 @@ def test_minimal_file_gives_ltsas_result(name, text, states, transitions, safety
     assert (result.states, result.transitions, result.safety) == (states, transitions, safety)
     spec = parse(text)
     assert parse(print_spec(spec)).definitions == spec.definitions
+    assert parse(format_source(text)).definitions == spec.definitions
 
 
 def test_menu_with_a_set_prefixed_label_is_accepted():

@@ -164,8 +164,8 @@ def terms(draw, depth=0):
 
 @st.composite
 def specs(draw):
-    locs = tuple(A.LocalDef(n, (), draw(terms())) for n in ("Q", "R"))
-    return A.Spec((A.ProcessDef("P", (), draw(terms()), locs),))
+    locs = tuple(A.LocalDef(n, (), draw(terms()), accept=draw(st.booleans())) for n in ("Q", "R"))
+    return A.Spec((A.ProcessDef("P", (), draw(terms()), locs, accept=draw(st.booleans())),))
 
 
 @settings(max_examples=60, deadline=None)
