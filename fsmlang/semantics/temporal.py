@@ -78,14 +78,17 @@ class Lowering:
         self.fluent_names = {f.name for f in program.fluents}
         self._stack: list[str] = []
 
-    def assertion(self, name: str):
-        """The lowered formula of the assertion `name`."""
+    def assertion(self, name: str, args: tuple | None = None, span=None):
+        """The lowered formula of the assertion `name` (with its parameters' defaults, or `args`)."""
+        from .elaborate import parameter_values
+
         a = self.asserts[name]
         if name in self._stack:
             fail(f"the assertion {name} refers to itself", a.span)
+        params = parameter_values(a, args, Scope(self.program.globals), span or a.span)
         self._stack.append(name)
         try:
-            return self.formula(a.formula, Scope(self.program.globals))
+            return self.formula(a.formula, Scope(self.program.globals, params, {}))
         finally:
             self._stack.pop()
 
@@ -110,6 +113,11 @@ class Lowering:
             return L.TrueF() if as_int(evaluate(f.expr, scope), f.expr) else L.FalseF()
         if isinstance(f, A.LRef):
             return self._ref(f, scope)
+        if isinstance(f, A.LCall):
+            if f.name not in self.asserts:
+                fail(f"'{f.name}' is not an assertion", f.span,
+                     did_you_mean(f.name, self.asserts), code="undefined")
+            return self.assertion(f.name, tuple(evaluate(x, scope) for x in f.args), f.span)
         raise TypeError(f"not a formula: {f!r}")
 
     def _ref(self, f: A.LRef, scope: Scope):

@@ -497,13 +497,21 @@ class LRef:
 
 
 @dataclass(frozen=True)
+class LCall:
+    """`F(2)`: a parameterised assertion, with arguments."""
+    name: str
+    args: tuple[Expr, ...]
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
 class LRigid:
     """`rigid(e)`: a constant truth value."""
     expr: Expr
     span: Span = _span()
 
 
-Formula = Union[LNot, LUnary, LBinary, LQuant, LRef, LRigid]
+Formula = Union[LNot, LUnary, LBinary, LQuant, LRef, LRigid, LCall]
 
 
 @dataclass(frozen=True)

@@ -383,6 +383,9 @@ class AstBuilder(Transformer):
     def ltl_ref(self, c):
         return A.LRef(c[0], self._span(c))
 
+    def ltl_call(self, c):
+        return A.LCall(str(c[0]), tuple(c[1]), self._span(c))
+
     def ltl_rigid(self, c):
         return A.LRigid(c[0], self._span(c))
 

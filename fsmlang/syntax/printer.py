@@ -169,6 +169,8 @@ def print_formula(f: A.Formula, parent: int = 0) -> str:
         return print_labels(f.labels)
     if isinstance(f, A.LRigid):
         return f"rigid({print_expr(f.expr)})"
+    if isinstance(f, A.LCall):
+        return f.name + "(" + ", ".join(print_expr(a) for a in f.args) + ")"
     if isinstance(f, A.LNot):
         return "!" + print_formula(f.operand, 9)
     if isinstance(f, A.LUnary):

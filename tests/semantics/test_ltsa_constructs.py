@@ -44,6 +44,9 @@ SECTION_1_SOURCES = [
     ("accepting-state", "P@ = (a -> Q), Q = (b -> P).\n", 2, 3, "OK"),
     ("assert-params-alphabet",
      "ltl_property F(N=1) = [](a[N] -> X b) + {c}\n||C = F(2).\n", 2, 6, "PROPERTY_VIOLATION"),
+    ("assertion-with-arguments",
+     "assert R(N=1) = [](a[N] -> X b)\nltl_property BOTH = (R(1) && R(2))\n||C = BOTH.\n",
+     2, 6, "PROPERTY_VIOLATION"),
 ]
 
 SECTION_2 = [
