@@ -203,11 +203,18 @@ def priority(lts: LTS, actions: Iterable[str], high: bool) -> LTS:
 def make_property(lts: LTS) -> LTS:
     """`property P`: every alphabet action a state does not allow leads to ERROR; END is dropped.
 
-    LTSA requires a property to be deterministic; a state with two successors on one action (tau
-    included) is reported as an FsmlangError at the property's span.
+    LTSA requires a property to be deterministic; a state with two successors on one action, or a
+    tau move, is reported as an FsmlangError at the property's span.
     """
     seen: dict[tuple[int, int], int] = {}
     for s, a, d in lts.transitions:
+        if a == 0:  # tau (a hidden action): LTSA refuses the property too
+            raise FsmlangError([error(
+                "property-nondeterministic",
+                f"property {lts.name} must be deterministic: state {lts.state_name(s)} has a tau "
+                f"transition (to {lts.state_name(d)}); a property cannot hide its actions",
+                lts.span or Span.unknown(),
+            )])
         if (s, a) in seen:
             where = lts.span or Span.unknown()
             raise FsmlangError([error(

@@ -136,3 +136,20 @@ def test_a_missing_import_is_an_error_at_the_import(tmp_path):
         fsmlang.load(spec).program.system("C")
     d = info.value.diagnostics[0]
     assert d.message.startswith("cannot read the imported file missing.aut") and d.span.line == 2
+
+
+def test_a_primitive_property_with_hidden_actions_is_refused_as_in_ltsa():
+    # LTSA: "primitive property processes must be deterministic"
+    from fsmlang.diagnostics import FsmlangError
+
+    program = fsmlang.load("property P = (a -> b -> P)\\{a}.\n").program
+    with pytest.raises(FsmlangError) as info:
+        program.compile("P")
+    assert info.value.diagnostics[0].message.startswith(
+        "property P must be deterministic: state P has a tau transition")
+
+
+@pytest.mark.parametrize("text", ["P = ERROR.\n", "P = Q.\n"])
+def test_a_process_that_is_error_is_one_state_with_tau_to_error(text):
+    lts = fsmlang.load(text).program.compile("P")
+    assert (lts.n_states, lts.transitions) == (1, ((0, 0, -1),))
