@@ -78,8 +78,9 @@ class Program:
         g = self.globals
         name = getattr(d, "name", None)
         space = _NAMESPACE.get(type(d))
-        if isinstance(d, A.AssertDef) and d.kind != "assert":
-            space = "process"  # a constraint is referenced as a process
+        if isinstance(d, A.AssertDef):
+            # a constraint is referenced as a process; assertions have their own table
+            space = "assert" if d.kind == "assert" else "process"
         if space is not None:
             # LTSA keeps processes and composites in separate tables: `L = (a->L). ||L = L.`
             key = (space, name)
@@ -105,6 +106,9 @@ class Program:
         elif isinstance(d, A.FluentDef):
             self.fluents.append(d)
         elif isinstance(d, A.AssertDef):
+            if name in self.processes or name in self.composites:  # LTSA looks only backwards
+                fail(f"'{name}' is already defined as a process (LTSA: name already defined)",
+                     d.name_span or d.span, code="duplicate")
             self.assertions.append(d)
             if d.kind != "assert":
                 self.constraints[name] = d

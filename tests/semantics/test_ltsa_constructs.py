@@ -153,3 +153,16 @@ def test_a_primitive_property_with_hidden_actions_is_refused_as_in_ltsa():
 def test_a_process_that_is_error_is_one_state_with_tau_to_error(text):
     lts = fsmlang.load(text).program.compile("P")
     assert (lts.n_states, lts.transitions) == (1, ((0, 0, -1),))
+
+
+def test_assertion_names_are_checked_as_ltsa_checks_them():
+    from fsmlang.diagnostics import FsmlangError
+
+    with pytest.raises(FsmlangError) as info:
+        fsmlang.load("assert A = []a\nassert A = []b\nP = (a -> b -> P).\n")
+    assert info.value.diagnostics[0].message == "'A' is defined twice (first at line 1)"
+    with pytest.raises(FsmlangError) as info:  # LTSA: "name already defined"
+        fsmlang.load("A = (a -> A).\nassert A = []a\n")
+    assert info.value.diagnostics[0].message.startswith("'A' is already defined as a process")
+    # LTSA looks back only: a process defined after the assertion may share its name
+    assert fsmlang.load("assert A = []a\nA = (a -> A).\n").program.assertions[0].name == "A"
