@@ -207,8 +207,23 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
         exp = _describe_expected(expected)
         if exp:
             msg += f"; {exp}"
-        return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path))])
+        hint = None
+        if not at_end and str(tok) in _LTL_BINARY and _in_assertion(text, offset):
+            hint = ("as in LTSA, the formula of an assertion is a unary one ([]..., <>..., !..., a "
+                    "name): put a binary formula in parentheses, e.g. assert A = (p -> q)")
+        return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path),
+                                     hint)])
     return FspSyntaxError([error("syntax", str(exc).splitlines()[0], Span(1, 1, 1, 2, path))])
+
+
+_LTL_BINARY = {"->", "<->", "&&", "||", "U", "W"}
+_DEF_START = re.compile(r"(?m)^[ \t]*(assert|constraint|ltl_property|[A-Za-z|]+)")
+
+
+def _in_assertion(text: str, offset: int) -> bool:
+    """Whether the definition being read at `offset` is an assertion (its line starts one)."""
+    starts = list(_DEF_START.finditer(_strip_comments(text)[:offset]))
+    return bool(starts) and starts[-1].group(1) in ("assert", "constraint", "ltl_property")
 
 
 def parse(text: str, path: str = "<string>") -> A.Spec:

@@ -208,3 +208,11 @@ def test_set_written_as_a_label_expression_gets_a_hint():
     d = info.value.diagnostics[0]
     assert d.message == "a '.' that joins labels cannot follow here"
     assert (d.span.line, d.span.column) == (1, 14) and "{{a, b}.c}" in d.hint
+
+
+def test_a_binary_formula_at_the_top_of_an_assertion_gets_ltsas_rule_as_a_hint():
+    with pytest.raises(FspSyntaxError) as info:
+        parse("P = (p -> q -> P).\nassert A = p -> q\n", "a.fsp")
+    d = info.value.diagnostics[0]
+    assert (d.span.line, d.span.column) == (2, 14) and d.message.startswith("unexpected '->'")
+    assert "put a binary formula in parentheses" in d.hint
