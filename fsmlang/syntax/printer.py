@@ -206,12 +206,12 @@ def print_definition(d) -> str:
 
 @print_definition.register
 def _(d: A.ConstDef) -> str:
-    return f"const {d.name} = {print_expr(d.expr)}"
+    return f"const {d.name} = {print_expr(d.expr, _PREC['+'])}"
 
 
 @print_definition.register
 def _(d: A.RangeDef) -> str:
-    return f"range {d.name} = {print_expr(d.lo)}..{print_expr(d.hi)}"
+    return f"range {d.name} = {print_expr(d.lo, _PREC['+'])}..{print_expr(d.hi, _PREC['+'])}"
 
 
 @print_definition.register

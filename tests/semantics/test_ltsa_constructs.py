@@ -44,6 +44,9 @@ SECTION_1_SOURCES = [
     ("accepting-state", "P@ = (a -> Q), Q = (b -> P).\n", 2, 3, "OK"),
     ("assert-params-alphabet",
      "ltl_property F(N=1) = [](a[N] -> X b) + {c}\n||C = F(2).\n", 2, 6, "PROPERTY_VIOLATION"),
+    # a constant or range bound is additive (LTSA's simpleExpression), so `||S` can follow it
+    ("composite-after-constant", "const N = 2\n||S = (P || Q).\nP = (a[N] -> P).\nQ = (b -> Q).\n",
+     1, 2, "OK"),
     ("assertion-with-arguments",
      "assert R(N=1) = [](a[N] -> X b)\nltl_property BOTH = (R(1) && R(2))\n||C = BOTH.\n",
      2, 6, "PROPERTY_VIOLATION"),

@@ -43,7 +43,8 @@ def test_spans_point_at_the_text():
     "fluent F[i:0..1] = <a[i], {b, c}> initially 1\nassert X = ([](F[0] -> <>b) && forall[i:0..1] !F[i] U c)",
     "progress G = if {a} then {b}",
     "P = (a -> P) + {b} / {c/a} \\ {b}.",
-    "const X = (3 << 1) >> 1 & 7 | 1 ^ 2\nP = (a[X % 2] -> P).",
+    "const X = ((3 << 1) >> 1 & 7 | 1 ^ 2)\nP = (a[X % 2] -> P).",
+    "const N = 3\n||S = (P || Q).\nrange R = 0..N - 1\n||T = P.",
     'animation A = "x.xml" target T compose {B/{x/y} || C} actions {b/c}'
     ' controls {forall[i:{a,b}] {[i]/[i]}}',
     'animation A = "x.xml" actions {in/begin}',
