@@ -271,7 +271,7 @@ def _(d: A.FluentDef) -> str:
     text = (f"fluent {head} = <{print_label_elem(d.initiating)}, "
             f"{print_label_elem(d.terminating)}>")
     if d.initially is not None:
-        text += f" initially {print_expr(d.initially)}"
+        text += f" initially {print_expr(d.initially, _PREC['+'])}"
     return text
 
 

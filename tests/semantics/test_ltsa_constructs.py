@@ -47,6 +47,8 @@ SECTION_1_SOURCES = [
     # a constant or range bound is additive (LTSA's simpleExpression), so `||S` can follow it
     ("composite-after-constant", "const N = 2\n||S = (P || Q).\nP = (a[N] -> P).\nQ = (b -> Q).\n",
      1, 2, "OK"),
+    ("composite-after-fluent", "fluent F = <a, b> initially 1\n||S = (P).\nP = (a -> b -> P).\n",
+     2, 2, "OK"),
     ("assertion-with-arguments",
      "assert R(N=1) = [](a[N] -> X b)\nltl_property BOTH = (R(1) && R(2))\n||C = BOTH.\n",
      2, 6, "PROPERTY_VIOLATION"),
