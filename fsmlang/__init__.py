@@ -13,7 +13,7 @@ The pipeline, one direction::
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+from ._version import __version__
 
 __all__ = ["load", "compile_lts", "compile_controller", "check_paths", "TeamController", "bind",
            "Monitor", "__version__"]

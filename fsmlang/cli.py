@@ -52,7 +52,7 @@ def _available_verbs() -> dict[str, object]:
 
 def build_parser() -> argparse.ArgumentParser:
     """The full command-line parser."""
-    from . import __version__
+    from ._version import __version__
 
     parser = _Parser(
         prog="fsmlang",

@@ -47,7 +47,7 @@ def origin_of_lts(lts: LTS) -> SpecOrigin:
 
 
 def _version() -> str:
-    from .. import __version__
+    from .._version import __version__
 
     return __version__
 

@@ -11,7 +11,7 @@ import json
 from collections.abc import Sequence
 from pathlib import Path
 
-from .. import __version__
+from .._version import __version__
 from ..analysis.findings import CHECKS, FileResult, Finding, TargetResult
 from ..diagnostics import Diagnostic, Span
 from .jsonreport import jsonable

@@ -1,7 +1,7 @@
 """A gym-like front to the three tasks: make_task() builds one from checked arguments; SimEnv steps it.
 
-    >>> env = SimEnv("formation", seed=1)          # doctest: +SKIP
-    >>> obs = env.reset(); obs, reward, done, info = env.step()
+    env = SimEnv("formation", seed=1)
+    obs = env.reset(); obs, reward, done, info = env.step()
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """Every row of the corpus' expected.tsv: LTSA 3's states, transitions and verdicts, reproduced.
 
 The corpus lives beside the project (../shared/corpus) and is never copied in; without it these tests
-skip. Rows whose state space is large (GolfClub's 1.5 million states) run only with
-FSMLANG_CORPUS_FULL=1, and are reported as skipped otherwise.
+skip. Rows whose state space is large (GolfClub's 1.5 million states) are collected only with
+FSMLANG_CORPUS_FULL=1: tests/semantics/test_elaborate.py checks every row, those included, on every run.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def rows() -> list[tuple[str, str, str, str, str, str]]:
         return []
     with EXPECTED.open() as fh:
         lines = [r for r in csv.reader(fh, delimiter="\t") if r and not r[0].startswith("#")]
-    return [tuple(r) for r in lines[1:]]
+    return [tuple(r) for r in lines[1:] if FULL or r[4] == "LTSA_FAILED" or int(r[2]) <= LARGE]
 
 
 @functools.cache
@@ -64,8 +64,6 @@ def test_corpus_row_matches_ltsa(row):
         with pytest.raises(FsmlangError):
             loaded(file).program.system(target)
         return
-    if int(states) > LARGE and not FULL:
-        pytest.skip(f"{states} states: run with FSMLANG_CORPUS_FULL=1")
     program = loaded(file).program
     result = check_system(program.system(target), progress=progress_specs(program))
     got = (result.states, result.transitions, result.safety, result.progress)

@@ -12,6 +12,7 @@ import fsmlang
 from fsmlang.cli import main
 from fsmlang.diagnostics import FsmlangError
 from fsmlang.format import format_source, significant_tokens, tokenize
+from tests.corpus import expected_rows
 
 CORPUS = Path(__file__).resolve().parents[2] / ".." / "shared" / "corpus"
 CORPUS_FILES = sorted(CORPUS.glob("*.lts")) if CORPUS.is_dir() else []
@@ -100,9 +101,10 @@ def test_corpus_idempotent_same_tokens_same_comments(path):
     assert _comments(once) == _comments(src)
 
 
-def _parse_or_skip(text: str):
+def _parse(text: str):
     """The AST of `text` by fsmlang's parser (equality ignores positions)."""
-    parser = pytest.importorskip("fsmlang.syntax.parser")
+    from fsmlang.syntax import parser
+
     return parser.parse(text, "<string>")
 
 
@@ -111,15 +113,17 @@ def _parse_or_skip(text: str):
 def test_corpus_formatted_parses_to_same_ast(path):
     src = path.read_text(encoding="utf-8", errors="replace")
     try:
-        before = _parse_or_skip(src)
-    except FsmlangError as e:
-        pytest.skip(f"the parser does not take this file: {e}")
-    assert _parse_or_skip(format_source(src)) == before
+        before = _parse(src)
+    except FsmlangError:
+        # only a file LTSA rejects too may fail to parse; its formatted text must fail the same way
+        assert {r["safety"] for r in expected_rows() if r["file"] == path.name} == {"LTSA_FAILED"}
+        with pytest.raises(FsmlangError):
+            _parse(format_source(src))
+        return
+    assert _parse(format_source(src)) == before
 
 
 def test_formatted_hom_for_compiles_to_same_lts():
-    if not hasattr(fsmlang, "compile_lts"):
-        pytest.skip("fsmlang.compile_lts not built yet")
     before, after = fsmlang.compile_lts(HOM_FOR), fsmlang.compile_lts(format_source(HOM_FOR))
     assert (after.state_names, after.actions, after.transitions) == (
         before.state_names, before.actions, before.transitions)

@@ -7,7 +7,6 @@ import importlib.util
 
 import pytest
 
-import fsmlang
 from tests.corpus import PAPER_HOM_FOR
 
 pytest_plugins = ["pytester"]
@@ -105,12 +104,6 @@ def test_file_that_does_not_compile_fails_with_caret(specs):
     result.stdout.fnmatch_lines(["*typo.lts:1:5: error: unexpected '?'*", "*^*"])
 
 
-def _checker_available() -> bool:
-    """Whether fsmlang's real checker is importable (check_paths delegates to fsmlang.check)."""
-    return hasattr(fsmlang, "check_paths") and importlib.util.find_spec("fsmlang.check") is not None
-
-
-@pytest.mark.skipif(not _checker_available(), reason="fsmlang.check_paths not built yet")
 def test_real_checker_one_failed_one_passed(pytester):
     pytester.makefile(".fsp", clean=CLEAN, broken=VIOLATING)
     result = pytester.runpytest(*_plugin_args())

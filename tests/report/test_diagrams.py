@@ -4,8 +4,6 @@ import re
 import shutil
 import xml.etree.ElementTree as ET
 
-import pytest
-
 from fsmlang.report.dot import lts_to_dot, lts_to_svg
 from fsmlang.report.mermaid import escape_label, lts_to_mermaid
 
@@ -26,7 +24,6 @@ def test_dot_quotes_names_and_draws_error_and_end(odd_lts):
     assert "s3 [label=\"3: E\", shape=doublecircle]" in dot
 
 
-@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz is not installed")
 def test_graphviz_renders_svg(hom_for_lts, odd_lts):
     for lts in (hom_for_lts, odd_lts):
         svg = lts_to_svg(lts)

@@ -19,7 +19,6 @@ def test_python_engine_draws_png_and_svg(odd_lts):
     assert ET.fromstring(svg).tag.endswith("svg")
 
 
-@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz is not installed")
 def test_graphviz_engine(hom_for_lts):
     assert picture(hom_for_lts, "png", "graphviz").startswith(PNG_MAGIC)
     assert b"ACQUIRE_RED" in picture(hom_for_lts, "svg", "auto")
@@ -39,7 +38,6 @@ def test_cli_rejects_unknown_format(tmp_path, capsys):
     assert "must end in .svg or .png" in capsys.readouterr().err
 
 
-@pytest.mark.skipif(not hasattr(fsmlang, "compile_lts"), reason="fsmlang.compile_lts not built yet")
 def test_cli_writes_picture(tmp_path):
     spec = tmp_path / "p.fsp"
     spec.write_text("P = (a -> b -> P).\n")
@@ -68,7 +66,6 @@ def test_atomic_write_permissions(tmp_path):
 
 
 def test_jupyter_rich_display_is_an_svg():
-    import fsmlang
     from tests.corpus import SPECS
 
     svg = fsmlang.compile_lts(SPECS / "hom_for.fsp")._repr_svg_()
