@@ -1,4 +1,4 @@
-"""The package's architecture as checked facts: the layer contract and type checking of the public API."""
+"""The package's architecture as checked facts (collected as tests/test_architecture.py once the contract holds)."""
 
 from __future__ import annotations
 
