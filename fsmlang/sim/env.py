@@ -100,8 +100,8 @@ class SimEnv:
     """
 
     def __init__(self, task: str, spec=None, robots: int | None = None, seed: int = 0,
-                 shape: str | None = None, max_steps: int | None = None) -> None:
-        self._args = {"task": task, "spec": spec, "robots": robots, "shape": shape}
+                 shape: str | None = None, max_steps: int | None = None, **params) -> None:
+        self._args = {"task": task, "spec": spec, "robots": robots, "shape": shape, **params}
         self.seed = seed
         self.max_steps = get_task(task).steps if max_steps is None else \
             check_count("max_steps", max_steps)
