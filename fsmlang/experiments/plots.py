@@ -77,14 +77,17 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
     steps = sorted({r["steps"] for r in rows}, key=int)
     for ax, column, title in ((panels[0], metric, f"{metric}"),
                               (panels[1], "social_entropy", "hierarchic social entropy [bits]")):
-        for k, (config, per) in enumerate(summarise(rows, column, param_names).items()):
-            n = np.array(list(per))
+        configs = summarise(rows, column, param_names)
+        for k, (config, per) in enumerate(configs.items()):
+            # configurations side by side at each size, so their bars and dots do not hide each other
+            shift = 1 + 0.04 * (k - (len(configs) - 1) / 2)
+            n = np.array(list(per)) * shift
             mean = np.array([v.mean() for v in per.values()])
             sd = np.array([v.std(ddof=1) if len(v) > 1 else 0.0 for v in per.values()])
             colour = f"C{k % 10}"
             ax.errorbar(n, mean, yerr=sd, marker="o", capsize=4, color=colour, label=config)
             for x, v in per.items():  # each seed, jittered a little so equal values stay visible
-                jitter = x * (1 + 0.02 * (np.arange(len(v)) - (len(v) - 1) / 2) / max(1, len(v)))
+                jitter = x * shift * (1 + 0.02 * (np.arange(len(v)) - (len(v) - 1) / 2) / max(1, len(v)))
                 ax.scatter(jitter, v, s=10, color=colour, alpha=0.4)
         ax.set_xscale("log", base=2)
         ax.set_xlabel("robots")
@@ -92,6 +95,7 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
         ax.grid(True, alpha=0.3)
         sizes = sorted({int(r["robots"]) for r in rows})
         ax.set_xticks(sizes, [str(s) for s in sizes])
+        ax.set_xlim(min(sizes) / 1.4, max(sizes) * 1.4)  # one size alone gets room too
     panels[0].legend(fontsize=8)
     seeds = len({r["seed"] for r in rows})
     fig.suptitle(f"{task}: {metric} and behavioural diversity against team size "
