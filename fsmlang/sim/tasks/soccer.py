@@ -451,7 +451,9 @@ class Soccer(TaskSim):
         total = max(1, self.step_count)
         outside = {TEAM_NAMES[t]: {ROLES[int(self.role[i])]: round(float(self.outside_time[i]), 3)
                                    for i in np.nonzero(self.team == t)[0]} for t in (0, 1)}
-        by_team = lambda xs: dict(zip(TEAM_NAMES, (int(x) for x in xs)))  # noqa: E731
+        def by_team(xs: list[int]) -> dict[str, int]:
+            return dict(zip(TEAM_NAMES, (int(x) for x in xs)))
+
         return {"goals": by_team(self.goals), "goal_difference": self.goals[0] - self.goals[1],
                 "kicks": by_team(self.kicks), "shots": by_team(self.shots),
                 "passes_attempted": by_team(self.passes),
