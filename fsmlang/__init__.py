@@ -60,3 +60,18 @@ def check_paths(paths, *, target=None, strict=False, max_states=None, engine="ex
     from .check import check_paths as _cp
 
     return _cp(paths, target=target, strict=strict, max_states=max_states, engine=engine)
+
+
+def _install_spec_reader() -> None:
+    """Hand the one loader down to the simulator, which takes LTSs and never imports the parser."""
+    from .sim.tasks.registry import set_spec_reader
+
+    def read(path: str):
+        from .loading import load_lts
+
+        return load_lts(path)
+
+    set_spec_reader(read)
+
+
+_install_spec_reader()

@@ -81,13 +81,3 @@ def load_lts(path: str | Path, target: str | None = None):
         raise UsageError(f"spec file {str(path)!r} does not exist")
     return compile_target(load(Path(path)), target)
 
-
-SHIPPED_SPECS = Path(__file__).resolve().parent.parent / "specs"  # the repository's specs/ folder
-
-
-def shipped_lts(name: str):
-    """The LTS of a spec shipped in specs/ (the tasks' default assemblages: one source, the file)."""
-    path = SHIPPED_SPECS / name
-    if not path.is_file():
-        raise UsageError(f"the shipped spec {name} is missing (looked in {SHIPPED_SPECS})")
-    return load_lts(path)

@@ -190,9 +190,9 @@ def _spec_label(path: str) -> str:
 
 def compile_spec(path: str) -> LTS:
     """The LTS of a spec file through the one loader, or UsageError when the file is missing."""
-    from ..loading import load_lts
+    from ..sim.tasks.registry import read_spec
 
-    return load_lts(path)
+    return read_spec(path)
 
 
 def parse_team(text: str) -> Team:

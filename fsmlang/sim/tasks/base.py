@@ -35,12 +35,12 @@ TURN_RATE = 3.0  # [rad/s] a unicycle robot's top turning rate
 
 
 def load_spec(spec: str | Path | LTS) -> LTS:
-    """An LTS as given, or the LTS of a spec file read through fsmlang.loading (the one loader)."""
+    """An LTS as given, or the LTS of a spec file read by the one loader (fsmlang.loading)."""
     if isinstance(spec, LTS):
         return spec
-    from ...loading import load_lts
+    from .registry import read_spec
 
-    return load_lts(spec)
+    return read_spec(spec)
 
 
 @dataclass(frozen=True)

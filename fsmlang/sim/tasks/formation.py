@@ -90,9 +90,9 @@ class Formation(TaskSim):
         if team is not None and lts is not None:
             raise UsageError("formation takes either one spec or a team of (spec, count), not both")
         if team is None:
-            from ...loading import shipped_lts  # the default assemblage is the shipped spec file
+            from .registry import shipped_spec  # the default assemblage is the shipped spec file
 
-            team = [(shipped_lts("formation.fsp") if lts is None else lts, n_robots)]
+            team = [(shipped_spec("formation.fsp") if lts is None else lts, n_robots)]
         if sum(int(k) for _, k in team) != n_robots or any(int(k) < 0 for _, k in team):
             raise UsageError(f"the team's counts {[int(k) for _, k in team]} must be >= 0 and add "
                              f"up to the {n_robots} robots")

@@ -10,6 +10,7 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from ...diagnostics import UsageError, did_you_mean
 
@@ -84,6 +85,35 @@ TASKS: dict[str, Task] = {t.name: t for t in (
           "spacing": Param(1.0)}),
 )}
 TASK_NAMES = tuple(TASKS)
+
+
+SHIPPED_SPECS = Path(__file__).resolve().parents[3] / "specs"  # the repository's specs/ folder
+
+# The simulator takes LTSs and never parses: the one loader (fsmlang.loading) is above it in the
+# layers, so the package facade hands its reader down here on import (fsmlang/__init__.py).
+_spec_reader: Callable[[str], object] | None = None
+
+
+def set_spec_reader(reader: Callable[[str], object]) -> None:
+    """Install the function that turns a spec file into an LTS (fsmlang.loading.load_lts)."""
+    global _spec_reader
+    _spec_reader = reader
+
+
+def read_spec(path: str | Path):
+    """The LTS of a spec file, through the installed reader (the one loader)."""
+    if _spec_reader is None:
+        raise UsageError("no spec reader is installed; import fsmlang first (it installs "
+                         "fsmlang.loading.load_lts)")
+    return _spec_reader(str(path))
+
+
+def shipped_spec(name: str):
+    """The LTS of a spec shipped in specs/ (the tasks' default assemblages: one source, the file)."""
+    path = SHIPPED_SPECS / name
+    if not path.is_file():
+        raise UsageError(f"the shipped spec {name} is missing (looked in {SHIPPED_SPECS})")
+    return read_spec(path)
 
 
 def get_task(name: str) -> Task:

@@ -74,9 +74,9 @@ TEAM_NAMES = ("west", "east")
 def paper_team() -> list[LTS]:
     """The paper's team in ROLES order: GOALKEEPER, then FORWARD for the four field players, both
     read from the shipped spec files (one source: specs/soccer_*.fsp)."""
-    from ...loading import shipped_lts
+    from .registry import shipped_spec
 
-    keeper, forward = shipped_lts(KEEPER_SPEC), shipped_lts(FORWARD_SPEC)
+    keeper, forward = shipped_spec(KEEPER_SPEC), shipped_spec(FORWARD_SPEC)
     return [keeper if r == "goalkeeper" else forward for r in ROLES]
 
 
