@@ -70,7 +70,7 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
 
     from ..fileio import write_atomically
 
-    fig = Figure(figsize=(10, 4.2), dpi=100)
+    fig = Figure(figsize=(10, 5.0), dpi=100)
     FigureCanvasAgg(fig)
     panels = fig.subplots(1, 2)
     task = rows[0]["task"] if rows else ""
@@ -96,11 +96,13 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
         sizes = sorted({int(r["robots"]) for r in rows})
         ax.set_xticks(sizes, [str(s) for s in sizes])
         ax.set_xlim(min(sizes) / 1.4, max(sizes) * 1.4)  # one size alone gets room too
-    panels[0].legend(fontsize=8)
+    # the legend under the panels, where it hides no point
+    handles, labels = panels[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
     seeds = len({r["seed"] for r in rows})
     fig.suptitle(f"{task}: {metric} and behavioural diversity against team size "
                  f"({seeds} seeds, {', '.join(steps)} steps; bars: ± 1 sd)", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.06 + 0.04 * ((len(handles) + 1) // 2), 1, 1))
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     out = Path(path)
