@@ -1,4 +1,4 @@
-"""The package's architecture as checked facts (collected as tests/test_architecture.py once the contract holds)."""
+"""The architecture as checked facts (collected as tests/test_architecture.py once the contract holds)."""
 
 from __future__ import annotations
 

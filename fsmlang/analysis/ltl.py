@@ -29,140 +29,32 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 import numpy as np
 
 from ..diagnostics import Diagnostic, Span, StateExplosionError
+
+# The formula vocabulary lives in fsmlang.model.formulas; re-exported: the checker's public names
+from ..model.formulas import (  # noqa: F401
+    Always,
+    And,
+    Atom,
+    Eventually,
+    FalseF,
+    Fluent,
+    Formula,
+    Iff,
+    Implies,
+    Next,
+    Not,
+    Or,
+    TrueF,
+    Until,
+    WeakUntil,
+    atoms_of,
+)
 from ..model.lts import ERROR, LTS
 from .findings import Finding
-
-
-# ---- formulas ------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class TrueF:
-    """true"""
-
-
-@dataclass(frozen=True)
-class FalseF:
-    """false"""
-
-
-@dataclass(frozen=True)
-class Atom:
-    """A fluent name, or an action name meaning 'that action just happened'."""
-
-    name: str
-
-
-@dataclass(frozen=True)
-class Not:
-    """!operand"""
-
-    operand: Formula
-
-
-@dataclass(frozen=True)
-class And:
-    """left && right"""
-
-    left: Formula
-    right: Formula
-
-
-@dataclass(frozen=True)
-class Or:
-    """left || right"""
-
-    left: Formula
-    right: Formula
-
-
-@dataclass(frozen=True)
-class Implies:
-    """left -> right"""
-
-    left: Formula
-    right: Formula
-
-
-@dataclass(frozen=True)
-class Iff:
-    """left <-> right"""
-
-    left: Formula
-    right: Formula
-
-
-@dataclass(frozen=True)
-class Next:
-    """X operand"""
-
-    operand: Formula
-
-
-@dataclass(frozen=True)
-class Always:
-    """[] operand"""
-
-    operand: Formula
-
-
-@dataclass(frozen=True)
-class Eventually:
-    """<> operand"""
-
-    operand: Formula
-
-
-@dataclass(frozen=True)
-class Until:
-    """left U right (strong: right must happen)"""
-
-    left: Formula
-    right: Formula
-
-
-@dataclass(frozen=True)
-class WeakUntil:
-    """left W right (left U right, or left forever)"""
-
-    left: Formula
-    right: Formula
-
-
-Formula = (TrueF | FalseF | Atom | Not | And | Or | Implies | Iff | Next | Always | Eventually
-           | Until | WeakUntil)
-
-
-@dataclass(frozen=True)
-class Fluent:
-    """LTSA's `fluent NAME = <{initiating}, {terminating}> initially B`."""
-
-    name: str
-    initiating: frozenset[str]
-    terminating: frozenset[str]
-    initially: bool = False
-
-    def __post_init__(self) -> None:
-        both = self.initiating & self.terminating
-        if both:
-            raise ValueError(f"fluent {self.name}: initiating and terminating sets share "
-                             f"{', '.join(sorted(both))} (LTSA: 'True & False sets must be disjoint')")
-
-
-def atoms_of(formula) -> frozenset[str]:
-    """The atom names a formula uses."""
-    if isinstance(formula, Atom):
-        return frozenset({formula.name})
-    out: frozenset[str] = frozenset()
-    for attr in ("operand", "left", "right"):
-        sub = getattr(formula, attr, None)
-        if sub is not None:
-            out |= atoms_of(sub)
-    return out
-
 
 # ---- the check -----------------------------------------------------------------------------------
 DEFAULT_MAX_STATES = 2_000_000
@@ -175,7 +67,7 @@ def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
     The finding's `trace` leads from the start to the violation; for a liveness violation `cycle`
     is a cycle in the terminal set of states the execution stays in.
     """
-    from .buchi import buchi_automaton
+    from ..model.buchi import buchi_automaton
 
     ba = buchi_automaton(Not(formula))
     product = _Product(system, ba, fluents, max_states)

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..diagnostics import Span
 from ..model.compose import StateGraph
+from ..model.formulas import ProgressSpec  # noqa: F401 (re-exported: the checker's public name)
 from .findings import Finding
 
 if TYPE_CHECKING:
@@ -27,22 +28,6 @@ if TYPE_CHECKING:
 __all__ = ["SAFETY_FIRST", "ProgressSpec", "TerminalSet", "progress_findings", "terminal_sets"]
 
 SAFETY_FIRST = "Safety property violation detected - check safety."
-
-
-@dataclass(frozen=True)
-class ProgressSpec:
-    """`progress name = actions` or, with a condition, `progress name = if condition then actions`."""
-
-    name: str
-    actions: frozenset[str]
-    condition: frozenset[str] | None = None
-    span: Span | None = None
-
-    def violated_by(self, present: frozenset[str]) -> bool:
-        """Whether a terminal set whose actions are `present` violates this progress property."""
-        if self.condition is None:
-            return not (present & self.actions)
-        return bool(present & self.condition) and not (present & self.actions)
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ that makes a violation certain goes to ERROR. An `ltl_property` is that property
 composed like `property P`); a `constraint` is the same process without its moves to ERROR, so
 composing it restricts a system to the behaviours that satisfy the formula.
 
-Here the automaton is fsmlang.analysis.buchi's (the one `assert` uses), read with the same
+Here the automaton is fsmlang.model.buchi's (the one `assert` uses), read with the same
 semantics as fsmlang.analysis.ltl: the formula is read on the states after each action, fluents
 change on their initiating and terminating actions. The subset construction runs over
 (fluent values, automaton state) pairs; a run the automaton cannot continue can no longer lead to
@@ -31,9 +31,9 @@ _SINK = (-1, -1)  # the run was rejected by the automaton: nothing it sees can v
 def formula_process(program: Program, adef: A.AssertDef, params: dict[str, Value],
                     name: str) -> LTS:
     """The process of a `constraint` (no ERROR) or an `ltl_property` (a property with ERROR)."""
-    from ..analysis.buchi import buchi_automaton
-    from ..analysis.ltl import Not, atoms_of
     from ..model import minimise
+    from ..model.buchi import buchi_automaton
+    from ..model.formulas import Not, atoms_of
     from ..model.ops import reachable_part
     from .temporal import Lowering, fluents
 

@@ -338,7 +338,7 @@ class Program:
 
     def progress_specs(self) -> list:
         """The file's `progress` declarations, indexed ones expanded (`ANNOUNCE[pat1]`)."""
-        from ..analysis.progress import ProgressSpec
+        from ..model.formulas import ProgressSpec
 
         out = []
         for p in self.progress:

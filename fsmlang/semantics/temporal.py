@@ -1,4 +1,4 @@
-"""Fluents and `assert` formulas lowered to the plain formulas of fsmlang.analysis.ltl.
+"""Fluents and `assert` formulas lowered to the plain formulas of fsmlang.model.formulas.
 
 Quantifiers and indexed names are expanded here: `forall [i:R] F[i]` becomes a conjunction,
 `RED[ID]` (a fluent indexed by a whole range) a disjunction, an action set a disjunction of actions,
@@ -34,8 +34,8 @@ def _index_suffixes(parts, scope: Scope) -> list[tuple[str, Scope]]:
 
 
 def fluents(program: Program):
-    """Every fluent instance of the file, by name, as fsmlang.analysis.ltl.Fluent."""
-    from ..analysis.ltl import Fluent
+    """Every fluent instance of the file, by name, as fsmlang.model.formulas.Fluent."""
+    from ..model.formulas import Fluent
 
     out = {}
     for f in program.fluents:
@@ -52,7 +52,7 @@ def fluents(program: Program):
 
 
 def _any(items):
-    from ..analysis.ltl import FalseF, Or
+    from ..model.formulas import FalseF, Or
 
     items = list(items)
     if not items:
@@ -61,7 +61,7 @@ def _any(items):
 
 
 def _all(items):
-    from ..analysis.ltl import And, TrueF
+    from ..model.formulas import And, TrueF
 
     items = list(items)
     if not items:
@@ -94,7 +94,7 @@ class Lowering:
 
     def formula(self, f: A.Formula, scope: Scope):
         """One formula node, lowered in `scope`."""
-        from ..analysis import ltl as L
+        from ..model import formulas as L
 
         if isinstance(f, A.LNot):
             return L.Not(self.formula(f.operand, scope))
@@ -121,7 +121,7 @@ class Lowering:
         raise TypeError(f"not a formula: {f!r}")
 
     def _ref(self, f: A.LRef, scope: Scope):
-        from ..analysis import ltl as L
+        from ..model import formulas as L
 
         head, rest = f.labels.parts[0], f.labels.parts[1:]
         if isinstance(head, A.PUpper):

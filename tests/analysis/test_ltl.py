@@ -8,7 +8,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fsmlang.analysis.buchi import buchi_automaton, nnf
 from fsmlang.analysis.ltl import (
     Always,
     And,
@@ -27,6 +26,7 @@ from fsmlang.analysis.ltl import (
     atoms_of,
     check_ltl,
 )
+from fsmlang.model.buchi import buchi_automaton, nnf
 from fsmlang.model.lts import ERROR, lts_from_labelled
 
 a, b, c, p = Atom("a"), Atom("b"), Atom("c"), Atom("P")

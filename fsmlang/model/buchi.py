@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import networkx as nx
 
-from .ltl import (
+from .formulas import (
     Always,
     And,
     Atom,

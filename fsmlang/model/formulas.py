@@ -1,0 +1,154 @@
+"""The properties the checks read, as plain data: fluent LTL formulas, fluents, progress sets.
+
+They sit below the front end (which lowers FSP's `assert`, `fluent` and `progress` into them) and
+below the analyses that check them, so neither depends on the other for its vocabulary.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..diagnostics import Span
+
+
+# ---- formulas ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class TrueF:
+    """true"""
+
+
+@dataclass(frozen=True)
+class FalseF:
+    """false"""
+
+
+@dataclass(frozen=True)
+class Atom:
+    """A fluent name, or an action name meaning 'that action just happened'."""
+
+    name: str
+
+
+@dataclass(frozen=True)
+class Not:
+    """!operand"""
+
+    operand: Formula
+
+
+@dataclass(frozen=True)
+class And:
+    """left && right"""
+
+    left: Formula
+    right: Formula
+
+
+@dataclass(frozen=True)
+class Or:
+    """left || right"""
+
+    left: Formula
+    right: Formula
+
+
+@dataclass(frozen=True)
+class Implies:
+    """left -> right"""
+
+    left: Formula
+    right: Formula
+
+
+@dataclass(frozen=True)
+class Iff:
+    """left <-> right"""
+
+    left: Formula
+    right: Formula
+
+
+@dataclass(frozen=True)
+class Next:
+    """X operand"""
+
+    operand: Formula
+
+
+@dataclass(frozen=True)
+class Always:
+    """[] operand"""
+
+    operand: Formula
+
+
+@dataclass(frozen=True)
+class Eventually:
+    """<> operand"""
+
+    operand: Formula
+
+
+@dataclass(frozen=True)
+class Until:
+    """left U right (strong: right must happen)"""
+
+    left: Formula
+    right: Formula
+
+
+@dataclass(frozen=True)
+class WeakUntil:
+    """left W right (left U right, or left forever)"""
+
+    left: Formula
+    right: Formula
+
+
+Formula = (TrueF | FalseF | Atom | Not | And | Or | Implies | Iff | Next | Always | Eventually
+           | Until | WeakUntil)
+
+
+@dataclass(frozen=True)
+class Fluent:
+    """LTSA's `fluent NAME = <{initiating}, {terminating}> initially B`."""
+
+    name: str
+    initiating: frozenset[str]
+    terminating: frozenset[str]
+    initially: bool = False
+
+    def __post_init__(self) -> None:
+        both = self.initiating & self.terminating
+        if both:
+            raise ValueError(f"fluent {self.name}: initiating and terminating sets share "
+                             f"{', '.join(sorted(both))} (LTSA: 'True & False sets must be disjoint')")
+
+
+def atoms_of(formula) -> frozenset[str]:
+    """The atom names a formula uses."""
+    if isinstance(formula, Atom):
+        return frozenset({formula.name})
+    out: frozenset[str] = frozenset()
+    for attr in ("operand", "left", "right"):
+        sub = getattr(formula, attr, None)
+        if sub is not None:
+            out |= atoms_of(sub)
+    return out
+
+
+# ---- progress ----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ProgressSpec:
+    """`progress name = actions` or, with a condition, `progress name = if condition then actions`."""
+
+    name: str
+    actions: frozenset[str]
+    condition: frozenset[str] | None = None
+    span: Span | None = None
+
+    def violated_by(self, present: frozenset[str]) -> bool:
+        """Whether a terminal set whose actions are `present` violates this progress property."""
+        if self.condition is None:
+            return not (present & self.actions)
+        return bool(present & self.condition) and not (present & self.actions)
