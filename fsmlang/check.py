@@ -2,17 +2,21 @@
 
 Per file: the front end's diagnostics (errors stop the file); per sequential process the static
 checks (nondeterminism, states never reached); per target (the composites, else LTSA's DEFAULT, or
-the one named) the explored checks (deadlock, property violation, progress, LTL assertions).
+the one named) the explored checks (deadlock, property violation, progress, LTL assertions). Which
+rules run and how severe their findings are is the file's Policy (fsmlang.config): a rule selected
+off is not even computed where that saves work (progress, LTL, the static checks).
 """
 
 from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 
-from .analysis.findings import FileResult, Finding, TargetResult
+from .analysis.findings import FileResult, Finding, TargetResult, Verdict
+from .config import ConfigFinder, Policy, Selection, inline_suppressions
 from .diagnostics import Diagnostic, FsmlangError, Span, StateExplosionError, did_you_mean, error
 from .loading import SPEC_SUFFIXES, Loaded, load
 from .model.lts import LTS
@@ -36,7 +40,7 @@ def spec_files(paths: Iterable[str | Path]) -> list[tuple[str, Diagnostic | None
     return out
 
 
-def nondeterminism_findings(lts: LTS, severity: str) -> list[Finding]:
+def nondeterminism_findings(lts: LTS, severity: str = "warning") -> list[Finding]:
     """Every state with two transitions on one action, naming both successors and the choice's place."""
     out = []
     by_key: dict[tuple[int, int], list[int]] = {}
@@ -77,32 +81,78 @@ def _unreachable_findings(name: str, loaded: Loaded) -> list[Finding]:
     return out
 
 
-def _process_result(name: str, loaded: Loaded, lts: LTS, extra: Sequence[Finding] = ()) -> TargetResult:
+def _process_result(name: str, loaded: Loaded, lts: LTS, policy: Policy,
+                    controllers: bool) -> TargetResult:
+    """The static checks of one sequential process, those the policy runs.
+
+    Nondeterminism is a warning (ordinary FSP), an error with --controllers in a process that is not
+    a property (a controller must be deterministic); the policy's own severities still win.
+    """
     kind = "property" if lts.is_property else "process"
-    static = nondeterminism_findings(lts, "warning" if lts.is_property else "error")
-    static += _unreachable_findings(name, loaded)
-    return TargetResult(name, kind, lts.n_states, lts.n_transitions, (*static, *extra), lts.span,
+    static: list[Finding] = []
+    if policy.runs("nondeterminism"):
+        static += nondeterminism_findings(lts, "error" if controllers and not lts.is_property
+                                          else "warning")
+    if policy.runs("unreachable"):
+        static += _unreachable_findings(name, loaded)
+    if controllers and policy.runs("releaser_conflict"):
+        static += _conflicts(loaded, lts)
+    return TargetResult(name, kind, lts.n_states, lts.n_transitions, tuple(static), lts.span,
                         explored=False)
 
 
+def _asserts(loaded: Loaded) -> list:
+    """The file's `assert` definitions (constraints and ltl_property definitions are not checked)."""
+    return [a for a in loaded.program.assertions if a.kind == "assert"]
+
+
 def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
+    """One finding per violated `assert`; each is checked, whether or not ERROR is reachable (the
+    LTL search ignores transitions into ERROR: those are the safety check's finding)."""
     from .analysis.ltl import check_ltl
     from .semantics.temporal import Lowering, fluents
 
     prog = loaded.program
-    if not prog.assertions:
+    asserts = _asserts(loaded)
+    if not asserts:
         return []
     flu = fluents(prog)
     lower = Lowering(prog)
     out = []
-    for a in prog.assertions:
-        if a.kind != "assert":
-            continue
+    for a in asserts:
         f = check_ltl(lts, lower.assertion(a.name), flu, a.name)
         if f is not None:
             out.append(Finding(f.check, f.severity, f.message, f.trace, f.cycle, f.state, a.span,
                                {**f.details, "assertion": a.name}))
     return out
+
+
+def _safety_properties(system) -> list[str]:
+    """The names of the safety properties composed into a target (the target itself, for one)."""
+    from .model.compose import Product
+
+    parts = system.components if isinstance(system, Product) else (system,)
+    return list(dict.fromkeys(c.name for c in parts if getattr(c, "is_property", False)))
+
+
+def _verdicts(loaded: Loaded, system, findings: Sequence[Finding],
+              not_checked: Mapping[str, str]) -> tuple[Verdict, ...]:
+    """A verdict for every declared property of the target, from the findings of its checks;
+    `not_checked` maps a kind ("progress", "assert") to why it was not checked."""
+    subject = {"safety": "property", "progress": "progress", "assert": "assertion"}
+    violated = {(kind, f.details.get(key)) for f in findings for kind, key in subject.items()
+                if key in f.details}
+    declared: list[tuple[str, str, Span | None]] = [
+        ("safety", n, None) for n in _safety_properties(system)]
+    declared += [("progress", p.name, p.span) for p in loaded.program.progress_specs()]
+    declared += [("assert", a.name, a.span) for a in _asserts(loaded)]
+    out = []
+    for kind, name, span in declared:
+        if kind in not_checked:
+            out.append(Verdict(name, kind, "not_checked", span, not_checked[kind]))
+        else:
+            out.append(Verdict(name, kind, "violated" if (kind, name) in violated else "holds", span))
+    return tuple(out)
 
 
 def _progress_line(name: str):
@@ -137,13 +187,17 @@ def _ltl_system(result, system, max_states: int | None) -> LTS:
 
 
 def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None,
-              engine: str, max_nodes: int | None, notes: list) -> TargetResult:
-    """Deadlock, safety, progress and LTL on one target."""
+              engine: str, max_nodes: int | None, notes: list, policy: Policy) -> TargetResult:
+    """Deadlock, safety, progress and LTL on one target (progress and LTL only if the policy runs
+    them), with a verdict for each declared property."""
     from .analysis.system import check_system
     from .model.compose import DEFAULT_MAX_STATES, Product
 
     prog = loaded.program
     system = prog.system(name)
+    skipped = {k: f"the rule {rule} is not selected" for k, rule in (("progress", "progress"),
+                                                                    ("assert", "ltl"))
+               if not policy.runs(rule)}
     if engine != "explicit" and isinstance(system, Product):
         symbolic = _symbolic(system, engine, max_nodes)
         if symbolic is not None:
@@ -151,18 +205,23 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
             notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock and "
                                     "safety); progress and LTL need the explicit engine",
                                     span or Span.unknown(loaded.path)))
-            return TargetResult(name, kind, states, transitions, tuple(found), span)
+            why = "checked with BDDs: progress and LTL need the explicit engine"
+            verdicts = _verdicts(loaded, system, found, {"progress": why, "assert": why, **skipped})
+            return TargetResult(name, kind, states, transitions, tuple(found), span,
+                                properties=verdicts)
     line = _progress_line(name)
     try:
         result = check_system(system, progress=prog.progress_specs(),
-                              max_states=max_states or DEFAULT_MAX_STATES, on_progress=line)
+                              max_states=max_states or DEFAULT_MAX_STATES, on_progress=line,
+                              run_progress=policy.runs("progress"))
     finally:
         if line is not None and line.shown:
             sys.stderr.write("\n")
     findings = list(result.findings)
-    if prog.assertions:
+    if _asserts(loaded) and policy.runs("ltl"):
         findings += _ltl_findings(loaded, _ltl_system(result, system, max_states))
-    return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span)
+    return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span,
+                        properties=_verdicts(loaded, system, findings, skipped))
 
 
 def _symbolic(product, engine: str, max_nodes: int | None):
@@ -196,14 +255,20 @@ def _symbolic(product, engine: str, max_nodes: int | None):
 
 def check_file(path: str, *, target: str | None = None, max_states: int | None = None,
                engine: str = "explicit", controllers: bool = False,
-               max_nodes: int | None = None) -> FileResult:
-    """Every check of one spec file; errors in the input become diagnostics, not exceptions."""
+               max_nodes: int | None = None, policy: Policy | None = None) -> FileResult:
+    """Every check of one spec file; errors in the input become diagnostics, not exceptions.
+
+    `policy` (default: every rule at its default severity) chooses the rules that run and their
+    severities; `// fsmlang: ignore[...]` comments in the file drop findings on their lines.
+    """
+    policy = policy or Policy()
     try:
         loaded = load(path)
     except FsmlangError as e:
-        return FileResult(path, getattr(e, "source", None), e.diagnostics, ())
+        return FileResult(path, e.source, e.diagnostics, ())
     prog = loaded.program
-    diagnostics: list[Diagnostic] = list(loaded.warnings)
+    suppressed, problems = inline_suppressions(loaded.text, path)
+    diagnostics: list[Diagnostic] = [*loaded.warnings, *problems]
     results: list[TargetResult] = []
     try:
         if target is not None and target not in prog.target_names():
@@ -218,24 +283,23 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
         for name in prog.processes:  # static checks of every sequential process
             if name in chosen_names:
                 continue
-            lts = prog.compile_process(name)
-            result = _process_result(name, loaded, lts, _conflicts(loaded, lts) if controllers else ())
+            result = _tuned(_process_result(name, loaded, prog.compile_process(name), policy,
+                                            controllers), policy, suppressed)
             if result.findings:
                 results.append(result)
         for t in chosen:
             try:
                 explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
-                                     diagnostics)
+                                     diagnostics, policy)
             except FsmlangError as e:  # one target's failure (e.g. its state space) spares the rest
                 diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
                 continue
             if t.name in prog.processes:
-                lts = prog.compile_process(t.name)
-                static = _process_result(t.name, loaded, lts,
-                                         _conflicts(loaded, lts) if controllers else ())
-                explored = TargetResult(t.name, static.kind, explored.states, explored.transitions,
-                                        (*static.findings, *explored.findings), t.span)
-            results.append(explored)
+                static = _process_result(t.name, loaded, prog.compile_process(t.name), policy,
+                                         controllers)
+                explored = replace(explored, kind=static.kind,
+                                   findings=(*static.findings, *explored.findings))
+            results.append(_tuned(explored, policy, suppressed))
     except StateExplosionError as e:
         diagnostics.extend(e.diagnostics)
     except FsmlangError as e:
@@ -243,7 +307,31 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
     for w in prog.warnings:
         if w not in diagnostics:
             diagnostics.append(w)
-    return FileResult(path, loaded.text, tuple(diagnostics), tuple(results))
+    kept = [k for k in (policy.diagnostic(d, suppressed) for d in diagnostics) if k is not None]
+    return FileResult(path, loaded.text, tuple(kept), tuple(results))
+
+
+def _tuned(t: TargetResult, policy: Policy, suppressed: Mapping[int, frozenset[str] | None]) -> TargetResult:
+    """`t` with the policy applied to its findings: those off or suppressed dropped, severities set.
+
+    A property whose finding was dropped stays `violated`, with a note saying so."""
+    default_line = t.span.line if t.span else 0
+    kept: list[Finding] = []
+    dropped: list[Finding] = []
+    for f in t.findings:
+        line = f.span.line if f.span and f.span.line > 0 else default_line
+        tuned = policy.finding(f, line, suppressed)
+        (kept if tuned is not None else dropped).append(tuned or f)
+    if not dropped:
+        return replace(t, findings=tuple(kept))
+    subject = {"safety": "property", "progress": "progress", "assert": "assertion"}
+    hidden = {(kind, f.details.get(key)) for f in dropped for kind, key in subject.items()
+              if key in f.details}
+    shown = {(kind, f.details.get(key)) for f in kept for kind, key in subject.items()
+             if key in f.details}
+    verdicts = tuple(replace(v, note="its finding is suppressed") if (v.kind, v.name) in hidden - shown
+                     else v for v in t.properties)
+    return replace(t, findings=tuple(kept), properties=verdicts)
 
 
 def _about_target(d: Diagnostic, t) -> Diagnostic:
@@ -275,15 +363,27 @@ def _all_targets(prog):
 
 def check_paths(paths: Iterable[str | Path], *, target: str | None = None, strict: bool = False,
                 max_states: int | None = None, engine: str = "explicit",
-                controllers: bool = False, max_nodes: int | None = None) -> list[FileResult]:
-    """Check every spec file named by `paths`; one FileResult per file, in order."""
+                controllers: bool = False, max_nodes: int | None = None,
+                select: Sequence[str] | None = None, ignore: Sequence[str] = (),
+                error: Sequence[str] = (), warning: Sequence[str] = ()) -> list[FileResult]:
+    """Check every spec file named by `paths`; one FileResult per file, in order.
+
+    Each file's rules come from the configuration found upward from it (`fsmlang.toml`, or
+    `[tool.fsmlang]` in `pyproject.toml`) with `select`/`ignore`/`error`/`warning` on top; an unknown
+    rule name, here or in a configuration file, raises UsageError before any file is checked.
+    """
+    command_line = Selection.of("command line", select, ignore, error, warning)
+    finder = ConfigFinder()
+    files = spec_files(paths)
+    policies = {path: finder.policy(path, command_line=command_line)
+                for path, problem in files if problem is None}
     out = []
-    for path, problem in spec_files(paths):
+    for path, problem in files:
         if problem is not None:
             out.append(FileResult(path, None, (problem,), ()))
             continue
         out.append(check_file(path, target=target, max_states=max_states, engine=engine,
-                              controllers=controllers, max_nodes=max_nodes))
+                              controllers=controllers, max_nodes=max_nodes, policy=policies[path]))
     return out
 
 

@@ -80,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args._run(args))
     except FsmlangError as e:
         for d in e.diagnostics:
-            print(render(d, getattr(e, "source", None)), file=sys.stderr)
+            print(render(d, e.source), file=sys.stderr)
         return EXIT_INPUT
     except UsageError as e:
         print(f"fsmlang {args.verb}: error: {e}", file=sys.stderr)

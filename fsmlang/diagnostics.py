@@ -28,10 +28,10 @@ class Span:
 
 @dataclass(frozen=True)
 class Diagnostic:
-    """One message about the input: severity, a short code, the text, where, and an optional hint."""
+    """One message about the input: severity, its rule's code (fsmlang.rules), the text, where, a hint."""
 
     severity: str  # "error" | "warning" | "note"
-    code: str
+    code: str  # a code of fsmlang.rules.RULES (tests/test_rules.py checks every one the package uses)
     message: str
     span: Span
     hint: str | None = None
@@ -51,10 +51,17 @@ class Diagnostic:
 
 
 class FsmlangError(Exception):
-    """Base of every error fsmlang raises on purpose: invalid input or misuse, never a bug."""
+    """Base of every error fsmlang raises on purpose: invalid input or misuse, never a bug.
 
-    def __init__(self, diagnostics: Sequence[Diagnostic]):
+    `source` is the text the diagnostics point into, when known (for caret lines); the loader sets it
+    on its way out, so code deep in the front end need not carry the text.
+    """
+
+    source: str | None
+
+    def __init__(self, diagnostics: Sequence[Diagnostic], source: str | None = None):
         self.diagnostics = tuple(diagnostics)
+        self.source = source
         super().__init__("\n".join(f"{d.span}: {d.severity}: {d.message}" for d in self.diagnostics))
 
 

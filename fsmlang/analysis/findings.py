@@ -3,11 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 from ..diagnostics import Span
+from ..rules import FINDING_CODES
 
-# The check kinds, as they appear in reports (JSON "check", SARIF rule ids, JUnit case names).
-CHECKS = ("deadlock", "property", "progress", "nondeterminism", "unreachable", "ltl", "releaser_conflict")
+# The check kinds, as they appear in reports (JSON "check", SARIF rule ids, JUnit case names): the
+# registry's finding rules, in its order.
+CHECKS = FINDING_CODES
+
+VerdictKind = Literal["safety", "progress", "assert"]
+VerdictValue = Literal["holds", "violated", "not_checked"]
 
 
 @dataclass(frozen=True)
@@ -18,7 +24,7 @@ class Finding:
     actions of the cycle for progress and LTL findings; `state` names the state concerned, when one is.
     """
 
-    check: str
+    check: str  # the rule's code (fsmlang.rules): one of CHECKS
     severity: str  # "error" (fails the check) | "warning" (fails only with --strict)
     message: str
     trace: tuple[str, ...] = ()
@@ -46,6 +52,27 @@ class Finding:
 
 
 @dataclass(frozen=True)
+class Verdict:
+    """What became of one declared property on one target: a safety property composed into it, a
+    `progress` property, or an `assert`; `note` says why one was not checked (or that its finding is
+    suppressed), so none goes unmentioned."""
+
+    name: str
+    kind: VerdictKind
+    verdict: VerdictValue
+    span: Span | None = None
+    note: str | None = None
+
+    def to_json(self) -> dict:
+        """The verdict as the `fsmlang.check/1` JSON report shapes it."""
+        out = {"name": self.name, "kind": self.kind, "verdict": self.verdict,
+               "line": self.span.line if self.span else None}
+        if self.note:
+            out["note"] = self.note
+        return out
+
+
+@dataclass(frozen=True)
 class TargetResult:
     """Everything checked on one target (a process or a composite)."""
 
@@ -58,6 +85,8 @@ class TargetResult:
     # False for a process listed only for its static findings (nondeterminism, unreachable states):
     # nothing searched it, so reports must not say "No deadlocks/errors" for it.
     explored: bool = True
+    # The declared properties the target was checked against, each with its verdict.
+    properties: tuple[Verdict, ...] = ()
 
     @property
     def failed(self) -> bool:
@@ -72,6 +101,7 @@ class TargetResult:
             "states": self.states,
             "transitions": self.transitions,
             "findings": [f.to_json() for f in self.findings],
+            "properties": [v.to_json() for v in self.properties],
         }
 
 

@@ -284,7 +284,7 @@ class _Product:
                         j = len(states)
                         if j >= max_states:
                             raise StateExplosionError([Diagnostic(
-                                "error", "state-explosion",
+                                "error", "state_explosion",
                                 f"LTL check of {self.system.name}: more than {max_states} product "
                                 f"states", self.system.span or Span.unknown())])
                         index[key] = j

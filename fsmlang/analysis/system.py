@@ -55,15 +55,17 @@ def check_system(
     progress: Sequence[ProgressSpec] = (),
     max_states: int = DEFAULT_MAX_STATES,
     on_progress: Callable[[int, int, int], None] | None = None,
+    run_progress: bool = True,
 ) -> SystemResult:
     """Explore `system` once and run LTSA's checks on it: deadlock, property violation, progress.
 
     With no `progress` specs LTSA's default progress check applies (every visible action occurs in
-    every terminal set). Raises StateExplosionError past `max_states`.
+    every terminal set); `run_progress=False` skips the progress search (its rule is off).
+    Raises StateExplosionError past `max_states`.
     """
     result = search(system, record_edges=True, max_states=max_states, on_progress=on_progress)
     findings = safety_findings(result)
-    prog = progress_findings(result.graph, progress)
+    prog = progress_findings(result.graph, progress) if run_progress else []
     findings.extend(prog)
     return SystemResult(
         name=result.name, states=result.states, transitions=result.transitions, findings=findings,

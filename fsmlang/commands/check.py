@@ -23,6 +23,23 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--controllers", action="store_true",
                    help="also report releaser conflicts (which releaser step() lets win)")
     p.add_argument("--output", "-o", metavar="FILE", help="write the report here (atomically)")
+    rules = p.add_argument_group("rules", "choose rules by code (docs/rules.md); these come after the "
+                                 "[tool.fsmlang] or fsmlang.toml settings found above each spec")
+    rules.add_argument("--select", action="append", metavar="RULE[,RULE]",
+                       help="run only these rules (ALL: every rule)")
+    rules.add_argument("--ignore", action="append", metavar="RULE[,RULE]",
+                       help="do not run these rules (e.g. --ignore progress skips the progress search)")
+    rules.add_argument("--error", action="append", metavar="RULE[,RULE]",
+                       help="report these rules' findings as errors (e.g. --error nondeterminism)")
+    rules.add_argument("--warning", action="append", metavar="RULE[,RULE]",
+                       help="report these rules' findings as warnings")
+
+
+def _names(values: list[str] | None) -> list[str] | None:
+    """Rule names from repeated, comma-separated options; None when the option was not given."""
+    if values is None:
+        return None
+    return [n for v in values for n in v.split(",") if n.strip()]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -36,7 +53,9 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--max-states must be a positive number")
     results = check_paths(args.paths, target=args.target, strict=args.strict,
                           max_states=args.max_states, engine=args.engine,
-                          controllers=args.controllers, max_nodes=args.max_nodes)
+                          controllers=args.controllers, max_nodes=args.max_nodes,
+                          select=_names(args.select), ignore=_names(args.ignore) or (),
+                          error=_names(args.error) or (), warning=_names(args.warning) or ())
     module = {"text": "text", "json": "jsonreport", "sarif": "sarif", "junit": "junit"}[args.format]
     text = importlib.import_module(f"fsmlang.report.{module}").render(results, strict=args.strict)
     if args.output:

@@ -67,7 +67,7 @@ def controller_problems(lts: LTS) -> list[Diagnostic]:
         if a == 0:
             targets = _names([lts.state_name(d) for _, _, d in ts])
             problems.append(error(
-                "controller-tau",
+                "controller_tau",
                 f"state {state} has an internal (tau) transition to {targets}; "
                 "a controller moves only on releasers",
                 _where(lts, ts[0]),
@@ -77,14 +77,14 @@ def controller_problems(lts: LTS) -> list[Diagnostic]:
             count = "two" if len(ts) == 2 else str(len(ts))
             targets = _names([f"to {lts.state_name(d)}" for _, _, d in ts])
             problems.append(error(
-                "nondeterministic",
+                "nondeterminism",
                 f"state {state} has {count} transitions on {action}: {targets}",
                 _where(lts, ts[1]),
                 "rename one of the actions, or declare the process 'deterministic'"))
         for t in ts:
             if t[2] == ERROR:
                 problems.append(error(
-                    "controller-error",
+                    "controller_error",
                     f"state {state} reaches ERROR on {action}; a controller must never enter ERROR",
                     _where(lts, t),
                     "keep ERROR in properties and run them as monitors (fsmlang.controller.Monitor)"))

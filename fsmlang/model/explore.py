@@ -363,7 +363,7 @@ def explore(
                     via.append(act[first_edge].astype(np.int32))
                     if table.n > max_states:
                         raise StateExplosionError([error(
-                            "state-explosion",
+                            "state_explosion",
                             f"{product.name}: more than {max_states:,} states (explored {c1:,} states to "
                             f"depth {len(layers) - 2}, {table.n:,} states reached, {n_trans:,} transitions)",
                             product.span or Span.unknown(),

@@ -211,7 +211,7 @@ def make_property(lts: LTS) -> LTS:
         if (s, a) in seen:
             where = lts.span or Span.unknown()
             raise FsmlangError([error(
-                "property-nondeterministic",
+                "nondeterminism",
                 f"property {lts.name} must be deterministic: state {lts.state_name(s)} has two "
                 f"transitions on '{lts.actions[a]}' "
                 f"(to {lts.state_name(seen[s, a])} and {lts.state_name(d)})",

@@ -32,7 +32,7 @@ def test_nondeterministic_choice_gives_one_diagnostic_each_at_the_transition():
     assert msgs == ["state S has two transitions on a: to X and to Y",
                     "state X has 3 transitions on b: to S, to X and to Y"]
     assert e.value.diagnostics[0].span == span
-    assert all(d.code == "nondeterministic" and d.severity == "error" for d in e.value.diagnostics)
+    assert all(d.code == "nondeterminism" and d.severity == "error" for d in e.value.diagnostics)
 
 
 def test_position_falls_back_to_the_state_then_the_process():
@@ -49,9 +49,9 @@ def test_error_and_tau_moves_are_refused_with_reasons():
     with pytest.raises(ControllerSpecError) as e:
         controller_table(lts)
     assert [(d.code, d.message) for d in e.value.diagnostics] == [
-        ("controller-tau", ("state S has an internal (tau) transition to T; "
+        ("controller_tau", ("state S has an internal (tau) transition to T; "
                            "a controller moves only on releasers")),
-        ("controller-error", "state T reaches ERROR on a; a controller must never enter ERROR"),
+        ("controller_error", "state T reaches ERROR on a; a controller must never enter ERROR"),
     ]
     assert "Monitor" in e.value.diagnostics[1].hint
 

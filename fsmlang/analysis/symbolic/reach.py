@@ -48,7 +48,7 @@ class SymbolicResult:
 
 def _explosion(message: str, hint: str) -> StateExplosionError:
     """The error a search over its limit raises."""
-    return StateExplosionError([error("state-explosion", message, Span.unknown(), hint)])
+    return StateExplosionError([error("state_explosion", message, Span.unknown(), hint)])
 
 
 class _Search:

@@ -1,0 +1,179 @@
+"""The rule registry: every code a finding or diagnostic carries, with its default severity and an example.
+
+One table that the checks, the configuration, the reports (SARIF `ruleId`, JUnit `type`, JSON `check`
+and `code`) and docs/rules.md all read, so a code is spelt one way everywhere. Codes use underscores;
+what a user types may use hyphens instead (`releaser-conflict`), as ruff and mypy accept.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+__all__ = ["RULES", "Rule", "Severity", "find_rule", "normalise", "rule", "rules_markdown"]
+
+Severity = Literal["error", "warning", "note"]
+# What a rule is about: a check's answer on a target, or a fault of the input, the run or a controller.
+Category = Literal["finding", "syntax", "semantic", "input", "limit", "usage", "note", "controller"]
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One rule: its code, a short title, its default severity, what it means, and an example.
+
+    `tunable` rules can be selected off, ignored or have their severity changed; the others stop the
+    file (it cannot be checked without fixing them). `example` is FSP text that triggers the rule when
+    `example_args` are the `fsmlang` arguments after the file (empty: the example is prose).
+    """
+
+    code: str
+    title: str
+    severity: Severity
+    category: Category
+    summary: str
+    example: str
+    example_args: tuple[str, ...] = ("check",)
+    tunable: bool = True
+
+
+def _rules(*rules: Rule) -> dict[str, Rule]:
+    return {r.code: r for r in rules}
+
+
+# The order is the SARIF rules' index order: findings first, then diagnostics by category.
+RULES: dict[str, Rule] = _rules(
+    Rule("deadlock", "Deadlock", "error", "finding",
+         "A reachable state has no outgoing transition and is not END.",
+         "STUCK = (on -> STOP)."),
+    Rule("property", "Safety property violation", "error", "finding",
+         "A trace leads a safety property into its ERROR state.",
+         "property SAFE = (a -> b -> SAFE).\nP = (b -> P).\n||S = (P || SAFE)."),
+    Rule("progress", "Progress violation", "error", "finding",
+         "A terminal set of states contains none of a progress property's actions (or, without "
+         "progress properties, misses some action). Ignoring it skips the progress search.",
+         "P = (a -> Q), Q = (b -> Q).\nprogress A = {a}"),
+    Rule("ltl", "LTL assertion violation", "error", "finding",
+         "A trace or lasso violates an `assert` formula. Ignoring it skips the LTL checks.",
+         "P = (a -> b -> P).\nassert ALWAYS_A = [] a"),
+    Rule("nondeterminism", "Nondeterministic choice", "warning", "finding",
+         "A state has two transitions on the same action to different states: ordinary FSP, but a "
+         "controller must be deterministic, so it is an error with --controllers and in "
+         "`fsmlang compile`.",
+         "COIN = (toss -> heads -> COIN | toss -> tails -> COIN)."),
+    Rule("unreachable", "Unreachable state", "warning", "finding",
+         "A local process is never reached from the start of its definition.",
+         "P = (a -> P), Q = (b -> P)."),
+    Rule("releaser_conflict", "Releaser conflict", "warning", "finding",
+         "Two releasers enabled in one state can be perceived at once; the controller's step() lets "
+         "the first in spec order win (reported with --controllers).",
+         "R = (on -> W), W = (red -> R | blue -> R).", ("check", "--controllers")),
+    Rule("syntax", "Syntax error", "error", "syntax",
+         "The text does not follow the FSP grammar.", "P = (a -> -> P).", tunable=False),
+    Rule("nesting", "Nesting too deep", "error", "syntax",
+         "Brackets are nested deeper than the parser allows.",
+         "P = " + "(" * 300 + "a -> STOP" + ")" * 300 + ".", tunable=False),
+    Rule("empty", "No definitions", "error", "syntax",
+         "The file holds no definitions (only comments or white space).", "// nothing here",
+         tunable=False),
+    Rule("undefined", "Undefined name", "error", "semantic",
+         "A process, constant, range, set, fluent or assertion is used but never defined.",
+         "P = (a -> Q).", tunable=False),
+    Rule("duplicate", "Defined twice", "error", "semantic",
+         "Two definitions (or two local processes) have the same name.",
+         "P = (a -> P).\nP = (b -> P).", tunable=False),
+    Rule("division_by_zero", "Division by zero", "error", "semantic",
+         "An expression divides by zero.", "const N = 1/0\nP = (a[N] -> P).", tunable=False),
+    Rule("unguarded_recursion", "Unguarded recursion", "error", "semantic",
+         "A process refers to itself before taking any action.", "P = P.", tunable=False),
+    Rule("recursion", "Recursive definition", "error", "semantic",
+         "A composition contains itself, or processes refer to each other with no action between.",
+         "||C = (C).", tunable=False),
+    Rule("arity", "Wrong number of arguments", "error", "semantic",
+         "A parameterised process is given the wrong number of arguments.",
+         "P(N=1) = (a[N] -> STOP).\n||C = P(1, 2).", tunable=False),
+    Rule("semantic", "Meaningless definition", "error", "semantic",
+         "The text parses but a range, guard, alphabet or label does not make sense.",
+         "range R = 2..1\nP = (a[i:R] -> P).", tunable=False),
+    Rule("undefined_state", "Undefined indexed state", "warning", "semantic",
+         "An index leaves the range of its definition; the state is taken to be ERROR, as LTSA does.",
+         "C = C[0],\nC[i:0..1] = (up -> C[i+1] | down -> C[0])."),
+    Rule("io", "Unreadable file", "error", "input",
+         "The file or folder does not exist, cannot be read, or a folder holds no spec files.",
+         "", ("check", "missing.fsp"), tunable=False),
+    Rule("binary", "Binary file", "error", "input",
+         "The file contains NUL bytes: it is not text.", "", (), tunable=False),
+    Rule("encoding", "Not UTF-8", "error", "input",
+         "The file is not UTF-8 text (an error), or bytes in a comment are not UTF-8 (a warning).",
+         "", ()),
+    Rule("unknown_target", "Unknown target", "error", "usage",
+         "`--target` names no process or composite of the file.",
+         "P = (a -> P).", ("check", "--target", "Q"), tunable=False),
+    Rule("unknown_rule", "Unknown rule in a suppression comment", "error", "usage",
+         "A `// fsmlang: ignore[...]` comment names a rule that does not exist.",
+         "P = (a -> P). // fsmlang: ignore[no_such_rule]", tunable=False),
+    Rule("state_explosion", "State space limit", "error", "limit",
+         "A state space grew past --max-states (or the BDD engine past --max-nodes), or a range "
+         "has more than ten million values.",
+         "P = (a -> b -> c -> P).", ("check", "--max-states", "2"), tunable=False),
+    Rule("symbolic", "Checked with BDDs", "note", "note",
+         "Which engine answered and what it leaves out (progress and LTL need the explicit engine).",
+         "A = (a -> A).\nB = (b -> B).\n||C = (A || B).", ("check", "--engine", "symbolic")),
+    Rule("controller_tau", "Internal step in a controller", "error", "controller",
+         "A controller would take an internal (tau) transition; it moves only on releasers.",
+         "P = (a -> b -> P)\\{a}.", ("compile",), tunable=False),
+    Rule("controller_error", "ERROR in a controller", "error", "controller",
+         "A controller could enter ERROR; keep ERROR in properties and run them as monitors.",
+         "P = (a -> ERROR | b -> P).", ("compile",), tunable=False),
+)
+
+# The checks a target's findings come from (JSON `check`), in report order.
+FINDING_CODES: tuple[str, ...] = tuple(c for c, r in RULES.items() if r.category == "finding")
+
+
+def normalise(name: str) -> str:
+    """A rule name as the user typed it, in the registry's spelling (lower case, underscores)."""
+    return name.strip().lower().replace("-", "_")
+
+
+def find_rule(name: str) -> Rule | None:
+    """The rule `name` means (hyphens or underscores, any case), or None."""
+    return RULES.get(normalise(name))
+
+
+def rule(code: str) -> Rule:
+    """The registered rule of a code a finding or diagnostic carries; KeyError for an unknown one."""
+    return RULES[normalise(code)]
+
+
+def rules_markdown() -> str:
+    """docs/rules.md: every rule with its default, whether it can be tuned, and an example."""
+    out = [
+        "# Rules",
+        "",
+        "Every finding and diagnostic of fsmlang carries one of these codes: the JSON report's",
+        "`check` (findings) and `code` (diagnostics), the SARIF `ruleId`, the JUnit failure `type`.",
+        "Tunable rules can be selected off, ignored or given another severity in `[tool.fsmlang]`",
+        "(`pyproject.toml`), in `fsmlang.toml`, on the command line, or for one line with a",
+        "`// fsmlang: ignore[CODE]` comment; see [cli.md](cli.md#configuration). The others are",
+        "faults of the input: the file cannot be checked until they are fixed.",
+        "This page is generated from `fsmlang/rules.py` (`python -m fsmlang.rules > docs/rules.md`);",
+        "a test keeps the two equal and checks that every example triggers its rule.",
+        "",
+        "| code | title | default | tunable |",
+        "| --- | --- | --- | --- |",
+    ]
+    out += [f"| [`{r.code}`](#{r.code}) | {r.title} | {r.severity} | {'yes' if r.tunable else 'no'} |"
+            for r in RULES.values()]
+    for r in RULES.values():
+        out += ["", f"## {r.code}", "", f"{r.title} ({r.category}, {r.severity} by default). {r.summary}"]
+        if r.example and r.example_args:
+            out += ["", f"Example (`fsmlang {' '.join(r.example_args)}`):", "", "```fsp", r.example, "```"]
+        elif r.example_args:
+            out += ["", f"Example: `fsmlang {' '.join(r.example_args)}`."]
+    return "\n".join(out) + "\n"
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.stdout.write(rules_markdown())
