@@ -299,7 +299,8 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
                                          controllers)
                 explored = replace(explored, kind=static.kind,
                                    findings=(*static.findings, *explored.findings))
-            results.append(_tuned(explored, policy, suppressed))
+            off = tuple(c for c in (*_EXPLORED_CHECKS, *_static_checks(controllers)) if not policy.runs(c))
+            results.append(replace(_tuned(explored, policy, suppressed), not_checked=off))
     except StateExplosionError as e:
         diagnostics.extend(e.diagnostics)
     except FsmlangError as e:
@@ -309,6 +310,14 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
             diagnostics.append(w)
     kept = [k for k in (policy.diagnostic(d, suppressed) for d in diagnostics) if k is not None]
     return FileResult(path, loaded.text, tuple(kept), tuple(results))
+
+
+# The tunable checks run on every target, and those run on every sequential process.
+_EXPLORED_CHECKS = ("deadlock", "property", "progress", "ltl")
+
+
+def _static_checks(controllers: bool) -> tuple[str, ...]:
+    return ("nondeterminism", "unreachable", *(("releaser_conflict",) if controllers else ()))
 
 
 def _tuned(t: TargetResult, policy: Policy, suppressed: Mapping[int, frozenset[str] | None]) -> TargetResult:

@@ -87,6 +87,8 @@ class TargetResult:
     explored: bool = True
     # The declared properties the target was checked against, each with its verdict.
     properties: tuple[Verdict, ...] = ()
+    # The checks not run on it because their rules are off (so no report says they passed).
+    not_checked: tuple[str, ...] = ()
 
     @property
     def failed(self) -> bool:
@@ -102,6 +104,7 @@ class TargetResult:
             "transitions": self.transitions,
             "findings": [f.to_json() for f in self.findings],
             "properties": [v.to_json() for v in self.properties],
+            "not_checked": list(self.not_checked),
         }
 
 

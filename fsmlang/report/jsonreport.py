@@ -6,6 +6,7 @@ import json
 from collections.abc import Sequence
 
 from ..analysis.findings import FileResult
+from ..rules import FINDING_CODES, RULES
 
 SCHEMA_ID = "fsmlang.check/1"
 
@@ -41,7 +42,7 @@ SCHEMA: dict = {
             "additionalProperties": False,
             "properties": {
                 "severity": {"enum": ["error", "warning", "note"]},
-                "code": {"type": "string"},
+                "code": {"enum": list(RULES)},
                 "message": {"type": "string"},
                 "line": {"type": "integer", "minimum": 0},
                 "column": {"type": "integer", "minimum": 0},
@@ -52,7 +53,8 @@ SCHEMA: dict = {
         },
         "target": {
             "type": "object",
-            "required": ["name", "kind", "states", "transitions", "findings"],
+            "required": ["name", "kind", "states", "transitions", "findings", "properties",
+                         "not_checked"],
             "additionalProperties": False,
             "properties": {
                 "name": {"type": "string"},
@@ -60,6 +62,20 @@ SCHEMA: dict = {
                 "states": {"type": "integer", "minimum": 0},
                 "transitions": {"type": "integer", "minimum": 0},
                 "findings": {"type": "array", "items": {"$ref": "#/$defs/finding"}},
+                "properties": {"type": "array", "items": {"$ref": "#/$defs/property"}},
+                "not_checked": {"type": "array", "items": {"enum": list(FINDING_CODES)}},
+            },
+        },
+        "property": {
+            "type": "object",
+            "required": ["name", "kind", "verdict", "line"],
+            "additionalProperties": False,
+            "properties": {
+                "name": {"type": "string"},
+                "kind": {"enum": ["safety", "progress", "assert"]},
+                "verdict": {"enum": ["holds", "violated", "not_checked"]},
+                "line": {"$ref": "#/$defs/position"},
+                "note": {"type": "string"},
             },
         },
         "finding": {
@@ -68,8 +84,7 @@ SCHEMA: dict = {
                          "column"],
             "additionalProperties": False,
             "properties": {
-                "check": {"enum": ["deadlock", "property", "progress", "nondeterminism",
-                                   "unreachable", "ltl", "releaser_conflict"]},
+                "check": {"enum": list(FINDING_CODES)},
                 "severity": {"enum": ["error", "warning"]},
                 "message": {"type": "string"},
                 "trace": {"type": "array", "items": {"type": "string"}},

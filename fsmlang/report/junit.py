@@ -27,6 +27,9 @@ def _case(suite: ET.Element, fr: FileResult, t: TargetResult, check: str, strict
     case = ET.SubElement(suite, "testcase", classname=t.name, name=check, file=fr.path, time="0")
     if t.span is not None and t.span.line > 0:
         case.set("line", str(t.span.line))
+    if check in getattr(t, "not_checked", ()):
+        ET.SubElement(case, "skipped", message=f"the rule {check} is not selected")
+        return 0
     findings = [f for f in t.findings if f.check == check]
     failing = [f for f in findings if _fails(f, strict)]
     if failing:
@@ -65,7 +68,7 @@ def _file_case(suite: ET.Element, fr: FileResult, strict: bool) -> tuple[int, in
 def _suite(root: ET.Element, fr: FileResult, strict: bool) -> None:
     """Add the testsuite of one file, with its counts."""
     suite = ET.SubElement(root, "testsuite", name=fr.path, file=fr.path)
-    tests = failures = errors = 0
+    tests = failures = errors = skipped = 0
     if fr.diagnostics:
         failures, errors = _file_case(suite, fr, strict)
         tests = 1
@@ -74,13 +77,15 @@ def _suite(root: ET.Element, fr: FileResult, strict: bool) -> None:
         base = BASE_CHECKS if is_explored(t) else ()  # no passing case for a search not run
         checks = [c for c in CHECKS if c in base or c in present]
         checks += sorted(present - set(CHECKS))  # kinds a newer analysis may add
+        off = tuple(getattr(t, "not_checked", ()))
         for check in checks:
             tests += 1
+            skipped += check in off
             failures += _case(suite, fr, t, check, strict)
     suite.set("tests", str(tests))
     suite.set("failures", str(failures))
     suite.set("errors", str(errors))
-    suite.set("skipped", "0")
+    suite.set("skipped", str(skipped))
     suite.set("time", "0")
 
 
@@ -89,7 +94,7 @@ def junit_tree(results: Sequence[FileResult], *, strict: bool = False) -> ET.Ele
     root = ET.Element("testsuites", name="fsmlang check")
     for fr in results:
         _suite(root, fr, strict)
-    for attr in ("tests", "failures", "errors"):
+    for attr in ("tests", "failures", "errors", "skipped"):
         root.set(attr, str(sum(int(s.get(attr)) for s in root)))
     return root
 

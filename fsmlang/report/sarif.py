@@ -1,7 +1,7 @@
 """SARIF 2.1.0 output of `fsmlang check`, for GitHub code scanning and other SARIF viewers.
 
-One rule per check kind plus `syntax` and `semantic` for diagnostics; a finding's counterexample is a
-code flow with one location per action, so viewers can step through the trace.
+One rule per code of the rule registry (fsmlang.rules: every check and every diagnostic); a finding's
+counterexample is a code flow with one location per action, so viewers can step through the trace.
 """
 
 from __future__ import annotations
@@ -14,41 +14,17 @@ from pathlib import Path
 from .. import __version__
 from ..analysis.findings import CHECKS, FileResult, Finding, TargetResult
 from ..diagnostics import Diagnostic, Span
+from ..rules import RULES, find_rule
 from .jsonreport import jsonable
 
 SARIF_SCHEMA = "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
 INFORMATION_URI = "https://github.com/fsmlang/fsmlang"
 
-# rule id -> (short description, full description); the order is the rules' index order.
-RULES: dict[str, tuple[str, str]] = {
-    "deadlock": ("Deadlock", "A reachable state has no outgoing transition and is not END."),
-    "property": ("Safety property violation",
-                 "A trace leads a safety property into its ERROR state."),
-    "progress": ("Progress violation",
-                 "A terminal set of states contains none of the progress actions."),
-    "nondeterminism": ("Nondeterministic choice",
-                       "A state has two transitions on the same action to different states."),
-    "unreachable": ("Unreachable state", "A defined state cannot be reached from the start."),
-    "ltl": ("LTL assertion violation", "A trace or lasso violates an `assert` formula."),
-    "releaser_conflict": ("Releaser conflict",
-                          "Two releasers enabled in one state can be perceived at once."),
-    "syntax": ("Syntax error", "The text does not follow the FSP grammar."),
-    "semantic": ("Semantic error",
-                 "The text parses but names, ranges, guards or alphabets are wrong."),
-    "input": ("Unreadable input",
-              "The file cannot be read, is not UTF-8 text, or holds no definitions."),
-    "limit": ("State space limit",
-              "A state space grew past --max-states (or the BDD engine past --max-nodes)."),
-    "note": ("Note", "How a target was checked, e.g. which engine answered and what it leaves out."),
-}
-assert set(CHECKS) <= set(RULES), "every check kind needs a SARIF rule"
-_RULE_INDEX = {rule: i for i, rule in enumerate(RULES)}
-# Rules whose results are not errors unless a run says otherwise (--strict raises warnings).
-_DEFAULT_LEVEL = {"unreachable": "warning", "releaser_conflict": "warning", "note": "note"}
+# The SARIF rules are the registry's (fsmlang.rules), in its order: a result's ruleId is the code of
+# its finding or diagnostic.
+_RULE_INDEX = {code: i for i, code in enumerate(RULES)}
+assert set(CHECKS) <= set(RULES), "every check kind needs a rule"
 _LEVEL = {"error": "error", "warning": "warning", "note": "note"}
-_SYNTAX_CODE_PREFIXES = ("syntax", "parse", "lex", "source", "nesting")
-_INPUT_CODES = frozenset({"io", "binary", "encoding", "empty"})
-_LIMIT_CODES = frozenset({"state-explosion"})
 # The finding's own subject, which tells apart findings that share a trace (two progress
 # properties violated by one terminal set, two assertions failing on one prefix).
 _SUBJECT_KEYS = ("property", "progress", "assertion", "action", "process")
@@ -152,16 +128,10 @@ def _finding_result(fr: FileResult, t: TargetResult, f: Finding, uri: str) -> di
 
 
 def diagnostic_rule(d: Diagnostic) -> str:
-    """The SARIF rule of a diagnostic: `note` for notes, `input` for files that cannot be read,
-    `limit` for state spaces past their bound, `syntax` for parse errors, `semantic` for the rest."""
-    code = d.code.lower()
-    if d.severity == "note":
-        return "note"
-    if code in _INPUT_CODES:
-        return "input"
-    if code in _LIMIT_CODES:
-        return "limit"
-    return "syntax" if code.startswith(_SYNTAX_CODE_PREFIXES) else "semantic"
+    """The SARIF rule of a diagnostic: its code's rule in the registry (`semantic` for a code the
+    registry lacks, which tests/test_rules.py keeps from happening)."""
+    found = find_rule(d.code)
+    return found.code if found is not None else "semantic"
 
 
 def _diagnostic_result(fr: FileResult, d: Diagnostic, uri: str) -> dict:
@@ -200,13 +170,14 @@ def sarif_log(results: Sequence[FileResult], *, strict: bool = False) -> dict:
             if r["level"] == "warning":
                 r["level"] = "error"
     rules = [{
-        "id": rule,
-        "name": short.title().replace(" ", ""),
-        "shortDescription": {"text": short},
-        "fullDescription": {"text": full},
-        "defaultConfiguration": {"level": _DEFAULT_LEVEL.get(rule, "error")},
-        "helpUri": f"{INFORMATION_URI}/blob/main/docs/cli.md#check",
-    } for rule, (short, full) in RULES.items()]
+        "id": r.code,
+        "name": r.title.title().replace(" ", "").replace("-", ""),
+        "shortDescription": {"text": r.title},
+        "fullDescription": {"text": r.summary},
+        "defaultConfiguration": {"level": r.severity},
+        "helpUri": f"{INFORMATION_URI}/blob/main/docs/rules.md#{r.code}",
+        "properties": {"category": r.category, "tunable": r.tunable},
+    } for r in RULES.values()]
     return {
         "$schema": SARIF_SCHEMA,
         "version": "2.1.0",

@@ -118,13 +118,37 @@ def target_lines(t: TargetResult) -> list[str]:
     head = (f"{t.name} ({t.kind}): {_plural(t.states, 'state')}, "
             f"{_plural(t.transitions, 'transition')}")
     lines = [head]
+    off = tuple(getattr(t, "not_checked", ()))
     if not is_explored(t):
         lines.append("  (not a target: only its own static checks ran)")
     elif not any(f.check in ("deadlock", "property") for f in t.findings):
-        lines.append("  No deadlocks/errors")
+        if "deadlock" not in off and "property" not in off:
+            lines.append("  No deadlocks/errors")
+        elif "deadlock" not in off or "property" not in off:
+            lines.append("  No deadlocks" if "property" in off else "  No errors")
+    if off:
+        lines.append(f"  note: not checked (rules not selected): {', '.join(off)}")
     for f in sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property")):
         lines += [f"  {line}" for block in finding_lines(f) for line in block.split("\n")]
+    lines += [f"  {line}" for line in assertion_lines(t)]
     return lines
+
+
+def assertion_lines(t: TargetResult) -> list[str]:
+    """A line for each `assert` that holds or was not checked (a violated one has its finding), so
+    that none passes unmentioned."""
+    out = []
+    for v in getattr(t, "properties", ()):
+        if v.kind != "assert" or (v.verdict == "violated" and not v.note):
+            continue
+        where = f" (line {v.span.line})" if v.span and v.span.line > 0 else ""
+        if v.verdict == "holds":
+            out.append(f"LTL property {v.name} holds{where}")
+        elif v.verdict == "not_checked":
+            out.append(f"note: LTL property {v.name} not checked: {v.note}{where}")
+        else:
+            out.append(f"note: LTL property {v.name} is violated: {v.note}{where}")
+    return out
 
 
 def diagnostic_text(d: Diagnostic, fr: FileResult) -> str:

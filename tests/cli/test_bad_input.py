@@ -85,11 +85,14 @@ def test_unreachable_is_a_warning_that_fails_only_with_strict(tmp_path):
     assert strict.returncode == 1
 
 
-def test_nondeterminism_fails_a_sequential_process(tmp_path):
+def test_nondeterminism_is_a_warning_that_fails_with_controllers_or_when_raised(tmp_path):
     (tmp_path / "n.fsp").write_text("P = (a -> P | a -> Q),\nQ = (b -> P).\n")
     result = fsmlang("check", "n.fsp", "--format", "json", cwd=tmp_path)
-    assert result.returncode == 1
+    assert result.returncode == 0
     assert "state P has two transitions on a: to P and to Q" in result.stdout
+    assert '"severity": "warning"' in result.stdout
+    assert fsmlang("check", "n.fsp", "--controllers", cwd=tmp_path).returncode == 1
+    assert fsmlang("check", "n.fsp", "--error", "nondeterminism", cwd=tmp_path).returncode == 1
 
 
 def test_one_exploding_target_spares_the_others(tmp_path):

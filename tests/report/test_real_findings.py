@@ -67,9 +67,12 @@ def test_nondeterminism_names_action_and_successors(spec):
     (finding,) = results[0].targets[0].findings
     assert finding.details["action"] == "a" and sorted(finding.details["successors"]) == ["Q", "R"]
     out = text.render(results)
-    assert "error: nondeterminism: state P has two transitions on a: to " in out
+    assert "warning: nondeterminism: state P has two transitions on a: to " in out
     suite = ET.fromstring(junit.render(results)).find("testsuite")
-    assert suite.find("testcase[@name='nondeterminism']/failure") is not None
+    assert suite.find("testcase[@name='nondeterminism']/system-out") is not None
+    raised = check_paths([spec("choice.fsp")], controllers=True)
+    suite = ET.fromstring(junit.render(raised)).find("testsuite")
+    assert suite.find("testcase[@name='nondeterminism']/failure").get("type") == "nondeterminism"
 
 
 def test_warning_diagnostic_follows_strict_in_every_report(spec):

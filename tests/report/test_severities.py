@@ -40,7 +40,7 @@ def test_note_in_text_report(noted):
 
 def test_note_in_sarif_is_level_note_under_its_own_rule(noted):
     (result,) = json.loads(sarif.render([noted], strict=True))["runs"][0]["results"]
-    assert (result["ruleId"], result["level"]) == ("note", "note")
+    assert (result["ruleId"], result["level"]) == ("symbolic", "note")
     rules = json.loads(sarif.render([noted]))["runs"][0]["tool"]["driver"]["rules"]
     assert rules[result["ruleIndex"]]["defaultConfiguration"]["level"] == "note"
 
@@ -69,11 +69,12 @@ def test_unlocated_diagnostic_is_said_of_the_file():
 
 
 @pytest.mark.parametrize("code, severity, rule", [
-    ("syntax", "error", "syntax"), ("nesting", "error", "syntax"), ("io", "error", "input"),
-    ("encoding", "warning", "input"), ("state-explosion", "error", "limit"),
-    ("undefined_state", "warning", "semantic"), ("symbolic", "note", "note"),
+    ("syntax", "error", "syntax"), ("nesting", "error", "nesting"), ("io", "error", "io"),
+    ("encoding", "warning", "encoding"), ("state_explosion", "error", "state_explosion"),
+    ("state-explosion", "error", "state_explosion"),
+    ("undefined_state", "warning", "undefined_state"), ("symbolic", "note", "symbolic"),
 ])
-def test_diagnostic_rules(code, severity, rule):
+def test_diagnostic_rule_is_its_code_in_the_registry(code, severity, rule):
     assert sarif.diagnostic_rule(Diagnostic(severity, code, "m", Span.unknown())) == rule
 
 
