@@ -142,8 +142,9 @@ def _verdicts(loaded: Loaded, system, findings: Sequence[Finding],
     subject = {"safety": "property", "progress": "progress", "assert": "assertion"}
     violated = {(kind, f.details.get(key)) for f in findings for kind, key in subject.items()
                 if key in f.details}
+    defined = loaded.program.processes
     declared: list[tuple[str, str, Span | None]] = [
-        ("safety", n, None) for n in _safety_properties(system)]
+        ("safety", n, getattr(defined.get(n), "name_span", None)) for n in _safety_properties(system)]
     declared += [("progress", p.name, p.span) for p in loaded.program.progress_specs()]
     declared += [("assert", a.name, a.span) for a in _asserts(loaded)]
     out = []
@@ -299,7 +300,8 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
                                          controllers)
                 explored = replace(explored, kind=static.kind,
                                    findings=(*static.findings, *explored.findings))
-            off = tuple(c for c in (*_EXPLORED_CHECKS, *_static_checks(controllers)) if not policy.runs(c))
+            static_checks = _static_checks(controllers) if t.name in prog.processes else ()
+            off = tuple(c for c in (*_EXPLORED_CHECKS, *static_checks) if not policy.runs(c))
             results.append(replace(_tuned(explored, policy, suppressed), not_checked=off))
     except StateExplosionError as e:
         diagnostics.extend(e.diagnostics)
