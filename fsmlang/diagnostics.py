@@ -81,6 +81,10 @@ class StateExplosionError(FsmlangError):
     """A state space grew past the configured limit."""
 
 
+class ControllerSpecError(FsmlangError):
+    """The LTS cannot be run as a controller: it is nondeterministic, moves silently, or reaches ERROR."""
+
+
 class UsageError(Exception):
     """The command line or an API call is wrong (unknown target, bad option)."""
 

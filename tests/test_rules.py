@@ -20,6 +20,7 @@ _CODE_PATTERNS = [
     re.compile(r"Diagnostic\(\s*\"(?:error|warning|note)\",\s*\"([A-Za-z_-]+)\""),
     re.compile(r"\bcode=\"([A-Za-z_-]+)\""),
     re.compile(r"Finding\(\s*(?:check=)?\"([A-Za-z_-]+)\""),
+    re.compile(r"\.(?:code|check)\s*[!=]=\s*\"([A-Za-z_-]+)\""),
 ]
 
 

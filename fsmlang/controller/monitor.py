@@ -43,7 +43,7 @@ class SafetyViolation(RuntimeError):
 
 def _property_table(lts: LTS) -> tuple[dict[str, int], list[list[int]]]:
     """Action index and completed next-state rows (ERROR for alphabet actions not allowed)."""
-    problems = [d for d in controller_problems(lts) if d.code != "controller-error"]
+    problems = [d for d in controller_problems(lts) if d.code != "controller_error"]
     if problems:  # ERROR moves are what a property is for; nondeterminism and tau are not
         raise ControllerSpecError(problems)
     index = {a: i for i, a in enumerate(lts.alphabet)}

@@ -8,14 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..diagnostics import Diagnostic, FsmlangError, Span, error
+from ..diagnostics import ControllerSpecError, Diagnostic, Span, error
 from ..model.lts import ERROR, LTS
 
 NOT_ENABLED = -2  # table entry for an action the state does not offer (ERROR stays -1 in the LTS)
-
-
-class ControllerSpecError(FsmlangError):
-    """The LTS cannot be run as a controller: it is nondeterministic, moves silently, or reaches ERROR."""
 
 
 @dataclass(frozen=True)
