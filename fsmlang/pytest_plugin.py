@@ -57,13 +57,16 @@ class FspFile(pytest.File):
         """Items for the file's diagnostics (when it does not compile) and for each target."""
         from . import check_paths
         from .analysis.findings import FileResult
-        from .diagnostics import FsmlangError
+        from .diagnostics import FsmlangError, Span, UsageError, error
 
         strict = bool(self.config.getini("fsmlang_strict"))
-        try:
+        try:  # the rules come from [tool.fsmlang] / fsmlang.toml above the file, as for `check`
             results = check_paths([str(self.path)], strict=strict)
         except FsmlangError as e:  # a file that cannot even be read is one failing item
             results = [FileResult(str(self.path), None, e.diagnostics, ())]
+        except UsageError as e:  # a configuration naming an unknown rule fails the file, clearly
+            results = [FileResult(str(self.path), None,
+                                  (error("config", str(e), Span.unknown(str(self.path))),), ())]
         for fr in results:
             if fr.diagnostics:
                 yield FspDiagnosticsItem.from_parent(self, name="compile", file_result=fr,
@@ -82,12 +85,12 @@ class FspDiagnosticsItem(pytest.Item):
         self.strict = strict
 
     def runtest(self) -> None:
-        from .diagnostics import render
+        from .report.text import diagnostic_text
 
         fr = self.file_result
         warned = self.strict and any(d.severity == "warning" for d in fr.diagnostics)
         if fr.has_errors or warned:  # as `fsmlang check --strict` exits 1 on warnings
-            raise FspCheckFailed([render(d, fr.source) for d in fr.diagnostics])
+            raise FspCheckFailed([diagnostic_text(d, fr) for d in fr.diagnostics])
 
     def repr_failure(self, excinfo, style=None):
         if isinstance(excinfo.value, FspCheckFailed):
@@ -124,7 +127,7 @@ class FspTargetItem(pytest.Item):
         for f in failing:
             span = f.span if f.span is not None and f.span.line > 0 else t.span
             where = f"{path}:{span.line}:{span.column}" if span and span.line > 0 else path
-            lines.append(f"{where}: {f.severity}: {f.check}: {f.message}")
+            lines.append(f"{where}: {f.severity}: {f.check}: {f.message}")  # f.check: its rule code
             lines += [f"    {line}" for line in finding_lines(f)]
         raise FspCheckFailed(lines)
 

@@ -108,6 +108,10 @@ RULES: dict[str, Rule] = _rules(
     Rule("unknown_target", "Unknown target", "error", "usage",
          "`--target` names no process or composite of the file.",
          "P = (a -> P).", ("check", "--target", "Q"), tunable=False),
+    Rule("config", "Bad configuration", "error", "usage",
+         "A `[tool.fsmlang]` table or `fsmlang.toml` is not valid TOML, has an unknown key, or names "
+         "an unknown rule (the command line's own mistakes exit 2 before any file is read).",
+         "", (), tunable=False),
     Rule("unknown_rule", "Unknown rule in a suppression comment", "error", "usage",
          "A `// fsmlang: ignore[...]` comment names a rule that does not exist.",
          "P = (a -> P). // fsmlang: ignore[no_such_rule]", tunable=False),

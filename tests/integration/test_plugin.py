@@ -116,3 +116,14 @@ def test_real_checker_one_failed_one_passed(pytester):
     result = pytester.runpytest(*_plugin_args())
     result.assert_outcomes(passed=1, failed=1)
     result.stdout.fnmatch_lines(["*Trace to DEADLOCK:*"])
+
+
+def test_real_checker_reads_tool_fsmlang_and_fails_clearly_on_a_bad_one(pytester):
+    pytester.makefile(".fsp", broken=VIOLATING)
+    pytester.makepyprojecttoml('[tool.fsmlang]\nignore = ["deadlock", "progress"]\n')
+    pytester.runpytest(*_plugin_args()).assert_outcomes(passed=1)
+    pytester.makepyprojecttoml('[tool.fsmlang]\nignore = ["dedlock"]\n')
+    result = pytester.runpytest(*_plugin_args())
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*broken.fsp: error: *pyproject.toml: [[]tool.fsmlang[]]: ignore: "
+                                 "unknown rule 'dedlock'; did you mean 'deadlock'?*"])
