@@ -16,7 +16,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from .analysis.findings import FileResult, Finding, TargetResult, Verdict
-from .config import ConfigFinder, Policy, Selection, inline_suppressions
+from .config import COMMAND_LINE, ConfigFinder, Policy, Selection, inline_suppressions
 from .diagnostics import Diagnostic, FsmlangError, Span, StateExplosionError, did_you_mean, error
 from .loading import SPEC_SUFFIXES, Loaded, load
 from .model.lts import LTS
@@ -383,7 +383,7 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
     `[tool.fsmlang]` in `pyproject.toml`) with `select`/`ignore`/`error`/`warning` on top; an unknown
     rule name, here or in a configuration file, raises UsageError before any file is checked.
     """
-    command_line = Selection.of("command line", select, ignore, error, warning)
+    command_line = Selection.of(COMMAND_LINE, select, ignore, error, warning)
     finder = ConfigFinder()
     files = spec_files(paths)
     policies = {path: finder.policy(path, command_line=command_line)

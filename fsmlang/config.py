@@ -19,9 +19,11 @@ from pathlib import Path
 from .diagnostics import Diagnostic, Span, UsageError, did_you_mean, error
 from .rules import RULES, Severity, find_rule, normalise
 
-__all__ = ["CONFIG_KEYS", "Config", "ConfigFinder", "Policy", "Selection", "inline_suppressions"]
+__all__ = ["COMMAND_LINE", "CONFIG_KEYS", "Config", "ConfigFinder", "Policy", "Selection",
+           "inline_suppressions"]
 
 CONFIG_KEYS = ("select", "ignore", "error", "warning")
+COMMAND_LINE = "command line"  # the `where` of the command line's layer: its keys are named as options
 _TUNABLE = frozenset(c for c, r in RULES.items() if r.tunable)
 # `// fsmlang: ignore` (every rule) or `// fsmlang: ignore[a, b]` (those), anywhere in a line comment.
 _SUPPRESSION = re.compile(r"//.*?\bfsmlang\s*:\s*ignore\b(?:\s*\[([^\]]*)\])?")
@@ -51,6 +53,7 @@ class Selection:
 
 def _codes(where: str, key: str, names: Iterable[str], allow_all: bool = False) -> frozenset[str]:
     """The canonical codes of `names`; an unknown or untunable name is a usage error."""
+    key = f"--{key}" if where == COMMAND_LINE else key
     if isinstance(names, str) or not all(isinstance(n, str) for n in names):
         raise UsageError(f"{where}: {key} must be a list of rule names")
     out: set[str] = set()

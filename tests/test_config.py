@@ -148,9 +148,9 @@ def test_inline_suppressions_parse():
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--ignore", "progres"], "fsmlang check: error: command line: ignore: unknown rule 'progres'; "
+    (["--ignore", "progres"], "fsmlang check: error: command line: --ignore: unknown rule 'progres'; "
                               "did you mean 'progress'? (the rules: docs/rules.md)\n"),
-    (["--error", "syntax"], "fsmlang check: error: command line: error: 'syntax' cannot be tuned: the "
+    (["--error", "syntax"], "fsmlang check: error: command line: --error: 'syntax' cannot be tuned: the "
                             "file cannot be checked until it is fixed\n"),
     (["--error", "deadlock", "--warning", "deadlock"],
      "fsmlang check: error: command line: deadlock is both in error and in warning\n"),
