@@ -126,8 +126,9 @@ def target_lines(t: TargetResult) -> list[str]:
             lines.append("  No deadlocks/errors")
         elif "deadlock" not in off or "property" not in off:
             lines.append("  No deadlocks" if "property" in off else "  No errors")
-    if off:
-        lines.append(f"  note: not checked (rules not selected): {', '.join(off)}")
+    searched_off = [c for c in off if c in ("deadlock", "property", "progress")]
+    if searched_off:  # the LTL ones are said per assertion; the static ones pass silently
+        lines.append(f"  note: not checked (rules not selected): {', '.join(searched_off)}")
     for f in sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property")):
         lines += [f"  {line}" for block in finding_lines(f) for line in block.split("\n")]
     lines += [f"  {line}" for line in assertion_lines(t)]
