@@ -55,8 +55,13 @@ def compile_controller(source, target: str | None = None):
     return _cc(source, target)
 
 
-def check_paths(paths, *, target=None, strict=False, max_states=None, engine="explicit"):
-    """Check spec files and folders; returns one `FileResult` per file (see fsmlang.check)."""
+def check_paths(paths, *, target=None, strict=False, max_states=None, engine="explicit",
+                select=None, ignore=(), error=(), warning=()):
+    """Check spec files and folders; returns one `FileResult` per file (see fsmlang.check).
+
+    `select`/`ignore`/`error`/`warning` name rules (docs/rules.md), applied after the configuration
+    found above each file, as `fsmlang check`'s options of those names are."""
     from .check import check_paths as _cp
 
-    return _cp(paths, target=target, strict=strict, max_states=max_states, engine=engine)
+    return _cp(paths, target=target, strict=strict, max_states=max_states, engine=engine,
+               select=select, ignore=ignore, error=error, warning=warning)

@@ -135,13 +135,21 @@ def _safety_properties(system) -> list[str]:
     return list(dict.fromkeys(c.name for c in parts if getattr(c, "is_property", False)))
 
 
+# A verdict's kind -> the finding detail naming the property a finding violates.
+_SUBJECT_KEY = {"safety": "property", "progress": "progress", "assert": "assertion"}
+
+
+def _subjects(findings: Iterable[Finding]) -> set[tuple[str, str]]:
+    """(verdict kind, property name) of each property the findings say is violated."""
+    return {(kind, f.details[key]) for f in findings for kind, key in _SUBJECT_KEY.items()
+            if key in f.details}
+
+
 def _verdicts(loaded: Loaded, system, findings: Sequence[Finding],
               not_checked: Mapping[str, str]) -> tuple[Verdict, ...]:
     """A verdict for every declared property of the target, from the findings of its checks;
     `not_checked` maps a kind ("progress", "assert") to why it was not checked."""
-    subject = {"safety": "property", "progress": "progress", "assert": "assertion"}
-    violated = {(kind, f.details.get(key)) for f in findings for kind, key in subject.items()
-                if key in f.details}
+    violated = _subjects(findings)
     defined = loaded.program.processes
     declared: list[tuple[str, str, Span | None]] = [
         ("safety", n, getattr(defined.get(n), "name_span", None)) for n in _safety_properties(system)]
@@ -335,12 +343,8 @@ def _tuned(t: TargetResult, policy: Policy, suppressed: Mapping[int, frozenset[s
         (kept if tuned is not None else dropped).append(tuned or f)
     if not dropped:
         return replace(t, findings=tuple(kept))
-    subject = {"safety": "property", "progress": "progress", "assert": "assertion"}
-    hidden = {(kind, f.details.get(key)) for f in dropped for kind, key in subject.items()
-              if key in f.details}
-    shown = {(kind, f.details.get(key)) for f in kept for kind, key in subject.items()
-             if key in f.details}
-    verdicts = tuple(replace(v, note="its finding is suppressed") if (v.kind, v.name) in hidden - shown
+    hidden = _subjects(dropped) - _subjects(kept)
+    verdicts = tuple(replace(v, note="its finding is suppressed") if (v.kind, v.name) in hidden
                      else v for v in t.properties)
     return replace(t, findings=tuple(kept), properties=verdicts)
 
