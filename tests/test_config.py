@@ -10,6 +10,7 @@ from fsmlang.check import check_paths, exit_code
 from fsmlang.cli import main
 from fsmlang.config import ConfigFinder, Policy, Selection, inline_suppressions
 from fsmlang.diagnostics import UsageError
+from fsmlang.rules import RULES
 
 CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
 COIN = "COIN = (toss -> heads -> COIN | toss -> tails -> COIN).\n"
@@ -196,3 +197,23 @@ def test_finder_caches_per_folder(tmp_path):
     assert finder.config_for(tmp_path / "a" / "y.fsp") is first
     with pytest.raises(UsageError):
         Selection.of("t", select=["ALL", "nothing"])
+
+
+_TUNABLE = sorted(code for code, r in RULES.items() if r.tunable)
+
+
+@pytest.mark.parametrize("spacing", ["", " ", "  "])
+def test_inline_suppressions_read_any_subset_in_any_spelling(spacing):
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    @settings(max_examples=40, deadline=None)
+    @given(st.lists(st.sampled_from(_TUNABLE), min_size=1, unique=True), st.booleans())
+    def round_trip(codes, hyphens):
+        names = [c.replace("_", "-") if hyphens else c for c in codes]
+        line = f"P = (a -> P).{spacing}//{spacing}fsmlang:{spacing}ignore[{f',{spacing}'.join(names)}]"
+        lines, problems = inline_suppressions(line + "\n", "t.fsp")
+        assert lines == {1: frozenset(codes)} and problems == []
+
+    round_trip()
+
