@@ -216,6 +216,11 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
                                     span or Span.unknown(loaded.path)))
             why = "checked with BDDs: progress and LTL need the explicit engine"
             verdicts = _verdicts(loaded, system, found, {"progress": why, "assert": why, **skipped})
+            if any(f.check == "property" for f in found):  # the BDD search stops at the first
+                verdicts = tuple(
+                    replace(v, verdict="not_checked", note="checked with BDDs, which report the "
+                            "first property violated only") if v.kind == "safety" and v.verdict == "holds"
+                    else v for v in verdicts)
             return TargetResult(name, kind, states, transitions, tuple(found), span,
                                 properties=verdicts)
     line = _progress_line(name)

@@ -116,3 +116,15 @@ def test_json_validates_with_properties_and_not_checked(tmp_path):
     except jsonschema.ValidationError:
         return
     raise AssertionError("an unknown verdict must not validate")
+
+
+def test_symbolic_engine_claims_no_verdict_it_did_not_reach(tmp_path):
+    (tmp_path / "two.fsp").write_text("property SA = (a -> b -> SA).\nproperty SB = (b -> a -> SB).\n"
+                                      "P = (a -> P | b -> P).\n||S = (P || SA || SB).\n")
+    explicit = jsonreport.report(check_paths([str(tmp_path / "two.fsp")]))
+    symbolic = jsonreport.report(check_paths([str(tmp_path / "two.fsp")], engine="symbolic"))
+    assert [v["verdict"] for v in explicit["files"][0]["targets"][0]["properties"]] == \
+        ["violated", "violated"]
+    verdicts = symbolic["files"][0]["targets"][0]["properties"]
+    assert sorted(v["verdict"] for v in verdicts) == ["not_checked", "violated"]
+    assert all("note" in v for v in verdicts if v["verdict"] == "not_checked")
