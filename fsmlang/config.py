@@ -190,6 +190,9 @@ def _load_toml(path: Path) -> dict:
             return tomllib.load(f)
     except tomllib.TOMLDecodeError as e:
         raise UsageError(f"{path}: not valid TOML: {e}") from None
+    except UnicodeDecodeError as e:
+        raise UsageError(f"{path}: not valid TOML: not UTF-8 text (byte 0x{e.object[e.start]:02x} "
+                         f"at offset {e.start})") from None
     except OSError as e:
         raise UsageError(f"{path}: cannot read: {e.strerror}") from None
 
@@ -207,6 +210,8 @@ def _selection(where: str, table: object, allowed: Sequence[str]) -> Selection:
 def read_config(path: Path, table: dict, section: str) -> Config:
     """A Config from the settings table of the file `path` (`section` names it in messages)."""
     where = f"{path}: {section}" if section else str(path)
+    if not isinstance(table, dict):
+        raise UsageError(f"{where} must be a table")
     base = _selection(where, {k: v for k, v in table.items() if k != "overrides"}, CONFIG_KEYS)
     raw = table.get("overrides", [])
     if not isinstance(raw, list):
@@ -242,7 +247,10 @@ class ConfigFinder:
                 found = self._by_dir[d]
                 break
             chain.append(d)
-            found = _config_in(d)
+            try:
+                found = _config_in(d)
+            except PermissionError:  # a folder we may not look into holds no configuration of ours
+                found = None
             if found is not None:
                 break
         for d in chain:
@@ -263,10 +271,18 @@ def _config_in(folder: Path) -> Config | None:
     own = folder / "fsmlang.toml"
     if own.is_file():
         doc = _load_toml(own)
-        return read_config(own, doc.get("tool", {}).get("fsmlang", doc) if "tool" in doc else doc, "")
+        if "tool" in doc:  # the same file may also be written as [tool.fsmlang]
+            return read_config(own, _tool_table(doc), "[tool.fsmlang]")
+        return read_config(own, doc, "")
     project = folder / "pyproject.toml"
     if project.is_file():
-        table = _load_toml(project).get("tool", {}).get("fsmlang")
+        table = _tool_table(_load_toml(project))
         if table is not None:
             return read_config(project, table, "[tool.fsmlang]")
     return None
+
+
+def _tool_table(doc: dict) -> object:
+    """The document's `[tool.fsmlang]` value, or None when it has none."""
+    tool = doc.get("tool")
+    return tool.get("fsmlang") if isinstance(tool, dict) else None

@@ -172,9 +172,12 @@ def test_bad_rule_on_the_command_line_is_a_usage_error(tmp_path, capsys, args, m
     ('[[tool.fsmlang.overrides]]\nerror = ["deadlock"]\n',
      "[tool.fsmlang]: overrides[0] needs files = [\"glob\", ...]"),
     ('[tool.fsmlang\n', "not valid TOML: "),
+    ('[tool.fsmlang]\nignore = ["\xff"]\n', "not valid TOML: not UTF-8 text (byte 0xff at offset 26)"),
+    ('[tool]\nfsmlang = 3\n', "[tool.fsmlang] must be a table"),
+    ('[tool.fsmlang]\noverrides = {files = "x"}\n', "overrides must be an array of tables"),
 ])
 def test_bad_configuration_is_a_usage_error_naming_the_file(tmp_path, capsys, text, message):
-    (tmp_path / "pyproject.toml").write_text(text)
+    (tmp_path / "pyproject.toml").write_bytes(text.encode("latin-1"))
     (tmp_path / "p.fsp").write_text("P = (a -> P).\n")
     assert main(["check", str(tmp_path / "p.fsp")]) == 2
     err = capsys.readouterr().err
