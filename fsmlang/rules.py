@@ -34,6 +34,7 @@ class Rule:
     example: str
     example_args: tuple[str, ...] = ("check",)
     tunable: bool = True
+    shown: str = ""  # how docs/rules.md writes an example too long to print (else the example)
 
 
 def _rules(*rules: Rule) -> dict[str, Rule]:
@@ -71,7 +72,8 @@ RULES: dict[str, Rule] = _rules(
          "The text does not follow the FSP grammar.", "P = (a -> -> P).", tunable=False),
     Rule("nesting", "Nesting too deep", "error", "syntax",
          "Brackets are nested deeper than the parser allows.",
-         "P = " + "(" * 300 + "a -> STOP" + ")" * 300 + ".", tunable=False),
+         "P = " + "(" * 300 + "a -> STOP" + ")" * 300 + ".", tunable=False,
+         shown="P = ((( ... 300 brackets ... (a -> STOP) ... ))).  // deeper than 200"),
     Rule("empty", "No definitions", "error", "syntax",
          "The file holds no definitions (only comments or white space).", "// nothing here",
          tunable=False),
@@ -171,7 +173,8 @@ def rules_markdown() -> str:
     for r in RULES.values():
         out += ["", f"## {r.code}", "", f"{r.title} ({r.category}, {r.severity} by default). {r.summary}"]
         if r.example and r.example_args:
-            out += ["", f"Example (`fsmlang {' '.join(r.example_args)}`):", "", "```fsp", r.example, "```"]
+            out += ["", f"Example (`fsmlang {' '.join(r.example_args)}`):", "", "```fsp",
+                    r.shown or r.example, "```"]
         elif r.example_args:
             out += ["", f"Example: `fsmlang {' '.join(r.example_args)}`."]
     return "\n".join(out) + "\n"
