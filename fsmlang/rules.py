@@ -1,8 +1,9 @@
 """The rule registry: every code a finding or diagnostic carries, with its default severity and an example.
 
 One table that the checks, the configuration, the reports (SARIF `ruleId`, JUnit `type`, JSON `check`
-and `code`) and docs/rules.md all read, so a code is spelt one way everywhere. Codes use underscores;
-what a user types may use hyphens instead (`releaser-conflict`), as ruff and mypy accept.
+and `code`) and docs/rules.md (fsmlang.report.rules_doc) all read, so a code is spelt one way
+everywhere. Codes use underscores; what a user types may use hyphens instead (`releaser-conflict`),
+as ruff and mypy accept. This module imports nothing of fsmlang: every layer may read it.
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-__all__ = ["RULES", "Rule", "Severity", "find_rule", "normalise", "rule", "rules_markdown"]
+__all__ = ["FINDING_CODES", "RULES", "Rule", "Severity", "find_rule", "normalise", "rule"]
 
 Severity = Literal["error", "warning", "note"]
 # What a rule is about: a check's answer on a target, or a fault of the input, the run or a controller.
@@ -149,38 +150,3 @@ def find_rule(name: str) -> Rule | None:
 def rule(code: str) -> Rule:
     """The registered rule of a code a finding or diagnostic carries; KeyError for an unknown one."""
     return RULES[normalise(code)]
-
-
-def rules_markdown() -> str:
-    """docs/rules.md: every rule with its default, whether it can be tuned, and an example."""
-    out = [
-        "# Rules",
-        "",
-        "Every finding and diagnostic of fsmlang carries one of these codes: the JSON report's",
-        "`check` (findings) and `code` (diagnostics), the SARIF `ruleId`, the JUnit failure `type`.",
-        "Tunable rules can be selected off, ignored or given another severity in `[tool.fsmlang]`",
-        "(`pyproject.toml`), in `fsmlang.toml`, on the command line, or for one line with a",
-        "`// fsmlang: ignore[CODE]` comment; see [cli.md](cli.md#configuration). The others are",
-        "faults of the input: the file cannot be checked until they are fixed.",
-        "This page is generated from `fsmlang/rules.py` (`python -m fsmlang.rules > docs/rules.md`);",
-        "a test keeps the two equal and checks that every example triggers its rule.",
-        "",
-        "| code | title | default | tunable |",
-        "| --- | --- | --- | --- |",
-    ]
-    out += [f"| [`{r.code}`](#{r.code}) | {r.title} | {r.severity} | {'yes' if r.tunable else 'no'} |"
-            for r in RULES.values()]
-    for r in RULES.values():
-        out += ["", f"## {r.code}", "", f"{r.title} ({r.category}, {r.severity} by default). {r.summary}"]
-        if r.example and r.example_args:
-            out += ["", f"Example (`fsmlang {' '.join(r.example_args)}`):", "", "```fsp",
-                    r.shown or r.example, "```"]
-        elif r.example_args:
-            out += ["", f"Example: `fsmlang {' '.join(r.example_args)}`."]
-    return "\n".join(out) + "\n"
-
-
-if __name__ == "__main__":
-    import sys
-
-    sys.stdout.write(rules_markdown())

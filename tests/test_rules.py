@@ -9,7 +9,8 @@ import pytest
 
 from fsmlang.cli import main
 from fsmlang.diagnostics import FsmlangError
-from fsmlang.rules import FINDING_CODES, RULES, find_rule, normalise, rule, rules_markdown
+from fsmlang.report.rules_doc import example_output, rules_markdown
+from fsmlang.rules import FINDING_CODES, RULES, find_rule, normalise, rule
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,7 +45,7 @@ def test_every_code_the_package_emits_is_a_registered_rule_spelt_its_way():
 
 def test_docs_rules_md_is_generated_from_the_registry():
     doc = (ROOT / "docs" / "rules.md").read_text(encoding="utf-8")
-    assert doc == rules_markdown(), "regenerate: python -m fsmlang.rules > docs/rules.md"
+    assert doc == rules_markdown(), "regenerate: python -m fsmlang.report.rules_doc > docs/rules.md"
     for code in RULES:
         assert f"\n## {code}\n" in doc
 
@@ -90,6 +91,7 @@ def test_every_example_triggers_its_rule(r, tmp_path, capsys, monkeypatch):
         assert r.code in {d.code for d in e.value.diagnostics}
         return
     assert r.code in _codes_of_check(tmp_path, capsys, [verb, "example.fsp", *options])
+    assert example_output(r), "docs/rules.md shows what fsmlang says about the example"
 
 
 def test_the_io_example_and_the_byte_level_rules(tmp_path, capsys, monkeypatch):
