@@ -210,19 +210,10 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
     if engine != "explicit" and isinstance(system, Product):
         symbolic = _symbolic(system, engine, max_nodes)
         if symbolic is not None:
-            states, transitions, found = symbolic
             notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock and "
                                     "safety); progress and LTL need the explicit engine",
                                     span or Span.unknown(loaded.path)))
-            why = "checked with BDDs: progress and LTL need the explicit engine"
-            verdicts = _verdicts(loaded, system, found, {"progress": why, "assert": why, **skipped})
-            if any(f.check == "property" for f in found):  # the BDD search stops at the first
-                verdicts = tuple(
-                    replace(v, verdict="not_checked", note="checked with BDDs, which report the "
-                            "first property violated only") if v.kind == "safety" and v.verdict == "holds"
-                    else v for v in verdicts)
-            return TargetResult(name, kind, states, transitions, tuple(found), span,
-                                properties=verdicts)
+            return _symbolic_result(loaded, system, name, kind, span, symbolic, skipped)
     line = _progress_line(name)
     try:
         result = check_system(system, progress=prog.progress_specs(),
@@ -236,6 +227,20 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
         findings += _ltl_findings(loaded, _ltl_system(result, system, max_states))
     return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span,
                         properties=_verdicts(loaded, system, findings, skipped))
+
+
+def _symbolic_result(loaded: Loaded, system, name: str, kind: str, span, symbolic,
+                     skipped: Mapping[str, str]) -> TargetResult:
+    """The target's result from the BDD engine's answer: progress and assertions are not checked,
+    and past a first property violation the other safety properties are not either."""
+    states, transitions, found = symbolic
+    why = "checked with BDDs: progress and LTL need the explicit engine"
+    verdicts = _verdicts(loaded, system, found, {"progress": why, "assert": why, **skipped})
+    if any(f.check == "property" for f in found):  # the BDD search stops at the first
+        first_only = "checked with BDDs, which report the first property violated only"
+        verdicts = tuple(replace(v, verdict="not_checked", note=first_only)
+                         if v.kind == "safety" and v.verdict == "holds" else v for v in verdicts)
+    return TargetResult(name, kind, states, transitions, tuple(found), span, properties=verdicts)
 
 
 def _symbolic(product, engine: str, max_nodes: int | None):
