@@ -15,7 +15,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
 
-from .analysis.findings import FileResult, Finding, TargetResult, Verdict
+from .analysis.findings import FileResult, Finding, TargetResult, Verdict, VerdictKind
 from .config import COMMAND_LINE, ConfigFinder, Policy, Selection, inline_suppressions
 from .diagnostics import Diagnostic, FsmlangError, Span, StateExplosionError, did_you_mean, error
 from .loading import SPEC_SUFFIXES, Loaded, load
@@ -151,7 +151,7 @@ def _verdicts(loaded: Loaded, system, findings: Sequence[Finding],
     `not_checked` maps a kind ("progress", "assert") to why it was not checked."""
     violated = _subjects(findings)
     defined = loaded.program.processes
-    declared: list[tuple[str, str, Span | None]] = [
+    declared: list[tuple[VerdictKind, str, Span | None]] = [
         ("safety", n, getattr(defined.get(n), "name_span", None)) for n in _safety_properties(system)]
     declared += [("progress", p.name, p.span) for p in loaded.program.progress_specs()]
     declared += [("assert", a.name, a.span) for a in _asserts(loaded)]

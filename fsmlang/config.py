@@ -207,7 +207,7 @@ def _selection(where: str, table: object, allowed: Sequence[str]) -> Selection:
     return Selection.of(where, **{k: table[k] for k in CONFIG_KEYS if k in table})
 
 
-def read_config(path: Path, table: dict, section: str) -> Config:
+def read_config(path: Path, table: object, section: str) -> Config:
     """A Config from the settings table of the file `path` (`section` names it in messages)."""
     where = f"{path}: {section}" if section else str(path)
     if not isinstance(table, dict):
