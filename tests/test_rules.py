@@ -103,3 +103,20 @@ def test_the_io_example_and_the_byte_level_rules(tmp_path, capsys, monkeypatch):
     assert "encoding" in _codes_of_check(tmp_path, capsys, ["check", "latin.fsp"])
     (tmp_path / "comment.fsp").write_bytes(b"// caf\xe9\nP = (a -> P).\n")
     assert "encoding" in _codes_of_check(tmp_path, capsys, ["check", "comment.fsp"])
+
+
+def test_rules_verb_lists_and_explains(capsys):
+    assert main(["rules"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].split() == ["code", "default", "tunable", "title"]
+    assert [line.split()[0] for line in lines[1:]] == list(RULES)
+    assert main(["rules", "Releaser-Conflict"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("releaser_conflict: Releaser conflict\n\nfinding, warning by default, tunable.\n")
+    assert "    R = (on -> W), W = (red -> R | blue -> R).\n" in out
+
+
+def test_rules_verb_unknown_rule_is_a_usage_error(capsys):
+    assert main(["rules", "dedlock"]) == 2
+    assert capsys.readouterr().err == ("fsmlang rules: error: unknown rule 'dedlock'; did you mean "
+                                       "'deadlock'? (`fsmlang rules` lists them)\n")
