@@ -164,21 +164,25 @@ def _verdicts(loaded: Loaded, system, findings: Sequence[Finding],
     return tuple(out)
 
 
-def _progress_line(name: str):
-    """A callback that shows a long search's progress on a terminal (stderr), or None."""
-    if not sys.stderr.isatty():
-        return None
-    start = time.monotonic()
+class _ProgressLine:
+    """Shows a long search's progress on a terminal (stderr); `shown` once it has written a line."""
 
-    def report(states: int, transitions: int, depth: int) -> None:
-        if time.monotonic() - start < 1.0:  # quiet for searches that finish quickly
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.start = time.monotonic()
+        self.shown = False
+
+    def __call__(self, states: int, transitions: int, depth: int) -> None:
+        if time.monotonic() - self.start < 1.0:  # quiet for searches that finish quickly
             return
-        report.shown = True
-        sys.stderr.write(f"\r  {name}: {states:,} states, {transitions:,} transitions, depth {depth}")
+        self.shown = True
+        sys.stderr.write(f"\r  {self.name}: {states:,} states, {transitions:,} transitions, depth {depth}")
         sys.stderr.flush()
 
-    report.shown = False
-    return report
+
+def _progress_line(name: str) -> _ProgressLine | None:
+    """A progress line for a long search when stderr is a terminal, else None."""
+    return _ProgressLine(name) if sys.stderr.isatty() else None
 
 
 def _ltl_system(result, system, max_states: int | None) -> LTS:

@@ -36,7 +36,7 @@ class Finding:
 
     def to_json(self) -> dict:
         """The finding as the `fsmlang.check/1` JSON report shapes it."""
-        out = {
+        out: dict[str, object] = {
             "check": self.check,
             "severity": self.severity,
             "message": self.message,
