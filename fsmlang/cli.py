@@ -24,6 +24,7 @@ VERBS = {
     "animate": "step through a process interactively, like LTSA's animator",
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
+    "rules": "list the rule codes of findings and diagnostics, or explain one",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
@@ -80,7 +81,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args._run(args))
     except FsmlangError as e:
         for d in e.diagnostics:
-            print(render(d, getattr(e, "source", None)), file=sys.stderr)
+            print(render(d, e.source), file=sys.stderr)
         return EXIT_INPUT
     except UsageError as e:
         print(f"fsmlang {args.verb}: error: {e}", file=sys.stderr)

@@ -8,14 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..diagnostics import Diagnostic, FsmlangError, Span, error
+from ..diagnostics import ControllerSpecError, Diagnostic, Span, error
 from ..model.lts import ERROR, LTS
 
 NOT_ENABLED = -2  # table entry for an action the state does not offer (ERROR stays -1 in the LTS)
-
-
-class ControllerSpecError(FsmlangError):
-    """The LTS cannot be run as a controller: it is nondeterministic, moves silently, or reaches ERROR."""
 
 
 @dataclass(frozen=True)
@@ -67,7 +63,7 @@ def controller_problems(lts: LTS) -> list[Diagnostic]:
         if a == 0:
             targets = _names([lts.state_name(d) for _, _, d in ts])
             problems.append(error(
-                "controller-tau",
+                "controller_tau",
                 f"state {state} has an internal (tau) transition to {targets}; "
                 "a controller moves only on releasers",
                 _where(lts, ts[0]),
@@ -77,14 +73,14 @@ def controller_problems(lts: LTS) -> list[Diagnostic]:
             count = "two" if len(ts) == 2 else str(len(ts))
             targets = _names([f"to {lts.state_name(d)}" for _, _, d in ts])
             problems.append(error(
-                "nondeterministic",
+                "nondeterminism",
                 f"state {state} has {count} transitions on {action}: {targets}",
                 _where(lts, ts[1]),
                 "rename one of the actions, or declare the process 'deterministic'"))
         for t in ts:
             if t[2] == ERROR:
                 problems.append(error(
-                    "controller-error",
+                    "controller_error",
                     f"state {state} reaches ERROR on {action}; a controller must never enter ERROR",
                     _where(lts, t),
                     "keep ERROR in properties and run them as monitors (fsmlang.controller.Monitor)"))

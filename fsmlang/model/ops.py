@@ -210,7 +210,7 @@ def make_property(lts: LTS) -> LTS:
     for s, a, d in lts.transitions:
         if a == 0:  # tau (a hidden action): LTSA refuses the property too
             raise FsmlangError([error(
-                "property-nondeterministic",
+                "property_tau",
                 f"property {lts.name} must be deterministic: state {lts.state_name(s)} has a tau "
                 f"transition (to {lts.state_name(d)}); a property cannot hide its actions",
                 lts.span or Span.unknown(),
@@ -218,7 +218,7 @@ def make_property(lts: LTS) -> LTS:
         if (s, a) in seen:
             where = lts.span or Span.unknown()
             raise FsmlangError([error(
-                "property-nondeterministic",
+                "nondeterminism",
                 f"property {lts.name} must be deterministic: state {lts.state_name(s)} has two "
                 f"transitions on '{lts.actions[a]}' "
                 f"(to {lts.state_name(seen[s, a])} and {lts.state_name(d)})",
