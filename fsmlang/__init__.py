@@ -13,7 +13,7 @@ The pipeline, one direction::
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+from ._version import __version__
 
 __all__ = ["load", "compile_lts", "compile_controller", "check_paths", "TeamController", "bind",
            "Monitor", "__version__"]
@@ -55,8 +55,28 @@ def compile_controller(source, target: str | None = None):
     return _cc(source, target)
 
 
-def check_paths(paths, *, target=None, strict=False, max_states=None, engine="explicit"):
-    """Check spec files and folders; returns one `FileResult` per file (see fsmlang.check)."""
+def check_paths(paths, *, target=None, strict=False, max_states=None, engine="explicit",
+                select=None, ignore=(), error=(), warning=()):
+    """Check spec files and folders; returns one `FileResult` per file (see fsmlang.check).
+
+    `select`/`ignore`/`error`/`warning` name rules (docs/rules.md), applied after the configuration
+    found above each file, as `fsmlang check`'s options of those names are."""
     from .check import check_paths as _cp
 
-    return _cp(paths, target=target, strict=strict, max_states=max_states, engine=engine)
+    return _cp(paths, target=target, strict=strict, max_states=max_states, engine=engine,
+               select=select, ignore=ignore, error=error, warning=warning)
+
+
+def _install_spec_reader() -> None:
+    """Hand the one loader down to the simulator, which takes LTSs and never imports the parser."""
+    from .sim.tasks.registry import set_spec_reader
+
+    def read(path: str):
+        from .loading import load_lts
+
+        return load_lts(path)
+
+    set_spec_reader(read)
+
+
+_install_spec_reader()

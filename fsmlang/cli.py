@@ -25,6 +25,7 @@ VERBS = {
     "animate": "step through a process interactively, like LTSA's animator",
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
+    "rules": "list the rule codes of findings and diagnostics, or explain one",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
@@ -53,7 +54,7 @@ def _available_verbs() -> dict[str, object]:
 
 def build_parser() -> argparse.ArgumentParser:
     """The full command-line parser."""
-    from . import __version__
+    from ._version import __version__
 
     parser = _Parser(
         prog="fsmlang",

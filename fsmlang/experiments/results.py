@@ -19,7 +19,8 @@ from .grid import format_value
 KEY_COLUMNS = ("task", "specs", "robots", "seed", "steps")
 # what identifies a run for resumption (with the parameters): the spec's content, not its path text
 RUN_KEY_COLUMNS = ("task", "robots", "seed", "steps", "spec_sha256", "fsmlang")
-LEAD_COLUMNS = ("team", "social_entropy", "caste_entropy")  # after the key, before the metrics
+# after the key, before the metrics
+LEAD_COLUMNS = ("team", "social_entropy", "occupancy_entropy", "caste_entropy")
 RESULTS_NAME = "results.csv"
 
 Row = dict[str, str]

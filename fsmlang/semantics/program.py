@@ -42,6 +42,11 @@ class Program:
     globals: Globals = field(default_factory=Globals)
     processes: dict[str, A.ProcessDef] = field(default_factory=dict)
     composites: dict[str, A.CompositeDef] = field(default_factory=dict)
+    imports: dict[str, A.ImportDef] = field(default_factory=dict)
+    # `constraint` and `ltl_property` definitions: processes built from LTL formulas
+    constraints: dict[str, A.AssertDef] = field(default_factory=dict)
+    # instances that sequential composition compiled (`P(2)` in `C = P(2);C`), LTSA's compiled table
+    seq_instances: dict[str, LTS] = field(default_factory=dict)
     progress: list[A.ProgressDef] = field(default_factory=list)
     fluents: list[A.FluentDef] = field(default_factory=list)
     assertions: list[A.AssertDef] = field(default_factory=list)
@@ -73,12 +78,18 @@ class Program:
     def _declare(self, d, seen: dict[str, Span]) -> None:
         g = self.globals
         name = getattr(d, "name", None)
-        if isinstance(d, (A.ConstDef, A.RangeDef, A.SetDef, A.ProcessDef, A.CompositeDef)):
-            if name in seen:
-                first = seen[name]
+        space = _NAMESPACE.get(type(d))
+        if isinstance(d, A.AssertDef):
+            # a constraint is referenced as a process; assertions have their own table
+            space = "assert" if d.kind == "assert" else "process"
+        if space is not None:
+            # LTSA keeps processes and composites in separate tables: `L = (a->L). ||L = L.`
+            key = (space, name)
+            if key in seen:
+                first = seen[key]
                 fail(f"'{name}' is defined twice (first at line {first.line})", d.span,
                      code="duplicate")
-            seen[name] = getattr(d, "name_span", None) or d.span
+            seen[key] = getattr(d, "name_span", None) or d.span
         scope = Scope(g)
         if isinstance(d, A.ConstDef):
             g.consts[name] = evaluate(d.expr, scope)
@@ -96,18 +107,28 @@ class Program:
         elif isinstance(d, A.FluentDef):
             self.fluents.append(d)
         elif isinstance(d, A.AssertDef):
+            if name in self.processes or name in self.composites:  # LTSA looks only backwards
+                fail(f"'{name}' is already defined as a process (LTSA: name already defined)",
+                     d.name_span or d.span, code="duplicate")
             self.assertions.append(d)
+            if d.kind != "assert":
+                self.constraints[name] = d
+        elif isinstance(d, A.ImportDef):
+            self.imports[name] = d
         elif isinstance(d, A.MenuDef):
             self.menus.append(d)
         elif isinstance(d, A.AnimationDef):
             self.animations.append(d)
 
     def _static_checks(self) -> list[Diagnostic]:
-        """Undefined process names, found before any compilation, all at once."""
+        """Duplicate local definitions and undefined names in compositions, all at once.
+
+        A name a sequential process does not define locally is LTSA's warning (the reference is
+        taken to be ERROR), given when the process is compiled.
+        """
         errs: list[Diagnostic] = []
-        top = set(self.processes) | set(self.composites)
+        top = self.process_names() | set(self.composites)
         for p in self.processes.values():
-            local = {p.name} | {loc.name for loc in p.locals}
             seen_locals: dict[str, Span] = {}
             for loc in p.locals:
                 if loc.name == p.name and not loc.indices:
@@ -117,10 +138,6 @@ class Program:
                     errs.append(error("duplicate", f"{loc.name} is defined twice in {p.name}",
                                       loc.span))
                 seen_locals.setdefault(loc.name, loc.span)
-            for ref in _refs_of_process(p):
-                if ref.name not in local and ref.name not in top:
-                    errs.append(error("undefined", f"the process '{ref.name}' is not defined",
-                                      ref.span, did_you_mean(ref.name, [*local, *top])))
         for c in self.composites.values():
             for ref in _refs_of_comp(c.body):
                 if ref.name not in top:
@@ -129,21 +146,39 @@ class Program:
         return errs
 
     # ---- compiling --------------------------------------------------------------------------------
+    def process_names(self) -> set[str]:
+        """Every name a composition resolves to a machine before composites (LTSA's order:
+        processes, imported processes, constraints)."""
+        return set(self.processes) | set(self.imports) | set(self.constraints)
+
     def compile_sequential(self, name: str, args: tuple[Value, ...] | None, span: Span) -> LTS:
-        """A top-level sequential process (for `A;B`): composites are refused, as in LTSA."""
-        if name in self.composites:
-            fail(f"'{name}' is a composite; only sequential processes can be composed with ';'", span)
-        if name not in self.processes:
+        """A top-level sequential process (for `A;B`): composites are refused, as in LTSA.
+
+        The instance is remembered: LTSA's DEFAULT composes every machine it compiled, so
+        `C = P(2);C` makes DEFAULT compose P(2) too.
+        """
+        if name not in self.processes and name not in self.imports:
+            if name in self.composites:
+                fail(f"'{name}' is a composite; only sequential processes can be composed with ';'",
+                     span)
             fail(f"the process '{name}' is not defined", span,
                  did_you_mean(name, self.processes), code="undefined")
-        return self.compile_process(name, args, span)
+        lts = self.compile_process(name, args, span)
+        if args is not None:
+            self.seq_instances.setdefault(instance_name(name, args), lts)
+        return lts
 
     def compile_process(self, name: str, args: tuple[Value, ...] | None = None,
                         span: Span | None = None) -> LTS:
-        """The LTS of a sequential process definition, with its suffix operators and modifiers."""
+        """The LTS of a sequential process definition, with its suffix operators and modifiers
+        (an imported process, or a constraint / ltl_property built from its formula, too)."""
         key = ("process", name, args)
         if key in self._cache:
             return self._cache[key]
+        if name not in self.processes:
+            lts = self._compile_other(name, args, span)
+            self._cache[key] = lts
+            return lts
         pdef = self.processes[name]
         if key in self._in_progress:
             fail(f"{name} uses itself in a sequential composition: it would never be finished",
@@ -157,7 +192,7 @@ class Program:
             if args is None:
                 self.unreachable[name] = unreachable
             lts = self._suffix(lts, pdef, Scope(self.globals, params, {}))
-            lts = self._modifiers(lts, pdef.modifiers, pdef.span)
+            lts = self._process_modifiers(lts, pdef.modifiers)
         finally:
             self._in_progress.discard(key)
         self._cache[key] = lts
@@ -182,15 +217,46 @@ class Program:
             lts = ops.interface(lts, labels) if pdef.hiding.interface else ops.hide(lts, labels)
         return lts
 
-    def _modifiers(self, lts: LTS, modifiers: frozenset[str], span: Span) -> LTS:
+    def _compile_other(self, name: str, args: tuple[Value, ...] | None, span: Span | None) -> LTS:
+        """An imported process or a constraint / ltl_property, by name."""
+        if name in self.imports:
+            from .imported import read_aut
+
+            if args is not None:
+                fail(f"the imported process {name} takes no arguments", span or Span.unknown(),
+                     code="arity")
+            return read_aut(self.imports[name], self.spec.path)
+        from .ltl_process import formula_process
+
+        adef = self.constraints[name]
+        params = parameter_values(adef, args, Scope(self.globals), span or adef.span)
+        return formula_process(self, adef, params, instance_name(name, args))
+
+    def _process_modifiers(self, lts: LTS, modifiers: frozenset[str]) -> LTS:
+        """LTSA's StateMachine: `property` (which must be deterministic), then `minimal` (tau is
+        kept: a sequential process is minimised without the tau reduction), then `deterministic`."""
         from ..model import minimise, ops
 
         if "property" in modifiers:
             lts = ops.make_property(lts)
         if "minimal" in modifiers:
-            lts = minimise.weak(lts)
+            lts = minimise.weak(lts, reduce_tau=False)
         if "deterministic" in modifiers:
             lts = minimise.determinise(lts)
+        return lts
+
+    def _composite_modifiers(self, lts: LTS, modifiers: frozenset[str]) -> LTS:
+        """LTSA's CompositeState: `property` implies `deterministic` (tau removed, determinised,
+        minimised), and only then are the ERROR moves added; else `minimal` reduces tau and
+        minimises."""
+        from ..model import minimise, ops
+
+        if "property" in modifiers or "deterministic" in modifiers:
+            lts = minimise.determinise(lts)
+            if "property" in modifiers:
+                lts = ops.make_property(lts)
+        elif "minimal" in modifiers:
+            lts = minimise.weak(lts)
         return lts
 
     def relabel_pairs(self, defs: Sequence, scope: Scope) -> list[tuple[str, str]]:
@@ -209,10 +275,10 @@ class Program:
     def system(self, name: str, args: tuple[Value, ...] | None = None, *, span: Span | None = None):
         """What `check` explores for a target: an LTS for a process or a minimised composite, else a
         lazy Product (so that large compositions are searched without being materialised)."""
-        if name in self.processes:
-            return self.compile_process(name, args, span)
         cdef = self.composites.get(name)
-        if cdef is not None and cdef.modifiers:
+        if cdef is None and name in self.process_names():
+            return self.compile_process(name, args, span)
+        if cdef is not None and cdef.modifiers - {"compose"}:
             return self.compile(name, args, span=span)
         return self._product(name, args, span)
 
@@ -220,12 +286,14 @@ class Program:
         from ..model.compose import Product
 
         if name == DEFAULT and name not in self.composites:
-            if not self.default_members():
-                self._no_process()
             members = self.default_members()
             machines = [self.compile_process(p) for p in members]
+            machines += [m for n, m in self.seq_instances.items() if n not in self.processes]
+            if not machines:
+                self._no_process()
             # DEFAULT has no text of its own: its messages point at its first process
-            return Product(tuple(machines), DEFAULT, span=self.processes[members[0]].name_span)
+            return Product(tuple(machines), DEFAULT,
+                           span=self.processes[members[0]].name_span if members else None)
         if name not in self.composites:
             raise KeyError(name)
         cdef = self.composites[name]
@@ -258,7 +326,7 @@ class Program:
 
         if max_states is not None:
             self.max_states = max_states
-        if name in self.processes:
+        if name not in self.composites and name in self.process_names():
             return self.compile_process(name, args, span)
         key = ("lts", name, args)
         if key in self._cache:
@@ -268,13 +336,13 @@ class Program:
         lts = materialise(graph, product.name)
         cdef = self.composites.get(name)
         if cdef is not None:
-            lts = self._modifiers(lts, cdef.modifiers, cdef.span)
+            lts = self._composite_modifiers(lts, cdef.modifiers)
         self._cache[key] = lts
         return lts
 
     def progress_specs(self) -> list:
         """The file's `progress` declarations, indexed ones expanded (`ANNOUNCE[pat1]`)."""
-        from ..analysis.progress import ProgressSpec
+        from ..model.formulas import ProgressSpec
 
         out = []
         for p in self.progress:
@@ -357,7 +425,7 @@ class Program:
     def _comp_ref(self, c: A.CRef, scope: Scope) -> list:
         """The items of one reference in a composition: a machine, a group, or a composed LTS."""
         args = None if c.args is None else tuple(evaluate(a, scope) for a in c.args)
-        if c.name in self.processes:
+        if c.name in self.process_names():
             return [self.compile_process(c.name, args, c.span)]
         if (c.name, args) in self._in_progress:
             fail(f"the composition {c.name} contains itself", c.span, code="recursion")
@@ -365,6 +433,7 @@ class Program:
         try:
             sub = self.composites[c.name]
             if sub.hiding is None and sub.priority is None and not sub.modifiers:
+                # (`compose` forces the composition, as any modifier does: needNotCreate)
                 # LTSA's needNotCreate: a plain sub-composite contributes its machines
                 params = parameter_values(sub, args, Scope(self.globals), c.span)
                 machines = self._comp_machines(sub.body, Scope(self.globals, params, {}))
@@ -392,8 +461,9 @@ class Program:
 
     # ---- targets ----------------------------------------------------------------------------------
     def default_members(self) -> list[str]:
-        """LTSA's DEFAULT: every top-level process of the file, in text order."""
-        return list(self.processes)
+        """LTSA's DEFAULT: every top-level process of the file in text order, imported processes
+        and constraints (LTSA's compileConstraints adds them to its compiled table)."""
+        return [*self.processes, *self.imports, *self.constraints]
 
     def targets(self) -> list[Target]:
         """What `check FILE` verifies by default, as LTSA offers it: every composite, else DEFAULT.
@@ -402,10 +472,10 @@ class Program:
         """
         if self.composites:
             return [Target(n, "composite", c.name_span) for n, c in self.composites.items()]
-        if not self.processes:
+        if not self.process_names():
             self._no_process()
         plain = [p for p in self.processes.values() if "property" not in p.modifiers]
-        if len(self.processes) == 1 and plain:
+        if len(self.processes) == 1 and plain and not self.imports and not self.constraints:
             return [Target(plain[0].name, "process", plain[0].name_span)]
         return [Target(DEFAULT, "composite", None)]
 
@@ -414,16 +484,22 @@ class Program:
         defs = self.spec.definitions
         first = defs[0].span if defs else Span(1, 1, 1, 2, self.spec.path)
         kinds = sorted({type(d).__name__.removesuffix("Def").lower() for d in defs})
-        fail(f"the file defines no process or composite (only {', '.join(kinds) or 'comments'}), "
-             "so there is nothing to compile or check", first, code="no_process",
+        fail(f"the file defines no process to check (LTSA composes its processes into DEFAULT; "
+             f"this file has only {', '.join(kinds) or 'comments'})", first, code="no_target",
              hint="add a process, e.g. P = (a -> P).")
 
     def target_names(self) -> list[str]:
         """Every name `--target` accepts."""
-        names = [*self.processes, *self.composites]
+        names = list(dict.fromkeys([*self.processes, *self.imports, *self.constraints,
+                                    *self.composites]))
         if not self.composites:
             names.append(DEFAULT)
         return names
+
+
+# Which table a definition's name goes in (LTSA: one table per kind; duplicates only within one).
+_NAMESPACE = {A.ConstDef: "const", A.RangeDef: "range", A.SetDef: "set", A.ProcessDef: "process",
+              A.ImportDef: "process", A.CompositeDef: "composite"}
 
 
 @dataclass
@@ -464,29 +540,6 @@ def _index_bindings(indices, scope: Scope):
 def _index_scopes(indices, scope: Scope):
     """Every scope a `forall [i:R][j:S]` header produces, in order."""
     return (sc for _, sc in _index_bindings(indices, scope))
-
-
-def _refs_of_term(t) -> Iterable[A.Ref]:
-    """The process references in a term, in text order (an explicit stack: no recursion)."""
-    stack = [t]
-    while stack:
-        t = stack.pop()
-        if isinstance(t, A.Ref):
-            yield t
-        elif isinstance(t, A.Seq):
-            stack.extend(reversed(t.parts))
-        elif isinstance(t, A.If):
-            if t.orelse is not None:
-                stack.append(t.orelse)
-            stack.append(t.then)
-        elif isinstance(t, A.Choice):
-            stack.extend(reversed([it.then for it in t.items]))
-
-
-def _refs_of_process(p: A.ProcessDef) -> Iterable[A.Ref]:
-    yield from _refs_of_term(p.body)
-    for loc in p.locals:
-        yield from _refs_of_term(loc.body)
 
 
 def _refs_of_comp(c) -> Iterable[A.CRef]:

@@ -1,4 +1,4 @@
-"""Fluents and `assert` formulas lowered to the plain formulas of fsmlang.analysis.ltl.
+"""Fluents and `assert` formulas lowered to the plain formulas of fsmlang.model.formulas.
 
 Quantifiers and indexed names are expanded here: `forall [i:R] F[i]` becomes a conjunction,
 `RED[ID]` (a fluent indexed by a whole range) a disjunction, an action set a disjunction of actions,
@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 from ..diagnostics import did_you_mean
 from ..syntax import ast as A
-from .scope import Scope, as_int, evaluate, expand_labels, fail, label_names
+from .scope import Scope, as_int, evaluate, expand_labels, fail, label_names, set_values
 
 if TYPE_CHECKING:
     from .program import Program
@@ -34,15 +34,15 @@ def _index_suffixes(parts, scope: Scope) -> list[tuple[str, Scope]]:
 
 
 def fluents(program: Program):
-    """Every fluent instance of the file, by name, as fsmlang.analysis.ltl.Fluent."""
-    from ..analysis.ltl import Fluent
+    """Every fluent instance of the file, by name, as fsmlang.model.formulas.Fluent."""
+    from ..model.formulas import Fluent
 
     out = {}
     for f in program.fluents:
         for values, sc in _index_suffixes([A.PIndex(ix) for ix in f.indices], Scope(program.globals)):
             name = instance_name(f.name, values)
-            init = frozenset(label_names(f.initiating, sc))
-            term = frozenset(label_names(f.terminating, sc))
+            init = frozenset(set_values(f.initiating, sc))
+            term = frozenset(set_values(f.terminating, sc))
             initially = bool(as_int(evaluate(f.initially, sc), f.initially)) if f.initially else False
             try:
                 out[name] = Fluent(name, init, term, initially)
@@ -52,7 +52,7 @@ def fluents(program: Program):
 
 
 def _any(items):
-    from ..analysis.ltl import FalseF, Or
+    from ..model.formulas import FalseF, Or
 
     items = list(items)
     if not items:
@@ -61,7 +61,7 @@ def _any(items):
 
 
 def _all(items):
-    from ..analysis.ltl import And, TrueF
+    from ..model.formulas import And, TrueF
 
     items = list(items)
     if not items:
@@ -78,20 +78,23 @@ class Lowering:
         self.fluent_names = {f.name for f in program.fluents}
         self._stack: list[str] = []
 
-    def assertion(self, name: str):
-        """The lowered formula of the assertion `name`."""
+    def assertion(self, name: str, args: tuple | None = None, span=None):
+        """The lowered formula of the assertion `name` (with its parameters' defaults, or `args`)."""
+        from .elaborate import parameter_values
+
         a = self.asserts[name]
         if name in self._stack:
             fail(f"the assertion {name} refers to itself", a.span)
+        params = parameter_values(a, args, Scope(self.program.globals), span or a.span)
         self._stack.append(name)
         try:
-            return self.formula(a.formula, Scope(self.program.globals))
+            return self.formula(a.formula, Scope(self.program.globals, params, {}))
         finally:
             self._stack.pop()
 
     def formula(self, f: A.Formula, scope: Scope):
         """One formula node, lowered in `scope`."""
-        from ..analysis import ltl as L
+        from ..model import formulas as L
 
         if isinstance(f, A.LNot):
             return L.Not(self.formula(f.operand, scope))
@@ -110,10 +113,15 @@ class Lowering:
             return L.TrueF() if as_int(evaluate(f.expr, scope), f.expr) else L.FalseF()
         if isinstance(f, A.LRef):
             return self._ref(f, scope)
+        if isinstance(f, A.LCall):
+            if f.name not in self.asserts:
+                fail(f"'{f.name}' is not an assertion", f.span,
+                     did_you_mean(f.name, self.asserts), code="undefined")
+            return self.assertion(f.name, tuple(evaluate(x, scope) for x in f.args), f.span)
         raise TypeError(f"not a formula: {f!r}")
 
     def _ref(self, f: A.LRef, scope: Scope):
-        from ..analysis import ltl as L
+        from ..model import formulas as L
 
         head, rest = f.labels.parts[0], f.labels.parts[1:]
         if isinstance(head, A.PUpper):

@@ -35,7 +35,7 @@ def test_a_file_of_declarations_only_is_a_positioned_input_error(cli, tmp_path, 
     argv = [a.replace("{tmp}", str(tmp_path)) for a in verb]
     code, out, err = cli(*argv, f) if verb[0] not in ("draw",) else cli(verb[0], f, *argv[1:])
     assert code == 2, err
-    assert re.search(_pos(f, 2) + " error: the file defines no process or composite", out + err)
+    assert re.search(_pos(f, 2) + " error: the file defines no process to check", out + err)
 
 
 def test_a_huge_integer_literal_is_a_positioned_error(cli, tmp_path):

@@ -40,11 +40,23 @@ def test_spans_point_at_the_text():
     "P(N=2) = Q[N], Q[i:0..N] = (when (i > 0) d -> Q[i-1] | when (i < N) u -> Q[i+1]).",
     "P = (a -> if 1 == 1 then P else STOP).",
     "P = A;B;P.",
-    "fluent F[i:0..1] = <a[i], {b, c}> initially 1\nassert X = [](F[0] -> <>b) && forall[i:0..1] !F[i] U c",
+    "fluent F[i:0..1] = <a[i], {b, c}> initially 1\nassert X = ([](F[0] -> <>b) && forall[i:0..1] !F[i] U c)",
     "progress G = if {a} then {b}",
     "P = (a -> P) + {b} / {c/a} \\ {b}.",
-    "const X = (3 << 1) >> 1 & 7 | 1 ^ 2\nP = (a[X % 2] -> P).",
-    'animation A = "x.xml" target T compose {a} actions {b} controls {c}',
+    "const X = ((3 << 1) >> 1 & 7 | 1 ^ 2)\nP = (a[X % 2] -> P).",
+    "const N = 3\n||S = (P || Q).\nrange R = 0..N - 1\n||T = P.",
+    'animation A = "x.xml" target T compose {B/{x/y} || C} actions {b/c}'
+    ' controls {forall[i:{a,b}] {[i]/[i]}}',
+    'animation A = "x.xml" actions {in/begin}',
+    "P = (a->P).\ncompose ||TC = P.",
+    "P = (p->q->P).\nset A = {p,q}\nfluent F = <p, A\\{p}>\nassert X = []<>F",
+    "P = (a.x -> b.x -> P).\nmenu M = {a,b}.x",
+    "P = (a->b->P).\nprogress W = a\nprogress V = if a then {b}",
+    "assert F = [](p -> X q)  ltl_property FLTLP = F  ||C = FLTLP.",
+    "assert G(N=2) = [](a[N] -> X b) + {c}",
+    "P@ = (a -> Q), Q@ = (b -> P).",
+    'import P = "p.aut"',
+    "constraint P = [] (p -> X q)",
 ])
 def test_constructs_parse_and_round_trip(text):
     spec = parse(text)
@@ -153,8 +165,8 @@ def terms(draw, depth=0):
 
 @st.composite
 def specs(draw):
-    locs = tuple(A.LocalDef(n, (), draw(terms())) for n in ("Q", "R"))
-    return A.Spec((A.ProcessDef("P", (), draw(terms()), locs),))
+    locs = tuple(A.LocalDef(n, (), draw(terms()), accept=draw(st.booleans())) for n in ("Q", "R"))
+    return A.Spec((A.ProcessDef("P", (), draw(terms()), locs, accept=draw(st.booleans())),))
 
 
 @settings(max_examples=60, deadline=None)
@@ -197,3 +209,11 @@ def test_set_written_as_a_label_expression_gets_a_hint():
     d = info.value.diagnostics[0]
     assert d.message == "a '.' that joins labels cannot follow here"
     assert (d.span.line, d.span.column) == (1, 14) and "{{a, b}.c}" in d.hint
+
+
+def test_a_binary_formula_at_the_top_of_an_assertion_gets_ltsas_rule_as_a_hint():
+    with pytest.raises(FspSyntaxError) as info:
+        parse("P = (p -> q -> P).\nassert A = p -> q\n", "a.fsp")
+    d = info.value.diagnostics[0]
+    assert (d.span.line, d.span.column) == (2, 14) and d.message.startswith("unexpected '->'")
+    assert "put a binary formula in parentheses" in d.hint
