@@ -12,8 +12,7 @@ _PREC = {"||": 1, "&&": 2, "|": 3, "^": 4, "&": 5, "==": 6, "!=": 6, "<": 7, "<=
 _LTL_PREC = {"<->": 1, "->": 2, "||": 3, "&&": 4, "U": 5, "W": 5}
 
 
-def print_expr(e: A.Expr, parent: int = 0) -> str:
-    """An expression, parenthesised only where precedence needs it."""
+def _print_leaf(e: A.Expr) -> str:
     if isinstance(e, A.Int):
         return str(e.value)
     if isinstance(e, A.Label):
@@ -22,16 +21,35 @@ def print_expr(e: A.Expr, parent: int = 0) -> str:
         return e.name
     if isinstance(e, A.Count):
         return "#" + e.set_name
-    if isinstance(e, A.At):
-        return f"@({e.set_name}, {print_expr(e.index)})"
-    if isinstance(e, A.Unary):
-        return e.op + print_expr(e.operand, 11)
-    if isinstance(e, A.Binary):
-        p = _PREC[e.op]
-        # left-associative: the right operand needs parentheses at equal precedence
-        text = f"{print_expr(e.left, p)} {e.op} {print_expr(e.right, p + 1)}"
-        return f"({text})" if p < parent else text
     raise TypeError(f"not an expression: {e!r}")
+
+
+def print_expr(e: A.Expr, parent: int = 0) -> str:
+    """An expression, parenthesised only where precedence needs it.
+
+    Iterative (an explicit stack of text pieces and nodes to print), so a 100,000-term sum or a
+    long run of unary operators prints without recursion.
+    """
+    out: list[str] = []
+    stack: list = [(e, parent)]  # (node, parent precedence) to print, or a str to emit as is
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            out.append(item)
+            continue
+        node, par = item
+        if isinstance(node, A.At):
+            stack += [")", (node.index, 0), f"@({node.set_name}, "]
+        elif isinstance(node, A.Unary):
+            stack += [(node.operand, 11), node.op]
+        elif isinstance(node, A.Binary):
+            p = _PREC[node.op]
+            # left-associative: the right operand needs parentheses at equal precedence
+            close, open_ = (")", "(") if p < par else ("", "")
+            stack += [close, (node.right, p + 1), f" {node.op} ", (node.left, p), open_]
+        else:
+            out.append(_print_leaf(node))
+    return "".join(out)
 
 
 def print_index(ix: A.Index) -> str:
@@ -109,10 +127,13 @@ def print_term(t: A.Term, indent: str = "") -> str:
     if isinstance(t, A.Seq):
         return "; ".join(print_term(p, indent) for p in t.parts)
     if isinstance(t, A.If):
-        text = f"if {print_expr(t.cond)} then {print_term(t.then, indent)}"
-        if t.orelse is not None:
-            text += f" else {print_term(t.orelse, indent)}"
-        return text
+        # a chain of `if ... then if ...` is walked, not recursed into
+        heads, tails = [], []
+        while isinstance(t, A.If):
+            heads.append(f"if {print_expr(t.cond)} then ")
+            tails.append("" if t.orelse is None else f" else {print_term(t.orelse, indent)}")
+            t = t.then
+        return "".join(heads) + print_term(t, indent) + "".join(reversed(tails))
     if isinstance(t, A.Choice):
         items = []
         for it in t.items:

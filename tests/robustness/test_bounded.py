@@ -111,3 +111,11 @@ def test_deep_bracket_nesting_keeps_its_positioned_limit(cli, tmp_path):
     f.write_text("const N = " + "(" * 5000 + "1" + ")" * 5000 + "\n")
     code, out, _ = cli("check", f)
     assert code == 2 and f"{f}:1:" in out and "nested more than 200 levels" in out
+
+
+@pytest.mark.parametrize("name", ["sum", "neg", "not", "if", "guard"])
+def test_the_printer_round_trips_long_constructs(name):
+    from fsmlang.syntax.printer import print_spec
+
+    tree = parse(LONG[name])
+    assert same_ast(parse(print_spec(tree)), tree)
