@@ -1,7 +1,7 @@
 """The fuzzing harness shared by the suite's fuzz test and benchmarks/fuzz.py.
 
 One input is run in-process through the front end, every check (`check_file`, which compiles every
-target) and the verified formatter, under a small state budget and a wall-clock alarm. The outcome
+target) and the verified formatter, under a small state budget and a CPU-time alarm. The outcome
 is one of: "ok" (accepted), "input" (a positioned FsmlangError), "unpositioned" (an error without
 line and column), "internal" (any other exception: what exit 3 would be), "hang" (past the alarm).
 """
@@ -17,7 +17,8 @@ from collections.abc import Iterator
 from pathlib import Path
 
 MAX_STATES = 2_000  # per target: fuzz inputs must be cheap (past it: a positioned state-explosion)
-ALARM_SECONDS = 20  # an input still running after this is a hang
+ALARM_SECONDS = 20  # [CPU seconds] an input still running after this is a hang (CPU time, so
+# that a busy shared machine does not turn a slow start into a "hang")
 CORPUS = Path(__file__).resolve().parents[3] / "shared" / "corpus"
 _TOKEN = re.compile(r"\s+|[A-Za-z_][A-Za-z0-9_]*|\d+|->|\.\.|::|\|\||&&|[^\sA-Za-z0-9_]")
 
@@ -38,8 +39,8 @@ def run_one(text: str | bytes, folder: Path) -> tuple[str, str]:
 
     path = folder / "fuzz.fsp"
     path.write_bytes(text if isinstance(text, bytes) else text.encode("utf-8", "surrogatepass"))
-    old = signal.signal(signal.SIGALRM, _alarm)
-    signal.alarm(ALARM_SECONDS)
+    old = signal.signal(signal.SIGPROF, _alarm)
+    signal.setitimer(signal.ITIMER_PROF, ALARM_SECONDS)
     try:
         result = check_file(str(path), max_states=MAX_STATES)
         for d in result.diagnostics:
@@ -58,7 +59,7 @@ def run_one(text: str | bytes, folder: Path) -> tuple[str, str]:
         errors = [d for d in result.diagnostics if d.severity == "error"]
         return ("input" if errors else "ok"), ""
     except Hang:
-        return "hang", f"over {ALARM_SECONDS} s"
+        return "hang", f"over {ALARM_SECONDS} CPU seconds"
     except FsmlangError as e:
         if any(d.span.line <= 0 for d in e.diagnostics):
             return "unpositioned", str(e)
@@ -68,8 +69,8 @@ def run_one(text: str | bytes, folder: Path) -> tuple[str, str]:
     except Exception as e:  # noqa: BLE001 - exactly what the fuzzer looks for
         return "internal", f"{type(e).__name__}: {e}"
     finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, old)
 
 
 def corpus_texts() -> list[str]:
