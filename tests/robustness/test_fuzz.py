@@ -41,3 +41,10 @@ def test_the_harness_sees_internal_errors(monkeypatch):
     monkeypatch.setattr(check, "check_file", broken)
     with H.temp_folder() as d:
         assert H.run_one("P = (a -> P).\n", Path(d)) == ("internal", "ZeroDivisionError: boom")
+
+
+def test_the_harness_sees_hangs(monkeypatch):
+    monkeypatch.setattr(H, "ALARM_SECONDS", 0.05)
+    with H.temp_folder() as d:
+        outcome, _ = H.run_one("P = (a[i:0..1000000] -> P).\n", Path(d))
+    assert outcome == "hang"
