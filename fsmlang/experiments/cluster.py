@@ -47,9 +47,17 @@ def dask_client(scheduler: str | None = None, workers: int = DEFAULT_WORKERS,
                 raise UsageError(f"cannot reach the Dask scheduler at {scheduler!r}: {reason}") from None
         else:
             n = max(1, min(int(workers), os.cpu_count() or 1))
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
-            client = Client(cluster)
+            try:
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, silence_logs=logging.ERROR)
+                client = Client(cluster)
+            except Exception as e:  # noqa: BLE001 - the machine's failure, not fsmlang's: exit 4
+                from ..diagnostics import EnvironmentFailure
+
+                reason = str(e).splitlines()[0] if str(e) else type(e).__name__
+                raise EnvironmentFailure(f"the local Dask cluster of {n} workers did not start "
+                                         f"({type(e).__name__}: {reason}); try --workers 0 to run "
+                                         "in this process") from None
         try:
             yield client
         finally:

@@ -138,3 +138,15 @@ def test_sweeps_resume_by_content_not_path(tmp_path, monkeypatch):
     spec.write_text(spec.read_text() + "\n// edited\n")  # new content: run again
     run_sweep("foraging", out, specs=["hom.fsp"], **small)
     assert len(ran) == 2
+
+
+def test_a_dask_cluster_that_does_not_start_exits_4(cli, tmp_path, monkeypatch):
+    import distributed
+
+    def refuse(*a, **k):
+        raise RuntimeError("Cluster failed to start: no ports")
+    monkeypatch.setattr(distributed, "LocalCluster", refuse)
+    code, _, err = cli("sweep", "foraging", "--steps", "1", "--seeds", "1", "--robots", "2",
+                       "--out", tmp_path / "out", "--workers", "1")
+    assert code == 4 and "environment failure: the local Dask cluster of 1 workers did not start" \
+        in err and "bug" not in err
