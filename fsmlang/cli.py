@@ -8,6 +8,7 @@ I/O error, a cluster that would not start), which is not a bug and not the input
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import sys
 from collections.abc import Sequence
@@ -95,14 +96,23 @@ def _add_limits(p: argparse.ArgumentParser) -> None:
                         "(default: a quarter of this machine's RAM, at most 4G)")
 
 
-def _apply_limits(args: argparse.Namespace) -> None:
+@contextlib.contextmanager
+def _limits(args: argparse.Namespace):
+    """The verb's --max-file-size and --max-memory in force while it runs (then the previous ones:
+    main() called in-process, as tests and the pytest plugin do, leaves no limit behind)."""
     from . import fileio
     from .model import budget
 
+    old = fileio.max_file_size(), budget._state["max_memory"]
     if getattr(args, "max_file_size", None):
         fileio.set_max_file_size(args.max_file_size)
     if getattr(args, "max_memory", None):
         budget.set_max_memory(args.max_memory)
+    try:
+        yield
+    finally:
+        fileio.set_max_file_size(old[0])
+        budget.set_max_memory(old[1])
 
 
 _OUTPUTS = {"output": "file", "render": "file", "out": "dir"}  # option dest -> kind of path
@@ -157,9 +167,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     install_signal_cleanup()
     try:
-        _apply_limits(args)
-        _check_outputs(args)
-        return int(args._run(args))
+        with _limits(args):
+            _check_outputs(args)
+            return int(args._run(args))
     except FsmlangError as e:
         source = _source_of(e)
         for d in e.diagnostics:

@@ -108,6 +108,10 @@ RULES: dict[str, Rule] = _rules(
          "A `constraint` or `ltl_property` formula has violations that are infinite only, so no "
          "safety process can be built from it (LTSA refuses it too).",
          "P = (a -> P).\nltl_property L = []<> a", tunable=False),
+    Rule("format", "Layout would change the meaning", "error", "syntax",
+         "`fmt` found that its canonical layout of the file parses differently from the file "
+         "itself; the file is left as it is (a bug of the formatter to report).",
+         "", (), tunable=False),
     Rule("no_target", "Nothing to check", "error", "semantic",
          "The file defines no process or composite for LTSA's DEFAULT target.",
          "const N = 3", tunable=False),
@@ -133,8 +137,9 @@ RULES: dict[str, Rule] = _rules(
          "A `// fsmlang: ignore[...]` comment names a rule that does not exist.",
          "P = (a -> P). // fsmlang: ignore[no_such_rule]", tunable=False),
     Rule("state_explosion", "State space limit", "error", "limit",
-         "A state space grew past --max-states (or the BDD engine past --max-nodes), or a range "
-         "has more than ten million values.",
+         "A state space grew past --max-states or --max-memory (or the BDD engine past "
+         "--max-nodes), elaborating one process made more states and transitions than --max-states "
+         "allows, or a range has more than ten million values.",
          "P = (a -> b -> c -> P).", ("check", "--max-states", "2"), tunable=False),
     Rule("symbolic", "Checked with BDDs", "note", "note",
          "Which engine answered and what it leaves out (progress and LTL need the explicit engine).",

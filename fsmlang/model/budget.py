@@ -59,7 +59,7 @@ def check(name: str, span: Span | None, progress: str, extra: int = 0) -> None:
     from ..fileio import size_text
 
     raise StateExplosionError([error(
-        "state-explosion",
+        "state_explosion",
         f"{name}: the state space needs more than the memory budget of {size_text(limit)} "
         f"({progress})", span or Span.unknown(),
         hint="raise --max-memory, or compose smaller parts and hide or minimise them")])

@@ -90,7 +90,7 @@ class _Budget:
         if states + transitions >= self.max_states:
             span = where if where is not None and where.line > 0 else self.span
             raise StateExplosionError([error(
-                "state-explosion", f"{self.name}: more than {self.max_states:,} states and "
+                "state_explosion", f"{self.name}: more than {self.max_states:,} states and "
                 f"transitions while elaborating the process ({states:,} states, {transitions:,} "
                 "transitions)", span or Span.unknown(),
                 hint="raise --max-states, or make the index ranges smaller")])

@@ -68,7 +68,7 @@ def _leaf(e: A.Expr, scope: Scope) -> Value:
     if isinstance(e, A.Int):
         if not INT_MIN <= e.value <= INT_MAX:
             fail(f"the number {_short(e.value)} does not fit in 32 bits (LTSA's integers run from "
-                 f"{INT_MIN} to {INT_MAX})", e.span, code="int_range")
+                 f"{INT_MIN} to {INT_MAX})", e.span)
         return e.value
     if isinstance(e, A.Label):
         return e.value

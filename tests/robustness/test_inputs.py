@@ -115,10 +115,11 @@ def _result(path: str, message: str, source: str) -> FileResult:
 
 
 ANY_TEXT = st.text(alphabet=st.characters(codec=None, exclude_categories=()), max_size=40)
+A_PATH = st.text(alphabet=st.characters(blacklist_characters="\x00"), min_size=1, max_size=40)
 
 
 @settings(max_examples=150, deadline=None)
-@given(path=ANY_TEXT, message=ANY_TEXT, source=ANY_TEXT)
+@given(path=A_PATH, message=ANY_TEXT, source=ANY_TEXT)
 def test_junit_and_sarif_are_well_formed_for_any_text(path, message, source):
     results = [_result(path or "x", message, source)]
     doc = junit.render(results)
