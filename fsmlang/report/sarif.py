@@ -85,7 +85,7 @@ def fingerprint(uri: str, target: str, f: Finding) -> str:
     rewording a message keeps the alert)."""
     key = "\x1f".join([uri, target, f.check, finding_subject(f), f.state or "",
                        *f.trace, "\x1e", *f.cycle])
-    return hashlib.sha256(key.encode("utf-8")).hexdigest()[:32]
+    return hashlib.sha256(key.encode("utf-8", "surrogatepass")).hexdigest()[:32]
 
 
 def _code_flow(uri: str, span: Span | None, f: Finding) -> dict:
@@ -147,7 +147,7 @@ def _diagnostic_result(fr: FileResult, d: Diagnostic, uri: str) -> dict:
         "message": {"text": text},
         "locations": [_location(uri, d.span)],
         "partialFingerprints": {
-            "fsmlangDiagnostic/v1": hashlib.sha256(key.encode("utf-8")).hexdigest()[:32]},
+            "fsmlangDiagnostic/v1": hashlib.sha256(key.encode("utf-8", "surrogatepass")).hexdigest()[:32]},
         "properties": {"code": d.code},
     }
 

@@ -292,8 +292,8 @@ class Program:
             if not machines:
                 self._no_process()
             # DEFAULT has no text of its own: its messages point at its first process
-            return Product(tuple(machines), DEFAULT,
-                           span=self.processes[members[0]].name_span if members else None)
+            first = next((self.processes[m].name_span for m in members if m in self.processes), None)
+            return Product(tuple(machines), DEFAULT, span=first)
         if name not in self.composites:
             raise KeyError(name)
         cdef = self.composites[name]

@@ -44,7 +44,13 @@ def test_the_harness_sees_internal_errors(monkeypatch):
 
 
 def test_the_harness_sees_hangs(monkeypatch):
-    monkeypatch.setattr(H, "ALARM_SECONDS", 0.05)
+    import fsmlang.check as check
+
+    def spin(*a, **k):
+        while True:
+            sum(range(1000))
+    monkeypatch.setattr(check, "check_file", spin)
+    monkeypatch.setattr(H, "ALARM_SECONDS", 0.2)
     with H.temp_folder() as d:
-        outcome, _ = H.run_one("P = (a[i:0..1000000] -> P).\n", Path(d))
+        outcome, _ = H.run_one("P = (a -> P).\n", Path(d))
     assert outcome == "hang"

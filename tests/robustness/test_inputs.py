@@ -115,7 +115,10 @@ def _result(path: str, message: str, source: str) -> FileResult:
 
 
 ANY_TEXT = st.text(alphabet=st.characters(codec=None, exclude_categories=()), max_size=40)
-A_PATH = st.text(alphabet=st.characters(blacklist_characters="\x00"), min_size=1, max_size=40)
+# what a path from the OS can hold: no NUL; surrogates only as undecodable bytes (surrogateescape)
+A_PATH = st.text(st.one_of(st.characters(blacklist_categories=("Cs",), blacklist_characters="\x00"),
+                           st.sampled_from([chr(c) for c in range(0xDC80, 0xDD00)])),
+                 min_size=1, max_size=40)
 
 
 @settings(max_examples=150, deadline=None)
