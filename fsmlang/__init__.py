@@ -49,10 +49,11 @@ def compile_lts(source, target: str | None = None):
 
 
 def compile_controller(source, target: str | None = None):
-    """A runtime `Controller` for a deterministic process of a spec (see fsmlang.controller)."""
-    from .controller import compile_controller as _cc
+    """A runtime `Controller` for a deterministic process of a spec (FSP text, a path or an LTS)."""
+    from .controller import Controller
+    from .model.lts import LTS
 
-    return _cc(source, target)
+    return Controller(source if isinstance(source, LTS) else compile_lts(source, target))
 
 
 def check_paths(paths, *, target=None, strict=False, max_states=None, engine="explicit",
@@ -65,18 +66,3 @@ def check_paths(paths, *, target=None, strict=False, max_states=None, engine="ex
 
     return _cp(paths, target=target, strict=strict, max_states=max_states, engine=engine,
                select=select, ignore=ignore, error=error, warning=warning)
-
-
-def _install_spec_reader() -> None:
-    """Hand the one loader down to the simulator, which takes LTSs and never imports the parser."""
-    from .sim.tasks.registry import set_spec_reader
-
-    def read(path: str):
-        from .loading import load_lts
-
-        return load_lts(path)
-
-    set_spec_reader(read)
-
-
-_install_spec_reader()

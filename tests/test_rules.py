@@ -84,7 +84,7 @@ def test_every_example_triggers_its_rule(r, tmp_path, capsys, monkeypatch):
     (tmp_path / "example.fsp").write_text(r.example + "\n", encoding="utf-8")
     verb, *options = r.example_args
     if verb == "compile":
-        from fsmlang.controller import compile_controller
+        from fsmlang import compile_controller
 
         with pytest.raises(FsmlangError) as e:
             compile_controller("example.fsp")

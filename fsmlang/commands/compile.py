@@ -32,7 +32,8 @@ def _format_of(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Compile the target into code; exit 0, or 2 when the spec cannot be a controller."""
-    from ..controller import generate, load_lts, write_atomically
+    from .. import loading
+    from ..controller import generate, write_atomically
     from ..controller.codegen import SpecOrigin, sha256_of_bytes
     from ..diagnostics import FsmlangError, UsageError
 
@@ -42,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     except OSError as e:
         raise UsageError(f"cannot read {args.file}: {e.strerror or e}") from None
     try:
-        lts = load_lts(path, args.target)
+        lts = loading.load_lts(path, args.target)
         code = generate(lts, _format_of(args), SpecOrigin(path.as_posix(), sha256_of_bytes(data)))
     except FsmlangError as e:
         if getattr(e, "source", None) is None:  # lets the CLI print the caret under each position

@@ -30,9 +30,10 @@ def example_output(r: Rule) -> list[str]:
             verb, *options = r.example_args
             if verb == "compile":
                 from ..controller import compile_controller
+                from ..loading import load_lts
 
                 try:
-                    compile_controller(EXAMPLE_FILE)
+                    compile_controller(load_lts(EXAMPLE_FILE))
                 except FsmlangError as e:
                     return [render(d, r.example + "\n") for d in e.diagnostics if d.code == r.code]
                 return []

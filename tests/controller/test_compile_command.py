@@ -27,7 +27,7 @@ def spec(tmp_path, monkeypatch):
     path = tmp_path / "hom_for.fsp"
     path.write_text(PAPER_TEXT)
     if not hasattr(fsmlang, "compile_lts"):
-        monkeypatch.setattr(fsmlang.controller, "load_lts", lambda src, target=None: hom_for_by_hand())
+        monkeypatch.setattr(fsmlang.loading, "load_lts", lambda src, target=None: hom_for_by_hand())
     return path
 
 
@@ -71,7 +71,7 @@ def test_nondeterministic_spec_is_exit_2_with_position_and_caret(tmp_path, monke
     path.write_text("P = (a -> P | a -> Q),\nQ = (b -> P).\n")
     lts = make_lts("P", ["P", "Q"], ["a", "b"], [(0, 0, 0), (0, 0, 1), (1, 1, 0)],
                    transition_spans={(0, 1, 1): Span(1, 15, 1, 16, str(path))})
-    monkeypatch.setattr(fsmlang.controller, "load_lts", lambda src, target=None: lts)
+    monkeypatch.setattr(fsmlang.loading, "load_lts", lambda src, target=None: lts)
     assert main(["compile", str(path), "-o", str(tmp_path / "x.py")]) == 2
     err = capsys.readouterr().err
     assert f"{path}:1:15: error: state P has two transitions on a: to P and to Q" in err

@@ -89,23 +89,16 @@ TASK_NAMES = tuple(TASKS)
 
 SHIPPED_SPECS = Path(__file__).resolve().parents[3] / "specs"  # the repository's specs/ folder
 
-# The simulator takes LTSs and never parses: the one loader (fsmlang.loading) is above it in the
-# layers, so the package facade hands its reader down here on import (fsmlang/__init__.py).
-_spec_reader: Callable[[str], object] | None = None
-
-
-def set_spec_reader(reader: Callable[[str], object]) -> None:
-    """Install the function that turns a spec file into an LTS (fsmlang.loading.load_lts)."""
-    global _spec_reader
-    _spec_reader = reader
-
-
 def read_spec(path: str | Path):
-    """The LTS of a spec file, through the installed reader (the one loader)."""
-    if _spec_reader is None:
-        raise UsageError("no spec reader is installed; import fsmlang first (it installs "
-                         "fsmlang.loading.load_lts)")
-    return _spec_reader(str(path))
+    """The LTS of a spec file, through the one loader (fsmlang.loading).
+
+    The simulator is given LTSs; it reads a file itself only for a spec named by path (a task's
+    default assemblage, a sweep's spec), and then through the loader, never the parser: the one
+    upward import the layer contract names (pyproject.toml).
+    """
+    from ...loading import load_lts
+
+    return load_lts(str(path))
 
 
 def shipped_spec(name: str):

@@ -1,4 +1,4 @@
-"""The architecture as checked facts (collected as tests/test_architecture.py once the contract holds)."""
+"""The package's architecture as checked facts: the layer contract and type checking of the public API."""
 
 from __future__ import annotations
 
