@@ -24,6 +24,7 @@ VERBS = {
     "animate": "step through a process interactively, like LTSA's animator",
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
+    "studio": "the local web studio: edit, check, draw, animate and simulate specs in a browser",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
