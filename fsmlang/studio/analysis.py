@@ -57,7 +57,8 @@ def diagnose(text: str) -> dict:
             "diagnostics": _diagnostics_json(found),
             "targets": [t.name for t in prog.targets()],
             "processes": list(prog.processes),
-            "names": prog.target_names()}
+            "names": prog.target_names(),
+            "assertions": [a.name for a in prog.assertions if a.kind == "assert"]}
 
 
 def check(text: str, max_states: int = CHECK_MAX_STATES) -> dict:
@@ -167,7 +168,8 @@ def minimised_dot(text: str, target: str) -> dict:
 def neighbourhood_dot(lts_json: dict, focus: list[int]) -> dict:
     """The size guard's third view: the states of a path and their successors, as DOT.
 
-    Returns the DOT text and `ids`, the original number of each drawn state (drawn ids are s0..).
+    Returns the DOT text and `ids`, the original number of each drawn state (drawn ids are s0..,
+    and the page puts the original numbers back into the labels).
     """
     from ..model.lts import ERROR, LTS
     from ..report.dot import lts_to_dot
@@ -190,7 +192,7 @@ def neighbourhood_dot(lts_json: dict, focus: list[int]) -> dict:
     transitions = sorted({(index[s], a, index.get(d, ERROR) if d != ERROR else ERROR)
                           for s, a, d in lts_json["transitions"]
                           if s in index and (d in index or d == ERROR)})
-    sub = LTS(lts_json["name"], tuple(f"{s}: {names[s]}" for s in keep), tuple(lts_json["actions"]),
+    sub = LTS(lts_json["name"], tuple(names[s] for s in keep), tuple(lts_json["actions"]),
               tuple(transitions), frozenset(index[e] for e in lts_json["end_states"] if e in index))
     return {"dot": lts_to_dot(sub), "ids": keep}
 

@@ -1,0 +1,178 @@
+// The simulator view: a run of foraging, soccer or formation streamed from the server (the editor's
+// spec as the robots' controller) onto a canvas, with play/pause/seek over the frames received so
+// far and the task's metrics plotted live (uPlot, vendored).
+
+import uPlot from "./vendor/uplot/uPlot.esm.js";
+
+const $ = (id) => document.getElementById(id);
+const OBJECT_COLOURS = { red: "#e41a1c", blue: "#377eb8" };
+const HUES = { RED: ["#ef9a9a", "#c62828"], BLUE: ["#90caf9", "#1565c0"], GREEN: ["#a5d6a7", "#2e7d32"], YELLOW: ["#fff59d", "#f9a825"] };
+const NEUTRALS = ["#7e57c2", "#26a69a", "#8d6e63", "#ec407a", "#9e9d24", "#5c6bc0", "#ff7043"];
+const PLOT_COLOURS = ["#1565c0", "#c62828", "#2e7d32", "#f9a825", "#6a1b9a", "#00838f"];
+
+// A colour per FSM state, as fsmlang's GIF renderer picks them: a state named after a colour is
+// drawn in it (carrying/delivering darker), OFF grey, the others from a fixed palette.
+function stateColours(names) {
+  const out = {};
+  let k = 0;
+  for (const s of names) {
+    const up = s.toUpperCase();
+    const hue = Object.keys(HUES).find((h) => up.split("_").includes(h) || up.endsWith(h));
+    if (up === "OFF") out[s] = "#9e9e9e";
+    else if (hue) out[s] = /DELIVER|CARRY/.test(up) ? HUES[hue][1] : HUES[hue][0];
+    else out[s] = NEUTRALS[k++ % NEUTRALS.length];
+  }
+  return out;
+}
+
+export class Simulator {
+  constructor({ send, handlers, text, status }) {
+    this.send = send; this.text = text; this.status = status;
+    this.frames = []; this.scene = null; this.index = 0; this.playing = true; this.running = false;
+    this.canvas = $("sim-canvas");
+    this.ctx = this.canvas.getContext("2d");
+    handlers.sim_event = (m) => this.event(m.event);
+    handlers.sim = (m) => this.finished(m);
+    $("sim-start").onclick = () => this.start();
+    $("sim-stop").onclick = () => this.stop();
+    $("sim-play").onclick = () => this.toggle();
+    $("sim-seek").addEventListener("input", (e) => { this.playing = false; this.updatePlay(); this.show(Number(e.target.value)); });
+    $("sim-task").addEventListener("change", (e) => { $("sim-robots").disabled = e.target.value === "soccer"; });
+    setInterval(() => this.tick(), 50);
+    window.studioSim = this; // for the end-to-end tests
+  }
+
+  start() {
+    this.frames = []; this.scene = null; this.index = 0; this.playing = true; this.running = true;
+    this.plot?.destroy(); this.plot = null; this.keys = null;
+    $("sim-note").textContent = "starting…";
+    $("sim-stop").disabled = false;
+    this.updatePlay();
+    this.send("simulate", {
+      task: $("sim-task").value, robots: $("sim-robots").value, steps: $("sim-steps").value,
+      seed: $("sim-seed").value, use_spec: $("sim-use-spec").checked, text: this.text(),
+    });
+  }
+
+  stop() {
+    this.send("stop", { what: "sim" });
+    this.running = false;
+    $("sim-note").textContent = `stopped after ${this.frames.length} frames`;
+  }
+
+  toggle() {
+    this.playing = !this.playing;
+    if (this.playing && this.index >= this.frames.length - 1 && !this.running) this.index = 0;
+    this.updatePlay();
+  }
+
+  updatePlay() { $("sim-play").textContent = this.playing ? "Pause" : "Play"; }
+
+  event(e) {
+    if (e.kind === "scene") {
+      this.scene = e.scene;
+      this.colours = stateColours(e.scene.state_names);
+      $("sim-legend").innerHTML = Object.entries(this.colours).map(([s, c]) => `<span><i style="background:${c}"></i>${s}</span>`).join("");
+      $("sim-note").textContent = `${e.scene.task}: running ${e.steps} steps`;
+      this.fitCanvas();
+      return;
+    }
+    this.frames.push(e.frame);
+    $("sim-seek").max = String(this.frames.length - 1);
+    if (e.frame.metrics) this.addMetrics();
+  }
+
+  finished(m) {
+    this.running = false;
+    $("sim-stop").disabled = true;
+    if (m.status === "done") {
+      const met = m.result.metrics;
+      const parts = [];
+      if (met.delivered) parts.push("delivered " + Object.entries(met.delivered).map(([c, k]) => `${c}: ${k}`).join(", "));
+      if (met.goals) parts.push(`goals west ${met.goals.west} : ${met.goals.east} east`);
+      $("sim-note").textContent = `finished: ${met.steps} steps` + (parts.length ? "; " + parts.join("; ") : "");
+    } else {
+      $("sim-note").textContent = m.result.message;
+      this.status("the simulation stopped: " + m.result.message.split("\n")[0]);
+    }
+  }
+
+  addMetrics() {
+    const withMetrics = this.frames.filter((f) => f.metrics);
+    if (!this.keys) this.keys = Object.keys(withMetrics[0].metrics);
+    const data = [withMetrics.map((f) => f.t), ...this.keys.map((k) => withMetrics.map((f) => f.metrics[k] ?? null))];
+    if (!this.plot) {
+      this.plot = new uPlot({
+        width: Math.min(620, $("sim-plot").clientWidth || 620), height: 150, legend: { show: true },
+        scales: { x: { time: false } }, axes: [{ label: "time [s]" }, {}],
+        series: [{ label: "t" }, ...this.keys.map((k, i) => ({ label: k, stroke: PLOT_COLOURS[i % PLOT_COLOURS.length], width: 1.5 }))],
+      }, data, $("sim-plot"));
+    } else if (withMetrics.length % 4 === 0 || !this.running) this.plot.setData(data);
+  }
+
+  tick() {
+    if (!this.playing || !this.frames.length) return;
+    if (this.index < this.frames.length - 1) this.show(this.index + 1);
+    else if (this.index !== this.shown) this.show(this.index);
+  }
+
+  fitCanvas() {
+    const [x0, y0, x1, y1] = this.scene.bounds;
+    const w = this.canvas.width;
+    this.canvas.height = Math.round(Math.min(400, w * (y1 - y0) / (x1 - x0)));
+  }
+
+  show(i) {
+    this.index = Math.max(0, Math.min(i, this.frames.length - 1));
+    this.shown = this.index;
+    $("sim-seek").value = String(this.index);
+    const f = this.frames[this.index];
+    $("sim-time").textContent = `t = ${f.t.toFixed(1)} s (step ${f.step})` +
+      (f.delivered ? " delivered " + Object.entries(f.delivered).map(([c, k]) => `${c}:${k}`).join(" ") : "") +
+      (f.goals ? ` goals ${f.goals[0]} : ${f.goals[1]}` : "");
+    this.draw(f);
+  }
+
+  draw(f) {
+    const s = this.scene, c = this.ctx, W = this.canvas.width, H = this.canvas.height;
+    const [x0, y0, x1, y1] = s.bounds;
+    const k = Math.min((W - 8) / (x1 - x0), (H - 8) / (y1 - y0));
+    const X = (x) => 4 + (x - x0) * k, Y = (y) => H - 4 - (y - y0) * k;
+    c.clearRect(0, 0, W, H);
+    c.strokeStyle = "#000"; c.lineWidth = 2;
+    c.strokeRect(X(x0), Y(y1), (x1 - x0) * k, (y1 - y0) * k);
+    c.fillStyle = "#444";
+    for (const [x, y, r] of s.obstacles) { c.beginPath(); c.arc(X(x), Y(y), r * k, 0, 2 * Math.PI); c.fill(); }
+    for (const [col, [bx, by]] of Object.entries(s.bins || {})) {
+      c.strokeStyle = OBJECT_COLOURS[col] || "#888"; c.lineWidth = 2;
+      c.beginPath(); c.arc(X(bx), Y(by), 0.6 * k, 0, 2 * Math.PI); c.stroke();
+    }
+    for (const [col, objs] of Object.entries(f.objects || {})) {
+      for (const [x, y, st] of objs) {
+        if (st === 2) continue; // delivered
+        const size = st === 1 ? 7 : 5;
+        c.fillStyle = OBJECT_COLOURS[col] || "#888";
+        c.fillRect(X(x) - size / 2, Y(y) - size / 2, size, size);
+        if (st === 1) { c.strokeStyle = "#000"; c.lineWidth = 1; c.strokeRect(X(x) - size / 2, Y(y) - size / 2, size, size); }
+      }
+    }
+    if (f.slots) {
+      c.strokeStyle = "#000"; c.lineWidth = 1;
+      for (const [x, y] of f.slots) {
+        c.beginPath(); c.moveTo(X(x) - 3, Y(y) - 3); c.lineTo(X(x) + 3, Y(y) + 3);
+        c.moveTo(X(x) + 3, Y(y) - 3); c.lineTo(X(x) - 3, Y(y) + 3); c.stroke();
+      }
+    }
+    if (f.ball) {
+      c.fillStyle = "gold";
+      for (const x of [x0, x1]) c.fillRect(X(x) - 3, Y(0.25), 6, 0.5 * k);
+      c.fillStyle = "orange"; c.beginPath(); c.arc(X(f.ball[0]), Y(f.ball[1]), Math.max(3, 0.02 * k), 0, 2 * Math.PI); c.fill();
+    }
+    f.pos.forEach(([x, y], i) => {
+      c.fillStyle = this.colours[f.states[i]] || "grey";
+      c.strokeStyle = s.team ? (s.team[i] === 0 ? "#003399" : "#990000") : "#000";
+      c.lineWidth = 1;
+      c.beginPath(); c.arc(X(x), Y(y), Math.max(3, s.radius * k), 0, 2 * Math.PI); c.fill(); c.stroke();
+    });
+  }
+}
