@@ -266,8 +266,10 @@ def create_app(root: str | Path, token: str) -> Starlette:
         WebSocketRoute("/ws", socket),
         Mount("/static", StaticFiles(directory=static), name="static"),
     ]
-    return Starlette(routes=routes, middleware=[Middleware(TokenGuard, token=token)],
-                     exception_handlers={WorkspaceError: on_error})
+    app = Starlette(routes=routes, middleware=[Middleware(TokenGuard, token=token)],
+                    exception_handlers={WorkspaceError: on_error})
+    app.state.hub = hub  # the open tabs and their jobs (tests look at them)
+    return app
 
 
 async def _dispatch(session: Session, m: dict) -> None:

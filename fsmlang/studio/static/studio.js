@@ -179,7 +179,7 @@ function renderChecks() {
       `<span class="counts">${t.kind}, ${t.states.toLocaleString()} states, ${t.transitions.toLocaleString()} transitions</span></h3>` +
       `<div class="verdicts">${verdicts(t, explored.has(t.name))}</div>`;
     t.findings.forEach((f, fi) => {
-      html += `<div class="finding"><span class="msg sev-${f.severity}">${esc(f.check)}</span> ${esc(f.message)}` +
+      html += `<div class="finding" data-check="${esc(f.check)}"><span class="msg sev-${f.severity}">${esc(f.check)}</span> ${esc(f.message)}` +
         (f.state ? ` <span class="note">state ${esc(f.state)}</span>` : "");
       const steps = [...f.trace.map((a) => [a, false]), ...f.cycle.map((a) => [a, true])];
       if (steps.length) {
@@ -371,7 +371,8 @@ function renderAnimator() {
   const { lts, out, state, path } = app.anim;
   const name = state === -1 ? "ERROR" : lts.states[state];
   const enabled = state === -1 ? [] : out[state];
-  let head = `state <b>${state}</b> ${esc(name)}`;
+  let head = `${esc(app.anim.target)}: state <b>${state}</b> ${esc(name)}`;
+  $("anim-state").dataset.target = app.anim.target;
   if (state === -1) head += ` <span class="dead">ERROR: a property was violated</span>`;
   else if (!enabled.length) {
     head += lts.end_states.includes(state) ? ` <span class="note">END: terminated</span>` : ` <span class="dead">DEADLOCK</span>`;
@@ -586,6 +587,7 @@ async function main() {
   else { editor.setText(""); status("no spec files in this folder: type one and save it with a name"); }
   const origModel = handlers.model;
   handlers.model = async (m) => { await origModel(m); if (app.onModel) { const f = app.onModel; app.onModel = null; f(); } };
+  document.body.dataset.ready = "1";
 }
 
 main().catch((e) => status("the page failed to start: " + e));

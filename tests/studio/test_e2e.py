@@ -1,0 +1,97 @@
+"""The studio in a real browser: type, see diagnostics and traces, click a step, animate, simulate."""
+
+from __future__ import annotations
+
+from playwright.sync_api import expect
+
+TYPED_WRONG = ("A = (go -> x -> y -> A).\n"
+               "B = (go -> y -> x -> B).\n"
+               "||AB = (A || C).\n")
+
+
+def open_page(page, studio, file: str) -> None:
+    """Open the studio on `file` and wait until the page has loaded it."""
+    page.goto(studio.page(file))
+    expect(page.locator("body[data-ready='1']")).to_have_count(1)
+
+
+def type_spec(page, text: str) -> None:
+    """Replace the editor's text by typing it key by key, as a person would."""
+    box = page.locator("#text")
+    box.click()
+    page.keyboard.press("Control+A")
+    page.keyboard.press("Delete")
+    page.keyboard.type(text, delay=2)
+
+
+def test_deadlock_diagnostic_trace_step_and_animation(studio, page):
+    open_page(page, studio, "new.fsp")
+    type_spec(page, TYPED_WRONG)
+    # the front end's diagnostic: in the problems list, squiggled in the source, with a hover message
+    problem = page.locator("#problems .row").first
+    expect(problem).to_contain_text("the process 'C' is not defined")
+    expect(problem).to_contain_text("3:")
+    squiggle = page.locator("#hl .sq-error")
+    expect(squiggle).to_have_text("C")
+    box = squiggle.bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    expect(page.locator("#tooltip")).to_be_visible()
+    expect(page.locator("#tooltip")).to_contain_text("not defined")
+
+    # fix the name: the check finds the deadlock, with its trace
+    page.keyboard.press("Control+End")
+    for _ in range(3):
+        page.keyboard.press("ArrowLeft")
+    page.keyboard.press("Backspace")
+    page.keyboard.type("B")
+    expect(page.locator("#problems")).to_contain_text("no problems")
+    target = page.locator('.target[data-target="AB"]')
+    expect(target.locator('.verdict[data-check="deadlock"]')).to_have_class("verdict fail")
+    steps = target.locator(".finding[data-check=deadlock] .steps li")
+    expect(steps).to_have_count(1)
+    expect(steps.first).to_contain_text("go")
+
+    # clicking the step highlights the action's places in the source and the state in the drawing
+    steps.first.click()
+    marks = page.locator("#hl .hl-step")
+    expect(marks).to_have_count(2)  # `go` in A and in B
+    expect(marks.first).to_have_text("go")
+    expect(page.locator("#drawing g.node.st-deadlock")).to_have_count(1)
+    expect(page.locator("#drawing g.node.st-deadlock title")).to_have_text("s1")
+
+    # animate three actions of A; back undoes one
+    page.click("button[data-tab=animate]")
+    page.select_option("#anim-target", "A")
+    expect(page.locator('#anim-state[data-target="A"]')).to_have_count(1)
+    for action in ("go", "x", "y"):
+        page.locator(f'#anim-actions button.enabled[data-action="{action}"]').click()
+    expect(page.locator("#anim-history li")).to_have_count(3)
+    expect(page.locator("#anim-state")).to_contain_text("state 0")
+    expect(page.locator("#anim-actions button")).to_have_count(3)  # the whole alphabet
+    expect(page.locator("#anim-actions button.enabled")).to_have_count(1)
+    expect(page.locator("#drawing g.node.st-current title")).to_have_text("s0")
+    page.click("#anim-back")
+    expect(page.locator("#anim-history li")).to_have_count(2)
+    expect(page.locator("#drawing g.node.st-current title")).to_have_text("s2")
+
+
+def test_foraging_run_moves_the_robots(studio, page):
+    open_page(page, studio, "hom_for.fsp")
+    expect(page.locator(".target h3").first).to_contain_text("HOM_FOR")
+    page.click("button[data-tab=simulate]")
+    page.select_option("#sim-task", "foraging")
+    page.fill("#sim-steps", "400")
+    page.click("#sim-start")
+    expect(page.locator("#sim-note")).to_contain_text("finished", timeout=60_000)
+    frames = page.evaluate("window.studioSim.frames.length")
+    assert frames == 400 // 5 + 1
+    first, last = page.evaluate("[window.studioSim.frames[0].pos, window.studioSim.frames.at(-1).pos]")
+    moved = [abs(a[0] - b[0]) + abs(a[1] - b[1]) for a, b in zip(first, last)]
+    assert len(moved) == 4 and min(moved) > 0.1, moved
+    states = page.evaluate("window.studioSim.frames.at(-1).states")
+    assert set(states) <= {"OFF", "WANDER", "ACQUIRE_RED", "DELIVER_RED", "ACQUIRE_BLUE", "DELIVER_BLUE"}
+    expect(page.locator("#sim-legend")).to_contain_text("WANDER")
+    expect(page.locator("#sim-plot .u-legend")).to_be_visible()  # the live metric plot
+    # seek back to the start: the canvas shows the first frame
+    page.locator("#sim-seek").fill("0")
+    expect(page.locator("#sim-time")).to_contain_text("step 0")
