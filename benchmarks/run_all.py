@@ -23,6 +23,8 @@ BENCHMARKS = [
     ("symbolic engine: dining philosophers", "bench_symbolic.py", [], ["--runs", "1"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
+    ("studio: diagnostics latency, with and without a big check", "bench_studio.py", [],
+     ["--requests", "40"]),
 ]
 
 

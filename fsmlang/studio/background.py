@@ -33,7 +33,9 @@ def serving(root: str | Path, token: str = "studio-test-token") -> Iterator[Runn
 
     from .server import create_app
 
-    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    # proto=IPPROTO_TCP: asyncio sets TCP_NODELAY only on such sockets; without it Nagle's algorithm
+    # and delayed ACKs hold every keep-alive response back for 40 ms
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM, socket.IPPROTO_TCP)
     sock.bind(("127.0.0.1", 0))
     port = sock.getsockname()[1]
     app = create_app(root, token)
