@@ -26,6 +26,20 @@ def _context():
     return _CONTEXT
 
 
+def warm_up() -> None:
+    """Start the forkserver now (it imports numpy and the checker, seconds on a busy machine), so
+    that the page's first check does not wait for it."""
+    import threading
+
+    def start() -> None:
+        from multiprocessing import forkserver
+
+        _context()
+        forkserver.ensure_running()
+
+    threading.Thread(target=start, name="fsmlang-studio-forkserver", daemon=True).start()
+
+
 def _entry(name: str, args: tuple, kwargs: dict, conn) -> None:
     """The worker's body: run `analysis.<name>`, sending ("event", x) for each emitted item, then
     ("done", result) or ("error", message); the message of a bug carries its traceback."""

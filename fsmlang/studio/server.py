@@ -25,7 +25,7 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from . import analysis
-from .jobs import Job
+from .jobs import Job, warm_up
 from .workspace import Workspace, WorkspaceError
 
 COOKIE = "fsmlang_studio_token"
@@ -176,6 +176,7 @@ def _int_in(value, name: str, low: int, high: int, default: int) -> int:
 def create_app(root: str | Path, token: str) -> Starlette:
     """The studio for the spec files under `root`, guarded by `token`."""
     workspace = Workspace(root)
+    warm_up()
     hub = Hub()
     static = static_dir()
 

@@ -25,6 +25,12 @@ function stateColours(names) {
   return out;
 }
 
+// A metric named after an object colour is drawn in it (delivered_red red), the others in turn.
+function seriesColour(key, i) {
+  const hue = Object.keys(OBJECT_COLOURS).find((c) => key.split("_").includes(c));
+  return hue ? OBJECT_COLOURS[hue] : PLOT_COLOURS[i % PLOT_COLOURS.length];
+}
+
 export class Simulator {
   constructor({ send, handlers, text, status }) {
     this.send = send; this.text = text; this.status = status;
@@ -105,14 +111,17 @@ export class Simulator {
       this.plot = new uPlot({
         width: Math.min(620, $("sim-plot").clientWidth || 620), height: 150, legend: { show: true },
         scales: { x: { time: false } }, axes: [{ label: "time [s]" }, {}],
-        series: [{ label: "t" }, ...this.keys.map((k, i) => ({ label: k, stroke: PLOT_COLOURS[i % PLOT_COLOURS.length], width: 1.5 }))],
+        series: [{ label: "t" }, ...this.keys.map((k, i) => ({ label: k, stroke: seriesColour(k, i), width: 1.5 }))],
       }, data, $("sim-plot"));
     } else if (withMetrics.length % 4 === 0 || !this.running) this.plot.setData(data);
   }
 
   tick() {
     if (!this.playing || !this.frames.length) return;
-    if (this.index < this.frames.length - 1) this.show(this.index + 1);
+    // real time is 2 frames a tick (a frame is 5 steps of 0.1 s); a run streamed faster than it is
+    // shown is caught up with, so that "playing" stays near the live end
+    const lag = this.frames.length - 1 - this.index;
+    if (lag > 0) this.show(this.index + Math.max(1, Math.ceil(lag / 25)));
     else if (this.index !== this.shown) this.show(this.index);
   }
 

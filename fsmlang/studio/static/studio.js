@@ -91,7 +91,7 @@ handlers.diagnose = (m) => {
   app.checkText = text;
   send("check", { text });
   status("checking…", true);
-  $("checks").insertAdjacentHTML("afterbegin", "");
+  if (!app.check) $("checks").textContent = "checking…";
   requestModel();
 };
 
