@@ -74,6 +74,11 @@ def test_deadlock_diagnostic_trace_step_and_animation(studio, page):
     expect(page.locator("#anim-history li")).to_have_count(2)
     expect(page.locator("#drawing g.node.st-current title")).to_have_text("s2")
 
+    # replay the counterexample in the animator: it ends in the deadlock
+    page.select_option("#anim-replay", label="AB: deadlock (1 steps)")
+    expect(page.locator('#anim-state[data-target="AB"]')).to_contain_text("DEADLOCK")
+    expect(page.locator("#anim-history li")).to_have_text(["go → (A.go,B.go)"])
+
 
 def test_foraging_run_moves_the_robots(studio, page):
     open_page(page, studio, "hom_for.fsp")
@@ -95,3 +100,39 @@ def test_foraging_run_moves_the_robots(studio, page):
     # seek back to the start: the canvas shows the first frame
     page.locator("#sim-seek").fill("0")
     expect(page.locator("#sim-time")).to_contain_text("step 0")
+
+
+def test_highlighting_follows_the_projects_tokenizer(studio, page):
+    from pathlib import Path
+
+    from fsmlang.format import tokenize
+
+    open_page(page, studio, "team_forage.fsp")
+    text = (Path(__file__).resolve().parents[2] / "specs" / "team_forage.fsp").read_text()
+    text += "\n/* unclosed comment"
+    got = page.evaluate("(t) => window.studio.editor.tokenize(t).map(k => [k.kind, k.start, k.end])", text)
+    kinds = {"const": "keyword"}
+    want = [[t.kind, t.offset, t.offset + len(t.text)] for t in tokenize(text)]
+    assert [[kinds.get(k, k), a, b] for k, a, b in got] == want
+
+
+def test_a_save_in_one_tab_warns_the_other_and_its_save_asks(studio, page, workspace):
+    open_page(page, studio, "hom_for.fsp")
+    other = page.context.new_page()
+    open_page(other, studio, "hom_for.fsp")
+    type_at_end = "// from the first tab\n"
+    page.locator("#text").click()
+    page.keyboard.press("Control+End")
+    page.keyboard.type(type_at_end)
+    page.click("#save")
+    expect(page.locator("#status")).to_have_text("saved hom_for.fsp")
+    expect(other.locator("#banner")).to_contain_text("was just saved in another tab")
+    other.locator("#text").click()
+    other.keyboard.press("Control+End")
+    other.keyboard.type("// from the second tab\n")
+    other.click("#save")
+    expect(other.locator("#banner")).to_contain_text("was saved elsewhere")
+    assert (workspace / "hom_for.fsp").read_text().endswith(type_at_end)  # nothing overwritten
+    other.click("#b-overwrite")
+    expect(other.locator("#status")).to_have_text("saved hom_for.fsp")
+    assert (workspace / "hom_for.fsp").read_text().endswith("// from the second tab\n")

@@ -548,6 +548,7 @@ let drawing;
 async function main() {
   const syntax = await (await api("/api/syntax", null, "GET")).json();
   editor = new Editor($("editor"), makeTokenizer(syntax), changed);
+  app.editor = editor;
   drawing = new Drawing($("drawing"), $("svg-host"));
   drawing.message("the drawing of the chosen target appears here");
   await connect();
