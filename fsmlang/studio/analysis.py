@@ -11,7 +11,7 @@ from collections.abc import Callable
 from ..diagnostics import Diagnostic, FsmlangError, Span, UsageError
 
 DRAW_LIMIT = 150  # [states] drawn whole up to this; past it the size guard offers smaller views
-MODEL_LIMIT = 200_000  # [states] the animator and table hold the whole LTS up to this
+MODEL_LIMIT = 50_000  # [states] the animator and table hold the whole LTS (as JSON) up to this
 NEIGHBOURHOOD_LIMIT = 120  # [states] of a trace's neighbourhood drawn for a big LTS
 CHECK_MAX_STATES = 5_000_000  # [states] a check in the studio stops here with the limit message
 

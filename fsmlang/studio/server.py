@@ -112,8 +112,8 @@ class Session:
                 del self.jobs[kind]
             if status == "cancelled":
                 return
-            if name == "model" and status == "done" and value.get("ok"):
-                self.model_lts = value["lts"]
+            if name == "model":  # the LTS a neighbourhood view is cut from
+                self.model_lts = value["lts"] if status == "done" and value.get("ok") else None
             await self.send({**reply, "type": kind, "status": status, "result": value})
 
         task = asyncio.create_task(wait())

@@ -11,6 +11,7 @@ import urllib.error
 import urllib.request
 
 import pytest
+from websockets.exceptions import InvalidStatus
 from websockets.sync.client import connect
 
 BIG = ("// 10^6 states: six independent counters of ten states each.\n"
@@ -55,7 +56,7 @@ def test_every_request_needs_the_token(studio):
     assert request(studio, "/static/studio.js", token=False)[0] == 403
     status, body = request(studio, "/api/files")
     assert status == 200 and body["files"] == ["hom_for.fsp", "new.fsp", "team_forage.fsp"]
-    with pytest.raises(Exception):  # the socket is closed before it opens
+    with pytest.raises(InvalidStatus, match="403"):  # refused before it opens
         with connect(studio.url.replace("http", "ws") + "/ws?token=wrong") as ws:
             ws.recv(timeout=5)
 

@@ -75,12 +75,14 @@ export class Drawing {
 
   setStale(stale) { this.frame.classList.toggle("stale", stale); }
 
-  async show(dot, ids = null) {
+  // `ids`: the original number of each drawn state (null: as drawn); `markable` false for a view
+  // whose states are not the LTS's (the minimised one), which then marks nothing.
+  async show(dot, ids = null, markable = true) {
     const gv = await engine();
     this.host.innerHTML = gv.dot(dot);
     this.ids = ids;
     this.nodes = new Map();
-    for (const g of this.host.querySelectorAll("g.node")) {
+    for (const g of markable ? this.host.querySelectorAll("g.node") : []) {
       const id = g.querySelector("title")?.textContent || "";
       let state = id === "err" ? -1 : /^s\d+$/.test(id) ? Number(id.slice(1)) : null;
       if (state !== null && ids && state >= 0) {

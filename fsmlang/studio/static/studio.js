@@ -289,7 +289,13 @@ handlers.model = async (m) => {
   if (m.status !== "done" || !m.result.ok) {
     const why = m.status !== "done" ? m.result.message : m.result.diagnostics.map((d) => d.message).join("; ");
     $("draw-note").textContent = why;
-    drawing.setStale(true);
+    drawing.message(why);
+    app.model = null;
+    app.anim = null;
+    $("anim-state").textContent = why;
+    $("anim-actions").innerHTML = "";
+    $("anim-history").innerHTML = "";
+    $("table").textContent = why;
     return;
   }
   const r = m.result;
@@ -321,7 +327,7 @@ async function drawModel() {
 handlers.minimised = async (m) => {
   if (m.status !== "done" || !m.result.ok) { $("draw-note").textContent = "cannot minimise: " + (m.result.message || ""); return; }
   if (!m.result.dot) { drawing.message(`minimised, it still has ${m.result.states.toLocaleString()} states: past the drawing limit`); return; }
-  await drawing.show(m.result.dot);
+  await drawing.show(m.result.dot, null, false);
   $("draw-note").textContent = `${app.target} minimised (weak bisimulation): ${m.result.states} states; states are renumbered`;
 };
 
@@ -561,13 +567,13 @@ async function main() {
   $("zoom-out").onclick = () => drawing.zoom(0.8);
   $("zoom-fit").onclick = () => drawing.fit();
   $("anim-back").onclick = () => {
-    if (!app.anim.path.length) return;
+    if (!app.anim?.path.length) return;
     app.anim.path.pop();
     app.anim.state = app.anim.path.length ? app.anim.path[app.anim.path.length - 1][1] : 0;
     renderAnimator();
     markAnimator();
   };
-  $("anim-reset").onclick = () => { startAnimator(); markAnimator(); };
+  $("anim-reset").onclick = () => { if (app.model) { startAnimator(); markAnimator(); } };
   $("anim-replay").addEventListener("change", (e) => replayCounterexample(e.target.value));
   $("save").onclick = () => save();
   $("format").onclick = () => format();
