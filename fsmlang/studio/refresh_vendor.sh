@@ -35,9 +35,10 @@ note "$dest" @hpcc-js/wasm-graphviz "$GRAPHVIZ_VERSION" \
 pkg="$(fetch uplot "$UPLOT_VERSION")"
 dest="$here/static/vendor/uplot"
 mkdir -p "$dest"
-grep -v '^//# sourceMappingURL=' "$pkg/dist/uPlot.esm.js" > "$dest/uPlot.esm.js"
+rm -f "$dest/uPlot.esm.js"
+cp "$pkg/dist/uPlot.iife.min.js" "$dest/uPlot.iife.min.js"  # a classic script: defines window.uPlot
 cp "$pkg/dist/uPlot.min.css" "$dest/uPlot.min.css"
 cp "$pkg/LICENSE" "$dest/LICENSE"
-note "$dest" uplot "$UPLOT_VERSION" MIT uPlot.esm.js uPlot.min.css
+note "$dest" uplot "$UPLOT_VERSION" MIT uPlot.iife.min.js uPlot.min.css
 
 echo "vendored @hpcc-js/wasm-graphviz $GRAPHVIZ_VERSION and uplot $UPLOT_VERSION"

@@ -181,3 +181,20 @@ def test_the_command_refuses_an_open_host_without_a_token_and_a_missing_folder(t
 
     assert main(["studio", str(tmp_path), "--host", "0.0.0.0", "--no-browser"]) == 2
     assert main(["studio", str(tmp_path / "nowhere"), "--no-browser"]) == 2
+
+
+def test_the_vendored_scripts_are_the_pinned_ones_with_their_licences():
+    import hashlib
+    from pathlib import Path
+
+    import fsmlang.studio.server as server
+
+    vendor = server.static_dir() / "vendor"
+    for name in ("graphviz", "uplot"):
+        lines = (vendor / name / "VERSION").read_text().splitlines()
+        assert "licence" in lines[0] and (vendor / name / "LICENSE").stat().st_size > 500
+        for line in lines[1:]:
+            _, digest, file = line.split()
+            assert hashlib.sha256((vendor / name / file).read_bytes()).hexdigest() == digest, file
+    script = Path(server.__file__).with_name("refresh_vendor.sh").read_text()
+    assert "GRAPHVIZ_VERSION=1.29.2" in script and "UPLOT_VERSION=1.6.32" in script

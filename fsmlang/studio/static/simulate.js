@@ -2,7 +2,7 @@
 // spec as the robots' controller) onto a canvas, with play/pause/seek over the frames received so
 // far and the task's metrics plotted live (uPlot, vendored).
 
-import uPlot from "./vendor/uplot/uPlot.esm.js";
+const uPlot = window.uPlot; // vendor/uplot/uPlot.iife.min.js, loaded by index.html before this module
 
 const $ = (id) => document.getElementById(id);
 const OBJECT_COLOURS = { red: "#e41a1c", blue: "#377eb8" };
