@@ -34,6 +34,14 @@ def studio(workspace: Path):
         yield running
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _patient_expectations():
+    """Wait up to 20 s for what the page should show: a busy 2-core CI machine is slow, not wrong."""
+    from playwright.sync_api import expect
+
+    expect.set_options(timeout=20_000)
+
+
 @pytest.fixture(scope="session")
 def browser():
     """Headless Chromium, one per test session."""

@@ -136,3 +136,20 @@ def test_a_save_in_one_tab_warns_the_other_and_its_save_asks(studio, page, works
     other.click("#b-overwrite")
     expect(other.locator("#status")).to_have_text("saved hom_for.fsp")
     assert (workspace / "hom_for.fsp").read_text().endswith("// from the second tab\n")
+
+
+def test_a_new_file_is_made_under_the_folder_and_opened(studio, page, workspace):
+    open_page(page, studio, "hom_for.fsp")
+    page.once("dialog", lambda d: d.accept("robots/arm.fsp"))
+    page.click("#new")
+    expect(page.locator("#file")).to_have_value("robots/arm.fsp")
+    type_spec(page, "ARM = (pick -> drop -> ARM).\n")
+    expect(page.locator('.target[data-target="ARM"] .verdict[data-check="deadlock"]')).to_have_class(
+        "verdict pass")
+    page.keyboard.press("Control+s")
+    expect(page.locator("#status")).to_have_text("saved robots/arm.fsp")
+    assert (workspace / "robots" / "arm.fsp").read_text() == "ARM = (pick -> drop -> ARM).\n"
+    page.once("dialog", lambda d: d.accept("../escape.fsp"))
+    page.click("#new")
+    expect(page.locator("#status")).to_have_text("../escape.fsp: outside the studio's folder")
+    assert not (workspace.parent / "escape.fsp").exists()

@@ -262,10 +262,9 @@ function setFocus(focus) {
 // ---- targets and the model (LTS for the drawing, the animator and the table)
 function fillTargets(names) {
   if (!names.length) return;
+  // the file's first default target, until a target is chosen (and while the chosen one exists)
+  if (!app.targetChosen && app.diag?.targets?.length) app.target = app.diag.targets[0];
   if (!names.includes(app.target)) app.target = names.find((n) => n !== "DEFAULT") || names[0];
-  if (app.diag?.targets?.length && !app.targetChosen && app.diag.targets.includes(app.diag.targets[0])) {
-    app.target = app.diag.targets[0];
-  }
   for (const id of ["draw-target", "anim-target", "table-target"]) {
     const sel = $(id);
     sel.innerHTML = names.map((n) => `<option ${n === app.target ? "selected" : ""}>${esc(n)}</option>`).join("");
@@ -518,6 +517,23 @@ async function downloadController() {
 }
 
 // ---- files
+async function listFiles() {
+  const list = await (await api("/api/files", null, "GET")).json();
+  $("file").innerHTML = list.files.map((f) => `<option>${esc(f)}</option>`).join("") || "<option value=''>(no specs)</option>";
+  return list;
+}
+
+async function newFile() {
+  if (editor.text !== app.saved && !confirm("Discard the unsaved changes?")) return;
+  const name = prompt("New spec file (a path under the studio's folder, ending .fsp or .lts):", "untitled.fsp");
+  if (!name) return;
+  const res = await api("/api/file", { path: name, text: "", base: null, session: app.session }, "PUT");
+  if (res.status === 409) { status(`${name} exists already: pick it from the list`); return; }
+  if (!res.ok) { status((await res.json()).error); return; }
+  await listFiles();
+  await openFile(name);
+}
+
 function loadText(text, version) {
   app.version = version;
   app.saved = text;
@@ -576,6 +592,7 @@ async function main() {
   $("anim-reset").onclick = () => { if (app.model) { startAnimator(); markAnimator(); } };
   $("anim-replay").addEventListener("change", (e) => replayCounterexample(e.target.value));
   $("save").onclick = () => save();
+  $("new").onclick = () => newFile();
   $("format").onclick = () => format();
   $("download").onclick = () => downloadController();
   $("file").addEventListener("change", (e) => {
@@ -587,11 +604,10 @@ async function main() {
     if ((e.ctrlKey || e.metaKey) && e.shiftKey && e.key.toLowerCase() === "f") { e.preventDefault(); format(); }
   });
   window.addEventListener("beforeunload", (e) => { if (editor.text !== app.saved) e.preventDefault(); });
-  const list = await (await api("/api/files", null, "GET")).json();
-  $("file").innerHTML = list.files.map((f) => `<option>${esc(f)}</option>`).join("") || "<option value=''>(no specs)</option>";
+  const list = await listFiles();
   const first = params.get("file") || list.initial || list.files[0];
   if (first) await openFile(first);
-  else { editor.setText(""); status("no spec files in this folder: type one and save it with a name"); }
+  else { editor.setText(""); status("no spec files in this folder: New… makes one"); }
   const origModel = handlers.model;
   handlers.model = async (m) => { await origModel(m); if (app.onModel) { const f = app.onModel; app.onModel = null; f(); } };
   document.body.dataset.ready = "1";
