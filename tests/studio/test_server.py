@@ -83,7 +83,8 @@ def test_two_tabs_on_one_file_the_second_save_is_refused_and_the_first_tab_is_to
     _, opened = request(studio, "/api/file?path=hom_for.fsp")
     with socket(studio) as other:
         other.send(json.dumps({"type": "watch", "path": "hom_for.fsp"}))
-        time.sleep(0.2)
+        other.send(json.dumps({"type": "diagnose", "seq": 1, "text": "P = STOP.\n"}))
+        receive(other, "diagnose", 30)  # one socket's requests are handled in order: it watches now
         mine = opened["text"] + "// mine\n"
         status, saved = request(studio, "/api/file", {"path": "hom_for.fsp", "text": mine,
                                                      "base": opened["version"], "session": "a"}, "PUT")
