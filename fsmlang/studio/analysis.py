@@ -221,11 +221,29 @@ def controller_module(text: str, target: str | None, path: str) -> tuple[str, st
     return f"{stem}_ctrl.py", code
 
 
-def syntax() -> dict:
-    """The token classes the highlighter uses: fsmlang's own tokenizer's keywords and operators."""
-    from ..format import KEYWORDS, OPERATORS
+# LTL's U, W and X are keywords only inside a formula (the contextual lexer reads them as names
+# elsewhere), so the highlighter does not colour every process named U as a keyword.
+_CONTEXTUAL_WORDS = frozenset({"U", "W", "X"})
 
-    return {"keywords": sorted(KEYWORDS), "operators": list(OPERATORS),
+
+def grammar_keywords() -> list[str]:
+    """The words the FSP grammar (fsp.lark) reserves: its literal terminals that look like names."""
+    import re
+
+    from ..syntax.parser import grammar_parser
+
+    words = {t.pattern.value for t in grammar_parser().terminals
+             if type(t.pattern).__name__ == "PatternStr"
+             and re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", t.pattern.value)}
+    return sorted(words - _CONTEXTUAL_WORDS)
+
+
+def syntax() -> dict:
+    """The token classes of the highlighter: the grammar's keywords, and the operators of fsmlang's
+    tokenizer (`fsmlang fmt`'s and the Pygments lexer's), longest first."""
+    from ..format import OPERATORS
+
+    return {"keywords": grammar_keywords(), "operators": list(OPERATORS),
             "constants": ["STOP", "END", "ERROR"]}
 
 

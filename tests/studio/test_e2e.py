@@ -102,6 +102,16 @@ def test_foraging_run_moves_the_robots(studio, page):
     expect(page.locator("#sim-time")).to_contain_text("step 0")
 
 
+def test_the_highlighters_keywords_are_the_grammars():
+    from fsmlang.format import KEYWORDS
+    from fsmlang.studio.analysis import syntax
+
+    words = set(syntax()["keywords"])
+    assert {"const", "range", "property", "progress", "fluent", "assert", "when", "forall"} <= words
+    assert words - KEYWORDS == set()  # every one the formatter knows as a keyword too
+    assert {"U", "W", "X"}.isdisjoint(words)
+
+
 def test_highlighting_follows_the_projects_tokenizer(studio, page):
     from pathlib import Path
 
