@@ -62,6 +62,7 @@ def run(args: argparse.Namespace) -> int:
     except OSError as e:
         sock.close()
         raise UsageError(f"cannot listen on {args.host}:{args.port}: {e.strerror or e}") from None
+    sock.listen(128)  # connections wait in the backlog until uvicorn accepts them: the URL works now
     port = sock.getsockname()[1]
     url = studio_url(args.host, port, token, workspace.initial)
     print(f"fsmlang studio: serving {workspace.root}\n    {url}\n(Ctrl-C to stop)", file=sys.stderr,
@@ -83,4 +84,8 @@ def serve(root, token: str, sock) -> None:
 
     config = uvicorn.Config(create_app(root, token), log_level="warning", ws="websockets-sansio",
                             lifespan="off")
-    uvicorn.Server(config).run(sockets=[sock])
+    try:
+        uvicorn.Server(config).run(sockets=[sock])
+    except KeyboardInterrupt:  # uvicorn shut down cleanly, then passes Ctrl-C on: that is the way out
+        pass
+    print("fsmlang studio: stopped", file=sys.stderr)

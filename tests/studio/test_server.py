@@ -199,3 +199,23 @@ def test_the_vendored_scripts_are_the_pinned_ones_with_their_licences():
             assert hashlib.sha256((vendor / name / file).read_bytes()).hexdigest() == digest, file
     script = Path(server.__file__).with_name("refresh_vendor.sh").read_text()
     assert "GRAPHVIZ_VERSION=1.29.2" in script and "UPLOT_VERSION=1.6.32" in script
+
+
+def test_the_command_serves_the_page_at_its_url_and_stops_on_ctrl_c(workspace):
+    import re
+    import signal
+
+    proc = subprocess.Popen([sys.executable, "-m", "fsmlang.cli", "studio", str(workspace),
+                             "--no-browser"], stderr=subprocess.PIPE, text=True)
+    try:
+        lines = [proc.stderr.readline() for _ in range(3)]
+        assert lines[0] == f"fsmlang studio: serving {workspace.resolve()}\n"
+        url = re.fullmatch(r"    (http://127\.0\.0\.1:\d+/\?token=[\w-]{32})\n", lines[1]).group(1)
+        with urllib.request.urlopen(url, timeout=30) as r:
+            assert r.status == 200 and b"fsmlang studio" in r.read()
+        with pytest.raises(urllib.error.HTTPError, match="403"):
+            urllib.request.urlopen(url.split("?")[0], timeout=30)
+    finally:
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=30) == 0
+    assert proc.stderr.read() == "fsmlang studio: stopped\n"
