@@ -129,7 +129,7 @@ def _lts_json(lts) -> dict:
 
 def model(text: str, target: str | None, max_states: int = MODEL_LIMIT) -> dict:
     """The LTS of `target` for the animator, the table and the drawing (DOT text when small)."""
-    from ..loading import compile_target, load
+    from ..loading import load
     from ..report.dot import lts_to_dot
 
     try:
@@ -137,8 +137,7 @@ def model(text: str, target: str | None, max_states: int = MODEL_LIMIT) -> dict:
         name = target or loaded.program.targets()[0].name
         if name not in loaded.program.target_names():
             raise UsageError(f"no process or composite named '{name}'")
-        lts = loaded.program.compile(name, max_states=max_states) if name in \
-            loaded.program.composites else compile_target(loaded, name)
+        lts = loaded.program.compile(name, max_states=max_states)  # DEFAULT too, within the limit
     except FsmlangError as e:
         return {"ok": False, "diagnostics": _diagnostics_json(e.diagnostics)}
     except UsageError as e:
@@ -148,14 +147,17 @@ def model(text: str, target: str | None, max_states: int = MODEL_LIMIT) -> dict:
     return out
 
 
-def minimised_dot(text: str, target: str) -> dict:
+def minimised_dot(text: str, target: str, max_states: int = MODEL_LIMIT) -> dict:
     """The size guard's second view: the target minimised by weak bisimulation, as DOT when small."""
-    from ..loading import compile_target, load
+    from ..loading import load
     from ..model.minimise import weak
     from ..report.dot import lts_to_dot
 
     try:
-        lts = weak(compile_target(load(as_text(text)), target))
+        prog = load(as_text(text)).program
+        if target not in prog.target_names():
+            raise UsageError(f"no process or composite named '{target}'")
+        lts = weak(prog.compile(target, max_states=max_states))
     except FsmlangError as e:
         return {"ok": False, "diagnostics": _diagnostics_json(e.diagnostics)}
     except UsageError as e:
