@@ -79,6 +79,15 @@ def test_deadlock_diagnostic_trace_step_and_animation(studio, page):
     expect(page.locator('#anim-state[data-target="AB"]')).to_contain_text("DEADLOCK")
     expect(page.locator("#anim-history li")).to_have_text(["go → (A.go,B.go)"])
 
+    # a text that does not parse: its diagnostic shows, the last good drawing stays (greyed)
+    nodes = page.locator("#drawing g.node").count()
+    page.locator("#text").click()
+    page.keyboard.press("Control+End")
+    page.keyboard.type("Q = (a -> ")
+    expect(page.locator("#problems .row").first).to_contain_text("error")
+    expect(page.locator("#drawing")).to_have_class("drawing stale")
+    assert page.locator("#drawing g.node").count() == nodes > 0
+
 
 def test_foraging_run_moves_the_robots(studio, page):
     open_page(page, studio, "hom_for.fsp")
