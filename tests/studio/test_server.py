@@ -219,3 +219,28 @@ def test_the_command_serves_the_page_at_its_url_and_stops_on_ctrl_c(workspace):
         proc.send_signal(signal.SIGINT)
         assert proc.wait(timeout=30) == 0
     assert proc.stderr.read() == "fsmlang studio: stopped\n"
+
+
+@pytest.mark.parametrize("task, spec, robots", [
+    ("formation", "formation.fsp", 4), ("soccer", "soccer_forward.fsp", 10)])
+def test_every_task_streams_its_scene_and_frames_driven_by_the_editors_spec(studio, task, spec,
+                                                                            robots):
+    text = open(f"specs/{spec}", encoding="utf-8").read()
+    with socket(studio) as ws:
+        ws.send(json.dumps({"type": "simulate", "seq": 1, "task": task, "steps": 10, "seed": 2,
+                            "robots": 4, "text": text}))
+        events = []
+        while True:
+            m = json.loads(ws.recv(timeout=60))
+            if m["type"] == "sim":
+                break
+            assert m["type"] == "sim_event"
+            events.append(m["event"])
+    assert m["status"] == "done", m["result"]
+    scene, *frames = events
+    assert scene["kind"] == "scene" and scene["steps"] == 10
+    assert [f["frame"]["step"] for f in frames] == [0, 5, 10]
+    assert all(len(f["frame"]["pos"]) == robots for f in frames)
+    assert ("ball" in frames[-1]["frame"]) == (task == "soccer")
+    assert ("slots" in frames[-1]["frame"]) == (task == "formation")
+    assert m["result"]["metrics"]["steps"] == 10
