@@ -57,10 +57,15 @@ def main() -> int:
     shutil.copy(ROOT / "specs" / "hom_for.fsp", folder)
     try:
         with serving(folder) as studio:
-            timed_requests(studio, text, 10)  # warm-up: the parser's tables, the thread pool
-            quiet = timed_requests(studio, text, args.requests)
             hub = studio.app.state.hub
             with connect(studio.url.replace("http", "ws") + f"/ws?token={studio.token}") as ws:
+                # warm-up: the parser's tables, the thread pool, and the forkserver's imports (one
+                # small check through a worker), so that the quiet figures are quiet
+                ws.send(json.dumps({"type": "check", "seq": 0, "text": text}))
+                while json.loads(ws.recv(timeout=120))["type"] != "check":
+                    pass
+                timed_requests(studio, text, 10)
+                quiet = timed_requests(studio, text, args.requests)
                 ws.send(json.dumps({"type": "check", "seq": 1, "text": BIG}))
                 while not any(s.jobs.get("check") for s in hub.sessions):
                     time.sleep(0.01)
