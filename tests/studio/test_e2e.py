@@ -172,3 +172,43 @@ def test_a_new_file_is_made_under_the_folder_and_opened(studio, page, workspace)
     page.click("#new")
     expect(page.locator("#status")).to_have_text("../escape.fsp: outside the studio's folder")
     assert not (workspace.parent / "escape.fsp").exists()
+
+
+def test_format_zoom_and_the_controller_download(studio, page, tmp_path):
+    from fsmlang.format import format_source
+
+    open_page(page, studio, "new.fsp")
+    messy = "P=(a->b->P|c->STOP).\n"
+    type_spec(page, messy)
+    expect(page.locator('.target[data-target="P"]')).to_have_count(1)
+    page.click("#format")
+    expect(page.locator("#status")).to_have_text("formatted")
+    assert page.input_value("#text") == format_source(messy)
+
+    # pan and zoom the drawing
+    expect(page.locator("#drawing g.node")).to_have_count(4)  # three states and the start point
+    before = page.eval_on_selector("#svg-host", "e => e.style.transform")
+    page.mouse.move(960, 500)
+    page.mouse.wheel(0, -300)
+    page.wait_for_function("(b) => document.getElementById('svg-host').style.transform !== b", arg=before)
+    zoomed = page.eval_on_selector("#svg-host", "e => e.style.transform")
+    page.mouse.down()
+    page.mouse.move(900, 450)
+    page.mouse.up()
+    assert page.eval_on_selector("#svg-host", "e => e.style.transform") != zoomed
+
+    # a nondeterministic choice cannot be a controller: the reason, no download
+    type_spec(page, "P = (a -> P | a -> STOP).\n")
+    expect(page.locator('.target[data-target="P"] .verdict[data-check="determinism"]')).to_have_class(
+        "verdict fail")
+    page.click("#download")
+    expect(page.locator("#status")).to_contain_text("state P has two transitions on a")
+    type_spec(page, "P = (a -> b -> P).\n")
+    expect(page.locator('.target[data-target="P"] .verdict[data-check="determinism"]')).to_have_class(
+        "verdict pass")
+    with page.expect_download() as info:
+        page.click("#download")
+    assert info.value.suggested_filename == "p_ctrl.py"
+    path = tmp_path / "p_ctrl.py"
+    info.value.save_as(path)
+    assert "class Controller" in path.read_text()
