@@ -25,6 +25,7 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from . import analysis
+from .animation import StudioAnimator
 from .jobs import Job, warm_up
 from .workspace import Workspace, WorkspaceError
 
@@ -85,9 +86,11 @@ class Session:
         self.tasks: set[asyncio.Task] = set()
         self.watching: str | None = None
         self.model_lts: dict | None = None
+        self.animator: StudioAnimator | None = None
         self._send_lock = asyncio.Lock()
 
     async def send(self, message: dict) -> None:
+        """Send one JSON message to the tab (dropped quietly when the tab has gone)."""
         async with self._send_lock:
             try:
                 await self.ws.send_text(json.dumps(message, default=str))
@@ -112,8 +115,10 @@ class Session:
                 del self.jobs[kind]
             if status == "cancelled":
                 return
-            if name == "model":  # the LTS a neighbourhood view is cut from
-                self.model_lts = value["lts"] if status == "done" and value.get("ok") else None
+            if name == "model":  # the LTS a neighbourhood view is cut from, and the animator's
+                ok = status == "done" and value.get("ok")
+                self.model_lts = value["lts"] if ok else None
+                self.animator = StudioAnimator(value["target"], value["lts"]) if ok else None
             await self.send({**reply, "type": kind, "status": status, "result": value})
 
         task = asyncio.create_task(wait())
@@ -135,12 +140,14 @@ class Hub:
         self.sessions: set[Session] = set()
 
     async def saved(self, path: str, version: str, by: str | None) -> None:
+        """Tell every tab showing `path` that it was saved (by the tab whose session id is `by`)."""
         for s in list(self.sessions):
             if s.watching == path:
                 await s.send({"type": "file_changed", "path": path, "version": version, "by": by})
 
 
 def _text_of(body: dict) -> str:
+    """The spec text of a request, refused when missing or too big."""
     text = body.get("text")
     if not isinstance(text, str):
         raise WorkspaceError("the request has no spec text")
@@ -150,6 +157,7 @@ def _text_of(body: dict) -> str:
 
 
 async def _json_body(request: Request) -> dict:
+    """The request's JSON object, or WorkspaceError (400) saying why not."""
     try:
         body = await request.json()
     except (json.JSONDecodeError, UnicodeDecodeError):
@@ -160,6 +168,7 @@ async def _json_body(request: Request) -> dict:
 
 
 def _int_in(value, name: str, low: int, high: int, default: int) -> int:
+    """An integer parameter from the page, within [low, high]; `default` when not given."""
     if value is None or value == "":
         return default
     if isinstance(value, bool) or not isinstance(value, (int, str)):
@@ -294,6 +303,11 @@ async def _dispatch(session: Session, m: dict) -> None:
             focus = [int(s) for s in m.get("focus") or [] if isinstance(s, int)]
             result = await asyncio.to_thread(analysis.neighbourhood_dot, session.model_lts, focus)
             await session.send({**reply, "type": "neighbourhood", "result": result})
+        elif kind == "animate":
+            if session.animator is None:
+                raise WorkspaceError("no model is loaded yet")
+            result = session.animator.do(str(m.get("op")), m.get("choice"), m.get("actions"))
+            await session.send({**reply, "type": "animate", "result": result})
         elif kind == "simulate":
             task = m.get("task")
             if task not in SIM_TASKS:

@@ -58,3 +58,23 @@ def test_the_size_guards_views():
     small = analysis.minimised_dot(TEAM, "UNSAFE_TEAM")
     assert small["ok"] and small["states"] == 490 and small["dot"] is None
     assert analysis.minimised_dot("P = (a -> b -> P).\n", "P")["dot"].startswith('digraph "P"')
+
+
+def test_the_animator_is_fsmlang_animates_walk_through_the_model():
+    from fsmlang.studio.animation import StudioAnimator
+
+    hom = (ROOT / "specs" / "hom_for.fsp").read_text(encoding="utf-8")
+    m = analysis.model(hom, None)
+    a = StudioAnimator(m["target"], m["lts"])
+    s = a.do("walk", actions=["on", "red_visible", "red_in_gripper"])
+    assert (s["state"], s["name"], s["stuck"]) == (5, "DELIVER_RED", None)
+    assert s["enabled"] == [["close_to_red_bin", 1, "WANDER"]] and len(s["alphabet"]) == 10
+    assert [p[0] for p in a.do("back")["path"]] == ["on", "red_visible"]
+    assert a.do("step", choice=7)["message"] == "no action numbered 7 here"
+    assert a.do("walk", actions=["off"])["message"] == "'off' is not enabled here"
+    assert a.do("reset")["path"] == []
+    dead = analysis.model("A = (go -> x -> y -> A).\nB = (go -> y -> x -> B).\n||AB = (A || B).\n", "AB")
+    s = StudioAnimator("AB", dead["lts"]).do("walk", actions=["go"])
+    assert s["stuck"] == "deadlock" and s["enabled"] == []
+    err = analysis.model("property P = (a -> b -> P).\n", "P")
+    assert StudioAnimator("P", err["lts"]).do("walk", actions=["b"])["stuck"] == "error"

@@ -298,13 +298,11 @@ handlers.model = async (m) => {
     return;
   }
   const r = m.result;
-  const sameTarget = app.model && app.model.target === r.target;
   app.model = r;
   const n = r.lts.states.length;
   $("draw-note").textContent = `${r.target}: ${n.toLocaleString()} states, ${r.lts.transitions.length.toLocaleString()} transitions`;
   await drawModel();
-  if (!sameTarget || !app.anim || app.anim.target !== r.target) startAnimator();
-  else reviveAnimator();
+  startAnimator();
   renderTable();
   if (app.activeStep) markStep(); else if (app.anim?.path.length) markAnimator(); else markFindingOnDrawing();
 };
@@ -335,81 +333,72 @@ handlers.neighbourhood = async (m) => {
   drawing.mark(app.focus);
 };
 
-// ---- the animator: the whole alphabet as buttons, enabled ones marked; history with back
-function startAnimator() {
-  const lts = app.model.lts;
-  const out = lts.states.map(() => []);
-  for (const [s, a, d] of lts.transitions) out[s].push([a, d]);
-  app.anim = { target: app.model.target, lts, out, state: 0, path: [] };
-  renderAnimator();
+// ---- the animator: fsmlang's Animator on the server (the `fsmlang animate` logic) walks the drawn
+// target; the page shows the whole alphabet as buttons, the enabled ones marked, and the history
+function startAnimator() { // a new model: start over, or keep the walk while it still replays
+  const keep = app.anim && app.anim.target === app.model.target ? app.anim.path.map(([a]) => a) : [];
+  send("animate", keep.length ? { op: "walk", actions: keep } : { op: "reset" });
 }
 
-function reviveAnimator() { // the text changed: keep the walk while it still replays
-  const names = app.anim.path.map(([a]) => app.anim.lts.actions[a]);
-  startAnimator();
-  for (const name of names) {
-    const a = app.anim.lts.actions.indexOf(name);
-    const t = app.anim.out[app.anim.state]?.find(([b]) => b === a);
-    if (!t) break;
-    app.anim.path.push(t);
-    app.anim.state = t[1];
+handlers.animate = (m) => {
+  app.anim = m.result;
+  renderAnimator();
+  const waiter = app.animWaiter; // set when the person (or a replay) moved, not for a new model
+  app.animWaiter = null;
+  if (!app.activeStep) {
+    if (waiter || app.anim.path.length) markAnimator(); else markFindingOnDrawing();
   }
-  renderAnimator();
-}
+  if (waiter) waiter();
+};
 
-function animStep(a, d) {
-  app.anim.path.push([a, d]);
-  app.anim.state = d;
+function animate(op, fields = {}) {
   app.activeStep = null;
-  renderAnimator();
-  markAnimator();
+  return new Promise((resolve) => { app.animWaiter = resolve; send("animate", { op, ...fields }); });
 }
 
 function markAnimator() {
-  const states = [0, ...app.anim.path.map(([, d]) => d)];
-  const st = app.anim.state;
-  const dead = st >= 0 && !app.anim.out[st].length && !app.anim.lts.end_states.includes(st) ? st : null;
-  setFocus({ path: states, current: st, dead });
+  const s = app.anim;
+  if (!s || !app.model || s.target !== app.model.target) return;
+  const states = [0, ...s.path.map(([, d]) => d)];
+  setFocus({ path: states, current: s.state, dead: s.stuck === "deadlock" ? s.state : null });
 }
 
 function renderAnimator() {
-  const { lts, out, state, path } = app.anim;
-  const name = state === -1 ? "ERROR" : lts.states[state];
-  const enabled = state === -1 ? [] : out[state];
-  let head = `${esc(app.anim.target)}: state <b>${state}</b> ${esc(name)}`;
-  $("anim-state").dataset.target = app.anim.target;
-  if (state === -1) head += ` <span class="dead">ERROR: a property was violated</span>`;
-  else if (!enabled.length) {
-    head += lts.end_states.includes(state) ? ` <span class="note">END: terminated</span>` : ` <span class="dead">DEADLOCK</span>`;
-  }
+  const s = app.anim;
+  let head = `${esc(s.target)}: state <b>${s.state}</b> ${esc(s.name)}`;
+  $("anim-state").dataset.target = s.target;
+  if (s.stuck === "error") head += ` <span class="dead">ERROR: a property was violated</span>`;
+  else if (s.stuck === "end") head += ` <span class="note">END: terminated</span>`;
+  else if (s.stuck === "deadlock") head += ` <span class="dead">DEADLOCK</span>`;
+  if (s.message) head += ` <span class="note">${esc(s.message)}</span>`;
   $("anim-state").innerHTML = head;
   const box = $("anim-actions");
   box.innerHTML = "";
   // tau has a button only while it is enabled; every visible action always has one
-  const order = enabled.some(([a]) => a === 0) ? [...lts.actions.keys()] : [...lts.actions.keys()].slice(1);
-  for (const a of order) {
-    const moves = enabled.filter(([b]) => b === a);
+  const names = s.enabled.some(([a]) => a === "tau") ? ["tau", ...s.alphabet] : s.alphabet;
+  for (const name of names) {
+    const moves = s.enabled.map((e, i) => [...e, i + 1]).filter(([a]) => a === name);
     if (!moves.length) {
       const b = document.createElement("button");
-      b.textContent = lts.actions[a];
+      b.textContent = name;
       b.className = "off";
       b.disabled = true;
       box.appendChild(b);
       continue;
     }
-    for (const [, d] of moves) {
+    for (const [, , destName, choice] of moves) {
       const b = document.createElement("button");
-      b.textContent = lts.actions[a] + (moves.length > 1 ? ` → ${d === -1 ? "ERROR" : lts.states[d]}` : "");
+      b.textContent = name + (moves.length > 1 ? ` → ${destName}` : "");
       b.className = "enabled";
-      b.dataset.action = lts.actions[a];
-      b.addEventListener("click", () => animStep(a, d));
+      b.dataset.action = name;
+      b.addEventListener("click", () => animate("step", { choice }));
       box.appendChild(b);
     }
   }
-  $("anim-history").innerHTML = path.map(([a, d]) =>
-    `<li>${esc(lts.actions[a])} <span class="note">→ ${esc(d === -1 ? "ERROR" : lts.states[d])}</span></li>`).join("");
+  $("anim-history").innerHTML = s.path.map(([a, , name]) =>
+    `<li>${esc(a)} <span class="note">→ ${esc(name)}</span></li>`).join("");
   $("anim-history").scrollTop = 1e6;
-  $("anim-back").disabled = !path.length;
+  $("anim-back").disabled = !s.path.length;
 }
 
 function fillReplay() {
@@ -429,12 +418,10 @@ async function replayCounterexample(value) {
     setTarget(t.name);
     await new Promise((resolve) => { app.onModel = resolve; });
   }
-  startAnimator();
-  for (const name of [...f.trace, ...f.cycle]) {
-    const a = app.anim.lts.actions.indexOf(name);
-    const move = app.anim.out[app.anim.state]?.find(([b]) => b === a);
-    if (!move) break;
-    animStep(move[0], move[1]);
+  await animate("reset");
+  for (const name of [...f.trace, ...f.cycle]) { // one step at a time, so that it can be followed
+    await animate("walk", { actions: [name] });
+    if (app.anim.message) break;
     await new Promise((r) => setTimeout(r, 220));
   }
   $("anim-replay").value = "";
@@ -582,14 +569,8 @@ async function main() {
   $("zoom-in").onclick = () => drawing.zoom(1.25);
   $("zoom-out").onclick = () => drawing.zoom(0.8);
   $("zoom-fit").onclick = () => drawing.fit();
-  $("anim-back").onclick = () => {
-    if (!app.anim?.path.length) return;
-    app.anim.path.pop();
-    app.anim.state = app.anim.path.length ? app.anim.path[app.anim.path.length - 1][1] : 0;
-    renderAnimator();
-    markAnimator();
-  };
-  $("anim-reset").onclick = () => { if (app.model) { startAnimator(); markAnimator(); } };
+  $("anim-back").onclick = () => { if (app.anim?.path.length) animate("back"); };
+  $("anim-reset").onclick = () => { if (app.anim) animate("reset"); };
   $("anim-replay").addEventListener("change", (e) => replayCounterexample(e.target.value));
   $("save").onclick = () => save();
   $("new").onclick = () => newFile();
