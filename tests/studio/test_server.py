@@ -115,7 +115,8 @@ def test_a_big_check_does_not_block_diagnostics_and_dies_with_its_tab(studio):
         m = json.loads(ws.recv(timeout=30))
         assert m["type"] == "diagnose" and m["result"]["ok"] and m["result"]["targets"] == ["P"]
         assert job.running
-        status, body = request(studio, "/api/diagnostics", {"text": "P = (a -> Q).\n"}, "POST")
+        status, body = request(studio, "/api/diagnostics", {"text": "P = (a -> P).\n||S = (P || Q).\n"},
+                               "POST")
         assert status == 200 and body["diagnostics"][0]["message"] == "the process 'Q' is not defined"
         assert job.running
     deadline = time.monotonic() + 10  # the tab closed: its worker is killed
