@@ -200,7 +200,7 @@ def test_format_zoom_and_the_controller_download(studio, page, tmp_path):
     # a nondeterministic choice cannot be a controller: the reason, no download
     type_spec(page, "P = (a -> P | a -> STOP).\n")
     expect(page.locator('.target[data-target="P"] .verdict[data-check="determinism"]')).to_have_class(
-        "verdict fail")
+        "verdict warn")  # a warning for a process, an error for a controller
     page.click("#download")
     expect(page.locator("#status")).to_contain_text("state P has two transitions on a")
     type_spec(page, "P = (a -> b -> P).\n")

@@ -142,7 +142,7 @@ def test_a_state_explosion_shows_the_limit_message_at_the_target():
     result = analysis.check(BIG, max_states=1000)
     assert result["targets"] == []
     (d,) = result["diagnostics"]
-    assert d["code"] == "state-explosion" and d["message"].startswith("BIG: more than 1,000 states")
+    assert d["code"] == "state_explosion" and d["message"].startswith("BIG: more than 1,000 states")
     assert (d["line"], d["column"]) == (5, 3)
 
 
