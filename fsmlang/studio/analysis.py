@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ..diagnostics import Diagnostic, FsmlangError, Span, UsageError
+from ..diagnostics import FsmlangError, Span
 
 DRAW_LIMIT = 150  # [states] drawn whole up to this; past it the size guard offers smaller views
 MODEL_LIMIT = 50_000  # [states] the animator and table hold the whole LTS (as JSON) up to this
@@ -29,8 +29,12 @@ def _diagnostics_json(diagnostics) -> list[dict]:
     return [d.to_json() for d in diagnostics]
 
 
-def _usage_diagnostic(e: UsageError) -> dict:
-    return Diagnostic("error", "usage", str(e), Span(0, 0, 0, 0)).to_json()
+def _unknown_target(name: str, prog) -> dict:
+    """The diagnostic of a target the text does not define (as `fsmlang check --target` says it)."""
+    from ..diagnostics import did_you_mean, error
+
+    return error("unknown_target", f"no process or composite named '{name}'", Span(0, 0, 0, 0),
+                 did_you_mean(name, prog.target_names())).to_json()
 
 
 def diagnose(text: str) -> dict:
@@ -136,12 +140,10 @@ def model(text: str, target: str | None, max_states: int = MODEL_LIMIT) -> dict:
         loaded = load(as_text(text))
         name = target or loaded.program.targets()[0].name
         if name not in loaded.program.target_names():
-            raise UsageError(f"no process or composite named '{name}'")
+            return {"ok": False, "diagnostics": [_unknown_target(name, loaded.program)]}
         lts = loaded.program.compile(name, max_states=max_states)  # DEFAULT too, within the limit
     except FsmlangError as e:
         return {"ok": False, "diagnostics": _diagnostics_json(e.diagnostics)}
-    except UsageError as e:
-        return {"ok": False, "diagnostics": [_usage_diagnostic(e)]}
     out = {"ok": True, "target": name, "lts": _lts_json(lts), "draw_limit": DRAW_LIMIT}
     out["dot"] = lts_to_dot(lts) if lts.n_states <= DRAW_LIMIT else None
     return out
@@ -156,12 +158,10 @@ def minimised_dot(text: str, target: str, max_states: int = MODEL_LIMIT) -> dict
     try:
         prog = load(as_text(text)).program
         if target not in prog.target_names():
-            raise UsageError(f"no process or composite named '{target}'")
+            return {"ok": False, "diagnostics": [_unknown_target(target, prog)]}
         lts = weak(prog.compile(target, max_states=max_states))
     except FsmlangError as e:
         return {"ok": False, "diagnostics": _diagnostics_json(e.diagnostics)}
-    except UsageError as e:
-        return {"ok": False, "diagnostics": [_usage_diagnostic(e)]}
     if lts.n_states > DRAW_LIMIT:
         return {"ok": True, "dot": None, "states": lts.n_states}
     return {"ok": True, "dot": lts_to_dot(lts), "states": lts.n_states}
