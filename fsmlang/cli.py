@@ -25,6 +25,7 @@ VERBS = {
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
     "rules": "list the rule codes of findings and diagnostics, or explain one",
+    "studio": "the local web studio: edit, check, draw, animate and simulate specs in a browser",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
