@@ -5,6 +5,7 @@ set -eu
 need=""
 command -v dot >/dev/null 2>&1 || need="$need graphviz"
 command -v tmux >/dev/null 2>&1 || need="$need tmux"
+command -v chromium >/dev/null 2>&1 || need="$need chromium"
 [ -z "$need" ] && exit 0
 as_root=""
 [ "$(id -u)" -eq 0 ] || as_root="sudo"
