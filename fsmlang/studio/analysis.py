@@ -214,10 +214,11 @@ def controller_module(text: str, target: str | None, path: str) -> tuple[str, st
 
     Raises FsmlangError or UsageError when the target cannot be a controller.
     """
-    from ..controller import generate, load_lts
+    from ..controller import generate
     from ..controller.codegen import SpecOrigin, sha256_of_bytes
+    from ..loading import compile_target, load
 
-    lts = load_lts(as_text(text), target or None)
+    lts = compile_target(load(as_text(text)), target or None)
     code = generate(lts, "python", SpecOrigin(path, sha256_of_bytes(text.encode("utf-8"))))
     stem = "".join(c if c.isalnum() else "_" for c in lts.name.lower()) or "controller"
     return f"{stem}_ctrl.py", code
