@@ -202,6 +202,15 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
         loaded = load(path)
     except FsmlangError as e:
         return FileResult(path, getattr(e, "source", None), e.diagnostics, ())
+    return check_loaded(loaded, target=target, max_states=max_states, engine=engine,
+                        controllers=controllers, max_nodes=max_nodes)
+
+
+def check_loaded(loaded: Loaded, *, target: str | None = None, max_states: int | None = None,
+                 engine: str = "explicit", controllers: bool = False, max_nodes: int | None = None,
+                 explore: bool = True) -> FileResult:
+    """Every check of a loaded spec (an editor's buffer too); `explore=False` keeps the static ones."""
+    path = loaded.path
     prog = loaded.program
     diagnostics: list[Diagnostic] = list(loaded.warnings)
     results: list[TargetResult] = []
@@ -216,13 +225,13 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
             [next(t for t in _all_targets(prog) if t.name == target)]
         chosen_names = {t.name for t in chosen}
         for name in prog.processes:  # static checks of every sequential process
-            if name in chosen_names:
+            if name in chosen_names and explore:
                 continue
             lts = prog.compile_process(name)
             result = _process_result(name, loaded, lts, _conflicts(loaded, lts) if controllers else ())
             if result.findings:
                 results.append(result)
-        for t in chosen:
+        for t in chosen if explore else ():
             try:
                 explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
                                      diagnostics)

@@ -43,15 +43,20 @@ def read(source: str | Path) -> tuple[str, str, list[Diagnostic]]:
 
 def load(source: str | Path) -> Loaded:
     """Read, parse and index a spec; errors carry the source text for caret rendering."""
+    path, text, warnings = read(source)
+    return load_text(text, path, warnings)
+
+
+def load_text(text: str, path: str, warnings: list[Diagnostic] | None = None) -> Loaded:
+    """Parse and index `text` as the contents of `path` (an editor's unsaved buffer, a read file)."""
     from .syntax.parser import parse
 
-    path, text, warnings = read(source)
     try:
         program = Program.of(parse(text, path))
     except FsmlangError as e:
         e.source = text
         raise
-    return Loaded(path, text, program, warnings)
+    return Loaded(path, text, program, list(warnings or ()))
 
 
 def compile_target(loaded: Loaded, target: str | None):
