@@ -24,6 +24,7 @@ VERBS = {
     "animate": "step through a process interactively, like LTSA's animator",
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
+    "lsp": "run the FSP language server on stdin/stdout (for editors)",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"

@@ -1,0 +1,1 @@
+"""`fsmlang lsp`: a language server for FSP (diagnostics, navigation, formatting, quick fixes)."""

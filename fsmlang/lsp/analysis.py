@@ -1,0 +1,94 @@
+"""One version of a document checked: its index, its loaded program (when it parses) and its problems."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from ..diagnostics import FsmlangError
+from ..loading import Loaded
+from .index import Index, index_text
+from .problems import Problem, problems_of
+
+# Stops the static pass between its phases when a newer version of the text has arrived.
+Cancelled = Callable[[], bool]
+
+
+class Superseded(Exception):
+    """The text changed while it was being checked; the result would be thrown away."""
+
+
+@dataclass
+class Analysis:
+    """What the server knows about one version of one document."""
+
+    path: str
+    text: str
+    index: Index
+    loaded: Loaded | None = None  # None while the text does not parse or index
+    problems: list[Problem] = field(default_factory=list)
+
+    @property
+    def has_errors(self) -> bool:
+        """Whether the front end rejected the text (explored checks would not run)."""
+        return any(p.severity == "error" for p in self.problems)
+
+
+def internal_problem(exc: BaseException) -> Problem:
+    """A fault of fsmlang itself on this text, shown at the top of the file instead of a crash."""
+    return Problem("error", "internal", f"fsmlang internal error while checking this file: "
+                   f"{type(exc).__name__}: {exc} (please report it)", 1, 1, 1, 1)
+
+
+def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False) -> Analysis:
+    """Index, parse and run the static checks (no state-space search), as `check` does them."""
+    from ..check import check_loaded
+    from ..loading import load_text
+
+    analysis = Analysis(path, text, index_text(text))
+    if cancelled():
+        raise Superseded
+    try:
+        analysis.loaded = load_text(text, path)
+    except FsmlangError as e:
+        analysis.problems = problems_of_error(e)
+        return analysis
+    except Exception as e:  # noqa: BLE001 - a bug must not take the editor's session with it
+        analysis.problems = [internal_problem(e)]
+        return analysis
+    if cancelled():
+        raise Superseded
+    try:
+        result = check_loaded(analysis.loaded, explore=False)
+    except Exception as e:  # noqa: BLE001 - see above
+        analysis.problems = [internal_problem(e)]
+        return analysis
+    analysis.problems = configured(problems_of(result), path)
+    return analysis
+
+
+def problems_of_error(e: FsmlangError) -> list[Problem]:
+    """The diagnostics of a rejected text."""
+    from .problems import from_diagnostic
+
+    return [from_diagnostic(d) for d in e.diagnostics]
+
+
+def explore(text: str, path: str, max_states: int) -> tuple[list[Problem], dict[str, tuple[int, int]]]:
+    """Every check, searches included, within `max_states`; and (states, transitions) per target."""
+    from ..check import check_loaded
+    from ..loading import load_text
+    from .problems import as_budget_note
+
+    try:
+        loaded = load_text(text, path)
+    except FsmlangError as e:
+        return problems_of_error(e), {}
+    result = check_loaded(loaded, max_states=max_states)
+    sizes = {t.name: (t.states, t.transitions) for t in result.targets if t.explored}
+    return configured([as_budget_note(p, max_states) for p in problems_of(result)], path), sizes
+
+
+def configured(problems: list[Problem], path: str) -> list[Problem]:
+    """The problems as the project's configuration leaves them (the one place it is applied)."""
+    return problems

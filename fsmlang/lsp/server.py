@@ -1,0 +1,211 @@
+"""The language server: LSP requests and notifications wired to the feature modules, on pygls.
+
+Each change of a document starts one check task for it (the previous one is cancelled): after a short
+pause the static checks run in a thread, and their diagnostics are published; after a longer pause the
+explored checks run in a worker process within the state budget, which is killed if the text changes
+first. A request that fails answers with an error (or nothing) and the session goes on.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import logging
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+from lsprotocol import types as T
+from pygls.lsp.server import LanguageServer
+from pygls.uris import to_fs_path
+
+from .. import __version__
+from .analysis import Analysis, Superseded, analyse_static
+from .index import index_text
+from .problems import Problem
+from .workspace import Files
+
+log = logging.getLogger(__name__)
+
+DEFAULT_MAX_STATES = 100_000  # states the explored checks may visit per target while editing
+STATIC_DELAY = 0.15  # [s] typing pause before the static checks
+EXPLORE_DELAY = 0.6  # [s] further pause before the explored checks
+EXPLORE_TIMEOUT = 300.0  # [s] a worker still running after this is killed
+WAIT_FOR_ANALYSIS = 5.0  # [s] a request waits this long for the current text's static checks
+_SEVERITY = {"error": T.DiagnosticSeverity.Error, "warning": T.DiagnosticSeverity.Warning,
+             "note": T.DiagnosticSeverity.Information}
+
+
+@dataclass
+class Settings:
+    """What the client may set (initializationOptions or the `fsmlang` configuration section)."""
+
+    max_states: int = DEFAULT_MAX_STATES
+    static_delay: float = STATIC_DELAY
+    explore_delay: float = EXPLORE_DELAY
+    explore: bool = True
+
+    def update(self, options: object) -> None:
+        """Take the known keys of a client's options, ignoring the rest and ill-typed values."""
+        if not isinstance(options, dict):
+            return
+        options = options.get("fsmlang", options) if isinstance(options.get("fsmlang"), dict) else options
+        for key, attr, kind in (("maxStates", "max_states", int), ("staticDelay", "static_delay", float),
+                                ("exploreDelay", "explore_delay", float), ("explore", "explore", bool)):
+            value = options.get(key)
+            if isinstance(value, (int, float, bool)) and not (kind is not bool and isinstance(value, bool)):
+                setattr(self, attr, kind(value))
+        self.max_states = max(1, self.max_states)
+
+
+@dataclass
+class Document:
+    """An open document: the text's version, its latest finished analysis and its check task."""
+
+    uri: str
+    path: str
+    version: int
+    text: str
+    analysis: Analysis | None = None
+    ready: asyncio.Future | None = None  # resolves to the analysis of `version`
+    task: asyncio.Task | None = None
+    sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
+
+
+class FspServer(LanguageServer):
+    """pygls's server with the open documents, the workspace's files and the check tasks."""
+
+    def __init__(self, settings: Settings | None = None):
+        super().__init__("fsmlang", __version__, text_document_sync_kind=T.TextDocumentSyncKind.Incremental)
+        self.settings = settings or Settings()
+        self.docs: dict[str, Document] = {}
+        self.files = Files(self._live_index)
+        self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fsmlang-check")
+
+    def _live_index(self, path: str):
+        from pathlib import Path
+
+        want = Path(path).resolve()
+        for d in self.docs.values():
+            if d.analysis is not None and d.analysis.text == d.text and Path(d.path).resolve() == want:
+                return d.analysis.index
+        return None
+
+    def note(self, message: str, kind: T.MessageType = T.MessageType.Log) -> None:
+        """A line in the client's log of this server."""
+        self.window_log_message(T.LogMessageParams(type=kind, message=message))
+
+    # ---- checking ----------------------------------------------------------------------------
+    def changed(self, uri: str, version: int, text: str) -> None:
+        """A document's text is new: cancel its running check, start the next."""
+        doc = self.docs.get(uri)
+        if doc is None:
+            doc = self.docs[uri] = Document(uri, to_fs_path(uri) or uri, version, text)
+        elif doc.task is not None and not doc.task.done():
+            doc.task.cancel()
+        doc.version, doc.text = version, text
+        loop = asyncio.get_running_loop()
+        doc.ready = loop.create_future()
+        doc.task = loop.create_task(self._check(doc, version, text, doc.ready))
+
+    async def _check(self, doc: Document, version: int, text: str, ready: asyncio.Future) -> None:
+        loop = asyncio.get_running_loop()
+        try:
+            await asyncio.sleep(self.settings.static_delay)
+            analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
+                                                  lambda: doc.version != version)
+        except Superseded:
+            return
+        except asyncio.CancelledError:
+            raise
+        if doc.version != version:
+            return
+        doc.analysis = analysis
+        if not ready.done():
+            ready.set_result(analysis)
+        self.publish(doc, analysis.problems)
+        if analysis.has_errors or analysis.loaded is None or not self.settings.explore:
+            return
+        await asyncio.sleep(self.settings.explore_delay)
+        explored = await self._explore(doc, version, text)
+        if explored is not None and doc.version == version:
+            problems, doc.sizes = explored
+            self.publish(doc, problems)
+
+    async def _explore(self, doc: Document, version: int, text: str):
+        """(problems, sizes) from a worker process; None when it failed (logged) or was cancelled."""
+        request = json.dumps({"text": text, "path": doc.path, "max_states": self.settings.max_states})
+        proc = await asyncio.create_subprocess_exec(
+            sys.executable, "-m", "fsmlang.lsp.worker", stdin=asyncio.subprocess.PIPE,
+            stdout=asyncio.subprocess.PIPE, stderr=asyncio.subprocess.PIPE)
+        self.note(f"exploring {doc.uri} version {version} in process {proc.pid}")
+        try:
+            out, err = await asyncio.wait_for(proc.communicate(request.encode()), EXPLORE_TIMEOUT)
+        except (asyncio.CancelledError, asyncio.TimeoutError) as e:
+            if proc.returncode is None:
+                proc.kill()
+                await proc.wait()
+            self.note(f"explore of {doc.uri} version {version} in process {proc.pid} cancelled")
+            if isinstance(e, asyncio.CancelledError):
+                raise
+            return None
+        try:
+            answer = json.loads(out)
+            problems = [Problem.from_json(p) for p in answer["problems"]]
+            sizes = {k: (v[0], v[1]) for k, v in answer["sizes"].items()}
+        except (ValueError, KeyError, TypeError):
+            self.note(f"explore of {doc.uri} failed (exit {proc.returncode}): {err.decode(errors='replace')}",
+                      T.MessageType.Warning)
+            return None
+        self.note(f"explored {doc.uri} version {version}: {len(problems)} problems")
+        return problems, sizes
+
+    def publish(self, doc: Document, problems: list[Problem]) -> None:
+        """Send the problems of `doc` as LSP diagnostics, placed on the analysed text."""
+        index = doc.analysis.index if doc.analysis else index_text(doc.text)
+        self.text_document_publish_diagnostics(T.PublishDiagnosticsParams(
+            uri=doc.uri, version=doc.version, diagnostics=[to_lsp(index, p) for p in problems]))
+
+    async def analysis(self, uri: str) -> Analysis:
+        """The analysis of the document's current text: waits briefly for the static checks,
+        else an index of the text alone (navigation still works while a large file is checked)."""
+        doc = self.docs.get(uri)
+        if doc is None:
+            path = to_fs_path(uri) or uri
+            text = self.workspace.get_text_document(uri).source
+            return Analysis(path, text, index_text(text))
+        if doc.analysis is not None and doc.analysis.text == doc.text:
+            return doc.analysis
+        if doc.ready is not None:
+            try:
+                return await asyncio.wait_for(asyncio.shield(doc.ready), WAIT_FOR_ANALYSIS)
+            except (asyncio.TimeoutError, asyncio.CancelledError):
+                pass
+        return Analysis(doc.path, doc.text, index_text(doc.text))
+
+
+def to_lsp(index, p: Problem) -> T.Diagnostic:
+    """A problem as an LSP diagnostic; the hint is shown in the message and kept in `data`."""
+    from .positions import span_range
+
+    message = p.message + (f"\nhint: {p.hint}" if p.hint else "")
+    return T.Diagnostic(range=span_range(index, p.line, p.column, p.end_line, p.end_column),
+                        message=message, severity=_SEVERITY.get(p.severity, T.DiagnosticSeverity.Error),
+                        code=p.code or None, source="fsmlang",
+                        data={"hint": p.hint} if p.hint else None)
+
+
+def build(settings: Settings | None = None) -> FspServer:
+    """A server with every feature registered."""
+    from .features import register
+
+    server = FspServer(settings)
+    register(server)
+    return server
+
+
+def serve(settings: Settings | None = None) -> int:
+    """Run the server on stdin/stdout until the client says exit."""
+    logging.basicConfig(level=logging.WARNING, stream=sys.stderr)
+    build(settings).start_io()
+    return 0
