@@ -75,7 +75,7 @@ def _facts(prog, s: Symbol, sizes: dict[str, tuple[int, int]]) -> list[str]:
             return [f"not compiled: {e.diagnostics[0].message}"]
         shown = list(lts.state_names)
         return [f"{lts.n_states} states, {lts.n_transitions} transitions",
-                f"states: {_listed(shown)}", f"alphabet: {{{_listed(lts.alphabet)}}}"]
+                f"states: {_listed(shown)}", f"alphabet: {{{_listed(sorted(lts.alphabet))}}}"]
     if s.kind == "composite" and s.name in sizes:
         states, transitions = sizes[s.name]
         return [f"{states:,} states, {transitions:,} transitions (explored)"]

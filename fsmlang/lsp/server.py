@@ -16,7 +16,9 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 from lsprotocol import types as T
+from pygls.exceptions import JsonRpcException
 from pygls.lsp.server import LanguageServer
+from pygls.protocol import LanguageServerProtocol
 from pygls.uris import to_fs_path
 
 from .. import __version__
@@ -72,11 +74,26 @@ class Document:
     sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
 
 
+class _Protocol(LanguageServerProtocol):
+    """pygls's protocol, but a request whose params cannot be read is answered with the error
+    (pygls only logs it, and the client would wait for an answer forever)."""
+
+    def structure_message(self, data: dict):
+        try:
+            return super().structure_message(data)
+        except JsonRpcException as e:
+            if isinstance(data, dict) and "id" in data and "method" in data:
+                self._send_response(data["id"], error=T.ResponseError(
+                    code=e.code, message=f"{data['method']}: {e.message or 'unreadable params'}"))
+            raise
+
+
 class FspServer(LanguageServer):
     """pygls's server with the open documents, the workspace's files and the check tasks."""
 
     def __init__(self, settings: Settings | None = None):
-        super().__init__("fsmlang", __version__, text_document_sync_kind=T.TextDocumentSyncKind.Incremental)
+        super().__init__("fsmlang", __version__, text_document_sync_kind=T.TextDocumentSyncKind.Incremental,
+                         protocol_cls=_Protocol)
         self.settings = settings or Settings()
         self.docs: dict[str, Document] = {}
         self.files = Files(self._live_index)
