@@ -111,7 +111,7 @@ def test_explored_checks_follow_the_static_ones(client, folder):
     assert codes == sorted(f["check"] for t in check_json(folder / "deadlock.fsp")["targets"]
                            for f in t["findings"])
     dead = next(d for d in explored if d["code"] == "deadlock")
-    assert dead["message"] == "DEFAULT: Trace to DEADLOCK:\n  a\n  b"
+    assert dead["message"] == "P: Trace to DEADLOCK:\n  a\n  b"
 
 
 def test_hover_shows_a_process_its_states_transitions_and_alphabet(client, folder):
