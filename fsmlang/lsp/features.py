@@ -44,6 +44,10 @@ def register(server) -> None:
             roots = [params.root_path]
         ls.files.set_roots([r for r in roots if r])
 
+    @feature(T.SHUTDOWN)
+    async def shutdown(ls, *args):
+        await ls.stop_checks()
+
     @feature(T.WORKSPACE_DID_CHANGE_CONFIGURATION)
     async def did_change_configuration(ls, params: T.DidChangeConfigurationParams):
         ls.settings.update(params.settings)

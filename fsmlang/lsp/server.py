@@ -98,6 +98,8 @@ class FspServer(LanguageServer):
         self.docs: dict[str, Document] = {}
         self.files = Files(self._live_index)
         self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fsmlang-check")
+        self.closing = False  # the client asked to shut down: no more checks, no more messages
+        self._reporting = False
 
     def _live_index(self, path: str):
         from pathlib import Path
@@ -109,12 +111,35 @@ class FspServer(LanguageServer):
         return None
 
     def note(self, message: str, kind: T.MessageType = T.MessageType.Log) -> None:
-        """A line in the client's log of this server."""
-        self.window_log_message(T.LogMessageParams(type=kind, message=message))
+        """A line in the client's log of this server (none once the client asked to shut down)."""
+        if not self.closing:
+            self.window_log_message(T.LogMessageParams(type=kind, message=message))
+
+    def report_server_error(self, error: Exception, source) -> None:
+        """pygls's report (a message to the user), but never while reporting or shutting down:
+        a report that fails to send would report itself again."""
+        if self.closing or self._reporting:
+            log.error("%s", error)
+            return
+        self._reporting = True
+        try:
+            super().report_server_error(error, source)
+        finally:
+            self._reporting = False
+
+    async def stop_checks(self) -> None:
+        """Cancel every check task and wait for them (their worker processes are killed)."""
+        self.closing = True
+        tasks = [d.task for d in self.docs.values() if d.task is not None and not d.task.done()]
+        for t in tasks:
+            t.cancel()
+        await asyncio.gather(*tasks, return_exceptions=True)
 
     # ---- checking ----------------------------------------------------------------------------
     def changed(self, uri: str, version: int, text: str) -> None:
         """A document's text is new: cancel its running check, start the next."""
+        if self.closing:
+            return
         doc = self.docs.get(uri)
         if doc is None:
             doc = self.docs[uri] = Document(uri, to_fs_path(uri) or uri, version, text)

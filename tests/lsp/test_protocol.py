@@ -321,3 +321,15 @@ def test_a_slow_check_is_cancelled_when_the_document_changes(tmp_path):
         os.kill(pid, 0)
     assert c.diagnostics(uri, 2) == []
     assert c.close() == 0
+
+
+def test_the_server_ends_when_the_client_goes_away(tmp_path):
+    c = LspClient(cwd=tmp_path)
+    c.initialize(tmp_path, {"maxStates": 50_000_000})
+    c.open(tmp_path / "slow.fsp", "P = (a -> b -> c -> P).\n||S = forall[i:1..16] p[i]:P.\n")
+    started = c.wait_notification("window/logMessage", lambda p: "exploring" in p["message"])
+    pid = int(started["message"].rsplit(" ", 1)[1])
+    c.proc.stdin.close()  # no shutdown, no exit: the editor crashed
+    c.proc.wait(timeout=30)
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
