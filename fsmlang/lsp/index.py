@@ -81,11 +81,6 @@ class Index:
         """The definitions not inside another, in text order."""
         return [s for s in self.symbols if s.kind not in LOCAL_KINDS]
 
-    def children(self, parent: Symbol) -> list[Symbol]:
-        """The local processes and parameters of one definition."""
-        return [s for s in self.symbols if s.container == parent.name
-                and parent.def_start <= s.start < parent.def_end]
-
     def occurrence_at(self, offset: int) -> Occurrence | None:
         """The upper-case name under `offset` (or just before it: the cursor ends a word)."""
         return _at(self.occurrences, offset)
@@ -301,17 +296,23 @@ def index_text(text: str) -> Index:
 
 def _close_locals(defs: list[dict], tokens: list[Token], text: str) -> None:
     """A local process runs from its name to just before the next local or the end of its process."""
+    parent_end = None  # the end of the process whose locals are being walked
+    nxt: dict | None = None  # the next definition after k that is not a parameter (walking back)
+    ends: dict[int, int | None] = {}
+    for k in range(len(defs) - 1, -1, -1):
+        d = defs[k]
+        if d["kind"] == "local":
+            end = len(text)
+            if nxt is not None and nxt["kind"] == "local" and nxt["container"] == d["container"]:
+                end = tokens[nxt["name_i"] - 1].offset  # the comma before the next local
+            ends[k] = end
+        if d["kind"] != "parameter":
+            nxt = d
     for k, d in enumerate(defs):
-        if d["kind"] != "local":
-            continue
-        parent_end = next((p["end"] for p in reversed(defs[:k]) if p["kind"] in DOT_TERMINATED
-                           and p["name"] == d["container"]), None)
-        nxt = next((e for e in defs[k + 1:] if e["kind"] != "parameter"), None)
-        end = parent_end if parent_end is not None else len(text)
-        if nxt is not None and nxt["kind"] == "local" and nxt["container"] == d["container"]:
-            comma = tokens[nxt["name_i"] - 1]
-            end = min(end, comma.offset)
-        d["end"] = end
+        if d["kind"] in DOT_TERMINATED:
+            parent_end = d["end"]
+        elif d["kind"] == "local":
+            d["end"] = min(ends[k], parent_end) if parent_end is not None else ends[k]
 
 
 def _resolve(index: Index, scanner: _Scanner, by_token: dict[int, Symbol]) -> None:

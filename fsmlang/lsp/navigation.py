@@ -81,11 +81,14 @@ def _top(idx: Index, occ: Occurrence, defs: list[Symbol]) -> Symbol:
 
 def document_symbols(index: Index) -> list[T.DocumentSymbol]:
     """The outline: each definition, its local processes and parameters beneath it."""
-    out = []
-    for s in index.top_level():
-        children = [_doc_symbol(index, c, []) for c in index.children(s)]
-        out.append(_doc_symbol(index, s, children))
-    return out
+    groups: list[tuple[Symbol, list[Symbol]]] = []
+    for s in index.symbols:  # in text order: a definition's parameters and locals follow it
+        if s.kind not in LOCAL_KINDS:
+            groups.append((s, []))
+        elif groups and s.container == groups[-1][0].name:
+            groups[-1][1].append(s)
+    return [_doc_symbol(index, s, [_doc_symbol(index, c, []) for c in children])
+            for s, children in groups]
 
 
 def _doc_symbol(index: Index, s: Symbol, children: list[T.DocumentSymbol]) -> T.DocumentSymbol:
