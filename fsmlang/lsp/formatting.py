@@ -36,7 +36,7 @@ def format_edits(index: Index, path: str, start: int = 0, end: int | None = None
     bounds_new = [0] + [e for _, _, e in new], [s for _, s, _ in new] + [len(formatted)]
     for (a, b), (c, d) in zip(zip(*bounds_old), zip(*bounds_new)):
         gap_old, gap_new = text[a:b], formatted[c:d]
-        if gap_old != gap_new and a < end and b > start:  # the gap touches the range
+        if gap_old != gap_new and a <= end and b >= start:  # the gap touches the range
             edits.append(T.TextEdit(offsets_range(index, a, b), gap_new))
     return edits
 
