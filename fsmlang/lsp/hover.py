@@ -50,7 +50,7 @@ def _about_symbol(analysis: Analysis, s: Symbol, sizes: dict[str, tuple[int, int
     if prog is not None:
         lines.extend(_facts(prog, s, sizes))
     elif analysis.problems:
-        lines.append("_(the file does not check: values and sizes wait for it to)_")
+        lines.append("_(the file has errors: states and values show once it checks)_")
     lines.append(_source_of(analysis, s))
     return "\n\n".join(lines)
 
