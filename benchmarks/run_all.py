@@ -23,6 +23,7 @@ BENCHMARKS = [
     ("symbolic engine: dining philosophers", "bench_symbolic.py", [], ["--runs", "1"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
+    ("language server: diagnostics of a 1 MB spec", "bench_lsp.py", [], ["--runs", "1"]),
 ]
 
 
