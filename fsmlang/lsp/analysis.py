@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from ..diagnostics import FsmlangError
 from ..loading import Loaded
+from .incremental import ChunkCache
 from .index import Index, index_text
 from .problems import Problem, problems_of
 
@@ -40,16 +41,17 @@ def internal_problem(exc: BaseException) -> Problem:
                    f"{type(exc).__name__}: {exc} (please report it)", 1, 1, 1, 1)
 
 
-def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False) -> Analysis:
-    """Index, parse and run the static checks (no state-space search), as `check` does them."""
+def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
+                   chunks: ChunkCache | None = None) -> Analysis:
+    """Index, parse and run the static checks (no state-space search), as `check` does them;
+    `chunks` keeps the parsed definitions of earlier versions, so only edited ones parse again."""
     from ..check import check_loaded
-    from ..loading import load_text
 
     analysis = Analysis(path, text, index_text(text))
     if cancelled():
         raise Superseded
     try:
-        analysis.loaded = load_text(text, path)
+        analysis.loaded = _load(analysis.index, path, chunks)
     except FsmlangError as e:
         analysis.problems = problems_of_error(e)
         return analysis
@@ -65,6 +67,20 @@ def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False) -
         return analysis
     analysis.problems = configured(problems_of(result), path)
     return analysis
+
+
+def _load(index: Index, path: str, chunks: ChunkCache | None) -> Loaded:
+    """The text loaded as `loading.load_text` loads it, from cached pieces where they parse."""
+    from ..loading import load_text
+    from ..semantics.program import Program
+
+    if chunks is None:
+        return load_text(index.text, path)
+    try:
+        return Loaded(path, index.text, Program.of(chunks.parse(index, path)))
+    except FsmlangError as e:
+        e.source = index.text
+        raise
 
 
 def problems_of_error(e: FsmlangError) -> list[Problem]:

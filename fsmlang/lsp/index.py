@@ -172,9 +172,21 @@ class _Scanner:
             j += 1
         if self.text(j) == "||" and self.kind(j + 1) == "process":
             return ("property" if kind == "property" else "composite"), j + 1, j + 2
-        if self.kind(j) == "process" and (j > i or self.text(j + 1) in ("=", "(")):
+        if self.kind(j) == "process" and (j > i or self.text(j + 1) == "=" or self._params_head(j + 1)):
             return kind, j, j + 1
         return None
+
+    def _params_head(self, j: int) -> bool:
+        """`(N=3, M=2) =` at token j: a parameterised head, not an instance `P(2)` in a body."""
+        if self.text(j) != "(" or self.text(j + 2) != "=":
+            return False
+        depth = 0
+        while j < len(self.toks):
+            depth += {"(": 1, ")": -1}.get(self.toks[j].text, 0)
+            j += 1
+            if depth == 0:
+                return self.text(j) == "="
+        return False
 
     def close(self, end_token: int) -> None:
         """End the open definition at the token before `end_token`."""

@@ -23,6 +23,7 @@ from pygls.uris import to_fs_path
 
 from .. import __version__
 from .analysis import Analysis, Superseded, analyse_static
+from .incremental import ChunkCache
 from .index import index_text
 from .problems import Problem
 from .workspace import Files
@@ -72,6 +73,7 @@ class Document:
     ready: asyncio.Future | None = None  # resolves to the analysis of `version`
     task: asyncio.Task | None = None
     sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
+    chunks: ChunkCache = field(default_factory=ChunkCache)  # used by the check thread only
 
 
 class _Protocol(LanguageServerProtocol):
@@ -155,7 +157,7 @@ class FspServer(LanguageServer):
         try:
             await asyncio.sleep(self.settings.static_delay)
             analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
-                                                  lambda: doc.version != version)
+                                                  lambda: doc.version != version, doc.chunks)
         except Superseded:
             return
         except asyncio.CancelledError:
