@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from ..diagnostics import FsmlangError
+from ..diagnostics import FsmlangError, UsageError
 from ..loading import Loaded
 from .incremental import ChunkCache
 from .index import Index, index_text
@@ -61,11 +61,14 @@ def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
     if cancelled():
         raise Superseded
     try:
-        result = check_loaded(analysis.loaded, explore=False)
+        result = check_loaded(analysis.loaded, explore=False, **configuration(path))
+    except UsageError as e:  # the project's configuration file is wrong: say so where it shows
+        analysis.problems = [Problem("error", "config", str(e), 1, 1, 1, 1)]
+        return analysis
     except Exception as e:  # noqa: BLE001 - see above
         analysis.problems = [internal_problem(e)]
         return analysis
-    analysis.problems = configured(problems_of(result), path)
+    analysis.problems = problems_of(result)
     return analysis
 
 
@@ -100,11 +103,20 @@ def explore(text: str, path: str, max_states: int) -> tuple[list[Problem], dict[
         loaded = load_text(text, path)
     except FsmlangError as e:
         return problems_of_error(e), {}
-    result = check_loaded(loaded, max_states=max_states)
+    try:
+        result = check_loaded(loaded, max_states=max_states, **configuration(path))
+    except UsageError as e:
+        return [Problem("error", "config", str(e), 1, 1, 1, 1)], {}
     sizes = {t.name: (t.states, t.transitions) for t in result.targets if t.explored}
-    return configured([as_budget_note(p, max_states) for p in problems_of(result)], path), sizes
+    return [as_budget_note(p, max_states) for p in problems_of(result)], sizes
 
 
-def configured(problems: list[Problem], path: str) -> list[Problem]:
-    """The problems as the project's configuration leaves them (the one place it is applied)."""
-    return problems
+def configuration(path: str) -> dict:
+    """check_loaded's keyword for the rules the project configures for `path` (`[tool.fsmlang]`,
+    `fsmlang.toml`), read afresh each time so an edited configuration counts at the next change;
+    none where this installation has no rule configuration (fsmlang.config)."""
+    try:
+        from ..config import ConfigFinder
+    except ImportError:
+        return {}
+    return {"policy": ConfigFinder().policy(path)}
