@@ -113,10 +113,7 @@ def explore(text: str, path: str, max_states: int) -> tuple[list[Problem], dict[
 
 def configuration(path: str) -> dict:
     """check_loaded's keyword for the rules the project configures for `path` (`[tool.fsmlang]`,
-    `fsmlang.toml`), read afresh each time so an edited configuration counts at the next change;
-    none where this installation has no rule configuration (fsmlang.config)."""
-    try:
-        from ..config import ConfigFinder
-    except ImportError:
-        return {}
+    `fsmlang.toml`), read afresh each time so that an edited configuration counts at the next change."""
+    from ..config import ConfigFinder
+
     return {"policy": ConfigFinder().policy(path)}

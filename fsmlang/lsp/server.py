@@ -21,7 +21,7 @@ from pygls.lsp.server import LanguageServer
 from pygls.protocol import LanguageServerProtocol
 from pygls.uris import to_fs_path
 
-from .. import __version__
+from .._version import __version__
 from .analysis import Analysis, Superseded, analyse_static
 from .incremental import ChunkCache
 from .index import index_text

@@ -7,7 +7,6 @@ import importlib.util
 
 import pytest
 
-import fsmlang
 from tests.corpus import PAPER_HOM_FOR
 
 pytest_plugins = ["pytester"]
@@ -105,14 +104,19 @@ def test_file_that_does_not_compile_fails_with_caret(specs):
     result.stdout.fnmatch_lines(["*typo.lts:1:5: error: unexpected '?'*", "*^*"])
 
 
-def _checker_available() -> bool:
-    """Whether fsmlang's real checker is importable (check_paths delegates to fsmlang.check)."""
-    return hasattr(fsmlang, "check_paths") and importlib.util.find_spec("fsmlang.check") is not None
-
-
-@pytest.mark.skipif(not _checker_available(), reason="fsmlang.check_paths not built yet")
 def test_real_checker_one_failed_one_passed(pytester):
     pytester.makefile(".fsp", clean=CLEAN, broken=VIOLATING)
     result = pytester.runpytest(*_plugin_args())
     result.assert_outcomes(passed=1, failed=1)
     result.stdout.fnmatch_lines(["*Trace to DEADLOCK:*"])
+
+
+def test_real_checker_reads_tool_fsmlang_and_fails_clearly_on_a_bad_one(pytester):
+    pytester.makefile(".fsp", broken=VIOLATING)
+    pytester.makepyprojecttoml('[tool.fsmlang]\nignore = ["deadlock", "progress"]\n')
+    pytester.runpytest(*_plugin_args()).assert_outcomes(passed=1)
+    pytester.makepyprojecttoml('[tool.fsmlang]\nignore = ["dedlock"]\n')
+    result = pytester.runpytest(*_plugin_args())
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*broken.fsp: error: *pyproject.toml: [[]tool.fsmlang[]]: ignore: "
+                                 "unknown rule 'dedlock'; did you mean 'deadlock'?*"])
