@@ -6,16 +6,12 @@ import re
 
 from lsprotocol import types as T
 
-from ..analysis.findings import CHECKS
 from .index import Index
 from .positions import position
 
 _DID_YOU_MEAN = re.compile(r"did you mean '([^']+)'\?")
 _MISSING_DOT = re.compile(r"missing '\.'")
 _SUPPRESSION = re.compile(r"//\s*fsmlang:\s*ignore\[([^\]]*)\]")
-# Codes a comment cannot silence: the text must change (syntax) or fsmlang itself failed. Other
-# errors of the front end (an undefined name) stop the check, so only findings and warnings are offered.
-_UNSUPPRESSIBLE = frozenset({"syntax", "internal", "io", "encoding", "binary", "empty"})
 
 
 def _hint(d: T.Diagnostic) -> str:
@@ -34,12 +30,20 @@ def code_actions(uri: str, index: Index, diagnostics: list[T.Diagnostic]) -> lis
         m = _DID_YOU_MEAN.search(_hint(d))
         if m:
             out.append(_fix(uri, f"Change to '{m.group(1)}'", d, d.range, m.group(1), preferred=True))
-        finding = code in CHECKS or d.severity != T.DiagnosticSeverity.Error
-        if code and code not in _UNSUPPRESSIBLE and finding:
+        if code and _suppressible(code):
             edit = suppression_edit(index, d.range.start.line, code)
             if edit is not None:
                 out.append(_fix(uri, f"Suppress {code} on this line", d, edit.range, edit.new_text))
     return out
+
+
+def _suppressible(code: str) -> bool:
+    """Whether a `// fsmlang: ignore[...]` comment can silence the rule (the rule registry says:
+    errors that stop the check, such as a syntax error, cannot be tuned)."""
+    from ..rules import find_rule
+
+    found = find_rule(code)
+    return found is not None and found.tunable
 
 
 def _fix(uri: str, title: str, d: T.Diagnostic, where: T.Range, text: str,

@@ -80,7 +80,7 @@ def test_initialize_advertises_every_feature(folder):
 
 def test_a_spec_with_an_error_gets_checks_diagnostic_with_its_range_and_code(client, folder, tmp_path):
     bad = tmp_path / "bad.fsp"
-    bad.write_text("P = (a -> Qq).\nQ = (b -> P).\n")
+    bad.write_text("P = (a -> P).\n||S = (P || Pq).\n")
     uri = client.open(bad)
     [d] = client.diagnostics(uri, 1)
     [expected] = check_json(bad)["diagnostics"]
@@ -89,7 +89,7 @@ def test_a_spec_with_an_error_gets_checks_diagnostic_with_its_range_and_code(cli
     assert d["message"] == f"{expected['message']}\nhint: {expected['hint']}"
     assert d["range"] == {"start": pos(expected["line"] - 1, expected["column"] - 1),
                           "end": pos(expected["end_line"] - 1, expected["end_column"] - 1)}
-    assert d["range"] == {"start": pos(0, 10), "end": pos(0, 12)}
+    assert d["range"] == {"start": pos(1, 12), "end": pos(1, 14)}
 
 
 def test_a_syntax_error_is_placed_as_check_places_it(client, tmp_path):
@@ -246,15 +246,16 @@ def test_code_action_adds_the_missing_dot(client, tmp_path):
 
 
 def test_code_action_takes_the_did_you_mean(client, tmp_path):
-    text = "P = (a -> Qq).\nQ = (b -> P).\n"
+    text = "P = (a -> P).\n||S = (P || Pq).\n"
     spec = tmp_path / "fixname.fsp"
     spec.write_text(text)
     uri = client.open(spec)
     diags = client.diagnostics(uri, 1)
     acts = code_actions(client, uri, diags)
-    [fix] = [a for a in acts if a["title"] == "Change to 'Q'"]
+    assert [a["title"] for a in acts] == ["Change to 'P'"]  # an undefined name stops the check: no
+    [fix] = acts                                             # suppression is offered for it
     assert fix["isPreferred"] is True and fix["kind"] == "quickfix"
-    assert apply(text, fix["edit"]["changes"][uri]) == "P = (a -> Q).\nQ = (b -> P).\n"
+    assert apply(text, fix["edit"]["changes"][uri]) == "P = (a -> P).\n||S = (P || P).\n"
 
 
 def test_code_action_suppresses_a_rule_on_the_line(client, tmp_path):
@@ -333,3 +334,20 @@ def test_the_server_ends_when_the_client_goes_away(tmp_path):
     c.proc.wait(timeout=30)
     with pytest.raises(ProcessLookupError):
         os.kill(pid, 0)
+
+
+def test_the_projects_configuration_and_suppression_comments_are_honoured(client, tmp_path):
+    text = "P = (a -> P | a -> STOP).\n"
+    plain = tmp_path / "plain" / "nd.fsp"
+    tuned = tmp_path / "tuned" / "nd.fsp"
+    for p in (plain, tuned):
+        p.parent.mkdir()
+        p.write_text(text)
+    (tuned.parent / "fsmlang.toml").write_text('ignore = ["nondeterminism"]\n')
+    uri = client.open(plain)
+    diags = client.diagnostics(uri, 1)
+    assert [d["code"] for d in diags] == ["nondeterminism"]
+    assert client.diagnostics(client.open(tuned), 1) == []
+    [fix] = [a for a in code_actions(client, uri, diags) if a["title"].startswith("Suppress")]
+    client.change(uri, apply(text, fix["edit"]["changes"][uri]), 2)
+    assert client.diagnostics(uri, 2) == []
