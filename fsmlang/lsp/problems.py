@@ -6,9 +6,10 @@ from dataclasses import asdict, dataclass
 
 from ..analysis.findings import FileResult, Finding, TargetResult
 from ..diagnostics import Diagnostic
+from ..rules import RULES
 
 # Diagnostics of these codes mean the editor's own state budget stopped a search, not a fault.
-LIMIT_CODES = frozenset({"state-explosion"})
+LIMIT_CODES = frozenset(code for code, rule in RULES.items() if rule.category == "limit")
 
 
 @dataclass(frozen=True)
@@ -67,8 +68,9 @@ def problems_of(result: FileResult) -> list[Problem]:
 
 
 def as_budget_note(p: Problem, budget: int) -> Problem:
-    """A search the editor's budget stopped is a note saying so, not an error in the spec."""
+    """A search the editor's budget stopped is a note saying so, not an error in the spec (the
+    hint to raise --max-states is the command line's, so it is left out)."""
     if p.code not in LIMIT_CODES:
         return p
     return Problem("note", p.code, f"{p.message} (the editor explores up to {budget:,} states; "
-                   "`fsmlang check` goes further)", p.line, p.column, p.end_line, p.end_column, p.hint)
+                   "`fsmlang check` goes further)", p.line, p.column, p.end_line, p.end_column)

@@ -351,3 +351,13 @@ def test_the_projects_configuration_and_suppression_comments_are_honoured(client
     [fix] = [a for a in code_actions(client, uri, diags) if a["title"].startswith("Suppress")]
     client.change(uri, apply(text, fix["edit"]["changes"][uri]), 2)
     assert client.diagnostics(uri, 2) == []
+
+
+def test_a_search_past_the_editors_budget_is_a_note(tmp_path):
+    c = LspClient(cwd=tmp_path)
+    c.initialize(tmp_path, {"maxStates": 1000})
+    uri = c.open(tmp_path / "big.fsp", "P = (a -> b -> c -> P).\n||S = forall[i:1..10] p[i]:P.\n")
+    [note] = c.diagnostics(uri, 1, lambda ds: bool(ds))
+    assert note["code"] == "state_explosion" and note["severity"] == 3
+    assert note["message"].endswith("(the editor explores up to 1,000 states; `fsmlang check` goes further)")
+    assert c.close() == 0
