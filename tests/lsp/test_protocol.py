@@ -143,6 +143,11 @@ def test_hover_on_an_action_names_the_processes_that_share_it(client, tmp_path):
     client.diagnostics(uri, 1)
     text = client.result("textDocument/hover", {**doc(uri), "position": pos(1, 6)})["contents"]["value"]
     assert text == "**action go**\n\nin the alphabet of: A, B"
+    client.wait_notification("window/logMessage", lambda p: p["message"].startswith(f"explored {uri}"))
+    composite = client.result("textDocument/hover", {**doc(uri), "position": pos(3, 2)})
+    [target] = check_json(spec)["targets"]
+    assert f"{target['states']:,} states, {target['transitions']:,} transitions (explored)" in \
+        composite["contents"]["value"]
 
 
 def test_go_to_definition_in_the_file_and_across_files(client, folder):
