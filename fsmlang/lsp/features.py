@@ -14,7 +14,7 @@ from .positions import offset
 TARGETS_COMMAND = "fsmlang.targets"
 
 
-def _guarded(server, default=None):
+def _guarded(default=None):
     """A handler whose failure is logged and answered with `default`: one bad request, on any text,
     never ends the session."""
     def wrap(f):
@@ -32,7 +32,7 @@ def _guarded(server, default=None):
 
 def register(server) -> None:
     """Register every feature on `server` (an FspServer)."""
-    feature, guarded = server.feature, functools.partial(_guarded, server)
+    feature, guarded = server.feature, _guarded
 
     @feature(T.INITIALIZE)
     async def initialize(ls, params: T.InitializeParams):

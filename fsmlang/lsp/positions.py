@@ -7,7 +7,7 @@ from lsprotocol import types as T
 from .index import Index
 
 
-def _utf16_len(s: str) -> int:
+def utf16_len(s: str) -> int:
     """How many UTF-16 code units `s` takes (characters past U+FFFF take two)."""
     return len(s) + sum(1 for ch in s if ord(ch) > 0xFFFF) if not s.isascii() else len(s)
 
@@ -24,7 +24,7 @@ def position(index: Index, offset: int) -> T.Position:
     """The LSP position of an offset."""
     offset = max(0, min(offset, len(index.text)))
     line, col = index.position(offset)
-    return T.Position(line, _utf16_len(_line_text(index, line)[:col]))
+    return T.Position(line, utf16_len(_line_text(index, line)[:col]))
 
 
 def offset(index: Index, pos: T.Position) -> int:
@@ -42,7 +42,7 @@ def offset(index: Index, pos: T.Position) -> int:
 def span_range(index: Index, line: int, column: int, end_line: int, end_column: int) -> T.Range:
     """The LSP range of a 1-based span (end column exclusive); an unknown span is the first line."""
     if line <= 0:
-        return T.Range(T.Position(0, 0), T.Position(0, _utf16_len(_line_text(index, 0))))
+        return T.Range(T.Position(0, 0), T.Position(0, utf16_len(_line_text(index, 0))))
     start = index.offset(line - 1, column - 1)
     if end_line < line or (end_line == line and end_column <= column):
         end = start + 1 if start < len(index.text) and index.text[start] != "\n" else start

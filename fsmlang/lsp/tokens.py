@@ -6,7 +6,7 @@ from lsprotocol import types as T
 
 from ..format import tokenize
 from .index import Index
-from .positions import _utf16_len
+from .positions import utf16_len
 
 TOKEN_TYPES = ["keyword", "class", "method", "variable", "enum", "type", "event", "number", "string",
                "comment", "operator", "parameter", "property", "function", "namespace"]
@@ -44,9 +44,9 @@ def semantic_tokens(index: Index) -> T.SemanticTokens:
         for piece in t.text.split("\n"):
             if piece:
                 line, col = index.position(start)
-                col = _utf16_len(index.text[index.line_starts[line]:start])
+                col = utf16_len(index.text[index.line_starts[line]:start])
                 data += [line - prev_line, col - prev_col if line == prev_line else col,
-                         _utf16_len(piece), _TYPE[kind], modifiers]
+                         utf16_len(piece), _TYPE[kind], modifiers]
                 prev_line, prev_col = line, col
             start += len(piece) + 1
     return T.SemanticTokens(data=data)
