@@ -25,6 +25,7 @@ BENCHMARKS = [
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
     ("studio: diagnostics latency, with and without a big check", "bench_studio.py", [],
      ["--requests", "40"]),
+    ("language server: diagnostics of a 1 MB spec", "bench_lsp.py", [], ["--runs", "1"]),
 ]
 
 

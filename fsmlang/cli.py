@@ -24,6 +24,7 @@ VERBS = {
     "animate": "step through a process interactively, like LTSA's animator",
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
+    "lsp": "run the FSP language server on stdin/stdout (for editors)",
     "rules": "list the rule codes of findings and diagnostics, or explain one",
     "studio": "the local web studio: edit, check, draw, animate and simulate specs in a browser",
 }
