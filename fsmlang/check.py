@@ -161,7 +161,12 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
             sys.stderr.write("\n")
     findings = list(result.findings)
     if prog.assertions:
-        findings += _ltl_findings(loaded, _ltl_system(result, system, max_states))
+        from dataclasses import replace
+
+        from .analysis.steps import steps_of_actions
+
+        findings += [replace(f, steps=steps_of_actions(result.search.graph, f.trace, f.cycle))
+                     for f in _ltl_findings(loaded, _ltl_system(result, system, max_states))]
     return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span)
 
 
@@ -259,8 +264,12 @@ def _about_target(d: Diagnostic, t) -> Diagnostic:
 def _conflicts(loaded: Loaded, lts: LTS) -> list[Finding]:
     from .controller.conflicts import releaser_conflicts
 
+    from dataclasses import replace
+
+    from .analysis.steps import steps_in_lts
+
     sets = {k: frozenset(v) for k, v in loaded.program.globals.sets.items()}
-    return releaser_conflicts(lts, sets)
+    return [replace(f, steps=steps_in_lts(lts, f.trace)) for f in releaser_conflicts(lts, sets)]
 
 
 def _all_targets(prog):

@@ -19,7 +19,7 @@ class Finding:
     """
 
     check: str
-    severity: str  # "error" (fails the check) | "warning" (fails only with --strict)
+    severity: str  # "error" (fails the check) | "warning" (fails only with --strict) | "note" (never)
     message: str
     trace: tuple[str, ...] = ()
     cycle: tuple[str, ...] = ()
@@ -27,6 +27,11 @@ class Finding:
     span: Span | None = None
     # Extra facts a report may show (e.g. the property's name, both successors of a choice).
     details: dict = field(default_factory=dict, compare=False)
+    # One Step (action, state after it, where the action is written) per trace action, then per cycle
+    # action, when the check could follow the path; () otherwise.
+    steps: tuple = field(default=(), compare=False)
+    # Other places that explain the finding, as (message, Span): e.g. the property's own line.
+    related: tuple = field(default=(), compare=False)
 
     def to_json(self) -> dict:
         """The finding as the `fsmlang.check/1` JSON report shapes it."""
@@ -42,6 +47,11 @@ class Finding:
         }
         if self.details:
             out["details"] = self.details
+        if self.steps:
+            out["steps"] = [{"action": s.action, "state": s.state,
+                             "line": s.span.line if s.span else None,
+                             "column": s.span.column if s.span else None}
+                            for s in self.steps]
         return out
 
 

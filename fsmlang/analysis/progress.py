@@ -20,6 +20,7 @@ import numpy as np
 from ..diagnostics import Span
 from ..model.compose import StateGraph
 from .findings import Finding
+from .steps import path_to, steps_along, walk
 
 if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
@@ -146,7 +147,8 @@ def progress_findings(g: StateGraph, specs: Sequence[ProgressSpec] = ()) -> list
     """
     out: list[Finding] = []
     if len(g.error_edges):
-        out.append(Finding(check="progress", severity="warning", message=SAFETY_FIRST,
+        # a note, not a second problem: the property finding is the one bug (LTSA's own remark)
+        out.append(Finding(check="progress", severity="note", message=SAFETY_FIRST,
                            details={"reason": "error-reachable"}))
     sets = terminal_sets(g)
     if not sets:
@@ -157,9 +159,12 @@ def progress_findings(g: StateGraph, specs: Sequence[ProgressSpec] = ()) -> list
 
     def finding(ts: TerminalSet, message: str, span: Span | None, **details) -> Finding:
         present = sorted(ts.actions)
+        to_root, cycle = g.trace_to(ts.root), _cycle(g, ts, graph)
+        path = path_to(g, ts.root)
+        steps = steps_along(g, path, to_root) + steps_along(g, walk(g, ts.root, cycle), cycle)
         return Finding(
             check="progress", severity="error", message=message,
-            trace=_names(g, g.trace_to(ts.root)), cycle=_names(g, _cycle(g, ts, graph)),
+            trace=_names(g, to_root), cycle=_names(g, cycle), steps=steps,
             state=g.state_label(ts.root), span=span,
             details={"terminal_set_states": len(ts.states),
                      "actions_in_terminal_set": [acts[a] for a in present], **details},

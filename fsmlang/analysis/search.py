@@ -26,6 +26,10 @@ class PropertyViolation:
     component: str
     trace: tuple[str, ...]
     is_property: bool
+    # the product step into ERROR: source state id, action id, and the component's index
+    src: int = -1
+    act: int = -1
+    machine: int = -1
 
 
 @dataclass(frozen=True)
@@ -39,6 +43,8 @@ class SearchResult:
     deadlock_count: int
     deadlock_trace: tuple[str, ...] | None
     deadlock_state: str | None
+    # the product state id of the first deadlock (LTSA's), for locating it; None without one
+    deadlock_id: int | None
     violations: tuple[PropertyViolation, ...]
     # LTSA's verdict: "DEADLOCK" or "PROPERTY_VIOLATION" by what its BFS meets first, else "OK".
     verdict: str
@@ -66,7 +72,7 @@ def search(
     """
     product = as_product(system)
     g = explore(product, record_edges=record_edges, max_states=max_states, on_progress=on_progress)
-    deadlock_trace = deadlock_state = None
+    deadlock_trace = deadlock_state = deadlock_id = None
     first_dl: tuple[int, int] | None = None
     if len(g.deadlocks):
         d = int(g.deadlocks.min())  # ids are LTSA's queue order: the smallest is met first
@@ -74,6 +80,7 @@ def search(
         first_dl = (depth, d - g.layers[depth])
         deadlock_trace = tuple(g.action_names(g.trace_to(d)))
         deadlock_state = g.state_label(d)
+        deadlock_id = d
     violations: list[PropertyViolation] = []
     if len(g.error_edges):
         machines = g.error_edges[:, 2]
@@ -82,7 +89,8 @@ def search(
             i = int(machines[row])
             src, act = int(g.error_edges[row, 0]), int(g.error_edges[row, 1])
             trace = tuple(g.action_names([*g.trace_to(src), act]))
-            violations.append(PropertyViolation(g.tables.comp_names[i], trace, g.tables.is_property[i]))
+            violations.append(PropertyViolation(g.tables.comp_names[i], trace, g.tables.is_property[i],
+                                                 src, act, i))
     verdict = "OK"
     if first_dl is not None and (g.first_error is None or first_dl < g.first_error):
         verdict = "DEADLOCK"
@@ -91,5 +99,6 @@ def search(
     return SearchResult(
         name=product.name, states=g.n_states, transitions=g.n_transitions, depth=len(g.layers) - 2,
         deadlock_count=len(g.deadlocks), deadlock_trace=deadlock_trace, deadlock_state=deadlock_state,
+        deadlock_id=deadlock_id,
         violations=tuple(violations), verdict=verdict, graph=g,
     )

@@ -70,7 +70,7 @@ SCHEMA: dict = {
             "properties": {
                 "check": {"enum": ["deadlock", "property", "progress", "nondeterminism",
                                    "unreachable", "ltl", "releaser_conflict"]},
-                "severity": {"enum": ["error", "warning"]},
+                "severity": {"enum": ["error", "warning", "note"]},
                 "message": {"type": "string"},
                 "trace": {"type": "array", "items": {"type": "string"}},
                 "cycle": {"type": "array", "items": {"type": "string"}},
@@ -78,6 +78,18 @@ SCHEMA: dict = {
                 "line": {"$ref": "#/$defs/position"},
                 "column": {"$ref": "#/$defs/position"},
                 "details": {"type": "object"},
+                "steps": {"type": "array", "items": {"$ref": "#/$defs/step"}},
+            },
+        },
+        "step": {
+            "type": "object",
+            "required": ["action", "state", "line", "column"],
+            "additionalProperties": False,
+            "properties": {
+                "action": {"type": "string"},
+                "state": {"type": "string"},
+                "line": {"$ref": "#/$defs/position"},
+                "column": {"$ref": "#/$defs/position"},
             },
         },
         "summary": {
@@ -106,7 +118,8 @@ def summary(results: Sequence[FileResult], *, strict: bool = False) -> dict:
     counts = {"error": 0, "warning": 0, "note": 0}
     targets = 0
     for fr in results:
-        targets += len(fr.targets)
+        # a process listed only for its static findings is not a target (it is marked so)
+        targets += sum(1 for t in fr.targets if getattr(t, "explored", True))
         for severity in [d.severity for d in fr.diagnostics] + \
                 [f.severity for t in fr.targets for f in t.findings]:
             counts[severity] = counts.get(severity, 0) + 1

@@ -112,17 +112,22 @@ def fingerprint(uri: str, target: str, f: Finding) -> str:
 
 
 def _code_flow(uri: str, span: Span | None, f: Finding) -> dict:
-    """The counterexample as one thread flow: each trace action, then each cycle action."""
+    """The counterexample as one thread flow: each trace action, then each cycle action, each at the
+    place its action is written (the finding's own place when the check could not follow the step)."""
     steps = [(a, a) for a in f.trace] + [(a, f"{a} (cycle)") for a in f.cycle]
+    places = [s.span for s in f.steps] if len(f.steps) == len(steps) else [None] * len(steps)
+    states = [s.state for s in f.steps] if len(f.steps) == len(steps) else [None] * len(steps)
+    locations = []
+    for i, ((action, text), place, state) in enumerate(zip(steps, places, states)):
+        props: dict = {"action": action}
+        if state is not None:
+            props["state"] = state
+        where = place if place is not None and place.line > 0 else span
+        locations.append({"location": _location(uri, where, text), "executionOrder": i + 1,
+                          "properties": props})
     return {
         "message": {"text": f"Counterexample for {f.check}"},
-        "threadFlows": [{
-            "locations": [
-                {"location": _location(uri, span, text), "executionOrder": i + 1,
-                 "properties": {"action": action}}
-                for i, (action, text) in enumerate(steps)
-            ]
-        }],
+        "threadFlows": [{"locations": locations}],
     }
 
 
@@ -144,6 +149,10 @@ def _finding_result(fr: FileResult, t: TargetResult, f: Finding, uri: str) -> di
         "properties": {"target": t.name, "targetKind": t.kind, "state": f.state,
                        "trace": list(f.trace), "cycle": list(f.cycle)},
     }
+    related = [(text, where) for text, where in f.related if where is not None and where.line > 0]
+    if related:
+        result["relatedLocations"] = [dict(_location(uri, where, text), id=i + 1)
+                                      for i, (text, where) in enumerate(related)]
     if f.details:
         result["properties"]["details"] = json.loads(json.dumps(f.details, default=jsonable))
     if f.trace or f.cycle:

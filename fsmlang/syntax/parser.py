@@ -227,7 +227,7 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
     try:
         with _LOCK:  # the builder's path is per parse
             builder.path = path
-            return parser.parse(text)
+            spec = parser.parse(text)
     except BuildError as e:
         raise _syntax_error(text, path, e) from None
     except VisitError as e:
@@ -238,3 +238,6 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
         raise _syntax_error(text, path, e) from None
     finally:
         sys.setrecursionlimit(old)
+    from .closing import close_definitions
+
+    return close_definitions(spec, text)

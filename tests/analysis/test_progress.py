@@ -72,4 +72,4 @@ def test_error_reachable_is_a_progress_violation_in_ltsas_verdict():
                                               extra_actions=["b"]))
     r = check_system(Product((user, two), "S"))
     assert r.safety == "PROPERTY_VIOLATION" and r.progress == "VIOLATION"
-    assert any(f.message == SAFETY_FIRST and f.severity == "warning" for f in r.findings)
+    assert any(f.message == SAFETY_FIRST and f.severity == "note" for f in r.findings)

@@ -36,7 +36,7 @@ def spec(tmp_path, monkeypatch):
 def test_deadlock_and_default_progress_in_ltsa_words(spec):
     results = check_paths([spec("stuck.fsp")])
     out = text.render(results)
-    assert "  Trace to DEADLOCK:\n      on\n      red_visible\n" in out
+    assert "  Trace to DEADLOCK: (line 2)\n      on\n      red_visible\n" in out
     assert "  Progress violation for actions:\n      {on, red_visible}\n" in out
     assert "  Actions in terminal set:\n      {}\n" in out
     assert exit_code(results) == 1 and jsonreport.summary(results)["failed"]
