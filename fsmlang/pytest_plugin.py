@@ -1,11 +1,15 @@
-"""pytest plugin: every `*.fsp` and `*.lts` file is collected and each of its targets is a test.
+"""pytest plugin: FSP specifications (`*.fsp`, `*.lts`) as tests, one per target, when a project asks.
+
+It is opt-in, as pytest-mypy and pytest-ruff are: nothing is collected unless the run says
+`pytest --fsmlang` (every matching file pytest visits) or the ini file names `fsmlang_paths`
+(only files below those folders or equal to those files, relative to the ini file's folder). So a
+project that merely has fsmlang installed never gets an unrelated `.fsp` fixture as a failing test.
 
 A target's test fails when `fsmlang check` reports an error on it (or a warning, with
 `fsmlang_strict = true`); the failure shows each finding with its position and trace in LTSA's words.
-A file that does not compile is one failing item showing the diagnostics.
-
-Switch it off with `-p no:fsmlang`, `--no-fsmlang`, or `fsmlang = false` in the ini file; choose the
-files with `fsmlang_patterns` (glob patterns matched against file names).
+A file that does not compile is one failing item showing the diagnostics. `--no-fsmlang` (or
+`-p no:fsmlang`) switches it off for one run whatever the ini says; `fsmlang_patterns` chooses the
+file names (glob patterns matched against names).
 """
 
 from __future__ import annotations
@@ -19,31 +23,42 @@ DEFAULT_PATTERNS = ["*.fsp", "*.lts"]
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
-    """The plugin's command-line switch and ini options."""
+    """The plugin's command-line switches and ini options."""
     group = parser.getgroup("fsmlang", "FSP specifications checked by fsmlang")
+    group.addoption("--fsmlang", action="store_true", default=False,
+                    help="collect FSP specifications (*.fsp, *.lts) as tests, one per target")
     group.addoption("--no-fsmlang", action="store_true", default=False,
-                    help="do not collect FSP specifications")
-    parser.addini("fsmlang", type="bool", default=True,
-                  help="collect FSP specifications as tests (default: true)")
+                    help="do not collect FSP specifications, whatever the ini file says")
+    parser.addini("fsmlang_paths", type="paths", default=[],
+                  help="collect the FSP specifications below these folders (or these files); "
+                       "naming any switches the plugin on")
     parser.addini("fsmlang_patterns", type="args", default=DEFAULT_PATTERNS,
                   help="file name patterns of FSP specifications (default: *.fsp *.lts)")
     parser.addini("fsmlang_strict", type="bool", default=False,
                   help="warnings fail a target too, as with `fsmlang check --strict`")
 
 
-def _enabled(config: pytest.Config) -> bool:
-    """Whether collection of specs is on for this run."""
-    return not config.getoption("no_fsmlang") and bool(config.getini("fsmlang"))
+def _chosen(config: pytest.Config, file_path: Path) -> bool:
+    """Whether this run collects `file_path`: asked for with --fsmlang, or below fsmlang_paths."""
+    if config.getoption("no_fsmlang"):
+        return False
+    if config.getoption("fsmlang"):
+        return True
+    roots = [Path(p).resolve() for p in config.getini("fsmlang_paths")]
+    if not roots:
+        return False
+    here = file_path.resolve()
+    return any(here == r or r in here.parents for r in roots)
 
 
 def pytest_collect_file(file_path: Path, parent: pytest.Collector):
-    """An FspFile for each file whose name matches `fsmlang_patterns`."""
+    """An FspFile for each chosen file whose name matches `fsmlang_patterns`."""
     config = parent.config
-    if not _enabled(config):
+    if not any(fnmatch(file_path.name, pattern) for pattern in config.getini("fsmlang_patterns")):
         return None
-    if any(fnmatch(file_path.name, pattern) for pattern in config.getini("fsmlang_patterns")):
-        return FspFile.from_parent(parent, path=file_path)
-    return None
+    if not _chosen(config, file_path):
+        return None
+    return FspFile.from_parent(parent, path=file_path)
 
 
 class FspCheckFailed(Exception):

@@ -71,7 +71,7 @@ def specs(pytester):
 
 
 def test_one_failed_one_passed_with_trace(specs):
-    result = specs.runpytest(*_plugin_args(), "-p", "no:cacheprovider")
+    result = specs.runpytest(*_plugin_args(), "--fsmlang", "-p", "no:cacheprovider")
     result.assert_outcomes(passed=1, failed=1)
     result.stdout.fnmatch_lines([
         "*broken.fsp:2:11: error: deadlock: deadlock in state STOP*",
@@ -83,36 +83,50 @@ def test_one_failed_one_passed_with_trace(specs):
 
 
 def test_items_are_named_after_targets(specs):
-    result = specs.runpytest(*_plugin_args(), "--collect-only", "-q")
+    result = specs.runpytest(*_plugin_args(), "--fsmlang", "--collect-only", "-q")
     result.stdout.fnmatch_lines(["broken.fsp::STUCK", "clean.fsp::HOM_FOR"])
 
 
-def test_off_switches(specs):
+def test_off_unless_asked_for(specs):
+    """A project with fsmlang installed but no opt-in collects no spec, even a broken one."""
+    result = specs.runpytest(*_plugin_args())
+    result.assert_outcomes()
+    assert result.ret == pytest.ExitCode.NO_TESTS_COLLECTED
+
+
+def test_no_fsmlang_wins_over_the_ini(specs):
+    specs.makeini("[pytest]\nfsmlang_paths = .\n")
     specs.runpytest(*_plugin_args(), "--no-fsmlang").assert_outcomes()
-    specs.makeini("[pytest]\nfsmlang = false\n")
-    specs.runpytest(*_plugin_args()).assert_outcomes()
+    specs.runpytest(*_plugin_args(), "--fsmlang", "--no-fsmlang").assert_outcomes()
+
+
+def test_fsmlang_paths_opts_in_for_those_folders_only(specs):
+    specs.mkdir("specs")
+    (specs.path / "specs" / "inside.fsp").write_text(CLEAN)
+    specs.makeini("[pytest]\nfsmlang_paths = specs\n")
+    result = specs.runpytest(*_plugin_args(), "--collect-only", "-q")
+    result.stdout.fnmatch_lines(["specs/inside.fsp::HOM_FOR"])
+    assert "broken.fsp" not in result.stdout.str()
+    specs.makepyprojecttoml('[tool.pytest.ini_options]\nfsmlang_paths = ["broken.fsp"]\n')
+    (specs.path / "tox.ini").unlink()
+    specs.runpytest(*_plugin_args()).assert_outcomes(failed=1)
 
 
 def test_patterns_choose_files(specs):
     specs.makeini("[pytest]\nfsmlang_patterns = clean.*\n")
-    specs.runpytest(*_plugin_args()).assert_outcomes(passed=1)
+    specs.runpytest(*_plugin_args(), "--fsmlang").assert_outcomes(passed=1)
 
 
 def test_file_that_does_not_compile_fails_with_caret(specs):
     specs.makefile(".lts", typo="P = ??? STOP.\n")
-    result = specs.runpytest(*_plugin_args(), "typo.lts")
+    result = specs.runpytest(*_plugin_args(), "--fsmlang", "typo.lts")
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines(["*typo.lts:1:5: error: unexpected '?'*", "*^*"])
 
 
-def _checker_available() -> bool:
-    """Whether fsmlang's real checker is importable (check_paths delegates to fsmlang.check)."""
-    return hasattr(fsmlang, "check_paths") and importlib.util.find_spec("fsmlang.check") is not None
-
-
-@pytest.mark.skipif(not _checker_available(), reason="fsmlang.check_paths not built yet")
 def test_real_checker_one_failed_one_passed(pytester):
+    assert importlib.util.find_spec("fsmlang.check") is not None and hasattr(fsmlang, "check_paths")
     pytester.makefile(".fsp", clean=CLEAN, broken=VIOLATING)
-    result = pytester.runpytest(*_plugin_args())
+    result = pytester.runpytest(*_plugin_args(), "--fsmlang")
     result.assert_outcomes(passed=1, failed=1)
     result.stdout.fnmatch_lines(["*Trace to DEADLOCK:*"])
