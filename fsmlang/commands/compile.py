@@ -1,4 +1,8 @@
-"""`fsmlang compile FILE [--target T] [--format python|json|c] -o OUT`: a controller as standalone code."""
+"""`fsmlang compile FILE [--target T] [--format python|json|c] -o OUT`: a controller as standalone code.
+
+Controllers come from verified specs: the compiled target is checked first (as `fsmlang check -t T`
+does) and a target with an error finding is refused with exit 1, unless `--allow-unsafe`.
+"""
 
 from __future__ import annotations
 
@@ -19,6 +23,25 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--format", choices=("python", "json", "c"),
                         help="python module, JSON table or C header "
                              "(default: from OUT's suffix .py/.json/.h, else python)")
+    parser.add_argument("--allow-unsafe", action="store_true",
+                        help="write the controller even when `fsmlang check` finds an error in the "
+                             "target (deadlock, property violation, progress, ...)")
+
+
+def _check_failures(path: Path, target: str) -> list[str]:
+    """The lines of `fsmlang check` that fail `target`: its error findings, in LTSA's words."""
+    from ..check import check_file
+    from ..report.text import finding_lines
+
+    result = check_file(str(path), target=target)
+    lines = []
+    for t in result.targets:
+        if t.name != target:
+            continue
+        for f in t.findings:
+            if f.severity == "error":
+                lines += [f"  {line}" for block in finding_lines(f) for line in block.split("\n")]
+    return lines
 
 
 def _format_of(args: argparse.Namespace) -> str:
@@ -31,7 +54,8 @@ def _format_of(args: argparse.Namespace) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Compile the target into code; exit 0, or 2 when the spec cannot be a controller."""
+    """Compile the target into code; exit 0, 1 when its check fails (without --allow-unsafe), or 2
+    when the spec cannot be a controller."""
     from ..controller import generate, load_lts, write_atomically
     from ..controller.codegen import SpecOrigin, sha256_of_bytes
     from ..diagnostics import FsmlangError, UsageError
@@ -48,6 +72,15 @@ def run(args: argparse.Namespace) -> int:
         if getattr(e, "source", None) is None:  # lets the CLI print the caret under each position
             e.source = data.decode("utf-8", errors="replace")
         raise
+    failures = _check_failures(path, lts.name)
+    if failures:
+        head = f"fsmlang compile: {lts.name} fails `fsmlang check {args.file} -t {lts.name}`:"
+        if not args.allow_unsafe:
+            print("\n".join([head, *failures,
+                             "refusing to compile an unverified controller; fix the spec, or pass "
+                             "--allow-unsafe to compile it anyway"]), file=sys.stderr)
+            return 1
+        print("\n".join([head, *failures, "compiling it anyway (--allow-unsafe)"]), file=sys.stderr)
     if not args.output or args.output == "-":
         sys.stdout.write(code)
     else:
