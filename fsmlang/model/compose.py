@@ -13,7 +13,9 @@ words as the sizes allow; the reachable states are interned in an open-addressin
 numpy arrays, and a whole BFS layer is expanded at once, one global action at a time.
 
 Composite state names are the components' state names in composition order, comma separated in
-parentheses: "(OFF,WANDER)"; numbering follows LTSA's composition (see `parallel`).
+parentheses: "(OFF,WANDER)", a state the spec never names by its number in its component ("(3,BIN)",
+see fsmlang.model.naming; `Product(long_names=True)` keeps the path-like names); numbering follows
+LTSA's composition (see `parallel`).
 """
 
 from __future__ import annotations

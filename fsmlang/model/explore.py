@@ -14,6 +14,7 @@ import numpy as np
 
 from ..diagnostics import Span, StateExplosionError, error
 from .lts import ERROR, TAU
+from .naming import component_state_names
 from .product import DEFAULT_MAX_STATES, Product
 from .statetable import CodeTable, unique_first
 
@@ -92,7 +93,10 @@ class _Tables:
         self.visible = product.visible_mask()
         self.emit_order = [g for g in range(1, self.n_actions) if not self.visible[g]] + \
             [g for g in range(1, self.n_actions) if self.visible[g]]
-        self.names = [c.state_names for c in comps]
+        # component state names as LTSA gives them (named states by name, the others by number);
+        # a lone component is the process itself and keeps its own names
+        long = product.long_names or len(comps) == 1
+        self.names = [component_state_names(c, long) for c in comps]
         self.comp_names = [c.name for c in comps]
         self.is_property = [c.is_property for c in comps]
 

@@ -33,6 +33,8 @@ class Product:
     priority: frozenset[str] | None = None
     priority_low: bool = False
     span: Span | None = field(default=None, repr=False)
+    # Name composite states by the components' full path-like state names (`--long-names`).
+    long_names: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "components", tuple(self.components))
