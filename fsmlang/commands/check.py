@@ -23,6 +23,9 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--controllers", action="store_true",
                    help="also report releaser conflicts (which releaser step() lets win)")
     p.add_argument("--output", "-o", metavar="FILE", help="write the report here (atomically)")
+    p.add_argument("--trace-dir", metavar="DIR",
+                   help="also write one replayable trace file (fsmlang.trace/1 JSON) per violation "
+                        "into DIR, for `fsmlang animate SPEC --trace FILE`")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -37,6 +40,13 @@ def run(args: argparse.Namespace) -> int:
     results = check_paths(args.paths, target=args.target, strict=args.strict,
                           max_states=args.max_states, engine=args.engine,
                           controllers=args.controllers, max_nodes=args.max_nodes)
+    if args.trace_dir:
+        from ..report.tracefile import write_trace_dir
+
+        try:
+            write_trace_dir(results, args.trace_dir)
+        except OSError as e:
+            raise UsageError(f"--trace-dir {args.trace_dir}: {e.strerror or e}") from None
     module = {"text": "text", "json": "jsonreport", "sarif": "sarif", "junit": "junit"}[args.format]
     text = importlib.import_module(f"fsmlang.report.{module}").render(results, strict=args.strict)
     if args.output:

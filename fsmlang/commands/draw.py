@@ -1,7 +1,10 @@
-"""`fsmlang draw FILE [--target T] -o out.svg|out.png`: a picture of an LTS.
+"""`fsmlang draw FILE [--target T] -o out.svg|out.png`: a picture of an LTS that a person can read.
 
 Graphviz lays it out when its `dot` program is installed; otherwise networkx places the states and
-matplotlib draws them, so the verb works on a bare Python installation.
+matplotlib draws them, so the verb works on a bare Python installation. A picture past `--limit`
+states is a hairball, so it is refused (exit 2) with what to draw instead: the components (as LTSA's
+Draw window shows them), the minimised LTS, a view with only some actions visible, or the
+neighbourhood of a counterexample trace. `--trace FILE` marks a trace and the state it ends in.
 """
 
 from __future__ import annotations
@@ -12,11 +15,12 @@ from pathlib import Path
 from ..report.picture import ENGINES
 
 FORMATS = ("svg", "png")
+DRAW_LIMIT = 100  # states: past this a drawing of one LTS stops being readable
 
 
 def register(parser: argparse.ArgumentParser) -> None:
     """The verb's arguments."""
-    parser.add_argument("file", metavar="FILE", help="an FSP file (.fsp or .lts)")
+    parser.add_argument("file", metavar="FILE", help="an FSP file (.fsp or .lts), or an .aut automaton")
     parser.add_argument("--target", "-t", metavar="T",
                         help="the process or composite to draw (default: LTSA's choice)")
     parser.add_argument("-o", "--output", required=True, metavar="OUT",
@@ -24,13 +28,72 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--engine", choices=ENGINES, default="auto",
                         help="layout engine: graphviz, python (networkx + matplotlib), or auto "
                              "(graphviz when installed)")
+    parser.add_argument("--components", action="store_true",
+                        help="draw each component of a composite side by side, as LTSA's Draw window")
+    parser.add_argument("--minimise", choices=("strong", "weak"),
+                        help="draw the LTS reduced by strong or weak bisimulation (LTSA's minimal)")
+    parser.add_argument("--expose", metavar="ACTIONS",
+                        help="comma-separated actions (or prefixes, e.g. r.1) to keep visible; the "
+                             "rest become tau and the LTS is minimised (weak), as LTSA's @{...}")
+    parser.add_argument("--hide", metavar="ACTIONS",
+                        help="comma-separated actions (or prefixes) to hide, then minimise (weak)")
+    parser.add_argument("--trace", metavar="FILE",
+                        help="mark a counterexample: a trace file of `check --trace-dir`, or a "
+                             "`check --format json` report (its first finding with a trace); a "
+                             "large LTS is cut down to the trace and its neighbourhood")
+    parser.add_argument("--radius", type=int, default=1, metavar="N",
+                        help="with --trace on a large LTS: keep the states up to N steps after "
+                             "the trace's states (default 1; 0 draws the trace alone)")
+    parser.add_argument("--limit", type=int, default=DRAW_LIMIT, metavar="N",
+                        help=f"refuse to draw more than N states (default {DRAW_LIMIT})")
+    parser.add_argument("--long-names", action="store_true",
+                        help="name composite states by their components' full path-like names")
+
+
+def _actions(text: str) -> list[str]:
+    return [a.strip() for a in text.split(",") if a.strip()]
+
+
+def _view(lts, args):
+    """The LTS after --hide/--expose (then weak minimisation) and --minimise."""
+    from ..model import minimise, ops
+
+    if args.expose:
+        lts = minimise.weak(ops.interface(lts, _actions(args.expose)))
+    if args.hide:
+        lts = minimise.weak(ops.hide(lts, _actions(args.hide)))
+    if args.minimise == "strong":
+        lts = minimise.strong(lts)
+    elif args.minimise == "weak":
+        lts = minimise.weak(lts)
+    return lts
+
+
+def _too_big(name: str, n: int, limit: int, comps, traced: bool) -> str:
+    """The refusal, naming what to draw instead (with the components' sizes)."""
+    parts = ", ".join(f"{c.name} {c.n_states}" for c in comps[:6])
+    more = f", ... ({len(comps)} in all)" if len(comps) > 6 else ""
+    lines = [f"{name} has {n} states: more than a readable drawing holds (--limit {limit}). "
+             "Draw instead:"]
+    if len(comps) > 1:
+        lines.append(f"  --components       its {len(comps)} components side by side "
+                     f"(states: {parts}{more})")
+    if traced:
+        lines.append("  --radius 0         the trace's own states only")
+    lines += ["  --minimise weak    the LTS reduced by weak bisimulation (LTSA's minimal)",
+              "  --expose A,B       only actions A, B (or prefixes, e.g. r.1) visible, minimised",
+              "  --trace FILE       a counterexample and its neighbourhood (check --trace-dir DIR, "
+              "or check --format json)",
+              f"  --limit {n}        all of it anyway"]
+    return "\n".join(lines)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Compile the target, draw it, and write the picture atomically."""
+    """Compile the target, choose what to draw, draw it, and write the picture atomically."""
     from ..diagnostics import UsageError
     from ..fileio import write_atomically
-    from ..report.picture import picture
+    from ..report.picture import components_picture, picture
+    from ._target import components, load_target
 
     out = Path(args.output)
     fmt = out.suffix.lower().lstrip(".")
@@ -40,8 +103,35 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.file}: no such file")
     if not out.parent.is_dir():
         raise UsageError(f"-o {out}: folder {out.parent} does not exist")
-    from .. import compile_lts
+    if args.radius < 0 or args.limit <= 0:
+        raise UsageError("--radius must be 0 or more and --limit positive")
+    t = load_target(args.file, args.target, long_names=args.long_names)
+    if args.components:
+        comps = [_view(c, args) for c in components(t)]
+        if not args.long_names:  # as LTSA's Draw window: named states by name, the others numbered
+            from dataclasses import replace
 
-    lts = compile_lts(Path(args.file), target=args.target)
-    write_atomically(out, picture(lts, fmt, args.engine))
+            from ..model.naming import component_state_names
+
+            comps = [replace(c, state_names=component_state_names(c)) for c in comps]
+        big = [c for c in comps if c.n_states > args.limit]
+        if big:
+            raise UsageError(f"component {big[0].name} has {big[0].n_states} states: more than "
+                             f"--limit {args.limit}; draw it with -t and --minimise or --expose")
+        write_atomically(out, components_picture(t.name, comps, fmt, args.engine))
+        return 0
+    lts = _view(t.lts, args)
+    highlight = None
+    if args.trace:
+        from ..report.trace_view import neighbourhood, trace_highlight
+        from ..report.tracefile import read_trace
+
+        trace = read_trace(args.trace, t.name)
+        highlight = trace_highlight(lts, trace)
+        if lts.n_states > args.limit:
+            lts, highlight = neighbourhood(lts, highlight, args.radius)
+    if lts.n_states > args.limit:
+        raise UsageError(_too_big(lts.name, lts.n_states, args.limit, components(t),
+                                  bool(args.trace)))
+    write_atomically(out, picture(lts, fmt, args.engine, highlight))
     return 0

@@ -6,18 +6,9 @@ import argparse
 import json
 import sys
 
-from ..model.lts import ERROR, LTS
+from ..model.aut import to_aut
 
-
-def to_aut(lts: LTS) -> str:
-    """Aldebaran format (mCRL2, CADP): `des (0, T, S)`; ERROR gets the extra state number S."""
-    n = lts.n_states + (1 if lts.has_error else 0)
-    lines = [f"des (0, {lts.n_transitions}, {n})"]
-    for s, a, d in lts.transitions:
-        dst = lts.n_states if d == ERROR else d
-        action = lts.actions[a].replace('"', '\\"')
-        lines.append(f'({s}, "{action}", {dst})')
-    return "\n".join(lines) + "\n"
+__all__ = ["register", "run", "to_aut"]
 
 
 def register(p: argparse.ArgumentParser) -> None:

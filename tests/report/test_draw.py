@@ -73,3 +73,123 @@ def test_jupyter_rich_display_is_an_svg():
 
     svg = fsmlang.compile_lts(SPECS / "hom_for.fsp")._repr_svg_()
     assert svg.lstrip().startswith("<?xml") and "<svg" in svg and "WANDER" in svg
+
+
+# ---- size guard, components, views and traces -----------------------------------------------------
+
+def _team(tmp_path):
+    from tests.corpus import SPECS
+
+    spec = tmp_path / "team_forage.fsp"
+    spec.write_text((SPECS / "team_forage.fsp").read_text())
+    return spec
+
+
+def test_a_composite_too_big_to_read_is_refused_with_what_to_draw_instead(tmp_path, capsys):
+    spec = _team(tmp_path)
+    out = tmp_path / "x.png"
+    assert main(["draw", str(spec), "-t", "SAFE_TEAM", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fsmlang draw: error: SAFE_TEAM has 896 states: more than a readable "
+                          "drawing holds (--limit 100). Draw instead:\n")
+    assert ("  --components       its 5 components side by side (states: r.1:ROBOT 10, r.2:ROBOT 10, "
+            "r.3:ROBOT 10, BIN 4, ONE_AT_BIN 4)\n") in err
+    for option in ("--minimise weak", "--expose A,B", "--trace FILE", "--limit 896"):
+        assert f"  {option} " in err
+    assert not out.exists()
+
+
+def test_components_are_drawn_side_by_side_with_ltsa_state_names(tmp_path):
+    from fsmlang.commands._target import components, load_target
+    from fsmlang.model.naming import component_state_names
+    from fsmlang.report.dot import components_to_dot
+
+    spec = _team(tmp_path)
+    out = tmp_path / "c.png"
+    assert main(["draw", str(spec), "-t", "SAFE_TEAM", "-o", str(out), "--components",
+                 "--engine", "python"]) == 0
+    assert out.read_bytes().startswith(PNG_MAGIC)
+    comps = components(load_target(spec, "SAFE_TEAM"))
+    assert [c.name for c in comps] == ["r.1:ROBOT", "r.2:ROBOT", "r.3:ROBOT", "BIN", "ONE_AT_BIN"]
+    names = component_state_names(comps[0])
+    assert names[:4] == ("OFF", "WANDER", "ACQUIRE_BLUE", "DELIVER_BLUE") and names[4] == "4"
+    dot = components_to_dot("SAFE_TEAM", comps)
+    assert dot.count("subgraph cluster_") == 5
+
+
+def test_an_exposed_view_is_small_enough_to_draw(tmp_path):
+    from fsmlang.commands._target import load_target
+    from fsmlang.model import minimise, ops
+
+    spec = _team(tmp_path)
+    view = minimise.weak(ops.interface(load_target(spec, "SAFE_TEAM").lts, ["r.1"]))
+    assert view.n_states <= 20 and all(a.startswith("r.1.") for a in view.alphabet)
+    out = tmp_path / "v.svg"
+    assert main(["draw", str(spec), "-t", "SAFE_TEAM", "-o", str(out), "--expose", "r.1",
+                 "--engine", "python"]) == 0
+    assert ET.fromstring(out.read_text()).tag.endswith("svg")
+
+
+def test_a_deadlock_trace_is_marked_and_its_state_filled_red(tmp_path, capsys):
+    from fsmlang.commands._target import load_target
+    from fsmlang.report.dot import lts_to_dot
+    from fsmlang.report.trace_view import trace_highlight
+    from fsmlang.report.tracefile import read_trace
+
+    spec = tmp_path / "stuck.fsp"
+    spec.write_text("P = (on -> Q | off -> P),\nQ = (go -> STOP | back -> P).\n")
+    assert main(["check", str(spec), "--trace-dir", str(tmp_path / "tr")]) == 1
+    capsys.readouterr()
+    trace_file = tmp_path / "tr" / "stuck.P.deadlock.json"
+    trace = read_trace(trace_file)
+    assert (trace.target, trace.check, trace.actions, trace.states) == \
+        ("P", "deadlock", ("on", "go"), ("Q", "STOP"))
+    lts = load_target(spec).lts
+    dot = lts_to_dot(lts, trace_highlight(lts, trace))
+    assert 's0 -> s1 [label="on", color="#dd4400", fontcolor="#dd4400", penwidth=3];' in dot
+    assert 's1 -> s2 [label="go", color="#dd4400", fontcolor="#dd4400", penwidth=3];' in dot
+    assert 's1 -> s0 [label="back"];' in dot
+    assert 's2 [label="2: STOP", style="filled,bold", fillcolor="#ff8888", penwidth=2.5];' in dot
+    out = tmp_path / "t.png"
+    assert main(["draw", str(spec), "-o", str(out), "--trace", str(trace_file),
+                 "--engine", "python"]) == 0
+    assert out.read_bytes().startswith(PNG_MAGIC)
+
+
+def test_a_large_lts_is_cut_down_to_the_trace_and_its_neighbourhood(tmp_path, capsys):
+    from fsmlang.commands._target import load_target
+    from fsmlang.report.trace_view import neighbourhood, trace_highlight
+    from fsmlang.report.tracefile import read_trace
+
+    spec = _team(tmp_path)
+    report = tmp_path / "r.json"
+    assert main(["check", str(spec), "-t", "UNSAFE_TEAM", "-f", "json", "-o", str(report)]) == 1
+    lts = load_target(spec, "UNSAFE_TEAM").lts
+    hl = trace_highlight(lts, read_trace(report, "UNSAFE_TEAM"))
+    assert len(hl.edges) == 10 and hl.last == -1
+    sub, moved = neighbourhood(lts, hl, 0)
+    assert sub.n_states == 10 and moved.numbers[0] == 0 and len(moved.edges) == 10
+    wider, _ = neighbourhood(lts, hl, 1)
+    assert 10 < wider.n_states <= 100
+    assert main(["draw", str(spec), "-t", "UNSAFE_TEAM", "-o", str(tmp_path / "n.svg"),
+                 "--trace", str(report), "--engine", "python"]) == 0
+
+
+def test_a_trace_that_does_not_fit_is_a_usage_error(tmp_path, capsys):
+    import json
+
+    spec = tmp_path / "p.fsp"
+    spec.write_text("P = (a -> P).\n")
+    bad = tmp_path / "t.json"
+    bad.write_text(json.dumps({"schema": "fsmlang.trace/1", "target": "P", "check": "deadlock",
+                               "message": "", "trace": ["a", "a"], "cycle": [], "steps": []}))
+    assert main(["draw", str(spec), "-o", str(tmp_path / "p.svg"), "--trace", str(bad)]) == 0
+    spec.write_text("P = (a -> P | zz -> STOP),\nQ = (b -> Q).\n")
+    bad.write_text(json.dumps({"schema": "fsmlang.trace/1", "target": "P", "check": "deadlock",
+                               "message": "", "trace": ["zz", "a"], "cycle": [], "steps": []}))
+    assert main(["draw", str(spec), "-t", "P", "-o", str(tmp_path / "p.svg"), "--trace", str(bad)]) == 2
+    assert "the trace does not fit P: step 2, a, is not possible in state STOP" in capsys.readouterr().err
+    (tmp_path / "junk.json").write_text("[1, 2]")
+    assert main(["draw", str(spec), "-o", str(tmp_path / "p.svg"), "--trace",
+                 str(tmp_path / "junk.json")]) == 2
+    assert "neither a fsmlang.trace/1 file nor a fsmlang.check/1 report" in capsys.readouterr().err

@@ -1,0 +1,96 @@
+"""The LTS a verb works on: a target of an FSP spec, or the automaton of an Aldebaran `.aut` file.
+
+Shared by `draw`, `lts`, `equiv` and `animate`, so each reads `.aut` files (mCRL2, CADP) as it reads
+specs, and `--long-names` means the same everywhere.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from ..model.lts import LTS
+
+
+@dataclass
+class Target:
+    """What was loaded: the LTS, its name, the spec's program (None for an .aut file)."""
+
+    lts: LTS
+    name: str
+    program: object | None = None
+    path: str = ""
+
+
+def is_aut(path: str | Path) -> bool:
+    """Whether the file is an Aldebaran automaton: its suffix, or its first word `des (`."""
+    from ..model.aut import AUT_SUFFIX, is_aut_text
+
+    p = Path(path)
+    if p.suffix.lower() == AUT_SUFFIX:
+        return True
+    try:
+        with p.open("rb") as fh:
+            head = fh.read(64).decode("utf-8", "replace")
+    except OSError:
+        return False
+    return is_aut_text(head)
+
+
+def target_name(program, target: str | None, path: str) -> str:
+    """The target to use: the one named (checked), else the file's default."""
+    from ..diagnostics import UsageError, did_you_mean
+
+    name = target or program.targets()[0].name
+    if name not in program.target_names():
+        hint = did_you_mean(name, program.target_names())
+        raise UsageError(f"{path}: no process or composite named '{name}'"
+                         + (f"; {hint}" if hint else f" (targets: {', '.join(program.target_names())})"))
+    return name
+
+
+def load_target(path: str | Path, target: str | None = None, *, long_names: bool = False,
+                max_states: int | None = None) -> Target:
+    """The LTS of `target` in the spec at `path` (or the automaton of an .aut file).
+
+    `long_names` names composite states by the components' path-like state names instead of LTSA's
+    local names and numbers.
+    """
+    from ..diagnostics import FsmlangError, UsageError
+    from ..loading import load
+
+    if is_aut(path):
+        from ..model.aut import read_aut
+
+        lts = read_aut(path)
+        if target is not None and target != lts.name:
+            raise UsageError(f"{path}: an .aut file holds one automaton, {lts.name}; "
+                             f"there is no target '{target}' in it")
+        return Target(lts, lts.name, None, str(path))
+    loaded = load(path)
+    prog = loaded.program
+    name = target_name(prog, target, str(path))
+    try:
+        if long_names:
+            from ..model.compose import DEFAULT_MAX_STATES, Product, explore, materialise
+
+            system = prog.system(name)
+            if isinstance(system, Product):
+                product = replace(system, long_names=True)
+                graph = explore(product, record_edges=True, max_states=max_states or DEFAULT_MAX_STATES)
+                return Target(materialise(graph, product.name), name, prog, str(path))
+        return Target(prog.compile(name, max_states=max_states), name, prog, str(path))
+    except FsmlangError as e:
+        if getattr(e, "source", None) is None:
+            e.source = loaded.text
+        raise
+
+
+def components(t: Target) -> list[LTS]:
+    """The components of a composite target as LTSA's Draw window lists them; a process alone."""
+    from ..model.compose import Product
+
+    if t.program is None:
+        return [t.lts]
+    system = t.program.system(t.name)
+    return list(system.components) if isinstance(system, Product) else [t.lts]
