@@ -262,11 +262,10 @@ def _about_target(d: Diagnostic, t) -> Diagnostic:
 
 
 def _conflicts(loaded: Loaded, lts: LTS) -> list[Finding]:
-    from .controller.conflicts import releaser_conflicts
-
     from dataclasses import replace
 
     from .analysis.steps import steps_in_lts
+    from .controller.conflicts import releaser_conflicts
 
     sets = {k: frozenset(v) for k, v in loaded.program.globals.sets.items()}
     return [replace(f, steps=steps_in_lts(lts, f.trace)) for f in releaser_conflicts(lts, sets)]
