@@ -1,13 +1,19 @@
-"""`fsmlang animate FILE [--target T]`: LTSA's animator in the terminal, scriptable through stdin.
+"""`fsmlang animate FILE [--target T] [--trace TRACE]`: LTSA's animator in the terminal.
 
-Shows the current state and the enabled actions, numbered; a command is a number or an action name,
-`back`, `trace`, `reset`, `help` or `quit`. It reads lines from stdin, so a session can be replayed:
+Shows the current state, the enabled actions numbered and the rest of the alphabet as not enabled
+(LTSA's animator ticks the enabled ones of the whole alphabet); a command is a number or an action
+name, `back`, `trace`, `reset`, `help` or `quit`. In a terminal the line editor is the standard
+library's readline (through `cmd`): Up and Down recall earlier commands, Tab completes the enabled
+actions and the commands. It also reads lines from a pipe, so a session can be scripted:
 `printf 'on\\nred_visible\\nback\\ntrace\\nquit\\n' | fsmlang animate specs/hom_for.fsp`.
+`--trace FILE` (from `fsmlang check --trace-dir` or `--format json`) loads a counterexample: `next`
+(or an empty line) takes its next step, `replay` takes all that are left, state by state.
 """
 
 from __future__ import annotations
 
 import argparse
+import cmd
 import sys
 from pathlib import Path
 from typing import TextIO
@@ -15,13 +21,20 @@ from typing import TextIO
 from ..model.lts import ERROR, LTS
 
 HELP = "commands: a number or an action name, back, trace, reset, help, quit"
+REPLAY_HELP = "replaying a trace: next (or an empty line) takes its next step, replay all the rest"
+COMMANDS = ("back", "trace", "reset", "help", "quit", "next", "replay")
 
 
 def register(parser: argparse.ArgumentParser) -> None:
     """The verb's arguments."""
-    parser.add_argument("file", metavar="FILE", help="an FSP file (.fsp or .lts)")
+    parser.add_argument("file", metavar="FILE", help="an FSP file (.fsp or .lts), or an .aut automaton")
     parser.add_argument("--target", "-t", metavar="T",
                         help="the process or composite to animate (default: LTSA's choice)")
+    parser.add_argument("--trace", metavar="FILE",
+                        help="replay a counterexample: a trace file of `check --trace-dir`, or a "
+                             "`check --format json` report (its first finding with a trace)")
+    parser.add_argument("--long-names", action="store_true",
+                        help="name composite states by their components' full path-like names")
 
 
 class Animator:
@@ -78,6 +91,9 @@ class Animator:
         for i, (a, d) in enumerate(enabled, 1):
             extra = f" (-> {self.lts.state_name(d)})" if actions.count(a) > 1 else ""
             lines.append(f"  {i} {a}{extra}")
+        others = [a for a in self.lts.alphabet if a not in actions]
+        if others:
+            lines.append("  not enabled: " + ", ".join(others))
         return lines
 
     def resolve(self, command: str) -> int | str:
@@ -103,62 +119,185 @@ class Animator:
                 + (f"; {hint}" if hint else "") + f"; {HELP}")
 
 
-def run_session(lts: LTS, stdin: TextIO, stdout: TextIO, echo: bool = False) -> int:
+class _Shell(cmd.Cmd):
+    """The animator's command loop: readline editing, history and completion in a terminal."""
+
+    intro = None
+
+    def __init__(self, anim: Animator, stdin: TextIO, stdout: TextIO, echo: bool, plan=(),
+                 final: str | None = None):
+        interactive = stdin.isatty() if hasattr(stdin, "isatty") else False
+        super().__init__(completekey="tab" if interactive else None, stdin=stdin, stdout=stdout)
+        self.use_rawinput = interactive
+        self.prompt = "> "
+        self.anim = anim
+        self.echo = echo
+        self.plan: list[str] = list(plan)  # the trace being replayed, and how far it got
+        self.done = 0
+        self.final = final  # the state the check reported the trace to end in
+
+    # ---- output ----------------------------------------------------------------------------------
+    def say(self, *lines: str) -> None:
+        self.stdout.write("\n".join(lines) + "\n")
+
+    def _where(self) -> list[str]:
+        lines = self.anim.describe()
+        if self.plan:
+            if self.done < len(self.plan):
+                lines.append(f"  replay: step {self.done + 1} of {len(self.plan)} is "
+                             f"{self.plan[self.done]} (next, or an empty line)")
+            else:
+                found = f"; check reported state {self.final}" if self.final else ""
+                lines.append(f"  replay: the end of the trace ({len(self.plan)} steps{found})")
+        return lines
+
+    # ---- the loop --------------------------------------------------------------------------------
+    def precmd(self, line: str) -> str:
+        if self.echo and line != "EOF":
+            self.stdout.write(line.strip() + "\n")
+        return line.strip()
+
+    def emptyline(self) -> bool:
+        if self.plan and self.done < len(self.plan):
+            return self.do_next("")
+        return False
+
+    def default(self, line: str) -> bool:
+        if line == "EOF":  # end of input ends the session
+            self.say("")
+            return True
+        if line in ("exit", "q"):
+            return True
+        choice = self.anim.resolve(line)
+        if isinstance(choice, str):
+            self.say(choice)
+            return False
+        action = self.anim.enabled()[choice - 1][0]
+        self._take(choice)
+        self.say(f"-> {action}", *self._where())
+        return False
+
+    def _take(self, choice: int) -> None:
+        """Step, keeping the replay's place when the step is the trace's next one."""
+        action = self.anim.enabled()[choice - 1][0]
+        on_plan = self.plan and self.done < len(self.plan) and self.plan[self.done] == action \
+            and len(self.anim.path) == self.done
+        self.anim.step(choice)
+        if on_plan:
+            self.done += 1
+
+    # ---- commands --------------------------------------------------------------------------------
+    def do_quit(self, arg: str) -> bool:
+        """Leave the animator."""
+        return True
+
+    def do_help(self, arg: str) -> bool:
+        """The list of commands."""
+        self.say(HELP, *([REPLAY_HELP] if self.plan else []))
+        return False
+
+    def do_trace(self, arg: str) -> bool:
+        """The actions taken from the start."""
+        self.say("trace:", *([f"    {a}" for a in self.anim.trace] or ["    (empty)"]))
+        return False
+
+    def do_reset(self, arg: str) -> bool:
+        """Back to the start state (a replay starts again too)."""
+        self.anim.reset()
+        self.done = 0
+        self.say(*self._where())
+        return False
+
+    def do_back(self, arg: str) -> bool:
+        """Undo the last step."""
+        if self.anim.back():
+            self.done = min(self.done, len(self.anim.path))
+            self.say(*self._where())
+        else:
+            self.say("already at the start state")
+        return False
+
+    def do_next(self, arg: str) -> bool:
+        """Take the replayed trace's next step."""
+        if not self.plan:
+            self.say("no trace is being replayed (animate FILE --trace TRACE)")
+            return False
+        if self.done >= len(self.plan) or len(self.anim.path) != self.done:
+            self.say("not on the trace here: reset, or back to where it was left"
+                     if self.done < len(self.plan) else "the trace has no more steps")
+            return False
+        action = self.plan[self.done]
+        choice = self.anim.resolve(action)
+        if isinstance(choice, str):
+            self.say(f"the trace's step {self.done + 1}, {action}: {choice}")
+            return False
+        self._take(choice)
+        self.say(f"-> {action}", *self._where())
+        return False
+
+    def do_replay(self, arg: str) -> bool:
+        """Take every step of the replayed trace that is left, state by state."""
+        if not self.plan:
+            return self.do_next(arg)
+        while self.done < len(self.plan) and len(self.anim.path) == self.done:
+            before = self.done
+            self.do_next("")
+            if self.done == before:
+                break
+        return False
+
+    # ---- completion: the enabled actions first, then the commands --------------------------------
+    def completenames(self, text: str, *ignored) -> list[str]:
+        enabled = [a for a, _ in self.anim.enabled()]
+        words = list(dict.fromkeys([*enabled, *COMMANDS]))
+        return [w for w in words if w.startswith(text)]
+
+    def completedefault(self, text: str, line: str, begidx: int, endidx: int) -> list[str]:
+        return self.completenames(text)
+
+    def parseline(self, line: str):
+        """Whole lines are commands: an action name such as `r.1.on` is never split at its dots."""
+        line = line.strip()
+        if not line:
+            return None, None, line
+        name = line if line in COMMANDS else None
+        return name, "", line
+
+
+def run_session(lts: LTS, stdin: TextIO, stdout: TextIO, echo: bool = False,
+                trace=None) -> int:
     """Run the animator on `lts`, reading commands from `stdin` until `quit` or end of input.
 
-    `echo` repeats each command after the prompt, so a scripted session reads as a transcript.
+    `echo` repeats each command after the prompt, so a scripted session reads as a transcript;
+    `trace` (a fsmlang.report.tracefile.Trace) is a counterexample to replay step by step.
     """
-    anim = Animator(lts)
-
-    def say(*lines: str) -> None:
-        stdout.write("\n".join(lines) + "\n")
-
-    say(f"Animating {lts.name}: {lts.n_states} states, {lts.n_transitions} transitions", HELP)
-    say(*anim.describe())
-    while True:
-        stdout.write("> ")
-        stdout.flush()
-        line = stdin.readline()
-        if not line:
-            say("")
-            return 0
-        command = line.strip()
-        if echo:
-            stdout.write(command + "\n")
-        if not command:
-            continue
-        if command in ("quit", "exit", "q"):
-            return 0
-        if command == "help":
-            say(HELP)
-        elif command == "trace":
-            say("trace:", *([f"    {a}" for a in anim.trace] or ["    (empty)"]))
-        elif command == "reset":
-            anim.reset()
-            say(*anim.describe())
-        elif command == "back":
-            if anim.back():
-                say(*anim.describe())
-            else:
-                say("already at the start state")
-        else:
-            choice = anim.resolve(command)
-            if isinstance(choice, str):
-                say(choice)
-            else:
-                action = anim.enabled()[choice - 1][0]
-                anim.step(choice)
-                say(f"-> {action}", *anim.describe())
+    plan = (*trace.actions, *trace.cycle) if trace is not None else ()
+    shell = _Shell(Animator(lts), stdin, stdout, echo, plan,
+                   trace.final_state if trace is not None else None)
+    shell.say(f"Animating {lts.name}: {lts.n_states} states, {lts.n_transitions} transitions", HELP)
+    if trace is not None:
+        whose = f" of {trace.target}" if trace.target else ""
+        shell.say(f"the {trace.check} trace{whose}, {len(plan)} steps; {REPLAY_HELP}")
+    shell.say(*shell._where())
+    try:
+        shell.cmdloop()
+    except KeyboardInterrupt:
+        shell.say("")
+    return 0
 
 
 def run(args: argparse.Namespace) -> int:
     """Compile the target and animate it on stdin/stdout."""
     from ..diagnostics import UsageError
+    from ._target import load_target
 
     path = Path(args.file)
     if not path.is_file():
         raise UsageError(f"{path}: no such file")
-    from .. import compile_lts
+    t = load_target(path, args.target, long_names=args.long_names)
+    trace = None
+    if args.trace:
+        from ..report.tracefile import read_trace
 
-    lts = compile_lts(path, target=args.target)
-    return run_session(lts, sys.stdin, sys.stdout, echo=not sys.stdin.isatty())
+        trace = read_trace(args.trace, t.name)
+    return run_session(t.lts, sys.stdin, sys.stdout, echo=not sys.stdin.isatty(), trace=trace)

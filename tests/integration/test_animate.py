@@ -83,3 +83,26 @@ def test_cli_scripted_from_a_pipe(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "> trace\ntrace:\n    on\n" in proc.stdout
     assert "state 1 WANDER" in proc.stdout
+
+
+def test_a_trace_is_replayed_step_by_step_and_the_alphabet_marked(hom_for):
+    from fsmlang.report.tracefile import Trace
+
+    trace = Trace("HOM_FOR", "deadlock", "Trace to DEADLOCK:", ("on", "blue_visible", "blue_in_gripper"),
+                  final_state="DELIVER_BLUE")
+    out = io.StringIO()
+    script = "next\n\nback\noff\nnext\nreset\nreplay\nquit\n"
+    assert run_session(hom_for, io.StringIO(script), out, echo=True, trace=trace) == 0
+    text = out.getvalue()
+    assert "the deadlock trace of HOM_FOR, 3 steps; replaying a trace: next (or an empty line)" in text
+    assert ("state 0 OFF\n  1 on\n  not enabled: red_visible, blue_visible, off, red_in_gripper, "
+            "not_red_visible, close_to_red_bin, blue_in_gripper, not_blue_visible, "
+            "close_to_blue_bin\n  replay: step 1 of 3 is on (next, or an empty line)\n") in text
+    assert "> next\n-> on\nstate 1 WANDER\n" in text
+    assert "> \n-> blue_visible\nstate 2 ACQUIRE_BLUE\n" in text  # an empty line is `next`
+    assert "> back\nstate 1 WANDER\n" in text and "replay: step 2 of 3 is blue_visible" in text
+    assert "> off\n-> off\nstate 0 OFF" in text  # leaving the trace by hand ...
+    assert "> next\nnot on the trace here: reset, or back to where it was left\n" in text
+    tail = text[text.index("> replay"):]
+    assert tail.count("-> ") == 3 and "state 3 DELIVER_BLUE" in tail
+    assert "replay: the end of the trace (3 steps; check reported state DELIVER_BLUE)" in tail
