@@ -5,8 +5,10 @@ ERROR is one shared state on both sides, and reaching END is observable (an END 
 equivalent to a deadlocked one). Trace equivalence compares the visible traces (tau hidden): a
 breadth-first search over pairs of subsets, so the trace it reports is a shortest one.
 Bisimulation is decided by partition refinement on the disjoint union of the two LTSs; when the
-processes are not bisimilar but have the same traces, the explanation follows the refinement rounds
-down to a move one side has and the other lacks.
+processes are not bisimilar but have the same traces, no trace tells them apart: the explanation is
+a Hennessy-Milner formula built from the refinement rounds, which one start state satisfies and the
+other does not (`<on>(<red>true & <blue>true)`: A can do on into a state where red and blue are both
+possible; no on move of B can).
 """
 
 from __future__ import annotations
@@ -30,6 +32,9 @@ class EquivalenceResult:
     relation: str
     distinguishing_trace: tuple[str, ...] | None
     explanation: str
+    # For processes with the same traces that are not bisimilar: a Hennessy-Milner formula that the
+    # side the explanation names first satisfies and the other does not; None otherwise.
+    formula: tuple | None = None
 
     def to_json(self) -> dict:
         """The result as `fsmlang equiv --format json` prints it."""
@@ -39,6 +44,7 @@ class EquivalenceResult:
             "distinguishing_trace": list(self.distinguishing_trace)
             if self.distinguishing_trace is not None else None,
             "explanation": self.explanation,
+            "distinguishing_formula": show_formula(self.formula) if self.formula else None,
         }
 
 
@@ -201,7 +207,12 @@ def _refinement_rounds(adj, ends) -> list[list[int]]:
 
 
 def _bisimulation(a: LTS, b: LTS, relation: str, names: Sequence[str]) -> EquivalenceResult:
-    """Strong or weak bisimilarity of the start states by joint partition refinement."""
+    """Strong or weak bisimilarity of the start states by joint partition refinement.
+
+    When the traces agree but the processes are not bisimilar, no trace tells them apart: the
+    explanation is a Hennessy-Milner formula that one start state satisfies and the other does not
+    (with weak moves, tau steps allowed around each action, for weak bisimulation).
+    """
     actions, adj, ends = _union_moves(a, b)
     if relation == "weak":
         adj = _saturate(adj)
@@ -211,61 +222,98 @@ def _bisimulation(a: LTS, b: LTS, relation: str, names: Sequence[str]) -> Equiva
         return EquivalenceResult(True, relation, None,
                                  f"{names[0]} and {names[1]} are {relation}ly bisimilar")
     rounds = _refinement_rounds(adj, ends)
-    trace, sentence = _explain(adj, ends, rounds, actions, 0, off, off, names)
-    visible = tuple(x for x in trace if x != TAU)
+    formula = _formula(adj, ends, rounds, actions, 0, off)
+    who, other = names[0], names[1]
+    if formula[0] == "not":  # say it positively, of the side that has the move
+        formula, who, other = formula[1], names[1], names[0]
+    moves = " (weak moves: tau steps allowed around each action)" if relation == "weak" else ""
     return EquivalenceResult(
-        False, relation, visible,
-        f"{names[0]} and {names[1]} have the same traces but are not {relation}ly bisimilar; "
-        f"answering each move by the first matching one: " + sentence)
+        False, relation, None,
+        f"{names[0]} and {names[1]} have the same traces but are not {relation}ly bisimilar: "
+        f"{_words(formula, who, other)}; {who} satisfies {show_formula(formula)}{moves} and "
+        f"{other} does not", formula)
 
 
-def _explain(adj, ends, rounds, actions, s: int, t: int, off: int, names) -> tuple[list[str], str]:
-    """Follow the refinement rounds from a differing pair (s, t) to a move one side lacks.
+# A Hennessy-Milner formula: ("true",), ("end",) can terminate, ("error",) is ERROR,
+# ("not", f), ("can", action, (f, ...)) = some action-move leads to a state where all f hold.
+TRUE = ("true",)
 
-    At the first round k where s and t differ, one of them has a move (act, s') such that no
-    act-move of the other reaches round k-1's class of s'; the walk takes that move and, on the
-    other side, the first act-successor, and continues from round k-1.
-    """
-    trace: list[str] = []
+
+def _formula(adj, ends, rounds, actions, s: int, t: int) -> tuple:
+    """A formula state `s` satisfies and state `t` does not (they are not bisimilar), following the
+    refinement rounds: at the first round k where they differ, one side has a move (a, s') that no
+    a-move of the other matches in round k-1, so <a>(the formulas telling s' from each answer)."""
+    if s == ERROR or t == ERROR:
+        return ("error",) if s == ERROR else ("not", ("error",))
+    if (s in ends) != (t in ends):
+        return ("end",) if s in ends else ("not", ("end",))
     k = next(i for i, r in enumerate(rounds) if r[s] != r[t])
-    while True:
-        prev = rounds[k - 1]
-        if (s in ends) != (t in ends):
-            x = s if s in ends else t
-            side = names[0] if x < off else names[1]
-            other = names[1] if x < off else names[0]
-            return trace, _where(trace) + f"{side} can terminate (END), {other} cannot"
-        found = None
-        for x, y in ((s, t), (t, s)):
-            for act, d in sorted(adj[x]):
-                c = prev[d] if d >= 0 else ERROR
-                matches = [e for ac2, e in adj[y] if ac2 == act]
-                if all((prev[e] if e >= 0 else ERROR) != c for e in matches):
-                    found = (x, y, act, d, sorted(matches))
-                    break
-            if found:
-                break
-        if found is None:
-            raise RuntimeError("refinement rounds disagree with the signatures")
-        x, y, act, d, matches = found
-        side = names[0] if x < off else names[1]
-        other = names[1] if x < off else names[0]
-        label = actions[act]
-        if not matches:
-            trace.append(label)
-            return trace, _where(trace[:-1]) + f"{side} can do {label}, {other} cannot"
-        trace.append(label)
-        if d == ERROR or matches[0] == ERROR:
-            return trace, _where(trace[:-1]) + (
-                f"{side} can do {label} into "
-                + ("ERROR" if d == ERROR else "a state that is not ERROR")
-                + f", {other} cannot match it")
-        s, t = (d, matches[0]) if x == s else (matches[0], d)
-        # they differ in round k-1's partition, so the first round that splits them is >= 1
-        k = next(i for i, r in enumerate(rounds) if r[s] != r[t])
+    prev = rounds[k - 1]
+
+    def cls(x: int) -> int:
+        return prev[x] if x >= 0 else ERROR
+
+    for x, y, flip in ((s, t, False), (t, s, True)):
+        for act, d in sorted(adj[x]):
+            answers = sorted({e for a2, e in adj[y] if a2 == act})
+            if all(cls(e) != cls(d) for e in answers):
+                parts = tuple(sorted({_formula(adj, ends, rounds, actions, d, e) for e in answers},
+                                     key=show_formula))  # one canonical order to read
+                f = ("can", actions[act], parts or (TRUE,))
+                return ("not", f) if flip else f
+    raise RuntimeError("refinement rounds disagree with the signatures")
 
 
-def _where(trace: Sequence[str]) -> str:
-    """'after a, b: ' or 'initially: ' (tau steps left out)."""
-    shown = [x for x in trace if x != TAU]
-    return f"after {', '.join(shown)}: " if shown else "initially: "
+def show_formula(f: tuple) -> str:
+    """The formula in the usual notation: `<on>(<red>true & <blue>true)`, `!<a>true`, `END`."""
+    if f[0] == "true":
+        return "true"
+    if f[0] == "end":
+        return "END"
+    if f[0] == "error":
+        return "ERROR"
+    if f[0] == "not":
+        return "!" + show_formula(f[1])
+    _, act, parts = f
+    inner = " & ".join(show_formula(p) for p in parts)
+    return f"<{act}>" + (inner if len(parts) == 1 and parts[0][0] in ("true", "can", "end", "error", "not")
+                         else f"({inner})")
+
+
+def _fact(f: tuple) -> str:
+    """A conjunct in words: `red is possible`, `blue is impossible`, `it can terminate`."""
+    if f == ("can", f[1] if len(f) > 1 else None, (TRUE,)):
+        return f"{f[1]} is possible"
+    if f[0] == "not" and f[1][0] == "can" and f[1][2] == (TRUE,):
+        return f"{f[1][1]} is impossible"
+    return {"end": "it can terminate", "error": "it is ERROR"}.get(f[0]) or \
+        (f"it satisfies {show_formula(f)}")
+
+
+def _words(f: tuple, who: str, other: str) -> str:
+    """The top of the formula in words: the move one side has and the other cannot match."""
+    if f[0] != "can":
+        return f"{who} {'can terminate' if f[0] == 'end' else 'is ' + show_formula(f)}, {other} not"
+    _, act, parts = f
+    if parts == (TRUE,):
+        return f"{who} can do {act}, {other} cannot"
+    facts = " and ".join(_fact(p) for p in parts)
+    return (f"{who} can do {act} into a state where {facts}; no {act} move of {other} reaches "
+            "such a state")
+
+
+def holds(adj, ends, actions: Sequence[str], state: int, f: tuple) -> bool:
+    """Whether `state` of the move table `adj` ((action index, target) pairs; `actions` names the
+    indices) satisfies the formula `f`: the check a test runs on both sides of an explanation."""
+    if f[0] == "true":
+        return True
+    if f[0] == "end":
+        return state in ends
+    if f[0] == "error":
+        return state == ERROR
+    if f[0] == "not":
+        return not holds(adj, ends, actions, state, f[1])
+    _, act, parts = f
+    return state != ERROR and any(actions[a] == act and all(holds(adj, ends, actions, d, p)
+                                                             for p in parts)
+                                  for a, d in adj[state])

@@ -1,4 +1,5 @@
-"""`fsmlang lts FILE`: export a process or composite LTS (json, aut, dot, mermaid)."""
+"""`fsmlang lts FILE`: export a process or composite LTS (json, aut, dot, mermaid); FILE may be an
+Aldebaran .aut automaton too, so mCRL2/CADP output converts both ways."""
 
 from __future__ import annotations
 
@@ -13,28 +14,24 @@ __all__ = ["register", "run", "to_aut"]
 
 def register(p: argparse.ArgumentParser) -> None:
     """Arguments of `lts`."""
-    p.add_argument("file", metavar="FILE")
+    p.add_argument("file", metavar="FILE", help="an FSP spec (.fsp or .lts), or an .aut automaton")
     p.add_argument("--target", "-t", help="process or composite (default: the file's target)")
     p.add_argument("--format", "-f", choices=("json", "aut", "dot", "mermaid"), default="json")
     p.add_argument("--max-states", type=int, default=None, metavar="N")
     p.add_argument("--minimise", choices=("strong", "weak", "deterministic"), default=None,
                    help="export the LTS reduced by strong or weak bisimulation (LTSA's minimal), "
                         "or determinised")
+    p.add_argument("--long-names", action="store_true",
+                   help="name composite states by their components' full path-like names")
     p.add_argument("--output", "-o", metavar="FILE", help="write here (atomically)")
 
 
 def run(args: argparse.Namespace) -> int:
     """Export; 0, or 2 on bad input."""
-    from ..diagnostics import UsageError, did_you_mean
-    from ..loading import load
+    from ._target import load_target
 
-    loaded = load(args.file)
-    prog = loaded.program
-    name = args.target or prog.targets()[0].name
-    if name not in prog.target_names():
-        hint = did_you_mean(name, prog.target_names())
-        raise UsageError(f"no process or composite named '{name}'" + (f"; {hint}" if hint else ""))
-    lts = prog.compile(name, max_states=args.max_states)
+    lts = load_target(args.file, args.target, long_names=args.long_names,
+                      max_states=args.max_states).lts
     if args.minimise is not None:
         from ..model import minimise
 

@@ -220,6 +220,11 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
     if not _strip_comments(text).strip():
         raise FspSyntaxError([error("empty", "the file has no definitions", Span(1, 1, 1, 2, path),
                                     hint="a spec defines at least one process, e.g. P = (a -> P).")])
+    if re.match(r"\s*des\s*\(", text):
+        raise FspSyntaxError([error("syntax", "this is an Aldebaran .aut automaton (mCRL2, CADP), "
+                                              "not an FSP spec", Span(1, 1, 1, 4, path),
+                                    hint="`fsmlang lts FILE.aut` and `fsmlang equiv` read it; "
+                                         "`fsmlang lts FILE.aut -f dot` converts it")])
     _check_nesting(text, path)
     parser, builder = _parser_and_builder()
     old = sys.getrecursionlimit()

@@ -59,11 +59,36 @@ def test_initial_difference_says_initially():
 
 
 def test_bisimulation_failure_with_equal_traces_explains_the_branching():
+    """No trace tells them apart (B can do a, c too): a formula does, and it is true of A only."""
     r = equivalent(A_BC, AB_AC, "strong")
     assert not r.equivalent
-    assert r.distinguishing_trace == ("a", "c")
-    assert "same traces but are not strongly bisimilar" in r.explanation
-    assert r.explanation.endswith("after a: A can do c, B cannot")
+    assert r.distinguishing_trace is None
+    assert r.explanation == (
+        "A and B have the same traces but are not strongly bisimilar: A can do a into a state where "
+        "b is possible and c is possible; no a move of B reaches such a state; A satisfies "
+        "<a>(<b>true & <c>true) and B does not")
+    assert _sides(A_BC, AB_AC, r) == (True, False)
+
+
+def _sides(a, b, r, weak=False):
+    """Whether the explanation's formula holds of a's start and of b's start, checked on each side's
+    own moves (saturated for weak bisimulation); the explanation names first the side it holds of."""
+    from fsmlang.analysis.equivalence import holds
+    from fsmlang.model.minimise import _saturate
+
+    def check(p):
+        adj = [set(row) for row in p.out_table()]
+        if weak:
+            adj = _saturate(adj)
+        return holds(adj, set(p.end_states), p.actions, 0, r.formula)
+
+    from fsmlang.analysis.equivalence import show_formula
+
+    named_a = f"; {a.name} satisfies {show_formula(r.formula)}" in r.explanation
+    assert named_a != (f"; {b.name} satisfies {show_formula(r.formula)}" in r.explanation)
+    return (check(a), check(b)) if named_a else (check(b), check(a))
+
+
 
 
 def test_end_is_observable():
@@ -137,6 +162,17 @@ def _has_weak_trace(p, trace):
     return True
 
 
+@settings(max_examples=150, deadline=None)
+@given(random_lts(), random_lts())
+def test_a_bisimulation_explanation_is_true(a, b):
+    """Whenever a formula explains a difference, the side it names satisfies it and the other not."""
+    b = b.with_name("S")
+    for relation in ("strong", "weak"):
+        r = equivalent(a, b, relation)
+        if r.formula is not None:
+            assert _sides(a, b, r, weak=relation == "weak") == (True, False), r.explanation
+
+
 # ---- the `fsmlang equiv` command -----------------------------------------------------------------
 SPEC = """
 A = (a -> (b -> STOP | c -> STOP)).
@@ -164,7 +200,7 @@ def test_equiv_command_exit_codes(spec, capsys):
     assert run_cli("equiv", spec, "A", "B", "--relation", "trace") == 0
     out = capsys.readouterr().out
     assert "A and B are not equivalent (strong)" in out
-    assert "distinguishing trace: a, b" in out or "distinguishing trace: a, c" in out
+    assert "distinguishing formula: <a>(<b>true & <c>true)" in out
 
 
 def test_equiv_command_json_and_other_file(spec, tmp_path, capsys):
