@@ -14,17 +14,19 @@ from . import ast as A
 
 MAX_NESTING = 200  # deeper bracket nesting is refused with a positioned error (no recursion blow-up)
 
-# Grammar terminal names -> how a person would say them.
+# How a person would say the grammar's pattern terminals; a terminal that is a fixed string (a
+# keyword or a symbol: `'->'`, `'..'`, `'assert'`) is said as that string, read off the grammar itself
+# (`_terminal_words`), so no hand-written table can pair a name with the wrong symbol.
 _WORDS = {
-    "END_DOT": "'.'", "LABEL_DOT": "'.'", "DOT": "'.'", "DOTDOT": "'..'", "COMMA": "','",
-    "LPAR": "'('", "RPAR": "')'", "LSQB": "'['", "RSQB": "']'", "LBRACE": "'{'", "RBRACE": "'}'",
-    "EQUAL": "'='", "COLON": "':'", "SEMICOLON": "';'", "VBAR": "'|'", "OROR": "'||'",
-    "__ANON_0": "'->'", "UPPERID": "a name starting with an upper-case letter",
+    "END_DOT": "'.'", "LABEL_DOT": "'.'", "UPPERID": "a name starting with an upper-case letter",
     "LOWERID": "an action label", "INT": "a number", "QUOTED": "a quoted label", "STRING": "a string",
-    "PLUS": "'+'", "MINUS": "'-'", "STAR": "'*'", "SLASH": "'/'", "HIDE": "'\\'", "AT": "'@'",
-    "STOP": "STOP", "END": "END", "ERROR": "ERROR", "LESSTHAN": "'<'", "MORETHAN": "'>'",
-    "BANG": "'!'", "PERCENT": "'%'", "HASH": "'#'",
 }
+# The symbols that close or continue a construct are listed first: they are the likely fix.
+_FIRST = ("'->'", "'..'", "'.'", "')'", "']'", "'}'", "','", "'|'", "'='")
+# Expected at the start of a definition: said as one phrase instead of a list of every keyword.
+_DEFINITION_STARTS = frozenset({"CONST", "RANGE", "SET", "PROPERTY"})
+_DEFINITION_WORDS = ("the start of a definition (a process name, '||', const, range, set, property, "
+                     "progress, fluent, assert, ...)")
 
 _DEF_HEAD = re.compile(
     r"(?m)^[ \t]*(?:(?:property|minimal|deterministic)\s+)*(?:\|\|\s*)?([A-Z][A-Za-z0-9_]*)"
@@ -32,6 +34,8 @@ _DEF_HEAD = re.compile(
 
 
 _LOCK = threading.Lock()
+# The head of an assertion: its formula runs on until something cannot continue it.
+_ASSERT_HEAD = re.compile(r"(?m)^[ \t]*(?:assert|ltl_property|constraint)\s+([A-Z][A-Za-z0-9_]*)")
 
 
 @lru_cache(maxsize=1)
@@ -141,13 +145,40 @@ def _definition_before(text: str, offset: int) -> str | None:
     return last
 
 
+@lru_cache(maxsize=1)
+def _terminal_words() -> dict[str, str]:
+    """Every terminal of the grammar -> its words: fixed strings quoted, patterns from _WORDS."""
+    words = {t.name: f"'{t.pattern.value}'" for t in grammar_parser().terminals
+             if t.pattern.type == "str"}
+    words.update(_WORDS)
+    return words
+
+
 def _describe_expected(expected) -> str:
-    words = sorted({_WORDS.get(t, t if not t.startswith("__") else None) or "" for t in expected} - {""})
+    if _DEFINITION_STARTS <= set(expected):
+        return "expected " + _DEFINITION_WORDS
+    table = _terminal_words()
+    words = sorted({table.get(t, "") for t in expected} - {""},
+                   key=lambda w: (_FIRST.index(w) if w in _FIRST else len(_FIRST), w))
     if not words:
         return ""
     if len(words) > 6:
         words = words[:6] + ["..."]
     return "expected " + ", ".join(words)
+
+
+def _assertion_before(text: str, offset: int) -> str | None:
+    """The assertion whose formula the text at `offset` is read as part of, when the last
+    definition that starts before it is an assert (an `||S = ...` after it reads `||` as LTL's or)."""
+    code = _strip_comments(text)
+    last_assert = None
+    for m in _ASSERT_HEAD.finditer(code, 0, offset):
+        last_assert = m
+    if last_assert is None:
+        return None
+    later = [m for m in _DEF_HEAD.finditer(code, last_assert.end(), offset)
+             if not code[m.start():m.end()].lstrip().startswith("||")]
+    return None if later else last_assert.group(1)
 
 
 def _token_text(tok) -> str:
@@ -183,6 +214,14 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
                     "a definition ends with '.' and a line break; a '.' followed by a name joins labels")
             return FspSyntaxError([error("syntax", "a '.' that joins labels cannot follow here",
                                          Span(line, col, line, col + 1, path), hint)])
+        assertion = None if at_end else _assertion_before(text, offset)
+        if assertion is not None:
+            line, col = _line_col(text, offset)
+            return FspSyntaxError([error(
+                "syntax", f"unexpected {_token_text(tok)}: the formula of assertion {assertion} "
+                          "runs on into it", Span(line, col, line, col + max(1, len(str(tok))), path),
+                "an assertion's formula ends only where nothing can continue it, and a '||' on the "
+                "next line is read as LTL's or: define composites before the first assert")])
         if "END_DOT" in expected:
             # the definition before this token is not finished: point just after its last character
             back = len(_strip_comments(text)[:offset].rstrip())
@@ -200,14 +239,21 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
                                              Span(line, col, line, col + len(str(tok)), path), hint)])
             return FspSyntaxError([error("syntax", f"missing '.' at the end of {what} (found {found})",
                                          Span(line, col, line, col + 1, path))])
+        if at_end:  # point just after the last character, so the source line can be shown
+            offset = len(_strip_comments(text).rstrip())
         line, col = _line_col(text, offset)
-        found = "the end of the file" if at_end else _token_text(tok)
+        found = "end of file" if at_end else _token_text(tok)
         width = 1 if at_end else max(1, len(str(tok)))
         msg = f"unexpected {found}"
         exp = _describe_expected(expected)
         if exp:
             msg += f"; {exp}"
-        return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path))])
+        hint = None
+        if not at_end and tok.type == "LOWERID" and "UPPERID" in expected:
+            name = str(tok)
+            hint = (f"process names start with an upper-case letter: did you mean "
+                    f"'{name[0].upper()}{name[1:]}'?")
+        return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path), hint)])
     return FspSyntaxError([error("syntax", str(exc).splitlines()[0], Span(1, 1, 1, 2, path))])
 
 
