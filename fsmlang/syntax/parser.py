@@ -29,13 +29,11 @@ _DEFINITION_WORDS = ("the start of a definition (a process name, '||', const, ra
                      "progress, fluent, assert, ...)")
 
 _DEF_HEAD = re.compile(
-    r"(?m)^[ \t]*(?:(?:property|minimal|deterministic)\s+)*(?:\|\|\s*)?([A-Z][A-Za-z0-9_]*)"
+    r"(?m)^[ \t]*(?:(?:property|minimal|deterministic|compose)\s+)*(?:\|\|\s*)?([A-Z][A-Za-z0-9_]*)"
     r"(?:\s*\[[^\]\n]*\])*\s*(?:\([^)\n]*\))?\s*=")
 
 
 _LOCK = threading.Lock()
-# The head of an assertion: its formula runs on until something cannot continue it.
-_ASSERT_HEAD = re.compile(r"(?m)^[ \t]*(?:assert|ltl_property|constraint)\s+([A-Z][A-Za-z0-9_]*)")
 
 
 @lru_cache(maxsize=1)
@@ -167,20 +165,6 @@ def _describe_expected(expected) -> str:
     return "expected " + ", ".join(words)
 
 
-def _assertion_before(text: str, offset: int) -> str | None:
-    """The assertion whose formula the text at `offset` is read as part of, when the last
-    definition that starts before it is an assert (an `||S = ...` after it reads `||` as LTL's or)."""
-    code = _strip_comments(text)
-    last_assert = None
-    for m in _ASSERT_HEAD.finditer(code, 0, offset):
-        last_assert = m
-    if last_assert is None:
-        return None
-    later = [m for m in _DEF_HEAD.finditer(code, last_assert.end(), offset)
-             if not code[m.start():m.end()].lstrip().startswith("||")]
-    return None if later else last_assert.group(1)
-
-
 def _token_text(tok) -> str:
     if tok.type == "$END":
         return "the end of the file"
@@ -214,14 +198,6 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
                     "a definition ends with '.' and a line break; a '.' followed by a name joins labels")
             return FspSyntaxError([error("syntax", "a '.' that joins labels cannot follow here",
                                          Span(line, col, line, col + 1, path), hint)])
-        assertion = None if at_end else _assertion_before(text, offset)
-        if assertion is not None:
-            line, col = _line_col(text, offset)
-            return FspSyntaxError([error(
-                "syntax", f"unexpected {_token_text(tok)}: the formula of assertion {assertion} "
-                          "runs on into it", Span(line, col, line, col + max(1, len(str(tok))), path),
-                "an assertion's formula ends only where nothing can continue it, and a '||' on the "
-                "next line is read as LTL's or: define composites before the first assert")])
         if "END_DOT" in expected:
             # the definition before this token is not finished: point just after its last character
             back = len(_strip_comments(text)[:offset].rstrip())
@@ -253,8 +229,22 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
             name = str(tok)
             hint = (f"process names start with an upper-case letter: did you mean "
                     f"'{name[0].upper()}{name[1:]}'?")
-        return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path), hint)])
+        if not at_end and str(tok) in _LTL_BINARY and _in_assertion(text, offset):
+            hint = ("as in LTSA, the formula of an assertion is a unary one ([]..., <>..., !..., a "
+                    "name): put a binary formula in parentheses, e.g. assert A = (p -> q)")
+        return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path),
+                                     hint)])
     return FspSyntaxError([error("syntax", str(exc).splitlines()[0], Span(1, 1, 1, 2, path))])
+
+
+_LTL_BINARY = {"->", "<->", "&&", "||", "U", "W"}
+_DEF_START = re.compile(r"(?m)^[ \t]*(assert|constraint|ltl_property|[A-Za-z|]+)")
+
+
+def _in_assertion(text: str, offset: int) -> bool:
+    """Whether the definition being read at `offset` is an assertion (its line starts one)."""
+    starts = list(_DEF_START.finditer(_strip_comments(text)[:offset]))
+    return bool(starts) and starts[-1].group(1) in ("assert", "constraint", "ltl_property")
 
 
 def parse(text: str, path: str = "<string>") -> A.Spec:

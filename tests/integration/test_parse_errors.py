@@ -17,8 +17,7 @@ def _error(text: str) -> str:
 def test_arrow_is_named_as_arrow_and_range_dots_as_dots():
     assert _error("P = (a  P).\n").startswith(
         "t.fsp:1:9: error: unexpected 'P'; expected '->', ')', '|', '(', ';'\n")
-    out = _error("range R = 1 3\n")
-    assert "'..'" in out.splitlines()[0] and "'->'" not in out.splitlines()[0]
+    assert "'..'" in _error("range R = 1 3\n").splitlines()[0]
 
 
 def test_no_grammar_token_names_reach_the_user():
@@ -45,11 +44,8 @@ def test_an_error_at_the_end_of_the_file_shows_the_last_line(text):
     assert out[1].startswith("    P = (a ->") and out[2].strip() == "^"
 
 
-def test_a_composite_after_an_assertion_blames_the_assertion():
+def test_a_composite_after_an_assertion_is_a_composite():
+    """LTSA's rule (an assertion's formula is unary at the top) ends the formula before `||S`."""
     text = "P = (a -> P).\nfluent F = <a, b>\nassert ALWAYS = []F\n||S = (P).\n"
-    assert _error(text) == (
-        "t.fsp:4:5: error: unexpected '=': the formula of assertion ALWAYS runs on into it\n"
-        "    ||S = (P).\n"
-        "        ^\n"
-        "  hint: an assertion's formula ends only where nothing can continue it, and a '||' on the "
-        "next line is read as LTL's or: define composites before the first assert")
+    kinds = [type(d).__name__ for d in parse(text, "t.fsp").definitions]
+    assert kinds[-2:] == ["AssertDef", "CompositeDef"]

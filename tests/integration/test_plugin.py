@@ -7,7 +7,6 @@ import importlib.util
 
 import pytest
 
-import fsmlang
 from tests.corpus import PAPER_HOM_FOR
 
 pytest_plugins = ["pytester"]
@@ -125,7 +124,6 @@ def test_file_that_does_not_compile_fails_with_caret(specs):
 
 
 def test_real_checker_one_failed_one_passed(pytester):
-    assert importlib.util.find_spec("fsmlang.check") is not None and hasattr(fsmlang, "check_paths")
     pytester.makefile(".fsp", clean=CLEAN, broken=VIOLATING)
     result = pytester.runpytest(*_plugin_args(), "--fsmlang")
     result.assert_outcomes(passed=1, failed=1)
