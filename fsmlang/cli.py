@@ -27,6 +27,10 @@ VERBS = {
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
+# Optional dependencies (top-level module -> the extra that installs it): a light install
+# (`pip install fsmlang[check]`) leaves them out, and a verb that needs one says which to add.
+EXTRAS = {"matplotlib": "pictures", "PIL": "pictures", "dd": "symbolic", "dask": "sweep",
+          "distributed": "sweep"}
 EXIT_OK, EXIT_VIOLATION, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
@@ -85,19 +89,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as e:
         print(f"fsmlang {args.verb}: error: {e}", file=sys.stderr)
         return EXIT_INPUT
+    except ModuleNotFoundError as e:
+        top = (e.name or "").split(".")[0]
+        if top not in EXTRAS:
+            return _internal_error(e)
+        print(f"fsmlang {args.verb}: error: this needs {top}, which is not installed: "
+              f"pip install 'fsmlang[{EXTRAS[top]}]' (or 'fsmlang[all]')", file=sys.stderr)
+        return EXIT_INPUT
     except KeyboardInterrupt:
         print("fsmlang: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:
         return EXIT_OK
     except Exception as e:  # a bug: say so and where to report it
-        import traceback
+        return _internal_error(e)
 
-        where = traceback.extract_tb(e.__traceback__)[-1]
-        print(f"fsmlang: internal error: {type(e).__name__}: {e}\n"
-              f"  at {where.filename}:{where.lineno} in {where.name}\n"
-              f"  this is a bug in fsmlang; please report it at {ISSUES_URL}", file=sys.stderr)
-        return EXIT_INTERNAL
+
+def _internal_error(e: BaseException) -> int:
+    """Say that `e` is a bug in fsmlang, where it happened and where to report it; exit 3."""
+    import traceback
+
+    where = traceback.extract_tb(e.__traceback__)[-1]
+    print(f"fsmlang: internal error: {type(e).__name__}: {e}\n"
+          f"  at {where.filename}:{where.lineno} in {where.name}\n"
+          f"  this is a bug in fsmlang; please report it at {ISSUES_URL}", file=sys.stderr)
+    return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

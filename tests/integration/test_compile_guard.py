@@ -49,3 +49,18 @@ def test_python_dash_m_fsmlang_runs_the_cli():
     r = subprocess.run([sys.executable, "-m", "fsmlang", "--version"], capture_output=True, text=True,
                        timeout=60)
     assert r.returncode == 0 and r.stdout.startswith("fsmlang ")
+
+
+def test_a_missing_optional_dependency_names_the_extra(monkeypatch, tmp_path, capsys):
+    """A light install (`fsmlang[check]`) leaves matplotlib out: drawing without Graphviz says so."""
+    import fsmlang.report.picture as picture
+
+    def no_matplotlib(*args, **kwargs):
+        raise ModuleNotFoundError("No module named 'matplotlib'", name="matplotlib")
+
+    monkeypatch.setattr(picture, "draw_with_matplotlib", no_matplotlib)
+    spec = tmp_path / "p.fsp"
+    spec.write_text("P = (a -> P).\n")
+    assert main(["draw", str(spec), "-o", str(tmp_path / "p.png"), "--engine", "python"]) == 2
+    assert capsys.readouterr().err == ("fsmlang draw: error: this needs matplotlib, which is not "
+                                       "installed: pip install 'fsmlang[pictures]' (or 'fsmlang[all]')\n")
