@@ -24,8 +24,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
     parser.add_argument("--shape", choices=SHAPES, default="wedge", help="formation shape")
     parser.add_argument("--out", metavar="DIR", help="write DIR/metrics.json and DIR/trace.jsonl")
-    parser.add_argument("--render", metavar="FILE.gif",
-                        help="animated GIF of the run, with FILE_metrics.png and FILE_field.png")
+    parser.add_argument("--render", metavar="FILE.gif|FILE.png",
+                        help="animated GIF of the run, with FILE_metrics.png and FILE_field.png; "
+                             "or a .png of the run's last moment")
     parser.add_argument("--progress", action="store_true", help="progress bar on stderr")
 
 

@@ -76,8 +76,12 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
         raise UsageError(f"unknown formation shape {shape!r}; choose one of {', '.join(SHAPES)}")
     steps = DEFAULT_STEPS[task] if steps is None else check_count("steps", steps)
     seed = check_count("seed", seed, 0)
-    if render_path is not None and Path(render_path).suffix.lower() != ".gif":
-        raise UsageError(f"--render needs a .gif file name, got {str(render_path)!r}")
+    if render_path is not None and Path(render_path).suffix.lower() not in (".gif", ".png"):
+        raise UsageError(f"--render needs a .gif (the run) or .png (its last moment) file name, "
+                         f"got {str(render_path)!r}")
+    snapshot_only = render_path is not None and Path(render_path).suffix.lower() == ".png"
+    if snapshot_only:  # one picture of the end of the run, drawn after it
+        final_png, render_path = Path(render_path), None
     sim = make_task(task, spec, robots, seed, shape)
     every = max(1, steps // MAX_FRAMES)
     frames = [snapshot(sim)] if render_path is not None else []
@@ -103,10 +107,17 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
         for entry in sim.trace:
             lines.write(json.dumps(entry) + "\n")
         write_atomically(out / "trace.jsonl", lines.getvalue().encode())
+    if snapshot_only:
+        from .render import scene_image
+
+        scene_image(sim, snapshot(sim), final_png)
     if render_path is not None:
         from .render import metric_plot, write_gif
 
         path = Path(render_path)
+        if bar.enabled:  # the bar has ended; say what the wait that follows is for
+            sys.stderr.write(f"simulate {task}: rendering {len(frames)} frames to {path} ...\n")
+            sys.stderr.flush()
         write_gif(sim, frames, path)
         metric_plot(sim, path.with_name(path.stem + "_metrics.png"))
         if not field_drawn:
