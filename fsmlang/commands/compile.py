@@ -23,6 +23,8 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--format", choices=("python", "json", "c"),
                         help="python module, JSON table or C header "
                              "(default: from OUT's suffix .py/.json/.h, else python)")
+    parser.add_argument("--long-names", action="store_true",
+                        help="name a composite's states by their components' full path-like names")
     parser.add_argument("--allow-unsafe", action="store_true",
                         help="write the controller even when `fsmlang check` finds an error in the "
                              "target (deadlock, property violation, progress, ...)")
@@ -59,6 +61,7 @@ def run(args: argparse.Namespace) -> int:
     from ..controller import generate, load_lts, write_atomically
     from ..controller.codegen import SpecOrigin, sha256_of_bytes
     from ..diagnostics import FsmlangError, UsageError
+    from ._target import load_target
 
     path = Path(args.file)
     try:
@@ -66,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
     except OSError as e:
         raise UsageError(f"cannot read {args.file}: {e.strerror or e}") from None
     try:
-        lts = load_lts(path, args.target)
+        lts = load_target(path, args.target, long_names=True).lts if args.long_names else \
+            load_lts(path, args.target)
         code = generate(lts, _format_of(args), SpecOrigin(path.as_posix(), sha256_of_bytes(data)))
     except FsmlangError as e:
         if getattr(e, "source", None) is None:  # lets the CLI print the caret under each position
