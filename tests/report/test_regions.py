@@ -147,3 +147,21 @@ def test_releaser_conflict_is_at_its_state_and_its_trace_at_its_actions(kinds):
     wait = [r for r in found if r["properties"]["state"] == "WAIT"]
     for r in wait:
         assert _flow(r) == [("a.wait", (6, 20, 6, 26))]
+
+
+def test_summaries_count_targets_and_one_bug_once(tmp_path, monkeypatch):
+    """A process listed only for its static findings is no target; a property violation is one
+    error, the progress check's "check safety" remark a note."""
+    from fsmlang.report import jsonreport, text
+
+    monkeypatch.chdir(tmp_path)
+    Path("s.fsp").write_text("N = (x -> N | x -> STOP).\nproperty P = (enter -> leave -> P).\n"
+                             "U = (enter -> enter -> leave -> U).\n||S = (U || P).\n")
+    results = check_paths(["s.fsp"], target="S")
+    assert [t.name for t in results[0].targets] == ["N", "S"]
+    summary = jsonreport.summary(results)
+    assert (summary["targets"], summary["errors"], summary["warnings"], summary["notes"]) == (1, 2, 0, 1)
+    out = text.render(results)
+    assert "  (not a target: only its own static checks ran)" in out
+    assert "  note: Safety property violation detected - check safety." in out
+    assert out.endswith("FAILED: 1 file, 1 target, 2 errors, 0 warnings, 1 note\n")
