@@ -119,6 +119,9 @@ RULES: dict[str, Rule] = _rules(
          "", ("check", "missing.fsp"), tunable=False),
     Rule("binary", "Binary file", "error", "input",
          "The file contains NUL bytes: it is not text.", "", (), tunable=False),
+    Rule("aut", "Malformed .aut file", "error", "input",
+         "An Aldebaran .aut automaton (read by `equiv` and `lts`) has a bad header or transition line, "
+         "or a state past the count its header declares.", "", (), tunable=False),
     Rule("encoding", "Not UTF-8", "error", "input",
          "The file is not UTF-8 text (an error), or bytes in a comment are not UTF-8 (a warning).",
          "", ()),

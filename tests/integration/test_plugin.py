@@ -133,9 +133,9 @@ def test_real_checker_one_failed_one_passed(pytester):
 def test_real_checker_reads_tool_fsmlang_and_fails_clearly_on_a_bad_one(pytester):
     pytester.makefile(".fsp", broken=VIOLATING)
     pytester.makepyprojecttoml('[tool.fsmlang]\nignore = ["deadlock", "progress"]\n')
-    pytester.runpytest(*_plugin_args()).assert_outcomes(passed=1)
+    pytester.runpytest(*_plugin_args(), "--fsmlang").assert_outcomes(passed=1)
     pytester.makepyprojecttoml('[tool.fsmlang]\nignore = ["dedlock"]\n')
-    result = pytester.runpytest(*_plugin_args())
+    result = pytester.runpytest(*_plugin_args(), "--fsmlang")
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines(["*broken.fsp: error: *pyproject.toml: [[]tool.fsmlang[]]: ignore: "
                                  "unknown rule 'dedlock'; did you mean 'deadlock'?*"])

@@ -160,8 +160,9 @@ def test_summaries_count_targets_and_one_bug_once(tmp_path, monkeypatch):
     results = check_paths(["s.fsp"], target="S")
     assert [t.name for t in results[0].targets] == ["N", "S"]
     summary = jsonreport.summary(results)
-    assert (summary["targets"], summary["errors"], summary["warnings"], summary["notes"]) == (1, 2, 0, 1)
+    # N's nondeterminism is a warning by default; U || P's violation the one error
+    assert (summary["targets"], summary["errors"], summary["warnings"], summary["notes"]) == (1, 1, 1, 1)
     out = text.render(results)
     assert "  (not a target: only its own static checks ran)" in out
     assert "  note: Safety property violation detected - check safety." in out
-    assert out.endswith("FAILED: 1 file, 1 target, 2 errors, 0 warnings, 1 note\n")
+    assert out.endswith("FAILED: 1 file, 1 target, 1 error, 1 warning, 1 note\n")

@@ -92,7 +92,7 @@ def test_a_suppressed_violation_stays_violated_with_a_note(tmp_path):
 
 def test_text_report_says_an_assert_holds_though_error_is_reachable(tmp_path):
     out = text.render(_results(tmp_path))
-    assert "  Trace to property violation in SAFE:\n" in out
+    assert "  Trace to property violation in SAFE: (line" in out
     assert "  LTL property B_AFTER_A holds (line 4)\n" in out
     assert "  Violation of LTL property: ALWAYS_A (line 5)\n" in out
 

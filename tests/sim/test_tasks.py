@@ -88,7 +88,7 @@ def test_gym_like_api():
     ({"task": "foraging", "steps": float("nan")}, "steps must be a finite number"),
     ({"task": "soccer", "robots": 6}, "two teams of five"),
     ({"task": "formation", "shape": "circle"}, "unknown formation shape"),
-    ({"task": "foraging", "render_path": "x.png"}, "needs a .gif"),
+    ({"task": "foraging", "render_path": "x.bmp"}, "needs a .gif"),
     ({"task": "foraging", "spec": "/no/such/file.fsp"}, "does not exist"),
 ])
 def test_bad_arguments_are_usage_errors(kwargs, message):
