@@ -39,15 +39,15 @@ def _draw_on(ax, lts, highlight: Highlight | None = None) -> None:
 
     borders = [3.0 if n in (0, hl.last) else 1.0 for n in g.nodes]
     nx.draw_networkx_nodes(g, pos, ax=ax, node_color=[colour(n) for n in g.nodes], edgecolors="#333",
-                           linewidths=borders, node_size=1400)
+                           linewidths=borders, node_size=900)
     ends = [n for n in g.nodes if n in lts.end_states]
     if ends:
         nx.draw_networkx_nodes(g, pos, nodelist=ends, ax=ax, node_color="none",
-                               edgecolors="#333", node_size=2000)
+                               edgecolors="#333", node_size=1300)
     nx.draw_networkx_labels(g, pos, ax=ax, font_size=7,
                             labels={n: state_label(lts, n, highlight) for n in g.nodes})
     edges = list(g.edges)
-    nx.draw_networkx_edges(g, pos, ax=ax, edgelist=edges, arrows=True, arrowsize=14, node_size=1400,
+    nx.draw_networkx_edges(g, pos, ax=ax, edgelist=edges, arrows=True, arrowsize=14, node_size=900,
                            connectionstyle="arc3,rad=0.12",
                            edge_color=[_TRACE if e in hl.edges else "#333" for e in edges],
                            width=[3.0 if e in hl.edges else 1.0 for e in edges])
@@ -64,7 +64,7 @@ def _figure(n_panels: int, states: int):
 
     cols = min(n_panels, 3)
     rows = -(-n_panels // cols)
-    size = max(4.0, min(30.0, 3.2 * (states / n_panels) ** 0.5))  # [inch] a panel's width
+    size = max(5.0, min(40.0, 4.5 * (states / n_panels) ** 0.5))  # [inch] a panel's width
     fig, axes = plt.subplots(rows, cols, figsize=(size * cols, size * 0.75 * rows), squeeze=False)
     return plt, fig, [ax for row in axes for ax in row]
 
