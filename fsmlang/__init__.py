@@ -49,10 +49,11 @@ def compile_lts(source, target: str | None = None):
 
 
 def compile_controller(source, target: str | None = None):
-    """A runtime `Controller` for a deterministic process of a spec (see fsmlang.controller)."""
-    from .controller import compile_controller as _cc
+    """A runtime `Controller` for a deterministic process of a spec (FSP text, a path or an LTS)."""
+    from .controller import Controller
+    from .model.lts import LTS
 
-    return _cc(source, target)
+    return Controller(source if isinstance(source, LTS) else compile_lts(source, target))
 
 
 def check_paths(paths, *, target=None, strict=False, max_states=None, engine="explicit",

@@ -58,7 +58,8 @@ def _format_of(args: argparse.Namespace) -> str:
 def run(args: argparse.Namespace) -> int:
     """Compile the target into code; exit 0, 1 when its check fails (without --allow-unsafe), or 2
     when the spec cannot be a controller."""
-    from ..controller import generate, load_lts, write_atomically
+    from .. import loading
+    from ..controller import generate, write_atomically
     from ..controller.codegen import SpecOrigin, sha256_of_bytes
     from ..diagnostics import FsmlangError, UsageError
     from ._target import load_target
@@ -70,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"cannot read {args.file}: {e.strerror or e}") from None
     try:
         lts = load_target(path, args.target, long_names=True).lts if args.long_names else \
-            load_lts(path, args.target)
+            loading.load_lts(path, args.target)
         code = generate(lts, _format_of(args), SpecOrigin(path.as_posix(), sha256_of_bytes(data)))
     except FsmlangError as e:
         if getattr(e, "source", None) is None:  # lets the CLI print the caret under each position
