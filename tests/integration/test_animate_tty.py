@@ -75,8 +75,8 @@ def test_replays_a_deadlock_trace_and_recalls_history(tmp_path, tmux):
     wait_for("trace:\n    on\n")  # the trace as `trace` shows it
     send("Up")
     send("Enter")  # Up recalls `trace`
-    shown = wait_for("> trace", count=2)
-    assert shown.count("trace:\n    on\n    red_visible\n    red_in_gripper\n    close_to_red_bin") == 2
+    shown = wait_for("trace:\n    on\n    red_visible\n    red_in_gripper\n    close_to_red_bin", count=2)
+    assert shown.count("> trace\n") == 2
     assert "^[[A" not in shown and "\x1b[A" not in shown
     send("reset", "Enter")
     wait_for("replay: step 1 of 4 is on", count=2)
