@@ -3,7 +3,7 @@ shows, its state shaped as JSON for the buttons, the history and the drawing."""
 
 from __future__ import annotations
 
-from ..commands.animate import HELP, Animator
+from ..analysis.animator import HELP, Animator
 from ..model.lts import ERROR, LTS
 
 
