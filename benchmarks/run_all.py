@@ -23,6 +23,9 @@ BENCHMARKS = [
     ("symbolic engine: dining philosophers", "bench_symbolic.py", [], ["--runs", "1"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
+    ("studio: diagnostics latency, with and without a big check", "bench_studio.py", [],
+     ["--requests", "40"]),
+    ("language server: diagnostics of a 1 MB spec", "bench_lsp.py", [], ["--runs", "1"]),
     ("memory budget: 10^12-state composition", "bench_memory.py", [], ["--quick"]),
 ]
 

@@ -26,10 +26,17 @@ VERBS = {
     "animate": "step through a process interactively, like LTSA's animator",
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
+    "lsp": "run the FSP language server on stdin/stdout (for editors)",
     "rules": "list the rule codes of findings and diagnostics, or explain one",
+    "studio": "the local web studio: edit, check, draw, animate and simulate specs in a browser",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
+# Optional dependencies (top-level module -> the extra that installs it): a light install
+# (`pip install fsmlang[check]`) leaves them out, and a verb that needs one says which to add.
+EXTRAS = {"matplotlib": "pictures", "PIL": "pictures", "dd": "symbolic", "dask": "sweep",
+          "distributed": "sweep", "starlette": "studio", "uvicorn": "studio", "websockets": "studio",
+          "pygls": "lsp", "lsprotocol": "lsp"}
 EXIT_OK, EXIT_VIOLATION, EXIT_INPUT, EXIT_INTERNAL, EXIT_ENVIRONMENT = 0, 1, 2, 3, 4
 
 
@@ -186,22 +193,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_ENVIRONMENT
     except OSError as e:
         if errno.errorcode.get(e.errno or -1) not in _ENVIRONMENT_ERRNOS:
-            return _internal(e)
+            return _internal_error(e)
         where = f" ({e.filename})" if e.filename else ""
         print(f"fsmlang {args.verb}: environment failure: {e.strerror}{where}", file=sys.stderr)
         return EXIT_ENVIRONMENT
     except UsageError as e:
         print(f"fsmlang {args.verb}: error: {e}", file=sys.stderr)
         return EXIT_INPUT
+    except ModuleNotFoundError as e:
+        top = (e.name or "").split(".")[0]
+        if top not in EXTRAS:
+            return _internal_error(e)
+        print(f"fsmlang {args.verb}: error: this needs {top}, which is not installed: "
+              f"pip install 'fsmlang[{EXTRAS[top]}]' (or 'fsmlang[all]')", file=sys.stderr)
+        return EXIT_INPUT
     except KeyboardInterrupt:
         print("fsmlang: interrupted", file=sys.stderr)
         return 130
     except Exception as e:  # a bug: say so and where to report it
-        return _internal(e)
+        return _internal_error(e)
 
 
-def _internal(e: BaseException) -> int:
-    """Report a bug: what, where, and where to report it."""
+def _internal_error(e: BaseException) -> int:
+    """Say that `e` is a bug in fsmlang, where it happened and where to report it; exit 3."""
     import traceback
 
     where = traceback.extract_tb(e.__traceback__)[-1]

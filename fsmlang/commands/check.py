@@ -33,6 +33,9 @@ def register(p: argparse.ArgumentParser) -> None:
                        help="report these rules' findings as errors (e.g. --error nondeterminism)")
     rules.add_argument("--warning", action="append", metavar="RULE[,RULE]",
                        help="report these rules' findings as warnings")
+    p.add_argument("--trace-dir", metavar="DIR",
+                   help="also write one replayable trace file (fsmlang.trace/1 JSON) per violation "
+                        "into DIR, for `fsmlang animate SPEC --trace FILE`")
 
 
 def _names(values: list[str] | None) -> list[str] | None:
@@ -56,6 +59,13 @@ def run(args: argparse.Namespace) -> int:
                           controllers=args.controllers, max_nodes=args.max_nodes,
                           select=_names(args.select), ignore=_names(args.ignore) or (),
                           error=_names(args.error) or (), warning=_names(args.warning) or ())
+    if args.trace_dir:
+        from ..report.tracefile import write_trace_dir
+
+        try:
+            write_trace_dir(results, args.trace_dir)
+        except OSError as e:
+            raise UsageError(f"--trace-dir {args.trace_dir}: {e.strerror or e}") from None
     module = {"text": "text", "json": "jsonreport", "sarif": "sarif", "junit": "junit"}[args.format]
     text = importlib.import_module(f"fsmlang.report.{module}").render(results, strict=args.strict)
     if args.output:

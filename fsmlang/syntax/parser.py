@@ -13,17 +13,19 @@ from . import ast as A
 
 MAX_NESTING = 200  # deeper bracket nesting is refused with a positioned error (no recursion blow-up)
 
-# Grammar terminal names -> how a person would say them.
+# How a person would say the grammar's pattern terminals; a terminal that is a fixed string (a
+# keyword or a symbol: `'->'`, `'..'`, `'assert'`) is said as that string, read off the grammar itself
+# (`_terminal_words`), so no hand-written table can pair a name with the wrong symbol.
 _WORDS = {
-    "END_DOT": "'.'", "LABEL_DOT": "'.'", "DOT": "'.'", "DOTDOT": "'..'", "COMMA": "','",
-    "LPAR": "'('", "RPAR": "')'", "LSQB": "'['", "RSQB": "']'", "LBRACE": "'{'", "RBRACE": "'}'",
-    "EQUAL": "'='", "COLON": "':'", "SEMICOLON": "';'", "VBAR": "'|'", "OROR": "'||'",
-    "__ANON_0": "'->'", "UPPERID": "a name starting with an upper-case letter",
+    "END_DOT": "'.'", "LABEL_DOT": "'.'", "UPPERID": "a name starting with an upper-case letter",
     "LOWERID": "an action label", "INT": "a number", "QUOTED": "a quoted label", "STRING": "a string",
-    "PLUS": "'+'", "MINUS": "'-'", "STAR": "'*'", "SLASH": "'/'", "HIDE": "'\\'", "AT": "'@'",
-    "STOP": "STOP", "END": "END", "ERROR": "ERROR", "LESSTHAN": "'<'", "MORETHAN": "'>'",
-    "BANG": "'!'", "PERCENT": "'%'", "HASH": "'#'",
 }
+# The symbols that close or continue a construct are listed first: they are the likely fix.
+_FIRST = ("'->'", "'..'", "'.'", "')'", "']'", "'}'", "','", "'|'", "'='")
+# Expected at the start of a definition: said as one phrase instead of a list of every keyword.
+_DEFINITION_STARTS = frozenset({"CONST", "RANGE", "SET", "PROPERTY"})
+_DEFINITION_WORDS = ("the start of a definition (a process name, '||', const, range, set, property, "
+                     "progress, fluent, assert, ...)")
 
 _DEF_HEAD = re.compile(
     r"(?m)^[ \t]*(?:(?:property|minimal|deterministic|compose)\s+)*(?:\|\|\s*)?([A-Z][A-Za-z0-9_]*)"
@@ -135,8 +137,21 @@ def _definition_before(text: str, offset: int) -> str | None:
     return last
 
 
+@lru_cache(maxsize=1)
+def _terminal_words() -> dict[str, str]:
+    """Every terminal of the grammar -> its words: fixed strings quoted, patterns from _WORDS."""
+    words = {t.name: f"'{t.pattern.value}'" for t in grammar_parser().terminals
+             if t.pattern.type == "str"}
+    words.update(_WORDS)
+    return words
+
+
 def _describe_expected(expected) -> str:
-    words = sorted({_WORDS.get(t, t if not t.startswith("__") else None) or "" for t in expected} - {""})
+    if _DEFINITION_STARTS <= set(expected):
+        return "expected " + _DEFINITION_WORDS
+    table = _terminal_words()
+    words = sorted({table.get(t, "") for t in expected} - {""},
+                   key=lambda w: (_FIRST.index(w) if w in _FIRST else len(_FIRST), w))
     if not words:
         return ""
     if len(words) > 6:
@@ -194,14 +209,20 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
                                              Span(line, col, line, col + len(str(tok)), path), hint)])
             return FspSyntaxError([error("syntax", f"missing '.' at the end of {what} (found {found})",
                                          Span(line, col, line, col + 1, path))])
+        if at_end:  # point just after the last character, so the source line can be shown
+            offset = len(_strip_comments(text).rstrip())
         line, col = _line_col(text, offset)
-        found = "the end of the file" if at_end else _token_text(tok)
+        found = "end of file" if at_end else _token_text(tok)
         width = 1 if at_end else max(1, len(str(tok)))
         msg = f"unexpected {found}"
         exp = _describe_expected(expected)
         if exp:
             msg += f"; {exp}"
         hint = None
+        if not at_end and tok.type == "LOWERID" and "UPPERID" in expected:
+            name = str(tok)
+            hint = (f"process names start with an upper-case letter: did you mean "
+                    f"'{name[0].upper()}{name[1:]}'?")
         if not at_end and str(tok) in _LTL_BINARY and _in_assertion(text, offset):
             hint = ("as in LTSA, the formula of an assertion is a unary one ([]..., <>..., !..., a "
                     "name): put a binary formula in parentheses, e.g. assert A = (p -> q)")
@@ -229,12 +250,17 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
     if not _strip_comments(text).strip():
         raise FspSyntaxError([error("empty", "the file has no definitions", Span(1, 1, 1, 2, path),
                                     hint="a spec defines at least one process, e.g. P = (a -> P).")])
+    if re.match(r"\s*des\s*\(", text):
+        raise FspSyntaxError([error("syntax", "this is an Aldebaran .aut automaton (mCRL2, CADP), "
+                                              "not an FSP spec", Span(1, 1, 1, 4, path),
+                                    hint="`fsmlang lts FILE.aut` and `fsmlang equiv` read it; "
+                                         "`fsmlang lts FILE.aut -f dot` converts it")])
     _check_nesting(text, path)
     parser, builder = _parser_and_builder()
     try:
         with _LOCK:  # the builder's path is per parse
             builder.reset(path, text)
-            return parser.parse(text)
+            spec = parser.parse(text)
     except BuildError as e:
         raise _syntax_error(text, path, e) from None
     except VisitError as e:
@@ -243,3 +269,6 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
         raise
     except LarkError as e:
         raise _syntax_error(text, path, e) from None
+    from .closing import close_definitions
+
+    return close_definitions(spec, text)
