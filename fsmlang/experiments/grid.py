@@ -271,7 +271,7 @@ class Run:
 
     def key_fields(self) -> dict[str, str]:
         """The identifying columns as written in results.csv: key columns, then every parameter."""
-        from .. import __version__
+        from .._version import __version__
 
         fields = {"task": self.task, "specs": self.team.specs, "robots": str(self.robots),
                   "seed": str(self.seed), "steps": str(self.steps),
