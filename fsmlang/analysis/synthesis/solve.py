@@ -337,14 +337,9 @@ def _losing_lasso(arena, losing: np.ndarray, avoid: np.ndarray) -> tuple[list[in
     target = np.zeros(arena.n + 1, dtype=bool)
     target[list(loops)] = True
     if not target.any():
-        return _path_within(arena, losing, losing & ~arena.cpre(losing | ~arena.all)), []
-    if target[0]:
-        path: list[int] = []
-        entry = 0
-    else:
-        path = _path_within(arena, losing, target)
-        entry = _follow(arena, path)
-    cycle_nodes = nx.find_cycle(g, source=entry) if g.has_node(entry) else []
+        return _path_within(arena, losing, losing & ~arena.cpre(losing | ~arena.all))[0], []
+    path, entry = _path_within(arena, losing, target)
+    cycle_nodes = nx.find_cycle(g, source=entry)
     # walk from the entry along the found cycle's edges (find_cycle may start the cycle further on)
     cycle = [g.edges[u, v]["action"] for u, v in cycle_nodes]
     if cycle_nodes and cycle_nodes[0][0] != entry:
@@ -353,11 +348,12 @@ def _losing_lasso(arena, losing: np.ndarray, avoid: np.ndarray) -> tuple[list[in
     return path, cycle
 
 
-def _path_within(arena, within: np.ndarray, target: np.ndarray) -> list[int]:
-    """Actions of a shortest path from the start to `target`, through states of `within`."""
+def _path_within(arena, within: np.ndarray, target: np.ndarray) -> tuple[list[int], int]:
+    """Actions of a shortest path from the start to `target` through states of `within`, and the
+    state it ends in (the start itself, with no path, when none is found)."""
     parent: dict[int, tuple[int, int]] = {0: (-1, -1)}
     if target[0]:
-        return []
+        return [], 0
     queue = deque([0])
     while queue:
         s = queue.popleft()
@@ -368,19 +364,10 @@ def _path_within(arena, within: np.ndarray, target: np.ndarray) -> list[int]:
                 continue
             parent[d] = (s, int(arena.act[k]))
             if target[d]:
-                path = []
+                end, path = d, []
                 while d != 0:
                     d, a = parent[d]
                     path.append(a)
-                return path[::-1]
+                return path[::-1], end
             queue.append(d)
-    return []
-
-
-def _follow(arena, path: list[int]) -> int:
-    """The state a path of action ids from the start leads to (the first matching move each step)."""
-    s = 0
-    for a in path:
-        lo, hi = np.searchsorted(arena.src, [s, s + 1])
-        s = next(int(arena.dst[k]) for k in range(lo, hi) if int(arena.act[k]) == a)
-    return s
+    return [], 0
