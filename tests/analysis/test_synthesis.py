@@ -79,7 +79,8 @@ def test_nonblocking_supervisor_never_gets_stuck_and_can_always_reach_a_mark():
     env = fsmlang.compile_lts("""
         M = (start -> WORK), WORK = (finish -> M | break -> BROKEN), BROKEN = (repair -> M | start -> BROKEN).
     """, "M")
-    never_start_broken = fsmlang.compile_lts("property P = (start -> (finish -> P | break -> repair -> P)).", "P")
+    never_start_broken = fsmlang.compile_lts(
+        "property P = (start -> (finish -> P | break -> repair -> P)).", "P")
     goal = Goal("G", controllable=frozenset({"start", "repair"}), safety=(never_start_broken,),
                 marking=frozenset({"finish", "repair"}), nonblocking=True)
     results = [synthesise([env], goal, name="C", engine=e) for e in ("explicit", "symbolic")]

@@ -57,7 +57,8 @@ def omega_realisable(arena: ExplicitArena, assumptions, goals) -> bool:
         options = [f"(c = 0 /\\ {stay})"] + [f"(c = {cid} /\\ {_any_of(nxt, own | ds)})"
                                               for cid, ds in offer_succ[k].items()]
         env.append(f"(s = {k} /\\ (" + " \\/ ".join(options) + "))")
-        sys_moves.append(f"(s' = {k} /\\ {_any_of("c'", {0, *offer_succ[k]})})")
+        offered = _any_of("c'", {0, *offer_succ[k]})
+        sys_moves.append(f"(s' = {k} /\\ {offered})")
     e = aut.add_expr
     aut.init["env"] = e("s = 0")
     aut.init["sys"] = e(_any_of("c", {0, *offer_succ[0]}))
