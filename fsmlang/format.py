@@ -18,13 +18,16 @@ KEYWORDS = frozenset(
     ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal",
      "deterministic", "animation", "when", "if", "then", "else", "forall", "exists", "STOP", "END",
      "ERROR", "initially", "import", "constraint", "ltl_property", "rigid", "compose", "safe",
-     "target", "actions", "controls"])
+     "target", "actions", "controls", "controllerSpec", "controller", "heuristic", "safety",
+     "assumption", "liveness", "controllable", "marking", "nonblocking"])
 # Keywords that start a top-level definition.
 DECLARATION_KEYWORDS = frozenset(
     ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal",
-     "deterministic", "animation", "import", "constraint", "ltl_property"])
+     "deterministic", "animation", "import", "constraint", "ltl_property", "controllerSpec",
+     "controller", "heuristic"])
 # Definitions ended by '.' (processes and composites); the others end where the next one starts.
-_DOT_TERMINATED_STARTS = frozenset({"property", "minimal", "deterministic", "||"})
+_DOT_TERMINATED_STARTS = frozenset({"property", "minimal", "deterministic", "controller", "heuristic",
+                                    "||"})
 
 # Operators, longest first so that the alternation takes the longest match.
 OPERATORS = ("<->", "->", "::", "..", "||", "&&", "==", "!=", "<=", ">=", "<<", ">>", "<>",
@@ -242,7 +245,7 @@ def _space_between(prev: Token | None, tok: Token, nxt: Token | None, in_parens:
     return True
 
 
-_MODIFIERS = frozenset({"property", "minimal", "deterministic", "compose"})
+_MODIFIERS = frozenset({"property", "minimal", "deterministic", "compose", "controller", "heuristic"})
 
 
 def format_source(text: str, path: str = "<string>") -> str:

@@ -30,7 +30,7 @@ class Target:
     """Something `check` can verify: a process, a composite, or LTSA's DEFAULT composition."""
 
     name: str
-    kind: str  # "process" | "composite" | "property"
+    kind: str  # "process" | "composite" | "property" | "controller"
     span: Span | None
 
 
@@ -52,6 +52,9 @@ class Program:
     assertions: list[A.AssertDef] = field(default_factory=list)
     menus: list[A.MenuDef] = field(default_factory=list)
     animations: list[A.AnimationDef] = field(default_factory=list)
+    # controller synthesis: `controllerSpec` goals and the `controller ||C = (ENV)~{G}.` they serve
+    controller_specs: dict[str, A.ControllerSpecDef] = field(default_factory=dict)
+    controllers: dict[str, A.ControllerDef] = field(default_factory=dict)
     warnings: list[Diagnostic] = field(default_factory=list)
     unreachable: dict[str, list[tuple[str, Span | None]]] = field(default_factory=dict)
     _cache: dict = field(default_factory=dict)
@@ -118,6 +121,10 @@ class Program:
             self.menus.append(d)
         elif isinstance(d, A.AnimationDef):
             self.animations.append(d)
+        elif isinstance(d, A.ControllerSpecDef):
+            self.controller_specs[name] = d
+        elif isinstance(d, A.ControllerDef):
+            self.controllers[name] = d
 
     def _static_checks(self) -> list[Diagnostic]:
         """Duplicate local definitions and undefined names in compositions, all at once.
@@ -142,13 +149,21 @@ class Program:
                 if ref.name not in top:
                     errs.append(error("undefined", f"the process '{ref.name}' is not defined",
                                       ref.span, did_you_mean(ref.name, top)))
+        for k in self.controllers.values():
+            for ref in _refs_of_comp(k.environment):
+                if ref.name not in top:
+                    errs.append(error("undefined", f"the process '{ref.name}' is not defined",
+                                      ref.span, did_you_mean(ref.name, top)))
+            if k.goal.name not in self.controller_specs:
+                errs.append(error("undefined", f"the controllerSpec '{k.goal.name}' is not defined",
+                                  k.goal.span, did_you_mean(k.goal.name, self.controller_specs)))
         return errs
 
     # ---- compiling --------------------------------------------------------------------------------
     def process_names(self) -> set[str]:
         """Every name a composition resolves to a machine before composites (LTSA's order:
-        processes, imported processes, constraints)."""
-        return set(self.processes) | set(self.imports) | set(self.constraints)
+        processes, imported processes, constraints); a synthesised controller is one too."""
+        return set(self.processes) | set(self.imports) | set(self.constraints) | set(self.controllers)
 
     def compile_sequential(self, name: str, args: tuple[Value, ...] | None, span: Span) -> LTS:
         """A top-level sequential process (for `A;B`): composites are refused, as in LTSA.
@@ -217,7 +232,14 @@ class Program:
         return lts
 
     def _compile_other(self, name: str, args: tuple[Value, ...] | None, span: Span | None) -> LTS:
-        """An imported process or a constraint / ltl_property, by name."""
+        """An imported process, a synthesised controller or a constraint / ltl_property, by name."""
+        if name in self.controllers:
+            from .synthesis import controller_lts
+
+            if args is not None:
+                fail(f"the controller {name} takes no arguments", span or Span.unknown(),
+                     code="arity")
+            return controller_lts(self, name)
         if name in self.imports:
             from .imported import read_aut
 
@@ -435,9 +457,14 @@ class Program:
         """What `check FILE` verifies by default, as LTSA offers it: every composite, else DEFAULT.
 
         A file with one (non-property) process and no composite has that process as its target.
+        Synthesised controllers come first (their realisability is checked; `compile` and
+        `simulate` take the first as the file's default target).
         """
+        ctl = [Target(n, "controller", c.name_span) for n, c in self.controllers.items()]
         if self.composites:
-            return [Target(n, "composite", c.name_span) for n, c in self.composites.items()]
+            return ctl + [Target(n, "composite", c.name_span) for n, c in self.composites.items()]
+        if ctl:
+            return ctl
         plain = [p for p in self.processes.values() if "property" not in p.modifiers]
         if len(self.processes) == 1 and plain and not self.imports and not self.constraints:
             return [Target(plain[0].name, "process", plain[0].name_span)]
@@ -446,7 +473,7 @@ class Program:
     def target_names(self) -> list[str]:
         """Every name `--target` accepts."""
         names = list(dict.fromkeys([*self.processes, *self.imports, *self.constraints,
-                                    *self.composites]))
+                                    *self.controllers, *self.composites]))
         if not self.composites:
             names.append(DEFAULT)
         return names
@@ -454,7 +481,8 @@ class Program:
 
 # Which table a definition's name goes in (LTSA: one table per kind; duplicates only within one).
 _NAMESPACE = {A.ConstDef: "const", A.RangeDef: "range", A.SetDef: "set", A.ProcessDef: "process",
-              A.ImportDef: "process", A.CompositeDef: "composite"}
+              A.ImportDef: "process", A.CompositeDef: "composite", A.ControllerDef: "process",
+              A.ControllerSpecDef: "controllerSpec"}
 
 
 @dataclass

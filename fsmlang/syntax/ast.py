@@ -540,8 +540,41 @@ class AnimationDef:
     span: Span = _span()
 
 
+@dataclass(frozen=True)
+class SpecName:
+    """A name listed in a controllerSpec clause (`safety = {P}`), with its place."""
+    name: str
+    span: Span = _span()
+
+
+@dataclass(frozen=True)
+class ControllerSpecDef:
+    """MTSA's `controllerSpec G = {safety = {P} assumption = {A} liveness = {L} controllable = {a}
+    marking = {m} nonblocking}` (every clause optional, in any order)."""
+    name: str
+    safety: tuple[SpecName, ...] = ()
+    assumptions: tuple[SpecName, ...] = ()
+    liveness: tuple[SpecName, ...] = ()
+    controllable: SetExpr | None = None
+    marking: SetExpr | None = None
+    nonblocking: bool = False
+    span: Span = _span()
+    name_span: Span = _span()
+
+
+@dataclass(frozen=True)
+class ControllerDef:
+    """`controller ||C = (ENV)~{G}.` (`heuristic` for MTSA's on-the-fly form): a synthesised process."""
+    name: str
+    environment: CompExpr
+    goal: SpecName
+    heuristic: bool = False
+    span: Span = _span()
+    name_span: Span = _span()
+
+
 Definition = Union[ConstDef, RangeDef, SetDef, ProcessDef, CompositeDef, ProgressDef, MenuDef,
-                   FluentDef, AssertDef, AnimationDef, ImportDef]
+                   FluentDef, AssertDef, AnimationDef, ImportDef, ControllerSpecDef, ControllerDef]
 
 
 @dataclass(frozen=True)

@@ -332,6 +332,51 @@ class AstBuilder(Transformer):
         return A.AssertDef(kind, str(name), tuple(indices or ()), formula, self._span(c),
                            tuple(params or ()), alpha, _tok_span(name, self.path))
 
+    # ---- controller synthesis ---------------------------------------------------------------------
+    def controller_spec_def(self, c):
+        name, clauses = c[0], c[1:]
+        fields: dict = {}
+        for key, value, span in clauses:
+            if key in fields:
+                self._fail(f"the controllerSpec {name} has two '{key}' clauses", span)
+            fields[key] = value
+        return A.ControllerSpecDef(str(name), fields.get("safety", ()), fields.get("assumption", ()),
+                                   fields.get("liveness", ()), fields.get("controllable"),
+                                   fields.get("marking"), "nonblocking" in fields, self._span(c),
+                                   _tok_span(name, self.path))
+
+    def _clause(self, key, c):
+        return (key, c[0] if c else True, self._span(c) if c else Span.unknown(self.path))
+
+    def spec_safety(self, c):
+        return self._clause("safety", c)
+
+    def spec_assumption(self, c):
+        return self._clause("assumption", c)
+
+    def spec_liveness(self, c):
+        return self._clause("liveness", c)
+
+    def spec_controllable(self, c):
+        return self._clause("controllable", c)
+
+    def spec_marking(self, c):
+        return self._clause("marking", c)
+
+    def spec_nonblocking(self, c):
+        return ("nonblocking", True, Span.unknown(self.path))
+
+    def spec_names(self, c):
+        return tuple(x for x in c if x is not None)
+
+    def spec_name(self, c):
+        return A.SpecName(str(c[0]), _tok_span(c[0], self.path))
+
+    def controller_def(self, c):
+        kind, name, env, goal = c[0], c[1], c[2], c[3]
+        return A.ControllerDef(str(name), env, A.SpecName(str(goal), _tok_span(goal, self.path)),
+                               str(kind) == "heuristic", self._span(c), _tok_span(name, self.path))
+
     def ltl_alpha(self, c):
         return c[0]
 

@@ -298,6 +298,26 @@ def _(d: A.AnimationDef) -> str:
     return text
 
 
+@print_definition.register
+def _(d: A.ControllerSpecDef) -> str:
+    lines = []
+    for key, names in (("safety", d.safety), ("assumption", d.assumptions), ("liveness", d.liveness)):
+        if names:
+            lines.append(f"    {key} = {{" + ", ".join(n.name for n in names) + "}")
+    for key, value in (("controllable", d.controllable), ("marking", d.marking)):
+        if value is not None:
+            lines.append(f"    {key} = {print_set(value)}")
+    if d.nonblocking:
+        lines.append("    nonblocking")
+    return f"controllerSpec {d.name} = {{\n" + "\n".join(lines) + "\n}"
+
+
+@print_definition.register
+def _(d: A.ControllerDef) -> str:
+    kind = "heuristic" if d.heuristic else "controller"
+    return f"{kind} ||{d.name} = {print_comp(d.environment)}~{{{d.goal.name}}}."
+
+
 def print_spec(spec: A.Spec) -> str:
     """The whole spec, one definition per paragraph."""
     return "\n\n".join(print_definition(d) for d in spec.definitions) + "\n"

@@ -126,7 +126,7 @@ def synthesise(environment: Sequence[LTS], goal: Goal, *, name: str | None = Non
     arena = ExplicitArena(components, goal.controllable, name or goal.name, max_states)
     n_observers = len(fluents)
     values = _fluent_vectors(arena, len(components) - n_observers, fluents)
-    return _solve(arena, goal, values, name or goal.name, len(environment) + len(goal.safety),
+    return _solve(arena, goal, values, name or goal.name, len(environment),
                   "explicit")
 
 

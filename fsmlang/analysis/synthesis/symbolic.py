@@ -145,7 +145,7 @@ def synthesise_symbolic(environment: Sequence[LTS], goal: Goal, *, name: str | N
     for k, (fname, fluent) in enumerate(fluents.items()):
         truth = fluent_values(fluent)
         values[fname] = arena.local_set(first + k, [v for v in (0, 1) if truth[v]])
-    named = len(environment) + len(goal.safety)
+    named = len(environment)  # states are named after the environment's, as the simulator binds them
     result = solve._solve(arena, goal, values, name or goal.name, named, "symbolic", explain=False)
     if not result.realisable:
         explicit = solve.synthesise(environment, goal, name=name, max_states=max_states)
