@@ -223,6 +223,12 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
             if result.findings:
                 results.append(result)
         for t in chosen:
+            if t.kind == "controller":
+                try:
+                    results.append(_controller_result(prog, t, engine))
+                except FsmlangError as e:
+                    diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
+                continue
             try:
                 explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
                                      diagnostics)
@@ -246,6 +252,24 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
     return FileResult(path, loaded.text, tuple(diagnostics), tuple(results))
 
 
+def _controller_result(prog, t, engine: str) -> TargetResult:
+    """A `controller` target: realisable (its controller's size), or the counter-strategy as a finding."""
+    from .semantics.synthesis import solve
+
+    result = solve(prog, t.name, "symbolic" if engine == "symbolic" else "explicit")
+    if result.realisable:
+        c = result.controller
+        return TargetResult(t.name, "controller", c.n_states, c.n_transitions, (), t.span)
+    counter = result.counter
+    finding = Finding("synthesis", "error",
+                      f"the controller {t.name} is unrealisable ({counter.defeated}): the environment "
+                      "forces the violation whatever the controller does", counter.trace,
+                      counter.cycle, span=counter.span or t.span,
+                      details={"goal": prog.controllers[t.name].goal.name,
+                               "defeated": counter.defeated})
+    return TargetResult(t.name, "controller", result.game_states, -1, (finding,), t.span)
+
+
 def _about_target(d: Diagnostic, t) -> Diagnostic:
     """A diagnostic raised while checking target `t`, placed at the target and naming it."""
     from dataclasses import replace
@@ -267,6 +291,7 @@ def _all_targets(prog):
     from .semantics.program import DEFAULT, Target
 
     out = [Target(n, "process", p.name_span) for n, p in prog.processes.items()]
+    out += [Target(n, "controller", c.name_span) for n, c in prog.controllers.items()]
     out += [Target(n, "composite", c.name_span) for n, c in prog.composites.items()]
     if not prog.composites:
         out.append(Target(DEFAULT, "composite", None))

@@ -24,6 +24,7 @@ VERBS = {
     "animate": "step through a process interactively, like LTSA's animator",
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
+    "synthesize": "synthesise a controller from an environment model and goals (MTSA's controllerSpec)",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"

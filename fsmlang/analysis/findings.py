@@ -7,7 +7,8 @@ from dataclasses import dataclass, field
 from ..diagnostics import Span
 
 # The check kinds, as they appear in reports (JSON "check", SARIF rule ids, JUnit case names).
-CHECKS = ("deadlock", "property", "progress", "nondeterminism", "unreachable", "ltl", "releaser_conflict")
+CHECKS = ("deadlock", "property", "progress", "nondeterminism", "unreachable", "ltl", "releaser_conflict",
+          "synthesis")
 
 
 @dataclass(frozen=True)

@@ -56,7 +56,7 @@ SCHEMA: dict = {
             "additionalProperties": False,
             "properties": {
                 "name": {"type": "string"},
-                "kind": {"enum": ["process", "composite", "property"]},
+                "kind": {"enum": ["process", "composite", "property", "controller"]},
                 "states": {"type": "integer", "minimum": 0},
                 "transitions": {"type": "integer", "minimum": 0},
                 "findings": {"type": "array", "items": {"$ref": "#/$defs/finding"}},
@@ -69,7 +69,7 @@ SCHEMA: dict = {
             "additionalProperties": False,
             "properties": {
                 "check": {"enum": ["deadlock", "property", "progress", "nondeterminism",
-                                   "unreachable", "ltl", "releaser_conflict"]},
+                                   "unreachable", "ltl", "releaser_conflict", "synthesis"]},
                 "severity": {"enum": ["error", "warning"]},
                 "message": {"type": "string"},
                 "trace": {"type": "array", "items": {"type": "string"}},

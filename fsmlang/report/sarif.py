@@ -32,6 +32,8 @@ RULES: dict[str, tuple[str, str]] = {
     "ltl": ("LTL assertion violation", "A trace or lasso violates an `assert` formula."),
     "releaser_conflict": ("Releaser conflict",
                           "Two releasers enabled in one state can be perceived at once."),
+    "synthesis": ("Unrealisable controller",
+                  "The environment can defeat the controllerSpec whatever the controller does."),
     "syntax": ("Syntax error", "The text does not follow the FSP grammar."),
     "semantic": ("Semantic error",
                  "The text parses but names, ranges, guards or alphabets are wrong."),

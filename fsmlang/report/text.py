@@ -115,11 +115,14 @@ def target_lines(t: TargetResult) -> list[str]:
 
     Like LTSA, safety (deadlock and property) is reported first; progress and the rest follow.
     """
-    head = (f"{t.name} ({t.kind}): {_plural(t.states, 'state')}, "
-            f"{_plural(t.transitions, 'transition')}")
+    head = (f"{t.name} ({t.kind}): {_plural(t.states, 'state')}"
+            + (f", {_plural(t.transitions, 'transition')}" if t.transitions >= 0 else ""))
     lines = [head]
     if not is_explored(t):
         lines.append("  (not a target: only its own static checks ran)")
+    elif t.kind == "controller":  # a synthesis target: realisability is its check
+        if not any(f.check == "synthesis" for f in t.findings):
+            lines.append("  Realisable: the synthesised controller satisfies its controllerSpec")
     elif not any(f.check in ("deadlock", "property") for f in t.findings):
         lines.append("  No deadlocks/errors")
     for f in sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property")):

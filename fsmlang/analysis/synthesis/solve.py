@@ -244,8 +244,12 @@ def _controller_lts(arena, name: str, named: int, starts, moves_of, memory_names
     for s, m in order:
         label = arena.state_label(s, named)
         names.append(f"{label}@{m}" if memory_names else label)
-    names = _unique(names)
-    return LTS(name, tuple(names), arena.actions, tuple(sorted(rows)))
+    # strong bisimulation is a congruence for ||: the minimal controller closes the same loop, and
+    # states that differ only in what the observers or properties record merge back into one
+    from ...model import minimise
+
+    lts = minimise.strong(LTS(name, tuple(names), arena.actions, tuple(sorted(rows))))
+    return LTS(name, tuple(_unique(list(lts.state_names))), lts.actions, lts.transitions)
 
 
 def _unique(names: list[str]) -> list[str]:
