@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from ._version import __version__
 
-__all__ = ["load", "compile_lts", "compile_controller", "check_paths", "TeamController", "bind",
-           "Monitor", "__version__"]
+__all__ = ["load", "compile_lts", "compile_controller", "check_paths", "synthesize", "TeamController",
+           "bind", "Monitor", "__version__"]
 
 # Names resolved on first use, so that `import fsmlang` stays cheap (numpy only when needed).
 _LAZY = {"TeamController": "fsmlang.controller", "bind": "fsmlang.controller",
@@ -53,6 +53,24 @@ def compile_controller(source, target: str | None = None):
     from .controller import compile_controller as _cc
 
     return _cc(source, target)
+
+
+def synthesize(source, target: str | None = None, engine: str = "explicit"):
+    """The synthesis result of a `controller` of a spec (path or FSP text): `.realisable`, then
+    `.controller` (an LTS) or `.counter` (the environment's counter-strategy); see docs/synthesis.md."""
+    from .diagnostics import UsageError
+    from .loading import load as _load
+    from .semantics.synthesis import ENGINES, solve
+
+    prog = _load(source).program
+    if engine not in ENGINES:
+        raise UsageError(f"engine must be one of {', '.join(ENGINES)}, not {engine!r}")
+    if not prog.controllers:
+        raise UsageError("the spec defines no controller (controller ||C = (ENV)~{G}.)")
+    name = target or next(iter(prog.controllers))
+    if name not in prog.controllers:
+        raise UsageError(f"no controller named {name!r} (controllers: {', '.join(prog.controllers)})")
+    return solve(prog, name, engine)
 
 
 def check_paths(paths, *, target=None, strict=False, max_states=None, engine="explicit"):

@@ -94,9 +94,11 @@ def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
         return []
     flu = fluents(prog)
     lower = Lowering(prog)
+    # a controllerSpec's assumptions and goals are propositions (MTSA's reading), not LTL claims
+    goals = {r.name for g in prog.controller_specs.values() for r in (*g.assumptions, *g.liveness)}
     out = []
     for a in prog.assertions:
-        if a.kind != "assert":
+        if a.kind != "assert" or a.name in goals:
             continue
         f = check_ltl(lts, lower.assertion(a.name), flu, a.name)
         if f is not None:

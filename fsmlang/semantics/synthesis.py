@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from .program import Program
 
 ENGINES = ("explicit", "symbolic")
+_OPERATORS = {"Always": "[]", "Eventually": "<>", "Next": "X", "Until": "U", "WeakUntil": "W"}
 
 
 def environment(program: Program, cdef: A.ControllerDef) -> list[LTS]:
@@ -67,14 +68,14 @@ def lower_goal(program: Program, cdef: A.ControllerDef, env: list[LTS]) -> Goal:
                                   f"temporal operator {bad}: MTSA's goals are propositions over "
                                   "fluents (GR(1) reads each as 'infinitely often')", ref.span))
                 continue
-            props[key].append(Proposition(ref.name, formula, asserts[ref.name].span))
+            props[key].append(Proposition(ref.name, formula, ref.span))  # placed at the goal's line
     controllable = _actions(spec.controllable, scope, alphabet, "controllable", spec, errs)
     marking = _actions(spec.marking, scope, alphabet, "marking", spec, errs)
     if errs:
         raise FspSemanticError(errs)
     flu: dict[str, Fluent] = fluents(program)
     return Goal(spec.name, frozenset(controllable), tuple(safety), tuple(props["assumption"]),
-                tuple(props["liveness"]), flu, frozenset(marking), spec.nonblocking, spec.span)
+                tuple(props["liveness"]), flu, frozenset(marking), spec.nonblocking, spec.name_span)
 
 
 def _property(program: Program, ref: A.SpecName, errs: list) -> LTS | None:
@@ -119,7 +120,8 @@ def _actions(expr, scope: Scope, alphabet: set[str], key: str, spec: A.Controlle
 def _temporal(formula, propositional) -> str | None:
     """The name of the first temporal operator in a lowered formula, or None."""
     if not isinstance(formula, propositional):
-        return type(formula).__name__
+        name = type(formula).__name__
+        return _OPERATORS.get(name, name)
     for attr in ("operand", "left", "right"):
         sub = getattr(formula, attr, None)
         if sub is not None:

@@ -338,7 +338,8 @@ class AstBuilder(Transformer):
         fields: dict = {}
         for key, value, span in clauses:
             if key in fields:
-                self._fail(f"the controllerSpec {name} has two '{key}' clauses", span)
+                where = span if span.line > 0 else _tok_span(name, self.path)
+                self._fail(f"the controllerSpec {name} has two '{key}' clauses", where)
             fields[key] = value
         return A.ControllerSpecDef(str(name), fields.get("safety", ()), fields.get("assumption", ()),
                                    fields.get("liveness", ()), fields.get("controllable"),
