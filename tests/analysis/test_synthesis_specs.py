@@ -218,4 +218,5 @@ def test_controller_syntax_round_trips(path):
 def test_heuristic_is_the_same_controller():
     text = FORAGE.read_text().replace("controller ||FORAGE", "heuristic ||FORAGE")
     assert fsmlang.load(text).program.controllers["FORAGE"].heuristic
-    assert fsmlang.compile_lts(text, "FORAGE").transitions == fsmlang.compile_lts(FORAGE, "FORAGE").transitions
+    lazy, eager = fsmlang.compile_lts(text, "FORAGE"), fsmlang.compile_lts(FORAGE, "FORAGE")
+    assert lazy.transitions == eager.transitions
