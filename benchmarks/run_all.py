@@ -23,6 +23,8 @@ BENCHMARKS = [
     ("symbolic engine: dining philosophers", "bench_symbolic.py", [], ["--runs", "1"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
+    ("controller synthesis: N robots sharing a bin", "bench_synthesis.py", ["--runs", "1"],
+     ["--runs", "1", "-n", "2", "4", "6"]),
 ]
 
 

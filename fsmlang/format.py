@@ -227,7 +227,7 @@ def _space_between(prev: Token | None, tok: Token, nxt: Token | None, in_parens:
         return True  # an accepting state `P@ = ...`
     if p in _TIGHT_BOTH or t in _TIGHT_BOTH:
         return False
-    if p in _PREFIX:
+    if p in _PREFIX or (t == "~" and p == ")"):  # MTSA's `controller ||C = (ENV)~{G}.`
         return False
     if t == "=" or p == "=":
         return not in_parens
