@@ -102,8 +102,11 @@ def _process_result(name: str, loaded: Loaded, lts: LTS, policy: Policy,
 
 
 def _asserts(loaded: Loaded) -> list:
-    """The file's `assert` definitions (constraints and ltl_property definitions are not checked)."""
-    return [a for a in loaded.program.assertions if a.kind == "assert"]
+    """The file's `assert` definitions (constraints and ltl_property definitions are not checked, nor
+    the propositions a controllerSpec names as assumptions or goals: MTSA's reading, not LTL claims)."""
+    prog = loaded.program
+    goals = {r.name for g in prog.controller_specs.values() for r in (*g.assumptions, *g.liveness)}
+    return [a for a in prog.assertions if a.kind == "assert" and a.name not in goals]
 
 
 def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
@@ -118,12 +121,8 @@ def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
         return []
     flu = fluents(prog)
     lower = Lowering(prog)
-    # a controllerSpec's assumptions and goals are propositions (MTSA's reading), not LTL claims
-    goals = {r.name for g in prog.controller_specs.values() for r in (*g.assumptions, *g.liveness)}
     out = []
     for a in asserts:
-        if a.name in goals:
-            continue
         f = check_ltl(lts, lower.assertion(a.name), flu, a.name)
         if f is not None:
             out.append(Finding(f.check, f.severity, f.message, f.trace, f.cycle, f.state, a.span,
