@@ -58,9 +58,9 @@ def compile_controller(source, target: str | None = None):
 def synthesize(source, target: str | None = None, engine: str = "explicit"):
     """The synthesis result of a `controller` of a spec (path or FSP text): `.realisable`, then
     `.controller` (an LTS) or `.counter` (the environment's counter-strategy); see docs/synthesis.md."""
+    from .analysis.synthesis.lowering import ENGINES, solve
     from .diagnostics import UsageError
     from .loading import load as _load
-    from .semantics.synthesis import ENGINES, solve
 
     prog = _load(source).program
     if engine not in ENGINES:

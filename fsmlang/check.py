@@ -375,7 +375,7 @@ def _tuned(t: TargetResult, policy: Policy, suppressed: Mapping[int, frozenset[s
 
 def _controller_result(prog, t, engine: str) -> TargetResult:
     """A `controller` target: realisable (its controller's size), or the counter-strategy as a finding."""
-    from .semantics.synthesis import solve
+    from .analysis.synthesis.lowering import solve
 
     result = solve(prog, t.name, "symbolic" if engine == "symbolic" else "explicit")
     if result.realisable:

@@ -48,6 +48,10 @@ def load(source: str | Path) -> Loaded:
     path, text, warnings = read(source)
     try:
         program = Program.of(parse(text, path))
+        if program.controllers:  # `controller ||C = (ENV)~{G}.`: compiled by synthesis
+            from .analysis.synthesis.lowering import controller_lts
+
+            program.synthesiser = controller_lts
     except FsmlangError as e:
         e.source = text
         raise

@@ -28,9 +28,9 @@ def register(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Synthesise, report, write; the exit code (0 realisable, 1 unrealisable, 2 bad input)."""
+    from ..analysis.synthesis.lowering import solve
     from ..diagnostics import Diagnostic, FsmlangError, UsageError, did_you_mean, render
     from ..loading import load
-    from ..semantics.synthesis import solve
 
     out_format = None
     if args.output:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 from ..diagnostics import Diagnostic, FspSemanticError, Span, did_you_mean, error
@@ -55,6 +55,9 @@ class Program:
     # controller synthesis: `controllerSpec` goals and the `controller ||C = (ENV)~{G}.` they serve
     controller_specs: dict[str, A.ControllerSpecDef] = field(default_factory=dict)
     controllers: dict[str, A.ControllerDef] = field(default_factory=dict)
+    # (program, controller name) -> its LTS: the synthesis the loader installs (the front end does not
+    # import the analyses; fsmlang.analysis.synthesis.lowering.controller_lts)
+    synthesiser: Callable[[Program, str], LTS] | None = None
     warnings: list[Diagnostic] = field(default_factory=list)
     unreachable: dict[str, list[tuple[str, Span | None]]] = field(default_factory=dict)
     _cache: dict = field(default_factory=dict)
@@ -234,12 +237,13 @@ class Program:
     def _compile_other(self, name: str, args: tuple[Value, ...] | None, span: Span | None) -> LTS:
         """An imported process, a synthesised controller or a constraint / ltl_property, by name."""
         if name in self.controllers:
-            from .synthesis import controller_lts
-
             if args is not None:
                 fail(f"the controller {name} takes no arguments", span or Span.unknown(),
                      code="arity")
-            return controller_lts(self, name)
+            if self.synthesiser is None:
+                fail(f"the controller {name} needs synthesis: load the spec with fsmlang.load",
+                     span or self.controllers[name].name_span, code="unrealisable")
+            return self.synthesiser(self, name)
         if name in self.imports:
             from .imported import read_aut
 

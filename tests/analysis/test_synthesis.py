@@ -185,3 +185,15 @@ def test_random_games_engines_agree_and_controllers_hold(game):
         _assert_no_deadlock(closed)
         fluents = {a: Fluent(a, frozenset({a}), frozenset(env.alphabet) - {a}) for a in (*live, *assume)}
         assert check_ltl(closed, _gr1_formula(goal), fluents, "GR1") is None
+
+
+def test_a_nondeterministic_environment_is_controlled_by_what_the_controller_sees():
+    # `a` may lead to S0 or to S1, where the controllable `b` is fatal: the controller cannot tell
+    # them apart after `a`, so it must never allow `b` after an `a` (found by hypothesis)
+    env = lts_from_labelled("ENV", ["S0", "S1"], [(0, "a", 0), (0, "a", 1), (0, "b", 0), (1, "b", -1)])
+    for engine in ("explicit", "symbolic"):
+        r = synthesise([env], Goal("G", controllable=frozenset({"b"})), name="C", engine=engine)
+        assert r.realisable
+        closed = _closed_loop(r.controller, [env])
+        assert all(d != ERROR for _, _, d in closed.transitions)
+        assert ("b" in {a for _, a, _ in closed.iter_labelled()})  # b stays allowed before any a

@@ -39,7 +39,7 @@ def _gr1(goal):
 def _verify(path: Path, name: str, kind: str):
     """Both engines agree; C || ENV keeps every safety property, never deadlocks where liveness or
     nonblocking is asked, and satisfies the GR(1) implication (the project's LTL checker)."""
-    from fsmlang.semantics.synthesis import environment, lower_goal
+    from fsmlang.analysis.synthesis.lowering import environment, lower_goal
 
     prog = fsmlang.load(path).program
     results = [fsmlang.synthesize(path, name, engine) for engine in ("explicit", "symbolic")]

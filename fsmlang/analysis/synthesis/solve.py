@@ -80,7 +80,15 @@ def goal_kind(goal: Goal) -> str:
 
 
 def game_components(environment: Sequence[LTS], goal: Goal) -> tuple[list[LTS], dict[str, Fluent]]:
-    """The environment, the goal's properties and its observers, and the fluents the observers record."""
+    """The environment, the goal's properties and its observers, and the fluents the observers record.
+
+    The controller sees actions, not the environment's state: a nondeterministic (or tau-moving)
+    component is determinised first, so that every controller state knows the game state it is in
+    (else `a` to a safe state and `a` to an unsafe one would look alike to it).
+    """
+    from ...model.minimise import determinise
+
+    environment = [determinise(m) for m in environment]  # a deterministic one is returned as it is
     env_alphabet: dict[str, None] = {}
     for lts in (*environment, *goal.safety):
         env_alphabet.update(dict.fromkeys(lts.alphabet))

@@ -1,4 +1,6 @@
-"""`controllerSpec` and `controller ||C = (ENV)~{G}.` lowered to a Goal and solved by analysis.synthesis.
+"""`controllerSpec` and `controller ||C = (ENV)~{G}.` lowered to a Goal and solved (the front end's
+Program calls `controller_lts` through its `synthesiser` hook, which fsmlang.loading installs, so the
+front end never imports the analyses).
 
 The environment is the composition expression's machines (not composed here: the solver composes
 them with the goal's properties and fluent observers); safety names property processes, assumption
@@ -10,14 +12,15 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from ..diagnostics import Diagnostic, FspSemanticError, did_you_mean, error
-from ..syntax import ast as A
-from .scope import Scope, set_values
+from ...diagnostics import Diagnostic, FspSemanticError, did_you_mean, error
+from ...semantics.scope import Scope, set_values
+from ...syntax import ast as A
 
 if TYPE_CHECKING:
-    from ..analysis.synthesis import Goal, SynthesisResult
-    from ..model.lts import LTS
-    from .program import Program
+    from ...model.lts import LTS
+    from ...semantics.program import Program
+    from .goal import Goal
+    from .solve import SynthesisResult
 
 ENGINES = ("explicit", "symbolic")
 _OPERATORS = {"Always": "[]", "Eventually": "<>", "Next": "X", "Until": "U", "WeakUntil": "W"}
@@ -30,10 +33,9 @@ def environment(program: Program, cdef: A.ControllerDef) -> list[LTS]:
 
 def lower_goal(program: Program, cdef: A.ControllerDef, env: list[LTS]) -> Goal:
     """The Goal the controller `cdef` names, checked against its environment (all errors at once)."""
-    from ..analysis.ltl import Fluent
-    from ..analysis.synthesis import Goal, Proposition
-    from ..analysis.synthesis.goal import PROPOSITIONAL
-    from .temporal import Lowering, fluents
+    from ...semantics.temporal import Lowering, fluents
+    from ..ltl import Fluent
+    from .goal import PROPOSITIONAL, Goal, Proposition
 
     spec = program.controller_specs.get(cdef.goal.name)
     if spec is None:
@@ -80,7 +82,7 @@ def lower_goal(program: Program, cdef: A.ControllerDef, env: list[LTS]) -> Goal:
 
 def _property(program: Program, ref: A.SpecName, errs: list) -> LTS | None:
     """The property process `ref` names, or None with the error appended."""
-    from ..diagnostics import FsmlangError
+    from ...diagnostics import FsmlangError
 
     known = program.process_names() | set(program.composites)
     if ref.name not in known:
@@ -133,8 +135,8 @@ def _temporal(formula, propositional) -> str | None:
 
 def solve(program: Program, name: str, engine: str = "explicit") -> SynthesisResult:
     """The synthesis result of the controller `name` (cached per engine)."""
-    from ..analysis.synthesis import synthesise
-    from ..model.product import DEFAULT_MAX_STATES
+    from ...model.product import DEFAULT_MAX_STATES
+    from .solve import synthesise
 
     key = ("synthesis", name, engine)
     if key not in program._cache:
