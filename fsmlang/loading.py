@@ -73,3 +73,15 @@ def compile_target(loaded: Loaded, target: str | None):
     except FsmlangError as e:
         e.source = loaded.text
         raise
+
+
+def load_lts(path: str | Path, target: str | None = None):
+    """The LTS of a spec file's `target` (default: its first); UsageError when the file is missing.
+
+    The one door through which controller, sim and experiments get an LTS from a file: they take an
+    LTS and never call the parser themselves.
+    """
+    if not Path(path).is_file():
+        raise UsageError(f"spec file {str(path)!r} does not exist")
+    return compile_target(load(Path(path)), target)
+

@@ -70,21 +70,24 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
 
     from ..fileio import write_atomically
 
-    fig = Figure(figsize=(10, 4.2), dpi=100)
+    fig = Figure(figsize=(10, 5.0), dpi=100)
     FigureCanvasAgg(fig)
     panels = fig.subplots(1, 2)
     task = rows[0]["task"] if rows else ""
     steps = sorted({r["steps"] for r in rows}, key=int)
     for ax, column, title in ((panels[0], metric, f"{metric}"),
                               (panels[1], "social_entropy", "hierarchic social entropy [bits]")):
-        for k, (config, per) in enumerate(summarise(rows, column, param_names).items()):
-            n = np.array(list(per))
+        configs = summarise(rows, column, param_names)
+        for k, (config, per) in enumerate(configs.items()):
+            # configurations side by side at each size, so their bars and dots do not hide each other
+            shift = 1 + 0.04 * (k - (len(configs) - 1) / 2)
+            n = np.array(list(per)) * shift
             mean = np.array([v.mean() for v in per.values()])
             sd = np.array([v.std(ddof=1) if len(v) > 1 else 0.0 for v in per.values()])
             colour = f"C{k % 10}"
             ax.errorbar(n, mean, yerr=sd, marker="o", capsize=4, color=colour, label=config)
             for x, v in per.items():  # each seed, jittered a little so equal values stay visible
-                jitter = x * (1 + 0.02 * (np.arange(len(v)) - (len(v) - 1) / 2) / max(1, len(v)))
+                jitter = x * shift * (1 + 0.02 * (np.arange(len(v)) - (len(v) - 1) / 2) / max(1, len(v)))
                 ax.scatter(jitter, v, s=10, color=colour, alpha=0.4)
         ax.set_xscale("log", base=2)
         ax.set_xlabel("robots")
@@ -92,11 +95,14 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
         ax.grid(True, alpha=0.3)
         sizes = sorted({int(r["robots"]) for r in rows})
         ax.set_xticks(sizes, [str(s) for s in sizes])
-    panels[0].legend(fontsize=8)
+        ax.set_xlim(min(sizes) / 1.4, max(sizes) * 1.4)  # one size alone gets room too
+    # the legend under the panels, where it hides no point
+    handles, labels = panels[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
     seeds = len({r["seed"] for r in rows})
     fig.suptitle(f"{task}: {metric} and behavioural diversity against team size "
                  f"({seeds} seeds, {', '.join(steps)} steps; bars: ± 1 sd)", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.06 + 0.04 * ((len(handles) + 1) // 2), 1, 1))
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     out = Path(path)
@@ -105,7 +111,8 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
 
 
 def default_metric(task: str) -> str:
-    """The headline metric of a task's plot."""
-    return {"foraging": "delivered", "soccer": "goals_west", "formation": "mean_position_error"}.get(
-        task, "steps")
+    """The headline metric of a task's plot (the registry's)."""
+    from ..sim.tasks.registry import get_task
+
+    return get_task(task).metric
 
