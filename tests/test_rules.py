@@ -60,7 +60,7 @@ def test_lookup_accepts_hyphens_and_case():
 
 def test_findings_come_first_and_are_the_checks():
     assert FINDING_CODES == ("deadlock", "property", "progress", "ltl", "nondeterminism",
-                             "unreachable", "releaser_conflict")
+                             "unreachable", "releaser_conflict", "synthesis")
     assert all(RULES[c].tunable for c in FINDING_CODES)
 
 
