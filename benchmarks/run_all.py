@@ -25,6 +25,8 @@ BENCHMARKS = [
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
     ("controller synthesis: N robots sharing a bin", "bench_synthesis.py", ["--runs", "1"],
      ["--runs", "1", "-n", "2", "4", "6"]),
+    ("studio: diagnostics latency, with and without a big check", "bench_studio.py", [],
+     ["--requests", "40"]),
 ]
 
 

@@ -26,6 +26,7 @@ VERBS = {
     "draw": "draw an LTS as SVG or PNG",
     "synthesize": "synthesise a controller from an environment model and goals (MTSA's controllerSpec)",
     "rules": "list the rule codes of findings and diagnostics, or explain one",
+    "studio": "the local web studio: edit, check, draw, animate and simulate specs in a browser",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
