@@ -27,6 +27,7 @@ BENCHMARKS = [
      ["--runs", "1", "-n", "2", "4", "6"]),
     ("studio: diagnostics latency, with and without a big check", "bench_studio.py", [],
      ["--requests", "40"]),
+    ("language server: diagnostics of a 1 MB spec", "bench_lsp.py", [], ["--runs", "1"]),
 ]
 
 

@@ -231,7 +231,10 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
             sys.stderr.write("\n")
     findings = list(result.findings)
     if _asserts(loaded) and policy.runs("ltl"):
-        findings += _ltl_findings(loaded, _ltl_system(result, system, max_states))
+        from .analysis.steps import steps_of_actions
+
+        findings += [replace(f, steps=steps_of_actions(result.search.graph, f.trace, f.cycle))
+                     for f in _ltl_findings(loaded, _ltl_system(result, system, max_states))]
     return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span,
                         properties=_verdicts(loaded, system, findings, skipped))
 
@@ -287,11 +290,20 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
     `policy` (default: every rule at its default severity) chooses the rules that run and their
     severities; `// fsmlang: ignore[...]` comments in the file drop findings on their lines.
     """
-    policy = policy or Policy()
     try:
         loaded = load(path)
     except FsmlangError as e:
         return FileResult(path, e.source, e.diagnostics, ())
+    return check_loaded(loaded, target=target, max_states=max_states, engine=engine,
+                        controllers=controllers, max_nodes=max_nodes, policy=policy)
+
+
+def check_loaded(loaded: Loaded, *, target: str | None = None, max_states: int | None = None,
+                 engine: str = "explicit", controllers: bool = False, max_nodes: int | None = None,
+                 policy: Policy | None = None, explore: bool = True) -> FileResult:
+    """Every check of a loaded spec (an editor's buffer too); `explore=False` keeps the static ones."""
+    policy = policy or Policy()
+    path = loaded.path
     prog = loaded.program
     suppressed, problems = inline_suppressions(loaded.text, path)
     diagnostics: list[Diagnostic] = [*loaded.warnings, *problems]
@@ -307,16 +319,16 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
             [next(t for t in _all_targets(prog) if t.name == target)]
         chosen_names = {t.name for t in chosen}
         for name in prog.processes:  # static checks of every sequential process
-            if name in chosen_names:
+            if name in chosen_names and explore:
                 continue
             result = _tuned(_process_result(name, loaded, prog.compile_process(name), policy,
                                             controllers), policy, suppressed)
             if result.findings:
                 results.append(result)
-        for t in chosen:
+        for t in chosen if explore else ():
             if t.kind == "controller":
                 try:
-                    results.append(_controller_result(prog, t, engine))
+                    results.append(_tuned(_controller_result(prog, t, engine), policy, suppressed))
                 except FsmlangError as e:
                     diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
                 continue
@@ -402,10 +414,13 @@ def _about_target(d: Diagnostic, t) -> Diagnostic:
 
 
 def _conflicts(loaded: Loaded, lts: LTS) -> list[Finding]:
+    from dataclasses import replace
+
+    from .analysis.steps import steps_in_lts
     from .controller.conflicts import releaser_conflicts
 
     sets = {k: frozenset(v) for k, v in loaded.program.globals.sets.items()}
-    return releaser_conflicts(lts, sets)
+    return [replace(f, steps=steps_in_lts(lts, f.trace)) for f in releaser_conflicts(lts, sets)]
 
 
 def _all_targets(prog):
