@@ -390,10 +390,10 @@ def _controller_result(prog, t, engine: str) -> TargetResult:
     from .analysis.synthesis.lowering import solve
 
     result = solve(prog, t.name, "symbolic" if engine == "symbolic" else "explicit")
-    if result.realisable:
-        c = result.controller
+    c, counter = result.controller, result.counter
+    if c is not None:  # realisable
         return TargetResult(t.name, "controller", c.n_states, c.n_transitions, (), t.span)
-    counter = result.counter
+    assert counter is not None, "an unrealisable goal comes with its counter-strategy"
     finding = Finding("synthesis", "error",
                       f"the controller {t.name} is unrealisable ({counter.defeated}): the environment "
                       "forces the violation whatever the controller does", counter.trace,

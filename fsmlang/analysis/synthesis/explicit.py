@@ -22,6 +22,7 @@ class ExplicitArena:
                  max_states: int = DEFAULT_MAX_STATES):
         self.graph: StateGraph = explore(Product(tuple(components), name), record_edges=True,
                                          max_states=max_states)
+        self.components = tuple(components)
         g = self.graph
         self.n = n = g.n_reached
         self.actions = g.tables.actions
@@ -125,8 +126,6 @@ class ExplicitArena:
 
     def state_label(self, state: int, named: int) -> str:
         """A reached state's composite name over its first `named` components (not the observers)."""
-        g = self.graph
-        t = g.tables
-        row = g.codes[state: state + 1]
-        parts = [t.names[i][int(t.decode(row, i)[0])] for i in range(named)]
+        local = self.key(state)  # the components' own state names, as the symbolic arena reads them
+        parts = [self.components[i].state_names[local[i]] for i in range(named)]
         return parts[0] if len(parts) == 1 else "(" + ",".join(parts) + ")"

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from ...diagnostics import Span
-from ...model.lts import LTS
+from ...model.lts import ERROR, LTS
 from ...model.product import DEFAULT_MAX_STATES
 from ..ltl import Atom, Fluent
 from . import fixpoint
@@ -86,9 +86,7 @@ def game_components(environment: Sequence[LTS], goal: Goal) -> tuple[list[LTS], 
     component is determinised first, so that every controller state knows the game state it is in
     (else `a` to a safe state and `a` to an unsafe one would look alike to it).
     """
-    from ...model.minimise import determinise
-
-    environment = [determinise(m) for m in environment]  # a deterministic one is returned as it is
+    environment = [observed(m) for m in environment]
     env_alphabet: dict[str, None] = {}
     for lts in (*environment, *goal.safety):
         env_alphabet.update(dict.fromkeys(lts.alphabet))
@@ -100,6 +98,52 @@ def game_components(environment: Sequence[LTS], goal: Goal) -> tuple[list[LTS], 
         fluents["marked"] = marking_fluent(goal.marking, env_alphabet)
     observers = [fluent_observer(f, env_alphabet) for f in fluents.values()]
     return [*environment, *goal.safety, *observers], fluents
+
+
+def observed(m: LTS) -> LTS:
+    """The environment component as the controller sees it: itself when deterministic, else its
+    subset construction (a belief state per trace), where a move that may reach ERROR reaches it and
+    a belief holding a state that may be stuck gets a silent environment move into a stuck sink (the
+    environment may always pick the worst state the controller cannot tell apart)."""
+    moves: dict[int, dict[int, set[int]]] = {}
+    for src, a, d in m.transitions:
+        moves.setdefault(src, {}).setdefault(a, set()).add(d)
+    if all(len(ds) == 1 for by in moves.values() for ds in by.values()) and \
+            not any(0 in by for by in moves.values()):
+        return m
+    if any(0 in by for by in moves.values()):  # tau moves: LTSA's determinisation (tau saturated)
+        from ...model.minimise import determinise
+
+        return determinise(m)
+    stuck = {st for st in range(m.n_states) if st not in moves and st not in set(m.end_states)}
+    subsets: list[frozenset[int]] = [frozenset({0})]
+    index = {subsets[0]: 0}
+    rows: list[tuple[int, int, int]] = []
+    sink_rows: list[int] = []
+    i = 0
+    while i < len(subsets):
+        belief, by = subsets[i], {}
+        for st in belief:
+            for a, ds in moves.get(st, {}).items():
+                by.setdefault(a, set()).update(ds)
+        for a, ds in sorted(by.items()):
+            if ERROR in ds:
+                rows.append((i, a, ERROR))
+                continue
+            target = frozenset(ds)
+            if target not in index:
+                index[target] = len(subsets)
+                subsets.append(target)
+            rows.append((i, a, index[target]))
+        if by and belief & stuck:
+            sink_rows.append(i)
+        i += 1
+    names = [m.state_names[min(b)] if len(b) == 1 else
+             "{" + ",".join(m.state_names[x] for x in sorted(b)) + "}" for b in subsets]
+    if sink_rows:
+        rows += [(r, 0, len(names)) for r in sink_rows]
+        names.append("STUCK")
+    return LTS(m.name, tuple(names), m.actions, tuple(sorted(rows)))
 
 
 def _atoms(formula) -> list[str]:
