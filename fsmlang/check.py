@@ -140,7 +140,7 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
               engine: str, max_nodes: int | None, notes: list) -> TargetResult:
     """Deadlock, safety, progress and LTL on one target."""
     from .analysis.system import check_system
-    from .model.compose import DEFAULT_MAX_STATES, Product
+    from .model.product import DEFAULT_MAX_STATES, Product
 
     prog = loaded.program
     system = prog.system(name)

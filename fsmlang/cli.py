@@ -38,20 +38,27 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
 
 
-def _available_verbs() -> dict[str, object]:
-    """The verb modules that exist in this installation."""
-    mods = {}
-    for verb in VERBS:
-        try:
-            mods[verb] = importlib.import_module(f"fsmlang.commands.{verb}")
-        except ModuleNotFoundError as e:
-            if e.name != f"fsmlang.commands.{verb}":
-                raise
-    return mods
+def _verb_module(verb: str):
+    """The module of one verb, or None where this installation lacks it."""
+    try:
+        return importlib.import_module(f"fsmlang.commands.{verb}")
+    except ModuleNotFoundError as e:
+        if e.name != f"fsmlang.commands.{verb}":
+            raise
+        return None
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The full command-line parser."""
+def _chosen_verb(argv: Sequence[str]) -> str | None:
+    """The verb an argument list names (its first word that is not an option), if it is one."""
+    for a in argv:
+        if not a.startswith("-"):
+            return a if a in VERBS else None
+    return None
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The command-line parser; with `only`, the other verbs are listed but their modules not
+    imported (a verb's arguments matter only when it runs, so `check` loads no simulator code)."""
     from . import __version__
 
     parser = _Parser(
@@ -63,8 +70,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"fsmlang {__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
     sub.required = True
-    for verb, mod in _available_verbs().items():
-        p = sub.add_parser(verb, help=VERBS[verb], description=VERBS[verb])
+    for verb, text in VERBS.items():
+        if only is not None and verb != only:
+            sub.add_parser(verb, help=text, description=text)
+            continue
+        mod = _verb_module(verb)
+        if mod is None:
+            continue
+        p = sub.add_parser(verb, help=text, description=text)
         mod.register(p)
         p.set_defaults(_run=mod.run)
     return parser
@@ -74,7 +87,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     from .diagnostics import FsmlangError, UsageError, render
 
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(_chosen_verb(argv))
     args = parser.parse_args(argv)
     try:
         return int(args._run(args))

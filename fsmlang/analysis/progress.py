@@ -15,14 +15,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-import numpy as np
-
 from ..diagnostics import Span
-from ..model.compose import StateGraph
 from .findings import Finding
 
 if TYPE_CHECKING:
+    import numpy as np
     from scipy.sparse import csr_matrix
+
+    from ..model.explore import StateGraph
 
 __all__ = ["SAFETY_FIRST", "ProgressSpec", "TerminalSet", "progress_findings", "terminal_sets"]
 
@@ -60,6 +60,7 @@ class TerminalSet:
 
 def _csr(g: StateGraph) -> csr_matrix:
     """The reachable graph without ERROR; data holds edge index + 1 so that edges can be named."""
+    import numpy as np
     from scipy.sparse import csr_matrix  # imported here: scipy costs 0.1 s of CLI start-up
 
     n = g.n_reached
@@ -72,6 +73,8 @@ def _csr(g: StateGraph) -> csr_matrix:
 
 def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     """The terminal sets of the explored graph, ordered by their root's BFS id."""
+    import numpy as np
+
     if g.edge_src is None:
         raise ValueError("progress needs a StateGraph explored with record_edges=True")
     n = g.n_reached
@@ -106,6 +109,8 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
 
 def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
     """Action ids of a cycle through the root: its first transition, then a shortest way back."""
+    import numpy as np
+
     root = ts.root
     start, stop = graph.indptr[root], graph.indptr[root + 1]
     if start == stop:

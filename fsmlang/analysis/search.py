@@ -10,11 +10,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from ..model.compose import DEFAULT_MAX_STATES, Product, StateGraph, explore
 from ..model.lts import LTS
+from ..model.product import DEFAULT_MAX_STATES, Product
+
+if TYPE_CHECKING:
+    from ..model.explore import StateGraph
 
 __all__ = ["PropertyViolation", "SearchResult", "as_product", "search"]
 
@@ -42,7 +44,8 @@ class SearchResult:
     violations: tuple[PropertyViolation, ...]
     # LTSA's verdict: "DEADLOCK" or "PROPERTY_VIOLATION" by what its BFS meets first, else "OK".
     verdict: str
-    graph: StateGraph = field(repr=False, compare=False)
+    # The explored graph; None when analysis.sequential answered for a lone process.
+    graph: StateGraph | None = field(repr=False, compare=False)
 
 
 def as_product(system: LTS | Product) -> Product:
@@ -64,6 +67,10 @@ def search(
     `on_progress(states, transitions, depth)` is called after each BFS layer; StateExplosionError is
     raised past `max_states`. Keep `record_edges` when progress checks or export follow.
     """
+    import numpy as np
+
+    from ..model.explore import explore
+
     product = as_product(system)
     g = explore(product, record_edges=record_edges, max_states=max_states, on_progress=on_progress)
     deadlock_trace = deadlock_state = None

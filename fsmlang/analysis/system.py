@@ -5,12 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
-from ..model.compose import DEFAULT_MAX_STATES, Product, materialise
 from ..model.lts import LTS
+from ..model.product import DEFAULT_MAX_STATES, Product
 from .findings import Finding
-from .progress import ProgressSpec, progress_findings
-from .safety import NO_ERRORS, safety_findings
-from .search import SearchResult, search
+from .progress import ProgressSpec
+from .safety import NO_ERRORS
+from .search import SearchResult
 
 __all__ = ["SystemResult", "check_system"]
 
@@ -45,6 +45,8 @@ class SystemResult:
             if isinstance(self._system, LTS):
                 self._lts = self._system
             else:
+                from ..model.compose import materialise
+
                 self._lts = materialise(self.search.graph, self.name)
         return self._lts
 
@@ -59,11 +61,21 @@ def check_system(
     """Explore `system` once and run LTSA's checks on it: deadlock, property violation, progress.
 
     With no `progress` specs LTSA's default progress check applies (every visible action occurs in
-    every terminal set). Raises StateExplosionError past `max_states`.
+    every terminal set). Raises StateExplosionError past `max_states`. A lone process of modest size
+    is checked without numpy (analysis.sequential answers exactly as the numpy engine does).
     """
-    result = search(system, record_edges=True, max_states=max_states, on_progress=on_progress)
-    findings = safety_findings(result)
-    prog = progress_findings(result.graph, progress)
+    from .sequential import MAX_TRANSITIONS, check_sequential
+
+    if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS:
+        result, findings, prog = check_sequential(system, progress)
+    else:
+        from .progress import progress_findings
+        from .safety import safety_findings
+        from .search import search
+
+        result = search(system, record_edges=True, max_states=max_states, on_progress=on_progress)
+        findings = safety_findings(result)
+        prog = progress_findings(result.graph, progress)
     findings.extend(prog)
     return SystemResult(
         name=result.name, states=result.states, transitions=result.transitions, findings=findings,

@@ -6,11 +6,13 @@ It holds no states: fsmlang.model.explore searches it, fsmlang.model.compose mat
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from ..diagnostics import Span
 from .lts import LTS, TAU
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["DEFAULT_MAX_STATES", "Product"]
 
@@ -54,6 +56,8 @@ class Product:
 
     def visible_mask(self) -> np.ndarray:
         """For each composite action, whether it stays visible after hiding (tau never is)."""
+        import numpy as np  # here: a Product is built before anything needs numpy
+
         from .ops import covered_by
 
         acts = self.actions

@@ -1,0 +1,275 @@
+"""Deadlock, safety and progress of one sequential process in plain Python, so `check` starts fast.
+
+A lone process is small (its states are written out in the spec); numpy, scipy and networkx together
+cost several times a small spec's whole check in import time alone, so this module walks the LTS with
+lists. It answers exactly what `search` + `progress_findings` answer on `Product((lts,))`: the same
+breadth-first numbering, counts, first deadlock, first ERROR, verdict, terminal sets, traces and cycles
+(tests/analysis/test_sequential.py compares the two on every process of the corpus).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Sequence
+
+from ..model.lts import ERROR, LTS
+from .findings import Finding
+from .progress import SAFETY_FIRST, ProgressSpec
+from .search import PropertyViolation, SearchResult
+
+__all__ = ["MAX_TRANSITIONS", "SequentialGraph", "check_sequential", "explore_sequential"]
+
+MAX_TRANSITIONS = 20_000  # above this the numpy engine is faster than its own import cost
+
+
+class SequentialGraph:
+    """The reachable part of one LTS in breadth-first order: ids, parents, edges in LTSA's order.
+
+    Invariant: `order[i]` is the LTS state with BFS id i; `out[i]` lists (action, dst id or ERROR) in
+    the LTS's transition order, which is LTSA's eligible-transition order for a lone process.
+    """
+
+    def __init__(self, lts: LTS):
+        table = lts.out_table()
+        ident = {0: 0}
+        order = [0]
+        self.parent = [-1]
+        self.via = [0]
+        self.depth = [0]
+        self.out: list[list[tuple[int, int]]] = []
+        self.first_error: tuple[int, int] | None = None
+        self.error_edges: list[tuple[int, int]] = []  # (src id, action), in queue order
+        fresh_next = 0  # states of depth d+1 found so far, while depth d is expanded
+        cur_depth = 0
+        i = 0
+        while i < len(order):
+            if self.depth[i] != cur_depth:
+                cur_depth, fresh_next = self.depth[i], 0
+            edges = []
+            for a, d in table[order[i]]:
+                if d == ERROR:
+                    if self.first_error is None:
+                        self.first_error = (cur_depth + 1, fresh_next)
+                    self.error_edges.append((i, a))
+                    edges.append((a, ERROR))
+                    continue
+                j = ident.get(d)
+                if j is None:
+                    j = ident[d] = len(order)
+                    order.append(d)
+                    self.parent.append(i)
+                    self.via.append(a)
+                    self.depth.append(cur_depth + 1)
+                    fresh_next += 1
+                edges.append((a, j))
+            self.out.append(edges)
+            i += 1
+        self.lts = lts
+        self.order = order
+        end = min(lts.end_states) if lts.end_states else -1
+        can_end = end > 0  # LTSA's isEND for one component (see explore._Tables)
+        stuck = [s for s in range(len(order)) if not self.out[s]]
+        self.ends = [s for s in stuck if can_end and order[s] == end]
+        self.deadlocks = [s for s in stuck if not (can_end and order[s] == end)]
+        self.n_transitions = sum(len(e) for e in self.out)
+
+    @property
+    def n_reached(self) -> int:
+        """Distinct states reached."""
+        return len(self.order)
+
+    @property
+    def n_states(self) -> int:
+        """LTSA's count: END states once (a lone process has at most one)."""
+        return self.n_reached - max(0, len(self.ends) - 1)
+
+    def trace_to(self, state: int) -> list[int]:
+        """Action ids of the BFS-tree path from the start to `state`."""
+        out: list[int] = []
+        while state > 0:
+            out.append(self.via[state])
+            state = self.parent[state]
+        out.reverse()
+        return out
+
+    def names(self, ids: Sequence[int]) -> tuple[str, ...]:
+        """Action names of ids (a lone process hides nothing at this level)."""
+        return tuple(self.lts.actions[a] for a in ids)
+
+    def state_label(self, state: int) -> str:
+        """The LTS's own name for a BFS id."""
+        return self.lts.state_names[self.order[state]]
+
+
+def explore_sequential(lts: LTS) -> tuple[SequentialGraph, SearchResult]:
+    """The safety search of one LTS: the SearchResult `search(Product((lts,)))` would give."""
+    g = SequentialGraph(lts)
+    deadlock_trace = deadlock_state = None
+    first_dl = None
+    if g.deadlocks:
+        d = g.deadlocks[0]  # ids are queue order: the first met
+        first_dl = (g.depth[d], d - g.depth.index(g.depth[d]))  # (depth, place in its layer)
+        deadlock_trace = g.names(g.trace_to(d))
+        deadlock_state = g.state_label(d)
+    violations = []
+    if g.error_edges:
+        src, act = g.error_edges[0]
+        violations.append(PropertyViolation(lts.name, g.names([*g.trace_to(src), act]), lts.is_property))
+    verdict = "OK"
+    if first_dl is not None and (g.first_error is None or first_dl < g.first_error):
+        verdict = "DEADLOCK"
+    elif g.first_error is not None:
+        verdict = "PROPERTY_VIOLATION"
+    result = SearchResult(
+        name=lts.name, states=g.n_states, transitions=g.n_transitions, depth=g.depth[-1],
+        deadlock_count=len(g.deadlocks), deadlock_trace=deadlock_trace, deadlock_state=deadlock_state,
+        violations=tuple(violations), verdict=verdict, graph=None)
+    return g, result
+
+
+def _components(g: SequentialGraph) -> list[int]:
+    """Strongly connected component label of each state (iterative Tarjan, edges to ERROR ignored).
+
+    Kept here rather than taken from networkx or scipy: either import alone costs more than the
+    whole check of a small spec, and this is the only graph question the lone-process path asks.
+    """
+    n = g.n_reached
+    index = [-1] * n
+    low = [0] * n
+    label = [-1] * n
+    on_stack = [False] * n
+    stack: list[int] = []
+    counter = 0
+    comps = 0
+    for root in range(n):
+        if index[root] >= 0:
+            continue
+        work = [(root, 0)]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack[root] = True
+        while work:
+            v, k = work[-1]
+            edges = g.out[v]
+            if k < len(edges):
+                work[-1] = (v, k + 1)
+                w = edges[k][1]
+                if w < 0:
+                    continue
+                if index[w] < 0:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    on_stack[w] = True
+                    work.append((w, 0))
+                elif on_stack[w]:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                u = work[-1][0]
+                low[u] = min(low[u], low[v])
+            if low[v] == index[v]:
+                while True:  # v is the root of a component: pop it
+                    w = stack.pop()
+                    on_stack[w] = False
+                    label[w] = comps
+                    if w == v:
+                        break
+                comps += 1
+    return label
+
+
+def _terminal_sets(g: SequentialGraph) -> list[tuple[list[int], frozenset[int]]]:
+    """(states ascending, visible action ids) of each terminal set, ordered by the smallest state."""
+    label = _components(g)
+    is_open = set()
+    for v, edges in enumerate(g.out):
+        for _a, w in edges:
+            if w < 0 or label[w] != label[v]:
+                is_open.add(label[v])
+    members: dict[int, list[int]] = {}
+    acts: dict[int, set[int]] = {}
+    for v in range(g.n_reached):
+        lb = label[v]
+        if lb in is_open:
+            continue
+        members.setdefault(lb, []).append(v)
+        acts.setdefault(lb, set()).update(a for a, _w in g.out[v] if a != 0)  # 0 is tau
+    return sorted(((m, frozenset(acts[lb])) for lb, m in members.items()), key=lambda x: x[0][0])
+
+
+def _cycle(g: SequentialGraph, root: int) -> list[int]:
+    """A cycle through `root`: its first transition, then a breadth-first shortest way back."""
+    first = next(((a, w) for a, w in g.out[root] if w >= 0), None)
+    if first is None:
+        return []
+    act, nxt = first
+    if nxt == root:
+        return [act]
+    pred = {nxt: -1}
+    queue = deque([nxt])
+    while queue and root not in pred:
+        u = queue.popleft()
+        for _a, w in g.out[u]:
+            if w >= 0 and w not in pred:
+                pred[w] = u
+                queue.append(w)
+    path = []
+    v = root
+    while v != nxt:
+        u = pred[v]
+        path.append(next(a for a, w in g.out[u] if w == v))  # the first edge u -> v
+        v = u
+    path.reverse()
+    return [act, *path]
+
+
+def progress_sequential(g: SequentialGraph, specs: Sequence[ProgressSpec] = ()) -> list[Finding]:
+    """What `progress_findings` says of the same LTS explored by the numpy engine."""
+    out: list[Finding] = []
+    if g.error_edges:
+        out.append(Finding(check="progress", severity="warning", message=SAFETY_FIRST,
+                           details={"reason": "error-reachable"}))
+    sets = _terminal_sets(g)
+    if not sets:
+        return out
+    acts = g.lts.actions
+
+    def finding(states: list[int], present_ids: frozenset[int], message: str, span, **details):
+        root = states[0]
+        return Finding(
+            check="progress", severity="error", message=message,
+            trace=g.names(g.trace_to(root)), cycle=g.names(_cycle(g, root)),
+            state=g.state_label(root), span=span,
+            details={"terminal_set_states": len(states),
+                     "actions_in_terminal_set": [acts[a] for a in sorted(present_ids)], **details})
+
+    if not specs:
+        for states, present_ids in sets:
+            missing = [acts[a] for a in range(1, len(acts)) if a not in present_ids]
+            if missing:
+                out.append(finding(states, present_ids,
+                                   "Progress violation for actions: {" + ", ".join(missing) + "}",
+                                   None, missing=missing))
+                break
+        return out
+    for spec in specs:
+        for states, present_ids in sets:
+            if spec.violated_by(frozenset(acts[a] for a in present_ids)):
+                out.append(finding(states, present_ids, f"Progress violation: {spec.name}", spec.span,
+                                   progress=spec.name))
+                break
+    return out
+
+
+def check_sequential(lts: LTS, progress: Sequence[ProgressSpec] = ()):
+    """(SearchResult, safety and progress findings) of one LTS, without numpy."""
+    from .safety import safety_findings
+
+    g, result = explore_sequential(lts)
+    findings = safety_findings(result)
+    prog = progress_sequential(g, progress)
+    return result, findings, prog
+

@@ -1,0 +1,54 @@
+"""The numpy-free check of one process answers exactly as the numpy engine on every corpus process."""
+
+import pytest
+
+from fsmlang.analysis.progress import ProgressSpec, progress_findings
+from fsmlang.analysis.safety import safety_findings
+from fsmlang.analysis.search import as_product, search
+from fsmlang.analysis.sequential import check_sequential
+from fsmlang.diagnostics import FsmlangError
+from fsmlang.loading import load
+from fsmlang.model.lts import ERROR, LTS, lts_from_labelled
+from tests.corpus import corpus_files, needs_corpus
+
+
+def _same(lts: LTS, specs=()):
+    got, found, prog = check_sequential(lts, specs)
+    want = search(as_product(lts))
+    for field in ("name", "states", "transitions", "depth", "deadlock_count", "deadlock_trace",
+                  "deadlock_state", "violations", "verdict"):
+        assert getattr(got, field) == getattr(want, field), field
+    assert found == safety_findings(want)
+    assert [(f, f.details) for f in prog] == [(f, f.details) for f in progress_findings(want.graph, specs)]
+
+
+def _processes():
+    out = []
+    for path in corpus_files():
+        try:
+            prog = load(str(path)).program
+        except FsmlangError:
+            continue
+        for name in prog.processes:
+            try:
+                out.append((path.name, name, prog.compile_process(name), prog.progress_specs()))
+            except FsmlangError:
+                continue  # a process that needs parameters: exercised through its composites
+    return out
+
+
+@needs_corpus
+@pytest.mark.parametrize("file,name,lts,specs", _processes(),
+                         ids=lambda v: v if isinstance(v, str) else "")
+def test_every_corpus_process_is_answered_as_the_numpy_engine_answers(file, name, lts, specs):
+    _same(lts, specs)
+
+
+def test_error_end_deadlock_and_progress_with_conditions():
+    lts = lts_from_labelled("P", ["A", "B", "C", "D"], [
+        (0, "a", 1), (0, "b", 2), (1, "c", ERROR), (1, "d", 0), (2, "e", 3), (2, "e", 2), (3, "f", 3)])
+    _same(lts)
+    _same(lts, [ProgressSpec("A", frozenset({"a"})), ProgressSpec("C", frozenset({"a"}), frozenset({"f"}))])
+    stop = lts_from_labelled("Q", ["A", "B", "E"], [(0, "a", 1), (1, "b", 2), (0, "c", 2)])
+    _same(stop)
+    _same(stop.with_end_states(frozenset({2})))
