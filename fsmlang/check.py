@@ -137,7 +137,8 @@ def _ltl_system(result, system, max_states: int | None) -> LTS:
 
 
 def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None,
-              engine: str, max_nodes: int | None, notes: list) -> TargetResult:
+              engine: str, max_nodes: int | None, notes: list, run_progress: bool = True,
+              reduction: str = "por") -> TargetResult:
     """Deadlock, safety, progress and LTL on one target."""
     from .analysis.system import check_system
     from .model.product import DEFAULT_MAX_STATES, Product
@@ -155,10 +156,16 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
     line = _progress_line(name)
     try:
         result = check_system(system, progress=prog.progress_specs(),
-                              max_states=max_states or DEFAULT_MAX_STATES, on_progress=line)
+                              max_states=max_states or DEFAULT_MAX_STATES, on_progress=line,
+                              run_progress=run_progress, reduction=reduction)
     finally:
         if line is not None and line.shown:
             sys.stderr.write("\n")
+    if result.search.reduced:
+        how = "the whole reduced graph" if result.search.complete else "up to the first deadlock"
+        notes.append(Diagnostic("note", "reduction", f"{name}: deadlock and safety checked with "
+                                f"partial-order reduction ({how}); its counts are not LTSA's",
+                                span or Span.unknown(loaded.path)))
     findings = list(result.findings)
     if prog.assertions:
         findings += _ltl_findings(loaded, _ltl_system(result, system, max_states))
@@ -196,7 +203,8 @@ def _symbolic(product, engine: str, max_nodes: int | None):
 
 def check_file(path: str, *, target: str | None = None, max_states: int | None = None,
                engine: str = "explicit", controllers: bool = False,
-               max_nodes: int | None = None) -> FileResult:
+               max_nodes: int | None = None, run_progress: bool = True,
+               reduction: str = "por") -> FileResult:
     """Every check of one spec file; errors in the input become diagnostics, not exceptions."""
     try:
         loaded = load(path)
@@ -225,7 +233,7 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
         for t in chosen:
             try:
                 explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
-                                     diagnostics)
+                                     diagnostics, run_progress, reduction)
             except FsmlangError as e:  # one target's failure (e.g. its state space) spares the rest
                 diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
                 continue
@@ -275,7 +283,8 @@ def _all_targets(prog):
 
 def check_paths(paths: Iterable[str | Path], *, target: str | None = None, strict: bool = False,
                 max_states: int | None = None, engine: str = "explicit",
-                controllers: bool = False, max_nodes: int | None = None) -> list[FileResult]:
+                controllers: bool = False, max_nodes: int | None = None, run_progress: bool = True,
+                reduction: str = "por") -> list[FileResult]:
     """Check every spec file named by `paths`; one FileResult per file, in order."""
     out = []
     for path, problem in spec_files(paths):
@@ -283,7 +292,8 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
             out.append(FileResult(path, None, (problem,), ()))
             continue
         out.append(check_file(path, target=target, max_states=max_states, engine=engine,
-                              controllers=controllers, max_nodes=max_nodes))
+                              controllers=controllers, max_nodes=max_nodes, run_progress=run_progress,
+                              reduction=reduction))
     return out
 
 

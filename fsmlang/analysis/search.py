@@ -46,6 +46,10 @@ class SearchResult:
     verdict: str
     # The explored graph; None when analysis.sequential answered for a lone process.
     graph: StateGraph | None = field(repr=False, compare=False)
+    # True when counts are those of a partial-order-reduced search (analysis/por.py)
+    reduced: bool = False
+    # False when the search stopped at the first deadlock (no ERROR possible): counts are partial
+    complete: bool = True
 
 
 def as_product(system: LTS | Product) -> Product:
@@ -55,24 +59,58 @@ def as_product(system: LTS | Product) -> Product:
     return Product((system,), system.name, span=system.span)
 
 
+_DFS_BUDGET = 20_000  # states a depth-first hunt for a deadlock may visit before the reduced BFS
+
+
+def _first_deadlock_result(product: Product, found: dict) -> SearchResult:
+    """The SearchResult of a reduced depth-first search that stopped at its first deadlock."""
+    from ..model.explore import _Tables
+
+    t = _Tables(product)
+    code = found["state"]
+    parts = [t.names[i][int(t.decode(code, i)[0])] for i in range(t.k)]
+    trace = tuple(t.actions[a] if t.visible[a] else "tau" for a in found["trace"])
+    return SearchResult(
+        name=product.name, states=found["states"], transitions=found["transitions"],
+        depth=len(trace), deadlock_count=1, deadlock_trace=trace,
+        deadlock_state=parts[0] if t.k == 1 else "(" + ",".join(parts) + ")",
+        violations=(), verdict="DEADLOCK", graph=None, reduced=True, complete=False)
+
+
 def search(
     system: LTS | Product,
     *,
     record_edges: bool = True,
     max_states: int = DEFAULT_MAX_STATES,
     on_progress: Callable[[int, int, int], None] | None = None,
+    reduction: str = "none",
 ) -> SearchResult:
     """Explore `system` breadth first and report deadlocks and ERROR as LTSA's safety check does.
 
     `on_progress(states, transitions, depth)` is called after each BFS layer; StateExplosionError is
     raised past `max_states`. Keep `record_edges` when progress checks or export follow.
+    `reduction="por"` follows stubborn sets only where that is sound (no edges kept, no priority):
+    the same deadlocks and violations, valid traces, smaller counts; where it finds both a deadlock
+    and a violation the full search decides which LTSA meets first.
     """
     import numpy as np
 
     from ..model.explore import explore
+    from .por import explore_reduced, first_deadlock, reduction_applies
 
     product = as_product(system)
-    g = explore(product, record_edges=record_edges, max_states=max_states, on_progress=on_progress)
+    reduced = reduction == "por" and not record_edges and reduction_applies(product)
+    g = None
+    if reduced and not any(c.has_error for c in product.components):
+        found = first_deadlock(product, budget=_DFS_BUDGET)
+        if found is not None:
+            return _first_deadlock_result(product, found)
+    if reduced:
+        g = explore_reduced(product, max_states=max_states, on_progress=on_progress)
+        if len(g.deadlocks) and len(g.error_edges):
+            g, reduced = None, False  # which comes first is a question of the full breadth-first order
+    if g is None:
+        g = explore(product, record_edges=record_edges, max_states=max_states, on_progress=on_progress)
     deadlock_trace = deadlock_state = None
     first_dl: tuple[int, int] | None = None
     if len(g.deadlocks):
@@ -98,5 +136,5 @@ def search(
     return SearchResult(
         name=product.name, states=g.n_states, transitions=g.n_transitions, depth=len(g.layers) - 2,
         deadlock_count=len(g.deadlocks), deadlock_trace=deadlock_trace, deadlock_state=deadlock_state,
-        violations=tuple(violations), verdict=verdict, graph=g,
+        violations=tuple(violations), verdict=verdict, graph=g, reduced=reduced,
     )

@@ -45,9 +45,12 @@ class SystemResult:
             if isinstance(self._system, LTS):
                 self._lts = self._system
             else:
-                from ..model.compose import materialise
+                from ..model.compose import explore, materialise
 
-                self._lts = materialise(self.search.graph, self.name)
+                graph = self.search.graph
+                if graph is None or graph.edge_src is None:  # a reduced or edge-free search
+                    graph = explore(self._system, record_edges=True)
+                self._lts = materialise(graph, self.name)
         return self._lts
 
 
@@ -57,25 +60,32 @@ def check_system(
     progress: Sequence[ProgressSpec] = (),
     max_states: int = DEFAULT_MAX_STATES,
     on_progress: Callable[[int, int, int], None] | None = None,
+    run_progress: bool = True,
+    reduction: str = "por",
 ) -> SystemResult:
     """Explore `system` once and run LTSA's checks on it: deadlock, property violation, progress.
 
     With no `progress` specs LTSA's default progress check applies (every visible action occurs in
-    every terminal set). Raises StateExplosionError past `max_states`. A lone process of modest size
-    is checked without numpy (analysis.sequential answers exactly as the numpy engine does).
+    every terminal set); `run_progress=False` skips it, and then the search keeps no edges and, with
+    `reduction="por"`, follows stubborn sets (analysis/por.py: same deadlock and safety verdicts,
+    counts of the reduced graph). Raises StateExplosionError past `max_states`. A lone process of
+    modest size is checked without numpy (analysis.sequential answers as the numpy engine does).
     """
     from .sequential import MAX_TRANSITIONS, check_sequential
 
     if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS:
         result, findings, prog = check_sequential(system, progress)
+        if not run_progress:
+            prog = []
     else:
         from .progress import progress_findings
         from .safety import safety_findings
         from .search import search
 
-        result = search(system, record_edges=True, max_states=max_states, on_progress=on_progress)
+        result = search(system, record_edges=run_progress, max_states=max_states,
+                        on_progress=on_progress, reduction=reduction)
         findings = safety_findings(result)
-        prog = progress_findings(result.graph, progress)
+        prog = progress_findings(result.graph, progress) if run_progress else []
     findings.extend(prog)
     return SystemResult(
         name=result.name, states=result.states, transitions=result.transitions, findings=findings,

@@ -23,6 +23,12 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--controllers", action="store_true",
                    help="also report releaser conflicts (which releaser step() lets win)")
     p.add_argument("--output", "-o", metavar="FILE", help="write the report here (atomically)")
+    p.add_argument("--ignore", action="append", metavar="CHECK[,CHECK]",
+                   help="do not run these checks (progress: no progress search, so deadlock and "
+                        "safety can use partial-order reduction)")
+    p.add_argument("--reduction", choices=("none", "por"), default="por",
+                   help="partial-order reduction where it is sound (deadlock and safety without "
+                        "progress); none: always the full state space (default por)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -34,9 +40,14 @@ def run(args: argparse.Namespace) -> int:
 
     if args.max_states is not None and args.max_states <= 0:
         raise UsageError("--max-states must be a positive number")
+    ignored = {n.strip() for v in args.ignore or () for n in v.split(",") if n.strip()}
+    if ignored - {"progress"}:
+        raise UsageError(f"--ignore: unknown check '{sorted(ignored - {'progress'})[0]}' "
+                         "(progress is the check that can be left out)")
     results = check_paths(args.paths, target=args.target, strict=args.strict,
                           max_states=args.max_states, engine=args.engine,
-                          controllers=args.controllers, max_nodes=args.max_nodes)
+                          controllers=args.controllers, max_nodes=args.max_nodes,
+                          run_progress="progress" not in ignored, reduction=args.reduction)
     module = {"text": "text", "json": "jsonreport", "sarif": "sarif", "junit": "junit"}[args.format]
     text = importlib.import_module(f"fsmlang.report.{module}").render(results, strict=args.strict)
     if args.output:

@@ -17,10 +17,14 @@ from .lts import ERROR, TAU
 from .product import DEFAULT_MAX_STATES, Product
 from .statetable import CodeTable, unique_first
 
-__all__ = ["StateGraph", "explore"]
+__all__ = ["EdgeFilter", "StateGraph", "explore"]
 
 _CHUNK = 1 << 19                 # frontier rows expanded together (bounds the temporary arrays)
 _WORD_LIMIT = 1 << 62            # the radix product packed into one int64 word stays below this
+JIT_EDGES = 1 << 16              # chunks with this many edges are interned by compiled code
+
+# (tables, the chunk's packed states, edge rows, actions, ERROR machines) -> which edges to follow
+EdgeFilter = Callable[["_Tables", np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 # ---- compiled tables -----------------------------------------------------------------------------
 
@@ -33,6 +37,9 @@ class _Local:
     start: np.ndarray    # int64[n_states]: offset of the first target in `targets`
     targets: np.ndarray  # int32: targets (ERROR = -1), in the component's transition order
     nxt: np.ndarray | None  # int32[n_states] when deterministic: the target, or -2 when not enabled
+    # when deterministic: int64[n_states], what the step adds to the component's word (ERROR: as 0)
+    delta: np.ndarray | None = None
+    can_fail: bool = False  # some transition on this action goes to ERROR
 
 
 class _Tables:
@@ -69,11 +76,12 @@ class _Tables:
                 start = np.zeros(c.n_states, dtype=np.int64)
                 np.cumsum(count[:-1], out=start[1:])
                 targets = sel[:, 2].astype(np.int32)  # sel is sorted by (src, action, dst)
-                nxt = None
+                nxt = delta = None
                 if count.max(initial=0) <= 1:
                     nxt = np.full(c.n_states, -2, dtype=np.int32)
                     nxt[sel[:, 0]] = targets
-                self.local[g].append(_Local(i, count, start, targets, nxt))
+                    delta = (np.maximum(nxt, 0).astype(np.int64) - np.arange(c.n_states)) * int(self.base[i])
+                self.local[g].append(_Local(i, count, start, targets, nxt, delta, bool((targets < 0).any())))
         # LTSA's END rule (Analyser.isEND): endseq is the component's END state or -1.
         self.endseq = np.array([min(c.end_states) if c.end_states else -1 for c in comps], dtype=np.int64)
         terminating: set[str] = set()
@@ -236,9 +244,9 @@ def _expand(t: _Tables, codes: np.ndarray):
         drop_low = highs > 0
     out_rows, out_act, out_dst, out_err = [], [], [], []
 
-    def emit(rows, g, dst, err):
+    def emit(rows, g, dst, err):  # err None: no participant can go to ERROR on this step
         out_rows.append(rows)
-        out_act.append(np.full(len(rows), g, dtype=np.int32))
+        out_act.append(g)
         out_dst.append(dst)
         out_err.append(err)
 
@@ -272,15 +280,14 @@ def _expand(t: _Tables, codes: np.ndarray):
                 continue
         parts = t.local[g]
         if all(p.nxt is not None for p in parts):
-            dst = codes[rows].copy()
-            err = np.full(len(rows), -1, dtype=np.int32)
+            dst = codes[rows]  # fancy indexing copies
+            err = np.full(len(rows), -1, dtype=np.int32) if any(p.can_fail for p in parts) else None
             for p in reversed(parts):  # reversed so that the lowest machine in ERROR is written last
                 i = p.machine
                 li = loc(i)[rows]
-                tgt = p.nxt[li].astype(np.int64)
-                bad = tgt < 0
-                err[bad] = i
-                dst[:, t.word[i]] += (np.maximum(tgt, 0) - li) * t.base[i]
+                if err is not None and p.can_fail:
+                    err[p.nxt[li] == ERROR] = i
+                dst[:, t.word[i]] += p.delta[li]
             emit(rows, g, dst, err)
             continue
         rr = rows
@@ -301,8 +308,99 @@ def _expand(t: _Tables, codes: np.ndarray):
     if not out_rows:
         z = np.zeros(0, dtype=np.int64)
         return z, z.astype(np.int32), np.zeros((0, t.n_words), dtype=np.int64), z.astype(np.int32)
-    return (np.concatenate(out_rows), np.concatenate(out_act), np.concatenate(out_dst),
-            np.concatenate(out_err))
+    sizes = [len(r) for r in out_rows]
+    acts = np.repeat(np.array(out_act, dtype=np.int32), sizes)
+    if all(e is None for e in out_err):
+        errs = np.full(len(acts), -1, dtype=np.int32)
+    else:
+        errs = np.concatenate([np.full(n, -1, dtype=np.int32) if e is None else e
+                               for n, e in zip(sizes, out_err)])
+    return np.concatenate(out_rows), acts, np.concatenate(out_dst), errs
+
+
+def _intern_compiled(table: CodeTable, rows, act, dst, err, c0: int, parent: list, via: list,
+                     m: int, record_edges: bool):
+    """`_intern_sorted`'s answer from the compiled kernel (src, act, ids are None without edges)."""
+    from .internjit import intern_chunk
+
+    order, ids, first_edge, fresh = intern_chunk(table, rows, dst, err, m, record_edges)
+    if len(first_edge):
+        parent.append(rows[first_edge] + c0)
+        via.append(act[first_edge].astype(np.int32))
+    err_rows = None
+    if fresh >= 0:
+        bad = order[err[order] >= 0]
+        err_rows = (rows[bad] + c0, act[bad], err[bad], fresh)
+    if not record_edges:
+        return None, None, None, err_rows
+    return rows[order] + c0, act[order], ids, err_rows
+
+
+def _intern_sorted(table: CodeTable, rows, act, dst, err, c0: int, parent: list, via: list):
+    """Intern a chunk's successors with every edge kept: edges sorted by source in LTSA's order.
+
+    Returns (src, act, dst ids (ERROR = -1), error rows or None) for the chunk's edges; new states get
+    ids in the order of their first edge, their parent and action appended to `parent` and `via`.
+    """
+    # stable by source: each action's edges were emitted in row order, actions in LTSA's order
+    order = np.argsort(rows, kind="stable")
+    rows, act, dst, err = rows[order], act[order], dst[order], err[order]
+    src = rows + c0
+    ok = err < 0
+    ids = np.full(len(rows), ERROR, dtype=np.int64)
+    n_before = table.n
+    if ok.any():
+        okidx = np.flatnonzero(ok)
+        uniq, first, inv = unique_first(dst[okidx])
+        found = table.lookup(uniq)
+        miss = np.flatnonzero(found < 0)
+        if len(miss):
+            miss = miss[np.argsort(first[miss], kind="stable")]  # in order of their first edge
+            found[miss] = table.add(uniq[miss])
+            first_edge = okidx[first[miss]]
+            parent.append(src[first_edge])
+            via.append(act[first_edge].astype(np.int32))
+        ids[okidx] = found[inv]
+    err_rows = None
+    if not ok.all():
+        bad = np.flatnonzero(~ok)
+        prior = ids[: bad[0]]
+        fresh = len(np.unique(prior[prior >= n_before]))
+        err_rows = (src[bad], act[bad], err[bad], fresh)
+    return src, act, ids, err_rows
+
+
+def _intern_unsorted(table: CodeTable, rows, act, dst, err, c0: int, parent: list, via: list):
+    """Intern a chunk's successors when edges are not kept: only the new states are ordered.
+
+    An edge's place in LTSA's order is (row, emission index), so the new states, in the order of
+    their first edge, come from sorting only the edges that lead outside the table. Returns the
+    error rows (in that order) or None.
+    """
+    n_edges = len(rows)
+    ok = err < 0
+    all_ok = bool(ok.all())
+    okidx = np.arange(n_edges) if all_ok else np.flatnonzero(ok)
+    cand = okidx[~table.contains(dst[okidx])]
+    first_key = None
+    if len(cand):
+        key = rows[cand] * n_edges + cand
+        order = np.argsort(key)
+        cand, key = cand[order], key[order]
+        _, first, _ = unique_first(dst[cand])
+        first.sort()
+        edges = cand[first]
+        table.add(dst[edges])
+        parent.append(rows[edges] + c0)
+        via.append(act[edges].astype(np.int32))
+        first_key = key[first]
+    if all_ok:
+        return None
+    bad = np.flatnonzero(~ok)
+    bkey = rows[bad] * n_edges + bad
+    bad = bad[np.argsort(bkey)]
+    fresh = 0 if first_key is None else int(np.searchsorted(first_key, rows[bad[0]] * n_edges + bad[0]))
+    return rows[bad] + c0, act[bad], err[bad], fresh
 
 
 def explore(
@@ -311,12 +409,15 @@ def explore(
     record_edges: bool = True,
     max_states: int = DEFAULT_MAX_STATES,
     on_progress: Callable[[int, int, int], None] | None = None,
+    edge_filter: EdgeFilter | None = None,
 ) -> StateGraph:
     """Breadth-first reachability of `product`, whole layers at a time.
 
     New states are numbered in LTSA's BFS queue order: within a layer by their first incoming edge,
     edges ordered by (source, tau and hidden actions first, action, LTSA's alternative order). Raises
     StateExplosionError past `max_states`; `on_progress(states, transitions, depth)` after each layer.
+    `edge_filter(tables, codes, rows, actions, errors)` -> a mask of the edges to follow (a reduced search,
+    analysis/por.py); states without any successor are found before it applies.
     """
     t = _Tables(product)
     table = CodeTable(t.n_words)
@@ -339,50 +440,44 @@ def explore(
             has_succ = np.zeros(c1 - c0, dtype=bool)
             has_succ[rows] = True
             stuck = np.flatnonzero(~has_succ)
+            n_before = table.n
             if len(stuck):
                 end = t.is_end(codes[stuck])
                 ends.append(stuck[end] + c0)
                 deadlocks.append(stuck[~end] + c0)
-            # stable by source: each action's edges were emitted in row order, actions in LTSA's order
-            order = np.argsort(rows, kind="stable")
-            rows, act, dst, err = rows[order], act[order], dst[order], err[order]
-            src = rows + c0
-            ok = err < 0
-            ids = np.full(len(rows), ERROR, dtype=np.int64)
-            n_before = table.n
-            if ok.any():
-                okidx = np.flatnonzero(ok)
-                uniq, first, inv = unique_first(dst[okidx])
-                found = table.lookup(uniq)
-                miss = np.flatnonzero(found < 0)
-                if len(miss):
-                    miss = miss[np.argsort(first[miss], kind="stable")]  # in order of their first edge
-                    found[miss] = table.add(uniq[miss])
-                    first_edge = okidx[first[miss]]
-                    parent.append(src[first_edge])
-                    via.append(act[first_edge].astype(np.int32))
-                    if table.n > max_states:
-                        raise StateExplosionError([error(
-                            "state-explosion",
-                            f"{product.name}: more than {max_states:,} states (explored {c1:,} states to "
-                            f"depth {len(layers) - 2}, {table.n:,} states reached, {n_trans:,} transitions)",
-                            product.span or Span.unknown(),
-                            hint="raise --max-states, or compose smaller parts and hide or minimise them",
-                        )])
-                ids[okidx] = found[inv]
-            if (~ok).any():
-                bad = np.flatnonzero(~ok)
-                if first_error is None:
-                    # LTSA enqueues ERROR once, after the new states whose first edge precedes its own
-                    prior = ids[: bad[0]]
-                    fresh = len(np.unique(prior[prior >= n_before]))
-                    first_error = (len(layers) - 1, (n_before - hi) + fresh)
-                errors.append(np.stack([src[bad], act[bad].astype(np.int64),
-                                        err[bad].astype(np.int64)], axis=1))
-            if record_edges:
+            if edge_filter is not None:
+                keep = edge_filter(t, codes, rows, act, err)
+                n_trans -= len(rows) - int(keep.sum())  # transitions counts the edges followed
+                rows, act, dst, err = rows[keep], act[keep], dst[keep], err[keep]
+            if t.n_words == 1 and len(rows) >= JIT_EDGES:
+                src, act, ids, err_rows = _intern_compiled(table, rows, act, dst, err, c0, parent, via,
+                                                           c1 - c0, record_edges)
+                if record_edges:
+                    es.append(src.astype(np.int32))
+                    ea.append(act.astype(np.int16 if t.n_actions < 32000 else np.int32))
+                    ed.append(ids.astype(np.int32))
+            elif record_edges:
+                src, act, ids, err_rows = _intern_sorted(table, rows, act, dst, err, c0, parent, via)
                 es.append(src.astype(np.int32))
                 ea.append(act.astype(np.int16 if t.n_actions < 32000 else np.int32))
                 ed.append(ids.astype(np.int32))
+            else:
+                err_rows = _intern_unsorted(table, rows, act, dst, err, c0, parent, via)
+            if table.n > max_states:
+                raise StateExplosionError([error(
+                    "state-explosion",
+                    f"{product.name}: more than {max_states:,} states (explored {c1:,} states to "
+                    f"depth {len(layers) - 2}, {table.n:,} states reached, {n_trans:,} transitions)",
+                    product.span or Span.unknown(),
+                    hint="raise --max-states, or compose smaller parts and hide or minimise them",
+                )])
+            if err_rows is not None:
+                bad_src, bad_act, bad_err, fresh = err_rows
+                if first_error is None:
+                    # LTSA enqueues ERROR once, after the new states whose first edge precedes its own
+                    first_error = (len(layers) - 1, (n_before - hi) + fresh)
+                errors.append(np.stack([bad_src, bad_act.astype(np.int64),
+                                        bad_err.astype(np.int64)], axis=1))
         lo, hi = hi, table.n
         layers.append(hi)
         if on_progress is not None:
