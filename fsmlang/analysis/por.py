@@ -143,8 +143,6 @@ def first_deadlock(product: Product, *, budget: int) -> dict | None:
     Returns {trace, state, states, transitions} with action ids, or None when `budget` states were
     explored without meeting one (the caller then searches the whole reduced graph breadth first).
     """
-    import numpy as np
-
     from ..model.explore import _expand, _Tables
 
     t = _Tables(product)
