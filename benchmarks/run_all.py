@@ -20,6 +20,8 @@ HERE = Path(__file__).resolve().parent
 BENCHMARKS = [
     ("front end: parse throughput and cold start", "bench_frontend.py", [], ["--runs", "3"]),
     ("explicit engine: dining philosophers", "bench_explicit.py", [], ["--repeats", "1"]),
+    ("peers: SPIN on the same model, partial-order reduction, start-up", "bench_peers.py", [],
+     ["--runs", "1"]),
     ("symbolic engine: dining philosophers", "bench_symbolic.py", [], ["--runs", "1"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),

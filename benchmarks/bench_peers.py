@@ -1,0 +1,154 @@
+"""fsmlang beside its peers in one run: SPIN on the same dining philosophers, and start-up.
+
+    python benchmarks/bench_peers.py                 # N = 8, medians of 3 runs
+    python benchmarks/bench_peers.py -n 7 8 --runs 5
+    python benchmarks/bench_peers.py --n10           # also N = 10 (60 million states), peak memory
+
+Rows (each a median of --runs fresh processes, wall seconds):
+- explicit: `fsmlang check --ignore progress --reduction none` on DINERS(N) (compose, deadlock and
+  safety over the full state space) against SPIN 6 on the same model (`spin -a`, pan compiled with
+  -DBFS -DSAFETY -DNOREDUCE, run with -E: full breadth-first search, as `-E` does not stop at the
+  deadlock); SPIN's seconds are pan's own run, its compile time printed beside. Both report the
+  same 1,679,616 states at N = 8.
+- por: `fsmlang check --ignore progress` (partial-order reduction, the default) on DINERS(16).
+- start-up: `fsmlang check` on a one-line spec, beside `python -c pass`.
+SPIN is Debian's `spin` package; this benchmark installs it with apt-get when it is absent.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+FSMLANG = [sys.executable, "-m", "fsmlang.cli"]
+DINERS_FSP = """PHIL = (sitdown->right.get->left.get->eat->left.put->right.put->arise->PHIL).
+FORK = (get->put->FORK).
+||DINERS(N={n}) = forall [i:0..N-1] (phil[i]:PHIL || {{phil[i].left, phil[((i-1)+N)%N].right}}::FORK).
+"""
+# The same model in Promela: one statement per FSP action; fork[i] is phil[i]'s left fork and
+# phil[(i+1)%N]'s right one, as {phil[i].left, phil[i-1].right}::FORK shares them.
+DINERS_PML = """#define N {n}
+bit fork[N];
+active [N] proctype phil() {{
+  byte i = _pid;
+  do
+  :: skip;                                                       /* sitdown */
+     atomic {{ fork[(i + 1) % N] == 0 -> fork[(i + 1) % N] = 1 }}; /* right.get */
+     atomic {{ fork[i] == 0 -> fork[i] = 1 }};                     /* left.get */
+     skip;                                                       /* eat */
+     fork[i] = 0;                                                /* left.put */
+     fork[(i + 1) % N] = 0;                                      /* right.put */
+     skip                                                        /* arise */
+  od
+}}
+"""
+
+
+def ensure_spin() -> bool:
+    """SPIN and a C compiler on PATH, installing Debian's package when missing (root only)."""
+    if shutil.which("spin") and shutil.which("gcc"):
+        return True
+    if os.geteuid() != 0 or not shutil.which("apt-get"):
+        return False
+    subprocess.run(["apt-get", "update", "-qq"], capture_output=True)
+    subprocess.run(["apt-get", "install", "-y", "-qq", "spin", "gcc"], capture_output=True)
+    return bool(shutil.which("spin") and shutil.which("gcc"))
+
+
+def timed(cmd: list[str], cwd: str | None = None) -> tuple[float, str, int]:
+    """(wall seconds, stdout+stderr, peak RSS of the child in MiB) of one command."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    start = time.perf_counter()
+    out = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+    sec = time.perf_counter() - start
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    return sec, out.stdout + out.stderr, max(peak, before) // 1024
+
+
+def spin_run(n: int, runs: int, work: Path) -> dict | None:
+    """Median pan seconds (and compile seconds, stored states) of SPIN on DINERS(n)."""
+    d = work / f"spin{n}"
+    d.mkdir(exist_ok=True)
+    (d / "diners.pml").write_text(DINERS_PML.format(n=n))
+    start = time.perf_counter()
+    subprocess.run(["spin", "-a", "diners.pml"], cwd=d, check=True, capture_output=True)
+    subprocess.run(["gcc", "-O2", "-DBFS", "-DSAFETY", "-DNOREDUCE", "-o", "pan", "pan.c"], cwd=d,
+                   check=True, capture_output=True)
+    compile_sec = time.perf_counter() - start
+    times, text = [], ""
+    for _ in range(runs):
+        sec, text, _peak = timed(["./pan", "-E", "-m100000000", "-w26"], cwd=str(d))
+        times.append(sec)
+    m = re.search(r"(\d+) states, stored", text)
+    return {"seconds": statistics.median(times), "compile": compile_sec,
+            "states": int(m.group(1)) if m else -1}
+
+
+def fsmlang_run(spec: Path, runs: int, *extra: str) -> dict:
+    """Median wall seconds of `fsmlang check spec extra...`, its state count and peak memory."""
+    times, text, peak = [], "", 0
+    for _ in range(runs):
+        sec, text, p = timed([*FSMLANG, "check", str(spec), *extra])
+        times.append(sec)
+        peak = max(peak, p)
+    m = re.search(r"\(composite\): ([\d,]+) states", text)
+    verdict = "DEADLOCK" if "Trace to DEADLOCK" in text else "OK" if "No deadlocks" in text else "?"
+    return {"seconds": statistics.median(times), "states": int(m.group(1).replace(",", "")) if m else -1,
+            "verdict": verdict, "peak": peak}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-n", type=int, nargs="+", default=[8], help="philosophers for the explicit rows")
+    ap.add_argument("--runs", type=int, default=3, help="runs per row (median)")
+    ap.add_argument("--n10", action="store_true", help="also N = 10 (about 60 million states), once")
+    args = ap.parse_args()
+    work = Path(tempfile.mkdtemp(prefix="fsmlang-peers-"))
+    have_spin = ensure_spin()
+    print("| row | fsmlang s | peer | peer s | ratio fsmlang/peer | states (fsmlang / peer) |")
+    print("|---|---|---|---|---|---|")
+    subprocess.run([*FSMLANG, "check", str(_spec(work, 6))], capture_output=True)  # warm caches
+    for n in args.n + ([10] if args.n10 else []):
+        runs = 1 if n >= 10 else args.runs
+        extra = ["--ignore", "progress", "--reduction", "none"] + (["--max-states", "100000000"]
+                                                                  if n >= 10 else [])
+        ours = fsmlang_run(_spec(work, n), runs, *extra)
+        peer = spin_run(n, runs, work) if have_spin else None
+        if peer is None:
+            print(f"| explicit N={n} | {ours['seconds']:.2f} | SPIN (absent) | - | - | {ours['states']:,} |")
+            continue
+        print(f"| explicit N={n} (peak {ours['peak']:,} MiB) | {ours['seconds']:.2f} | SPIN -E BFS "
+              f"(+{peer['compile']:.1f} s to compile) | {peer['seconds']:.2f} | "
+              f"{ours['seconds'] / peer['seconds']:.2f} | {ours['states']:,} / {peer['states']:,} |",
+              flush=True)
+    por = fsmlang_run(_spec(work, 16), args.runs, "--ignore", "progress")
+    full16 = "7^16 x 2^16 bound, not searchable"
+    print(f"| por DINERS(16) deadlock | {por['seconds']:.2f} | full search | - | - | "
+          f"{por['states']:,} ({full16}); {por['verdict']} |")
+    one = work / "one.fsp"
+    one.write_text("P = (a -> P).\n")
+    ours = fsmlang_run(one, max(args.runs, 5))
+    bare = statistics.median(timed([sys.executable, "-c", "pass"])[0] for _ in range(5))
+    print(f"| start-up: check of a one-line spec | {ours['seconds']:.3f} | python -c pass | {bare:.3f} | "
+          f"{ours['seconds'] / bare:.1f} | goal <= 0.15 s |")
+    return 0
+
+
+def _spec(work: Path, n: int) -> Path:
+    path = work / f"diners{n}.lts"
+    if not path.exists():
+        path.write_text(DINERS_FSP.format(n=n))
+    return path
+
+
+if __name__ == "__main__":
+    sys.exit(main())
