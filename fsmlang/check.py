@@ -146,11 +146,12 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
     prog = loaded.program
     system = prog.system(name)
     if engine != "explicit" and isinstance(system, Product):
-        symbolic = _symbolic(system, engine, max_nodes)
+        symbolic = _symbolic(system, engine, max_nodes,
+                             prog.progress_specs() if run_progress else None)
         if symbolic is not None:
             states, transitions, found = symbolic
-            notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock and "
-                                    "safety); progress and LTL need the explicit engine",
+            notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock, "
+                                    "safety and progress); LTL needs the explicit engine",
                                     span or Span.unknown(loaded.path)))
             return TargetResult(name, kind, states, transitions, tuple(found), span)
     line = _progress_line(name)
@@ -172,9 +173,11 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
     return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span)
 
 
-def _symbolic(product, engine: str, max_nodes: int | None):
+def _symbolic(product, engine: str, max_nodes: int | None, progress=None):
     """(states, transitions, findings) from the BDD engine, or None where the explicit engine answers:
     priority (`<<`, `>>`) needs the explicit engine, and `auto` chooses it for small products."""
+    from dataclasses import replace
+
     from .analysis.symbolic import choose_engine, symbolic_check
     from .model.ops import covered_by
 
@@ -182,13 +185,15 @@ def _symbolic(product, engine: str, max_nodes: int | None):
         return None
     if engine == "auto" and choose_engine(product.components) == "explicit":
         return None
-    r = symbolic_check(product.components, max_nodes=max_nodes, count_transitions=True)
 
-    def shown(trace) -> tuple[str, ...]:  # hiding renames, it never changes the state space
-        if product.hidden is None:
-            return tuple(trace or ())
-        return tuple(a if covered_by(a, product.hidden) != product.expose else "tau"
-                     for a in (trace or ()))
+    def visible(label: str) -> bool:  # hiding renames, it never changes the state space
+        return product.hidden is None or covered_by(label, product.hidden) == product.expose
+
+    r = symbolic_check(product.components, max_nodes=max_nodes, count_transitions=True,
+                       progress=progress, visible=visible)
+
+    def shown(trace) -> tuple[str, ...]:  # hidden steps read tau, as in the explicit engine's traces
+        return tuple(a if visible(a) else "tau" for a in (trace or ()))
 
     findings = []
     if r.error:
@@ -198,6 +203,7 @@ def _symbolic(product, engine: str, max_nodes: int | None):
     if r.deadlock:
         findings.append(Finding("deadlock", "error", "Trace to DEADLOCK:", shown(r.deadlock_trace),
                                 state="(" + ",".join(r.deadlock_state or ()) + ")"))
+    findings += [replace(f, trace=shown(f.trace)) for f in r.progress_findings]
     return r.states, r.transitions if r.transitions is not None else -1, findings
 
 

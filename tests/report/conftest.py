@@ -72,7 +72,7 @@ def bad_syntax(path: str = "specs/typo.fsp") -> FileResult:
 @pytest.fixture
 def noted(path: str = "specs/team.fsp") -> FileResult:
     """A file checked by the symbolic engine: a note diagnostic, and a clean composite."""
-    d = Diagnostic("note", "symbolic", "TEAM: checked with BDDs (deadlock and safety); progress and "
-                   "LTL need the explicit engine", Span(1, 3, 1, 7, path))
+    d = Diagnostic("note", "symbolic", "TEAM: checked with BDDs (deadlock, safety and progress); LTL "
+                   "needs the explicit engine", Span(1, 3, 1, 7, path))
     t = TargetResult("TEAM", "composite", 36, 120, (), Span(1, 3, 1, 7, path))
     return FileResult(path, "||TEAM = (A || B).\n", (d,), (t,))

@@ -44,6 +44,8 @@ class SymbolicResult:
     transitions: int | None
     bdd_nodes: int
     backend: str
+    # LTSA's progress findings when asked for (symbolic/progress.py), else empty
+    progress_findings: tuple = ()
 
 
 def _explosion(message: str, hint: str) -> StateExplosionError:
@@ -196,13 +198,16 @@ def symbolic_check(
     count_transitions: bool = False,
     backend: str | None = None,
     max_memory: int | None = None,
+    progress: Sequence | None = None,
+    visible=None,
 ) -> SymbolicResult:
     """Reachable states, deadlock and ERROR of `||components`, found with BDDs.
 
     `max_nodes` bounds the BDD manager's live nodes (StateExplosionError past it); CUDD's memory is
     always capped (`max_memory` bytes, default half the memory available) so an exploding run raises
     StateExplosionError instead of being killed. `backend` is "cudd" or "autoref" (default: cudd when
-    importable).
+    importable). With `progress` (ProgressSpecs, empty for LTSA's default check) the progress check
+    runs too; `visible(label)` says which labels hiding keeps (default: all).
     """
     components = tuple(components)
     if not components:
@@ -234,6 +239,13 @@ def symbolic_check(
             error_is_property = components[culprit].is_property
             if want_trace:
                 error_trace = search.trace_to(depth, state) + (label,)
+        found_progress: tuple = ()
+        if progress is not None:
+            from .progress import symbolic_progress
+
+            alphabet = list(dict.fromkeys(a for c in components for a in c.alphabet))
+            found_progress = tuple(symbolic_progress(search, progress, alphabet,
+                                                     visible or (lambda _label: True)))
         result = SymbolicResult(
             states=search.states_so_far(),
             layers=search.depth + 1,
@@ -247,5 +259,6 @@ def symbolic_check(
             transitions=search.transitions() if count_transitions else None,
             bdd_nodes=search.mgr.peak_nodes(),
             backend=search.mgr.name,
+            progress_findings=found_progress,
         )
     return result
