@@ -2,6 +2,7 @@
 
     python benchmarks/bench_symbolic.py                 # N = 5 8 12 16 20
     python benchmarks/bench_symbolic.py -n 5 8 --runs 7 --explicit
+    python benchmarks/bench_symbolic.py -n 20 --progress    # with the progress check (engine "progress")
 
 Each N runs in a fresh subprocess, so peak memory (ru_maxrss) is that run's own; the seconds are the
 median of --runs runs for N <= --small (one run above), measured around symbolic_check alone.
@@ -28,11 +29,11 @@ def one_run(n: int, engine: str) -> dict:
     from benchmarks.models import diners
 
     components = diners(n)
-    if engine == "symbolic":
+    if engine in ("symbolic", "progress"):
         from fsmlang.analysis.symbolic import symbolic_check
 
         start = time.perf_counter()
-        result = symbolic_check(components)
+        result = symbolic_check(components, progress=[] if engine == "progress" else None)
         seconds = time.perf_counter() - start
         states, nodes, deadlock = result.states, result.bdd_nodes, result.deadlock_trace is not None
     else:
@@ -69,6 +70,8 @@ def main() -> int:
     parser.add_argument("--small", type=int, default=12, help="N up to which several runs are made")
     parser.add_argument("--explicit", action="store_true",
                         help="also run the explicit engine (only for N <= 8)")
+    parser.add_argument("--progress", action="store_true",
+                        help="also deadlock + safety + LTSA's default progress check on BDDs")
     parser.add_argument("--child", nargs=2, metavar=("N", "ENGINE"), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
@@ -78,7 +81,8 @@ def main() -> int:
           f"| {'runs':>4} | engine   |")
     print(f"|{'-' * 5}|{'-' * 24}|{'-' * 10}|{'-' * 10}|{'-' * 11}|{'-' * 6}|{'-' * 10}|")
     for n in args.n:
-        engines = ["symbolic"] + (["explicit"] if args.explicit and n <= 8 else [])
+        engines = ["symbolic"] + (["progress"] if args.progress else []) + \
+            (["explicit"] if args.explicit and n <= 8 else [])
         for engine in engines:
             row = measure(n, engine, args.runs if n <= args.small else 1)
             nodes = f"{row['bdd_nodes']:,}" if row["bdd_nodes"] is not None else "-"

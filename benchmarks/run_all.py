@@ -22,7 +22,8 @@ BENCHMARKS = [
     ("explicit engine: dining philosophers", "bench_explicit.py", [], ["--repeats", "1"]),
     ("peers: SPIN on the same model, partial-order reduction, start-up", "bench_peers.py", [],
      ["--runs", "1"]),
-    ("symbolic engine: dining philosophers", "bench_symbolic.py", [], ["--runs", "1"]),
+    ("symbolic engine: dining philosophers", "bench_symbolic.py", ["--progress"],
+     ["--runs", "1", "--progress"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
 ]
