@@ -86,7 +86,8 @@ def spin_run(n: int, runs: int, work: Path) -> dict | None:
     compile_sec = time.perf_counter() - start
     times, text = [], ""
     for _ in range(runs):
-        sec, text, _peak = timed(["./pan", "-E", "-m100000000", "-w26"], cwd=str(d))
+        # pan's default hash table (-w24) below 10 philosophers; 2^27 slots for 60 million states
+        sec, text, _peak = timed(["./pan", "-E", *(["-w27"] if n >= 10 else [])], cwd=str(d))
         times.append(sec)
     m = re.search(r"(\d+) states, stored", text)
     return {"seconds": statistics.median(times), "compile": compile_sec,
