@@ -15,12 +15,13 @@ print(json.dumps({"code": code, "modules": sorted(sys.modules)}))
 # Never needed to check one sequential process: compositions, plotting, BDDs, sweeps, other verbs.
 HEAVY = ("numpy", "scipy", "networkx", "matplotlib", "PIL", "dd", "dask", "distributed", "hypothesis")
 ALLOWED_FSMLANG = {
-    "fsmlang", "fsmlang.cli", "fsmlang.commands", "fsmlang.commands.check", "fsmlang.check",
+    "fsmlang", "fsmlang._version", "fsmlang.config", "fsmlang.rules",
+    "fsmlang.cli", "fsmlang.commands", "fsmlang.commands.check", "fsmlang.check",
     "fsmlang.diagnostics", "fsmlang.loading", "fsmlang.fileio",
     "fsmlang.syntax", "fsmlang.syntax.ast", "fsmlang.syntax.build", "fsmlang.syntax.parser",
     "fsmlang.syntax.lexer",
     "fsmlang.semantics", "fsmlang.semantics.program", "fsmlang.semantics.elaborate",
-    "fsmlang.semantics.scope",
+    "fsmlang.semantics.scope", "fsmlang.semantics.imported", "fsmlang.semantics.ltl_process",
     "fsmlang.model", "fsmlang.model.lts", "fsmlang.model.product", "fsmlang.model.ops",
     "fsmlang.model.minimise",
     "fsmlang.analysis", "fsmlang.analysis.findings", "fsmlang.analysis.system",
