@@ -24,6 +24,7 @@ VERBS = {
     "animate": "step through a process interactively, like LTSA's animator",
     "fmt": "format FSP files canonically",
     "draw": "draw an LTS as SVG or PNG",
+    "rules": "list the rule codes of findings and diagnostics, or explain one",
 }
 
 ISSUES_URL = "https://github.com/fsmlang/fsmlang/issues"
@@ -59,7 +60,7 @@ def _chosen_verb(argv: Sequence[str]) -> str | None:
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The command-line parser; with `only`, the other verbs are listed but their modules not
     imported (a verb's arguments matter only when it runs, so `check` loads no simulator code)."""
-    from . import __version__
+    from ._version import __version__
 
     parser = _Parser(
         prog="fsmlang",
@@ -94,7 +95,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args._run(args))
     except FsmlangError as e:
         for d in e.diagnostics:
-            print(render(d, getattr(e, "source", None)), file=sys.stderr)
+            print(render(d, e.source), file=sys.stderr)
         return EXIT_INPUT
     except UsageError as e:
         print(f"fsmlang {args.verb}: error: {e}", file=sys.stderr)

@@ -73,7 +73,9 @@ def check_system(
     """
     from .sequential import MAX_TRANSITIONS, check_sequential
 
-    if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS:
+    # (past max_states the numpy engine raises its StateExplosionError, with its counts)
+    if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS and \
+            system.n_states <= max_states:
         result, findings, prog = check_sequential(system, progress)
         if not run_progress:
             prog = []

@@ -465,7 +465,7 @@ def explore(
                 err_rows = _intern_unsorted(table, rows, act, dst, err, c0, parent, via)
             if table.n > max_states:
                 raise StateExplosionError([error(
-                    "state-explosion",
+                    "state_explosion",
                     f"{product.name}: more than {max_states:,} states (explored {c1:,} states to "
                     f"depth {len(layers) - 2}, {table.n:,} states reached, {n_trans:,} transitions)",
                     product.span or Span.unknown(),

@@ -23,8 +23,8 @@ def test_progress_left_out_uses_the_reduction_and_says_so(tmp_path, capsys):
     assert "214 states" in out and "Progress violation" in out
 
 
-def test_an_unknown_check_to_ignore_is_a_usage_error(tmp_path, capsys):
+def test_an_unknown_rule_to_ignore_is_a_usage_error(tmp_path, capsys):
     spec = tmp_path / "diners.lts"
     spec.write_text(DINERS)
     assert main(["check", str(spec), "--ignore", "progres"]) == 2
-    assert "--ignore: unknown check 'progres'" in capsys.readouterr().err
+    assert "--ignore: unknown rule 'progres'; did you mean 'progress'?" in capsys.readouterr().err
