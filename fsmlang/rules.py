@@ -137,7 +137,7 @@ RULES: dict[str, Rule] = _rules(
          "has more than ten million values.",
          "P = (a -> b -> c -> P).", ("check", "--max-states", "2"), tunable=False),
     Rule("symbolic", "Checked with BDDs", "note", "note",
-         "Which engine answered and what it leaves out (progress and LTL need the explicit engine).",
+         "Which engine answered and what it leaves out (LTL needs the explicit engine).",
          "A = (a -> A).\nB = (b -> B).\n||C = (A || B).", ("check", "--engine", "symbolic")),
     Rule("controller_tau", "Internal step in a controller", "error", "controller",
          "A controller would take an internal (tau) transition; it moves only on releasers.",
