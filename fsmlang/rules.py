@@ -139,6 +139,10 @@ RULES: dict[str, Rule] = _rules(
     Rule("symbolic", "Checked with BDDs", "note", "note",
          "Which engine answered and what it leaves out (LTL needs the explicit engine).",
          "A = (a -> A).\nB = (b -> B).\n||C = (A || B).", ("check", "--engine", "symbolic")),
+    Rule("reduction", "Checked with partial-order reduction", "note", "note",
+         "Deadlock and safety followed stubborn sets (progress not selected): the same verdicts, "
+         "valid traces, counts of the reduced graph; `--reduction none` searches everything.",
+         "A = (a -> b -> A).\nB = (c -> d -> B).\n||C = (A || B).", ("check", "--ignore", "progress")),
     Rule("controller_tau", "Internal step in a controller", "error", "controller",
          "A controller would take an internal (tau) transition; it moves only on releasers.",
          "P = (a -> b -> P)\\{a}.", ("compile",), tunable=False),

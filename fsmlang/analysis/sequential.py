@@ -17,7 +17,7 @@ from .findings import Finding
 from .progress import SAFETY_FIRST, ProgressSpec
 from .search import PropertyViolation, SearchResult
 
-__all__ = ["MAX_TRANSITIONS", "SequentialGraph", "check_sequential", "explore_sequential"]
+__all__ = ["MAX_TRANSITIONS", "SequentialGraph", "explore_sequential", "progress_sequential"]
 
 MAX_TRANSITIONS = 20_000  # above this the numpy engine is faster than its own import cost
 
@@ -262,14 +262,3 @@ def progress_sequential(g: SequentialGraph, specs: Sequence[ProgressSpec] = ()) 
                                    progress=spec.name))
                 break
     return out
-
-
-def check_sequential(lts: LTS, progress: Sequence[ProgressSpec] = ()):
-    """(SearchResult, safety and progress findings) of one LTS, without numpy."""
-    from .safety import safety_findings
-
-    g, result = explore_sequential(lts)
-    findings = safety_findings(result)
-    prog = progress_sequential(g, progress)
-    return result, findings, prog
-

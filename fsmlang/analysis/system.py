@@ -8,9 +8,10 @@ from dataclasses import dataclass, field
 from ..model.lts import LTS
 from ..model.product import DEFAULT_MAX_STATES, Product
 from .findings import Finding
-from .progress import ProgressSpec
-from .safety import NO_ERRORS
-from .search import SearchResult
+from .progress import ProgressSpec, progress_findings
+from .safety import NO_ERRORS, safety_findings
+from .search import SearchResult, search
+from .sequential import MAX_TRANSITIONS, explore_sequential, progress_sequential
 
 __all__ = ["SystemResult", "check_system"]
 
@@ -71,19 +72,13 @@ def check_system(
     counts of the reduced graph). Raises StateExplosionError past `max_states`. A lone process of
     modest size is checked without numpy (analysis.sequential answers as the numpy engine does).
     """
-    from .sequential import MAX_TRANSITIONS, check_sequential
-
     # (past max_states the numpy engine raises its StateExplosionError, with its counts)
     if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS and \
             system.n_states <= max_states:
-        result, findings, prog = check_sequential(system, progress)
-        if not run_progress:
-            prog = []
+        graph, result = explore_sequential(system)
+        findings = safety_findings(result)
+        prog = progress_sequential(graph, progress) if run_progress else []
     else:
-        from .progress import progress_findings
-        from .safety import safety_findings
-        from .search import search
-
         result = search(system, record_edges=run_progress, max_states=max_states,
                         on_progress=on_progress, reduction=reduction)
         findings = safety_findings(result)

@@ -57,6 +57,8 @@ def _check_output(r: Rule, options: list[str]) -> list[str]:
             kwargs["engine"] = next(it)
         elif opt == "--target":
             kwargs["target"] = next(it)
+        elif opt == "--ignore":
+            kwargs.setdefault("ignore", []).append(next(it))
     out = []
     for fr in check_paths([EXAMPLE_FILE], **kwargs):
         out += [diagnostic_text(d, fr) for d in fr.diagnostics if d.code == r.code]

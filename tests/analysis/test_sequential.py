@@ -5,7 +5,7 @@ import pytest
 from fsmlang.analysis.progress import ProgressSpec, progress_findings
 from fsmlang.analysis.safety import safety_findings
 from fsmlang.analysis.search import as_product, search
-from fsmlang.analysis.sequential import check_sequential
+from fsmlang.analysis.sequential import explore_sequential, progress_sequential
 from fsmlang.diagnostics import FsmlangError
 from fsmlang.loading import load
 from fsmlang.model.lts import ERROR, LTS, lts_from_labelled
@@ -13,7 +13,8 @@ from tests.corpus import corpus_files, needs_corpus
 
 
 def _same(lts: LTS, specs=()):
-    got, found, prog = check_sequential(lts, specs)
+    graph, got = explore_sequential(lts)
+    found, prog = safety_findings(got), progress_sequential(graph, specs)
     want = search(as_product(lts))
     for field in ("name", "states", "transitions", "depth", "deadlock_count", "deadlock_trace",
                   "deadlock_state", "violations", "verdict"):
