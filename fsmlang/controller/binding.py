@@ -95,8 +95,11 @@ class Binding:
     """A controller with a behaviour for every state and a predicate for every releaser."""
 
     def __init__(self, controller: TableController | TeamController,
-                 behaviours: dict[str, Behaviour], releasers: dict[str, Predicate]) -> None:
+                 behaviours: dict[str, Behaviour], releasers: dict[str, Predicate],
+                 policy: ReleaserPolicy | None = None) -> None:
         self.controller = controller
+        # which releaser fires when several are true: explicit, spec order unless told otherwise
+        self.policy = ReleaserPolicy() if policy is None else policy
         self.state_names: tuple[str, ...] = controller.state_names
         self.releaser_names: tuple[str, ...] = controller.releasers
         # both in spec order, so a team can index them by state / releaser number
@@ -125,10 +128,22 @@ class Binding:
         return out
 
     def step(self, perception: Any):
-        """Evaluate the releasers on `perception` and step the controller; the new state(s)."""
+        """Evaluate the releasers on `perception` and step the controller by the binding's policy;
+        the new state(s)."""
+        names = self.releaser_names
         if isinstance(self.controller, TeamController):
-            return self.controller.step(self.releaser_matrix(perception))
-        return self.controller.step(self.releaser_values(perception))
+            matrix = self.releaser_matrix(perception)
+            if not self.policy.is_plain:
+                ctl = self.controller
+                matrix = self.policy.select(ctl.enabled_table.take(ctl.states, axis=0) & matrix, names)
+            return self.controller.step(matrix)
+        values = self.releaser_values(perception)
+        if not self.policy.is_plain:
+            enabled = set(self.controller.enabled())
+            live = np.array([[values[r] and r in enabled for r in names]], dtype=bool)
+            chosen = self.policy.select(live, names)[0]
+            values = {r: bool(c) for r, c in zip(names, chosen)}
+        return self.controller.step(values)
 
 
 def _behaviour(state: str, b: Any, invalid: list[str]) -> Behaviour | None:
@@ -148,8 +163,11 @@ def _behaviour(state: str, b: Any, invalid: list[str]) -> Behaviour | None:
 
 def bind(lts_or_controller: LTS | ControllerTable | Controller | TeamController,
          behaviours: Mapping[str, Callable[..., Any] | Mapping[str, float]],
-         releasers: Mapping[str, Predicate]) -> Binding:
+         releasers: Mapping[str, Predicate], policy: ReleaserPolicy | None = None) -> Binding:
     """Bind every state to a behaviour and every releaser to a predicate; BindingError lists all mismatches.
+
+    `policy` says which releaser fires when several are true at once (default: spec order, the
+    priority `check --controllers` reports; `ReleaserPolicy(order=...)` ranks, `"fair"` randomises).
 
     An LTS or table is wrapped in a new `Controller`; a Controller, TeamController or the Controller
     of a generated module is used as is.
@@ -172,4 +190,61 @@ def bind(lts_or_controller: LTS | ControllerTable | Controller | TeamController,
             invalid.append(f"predicate of {r} must be callable, got {type(p).__name__}")
     if missing_s or extra_s or missing_r or extra_r or invalid:
         raise BindingError(controller.name, missing_s, extra_s, missing_r, extra_r, invalid)
-    return Binding(controller, bound, dict(releasers))
+    if policy is not None:
+        unknown = [r for r in policy.order if r not in set(alphabet)]
+        if unknown:
+            raise UsageError(f"releaser priority names {', '.join(unknown)}, not releasers of "
+                             f"{controller.name} ({', '.join(alphabet)})")
+    return Binding(controller, bound, dict(releasers), policy)
+
+
+class ReleaserPolicy:
+    """Which releaser fires when several are true at once in a state: the binding's priority, made explicit.
+
+    "spec-order" (the default, what `Controller.step` does): the first releaser in the spec's alphabet
+    order, or in `order` when given (releasers not named keep spec order after the named ones).
+    "fair": one of the true, enabled releasers chosen uniformly at random, from a generator seeded by
+    `seed`, so a run stays reproducible. `select` turns a team's (robots, releasers) truth matrix into
+    one where at most the chosen releaser of each robot is true.
+    """
+
+    def __init__(self, kind: str = "spec-order", order: tuple[str, ...] = (), seed: int | None = None
+                 ) -> None:
+        if kind not in ("spec-order", "fair"):
+            raise UsageError(f"releaser policy must be 'spec-order' or 'fair', got {kind!r}")
+        self.kind, self.order = kind, tuple(order)
+        self._rng = np.random.default_rng(seed) if kind == "fair" else None
+
+    @property
+    def is_plain(self) -> bool:
+        """True when the controller's own first-in-spec-order choice is the policy (no work needed)."""
+        return self.kind == "spec-order" and not self.order
+
+    def ranking(self, releasers: tuple[str, ...]) -> tuple[str, ...]:
+        """The releasers from highest to lowest priority (spec order for the fair policy's ties)."""
+        named = [r for r in self.order if r in releasers]
+        return tuple(named) + tuple(r for r in releasers if r not in named)
+
+    def describe(self, releasers: tuple[str, ...]) -> str:
+        """One line for reports: 'fair (seeded random among the true releasers)' or 'a > b > c'."""
+        if self.kind == "fair":
+            return "fair (seeded random choice among the true releasers)"
+        return " > ".join(self.ranking(releasers))
+
+    def select(self, live: np.ndarray, releasers: tuple[str, ...]) -> np.ndarray:
+        """`live` (robots, releasers: true and enabled) reduced to the one releaser each robot fires."""
+        if self.is_plain or not live.size:
+            return live
+        out = np.zeros_like(live)
+        rows = np.flatnonzero(live.any(axis=1))
+        if not len(rows):
+            return out
+        if self.kind == "fair":
+            # a uniform key per true releaser; the largest key among a robot's true ones wins
+            keys = np.where(live[rows], self._rng.random((len(rows), live.shape[1])), -1.0)
+            out[rows, keys.argmax(axis=1)] = True
+            return out
+        rank = np.array([releasers.index(r) for r in self.ranking(releasers)], dtype=np.intp)
+        first = live[rows][:, rank].argmax(axis=1)  # position in the ranking of the first true one
+        out[rows, rank[first]] = True
+        return out
