@@ -29,6 +29,8 @@ ALLOWED_FSMLANG = {
     "fsmlang.analysis.sequential", "fsmlang.analysis.search", "fsmlang.analysis.safety",
     "fsmlang.analysis.progress", "fsmlang.analysis.rules",
     "fsmlang.report", "fsmlang.report.text", "fsmlang.report.jsonreport",
+    # `import fsmlang` hands the spec loader to the task registry (standard library only, no numpy)
+    "fsmlang.sim", "fsmlang.sim.tasks", "fsmlang.sim.tasks.registry",
 }
 
 
