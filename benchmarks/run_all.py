@@ -26,6 +26,8 @@ BENCHMARKS = [
      ["--runs", "1", "--progress"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
+    ("studio: diagnostics latency, with and without a big check", "bench_studio.py", [],
+     ["--requests", "40"]),
 ]
 
 
