@@ -299,11 +299,20 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
     severities; `// fsmlang: ignore[...]` comments in the file drop findings on their lines.
     `reduction` ("por" or "none") is used where progress does not run (see check_system).
     """
-    policy = policy or Policy()
     try:
         loaded = load(path)
     except FsmlangError as e:
         return FileResult(path, e.source, e.diagnostics, ())
+    return check_loaded(loaded, target=target, max_states=max_states, engine=engine,
+                        controllers=controllers, max_nodes=max_nodes, policy=policy)
+
+
+def check_loaded(loaded: Loaded, *, target: str | None = None, max_states: int | None = None,
+                 engine: str = "explicit", controllers: bool = False, max_nodes: int | None = None,
+                 policy: Policy | None = None, explore: bool = True) -> FileResult:
+    """Every check of a loaded spec (an editor's buffer too); `explore=False` keeps the static ones."""
+    policy = policy or Policy()
+    path = loaded.path
     prog = loaded.program
     suppressed, problems = inline_suppressions(loaded.text, path)
     diagnostics: list[Diagnostic] = [*loaded.warnings, *problems]
@@ -319,13 +328,13 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
             [next(t for t in _all_targets(prog) if t.name == target)]
         chosen_names = {t.name for t in chosen}
         for name in prog.processes:  # static checks of every sequential process
-            if name in chosen_names:
+            if name in chosen_names and explore:
                 continue
             result = _tuned(_process_result(name, loaded, prog.compile_process(name), policy,
                                             controllers), policy, suppressed)
             if result.findings:
                 results.append(result)
-        for t in chosen:
+        for t in chosen if explore else ():
             try:
                 explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
                                      diagnostics, policy, reduction)
