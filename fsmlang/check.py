@@ -304,13 +304,16 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
     except FsmlangError as e:
         return FileResult(path, e.source, e.diagnostics, ())
     return check_loaded(loaded, target=target, max_states=max_states, engine=engine,
-                        controllers=controllers, max_nodes=max_nodes, policy=policy)
+                        controllers=controllers, max_nodes=max_nodes, policy=policy,
+                        reduction=reduction)
 
 
 def check_loaded(loaded: Loaded, *, target: str | None = None, max_states: int | None = None,
                  engine: str = "explicit", controllers: bool = False, max_nodes: int | None = None,
-                 policy: Policy | None = None, explore: bool = True) -> FileResult:
-    """Every check of a loaded spec (an editor's buffer too); `explore=False` keeps the static ones."""
+                 policy: Policy | None = None, explore: bool = True,
+                 reduction: str = "por") -> FileResult:
+    """Every check of a loaded spec (an editor's buffer too); `explore=False` keeps the static ones;
+    `reduction` as in check_file."""
     policy = policy or Policy()
     path = loaded.path
     prog = loaded.program
