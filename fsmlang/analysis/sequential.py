@@ -123,7 +123,7 @@ def explore_sequential(lts: LTS) -> tuple[SequentialGraph, SearchResult]:
     result = SearchResult(
         name=lts.name, states=g.n_states, transitions=g.n_transitions, depth=g.depth[-1],
         deadlock_count=len(g.deadlocks), deadlock_trace=deadlock_trace, deadlock_state=deadlock_state,
-        violations=tuple(violations), verdict=verdict, graph=None)
+        deadlock_id=None, violations=tuple(violations), verdict=verdict, graph=None)
     return g, result
 
 
@@ -230,7 +230,7 @@ def progress_sequential(g: SequentialGraph, specs: Sequence[ProgressSpec] = ()) 
     """What `progress_findings` says of the same LTS explored by the numpy engine."""
     out: list[Finding] = []
     if g.error_edges:
-        out.append(Finding(check="progress", severity="warning", message=SAFETY_FIRST,
+        out.append(Finding(check="progress", severity="note", message=SAFETY_FIRST,
                            details={"reason": "error-reachable"}))
     sets = _terminal_sets(g)
     if not sets:

@@ -9,7 +9,6 @@ from ..model.lts import LTS
 from ..model.product import DEFAULT_MAX_STATES, Product
 from .findings import Finding
 from .progress import ProgressSpec, progress_findings
-from .safety import NO_ERRORS, safety_findings
 from .search import SearchResult, search
 from .sequential import MAX_TRANSITIONS, explore_sequential, progress_sequential
 
@@ -37,6 +36,8 @@ class SystemResult:
     @property
     def safety_text(self) -> str:
         """LTSA's heading for the safety answer."""
+        from .safety import NO_ERRORS
+
         first = next((f for f in self.findings if f.check in ("deadlock", "property")), None)
         return first.message if first else NO_ERRORS
 
@@ -73,12 +74,18 @@ def check_system(
     modest size is checked without numpy (analysis.sequential answers as the numpy engine does).
     """
     # (past max_states the numpy engine raises its StateExplosionError, with its counts)
+    # It decides alone only where nothing is found: a finding names its steps' places in the spec,
+    # which the numpy engine's graph gives.
+    findings = prog = None
     if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS and \
             system.n_states <= max_states:
         graph, result = explore_sequential(system)
-        findings = safety_findings(result)
-        prog = progress_sequential(graph, progress) if run_progress else []
-    else:
+        clean = result.verdict == "OK" and not (run_progress and progress_sequential(graph, progress))
+        if clean:
+            findings, prog = [], []
+    if findings is None:
+        from .safety import safety_findings
+
         result = search(system, record_edges=run_progress, max_states=max_states,
                         on_progress=on_progress, reduction=reduction)
         findings = safety_findings(result)

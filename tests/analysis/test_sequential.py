@@ -3,7 +3,6 @@
 import pytest
 
 from fsmlang.analysis.progress import ProgressSpec, progress_findings
-from fsmlang.analysis.safety import safety_findings
 from fsmlang.analysis.search import as_product, search
 from fsmlang.analysis.sequential import explore_sequential, progress_sequential
 from fsmlang.diagnostics import FsmlangError
@@ -12,15 +11,21 @@ from fsmlang.model.lts import ERROR, LTS, lts_from_labelled
 from tests.corpus import corpus_files, needs_corpus
 
 
+def _view(f):
+    """What both engines must agree on in a finding (places in the spec come from the numpy graph)."""
+    return (f.check, f.severity, f.message, f.trace, f.cycle, f.state, f.details)
+
+
 def _same(lts: LTS, specs=()):
     graph, got = explore_sequential(lts)
-    found, prog = safety_findings(got), progress_sequential(graph, specs)
     want = search(as_product(lts))
     for field in ("name", "states", "transitions", "depth", "deadlock_count", "deadlock_trace",
-                  "deadlock_state", "violations", "verdict"):
+                  "deadlock_state", "verdict"):
         assert getattr(got, field) == getattr(want, field), field
-    assert found == safety_findings(want)
-    assert [(f, f.details) for f in prog] == [(f, f.details) for f in progress_findings(want.graph, specs)]
+    assert [(v.component, v.trace) for v in got.violations] == \
+        [(v.component, v.trace) for v in want.violations]
+    assert [_view(f) for f in progress_sequential(graph, specs)] == \
+        [_view(f) for f in progress_findings(want.graph, specs)]
 
 
 def _processes():

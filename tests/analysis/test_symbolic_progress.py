@@ -19,7 +19,7 @@ def _progress(findings):
     """
     errors = [f for f in findings if f.check == "progress" and f.severity == "error"]
     named = sorted(f.details["progress"] for f in errors if "progress" in f.details)
-    warned = any(f.check == "progress" and f.severity == "warning" for f in findings)
+    warned = any(f.check == "progress" and f.message.startswith("Safety property") for f in findings)
     return bool(errors), named, warned
 
 

@@ -27,7 +27,8 @@ ALLOWED_FSMLANG = {
     "fsmlang.model.minimise",
     "fsmlang.analysis", "fsmlang.analysis.findings", "fsmlang.analysis.system",
     "fsmlang.analysis.sequential", "fsmlang.analysis.search", "fsmlang.analysis.safety",
-    "fsmlang.analysis.progress", "fsmlang.analysis.rules",
+    "fsmlang.analysis.progress", "fsmlang.analysis.rules", "fsmlang.analysis.steps",
+    "fsmlang.syntax.closing",
     "fsmlang.report", "fsmlang.report.text", "fsmlang.report.jsonreport",
     # `import fsmlang` hands the spec loader to the task registry (standard library only, no numpy)
     "fsmlang.sim", "fsmlang.sim.tasks", "fsmlang.sim.tasks.registry",
@@ -43,8 +44,10 @@ def _imports(tmp_path, text):
 
 
 def test_check_of_one_process_imports_no_heavy_library_and_no_other_verb(tmp_path):
-    got = _imports(tmp_path, "P = (a -> b -> P | c -> STOP).\n")
-    assert got["code"] == 1  # the STOP is a deadlock: the whole check ran
+    # a clean process: the lone-process search decides it alone (a finding's places in the spec come
+    # from the numpy engine's graph, so a process with a finding is searched there too)
+    got = _imports(tmp_path, "P = (a -> b -> P | c -> P).\n")
+    assert got["code"] == 0
     mods = got["modules"]
     assert [m for m in mods if m.split(".")[0] in HEAVY] == []
     assert sorted(m for m in mods if m.startswith("fsmlang") and m not in ALLOWED_FSMLANG) == []

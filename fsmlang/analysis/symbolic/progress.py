@@ -88,7 +88,7 @@ def symbolic_progress(search, specs: Sequence[ProgressSpec], alphabet: Sequence[
     mgr = search.mgr
     out: list[Finding] = []
     if search.reach & search.rel.error_pre != mgr.false:
-        out.append(Finding(check="progress", severity="warning", message=SAFETY_FIRST,
+        out.append(Finding(check="progress", severity="note", message=SAFETY_FIRST,
                            details={"reason": "error-reachable"}))
     sinks, others = terminal_sets(search)
     sets = []
