@@ -77,7 +77,7 @@ def test_deadlock_diagnostic_trace_step_and_animation(studio, page):
     # replay the counterexample in the animator: it ends in the deadlock
     page.select_option("#anim-replay", label="AB: deadlock (1 steps)")
     expect(page.locator('#anim-state[data-target="AB"]')).to_contain_text("DEADLOCK")
-    expect(page.locator("#anim-history li")).to_have_text(["go → (A.go,B.go)"])
+    expect(page.locator("#anim-history li")).to_have_text(["go → (1,1)"])  # LTSA's short state names
 
     # a text that does not parse: its diagnostic shows, the last good drawing stays (greyed)
     nodes = page.locator("#drawing g.node").count()
