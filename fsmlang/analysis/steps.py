@@ -10,8 +10,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import numpy as np
-
 from ..diagnostics import Span
 from ..model.lts import ERROR
 from ..model.product import Product
@@ -42,6 +40,8 @@ def path_to(g, state: int) -> list[int]:
 def walk(g, start: int, action_ids: Sequence[int]) -> list[int]:
     """The states visited from `start` taking `action_ids` in turn (the first matching edge each time;
     ERROR ends the walk)."""
+    import numpy as np  # here: a lone process is checked without numpy
+
     if g.edge_src is None:
         return [start]
     out = [start]

@@ -23,6 +23,9 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--controllers", action="store_true",
                    help="also report releaser conflicts (which releaser step() lets win)")
     p.add_argument("--output", "-o", metavar="FILE", help="write the report here (atomically)")
+    p.add_argument("--reduction", choices=("none", "por"), default="por",
+                   help="partial-order reduction where it is sound (deadlock and safety when the "
+                        "progress rule does not run); none: always the full state space (default por)")
     rules = p.add_argument_group("rules", "choose rules by code (docs/rules.md); these come after the "
                                  "[tool.fsmlang] or fsmlang.toml settings found above each spec")
     rules.add_argument("--select", action="append", metavar="RULE[,RULE]",
@@ -58,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
                           max_states=args.max_states, engine=args.engine,
                           controllers=args.controllers, max_nodes=args.max_nodes,
                           select=_names(args.select), ignore=_names(args.ignore) or (),
-                          error=_names(args.error) or (), warning=_names(args.warning) or ())
+                          error=_names(args.error) or (), warning=_names(args.warning) or (),
+                          reduction=args.reduction)
     if args.trace_dir:
         from ..report.tracefile import write_trace_dir
 
