@@ -102,8 +102,11 @@ def _process_result(name: str, loaded: Loaded, lts: LTS, policy: Policy,
 
 
 def _asserts(loaded: Loaded) -> list:
-    """The file's `assert` definitions (constraints and ltl_property definitions are not checked)."""
-    return [a for a in loaded.program.assertions if a.kind == "assert"]
+    """The file's `assert` definitions (constraints and ltl_property definitions are not checked, nor
+    the propositions a controllerSpec names as assumptions or goals: MTSA's reading, not LTL claims)."""
+    prog = loaded.program
+    goals = {r.name for g in prog.controller_specs.values() for r in (*g.assumptions, *g.liveness)}
+    return [a for a in prog.assertions if a.kind == "assert" and a.name not in goals]
 
 
 def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
@@ -129,7 +132,7 @@ def _ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
 
 def _safety_properties(system) -> list[str]:
     """The names of the safety properties composed into a target (the target itself, for one)."""
-    from .model.compose import Product
+    from .model.product import Product  # not compose: a lone process needs no numpy
 
     parts = system.components if isinstance(system, Product) else (system,)
     return list(dict.fromkeys(c.name for c in parts if getattr(c, "is_property", False)))
@@ -200,11 +203,12 @@ def _ltl_system(result, system, max_states: int | None) -> LTS:
 
 
 def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None,
-              engine: str, max_nodes: int | None, notes: list, policy: Policy) -> TargetResult:
+              engine: str, max_nodes: int | None, notes: list, policy: Policy,
+              reduction: str = "por") -> TargetResult:
     """Deadlock, safety, progress and LTL on one target (progress and LTL only if the policy runs
     them), with a verdict for each declared property."""
     from .analysis.system import check_system
-    from .model.compose import DEFAULT_MAX_STATES, Product
+    from .model.product import DEFAULT_MAX_STATES, Product
 
     prog = loaded.program
     system = prog.system(name)
@@ -212,25 +216,34 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
                                                                     ("assert", "ltl"))
                if not policy.runs(rule)}
     if engine != "explicit" and isinstance(system, Product):
-        symbolic = _symbolic(system, engine, max_nodes)
+        symbolic = _symbolic(system, engine, max_nodes,
+                             prog.progress_specs() if policy.runs("progress") else None)
         if symbolic is not None:
-            notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock and "
-                                    "safety); progress and LTL need the explicit engine",
+            states, transitions, found = symbolic
+            notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock, "
+                                    "safety and progress); LTL needs the explicit engine",
                                     span or Span.unknown(loaded.path)))
             return _symbolic_result(loaded, system, name, kind, span, symbolic, skipped)
     line = _progress_line(name)
     try:
         result = check_system(system, progress=prog.progress_specs(),
                               max_states=max_states or DEFAULT_MAX_STATES, on_progress=line,
-                              run_progress=policy.runs("progress"))
+                              run_progress=policy.runs("progress"), reduction=reduction)
     finally:
         if line is not None and line.shown:
             sys.stderr.write("\n")
+    if result.search.reduced:
+        how = "the whole reduced graph" if result.search.complete else "up to the first deadlock"
+        notes.append(Diagnostic("note", "reduction", f"{name}: deadlock and safety checked with "
+                                f"partial-order reduction ({how}); its counts are not LTSA's",
+                                span or Span.unknown(loaded.path)))
     findings = list(result.findings)
     if _asserts(loaded) and policy.runs("ltl"):
-        from .analysis.steps import steps_of_actions
+        from .analysis.steps import steps_in_lts, steps_of_actions
 
-        findings += [replace(f, steps=steps_of_actions(result.search.graph, f.trace, f.cycle))
+        graph = result.search.graph  # None where the lone-process or depth-first search answered
+        findings += [replace(f, steps=steps_of_actions(graph, f.trace, f.cycle) if graph is not None
+                             else steps_in_lts(system, f.trace) if isinstance(system, LTS) else ())
                      for f in _ltl_findings(loaded, _ltl_system(result, system, max_states))]
     return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span,
                         properties=_verdicts(loaded, system, findings, skipped))
@@ -238,11 +251,11 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
 
 def _symbolic_result(loaded: Loaded, system, name: str, kind: str, span, symbolic,
                      skipped: Mapping[str, str]) -> TargetResult:
-    """The target's result from the BDD engine's answer: progress and assertions are not checked,
-    and past a first property violation the other safety properties are not either."""
+    """The target's result from the BDD engine's answer: assertions are not checked, and past a
+    first property violation the other safety properties are not either."""
     states, transitions, found = symbolic
-    why = "checked with BDDs: progress and LTL need the explicit engine"
-    verdicts = _verdicts(loaded, system, found, {"progress": why, "assert": why, **skipped})
+    why = "checked with BDDs: LTL needs the explicit engine"
+    verdicts = _verdicts(loaded, system, found, {"assert": why, **skipped})
     if any(f.check == "property" for f in found):  # the BDD search stops at the first
         first_only = "checked with BDDs, which report the first property violated only"
         verdicts = tuple(replace(v, verdict="not_checked", note=first_only)
@@ -250,9 +263,11 @@ def _symbolic_result(loaded: Loaded, system, name: str, kind: str, span, symboli
     return TargetResult(name, kind, states, transitions, tuple(found), span, properties=verdicts)
 
 
-def _symbolic(product, engine: str, max_nodes: int | None):
+def _symbolic(product, engine: str, max_nodes: int | None, progress=None):
     """(states, transitions, findings) from the BDD engine, or None where the explicit engine answers:
     priority (`<<`, `>>`) needs the explicit engine, and `auto` chooses it for small products."""
+    from dataclasses import replace
+
     from .analysis.symbolic import choose_engine, symbolic_check
     from .model.ops import covered_by
 
@@ -260,13 +275,15 @@ def _symbolic(product, engine: str, max_nodes: int | None):
         return None
     if engine == "auto" and choose_engine(product.components) == "explicit":
         return None
-    r = symbolic_check(product.components, max_nodes=max_nodes, count_transitions=True)
 
-    def shown(trace) -> tuple[str, ...]:  # hiding renames, it never changes the state space
-        if product.hidden is None:
-            return tuple(trace or ())
-        return tuple(a if covered_by(a, product.hidden) != product.expose else "tau"
-                     for a in (trace or ()))
+    def visible(label: str) -> bool:  # hiding renames, it never changes the state space
+        return product.hidden is None or covered_by(label, product.hidden) == product.expose
+
+    r = symbolic_check(product.components, max_nodes=max_nodes, count_transitions=True,
+                       progress=progress, visible=visible)
+
+    def shown(trace) -> tuple[str, ...]:  # hidden steps read tau, as in the explicit engine's traces
+        return tuple(a if visible(a) else "tau" for a in (trace or ()))
 
     findings = []
     if r.error:
@@ -276,29 +293,35 @@ def _symbolic(product, engine: str, max_nodes: int | None):
     if r.deadlock:
         findings.append(Finding("deadlock", "error", "Trace to DEADLOCK:", shown(r.deadlock_trace),
                                 state="(" + ",".join(r.deadlock_state or ()) + ")"))
+    findings += [replace(f, trace=shown(f.trace)) for f in r.progress_findings]
     return r.states, r.transitions if r.transitions is not None else -1, findings
 
 
 def check_file(path: str, *, target: str | None = None, max_states: int | None = None,
                engine: str = "explicit", controllers: bool = False,
-               max_nodes: int | None = None, policy: Policy | None = None) -> FileResult:
+               max_nodes: int | None = None, policy: Policy | None = None,
+               reduction: str = "por") -> FileResult:
     """Every check of one spec file; errors in the input become diagnostics, not exceptions.
 
     `policy` (default: every rule at its default severity) chooses the rules that run and their
     severities; `// fsmlang: ignore[...]` comments in the file drop findings on their lines.
+    `reduction` ("por" or "none") is used where progress does not run (see check_system).
     """
     try:
         loaded = load(path)
     except FsmlangError as e:
         return FileResult(path, e.source, e.diagnostics, ())
     return check_loaded(loaded, target=target, max_states=max_states, engine=engine,
-                        controllers=controllers, max_nodes=max_nodes, policy=policy)
+                        controllers=controllers, max_nodes=max_nodes, policy=policy,
+                        reduction=reduction)
 
 
 def check_loaded(loaded: Loaded, *, target: str | None = None, max_states: int | None = None,
                  engine: str = "explicit", controllers: bool = False, max_nodes: int | None = None,
-                 policy: Policy | None = None, explore: bool = True) -> FileResult:
-    """Every check of a loaded spec (an editor's buffer too); `explore=False` keeps the static ones."""
+                 policy: Policy | None = None, explore: bool = True,
+                 reduction: str = "por") -> FileResult:
+    """Every check of a loaded spec (an editor's buffer too); `explore=False` keeps the static ones;
+    `reduction` as in check_file."""
     policy = policy or Policy()
     path = loaded.path
     prog = loaded.program
@@ -324,9 +347,15 @@ def check_loaded(loaded: Loaded, *, target: str | None = None, max_states: int |
             if result.findings:
                 results.append(result)
         for t in chosen if explore else ():
+            if t.kind == "controller":
+                try:
+                    results.append(_tuned(_controller_result(prog, t, engine), policy, suppressed))
+                except FsmlangError as e:
+                    diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
+                continue
             try:
                 explored = _explored(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
-                                     diagnostics, policy)
+                                     diagnostics, policy, reduction)
             except FsmlangError as e:  # one target's failure (e.g. its state space) spares the rest
                 diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
                 continue
@@ -377,6 +406,24 @@ def _tuned(t: TargetResult, policy: Policy, suppressed: Mapping[int, frozenset[s
     return replace(t, findings=tuple(kept), properties=verdicts)
 
 
+def _controller_result(prog, t, engine: str) -> TargetResult:
+    """A `controller` target: realisable (its controller's size), or the counter-strategy as a finding."""
+    from .analysis.synthesis.lowering import solve
+
+    result = solve(prog, t.name, "symbolic" if engine == "symbolic" else "explicit")
+    c, counter = result.controller, result.counter
+    if c is not None:  # realisable
+        return TargetResult(t.name, "controller", c.n_states, c.n_transitions, (), t.span)
+    assert counter is not None, "an unrealisable goal comes with its counter-strategy"
+    finding = Finding("synthesis", "error",
+                      f"the controller {t.name} is unrealisable ({counter.defeated}): the environment "
+                      "forces the violation whatever the controller does", counter.trace,
+                      counter.cycle, span=counter.span or t.span,
+                      details={"goal": prog.controllers[t.name].goal.name,
+                               "defeated": counter.defeated})
+    return TargetResult(t.name, "controller", result.game_states, -1, (finding,), t.span)
+
+
 def _about_target(d: Diagnostic, t) -> Diagnostic:
     """A diagnostic raised while checking target `t`, placed at the target and naming it."""
     from dataclasses import replace
@@ -401,6 +448,7 @@ def _all_targets(prog):
     from .semantics.program import DEFAULT, Target
 
     out = [Target(n, "process", p.name_span) for n, p in prog.processes.items()]
+    out += [Target(n, "controller", c.name_span) for n, c in prog.controllers.items()]
     out += [Target(n, "composite", c.name_span) for n, c in prog.composites.items()]
     if not prog.composites:
         out.append(Target(DEFAULT, "composite", None))
@@ -411,7 +459,8 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
                 max_states: int | None = None, engine: str = "explicit",
                 controllers: bool = False, max_nodes: int | None = None,
                 select: Sequence[str] | None = None, ignore: Sequence[str] = (),
-                error: Sequence[str] = (), warning: Sequence[str] = ()) -> list[FileResult]:
+                error: Sequence[str] = (), warning: Sequence[str] = (),
+                reduction: str = "por") -> list[FileResult]:
     """Check every spec file named by `paths`; one FileResult per file, in order.
 
     Each file's rules come from the configuration found upward from it (`fsmlang.toml`, or
@@ -429,7 +478,8 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
             out.append(FileResult(path, None, (problem,), ()))
             continue
         out.append(check_file(path, target=target, max_states=max_states, engine=engine,
-                              controllers=controllers, max_nodes=max_nodes, policy=policies[path]))
+                              controllers=controllers, max_nodes=max_nodes, policy=policies[path],
+                              reduction=reduction))
     return out
 
 

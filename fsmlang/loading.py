@@ -54,6 +54,10 @@ def load_text(text: str, path: str, warnings: list[Diagnostic] | None = None) ->
 
     try:
         program = Program.of(parse(text, path))
+        if program.controllers:  # `controller ||C = (ENV)~{G}.`: compiled by synthesis
+            from .analysis.synthesis.lowering import controller_lts
+
+            program.synthesiser = controller_lts
     except FsmlangError as e:
         e.source = text
         raise

@@ -42,6 +42,10 @@ def _rules(*rules: Rule) -> dict[str, Rule]:
     return {r.code: r for r in rules}
 
 
+# A controllerSpec the environment defeats at once (its second `go` is the violation).
+_UNREALISABLE = ("P = (go -> go -> done -> P).\nproperty ONCE = (go -> done -> ONCE).\n"
+                 "controllerSpec G = {safety = {ONCE}}\ncontroller ||C = (P)~{G}.")
+
 # The order is the SARIF rules' index order: findings first, then diagnostics by category.
 RULES: dict[str, Rule] = _rules(
     Rule("deadlock", "Deadlock", "error", "finding",
@@ -69,6 +73,10 @@ RULES: dict[str, Rule] = _rules(
          "Two releasers enabled in one state can be perceived at once; the controller's step() lets "
          "the first in spec order win (reported with --controllers).",
          "R = (on -> W), W = (red -> R | blue -> R).", ("check", "--controllers")),
+    Rule("synthesis", "Unrealisable controller", "error", "finding",
+         "The environment can defeat a `controller`'s controllerSpec whatever the controller does; "
+         "the trace (and, for liveness, the cycle) is its counter-strategy (docs/synthesis.md).",
+         _UNREALISABLE),
     Rule("syntax", "Syntax error", "error", "syntax",
          "The text does not follow the FSP grammar.", "P = (a -> -> P).", tunable=False),
     Rule("nesting", "Nesting too deep", "error", "syntax",
@@ -115,6 +123,23 @@ RULES: dict[str, Rule] = _rules(
     Rule("no_target", "Nothing to check", "error", "semantic",
          "The file defines no process or composite for LTSA's DEFAULT target.",
          "const N = 3", tunable=False),
+    Rule("unrealisable", "Unrealisable controller in use", "error", "semantic",
+         "A composition (or `compile`, `simulate`) uses a `controller` whose controllerSpec cannot be "
+         "met; the message gives the environment's counter-strategy.",
+         _UNREALISABLE + "\n||CLOSED = (C || P).", tunable=False),
+    Rule("temporal_goal", "Temporal controllerSpec goal", "error", "semantic",
+         "A controllerSpec's assumption or liveness names an `assert` with a temporal operator; "
+         "MTSA's goals are propositions over fluents (GR(1) reads each as infinitely often).",
+         "P = (a -> b -> P).\nassert A = []a\ncontrollerSpec G = {liveness = {A}}\n"
+         "controller ||C = (P)~{G}.", tunable=False),
+    Rule("not_property", "Safety goal that is no property", "error", "semantic",
+         "A controllerSpec's safety names a process that is not a `property`.",
+         "P = (a -> P).\nQ = (a -> Q).\ncontrollerSpec G = {safety = {Q}}\ncontroller ||C = (P)~{G}.",
+         tunable=False),
+    Rule("unknown_action", "Action the environment lacks", "error", "semantic",
+         "A controllerSpec's controllable or marking set names an action the environment does not have.",
+         "P = (a -> P).\ncontrollerSpec G = {controllable = {b}}\ncontroller ||C = (P)~{G}.",
+         tunable=False),
     Rule("undefined_state", "Undefined indexed state", "warning", "semantic",
          "An index leaves the range of its definition; the state is taken to be ERROR, as LTSA does.",
          "C = C[0],\nC[i:0..1] = (up -> C[i+1] | down -> C[0])."),
@@ -145,8 +170,12 @@ RULES: dict[str, Rule] = _rules(
          "allows, or a range has more than ten million values.",
          "P = (a -> b -> c -> P).", ("check", "--max-states", "2"), tunable=False),
     Rule("symbolic", "Checked with BDDs", "note", "note",
-         "Which engine answered and what it leaves out (progress and LTL need the explicit engine).",
+         "Which engine answered and what it leaves out (LTL needs the explicit engine).",
          "A = (a -> A).\nB = (b -> B).\n||C = (A || B).", ("check", "--engine", "symbolic")),
+    Rule("reduction", "Checked with partial-order reduction", "note", "note",
+         "Deadlock and safety followed stubborn sets (progress not selected): the same verdicts, "
+         "valid traces, counts of the reduced graph; `--reduction none` searches everything.",
+         "A = (a -> b -> A).\nB = (c -> d -> B).\n||C = (A || B).", ("check", "--ignore", "progress")),
     Rule("controller_tau", "Internal step in a controller", "error", "controller",
          "A controller would take an internal (tau) transition; it moves only on releasers.",
          "P = (a -> b -> P)\\{a}.", ("compile",), tunable=False),

@@ -5,12 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
-from ..model.compose import DEFAULT_MAX_STATES, Product, materialise
 from ..model.lts import LTS
+from ..model.product import DEFAULT_MAX_STATES, Product
 from .findings import Finding
 from .progress import ProgressSpec, progress_findings
-from .safety import NO_ERRORS, safety_findings
 from .search import SearchResult, search
+from .sequential import MAX_TRANSITIONS, explore_sequential, progress_sequential
 
 __all__ = ["SystemResult", "check_system"]
 
@@ -36,6 +36,8 @@ class SystemResult:
     @property
     def safety_text(self) -> str:
         """LTSA's heading for the safety answer."""
+        from .safety import NO_ERRORS
+
         first = next((f for f in self.findings if f.check in ("deadlock", "property")), None)
         return first.message if first else NO_ERRORS
 
@@ -45,7 +47,12 @@ class SystemResult:
             if isinstance(self._system, LTS):
                 self._lts = self._system
             else:
-                self._lts = materialise(self.search.graph, self.name)
+                from ..model.compose import explore, materialise
+
+                graph = self.search.graph
+                if graph is None or graph.edge_src is None:  # a reduced or edge-free search
+                    graph = explore(self._system, record_edges=True)
+                self._lts = materialise(graph, self.name)
         return self._lts
 
 
@@ -56,16 +63,33 @@ def check_system(
     max_states: int = DEFAULT_MAX_STATES,
     on_progress: Callable[[int, int, int], None] | None = None,
     run_progress: bool = True,
+    reduction: str = "por",
 ) -> SystemResult:
     """Explore `system` once and run LTSA's checks on it: deadlock, property violation, progress.
 
     With no `progress` specs LTSA's default progress check applies (every visible action occurs in
-    every terminal set); `run_progress=False` skips the progress search (its rule is off).
-    Raises StateExplosionError past `max_states`.
+    every terminal set); `run_progress=False` skips it, and then the search keeps no edges and, with
+    `reduction="por"`, follows stubborn sets (analysis/por.py: same deadlock and safety verdicts,
+    counts of the reduced graph). Raises StateExplosionError past `max_states`. A lone process of
+    modest size is checked without numpy (analysis.sequential answers as the numpy engine does).
     """
-    result = search(system, record_edges=True, max_states=max_states, on_progress=on_progress)
-    findings = safety_findings(result)
-    prog = progress_findings(result.graph, progress) if run_progress else []
+    # (past max_states the numpy engine raises its StateExplosionError, with its counts)
+    # It decides alone only where nothing is found: a finding names its steps' places in the spec,
+    # which the numpy engine's graph gives.
+    findings = prog = None
+    if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS and \
+            system.n_states <= max_states:
+        graph, result = explore_sequential(system)
+        clean = result.verdict == "OK" and not (run_progress and progress_sequential(graph, progress))
+        if clean:
+            findings, prog = [], []
+    if findings is None:
+        from .safety import safety_findings
+
+        result = search(system, record_edges=run_progress, max_states=max_states,
+                        on_progress=on_progress, reduction=reduction)
+        findings = safety_findings(result)
+        prog = progress_findings(result.graph, progress) if run_progress else []
     findings.extend(prog)
     return SystemResult(
         name=result.name, states=result.states, transitions=result.transitions, findings=findings,

@@ -59,7 +59,7 @@ SCHEMA: dict = {
             "additionalProperties": False,
             "properties": {
                 "name": {"type": "string"},
-                "kind": {"enum": ["process", "composite", "property"]},
+                "kind": {"enum": ["process", "composite", "property", "controller"]},
                 "states": {"type": "integer", "minimum": 0},
                 "transitions": {"type": "integer", "minimum": 0},
                 "findings": {"type": "array", "items": {"$ref": "#/$defs/finding"}},

@@ -115,12 +115,15 @@ def target_lines(t: TargetResult) -> list[str]:
 
     Like LTSA, safety (deadlock and property) is reported first; progress and the rest follow.
     """
-    head = (f"{t.name} ({t.kind}): {_plural(t.states, 'state')}, "
-            f"{_plural(t.transitions, 'transition')}")
+    head = (f"{t.name} ({t.kind}): {_plural(t.states, 'state')}"
+            + (f", {_plural(t.transitions, 'transition')}" if t.transitions >= 0 else ""))
     lines = [head]
     off = tuple(getattr(t, "not_checked", ()))
     if not is_explored(t):
         lines.append("  (not a target: only its own static checks ran)")
+    elif t.kind == "controller":  # a synthesis target: realisability is its check
+        if not any(f.check == "synthesis" for f in t.findings):
+            lines.append("  Realisable: the synthesised controller satisfies its controllerSpec")
     elif not any(f.check in ("deadlock", "property") for f in t.findings):
         if "deadlock" not in off and "property" not in off:
             lines.append("  No deadlocks/errors")
