@@ -122,18 +122,22 @@ def _limits(args: argparse.Namespace):
     """The verb's --max-file-size and --max-memory in force while it runs (then the previous ones:
     main() called in-process, as tests and the pytest plugin do, leaves no limit behind)."""
     from . import fileio
-    from .model import budget
 
-    old = fileio.max_file_size(), budget._state["max_memory"]
+    old_size = fileio.max_file_size()
+    budget = None
     if getattr(args, "max_file_size", None):
         fileio.set_max_file_size(args.max_file_size)
-    if getattr(args, "max_memory", None):
+    if getattr(args, "max_memory", None):  # imported only when given: a light start otherwise
+        from .model import budget
+
+        old_memory = budget._state["max_memory"]
         budget.set_max_memory(args.max_memory)
     try:
         yield
     finally:
-        fileio.set_max_file_size(old[0])
-        budget.set_max_memory(old[1])
+        fileio.set_max_file_size(old_size)
+        if budget is not None:
+            budget.set_max_memory(old_memory)
 
 
 _OUTPUTS = {"output": "file", "render": "file", "out": "dir"}  # option dest -> kind of path

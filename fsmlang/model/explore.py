@@ -434,6 +434,7 @@ def explore(
                      f"{table.n:,} states reached, {n_trans:,} transitions", extra)
 
     table.on_grow = spent
+    per_row = 0  # [bytes] of edge arrays per frontier row, the largest seen so far
     table.add(t.start_code())
     parent = [np.array([-1], dtype=np.int64)]
     via = [np.array([0], dtype=np.int32)]
@@ -447,9 +448,12 @@ def explore(
         for c0 in range(lo, hi, _CHUNK):
             c1 = min(hi, c0 + _CHUNK)
             codes = table.codes[c0:c1]
+            # expanding makes the chunk's edges and a few copies: the budget must hold them, as
+            # estimated from the previous chunk's bytes per frontier row
+            spent(3 * per_row * (c1 - c0))
             rows, act, dst, err = _expand(t, codes)
             n_trans += len(rows)
-            # the rest of this chunk makes a few copies of its edges; the budget must hold them
+            per_row = max(per_row, (rows.nbytes + act.nbytes + dst.nbytes + err.nbytes) // (c1 - c0))
             spent(3 * (rows.nbytes + act.nbytes + dst.nbytes + err.nbytes))
             has_succ = np.zeros(c1 - c0, dtype=bool)
             has_succ[rows] = True

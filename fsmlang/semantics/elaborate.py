@@ -83,18 +83,19 @@ class _Budget:
         self.count = 0
 
     def spend(self, states: int, transitions: int, where: Span | None) -> None:
-        from ..diagnostics import StateExplosionError, error
-        from ..model import budget
-
         self.count += 1
         if states + transitions >= self.max_states:
+            from ..diagnostics import StateExplosionError, error
+
             span = where if where is not None and where.line > 0 else self.span
             raise StateExplosionError([error(
                 "state_explosion", f"{self.name}: more than {self.max_states:,} states and "
                 f"transitions while elaborating the process ({states:,} states, {transitions:,} "
                 "transitions)", span or Span.unknown(),
                 hint="raise --max-states, or make the index ranges smaller")])
-        if self.count % self.CHECK_EVERY == 0:
+        if self.count % self.CHECK_EVERY == 0:  # (small processes never import the budget)
+            from ..model import budget
+
             budget.check(self.name, where if where is not None and where.line > 0 else self.span,
                          f"{states:,} states and {transitions:,} transitions elaborated")
 

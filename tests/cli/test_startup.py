@@ -23,7 +23,7 @@ ALLOWED_FSMLANG = {
     "fsmlang.semantics", "fsmlang.semantics.program", "fsmlang.semantics.elaborate",
     "fsmlang.semantics.scope", "fsmlang.semantics.imported", "fsmlang.semantics.ltl_process",
     "fsmlang.model", "fsmlang.model.lts", "fsmlang.model.product", "fsmlang.model.ops",
-    "fsmlang.model.formulas",
+    "fsmlang.model.formulas", "fsmlang.model.budget",
     "fsmlang.model.minimise",
     "fsmlang.analysis", "fsmlang.analysis.findings", "fsmlang.analysis.system",
     "fsmlang.analysis.sequential", "fsmlang.analysis.search", "fsmlang.analysis.safety",
