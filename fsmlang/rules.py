@@ -140,6 +140,11 @@ RULES: dict[str, Rule] = _rules(
          "A controllerSpec's controllable or marking set names an action the environment does not have.",
          "P = (a -> P).\ncontrollerSpec G = {controllable = {b}}\ncontroller ||C = (P)~{G}.",
          tunable=False),
+    Rule("env_nondeterminism", "Environment the controller cannot follow", "error", "semantic",
+         "A controller's environment has a hidden move or two moves on one action from one state, "
+         "so the controller could not tell its state from the actions it sees.",
+         "P = (a -> P | a -> STOP).\ncontrollerSpec G = {controllable = {a}}\n"
+         "controller ||C = (P)~{G}.", tunable=False),
     Rule("undefined_state", "Undefined indexed state", "warning", "semantic",
          "An index leaves the range of its definition; the state is taken to be ERROR, as LTSA does.",
          "C = C[0],\nC[i:0..1] = (up -> C[i+1] | down -> C[0])."),

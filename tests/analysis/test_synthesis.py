@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 import fsmlang
 from fsmlang.analysis.ltl import Always, And, Atom, Eventually, Fluent, Implies, Not, Or, check_ltl
 from fsmlang.analysis.synthesis import Goal, Proposition, synthesise
+from fsmlang.diagnostics import FsmlangError
 from fsmlang.model.compose import parallel
 from fsmlang.model.lts import ERROR, lts_from_labelled
 
@@ -157,8 +158,10 @@ def test_a_proposition_must_not_be_temporal():
 def games(draw):
     n = draw(st.integers(2, 6))
     actions = ["a", "b", "c", "u", "v"]
-    rows = draw(st.sets(st.tuples(st.integers(0, n - 1), st.sampled_from(actions),
-                                  st.integers(-1, n - 1)), min_size=1, max_size=14))
+    # deterministic environments: one move per (state, action), as synthesis requires
+    moves = draw(st.dictionaries(st.tuples(st.integers(0, n - 1), st.sampled_from(actions)),
+                                 st.integers(-1, n - 1), min_size=1, max_size=14))
+    rows = [(src, a, d) for (src, a), d in moves.items()]
     ctrl = frozenset(draw(st.sets(st.sampled_from(actions))))
     live = draw(st.sampled_from([(), ("a",), ("a", "u")]))
     assume = draw(st.sampled_from([(), ("v",)]))
@@ -187,13 +190,13 @@ def test_random_games_engines_agree_and_controllers_hold(game):
         assert check_ltl(closed, _gr1_formula(goal), fluents, "GR1") is None
 
 
-def test_a_nondeterministic_environment_is_controlled_by_what_the_controller_sees():
-    # `a` may lead to S0 or to S1, where the controllable `b` is fatal: the controller cannot tell
-    # them apart after `a`, so it must never allow `b` after an `a` (found by hypothesis)
+def test_an_environment_the_controller_cannot_follow_is_refused():
+    # after `a` the environment is in S0 or S1 and which actions are possible depends on which: the
+    # controller cannot see it (a game of imperfect information), so the environment is refused
     env = lts_from_labelled("ENV", ["S0", "S1"], [(0, "a", 0), (0, "a", 1), (0, "b", 0), (1, "b", -1)])
     for engine in ("explicit", "symbolic"):
-        r = synthesise([env], Goal("G", controllable=frozenset({"b"})), name="C", engine=engine)
-        assert r.realisable
-        closed = _closed_loop(r.controller, [env])
-        assert all(d != ERROR for _, _, d in closed.transitions)
-        assert ("b" in {a for _, a, _ in closed.iter_labelled()})  # b stays allowed before any a
+        with pytest.raises(FsmlangError, match="ENV has two moves on a from S0 \\(to S0 and to S1\\)"):
+            synthesise([env], Goal("G", controllable=frozenset({"b"})), name="C", engine=engine)
+    hidden = lts_from_labelled("ENV", ["S0", "S1"], [(0, "tau", 1), (1, "b", 0)])
+    with pytest.raises(FsmlangError, match="ENV has a hidden move from S0"):
+        synthesise([hidden], Goal("G", controllable=frozenset({"b"})), name="C")

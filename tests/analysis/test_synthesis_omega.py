@@ -76,9 +76,10 @@ def omega_realisable(arena: ExplicitArena, assumptions, goals) -> bool:
 @st.composite
 def gr1_games(draw):
     n = draw(st.integers(2, 6))
-    rows = draw(st.sets(st.tuples(st.integers(0, n - 1), st.sampled_from(ACTIONS),
-                                  st.integers(-1, n - 1)), min_size=1, max_size=14))
-    env = lts_from_labelled("ENV", [f"S{i}" for i in range(n)], sorted(rows), extra_actions=ACTIONS)
+    moves = draw(st.dictionaries(st.tuples(st.integers(0, n - 1), st.sampled_from(ACTIONS)),
+                                 st.integers(-1, n - 1), min_size=1, max_size=14))  # deterministic
+    rows = sorted((src, a, d) for (src, a), d in moves.items())
+    env = lts_from_labelled("ENV", [f"S{i}" for i in range(n)], rows, extra_actions=ACTIONS)
     goal = Goal("G", controllable=frozenset(draw(st.sets(st.sampled_from(ACTIONS)))),
                 liveness=tuple(Proposition(a, Atom(a)) for a in draw(st.sampled_from([("a",), ("a", "u")]))),
                 assumptions=tuple(Proposition(a, Atom(a)) for a in draw(st.sampled_from([(), ("v",)]))))

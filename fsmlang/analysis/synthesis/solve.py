@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from ...diagnostics import Span
-from ...model.lts import ERROR, LTS
+from ...diagnostics import FsmlangError, Span, error
+from ...model.lts import LTS
 from ...model.product import DEFAULT_MAX_STATES
 from ..ltl import Atom, Fluent
 from . import fixpoint
@@ -101,49 +101,28 @@ def game_components(environment: Sequence[LTS], goal: Goal) -> tuple[list[LTS], 
 
 
 def observed(m: LTS) -> LTS:
-    """The environment component as the controller sees it: itself when deterministic, else its
-    subset construction (a belief state per trace), where a move that may reach ERROR reaches it and
-    a belief holding a state that may be stuck gets a silent environment move into a stuck sink (the
-    environment may always pick the worst state the controller cannot tell apart)."""
-    moves: dict[int, dict[int, set[int]]] = {}
-    for src, a, d in m.transitions:
-        moves.setdefault(src, {}).setdefault(a, set()).add(d)
-    if all(len(ds) == 1 for by in moves.values() for ds in by.values()) and \
-            not any(0 in by for by in moves.values()):
-        return m
-    if any(0 in by for by in moves.values()):  # tau moves: LTSA's determinisation (tau saturated)
-        from ...model.minimise import determinise
+    """The environment component itself, which the controller must be able to follow.
 
-        return determinise(m)
-    stuck = {st for st in range(m.n_states) if st not in moves and st not in set(m.end_states)}
-    subsets: list[frozenset[int]] = [frozenset({0})]
-    index = {subsets[0]: 0}
-    rows: list[tuple[int, int, int]] = []
-    sink_rows: list[int] = []
-    i = 0
-    while i < len(subsets):
-        belief, by = subsets[i], {}
-        for st in belief:
-            for a, ds in moves.get(st, {}).items():
-                by.setdefault(a, set()).update(ds)
-        for a, ds in sorted(by.items()):
-            if ERROR in ds:
-                rows.append((i, a, ERROR))
-                continue
-            target = frozenset(ds)
-            if target not in index:
-                index[target] = len(subsets)
-                subsets.append(target)
-            rows.append((i, a, index[target]))
-        if by and belief & stuck:
-            sink_rows.append(i)
-        i += 1
-    names = [m.state_names[min(b)] if len(b) == 1 else
-             "{" + ",".join(m.state_names[x] for x in sorted(b)) + "}" for b in subsets]
-    if sink_rows:
-        rows += [(r, 0, len(names)) for r in sink_rows]
-        names.append("STUCK")
-    return LTS(m.name, tuple(names), m.actions, tuple(sorted(rows)))
+    The controller sees only the actions that happen. An environment with a hidden (tau) move or
+    two moves on one action from one state would leave it unsure of the environment's state, and
+    then which actions are possible depends on what it cannot see: a game of imperfect information
+    that this solver does not decide, so such an environment is refused at its place (MTSA, too,
+    synthesises for deterministic models).
+    """
+    seen: dict[tuple[int, int], int] = {}
+    for src, a, d in m.transitions:
+        if a == 0 or (src, a) in seen:
+            why = (f"a hidden move from {m.state_name(src)}" if a == 0 else
+                   f"two moves on {m.actions[a]} from {m.state_name(src)} (to "
+                   f"{m.state_name(seen[(src, a)])} and to {m.state_name(d)})")
+            span = (m.transition_spans or {}).get((src, a, d)) or m.span or Span.unknown()
+            raise FsmlangError([error(
+                "env_nondeterminism",
+                f"synthesis needs an environment the controller can follow: {m.name} has {why}",
+                span, hint="make the environment deterministic (name the outcomes apart) and "
+                           "keep its actions visible")])
+        seen[(src, a)] = d
+    return m
 
 
 def _atoms(formula) -> list[str]:
