@@ -214,3 +214,15 @@ class Automaton:
     def is_deterministic(self) -> bool:
         """δ is a function: no (state, action) has two successors."""
         return all(len(v) == 1 for v in self.delta.values())
+
+
+def unique_state_names(names: Sequence[str]) -> list[str]:
+    """Names made unique by a '#k' suffix, the k-th state of one name (k >= 2) marked: two states
+    can share an origin (a prefix's fresh states, a controller's copies of one environment state)."""
+    seen: dict[str, int] = {}
+    out = []
+    for n in names:
+        k = seen.get(n, 0)
+        seen[n] = k + 1
+        out.append(n if k == 0 else f"{n}#{k + 1}")
+    return out

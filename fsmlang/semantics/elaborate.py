@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
-from ..model.lts import ERROR, LTS, TAU
+from ..model.lts import ERROR, LTS, TAU, unique_state_names
 from ..syntax import ast as A
 from .scope import Scope, Value, as_int, evaluate, expand_labels, fail, index_bindings
 
@@ -391,7 +391,7 @@ class SequentialCompiler:
                 if d != ERROR and d not in number:
                     stack.append(d)
         order = sorted(number, key=number.get)
-        names = _unique_names([m.names[s] for s in order])
+        names = unique_state_names([m.names[s] for s in order])
         trans = sorted({(number[s], a, ERROR if d == ERROR else number[d])
                         for s in order for a, d in out.get(s, ())})
         tspans = {}
@@ -447,17 +447,6 @@ def _step_name(origin: str, action: str) -> str:
         return name
     half = _NAME_LIMIT // 2 - 2
     return f"{name[:half]}...{name[-half:]}"
-
-
-def _unique_names(names: list[str]) -> list[str]:
-    """Names made unique by a '#k' suffix (fresh prefix states can share an origin)."""
-    seen: dict[str, int] = {}
-    out = []
-    for n in names:
-        k = seen.get(n, 0)
-        seen[n] = k + 1
-        out.append(n if k == 0 else f"{n}#{k + 1}")
-    return out
 
 
 def parameter_values(pdef, args: tuple[Value, ...] | None, scope: Scope, span: Span) -> dict[str, Value]:

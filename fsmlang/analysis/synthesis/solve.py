@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from ...diagnostics import FsmlangError, Span, error
-from ...model.lts import LTS
+from ...model.lts import LTS, unique_state_names
 from ...model.product import DEFAULT_MAX_STATES
 from ..ltl import Atom, Fluent
 from . import fixpoint
@@ -280,18 +280,7 @@ def _controller_lts(arena, name: str, named: int, starts, moves_of, memory_names
     from ...model import minimise
 
     lts = minimise.strong(LTS(name, tuple(names), arena.actions, tuple(sorted(rows))))
-    return LTS(name, tuple(_unique(list(lts.state_names))), lts.actions, lts.transitions)
-
-
-def _unique(names: list[str]) -> list[str]:
-    """State names made unique by a numeric suffix where two controller states share a label."""
-    seen: dict[str, int] = {}
-    out = []
-    for n in names:
-        k = seen.get(n, 0)
-        seen[n] = k + 1
-        out.append(n if k == 0 else f"{n}#{k}")
-    return out
+    return LTS(name, tuple(unique_state_names(lts.state_names)), lts.actions, lts.transitions)
 
 
 def _counter_strategy(arena, goal: Goal, safe, region, values, kind: str) -> CounterStrategy:
