@@ -1,10 +1,11 @@
 """`fsmlang check`: files -> FileResults, with every check the targets call for.
 
 Per file: the front end's diagnostics (errors stop the file); per sequential process the static
-checks (nondeterminism, states never reached); per target (the composites, else LTSA's DEFAULT, or
-the one named) the explored checks (deadlock, property violation, progress, LTL assertions). Which
-rules run and how severe their findings are is the file's Policy (fsmlang.config): a rule selected
-off is not even computed where that saves work (progress, LTL, the static checks).
+checks (fsmlang.analysis.static: nondeterminism, states never reached); per target (the composites,
+else LTSA's DEFAULT, or the one named) the explored checks (deadlock, property violation, progress,
+LTL assertions). Which rules run and how severe their findings are is the file's Policy
+(fsmlang.config): a rule selected off is not even computed where that saves work (progress, LTL,
+the static checks).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from .analysis.findings import FileResult, Finding, TargetResult, Verdict, VerdictKind
+from .analysis.static import nondeterminism_findings, unreachable_findings
 from .config import COMMAND_LINE, ConfigFinder, Policy, Selection, inline_suppressions
 from .diagnostics import Diagnostic, FsmlangError, Span, StateExplosionError, did_you_mean, error
 from .loading import SPEC_SUFFIXES, Loaded, load
@@ -40,47 +42,6 @@ def spec_files(paths: Iterable[str | Path]) -> list[tuple[str, Diagnostic | None
     return out
 
 
-def nondeterminism_findings(lts: LTS, severity: str = "warning") -> list[Finding]:
-    """Every state with two transitions on one action, naming both successors and the choice's place."""
-    out = []
-    by_key: dict[tuple[int, int], list[int]] = {}
-    for s, a, d in lts.transitions:
-        by_key.setdefault((s, a), []).append(d)
-    spans = lts.transition_spans or {}
-    for (s, a), dests in sorted(by_key.items()):
-        if len(dests) < 2 or a == 0:
-            continue
-        first, second = dests[0], dests[1]
-        span = spans.get((s, a, second)) or spans.get((s, a, first))
-        out.append(Finding(
-            check="nondeterminism", severity=severity,
-            message=(f"state {lts.state_name(s)} has two transitions on {lts.actions[a]}: to "
-                     f"{lts.state_name(first)} and to {lts.state_name(second)}"),
-            state=lts.state_name(s), span=span,
-            details={"action": lts.actions[a],
-                     "successors": [lts.state_name(d) for d in dests]}))
-    return out
-
-
-def _unreachable_findings(name: str, loaded: Loaded) -> list[Finding]:
-    """One warning per definition with states never reached (an indexed one names a few of them)."""
-    by_place: dict = {}
-    for state, span in loaded.program.unreachable.get(name, []):
-        by_place.setdefault(span, []).append(state)
-    out = []
-    for span, states in by_place.items():
-        if len(states) == 1:
-            what = f"{states[0]} is"
-        else:
-            shown = ", ".join(states[:3])
-            what = f"{shown} and {len(states) - 3} more are" if len(states) > 3 else \
-                f"{', '.join(states[:-1])} and {states[-1]} are"
-        out.append(Finding(check="unreachable", severity="warning",
-                           message=f"{what} never reached from the start of {name}",
-                           state=states[0], span=span, details={"states": states}))
-    return out
-
-
 def _process_result(name: str, loaded: Loaded, lts: LTS, policy: Policy,
                     controllers: bool) -> TargetResult:
     """The static checks of one sequential process, those the policy runs.
@@ -94,7 +55,7 @@ def _process_result(name: str, loaded: Loaded, lts: LTS, policy: Policy,
         static += nondeterminism_findings(lts, "error" if controllers and not lts.is_property
                                           else "warning")
     if policy.runs("unreachable"):
-        static += _unreachable_findings(name, loaded)
+        static += unreachable_findings(name, loaded.program.unreachable.get(name, []))
     if controllers and policy.runs("releaser_conflict"):
         static += _conflicts(loaded, lts)
     return TargetResult(name, kind, lts.n_states, lts.n_transitions, tuple(static), lts.span,

@@ -30,8 +30,7 @@ ALLOWED_FSMLANG = {
     "fsmlang.analysis.progress", "fsmlang.analysis.rules", "fsmlang.analysis.steps",
     "fsmlang.syntax.closing",
     "fsmlang.report", "fsmlang.report.text", "fsmlang.report.jsonreport",
-    # `import fsmlang` hands the spec loader to the task registry (standard library only, no numpy)
-    "fsmlang.sim", "fsmlang.sim.tasks", "fsmlang.sim.tasks.registry",
+    "fsmlang.analysis.static",
 }
 
 
