@@ -46,7 +46,7 @@ def layout(data: bytes, path: str) -> tuple[str, str]:
     not UTF-8 (rewriting would lose them), or whose layout would change its meaning.
     """
     from ..diagnostics import SourceError
-    from ..format import verified_format
+    from ..syntax.format import verified_format
     from ..syntax.parser import decode_source
 
     warnings: list = []

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from lsprotocol import types as T
 
-from ..format import KEYWORDS
+from ..syntax.format import KEYWORDS
 from .analysis import Analysis
 from .navigation import SYMBOL_KINDS
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from lsprotocol import types as T
 
-from ..format import format_source, tokenize
+from ..syntax.format import format_source, tokenize
 from .index import Index, index_text
 from .positions import offsets_range
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import bisect
 from dataclasses import dataclass, field
 
-from ..format import Token, tokenize
+from ..syntax.format import Token, tokenize
 
 # keyword -> kind of the definition it introduces (its name follows it)
 _KEYWORD_KINDS = {

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from lsprotocol import types as T
 
-from ..format import tokenize
+from ..syntax.format import tokenize
 from .index import Index
 from .positions import utf16_len
 

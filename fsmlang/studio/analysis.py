@@ -201,7 +201,7 @@ def neighbourhood_dot(lts_json: dict, focus: list[int]) -> dict:
 
 def format_text(text: str) -> dict:
     """`fsmlang fmt` of the text, or the diagnostics that stop it."""
-    from ..format import format_source
+    from ..syntax.format import format_source
 
     try:
         return {"ok": True, "text": format_source(text)}
@@ -244,7 +244,7 @@ def grammar_keywords() -> list[str]:
 def syntax() -> dict:
     """The token classes of the highlighter: the grammar's keywords, and the operators of fsmlang's
     tokenizer (`fsmlang fmt`'s and the Pygments lexer's), longest first."""
-    from ..format import OPERATORS
+    from ..syntax.format import OPERATORS
 
     return {"keywords": grammar_keywords(), "operators": list(OPERATORS),
             "constants": ["STOP", "END", "ERROR"]}

@@ -138,6 +138,24 @@ def _definition_before(text: str, offset: int) -> str | None:
 
 
 @lru_cache(maxsize=1)
+@lru_cache(maxsize=1)
+def grammar_keywords() -> frozenset[str]:
+    """FSP's reserved words, read off fsp.lark: its fixed strings that look like names (`const`,
+    `when`, `STOP`) and its alternations of such words (`controller | heuristic`). LTL's U, W and X
+    are words only inside a formula (elsewhere they are process names), so they are left out."""
+    word = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+    out: set[str] = set()
+    for t in grammar_parser().terminals:
+        value = t.pattern.value
+        if t.pattern.type == "str" and word.fullmatch(value):
+            out.add(value)
+        elif t.pattern.type == "re":
+            alternatives = re.fullmatch(r"\(\?:([A-Za-z_|]+)\)", value)
+            if alternatives and all(word.fullmatch(w) for w in alternatives.group(1).split("|")):
+                out.update(alternatives.group(1).split("|"))
+    return frozenset(out - {"U", "W", "X"})
+
+
 def _terminal_words() -> dict[str, str]:
     """Every terminal of the grammar -> its words: fixed strings quoted, patterns from _WORDS."""
     words = {t.name: f"'{t.pattern.value}'" for t in grammar_parser().terminals

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 import fsmlang
 from fsmlang.cli import main
 from fsmlang.diagnostics import FsmlangError
-from fsmlang.format import format_source, significant_tokens, tokenize
+from fsmlang.syntax.format import format_source, significant_tokens, tokenize
 from tests.corpus import expected_rows
 
 CORPUS = Path(__file__).resolve().parents[2] / ".." / "shared" / "corpus"

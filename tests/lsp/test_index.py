@@ -64,7 +64,7 @@ def test_the_outline_nests_locals_and_parameters():
 
 
 def test_format_edits_touch_only_whitespace_and_give_fmts_text():
-    from fsmlang.format import format_source
+    from fsmlang.syntax.format import format_source
 
     text = "P=(a->b->P).\n\n\n||S=(P||P)."
     edits = format_edits(index_text(text), "x.fsp")

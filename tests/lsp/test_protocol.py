@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from fsmlang.format import format_source
+from fsmlang.syntax.format import format_source
 
 from .client import LspClient
 

@@ -6,12 +6,12 @@ from pathlib import Path
 
 import pytest
 
-from fsmlang.format import DECLARATION_KEYWORDS, KEYWORDS
+from fsmlang.syntax.format import DECLARATION_KEYWORDS, KEYWORDS
 
 pygments = pytest.importorskip("pygments")
 from pygments.token import Comment, Error, Keyword, Name, Operator  # noqa: E402 (after the path set-up / importorskip above)
 
-from fsmlang.lexer import FspLexer  # noqa: E402 (after the path set-up / importorskip above)
+from fsmlang.syntax.pygments_lexer import FspLexer  # noqa: E402 (after the path set-up / importorskip above)
 
 GRAMMAR = Path(__file__).resolve().parents[2] / "editors" / "fsp.tmLanguage.json"
 SPEC = """\

@@ -35,7 +35,7 @@ def run_one(text: str | bytes, folder: Path) -> tuple[str, str]:
     """(outcome, detail) of one input; see the module docstring."""
     from fsmlang.check import check_file
     from fsmlang.diagnostics import FsmlangError
-    from fsmlang.format import verified_format
+    from fsmlang.syntax.format import verified_format
 
     path = folder / "fuzz.fsp"
     path.write_bytes(text if isinstance(text, bytes) else text.encode("utf-8", "surrogatepass"))

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from fsmlang.format import same_ast, verified_format
 from fsmlang.loading import load
 from fsmlang.model.budget import default_max_memory, total_memory
+from fsmlang.syntax.format import same_ast, verified_format
 from fsmlang.syntax.parser import parse
 
 FSMLANG = str(Path(sys.executable).with_name("fsmlang"))

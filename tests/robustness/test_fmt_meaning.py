@@ -2,9 +2,9 @@
 
 import pytest
 
-import fsmlang.format as F
+import fsmlang.syntax.format as F
 from fsmlang.diagnostics import FspSyntaxError
-from fsmlang.format import same_ast, verified_format
+from fsmlang.syntax.format import same_ast, verified_format
 from fsmlang.syntax.parser import parse
 
 HEAD = "P = (a -> P).\n"

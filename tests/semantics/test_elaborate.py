@@ -216,7 +216,7 @@ def test_generated_programs_compile_or_fail_with_fsmlang_errors(spec):
 
 
 def test_shipped_specs_are_in_canonical_layout():
-    from fsmlang.format import format_source
+    from fsmlang.syntax.format import format_source
 
     for spec in sorted(SPECS.glob("*.fsp")):
         if spec.name == "hom_for.fsp":

@@ -11,7 +11,7 @@ import pytest
 
 import fsmlang
 from fsmlang.analysis.system import check_system
-from fsmlang.format import format_source
+from fsmlang.syntax.format import format_source
 from fsmlang.syntax.parser import parse
 from fsmlang.syntax.printer import print_spec
 

@@ -112,8 +112,8 @@ def test_foraging_run_moves_the_robots(studio, page):
 
 
 def test_the_highlighters_keywords_are_the_grammars():
-    from fsmlang.format import KEYWORDS
     from fsmlang.studio.analysis import syntax
+    from fsmlang.syntax.format import KEYWORDS
 
     words = set(syntax()["keywords"])
     assert {"const", "range", "property", "progress", "fluent", "assert", "when", "forall"} <= words
@@ -124,7 +124,7 @@ def test_the_highlighters_keywords_are_the_grammars():
 def test_highlighting_follows_the_projects_tokenizer(studio, page):
     from pathlib import Path
 
-    from fsmlang.format import tokenize
+    from fsmlang.syntax.format import tokenize
 
     open_page(page, studio, "team_forage.fsp")
     text = (Path(__file__).resolve().parents[2] / "specs" / "team_forage.fsp").read_text()
@@ -175,7 +175,7 @@ def test_a_new_file_is_made_under_the_folder_and_opened(studio, page, workspace)
 
 
 def test_format_zoom_and_the_controller_download(studio, page, tmp_path):
-    from fsmlang.format import format_source
+    from fsmlang.syntax.format import format_source
 
     open_page(page, studio, "new.fsp")
     messy = "P=(a->b->P|c->STOP).\n"

@@ -10,7 +10,7 @@ function escapeRe(s) {
   return s.replace(/[.*+?^${}()|[\]\\]/g, "\\$&");
 }
 
-// The same alternation as fsmlang.format._TOKEN_RE, in the same order (longest operators first).
+// The same alternation as fsmlang.syntax.format._TOKEN_RE, in the same order (longest operators first).
 export function makeTokenizer(syntax) {
   const ops = syntax.operators.map(escapeRe).join("|");
   const re = new RegExp(

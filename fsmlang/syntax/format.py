@@ -12,14 +12,12 @@ import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from .diagnostics import Diagnostic, FspSyntaxError, Span
+from ..diagnostics import Diagnostic, FspSyntaxError, Span
+from .parser import grammar_keywords
 
-KEYWORDS = frozenset(
-    ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal",
-     "deterministic", "animation", "when", "if", "then", "else", "forall", "exists", "STOP", "END",
-     "ERROR", "initially", "import", "constraint", "ltl_property", "rigid", "compose", "safe",
-     "target", "actions", "controls", "controllerSpec", "controller", "heuristic", "safety",
-     "assumption", "liveness", "controllable", "marking", "nonblocking"])
+# FSP's reserved words, from the grammar itself (fsp.lark), so the formatter, the highlighters and
+# the language server know exactly the words the parser does.
+KEYWORDS = grammar_keywords()
 # Keywords that start a top-level definition.
 DECLARATION_KEYWORDS = frozenset(
     ["const", "range", "set", "property", "progress", "menu", "fluent", "assert", "minimal",
@@ -457,7 +455,7 @@ def verified_format(text: str, path: str = "<string>") -> str:
     nothing), and an FspSyntaxError naming the first changed line when the layout would change the
     meaning: then nothing must be written.
     """
-    from .syntax.parser import parse
+    from .parser import parse
 
     original = parse(text, path)
     formatted = format_source(text, path)
