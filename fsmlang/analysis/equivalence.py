@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import UsageError
 from ..model.lts import ERROR, LTS, TAU
-from ..model.minimise import _END_MARK, _saturate, bisimulation_classes
+from ..model.minimise import bisimulation_classes, refinement_rounds, saturate
 
 RELATIONS = ("strong", "weak", "trace")
 
@@ -188,24 +188,6 @@ def _union_moves(a: LTS, b: LTS) -> tuple[tuple[str, ...], list[set[tuple[int, i
     return actions, adj, ends
 
 
-def _refinement_rounds(adj, ends) -> list[list[int]]:
-    """The partition after each round of signature refinement, from the one-block start to the last."""
-    n = len(adj)
-    rounds = [[0] * n]
-    while True:
-        cls = rounds[-1]
-        ids: dict[tuple, int] = {}
-        new = []
-        for s in range(n):
-            sig = frozenset((act, cls[d] if d >= 0 else ERROR) for act, d in adj[s])
-            if s in ends:
-                sig = sig | {(_END_MARK, 0)}
-            new.append(ids.setdefault((cls[s], sig), len(ids)))
-        if len(ids) == len(set(cls)):
-            return rounds
-        rounds.append(new)
-
-
 def _bisimulation(a: LTS, b: LTS, relation: str, names: Sequence[str]) -> EquivalenceResult:
     """Strong or weak bisimilarity of the start states by joint partition refinement.
 
@@ -215,13 +197,13 @@ def _bisimulation(a: LTS, b: LTS, relation: str, names: Sequence[str]) -> Equiva
     """
     actions, adj, ends = _union_moves(a, b)
     if relation == "weak":
-        adj = _saturate(adj)
+        adj = saturate(adj)
     off = a.n_states
     cls = bisimulation_classes(adj, ends)
     if cls[0] == cls[off]:
         return EquivalenceResult(True, relation, None,
                                  f"{names[0]} and {names[1]} are {relation}ly bisimilar")
-    rounds = _refinement_rounds(adj, ends)
+    rounds = list(refinement_rounds(adj, ends))
     formula = _formula(adj, ends, rounds, actions, 0, off)
     who, other = names[0], names[1]
     if formula[0] == "not":  # say it positively, of the side that has the move

@@ -17,13 +17,14 @@ told apart from deadlocked ones (LTSA marks END with a private action while it m
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections import deque
+from collections.abc import Iterator, Sequence
 
 from .lts import ERROR, LTS
 
 TAU_INDEX = 0
 # Private action index used while refining: marks END states so they never merge with STOP.
-_END_MARK = -2
+END_MARK = -2
 
 Adjacency = list[set[tuple[int, int]]]
 
@@ -93,7 +94,7 @@ def _tau_closures(adj: Adjacency) -> list[frozenset[int]]:
     return closure  # type: ignore[return-value]
 
 
-def _saturate(adj: Adjacency) -> Adjacency:
+def saturate(adj: Adjacency) -> Adjacency:
     """The observational relation: s =a=> t iff s tau* a tau* t (a visible), s =tau=> t iff s tau* t."""
     closure = _tau_closures(adj)
     sat: Adjacency = []
@@ -146,28 +147,35 @@ def _remove_nondet_tau(adj: Adjacency) -> tuple[Adjacency, list[int]]:
             return adj, ids
 
 
-def bisimulation_classes(adj: Adjacency, end_states=frozenset()) -> list[int]:
-    """The coarsest strong bisimulation of the moves `adj`: class ids numbered by smallest member.
+def refinement_rounds(adj: Adjacency, end_states=frozenset()) -> Iterator[list[int]]:
+    """The partitions of signature refinement, round by round: the one-block start, then each split.
 
-    Signature refinement: each round a state's signature is its set of (action, class of target)
-    pairs (ERROR's class is ERROR); the partition only splits, so it stops when the count holds.
+    Each round a state's signature is its set of (action, class of target) pairs (ERROR's class is
+    ERROR; an END state also carries END_MARK); the partition only splits, so the rounds stop when
+    the number of classes holds. The last partition yielded is the coarsest strong bisimulation.
     """
     n = len(adj)
     cls = [0] * n
     count = 1
+    yield cls
     while True:
-        sig_ids: dict[frozenset, int] = {}
+        sig_ids: dict[tuple, int] = {}
         new = [0] * n
         for s in range(n):
             sig = frozenset((a, cls[d] if d >= 0 else ERROR) for a, d in adj[s])
             if s in end_states:
-                sig = sig | {(_END_MARK, 0)}
-            key = (cls[s], sig)
-            new[s] = sig_ids.setdefault(key, len(sig_ids))
+                sig = sig | {(END_MARK, 0)}
+            new[s] = sig_ids.setdefault((cls[s], sig), len(sig_ids))
         if len(sig_ids) == count:
-            break
+            return
         cls, count = new, len(sig_ids)
-    return _number_by_smallest(new)
+        yield cls
+
+
+def bisimulation_classes(adj: Adjacency, end_states=frozenset()) -> list[int]:
+    """The coarsest strong bisimulation of the moves `adj`: class ids numbered by smallest member."""
+    (last,) = deque(refinement_rounds(adj, end_states), maxlen=1)
+    return _number_by_smallest(last)
 
 
 def _number_by_smallest(cls: Sequence[int]) -> list[int]:
@@ -213,7 +221,7 @@ def weak(lts: LTS, reduce_tau: bool = True) -> LTS:
     adj = _adjacency(lts)
     adj, ids = _remove_nondet_tau(adj) if reduce_tau else (adj, list(range(len(adj))))
     names, ends, spans = _carry_over(lts, ids)
-    sat = _saturate(adj)
+    sat = saturate(adj)
     cls = bisimulation_classes(sat, ends)
     return _quotient(lts, adj, cls, ends, names, True, spans)
 
@@ -247,7 +255,7 @@ def determinise(lts: LTS) -> LTS:
     if _is_deterministic(adj):
         return lts
     if any(a == TAU_INDEX for moves in adj for a, _ in moves):
-        sat = _saturate(adj)
+        sat = saturate(adj)
         adj = [{(a, d) for a, d in moves if a != TAU_INDEX} for moves in sat]
     subsets: list[frozenset[int]] = [frozenset({0})]
     index = {subsets[0]: 0}

@@ -74,12 +74,12 @@ def _sides(a, b, r, weak=False):
     """Whether the explanation's formula holds of a's start and of b's start, checked on each side's
     own moves (saturated for weak bisimulation); the explanation names first the side it holds of."""
     from fsmlang.analysis.equivalence import holds
-    from fsmlang.model.minimise import _saturate
+    from fsmlang.model.minimise import saturate
 
     def check(p):
         adj = [set(row) for row in p.out_table()]
         if weak:
-            adj = _saturate(adj)
+            adj = saturate(adj)
         return holds(adj, set(p.end_states), p.actions, 0, r.formula)
 
     from fsmlang.analysis.equivalence import show_formula
