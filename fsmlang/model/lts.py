@@ -226,3 +226,23 @@ def unique_state_names(names: Sequence[str]) -> list[str]:
         seen[n] = k + 1
         out.append(n if k == 0 else f"{n}#{k + 1}")
     return out
+
+
+def ltsa_reachable_order(successors: Sequence[Iterable[int]]) -> list[int]:
+    """The states reachable from 0 in LTSA's `EventState.reachable` order.
+
+    Iterative depth-first search with an explicit stack: a state takes the next number when it is
+    popped unvisited; its successors not yet numbered (ERROR, -1, never) are then pushed in the order
+    given (ascending action, then target), so the last pushed is explored first.
+    """
+    order: list[int] = []
+    seen: set[int] = set()
+    stack = [0]
+    while stack:
+        v = stack.pop()
+        if v in seen:
+            continue
+        seen.add(v)
+        order.append(v)
+        stack.extend(d for d in successors[v] if d >= 0 and d not in seen)
+    return order

@@ -20,7 +20,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Iterator, Sequence
 
-from .lts import ERROR, LTS
+from .lts import ERROR, LTS, ltsa_reachable_order
 
 TAU_INDEX = 0
 # Private action index used while refining: marks END states so they never merge with STOP.
@@ -43,24 +43,6 @@ def _build(lts: LTS, names: Sequence[str], adj: Adjacency, end_states, state_spa
     transitions = tuple(sorted((s, a, d) for s, moves in enumerate(adj) for a, d in moves))
     return LTS(lts.name, tuple(names), lts.actions, transitions, frozenset(end_states),
                state_spans=state_spans, span=lts.span, is_property=lts.is_property)
-
-
-def _reachable_order(adj: Adjacency) -> list[int]:
-    """LTSA's `reachable()` numbering: iterative DFS from 0, a state numbered when popped unvisited,
-    its successors pushed in ascending (action, target) order, so the last pushed is explored first."""
-    order: list[int] = []
-    seen: set[int] = set()
-    stack = [0]
-    while stack:
-        s = stack.pop()
-        if s in seen:
-            continue
-        seen.add(s)
-        order.append(s)
-        for _a, d in sorted(adj[s]):
-            if d >= 0 and d not in seen:
-                stack.append(d)
-    return order
 
 
 def _renumber(adj: Adjacency, order: Sequence[int]) -> Adjacency:
@@ -140,7 +122,7 @@ def _remove_nondet_tau(adj: Adjacency) -> tuple[Adjacency, list[int]]:
                     new.add((a, d))
             adj[s] = new
         before = len(adj)
-        order = _reachable_order(adj)
+        order = ltsa_reachable_order([[d for _a, d in sorted(moves)] for moves in adj])
         adj = _renumber(adj, order)
         ids = [ids[o] for o in order]
         if len(adj) == before:

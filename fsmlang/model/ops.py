@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 
 from ..diagnostics import FsmlangError, Span, error
-from .lts import ERROR, LTS, TAU
+from .lts import ERROR, LTS, TAU, ltsa_reachable_order
 
 __all__ = [
     "covered_by",
@@ -235,21 +235,10 @@ def make_property(lts: LTS) -> LTS:
 # ---- reachability --------------------------------------------------------------------------------
 
 def reachable_part(lts: LTS) -> LTS:
-    """The states reachable from 0, renumbered as LTSA's `EventState.reachable` does.
-
-    Iterative depth-first search with an explicit stack: a state gets the next number when it is popped
-    unvisited; its successors not yet numbered are then pushed in transition order (ascending action,
-    then target), so the last-pushed (highest action) is explored first.
-    """
-    out = lts.out_table()
-    number: dict[int, int] = {}
-    stack = [0]
-    while stack:
-        v = stack.pop()
-        if v in number:
-            continue
-        number[v] = len(number)
-        stack.extend(d for _, d in out[v] if d >= 0 and d not in number)
+    """The states reachable from 0, renumbered as LTSA's `EventState.reachable` does
+    (fsmlang.model.lts.ltsa_reachable_order: successors in transition order)."""
+    order = ltsa_reachable_order([[d for _, d in moves] for moves in lts.out_table()])
+    number = {old: new for new, old in enumerate(order)}
     if len(number) == lts.n_states and all(number[i] == i for i in range(lts.n_states)):
         return lts
     old_of = sorted(number, key=number.__getitem__)
