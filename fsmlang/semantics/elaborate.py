@@ -9,7 +9,6 @@ depth-first search from the start state, dropping what is unreachable.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -126,10 +125,6 @@ class SequentialCompiler:
         self._accepting: set[StateKey] = set()  # `P@ = ...` (LTSA's accepting states)
 
     # ---- step 1: explicit states ----------------------------------------------------------------
-    def _bindings(self, indices, scope: Scope) -> Iterator[tuple[tuple[Value, ...], Scope]]:
-        """Every combination of values of a local definition's indices, in range order."""
-        return index_bindings(indices, scope)
-
     def _explicit_states(self) -> None:
         pdef = self.pdef
         key = state_key(pdef.name)
@@ -140,7 +135,7 @@ class SequentialCompiler:
         for loc in pdef.locals:
             if loc.name in ("STOP", "END", "ERROR"):
                 fail(f"'{loc.name}' is reserved and cannot name a local process", loc.span)
-            for values, sc in self._bindings(loc.indices, self.scope):
+            for values, sc in index_bindings(loc.indices, self.scope):
                 key = state_key(loc.name, values)
                 if key in self.m.explicit:
                     fail(f"{state_display_name(key)} is defined twice in {pdef.name}", loc.span,

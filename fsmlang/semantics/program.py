@@ -17,6 +17,7 @@ from .scope import (
     evaluate,
     expand_labels,
     fail,
+    index_bindings,
     label_names,
     range_values,
     set_values,
@@ -290,7 +291,7 @@ class Program:
         pairs: list[tuple[str, str]] = []
         for d in defs:
             if isinstance(d, A.RelabelForall):
-                for sc in _index_scopes(d.indices, scope):
+                for sc in index_scopes(d.indices, scope):
                     pairs.extend(self.relabel_pairs(d.defs, sc))
                 continue
             for new, sc in expand_labels(d.new, scope):
@@ -372,7 +373,7 @@ class Program:
 
         out = []
         for p in self.progress:
-            for values, sc in _index_bindings(p.indices, Scope(self.globals)):
+            for values, sc in index_bindings(p.indices, Scope(self.globals)):
                 name = p.name + "".join(f"[{v}]" for v in values)
                 actions = frozenset(set_values(p.actions, sc))
                 cond = None if p.condition is None else frozenset(set_values(p.condition, sc))
@@ -428,7 +429,7 @@ class Program:
                 tasks.append(("post", shared, 1))
                 tasks.append(("eval", c.body, scope))
             elif isinstance(c, A.CForall):
-                scopes = list(_index_scopes(c.indices, scope))
+                scopes = list(index_scopes(c.indices, scope))
                 tasks.append(("post", _concat, len(scopes)))
                 tasks.extend(("eval", c.body, sc) for sc in reversed(scopes))
             elif isinstance(c, A.CIf):
@@ -562,16 +563,9 @@ def _added(pairs, alphabet) -> int:
     return sum(n - 1 for old, n in olds.items() if any(covered_by(a, [old]) for a in alphabet))
 
 
-def _index_bindings(indices, scope: Scope):
-    """Every (values, scope) an index header such as `[i:R][j:S]` produces, in order."""
-    from .scope import index_bindings
-
-    return index_bindings(indices, scope)
-
-
-def _index_scopes(indices, scope: Scope):
-    """Every scope a `forall [i:R][j:S]` header produces, in order."""
-    return (sc for _, sc in _index_bindings(indices, scope))
+def index_scopes(indices, scope: Scope):
+    """Every scope a `forall [i:R][j:S]` header produces, in order (scope.index_bindings' scopes)."""
+    return (sc for _, sc in index_bindings(indices, scope))
 
 
 def _refs_of_comp(c) -> Iterable[A.CRef]:

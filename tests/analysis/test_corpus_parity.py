@@ -41,12 +41,12 @@ def loaded(file: str):
 
 def progress_specs(program) -> list[ProgressSpec]:
     """The file's progress declarations as ProgressSpecs (indexed ones expanded)."""
-    from fsmlang.semantics.program import _index_scopes
+    from fsmlang.semantics.program import index_scopes
     from fsmlang.semantics.scope import Scope, set_values
 
     out = []
     for d in program.progress:
-        for scope in _index_scopes(d.indices, Scope(program.globals)):
+        for scope in index_scopes(d.indices, Scope(program.globals)):
             cond = None if d.condition is None else frozenset(set_values(d.condition, scope))
             out.append(ProgressSpec(d.name, frozenset(set_values(d.actions, scope)), cond, d.span))
     return out
