@@ -192,24 +192,21 @@ class StateGraph:
         return parts[0] if t.k == 1 else "(" + ",".join(parts) + ")"
 
 
-def _expand(t: _Tables, codes: np.ndarray):
-    """All transitions out of the packed states `codes`, in no particular order.
+class _LocalStates:
+    """Each component's local states in a chunk of packed codes, decoded once on first use."""
 
-    Returns (row, action, dst_codes, err_machine): row indexes `codes`; err_machine is -1 for an ordinary
-    step, else the first component that went to ERROR (dst_codes of such a row is meaningless). Edges
-    come grouped by action in the composed LTS's order (tau, by component descending, then hidden, then
-    visible actions), each group by ascending row with one row's alternatives in LTSA's order, so a
-    stable sort by row yields LTSA's transition order.
-    """
-    m = len(codes)
-    local_cache: dict[int, np.ndarray] = {}
+    def __init__(self, t: _Tables, codes: np.ndarray):
+        self.t, self.codes = t, codes
+        self._cache: dict[int, np.ndarray] = {}
 
-    def loc(i: int) -> np.ndarray:
-        if i not in local_cache:
-            local_cache[i] = t.decode(codes, i)
-        return local_cache[i]
+    def __call__(self, i: int) -> np.ndarray:
+        if i not in self._cache:
+            self._cache[i] = self.t.decode(self.codes, i)
+        return self._cache[i]
 
-    # Pass 1: which joint actions are enabled where (rows), for priority and deadlocks.
+
+def _enabled_rows(t: _Tables, loc: _LocalStates) -> list[np.ndarray | None]:
+    """For each visible or hidden joint action, the rows where every participant can take it."""
     enabled: list[np.ndarray | None] = [None] * t.n_actions
     for g in range(1, t.n_actions):
         parts = t.local[g]
@@ -225,27 +222,94 @@ def _expand(t: _Tables, codes: np.ndarray):
                 break
         if rows is not None and len(rows):
             enabled[g] = rows
+    return enabled
+
+
+def _priority_masks(t: _Tables, m: int, enabled, tau_rows):
+    """LTSA's Analyser.eligibleTransitions: (rows whose low actions are dropped, rows where tau stays),
+    both None without a priority operator. `highs` counts a row's eligible high actions."""
+    if t.high is None:
+        return None, None
+    highs = np.zeros(m, dtype=np.int32)
+    for g in range(1, t.n_actions):
+        if enabled[g] is not None and t.high[g]:
+            highs[enabled[g]] += 1
+    has_tau = np.zeros(m, dtype=bool)
+    for _, r in tau_rows:
+        has_tau[r] = True
+    high_tau = bool(t.high[0])
+    tau_ok = np.ones(m, dtype=bool) if high_tau else highs == 0
+    if high_tau:
+        highs = highs + has_tau
+    return highs > 0, tau_ok
+
+
+def _tau_edges(t: _Tables, codes, loc: _LocalStates, p: _Local, r: np.ndarray):
+    """(rows, dst codes, err machine) of one component's tau moves from rows r, in its order."""
+    i = p.machine
+    li = loc(i)[r]
+    cnt = p.count[li].astype(np.int64)
+    rr = np.repeat(r, cnt)
+    first = np.repeat(p.start[li], cnt)
+    j = np.arange(len(rr)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    tgt = p.targets[first + j].astype(np.int64)
+    dst = codes[rr].copy()
+    err = np.where(tgt < 0, i, -1).astype(np.int32)
+    dst[:, t.word[i]] += (np.maximum(tgt, 0) - loc(i)[rr]) * t.base[i]
+    return rr, dst, err
+
+
+def _deterministic_edges(t: _Tables, codes, loc: _LocalStates, parts, rows):
+    """(dst codes, err machine or None) of a joint action whose participants each have one move."""
+    dst = codes[rows]  # fancy indexing copies
+    err = np.full(len(rows), -1, dtype=np.int32) if any(p.can_fail for p in parts) else None
+    for p in reversed(parts):  # reversed so that the lowest machine in ERROR is written last
+        i = p.machine
+        li = loc(i)[rows]
+        if err is not None and p.can_fail:
+            err[p.nxt[li] == ERROR] = i
+        dst[:, t.word[i]] += p.delta[li]
+    return dst, err
+
+
+def _branching_edges(t: _Tables, codes, loc: _LocalStates, parts, rows):
+    """(rows, dst codes, err machine) of a joint action with alternatives: every combination, the
+    last machine's choice the most significant (LTSA's order)."""
+    rr = rows
+    dst = codes[rr].copy()
+    err = np.full(len(rr), -1, dtype=np.int32)
+    for p in reversed(parts):
+        i = p.machine
+        li = loc(i)[rr]
+        cnt = p.count[li].astype(np.int64)
+        rep = np.repeat(np.arange(len(rr)), cnt)
+        j = np.arange(len(rep)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        tgt = p.targets[np.repeat(p.start[li], cnt) + j].astype(np.int64)
+        rr, dst, err = rr[rep], dst[rep], err[rep]
+        li = li[rep]
+        err = np.where((tgt < 0) & ((err < 0) | (err > i)), i, err)
+        dst[:, t.word[i]] += (np.maximum(tgt, 0) - li) * t.base[i]
+    return rr, dst, err.astype(np.int32)
+
+
+def _expand(t: _Tables, codes: np.ndarray):
+    """All transitions out of the packed states `codes`, in no particular order.
+
+    Returns (row, action, dst_codes, err_machine): row indexes `codes`; err_machine is -1 for an ordinary
+    step, else the first component that went to ERROR (dst_codes of such a row is meaningless). Edges
+    come grouped by action in the composed LTS's order (tau, by component descending, then hidden, then
+    visible actions), each group by ascending row with one row's alternatives in LTSA's order, so a
+    stable sort by row yields LTSA's transition order.
+    """
+    m = len(codes)
+    loc = _LocalStates(t, codes)
+    enabled = _enabled_rows(t, loc)
     tau_rows: list[tuple[_Local, np.ndarray]] = []
     for p in t.local[0]:
         r = np.flatnonzero(p.count[loc(p.machine)] > 0)
         if len(r):
             tau_rows.append((p, r))
-    # Priority (Analyser.eligibleTransitions): highs counts eligible high visible actions per row.
-    drop_low = None
-    tau_ok = None
-    if t.high is not None:
-        highs = np.zeros(m, dtype=np.int32)
-        for g in range(1, t.n_actions):
-            if enabled[g] is not None and t.high[g]:
-                highs[enabled[g]] += 1
-        has_tau = np.zeros(m, dtype=bool)
-        for _, r in tau_rows:
-            has_tau[r] = True
-        high_tau = bool(t.high[0])
-        tau_ok = np.ones(m, dtype=bool) if high_tau else highs == 0
-        if high_tau:
-            highs = highs + has_tau
-        drop_low = highs > 0
+    drop_low, tau_ok = _priority_masks(t, m, enabled, tau_rows)
     out_rows, out_act, out_dst, out_err = [], [], [], []
 
     def emit(rows, g, dst, err):  # err None: no participant can go to ERROR on this step
@@ -260,17 +324,7 @@ def _expand(t: _Tables, codes: np.ndarray):
             r = r[tau_ok[r]]
             if not len(r):
                 continue
-        i = p.machine
-        li = loc(i)[r]
-        cnt = p.count[li].astype(np.int64)
-        rr = np.repeat(r, cnt)
-        first = np.repeat(p.start[li], cnt)
-        j = np.arange(len(rr)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-        tgt = p.targets[first + j].astype(np.int64)
-        dst = codes[rr].copy()
-        err = np.where(tgt < 0, i, -1).astype(np.int32)
-        w = t.word[i]
-        dst[:, w] += (np.maximum(tgt, 0) - loc(i)[rr]) * t.base[i]
+        rr, dst, err = _tau_edges(t, codes, loc, p, r)
         emit(rr, 0, dst, err)
     # Visible actions: every participant moves; nondeterminism expands with the last machine outermost.
     # Emitted hidden first, then visible, each in action order: the composed LTS's transition order.
@@ -284,31 +338,16 @@ def _expand(t: _Tables, codes: np.ndarray):
                 continue
         parts = t.local[g]
         if all(p.nxt is not None for p in parts):
-            dst = codes[rows]  # fancy indexing copies
-            err = np.full(len(rows), -1, dtype=np.int32) if any(p.can_fail for p in parts) else None
-            for p in reversed(parts):  # reversed so that the lowest machine in ERROR is written last
-                i = p.machine
-                li = loc(i)[rows]
-                if err is not None and p.can_fail:
-                    err[p.nxt[li] == ERROR] = i
-                dst[:, t.word[i]] += p.delta[li]
+            dst, err = _deterministic_edges(t, codes, loc, parts, rows)
             emit(rows, g, dst, err)
-            continue
-        rr = rows
-        dst = codes[rr].copy()
-        err = np.full(len(rr), -1, dtype=np.int32)
-        for p in reversed(parts):  # last machine first: its choice is the most significant
-            i = p.machine
-            li = loc(i)[rr]
-            cnt = p.count[li].astype(np.int64)
-            rep = np.repeat(np.arange(len(rr)), cnt)
-            j = np.arange(len(rep)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-            tgt = p.targets[np.repeat(p.start[li], cnt) + j].astype(np.int64)
-            rr, dst, err = rr[rep], dst[rep], err[rep]
-            li = li[rep]
-            err = np.where((tgt < 0) & ((err < 0) | (err > i)), i, err)
-            dst[:, t.word[i]] += (np.maximum(tgt, 0) - li) * t.base[i]
-        emit(rr, g, dst, err.astype(np.int32))
+        else:
+            rr, dst, err = _branching_edges(t, codes, loc, parts, rows)
+            emit(rr, g, dst, err)
+    return _concatenated(t, out_rows, out_act, out_dst, out_err)
+
+
+def _concatenated(t: _Tables, out_rows, out_act, out_dst, out_err):
+    """The emitted groups as four flat arrays (err -1 where a group could not reach ERROR)."""
     if not out_rows:
         z = np.zeros(0, dtype=np.int64)
         return z, z.astype(np.int32), np.zeros((0, t.n_words), dtype=np.int64), z.astype(np.int32)
