@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..model.lts import LTS
+from ..model.lts import LTS, distinct_names
 from . import standalone
 from .table import NOT_ENABLED, ControllerTable, controller_table
 
@@ -139,16 +139,7 @@ def _c_string(text: str) -> str:
 
 def _c_identifiers(prefix: str, names: tuple[str, ...]) -> list[str]:
     """Distinct upper-case C identifiers PREFIX_NAME for `names` (suffix _2, _3 on collisions)."""
-    seen: set[str] = set()
-    out = []
-    for n in names:
-        base = f"{prefix}_{re.sub(r'[^A-Za-z0-9]', '_', n).upper()}"
-        ident, k = base, 2
-        while ident in seen:
-            ident, k = f"{base}_{k}", k + 1
-        seen.add(ident)
-        out.append(ident)
-    return out
+    return distinct_names(f"{prefix}_{re.sub(r'[^A-Za-z0-9]', '_', n).upper()}" for n in names)
 
 
 def c_header(table: ControllerTable, origin: SpecOrigin) -> str:

@@ -246,3 +246,17 @@ def ltsa_reachable_order(successors: Sequence[Iterable[int]]) -> list[int]:
         order.append(v)
         stack.extend(d for d in successors[v] if d >= 0 and d not in seen)
     return order
+
+
+def distinct_names(bases: Iterable[str], taken: Iterable[str] = ()) -> list[str]:
+    """Each base name, or base_2, base_3, ... where it is already taken: identifiers for exports
+    (FSP local processes, C enumerators) that must not collide, with each other or with `taken`."""
+    used = set(taken)
+    out = []
+    for base in bases:
+        cand, k = base, 2
+        while cand in used:
+            cand, k = f"{base}_{k}", k + 1
+        used.add(cand)
+        out.append(cand)
+    return out

@@ -8,25 +8,18 @@ from __future__ import annotations
 
 import re
 
-from ...model.lts import ERROR, LTS, TAU
+from ...model.lts import ERROR, LTS, TAU, distinct_names
 
 _NOT_NAME = re.compile(r"[^A-Za-z0-9_]+")
 
 
 def _fsp_names(lts: LTS) -> list[str]:
     """One distinct upper-case FSP name per state, as close to the state's name as FSP allows."""
-    out: list[str] = []
-    used: set[str] = {"STOP", "ERROR", "END", lts.name}
+    bases = []
     for k, name in enumerate(lts.state_names):
         base = _NOT_NAME.sub("_", name).strip("_") or f"S{k}"
-        if not base[0].isupper():
-            base = "S_" + base
-        cand, n = base, 1
-        while cand in used:
-            cand, n = f"{base}_{n}", n + 1
-        used.add(cand)
-        out.append(cand)
-    return out
+        bases.append(base if base[0].isupper() else "S_" + base)
+    return distinct_names(bases, taken=("STOP", "ERROR", "END", lts.name))
 
 
 def to_fsp(lts: LTS) -> str:
