@@ -61,6 +61,7 @@ def _remap(lts: LTS, new_actions: Sequence[str], action_map: Sequence[Sequence[i
     Duplicate transitions (two old actions that became one) merge; transition spans follow the first
     transition that produced a key. Merged labels keep the position of their first occurrence.
     """
+    _bound(lts, new_actions, action_map)
     # Crunch duplicate labels (LTSA's crunchDuplicates): the first occurrence keeps its index.
     first: dict[str, int] = {}
     squeeze: list[int] = []
@@ -84,6 +85,36 @@ def _remap(lts: LTS, new_actions: Sequence[str], action_map: Sequence[Sequence[i
     }
     fields.update(changes)
     return LTS(**fields)
+
+
+MAX_REMAPPED = 1_000_000  # [transitions or actions] a relabelling or sharing may grow a machine to:
+# chained sharing `{a,b}::{a,b}:: ... P` doubles both at each step (a one-to-one renaming of a larger
+# machine is not refused: it does not grow it)
+_BYTES_PER_TRANSITION = 200  # [bytes] a transition key in the set, its tuple and its share of the sort
+
+
+def _bound(lts: LTS, new_actions: Sequence[str], action_map: Sequence[Sequence[int]]) -> None:
+    """Refuse, with a positioned state-explosion error, a remapping past MAX_REMAPPED transitions or
+    actions, or past the memory budget: before any of it is built."""
+    made = sum(len(action_map[a]) for _, a, _ in lts.transitions)
+    grows = made > len(lts.transitions) or len(new_actions) > len(lts.actions)
+    if grows and (made > MAX_REMAPPED or len(new_actions) > MAX_REMAPPED):
+        from ..diagnostics import StateExplosionError
+
+        raise StateExplosionError([error(
+            "state_explosion", f"{_short(lts.name)}: sharing or relabelling would make {made:,} "
+            f"transitions over {len(new_actions):,} actions, more than {MAX_REMAPPED:,}",
+            lts.span or Span.unknown(), hint="share or relabel over fewer labels")])
+    if made > 100_000:  # small machines never look at the memory
+        from . import budget
+
+        budget.check(lts.name, lts.span, f"{made:,} transitions to relabel",
+                     extra=made * _BYTES_PER_TRANSITION)
+
+
+def _short(name: str) -> str:
+    """A machine's name for a message: a chain of 500 prefixes is cut to its ends."""
+    return name if len(name) <= 60 else f"{name[:28]}...{name[-28:]}"
 
 
 # ---- relabelling ---------------------------------------------------------------------------------

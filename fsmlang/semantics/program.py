@@ -3,17 +3,27 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
-from ..diagnostics import Diagnostic, FspSemanticError, Span, did_you_mean, error
+from ..diagnostics import (
+    Diagnostic,
+    FspSemanticError,
+    Span,
+    StateExplosionError,
+    did_you_mean,
+    error,
+)
 from ..model.lts import LTS
 from ..syntax import ast as A
 from .elaborate import SequentialCompiler, instance_name, parameter_values
 from .scope import (
+    MAX_SET_ACTIONS,
     Globals,
     Scope,
     Value,
     as_int,
+    bounded,
     evaluate,
     expand_labels,
     fail,
@@ -316,9 +326,11 @@ class Program:
                 for sc in index_scopes(d.indices, scope):
                     pairs.extend(self.relabel_pairs(d.defs, sc))
                 continue
-            for new, sc in expand_labels(d.new, scope):
-                for old in label_names(d.old, sc):
-                    pairs.append((new, old))
+            for new, sc in bounded(expand_labels(d.new, scope), d.new.span):
+                pairs.extend((new, old) for old in label_names(d.old, sc))
+                if len(pairs) > MAX_SET_ACTIONS:  # new and old are bounded; so is their product
+                    fail(f"this relabelling has more than {MAX_SET_ACTIONS:,} pairs", d.new.span,
+                         "relabel fewer actions at once", code="state_explosion")
         return pairs
 
     def system(self, name: str, args: tuple[Value, ...] | None = None, *, span: Span | None = None):
@@ -443,7 +455,7 @@ class Program:
                 tasks.append(("post", _concat, len(c.items)))
                 tasks.extend(("eval", item, scope) for item in reversed(c.items))
             elif isinstance(c, A.CLabel):
-                named = list(expand_labels(c.labels, scope))
+                named = list(bounded(expand_labels(c.labels, scope), c.labels.span))
 
                 def labelled(parts, names=tuple(n for n, _ in named)):
                     return [_each(item, lambda m, label=label: ops.prefix(m, label))
@@ -453,8 +465,9 @@ class Program:
             elif isinstance(c, A.CShare):
                 labels = label_names(c.labels, scope)
 
-                def shared(parts, labels=labels):
-                    return [_each(item, lambda m: ops.share(m, labels)) for item in parts[0]]
+                def shared(parts, labels=labels, span=c.span):
+                    with _explosion_at(span):
+                        return [_each(item, lambda m: ops.share(m, labels)) for item in parts[0]]
                 tasks.append(("post", shared, 1))
                 tasks.append(("eval", c.body, scope))
             elif isinstance(c, A.CForall):
@@ -470,8 +483,9 @@ class Program:
             elif isinstance(c, A.CRelabel):
                 pairs = self.relabel_pairs(c.defs, scope)
 
-                def relabelled(parts, pairs=pairs):
-                    return [self._relabel_item(item, pairs) for item in parts[0]]
+                def relabelled(parts, pairs=pairs, span=c.span):
+                    with _explosion_at(span):
+                        return [self._relabel_item(item, pairs) for item in parts[0]]
                 tasks.append(("post", relabelled, 1))
                 tasks.append(("eval", c.body, scope))
             else:
@@ -576,6 +590,17 @@ class _Group:
 def _concat(parts: list[list]) -> list:
     """The items of several sub-expressions, in order."""
     return [item for items in parts for item in items]
+
+
+@contextmanager
+def _explosion_at(span: Span):
+    """Re-raise a state explosion of the operator being applied at the operator (`{a,b}::P`), not
+    at the definition of the machine it was applied to."""
+    try:
+        yield
+    except StateExplosionError as e:
+        d = e.diagnostics[0]
+        raise StateExplosionError([error(d.code, d.message, span, d.hint)]) from None
 
 
 def _each(item, f):

@@ -17,6 +17,9 @@ from ..syntax import ast as A
 
 Value = Union[int, str]
 INT_MIN, INT_MAX = -(2 ** 31), 2 ** 31 - 1
+MAX_SET_ACTIONS = 1_000_000  # [actions] in one set, label list or relabelling: its parts multiply,
+# so `{a,b}.{a,b}. ...` thirty times over is 2**30 actions; past this the spec is refused, not run
+_MEMORY_EVERY = 4096  # [actions] how often a growing set looks at the memory budget
 
 
 def fail(message: str, span: Span, hint: str | None = None, code: str = "semantic"):
@@ -210,6 +213,23 @@ def set_named(name: str, scope: Scope, span: Span) -> tuple[str, ...]:
     fail(f"the set '{name}' is not defined", span, hint, code="undefined")
 
 
+def bounded(walk: Iterator[tuple[str, Scope]], span: Span) -> Iterator[tuple[str, Scope]]:
+    """`walk` (an expand_labels), refused with a positioned error past MAX_SET_ACTIONS actions or
+    the memory budget: for the places that keep every action of a label at once."""
+    count = 0
+    for item in walk:
+        count += 1
+        if count > MAX_SET_ACTIONS:
+            fail(f"this label denotes more than {MAX_SET_ACTIONS:,} actions (its sets and ranges "
+                 "multiply them)", span, "use fewer or smaller sets and ranges in one label",
+                 code="state_explosion")
+        if count % _MEMORY_EVERY == 0:
+            from ..model import budget
+
+            budget.check("a set of actions", span, f"{count:,} actions so far")
+        yield item
+
+
 def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:
     """The actions of a set expression (or a label element: labels, or a set minus others), in
     order, without repeats."""
@@ -219,13 +239,16 @@ def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:
         return tuple(dict.fromkeys(label_names(s, scope)))
     out: dict[str, None] = {}
     for elem in (s,) if isinstance(s, A.SetElem) else s.elems:
-        names = [n for n, _ in expand_labels(elem.labels, scope)]
+        names = [n for n, _ in bounded(expand_labels(elem.labels, scope), elem.labels.span)]
         minus: set[str] = set()
         for m in elem.minus:
-            minus.update(n for n, _ in expand_labels(m, scope))
+            minus.update(n for n, _ in bounded(expand_labels(m, scope), m.span))
         for n in names:
             if n not in minus:
                 out.setdefault(n, None)
+        if len(out) > MAX_SET_ACTIONS:  # each element is bounded; so is their union
+            fail(f"this set has more than {MAX_SET_ACTIONS:,} actions", elem.span,
+                 "use fewer or smaller sets and ranges in one set", code="state_explosion")
     return tuple(out)
 
 
@@ -383,5 +406,5 @@ def _part_values(p, sc: Scope) -> Iterator[tuple[str, Scope]]:
 
 
 def label_names(labels: A.Labels, scope: Scope) -> list[str]:
-    """The actions of a label expression, without the bindings."""
-    return [n for n, _ in expand_labels(labels, scope)]
+    """The actions of a label expression, without the bindings (at most MAX_SET_ACTIONS)."""
+    return [n for n, _ in bounded(expand_labels(labels, scope), labels.span)]

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 from functools import reduce
 from typing import TYPE_CHECKING
 
-from ..diagnostics import did_you_mean
+from ..diagnostics import Span, did_you_mean
 from ..syntax import ast as A
-from .scope import Scope, as_int, evaluate, expand_labels, fail, label_names, set_values
+from .scope import Scope, as_int, bounded, evaluate, expand_labels, fail, label_names, set_values
 
 if TYPE_CHECKING:
     from .program import Program
@@ -32,7 +32,9 @@ def _index_suffixes(parts, scope: Scope) -> list[tuple[str, Scope]]:
     if not parts:
         return [("", scope)]
     probe = A.Labels((A.PName("x"), *parts))
-    return [(name[2:], sc) for name, sc in expand_labels(probe, scope)]
+    span = next((s for p in parts for s in (p.span, getattr(p.index, "span", p.span)) if s.line > 0),
+                Span.unknown())
+    return [(name[2:], sc) for name, sc in bounded(expand_labels(probe, scope), span)]
 
 
 def fluents(program: Program):
