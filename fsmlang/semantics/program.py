@@ -18,7 +18,6 @@ from ..model.lts import LTS
 from ..syntax import ast as A
 from .elaborate import SequentialCompiler, instance_name, parameter_values
 from .scope import (
-    MAX_SET_ACTIONS,
     Globals,
     Scope,
     Value,
@@ -30,6 +29,7 @@ from .scope import (
     index_bindings,
     label_names,
     range_values,
+    refuse_past_cap,
     set_values,
 )
 
@@ -328,9 +328,9 @@ class Program:
                 continue
             for new, sc in bounded(expand_labels(d.new, scope), d.new.span):
                 pairs.extend((new, old) for old in label_names(d.old, sc))
-                if len(pairs) > MAX_SET_ACTIONS:  # new and old are bounded; so is their product
-                    fail(f"this relabelling has more than {MAX_SET_ACTIONS:,} pairs", d.new.span,
-                         "relabel fewer actions at once", code="state_explosion")
+                # new and old are bounded; so is their product
+                refuse_past_cap(len(pairs), d.new.span, "this relabelling has", "pairs",
+                                "relabel fewer actions at once")
         return pairs
 
     def system(self, name: str, args: tuple[Value, ...] | None = None, *, span: Span | None = None):

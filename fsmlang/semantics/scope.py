@@ -213,16 +213,20 @@ def set_named(name: str, scope: Scope, span: Span) -> tuple[str, ...]:
     fail(f"the set '{name}' is not defined", span, hint, code="undefined")
 
 
+def refuse_past_cap(count: int, span: Span, subject: str, unit: str, hint: str) -> None:
+    """The positioned error for `count` things past MAX_SET_ACTIONS (read when called)."""
+    if count > MAX_SET_ACTIONS:
+        fail(f"{subject} more than {MAX_SET_ACTIONS:,} {unit}", span, hint, code="state_explosion")
+
+
 def bounded(walk: Iterator[tuple[str, Scope]], span: Span) -> Iterator[tuple[str, Scope]]:
     """`walk` (an expand_labels), refused with a positioned error past MAX_SET_ACTIONS actions or
     the memory budget: for the places that keep every action of a label at once."""
     count = 0
     for item in walk:
         count += 1
-        if count > MAX_SET_ACTIONS:
-            fail(f"this label denotes more than {MAX_SET_ACTIONS:,} actions (its sets and ranges "
-                 "multiply them)", span, "use fewer or smaller sets and ranges in one label",
-                 code="state_explosion")
+        refuse_past_cap(count, span, "this label denotes", "actions (its sets and ranges multiply "
+                        "them)", "use fewer or smaller sets and ranges in one label")
         if count % _MEMORY_EVERY == 0:
             from ..model import budget
 
@@ -246,9 +250,9 @@ def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:
         for n in names:
             if n not in minus:
                 out.setdefault(n, None)
-        if len(out) > MAX_SET_ACTIONS:  # each element is bounded; so is their union
-            fail(f"this set has more than {MAX_SET_ACTIONS:,} actions", elem.span,
-                 "use fewer or smaller sets and ranges in one set", code="state_explosion")
+        # each element is bounded; so is their union
+        refuse_past_cap(len(out), elem.span, "this set has", "actions",
+                        "use fewer or smaller sets and ranges in one set")
     return tuple(out)
 
 
