@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from itertools import islice
 
 from ..diagnostics import (
     Diagnostic,
@@ -23,6 +24,7 @@ from .scope import (
     Value,
     as_int,
     bounded,
+    capped,
     evaluate,
     expand_labels,
     fail,
@@ -323,8 +325,11 @@ class Program:
         pairs: list[tuple[str, str]] = []
         for d in defs:
             if isinstance(d, A.RelabelForall):
-                for sc in index_scopes(d.indices, scope):
+                for sc in capped(index_scopes(d.indices, scope), d.span, "this forall gives",
+                                 "relabellings", "use smaller ranges in the forall"):
                     pairs.extend(self.relabel_pairs(d.defs, sc))
+                    refuse_past_cap(len(pairs), d.span, "this relabelling has", "pairs",
+                                    "relabel fewer actions at once")
                 continue
             for new, sc in bounded(expand_labels(d.new, scope), d.new.span):
                 pairs.extend((new, old) for old in label_names(d.old, sc))
@@ -407,7 +412,9 @@ class Program:
 
         out = []
         for p in self.progress:
-            for values, sc in index_bindings(p.indices, Scope(self.globals)):
+            for values, sc in capped(index_bindings(p.indices, Scope(self.globals)), p.span,
+                                     "this progress header gives", "instances",
+                                     "use smaller ranges in the progress header"):
                 name = p.name + "".join(f"[{v}]" for v in values)
                 actions = frozenset(set_values(p.actions, sc))
                 cond = None if p.condition is None else frozenset(set_values(p.condition, sc))
@@ -471,7 +478,11 @@ class Program:
                 tasks.append(("post", shared, 1))
                 tasks.append(("eval", c.body, scope))
             elif isinstance(c, A.CForall):
-                scopes = list(index_scopes(c.indices, scope))
+                scopes = list(islice(index_scopes(c.indices, scope), MAX_COMPONENTS + 1))
+                if len(scopes) > MAX_COMPONENTS:  # (before the 10,000,000 scopes are all made)
+                    fail(f"this composition has more than {MAX_COMPONENTS:,} parts (its forall and "
+                         "labels multiply them)", c.span, code="state_explosion",
+                         hint="compose fewer instances, or reduce the ranges of its forall headers")
                 tasks.append(("post", _concat, len(scopes)))
                 tasks.extend(("eval", c.body, sc) for sc in reversed(scopes))
             elif isinstance(c, A.CIf):

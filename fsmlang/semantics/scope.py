@@ -7,15 +7,16 @@ what LTSA prints in traces) and writes state names FSP-style (`C[2]`).
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Union
+from typing import TypeVar, Union
 
 from ..diagnostics import FspSemanticError, Span, did_you_mean, error
 from ..records import record, seal
 from ..syntax import ast as A
 
 Value = Union[int, str]
+T = TypeVar("T")
 INT_MIN, INT_MAX = -(2 ** 31), 2 ** 31 - 1
 MAX_SET_ACTIONS = 1_000_000  # [actions] in one set, label list or relabelling: its parts multiply,
 # so `{a,b}.{a,b}. ...` thirty times over is 2**30 actions; past this the spec is refused, not run
@@ -219,19 +220,24 @@ def refuse_past_cap(count: int, span: Span, subject: str, unit: str, hint: str) 
         fail(f"{subject} more than {MAX_SET_ACTIONS:,} {unit}", span, hint, code="state_explosion")
 
 
-def bounded(walk: Iterator[tuple[str, Scope]], span: Span) -> Iterator[tuple[str, Scope]]:
-    """`walk` (an expand_labels), refused with a positioned error past MAX_SET_ACTIONS actions or
-    the memory budget: for the places that keep every action of a label at once."""
+def capped(items: Iterable[T], span: Span, subject: str, unit: str, hint: str) -> Iterator[T]:
+    """`items`, refused with a positioned error past MAX_SET_ACTIONS of them or past the memory
+    budget: for the places that keep every value of a header or label at once."""
     count = 0
-    for item in walk:
+    for item in items:
         count += 1
-        refuse_past_cap(count, span, "this label denotes", "actions (its sets and ranges multiply "
-                        "them)", "use fewer or smaller sets and ranges in one label")
+        refuse_past_cap(count, span, subject, unit, hint)
         if count % _MEMORY_EVERY == 0:
             from ..model import budget
 
-            budget.check("a set of actions", span, f"{count:,} actions so far")
+            budget.check(f"{subject} {unit.split()[0]}", span, f"{count:,} {unit.split()[0]} so far")
         yield item
+
+
+def bounded(walk: Iterator[tuple[str, Scope]], span: Span) -> Iterator[tuple[str, Scope]]:
+    """`walk` (an expand_labels), refused past MAX_SET_ACTIONS actions or the memory budget."""
+    return capped(walk, span, "this label denotes", "actions (its sets and ranges multiply them)",
+                  "use fewer or smaller sets and ranges in one label")
 
 
 def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:

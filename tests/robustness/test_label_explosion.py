@@ -33,6 +33,14 @@ def low_caps(monkeypatch):
     (f"P = (a -> P).\n||S = {{{TWELVE}}}:P.\n", "2:9", "this label denotes more than 1,000 actions"),
     ("P = (a -> P).\n||S = " + "{x,y}::" * 14 + "P.\n", "2:36",
      "sharing or relabelling would make 1,024 transitions over 1,025 actions, more than 1,000"),
+    ("P = (a -> P)/{forall[i:0..9999] {b[i]/a}}.\n", "1:22", "this forall gives more than 1,000 "
+     "relabellings"),
+    ("P = (a -> P)/{forall[i:0..99] {x[i][0..99]/a}}.\n", "1:22", "this relabelling has more than "
+     "1,000 pairs"),
+    ("P = (a -> b -> P).\nprogress G[i:0..9999] = {a}\n", "2:1", "this progress header gives more "
+     "than 1,000 instances"),
+    ("P(N=1) = (a[N] -> P).\n||S = forall[i:0..10000000] P(i).\n", "2:14", "this composition has "
+     "more than 100,000 parts"),
     ("range R = 0..99\nfluent F[i:R][j:R] = <a[i], b[j]>\nassert A = []F[0][0]\n"
      "P = (a[0] -> b[0] -> P).\n", "2:10",
      "this label denotes more than 1,000 actions"),
