@@ -4,10 +4,13 @@
     python benchmarks/fuzz.py --inputs 100000         # until this many inputs
 
 Inputs: mutants of snippets and of whole files of ../shared/corpus (byte flips, token deletions,
-duplications, swaps, splices, truncations) and, one in --grammar-every, a spec drawn by hypothesis's
-from_lark from fsmlang/syntax/fsp.lark. Each runs in-process through check (every target, a small
-state budget) and the verified formatter (tests/robustness/harness.py). Exit 1 when any input ended
-in an internal error (what exit 3 would be), a hang, or an error without a position.
+duplications, swaps, splices, truncations; odd characters, NUL, CRLF and CR, numbers past 32 bits,
+50,000-character names), constructs repeated up to 10,000 times (each bracket kind nested, unary
+operators, prefix chains, choices, local processes, forall, labels, sharing, label sets) and
+--grammar specs drawn by hypothesis's from_lark from fsmlang/syntax/fsp.lark. Each runs in-process
+through check (every target, a small state budget) and the verified formatter
+(tests/robustness/harness.py). Exit 1 when any input ended in an internal error (what exit 3 would
+be), a hang, or an error without a position.
 """
 
 from __future__ import annotations
@@ -59,7 +62,8 @@ def main() -> int:
         for text in grammar_examples(args.grammar, args.seed):
             tally.add(*H.run_one(text, folder), text)
         grammar_done = sum(tally.counts.values())
-        snippets, whole = H.mutants(args.seed), H.mutants(args.seed + 1, whole=True)
+        snippets = H.mutants(args.seed, mixed=True)
+        whole = H.mutants(args.seed + 1, whole=True, mixed=True)
         n = grammar_done
         while n < limit and time.monotonic() < deadline:
             text = next(whole) if n % args.whole_every == 0 else next(snippets)

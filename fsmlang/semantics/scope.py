@@ -20,6 +20,7 @@ T = TypeVar("T")
 INT_MIN, INT_MAX = -(2 ** 31), 2 ** 31 - 1
 MAX_SET_ACTIONS = 1_000_000  # [actions] in one set, label list or relabelling: its parts multiply,
 # so `{a,b}.{a,b}. ...` thirty times over is 2**30 actions; past this the spec is refused, not run
+MAX_SET_CHARACTERS = 50_000_000  # [characters] of all the actions of one such label, together
 _MEMORY_EVERY = 4096  # [actions] how often a growing set looks at the memory budget
 
 
@@ -235,9 +236,17 @@ def capped(items: Iterable[T], span: Span, subject: str, unit: str, hint: str) -
 
 
 def bounded(walk: Iterator[tuple[str, Scope]], span: Span) -> Iterator[tuple[str, Scope]]:
-    """`walk` (an expand_labels), refused past MAX_SET_ACTIONS actions or the memory budget."""
-    return capped(walk, span, "this label denotes", "actions (its sets and ranges multiply them)",
-                  "use fewer or smaller sets and ranges in one label")
+    """`walk` (an expand_labels), refused past MAX_SET_ACTIONS actions, MAX_SET_CHARACTERS of their
+    text (a label of 1,000 parts costs 1,000 times a short one), or the memory budget."""
+    chars = 0
+    for name, sc in capped(walk, span, "this label denotes", "actions (its sets and ranges "
+                           "multiply them)", "use fewer or smaller sets and ranges in one label"):
+        chars += len(name)
+        if chars > MAX_SET_CHARACTERS:
+            fail(f"the actions of this label are more than {MAX_SET_CHARACTERS:,} characters long "
+                 "in all (its sets and ranges multiply them)", span,
+                 "use fewer or smaller sets and ranges in one label", code="state_explosion")
+        yield name, sc
 
 
 def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:

@@ -108,6 +108,81 @@ def mutate(text: str, rnd: random.Random) -> str | bytes:
     return "".join(tokens)
 
 
+# Characters a file from elsewhere may hold: NUL, accents, CJK, emoji, line and paragraph
+# separators, a byte-order mark or zero-width space mid-file, NBSP, a lone CR, escape, DEL, a lone
+# surrogate (written as surrogatepass bytes: not UTF-8), ligatures, combining marks, non-ASCII digits.
+ODD_CHARACTERS = ("\x00", "é", "中", "😀", "\u2028", "\u2029", "\ufeff", "\u200b", "\xa0", "\r",
+                  "\x1b", "\x7f", "\udcff", "ﬁ", "Ä", "\u0301", "٣", "²", "\u212a", "\t")
+HUGE_NUMBERS = ("2147483647", "2147483648", "4294967296", "9223372036854775808", "1" + "0" * 100,
+                "00000000000000000000000000001", "0x10", "1e3")
+
+
+def targeted(text: str, rnd: random.Random) -> str:
+    """One mutant of the kinds a file written elsewhere has: an odd character between tokens, a NUL
+    byte anywhere, CRLF or CR line ends, a number past 32 bits, a name 50,000 characters long."""
+    kind = rnd.choice(("char", "char", "nul", "crlf", "cr", "number", "long_name"))
+    tokens = _TOKEN.findall(text)
+    if kind == "char":
+        tokens.insert(rnd.randrange(len(tokens) + 1), rnd.choice(ODD_CHARACTERS))
+        return "".join(tokens)
+    if kind == "nul":
+        i = rnd.randrange(len(text) + 1)
+        return text[:i] + "\x00" + text[i:]
+    if kind in ("crlf", "cr"):
+        return text.replace("\n", "\r\n" if kind == "crlf" else "\r")
+    wanted = str.isdigit if kind == "number" else (lambda t: t[:1].isalpha() or t[:1] == "_")
+    places = [i for i, t in enumerate(tokens) if wanted(t)]
+    if not places:
+        return text
+    i = rnd.choice(places)
+    if kind == "number":
+        tokens[i] = rnd.choice(HUGE_NUMBERS)
+        return "".join(tokens)
+    name = tokens[i]  # every occurrence, so that the long name is still the same name
+    return "".join(t + "x" * 50_000 if t == name else t for t in tokens)
+
+
+# Constructs repeated n times: each bracket kind nested, each prefix or operator chained, each list
+# made long. {n} is the count; every one is valid FSP (or an LTSA error) at any n.
+STRUCTURES = {
+    "parens": lambda n: "P = " + "(" * n + "a -> P" + ")" * n + ".\n",
+    "set braces": lambda n: "set S = " + "{" * n + "a" + "}" * n + "\nP = (S -> P).\n",
+    "index brackets": lambda n: "const N = 1\nP = (a[" + "(" * n + "N" + ")" * n + "] -> P).\n",
+    "composition parens": lambda n: "P = (a -> P).\n||S = " + "(" * n + "P" + ")" * n + ".\n",
+    "relabel braces": lambda n: "P = (a -> P)/" + "{" * n + "b/a" + "}" * n + ".\n",
+    "fluent braces": lambda n: "P = (a -> b -> P).\nfluent F = <" + "{" * n + "a" + "}" * n
+    + ", b>\nassert A = []F\n",
+    "ltl parens": lambda n: "P = (a -> b -> P).\nfluent F = <a, b>\nassert A = " + "(" * n + "F"
+    + ")" * n + "\n",
+    "expression parens": lambda n: "const N = " + "(" * n + "1" + ")" * n + "\nP = (a[N] -> P).\n",
+    "unary minus": lambda n: "const N = " + "-" * n + "1\nP = (a[N] -> P).\n",
+    "unary not": lambda n: "const N = " + "!" * n + "1\nP = (a[N] -> P).\n",
+    "ltl not": lambda n: "P = (a -> b -> P).\nfluent F = <a, b>\nassert A = " + "!" * n + "F\n",
+    "ltl next": lambda n: "P = (a -> b -> P).\nfluent F = <a, b>\nassert A = " + "X " * n + "F\n",
+    "sum": lambda n: "const N = " + " + ".join(["1"] * n) + "\nP = (a[N] -> P).\n",
+    "choice": lambda n: "P = (" + " | ".join(f"a{i} -> P" for i in range(n)) + ").\n",
+    "prefix chain": lambda n: "P = (" + " -> ".join(f"a{i}" for i in range(n)) + " -> P).\n",
+    "local processes": lambda n: "P = Q0,\n" + ",\n".join(f"Q{i} = (a{i} -> Q{i + 1})"
+                                                             for i in range(n)) + f",\nQ{n} = (b -> P).\n",
+    "nested if": lambda n: "P = " + "if 1 then " * n + "(a -> P).\n",
+    "nested forall": lambda n: "P = (a -> P).\n||S = " + "forall[i:1..1] " * n + "P.\n",
+    "label prefixes": lambda n: "P = (a -> P).\n||S = " + "x:" * n + "P.\n",
+    "sharing": lambda n: "P = (a -> P).\n||S = " + "{x,y}::" * n + "P.\n",
+    "label sets": lambda n: "set S = {" + ".".join(["{a,b}"] * n) + "}\nP = (a -> P) + S.\n",
+    "indices": lambda n: "P = (a" + "[1]" * n + " -> P).\n",
+    "dotted label": lambda n: "P = (" + ".".join(["a"] * n) + " -> P).\n",
+    "parallel": lambda n: "P = (a -> P).\n||S = (" + " || ".join(["P"] * n) + ").\n",
+    "sequence": lambda n: "E = (e -> END).\nP = " + ";".join(["E"] * n) + ";P.\n",
+    "set elements": lambda n: "set S = {" + ", ".join(f"a{i}" for i in range(n)) + "}\n"
+    "P = (a0 -> P) + S.\n",
+}
+
+
+def structure(rnd: random.Random) -> str:
+    """One of STRUCTURES at a size from 10 to 10,000."""
+    return STRUCTURES[rnd.choice(sorted(STRUCTURES))](rnd.choice((10, 100, 1000, 10_000)))
+
+
 def snippets(texts: list[str]) -> list[str]:
     """Runs of one to four consecutive definitions of the corpus (cheap inputs that still mean
     something: a definition ends with a '.' at the end of a line)."""
@@ -121,14 +196,22 @@ def snippets(texts: list[str]) -> list[str]:
     return out
 
 
-def mutants(seed: int, whole: bool = False) -> Iterator[str | bytes]:
+def mutants(seed: int, whole: bool = False, mixed: bool = False) -> Iterator[str | bytes]:
     """An endless stream of corpus mutants, reproducible from `seed`: of whole files, or of
-    snippets of a few definitions (the default: a tenth of the cost)."""
+    snippets of a few definitions (the default: a tenth of the cost). `mixed`: three in ten are
+    targeted mutants (odd characters, line ends, numbers, names) and one in ten a repeated
+    structure (the costlier kinds)."""
     rnd = random.Random(seed)
     texts = corpus_texts()
     pool = texts if whole else snippets(texts)
     while True:
-        yield mutate(rnd.choice(pool), rnd)
+        roll = rnd.random() if mixed else 1.0
+        if roll < 0.1:
+            yield structure(rnd)
+        elif roll < 0.4:
+            yield targeted(rnd.choice(pool), rnd)
+        else:
+            yield mutate(rnd.choice(pool), rnd)
 
 
 def grammar_strategy():
