@@ -22,8 +22,9 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     import numpy as np
 
-    from ..model.explore import StateGraph, _Tables
+    from ..model.packed import PackedTables
     from ..model.product import Product
+    from ..model.stategraph import StateGraph
 
 __all__ = ["REDUCTIONS", "explore_reduced", "first_deadlock", "reduction_applies"]
 
@@ -38,7 +39,7 @@ def reduction_applies(product: Product) -> bool:
 class _Stubborn:
     """Per component and local state, the actions it can take there; per action, its participants."""
 
-    def __init__(self, t: _Tables):
+    def __init__(self, t: PackedTables):
         import numpy as np
 
         self.k = t.k
@@ -101,7 +102,7 @@ def _edge_filter():
 
     cache: dict[int, _Stubborn] = {}
 
-    def keep(t: _Tables, codes: np.ndarray, rows: np.ndarray, act: np.ndarray,
+    def keep(t: PackedTables, codes: np.ndarray, rows: np.ndarray, act: np.ndarray,
              err: np.ndarray) -> np.ndarray:
         sb = cache.get(id(t))
         if sb is None:
@@ -143,9 +144,10 @@ def first_deadlock(product: Product, *, budget: int) -> dict | None:
     Returns {trace, state, states, transitions} with action ids, or None when `budget` states were
     explored without meeting one (the caller then searches the whole reduced graph breadth first).
     """
-    from ..model.explore import _expand, _Tables
+    from ..model.expand import expand
+    from ..model.packed import PackedTables
 
-    t = _Tables(product)
+    t = PackedTables(product)
     sb = _Stubborn(t)
     start = t.start_code()
     seen = {start.tobytes()}
@@ -154,7 +156,7 @@ def first_deadlock(product: Product, *, budget: int) -> dict | None:
     n_edges = 0
 
     def successors(code: np.ndarray):
-        rows, act, dst, _err = _expand(t, code)
+        rows, act, dst, _err = expand(t, code)
         if not len(rows):
             return None
         acts = act.tolist()

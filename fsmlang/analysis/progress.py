@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     import numpy as np
     from scipy.sparse import csr_matrix
 
-    from ..model.explore import StateGraph
+    from ..model.stategraph import StateGraph
 
 __all__ = ["SAFETY_FIRST", "ProgressSpec", "TerminalSet", "progress_findings", "terminal_sets"]
 

@@ -17,7 +17,7 @@ from ..model.product import DEFAULT_MAX_STATES, Product
 from ..records import record, seal
 
 if TYPE_CHECKING:
-    from ..model.explore import StateGraph
+    from ..model.stategraph import StateGraph
 
 __all__ = ["PropertyViolation", "SearchResult", "as_product", "search"]
 
@@ -74,9 +74,9 @@ _DFS_BUDGET = 20_000  # states a depth-first hunt for a deadlock may visit befor
 
 def _first_deadlock_result(product: Product, found: dict) -> SearchResult:
     """The SearchResult of a reduced depth-first search that stopped at its first deadlock."""
-    from ..model.explore import _Tables
+    from ..model.packed import PackedTables
 
-    t = _Tables(product)
+    t = PackedTables(product)
     code = found["state"]
     parts = [t.names[i][int(t.decode(code, i)[0])] for i in range(t.k)]
     trace = tuple(t.actions[a] if t.visible[a] else "tau" for a in found["trace"])

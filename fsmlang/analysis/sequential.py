@@ -70,7 +70,7 @@ class SequentialGraph:
         self.lts = lts
         self.order = order
         end = min(lts.end_states) if lts.end_states else -1
-        can_end = end > 0  # LTSA's isEND for one component (see explore._Tables)
+        can_end = end > 0  # LTSA's isEND for one component (see packed.PackedTables)
         stuck = [s for s in range(len(order)) if not self.out[s]]
         self.ends = [s for s in stuck if can_end and order[s] == end]
         self.deadlocks = [s for s in stuck if not (can_end and order[s] == end)]

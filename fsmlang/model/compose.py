@@ -24,9 +24,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .explore import StateGraph, explore
+from .explore import explore
 from .lts import ERROR, LTS
 from .product import DEFAULT_MAX_STATES, Product
+from .stategraph import StateGraph
 
 __all__ = ["DEFAULT_MAX_STATES", "Product", "StateGraph", "explore", "materialise", "parallel"]
 

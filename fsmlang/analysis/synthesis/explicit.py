@@ -10,9 +10,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ...model.explore import StateGraph, explore
+from ...model.explore import explore
 from ...model.lts import LTS
 from ...model.product import DEFAULT_MAX_STATES, Product
+from ...model.stategraph import StateGraph
 
 
 class ExplicitArena:
