@@ -204,6 +204,26 @@ def _unclosed_error(text: str, path: str, exc) -> FspSyntaxError | None:
     return None
 
 
+def _mtsa_error(text: str, path: str, exc) -> FspSyntaxError | None:
+    """The error for an MTSA-only construct where `exc` stopped (fsmlang.syntax.mtsa names it)."""
+    from .mtsa import mtsa_construct
+
+    tok = getattr(exc, "token", None)
+    if tok is not None and tok.type == "$END":
+        return None
+    offset = getattr(exc, "pos_in_stream", None) if tok is None else getattr(tok, "start_pos", None)
+    if offset is None or offset >= len(text):
+        return None
+    expected = set(getattr(exc, "expected", ()) or getattr(exc, "accepts", ()) or ())
+    found = mtsa_construct(_strip_comments(text), offset, _DEFINITION_STARTS <= expected)
+    if found is None:
+        return None
+    line, col = _line_col(text, found.start)
+    end_line, end_col = _line_col(text, found.end)
+    return FspSyntaxError([error("syntax", found.message, Span(line, col, end_line, end_col, path),
+                                 found.hint)])
+
+
 def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
     """Translate a lark exception into a positioned FspSyntaxError with a message in words."""
     from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
@@ -216,6 +236,9 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
     unclosed = _unclosed_error(text, path, exc)
     if unclosed is not None:
         return unclosed
+    mtsa = _mtsa_error(text, path, exc)
+    if mtsa is not None:
+        return mtsa
     if isinstance(exc, UnexpectedCharacters):
         line, col = exc.line, exc.column
         ch = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else "?"
