@@ -224,6 +224,68 @@ def _mtsa_error(text: str, path: str, exc) -> FspSyntaxError | None:
                                  found.hint)])
 
 
+def _formula_suffix_error(text: str, path: str, tok, expected: set) -> FspSyntaxError | None:
+    """The error for a process suffix (`\\`, `@`, `/`) inside or after an assertion's formula, or
+    a set difference where an action stands.
+
+    LTSA reads after a formula only `+ {extra alphabet}`; a label set in a formula or in a prefix
+    may be a set difference, which fsmlang reads inside braces (`{{a, b}\\{b}}`, as in sets)."""
+    if tok is None or tok.type == "$END" or str(tok) not in ("\\", "@", "/"):
+        return None
+    offset = tok.start_pos
+    in_formula = _in_assertion(text, offset)
+    as_action = (not in_formula and str(tok) == "\\"
+                 and "'->'" in {_terminal_words().get(t) for t in expected})
+    if not (as_action or in_formula):
+        return None
+    line, col = _line_col(text, offset)
+    where = Span(line, col, line, col + 1, path)
+    before = _strip_comments(text)[:offset].rstrip()
+    if str(tok) == "\\" and (before.endswith("}") or as_action):
+        opened = _opening_brace(before) if before.endswith("}") else None
+        name = re.search(r"[A-Za-z_][A-Za-z0-9_]*$", before)
+        left = before[opened:] if opened is not None else name.group(0) if name else "{...}"
+        after = _strip_comments(text)[offset + 1:].lstrip()
+        closed = _closing_brace(after) if after.startswith("{") else None
+        right = after[:closed + 1] if closed is not None else "{...}"
+        place = "an action" if as_action else "a formula"
+        return FspSyntaxError([error("syntax", f"a set difference in {place} stands inside braces "
+                                               "in fsmlang", where,
+                                     f"write {{{left}\\{right}}} (LTSA also reads {left}\\{right}; "
+                                     "fsmlang reads a difference inside braces, as in sets and fluents)")])
+    what = {"\\": "", "@": " (an interface)", "/": " (a relabelling)"}[str(tok)]
+    return FspSyntaxError([error("syntax", f"'{tok}'{what} cannot follow a formula or a name in it",
+                                 where, "as in LTSA, an assertion takes only + {extra alphabet} after "
+                                        "its formula; a set difference is written inside braces: "
+                                        "{S\\{a}}")])
+
+
+def _closing_brace(text: str) -> int | None:
+    """The offset of the '}' that closes the '{' starting `text`."""
+    depth = 0
+    for i, ch in enumerate(text):
+        if ch == "{":
+            depth += 1
+        elif ch == "}":
+            depth -= 1
+            if depth == 0:
+                return i
+    return None
+
+
+def _opening_brace(text: str) -> int | None:
+    """The offset of the '{' that the '}' ending `text` closes."""
+    depth = 0
+    for i in range(len(text) - 1, -1, -1):
+        if text[i] == "}":
+            depth += 1
+        elif text[i] == "{":
+            depth -= 1
+            if depth == 0:
+                return i
+    return None
+
+
 def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
     """Translate a lark exception into a positioned FspSyntaxError with a message in words."""
     from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
@@ -239,6 +301,10 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
     mtsa = _mtsa_error(text, path, exc)
     if mtsa is not None:
         return mtsa
+    in_formula = _formula_suffix_error(text, path, getattr(exc, "token", None),
+                                       set(getattr(exc, "expected", ()) or ()))
+    if in_formula is not None:
+        return in_formula
     if isinstance(exc, UnexpectedCharacters):
         line, col = exc.line, exc.column
         ch = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else "?"

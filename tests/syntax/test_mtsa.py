@@ -97,3 +97,40 @@ def test_hiding_after_a_process_is_not_read_as_division():
     with pytest.raises(FspSyntaxError) as info:
         parse("P = (a -> P) \\ b.\n")
     assert "division" not in info.value.diagnostics[0].message
+
+
+# Suffix operators in an assertion, and set differences where LTSA's labelElement reads them.
+SUFFIX = ("as in LTSA, an assertion takes only + {extra alphabet} after its formula; a set difference "
+          "is written inside braces: {S\\{a}}")
+DIFFERENCE = "fsmlang reads a difference inside braces, as in sets and fluents)"
+FORMULA_CASES = [
+    ("assert F = []!({a,b,c}\\{c})\n", "1:23: error: a set difference in a formula stands inside braces "
+     "in fsmlang", "write {{a,b,c}\\{c}} (LTSA also reads {a,b,c}\\{c}; " + DIFFERENCE),
+    ("ltl_property F = []!{a,b}\\{b}\n", "1:26: error: a set difference in a formula stands inside "
+     "braces in fsmlang", "write {{a,b}\\{b}} (LTSA also reads {a,b}\\{b}; " + DIFFERENCE),
+    ("set S = {a,b}\nassert F = []!(S\\{b})\n", "2:17: error: '\\' cannot follow a formula or a name in it",
+     SUFFIX),
+    ("assert F = []!a \\ {a}\n", "1:17: error: '\\' cannot follow a formula or a name in it", SUFFIX),
+    ("assert F = []!{a,b} @{a}\n", "1:21: error: '@' (an interface) cannot follow a formula or a name "
+     "in it", SUFFIX),
+    ("constraint F = []!a / {x/a}\n", "1:21: error: '/' (a relabelling) cannot follow a formula or a "
+     "name in it", SUFFIX),
+    ("set A = {a,b}\nP = (a -> P | A\\{a} -> P).\n", "2:16: error: a set difference in an action stands "
+     "inside braces in fsmlang", "write {A\\{a}} (LTSA also reads A\\{a}; " + DIFFERENCE),
+    ("P = (a -> P | {a,b}\\{a} -> P).\n", "1:20: error: a set difference in an action stands inside "
+     "braces in fsmlang", "write {{a,b}\\{a}} (LTSA also reads {a,b}\\{a}; " + DIFFERENCE),
+]
+
+
+@pytest.mark.parametrize(("source", "first", "hint"), FORMULA_CASES)
+def test_suffixes_and_differences_in_formulas_and_actions(source, first, hint):
+    with pytest.raises(FspSyntaxError) as info:
+        parse(source, "m.lts")
+    d = info.value.diagnostics[0]
+    assert render(d, source).splitlines()[0] == "m.lts:" + first
+    assert d.hint == hint
+
+
+def test_the_suggested_braces_parse_and_an_alphabet_extension_stays_accepted():
+    spec = parse("set A = {a,b}\nP = (a -> P | {A\\{a}} -> P).\nassert F = []!({{a,b,c}\\{c}}) + {d}\n")
+    assert [d.name for d in spec.definitions] == ["A", "P", "F"]
