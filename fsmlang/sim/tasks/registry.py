@@ -10,6 +10,7 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 
 from ...diagnostics import UsageError, did_you_mean
@@ -87,7 +88,10 @@ TASKS: dict[str, Task] = {t.name: t for t in (
 TASK_NAMES = tuple(TASKS)
 
 
-SHIPPED_SPECS = Path(__file__).resolve().parents[3] / "specs"  # the repository's specs/ folder
+# The tasks' default specs, package data (pyproject.toml) so that an installed fsmlang has them; the
+# repository's specs/ holds links to these files, the one copy.
+SHIPPED_SPECS = Path(str(resources.files(__package__).joinpath("specs")))
+
 
 def read_spec(path: str | Path):
     """The LTS of a spec file, through the one loader (fsmlang.loading).
@@ -102,7 +106,7 @@ def read_spec(path: str | Path):
 
 
 def shipped_spec(name: str):
-    """The LTS of a spec shipped in specs/ (the tasks' default assemblages: one source, the file)."""
+    """The LTS of a spec shipped with the package (the tasks' default assemblages: one source, the file)."""
     path = SHIPPED_SPECS / name
     if not path.is_file():
         raise UsageError(f"the shipped spec {name} is missing (looked in {SHIPPED_SPECS})")
