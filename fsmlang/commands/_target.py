@@ -95,6 +95,29 @@ def load_target(path: str | Path, target: str | None = None, *, long_names: bool
         raise
 
 
+def load_components(path: str | Path, target: str | None = None) -> tuple[str, list[LTS]]:
+    """The target's name and its components as `components` lists them, without composing them
+    (a composite too large to explore still shows its parts)."""
+    from ..diagnostics import FsmlangError
+    from ..loading import load
+    from ..model.compose import Product
+
+    if is_aut(path):
+        t = load_target(path, target)
+        return t.name, [t.lts]
+    loaded = load(path)
+    name = target_name(loaded.program, target, str(path))
+    try:
+        system = loaded.program.system(name)
+        if isinstance(system, Product):
+            return name, list(system.components)
+        return name, [loaded.program.compile(name)]
+    except FsmlangError as e:
+        if getattr(e, "source", None) is None:
+            e.source = loaded.text
+        raise
+
+
 def components(t: Target) -> list[LTS]:
     """The components of a composite target as LTSA's Draw window lists them; a process alone."""
     from ..model.compose import Product

@@ -16,6 +16,7 @@ from ..report.picture import ENGINES
 
 FORMATS = ("svg", "png")
 DRAW_LIMIT = 100  # states: past this a drawing of one LTS stops being readable
+SIZE_PROBE = 100_000  # states: composing this far to say how large a refused LTS is takes ~1 s
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -46,6 +47,10 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "the trace's states (default 1; 0 draws the trace alone)")
     parser.add_argument("--limit", type=int, default=DRAW_LIMIT, metavar="N",
                         help=f"refuse to draw more than N states (default {DRAW_LIMIT})")
+    parser.add_argument("--max-states", type=int, default=None, metavar="N",
+                        help="with --minimise, --hide, --expose or --trace: stop composing past N "
+                             "states (default: the memory budget); otherwise composing stops past "
+                             "--limit")
     parser.add_argument("--long-names", action="store_true",
                         help="name composite states by their components' full path-like names")
 
@@ -69,8 +74,9 @@ def _view(lts, args):
     return lts
 
 
-def _too_big(name: str, n: int, limit: int, comps, traced: bool) -> str:
-    """The refusal, naming what to draw instead (with the components' sizes)."""
+def _too_big(name: str, n: int | str, limit: int, comps, traced: bool) -> str:
+    """The refusal, naming what to draw instead (with the components' sizes); `n` the number of
+    states, or words for it when composing was stopped (`more than 100,000`)."""
     parts = ", ".join(f"{c.name} {c.n_states}" for c in comps[:6])
     more = f", ... ({len(comps)} in all)" if len(comps) > 6 else ""
     lines = [f"{name} has {n} states: more than a readable drawing holds (--limit {limit}). "
@@ -84,8 +90,26 @@ def _too_big(name: str, n: int, limit: int, comps, traced: bool) -> str:
               "  --expose A,B       only actions A, B (or prefixes, e.g. r.1) visible, minimised",
               "  --trace FILE       a counterexample and its neighbourhood (check --trace-dir DIR, "
               "or check --format json)",
-              f"  --limit {n}        all of it anyway"]
+              f"  --limit {n if isinstance(n, int) else 'N'}        all of it anyway"]
     return "\n".join(lines)
+
+
+def _load_to_draw(args: argparse.Namespace):
+    """The target composed only as far as the drawing needs: past --limit states when it is drawn
+    as it is (past SIZE_PROBE the refusal names the components), within --max-states when it is
+    reduced first."""
+    from ..diagnostics import StateExplosionError, UsageError
+    from ._target import load_components, load_target
+
+    reduced = bool(args.minimise or args.hide or args.expose or args.trace)
+    cap = args.max_states if reduced else max(args.limit, SIZE_PROBE)
+    try:
+        return load_target(args.file, args.target, long_names=args.long_names, max_states=cap)
+    except StateExplosionError as e:
+        if reduced or f"more than {cap:,} states" not in e.diagnostics[0].message:
+            raise
+        name, comps = load_components(args.file, args.target)
+        raise UsageError(_too_big(name, f"more than {cap:,}", args.limit, comps, False)) from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -93,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
     from ..diagnostics import UsageError
     from ..fileio import write_atomically
     from ..report.picture import components_picture, picture
-    from ._target import components, load_target
+    from ._target import components, load_components
 
     out = Path(args.output)
     fmt = out.suffix.lower().lstrip(".")
@@ -105,9 +129,9 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"-o {out}: folder {out.parent} does not exist")
     if args.radius < 0 or args.limit <= 0:
         raise UsageError("--radius must be 0 or more and --limit positive")
-    t = load_target(args.file, args.target, long_names=args.long_names)
     if args.components:
-        comps = [_view(c, args) for c in components(t)]
+        name, parts = load_components(args.file, args.target)
+        comps = [_view(c, args) for c in parts]
         if not args.long_names:  # as LTSA's Draw window: named states by name, the others numbered
             from dataclasses import replace
 
@@ -118,8 +142,9 @@ def run(args: argparse.Namespace) -> int:
         if big:
             raise UsageError(f"component {big[0].name} has {big[0].n_states} states: more than "
                              f"--limit {args.limit}; draw it with -t and --minimise or --expose")
-        write_atomically(out, components_picture(t.name, comps, fmt, args.engine))
+        write_atomically(out, components_picture(name, comps, fmt, args.engine))
         return 0
+    t = _load_to_draw(args)
     lts = _view(t.lts, args)
     highlight = None
     if args.trace:

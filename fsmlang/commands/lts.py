@@ -38,6 +38,9 @@ def run(args: argparse.Namespace) -> int:
         reduce = {"strong": minimise.strong, "weak": minimise.weak,
                   "deterministic": minimise.determinise}[args.minimise]
         lts = reduce(lts)
+    from ._output import check_render_memory
+
+    check_render_memory(lts, args.format, str(args.file))
     if args.format == "json":
         text = json.dumps(lts.to_json(), indent=1) + "\n"
     elif args.format == "aut":
