@@ -200,6 +200,10 @@ def _explored(loaded: Loaded, name: str, kind: str, span, max_states: int | None
             notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock, "
                                     "safety, progress and LTL)", span or Span.unknown(loaded.path)))
             return _symbolic_result(loaded, system, name, kind, span, symbolic, skipped)
+        if engine == "symbolic" and system.priority is not None:  # asked for BDDs: say why not
+            notes.append(Diagnostic("note", "symbolic", f"{name}: checked with the explicit engine: "
+                                    "the BDD engine does not read priority ('<<', '>>')",
+                                    span or Span.unknown(loaded.path)))
     line = _progress_line(name)
     try:
         result = check_system(system, progress=prog.progress_specs(),
