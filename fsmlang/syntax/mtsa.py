@@ -87,7 +87,7 @@ def mtsa_construct(code: str, offset: int, expects_definition: bool) -> MtsaCons
     """
     before = code[:offset]
     for rule in (_definition_word, _spec_clause, _foreach, _maybe_or_conditional, _division,
-                 _power, _decimal, _probabilistic, _mts_composition, _error_set, _tilde):
+                 _power, _decimal, _probabilistic, _weight, _mts_composition, _error_set, _tilde):
         found = rule(code, offset, before, expects_definition)
         if found is not None:
             return found
@@ -187,6 +187,16 @@ def _probabilistic(code, offset, before, expects_definition):
     return MtsaConstruct(start, start + 1,
                          f"'{{p : P + q : Q}}' (a probabilistic choice) is {_NO_LTSA}",
                          "LTSA has no probabilities: a choice (a -> P | a -> Q) keeps the alternatives")
+
+
+def _weight(code, offset, before, expects_definition):
+    m = re.search(r"[(|]\s*(\()\s*$", before)
+    if m is None or not re.match(r"[0-9]*\.?[0-9]+\s*\)\s*[a-z_\[{]", code[offset:]):
+        return None
+    return MtsaConstruct(m.start(1), code.index(")", offset) + 1,
+                         f"'({code[offset:code.index(')', offset)].strip()})' before an action (a weight "
+                         f"of a probabilistic choice) is {_NO_LTSA}",
+                         "LTSA has no probabilities: write the choice without weights, (a -> P | b -> Q)")
 
 
 def _mts_composition(code, offset, before, expects_definition):
