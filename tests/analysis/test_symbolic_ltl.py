@@ -94,9 +94,11 @@ def test_corpus_asserts_symbolic_as_explicit_and_ltsa(file, target, ltsa):
     want = {name: "violated" if v == "VIOLATION" else "holds" for name, v in ltsa.items()}
     assert _assert_verdicts(symbolic, target) == _assert_verdicts(explicit, target)
     assert {k: v for k, v in _assert_verdicts(symbolic, target).items() if k in want} == want
-    by_bdds = any(d.code == "symbolic" for d in symbolic.diagnostics)
-    # priority (CongestedBridge's >>) is the one case the explicit engine answers
+    notes = [d.message for d in symbolic.diagnostics if d.code == "symbolic"]
+    by_bdds = any("checked with BDDs" in m for m in notes)
+    # priority (CongestedBridge's >>) is the one case the explicit engine answers, and says so
     assert by_bdds == ("CongestedBridge" not in target)
+    assert by_bdds or any("checked with the explicit engine" in m for m in notes)
     if not by_bdds:
         return
     from dataclasses import replace
