@@ -78,12 +78,24 @@ def _ltsa_numbering(graph: StateGraph) -> tuple[np.ndarray, np.ndarray, np.ndarr
     return np.asarray(number, dtype=np.int64), src, act, dst, count
 
 
+# [bytes] the peak memory materialising one transition takes (its tuple, its share of the state names
+# and the numpy temporaries): 317 measured on the 4,718,592 transitions of 2^18 interleaved states
+LTS_BYTES_PER_TRANSITION = 330
+
+
 def materialise(graph: StateGraph, name: str | None = None) -> LTS:
     """The explored product as an LTS numbered like LTSA's composition, hiding applied afterwards."""
     from . import ops
 
     if graph.edge_src is None:
         raise ValueError("materialise needs a StateGraph explored with record_edges=True")
+    from . import budget
+
+    product = graph.product
+    n_edges = len(graph.edge_src)
+    # the LTS holds its transitions as Python tuples: the budget covers them before they are made
+    budget.check(product.name, product.span, f"{len(graph.codes):,} states and {n_edges:,} "
+                 "transitions to build as an LTS", LTS_BYTES_PER_TRANSITION * n_edges)
     t = graph.tables
     number, src, act, dst, n = _ltsa_numbering(graph)
     old_of = np.full(n, -1, dtype=np.int64)
@@ -94,7 +106,6 @@ def materialise(graph: StateGraph, name: str | None = None) -> LTS:
     nd = np.where(dst >= 0, number[np.maximum(dst, 0)], ERROR)
     trip = np.unique(np.stack([ns, act.astype(np.int64), nd], axis=1), axis=0)
     ends = frozenset(int(number[e]) for e in graph.ends[:1].tolist())
-    product = graph.product
     lts = LTS(name or product.name, tuple(names), t.actions, tuple(map(tuple, trip.tolist())), ends,
               span=product.span)
     if product.hidden is not None:

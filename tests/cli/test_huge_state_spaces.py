@@ -81,3 +81,23 @@ def test_rendering_past_the_budget_is_refused_before_the_text_is_built():
     assert d.message.startswith("S: writing its 256 states and 2,048 transitions as json needs about "
                                 "1012.5 KiB more, past the memory budget of ")
     assert str(d.span) == "s.fsp"
+
+
+def test_materialising_past_the_budget_is_refused_before_the_tuples_are_made():
+    from fsmlang.loading import load
+    from fsmlang.model.compose import materialise
+    from fsmlang.model.explore import explore
+
+    system = load("P = (a -> b -> P).\n||S = forall[i:1..12] p[i]:P.\n").program.system("S")
+    graph = explore(system, record_edges=True, max_states=10 ** 6)
+    old = budget._state["max_memory"]
+    budget.set_max_memory(budget.resident() + 2 ** 20)
+    try:
+        with pytest.raises(StateExplosionError) as info:
+            materialise(graph)
+    finally:
+        budget.set_max_memory(old)
+    assert info.value.diagnostics[0].message.startswith(
+        "S: the state space needs more than the memory budget of ")
+    assert info.value.diagnostics[0].message.endswith(
+        "(4,096 states and 49,152 transitions to build as an LTS)")
