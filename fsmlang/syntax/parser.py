@@ -133,10 +133,16 @@ _BRACKET = re.compile(r"[(\[{)\]}]")
 
 
 def _definition_before(text: str, offset: int) -> str | None:
-    """The name of the definition that the text at `offset` belongs to."""
+    """The name of the definition that the text at `offset` belongs to: a process's local
+    definitions (`, COUNT[i:R] = ...`, after a comma) belong to the process that starts them."""
+    blank = _strip_comments(text)
     last = None
-    for m in _DEF_HEAD.finditer(_strip_comments(text), 0, offset):
-        last = m.group(1)
+    for m in _DEF_HEAD.finditer(blank, 0, offset):
+        j = m.start() - 1
+        while j >= 0 and blank[j].isspace():  # each blank run is walked once: linear in all
+            j -= 1
+        if j < 0 or blank[j] != ",":
+            last = m.group(1)
     return last
 
 
@@ -286,6 +292,17 @@ def _opening_brace(text: str) -> int | None:
     return None
 
 
+def _acceptable(exc) -> set[str]:
+    """The terminals the parser could shift where `exc` stopped. lark's `expected` is the LALR
+    state's lookahead set, which merges contexts (END_DOT after `a[2]` inside a choice); its
+    `accepts` replays the parser on each one, so a message never asks for what cannot follow."""
+    try:
+        accepts = getattr(exc, "accepts", None)
+    except Exception:  # the replay needs the interactive parser; without it, the state's set
+        accepts = None
+    return set(accepts or getattr(exc, "expected", ()) or ())
+
+
 def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
     """Translate a lark exception into a positioned FspSyntaxError with a message in words."""
     from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
@@ -312,7 +329,8 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
                                      Span(line, col, line, col + 1, path))])
     if isinstance(exc, (UnexpectedToken, UnexpectedEOF)):
         tok = getattr(exc, "token", None)
-        expected = set(getattr(exc, "expected", ()) or getattr(exc, "accepts", ()) or ())
+        expected = set(getattr(exc, "expected", ()) or ())  # the state's lookaheads
+        acceptable = _acceptable(exc)
         at_end = tok is None or tok.type == "$END"
         offset = len(text) if at_end else tok.start_pos
         if "END_DOT" in expected and tok is not None and tok.type == "LABEL_DOT":
@@ -323,7 +341,7 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
                     "a definition ends with '.' and a line break; a '.' followed by a name joins labels")
             return FspSyntaxError([error("syntax", "a '.' that joins labels cannot follow here",
                                          Span(line, col, line, col + 1, path), hint)])
-        if "END_DOT" in expected:
+        if "END_DOT" in acceptable:
             # the definition before this token is not finished: point just after its last character
             back = len(_strip_comments(text)[:offset].rstrip())
             name = _definition_before(text, back)
@@ -346,7 +364,7 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
         found = "end of file" if at_end else _token_text(tok)
         width = 1 if at_end else max(1, len(str(tok)))
         msg = f"unexpected {found}"
-        exp = _describe_expected(expected)
+        exp = _describe_expected(acceptable)
         if exp:
             msg += f"; {exp}"
         hint = None
@@ -354,7 +372,8 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
             name = str(tok)
             hint = (f"process names start with an upper-case letter: did you mean "
                     f"'{name[0].upper()}{name[1:]}'?")
-        if not at_end and str(tok) in _LTL_BINARY and _in_assertion(text, offset):
+        if not at_end and str(tok) in _LTL_BINARY and _in_assertion(text, offset) \
+                or _formula_split(text, offset):
             hint = ("as in LTSA, the formula of an assertion is a unary one ([]..., <>..., !..., a "
                     "name): put a binary formula in parentheses, e.g. assert A = (p -> q)")
         return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path),
@@ -364,6 +383,38 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
 
 _LTL_BINARY = {"->", "<->", "&&", "||", "U", "W"}
 _DEF_START = re.compile(r"(?m)^[ \t]*(assert|constraint|ltl_property|[A-Za-z|]+)")
+
+
+_FORMULA_PIECE = re.compile(r"<->|->|&&|\|\||\b[UW]\b|[()\[\]{}]")
+
+
+def _binary_at_top(text: str, offset: int) -> bool:
+    """Whether the formula of the assertion being read at `offset` has a binary operator outside
+    brackets before `offset` (`assert A = F || G` reads `|| G` as the start of a composite)."""
+    blank = _strip_comments(text)[:offset]
+    starts = [m for m in _DEF_START.finditer(blank) if m.group(1) in ("assert", "constraint",
+                                                                        "ltl_property")]
+    if not starts:
+        return False
+    eq = blank.find("=", starts[-1].end())
+    depth = 0
+    for m in _FORMULA_PIECE.finditer(blank, eq + 1 if eq >= 0 else len(blank)):
+        piece = m.group()
+        if piece in "([{":
+            depth += 1
+        elif piece in ")]}":
+            depth = max(0, depth - 1)
+        elif depth == 0:
+            return True
+    return False
+
+
+def _formula_split(text: str, offset: int) -> bool:
+    """Whether the error at `offset` follows an assertion whose formula went on past a binary
+    operator at its top level: `|| G` after `assert A = F` is read as a composite `||G = ...`."""
+    bar = _strip_comments(text).rfind("||", 0, offset)
+    return any(_in_assertion(text, p) and _binary_at_top(text, p)
+               for p in {offset, bar + 2} if p >= 2)
 
 
 def _in_assertion(text: str, offset: int) -> bool:

@@ -16,8 +16,17 @@ def _error(text: str) -> str:
 
 def test_arrow_is_named_as_arrow_and_range_dots_as_dots():
     assert _error("P = (a  P).\n").startswith(
-        "t.fsp:1:9: error: unexpected 'P'; expected '->', ')', '|', '(', ';'\n")
+        "t.fsp:1:9: error: unexpected 'P'; expected '->', '(', ';'\n")
     assert "'..'" in _error("range R = 1 3\n").splitlines()[0]
+
+
+def test_expected_lists_only_what_can_follow():
+    # the LALR state after a label in a choice merges contexts (a definition's '.' among them);
+    # the message names what can follow the label here, never "missing '.'"
+    assert _error("P=(a[2]-END).\n").splitlines()[0] == (
+        "t.fsp:1:8: error: unexpected '-'; expected '->', '.', '(', ';', '['")
+    assert _error("P = (a -> b P).\n").splitlines()[0] == (
+        "t.fsp:1:13: error: unexpected 'P'; expected '->', ')', '|', '(', ';'")
 
 
 def test_no_grammar_token_names_reach_the_user():
@@ -49,3 +58,27 @@ def test_a_composite_after_an_assertion_is_a_composite():
     text = "P = (a -> P).\nfluent F = <a, b>\nassert ALWAYS = []F\n||S = (P).\n"
     kinds = [type(d).__name__ for d in parse(text, "t.fsp").definitions]
     assert kinds[-2:] == ["AssertDef", "CompositeDef"]
+
+
+def test_missing_dot_names_the_process_not_its_local_definition():
+    text = "RANCID = COUNT[0],\nCOUNT[i:0..2] = (inc -> COUNT[i+1])\n\nQ = (b -> Q).\n"
+    assert _error(text).splitlines()[0] == (
+        "t.fsp:2:36: error: missing '.' at the end of the definition of RANCID (found 'Q')")
+
+
+@pytest.mark.parametrize("text, line", [
+    ("fluent F = <a, b>\nP = (a -> b -> P).\nassert A = F || F\n", 3),  # `||F` read as a composite
+    ("fluent F = <a, b>\nP = (a -> b -> P).\nassert A = F || F\nQ = (c -> Q).\n", 4),
+    ("fluent F = <a, b>\nP = (a -> b -> P).\nassert A = []F && F\n", 3),
+])
+def test_binary_formula_without_parentheses_gets_the_hint(text, line):
+    out = _error(text)
+    assert out.startswith(f"t.fsp:{line}:")
+    assert out.splitlines()[-1] == (
+        "  hint: as in LTSA, the formula of an assertion is a unary one ([]..., <>..., !..., a "
+        "name): put a binary formula in parentheses, e.g. assert A = (p -> q)")
+
+
+def test_a_composite_after_an_assertion_gets_no_formula_hint():
+    out = _error("fluent F = <a, b>\nassert A = []F\n||S = (P || Q\n")
+    assert "hint: as in LTSA, the formula" not in out
