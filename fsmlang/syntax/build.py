@@ -25,6 +25,22 @@ class BuildError(Exception):
         self.line, self.column, self.end_line, self.end_column = line, column, end_line, end_column
 
 
+def _edge(x, last: bool):
+    """The first (or the last) positioned item of `x`: a token or a Span, both of which have line,
+    column, end_line and end_column; None when nothing in `x` has a place."""
+    if isinstance(x, str):  # a token, or a modifier word (no place)
+        return None if type(x) is str else x
+    sp = getattr(x, "span", None)
+    if sp is not None:
+        return sp if sp.line > 0 else None
+    if isinstance(x, (tuple, list)):
+        for y in (reversed(x) if last else x):
+            found = _edge(y, last)
+            if found is not None:
+                return found
+    return None
+
+
 def _tok_span(t, path: str) -> Span:
     return Span(t.line, t.column, t.end_line or t.line, t.end_column or t.column + len(t), path)
 
@@ -57,33 +73,21 @@ class AstBuilder:
                 self._empty_braces.append((opening, tok))
         return tok
 
-    def _edge(self, x, last: bool):
-        """The first (or the last) positioned item of `x`: a token or a Span, both of which have
-        line, column, end_line and end_column; None when nothing in `x` has a place."""
-        if isinstance(x, str):  # a token, or a modifier word (no place)
-            return None if type(x) is str else x
-        sp = getattr(x, "span", None)
-        if sp is not None:
-            return sp if sp.line > 0 else None
-        if isinstance(x, (tuple, list)):
-            for y in (reversed(x) if last else x):
-                found = self._edge(y, last)
-                if found is not None:
-                    return found
-        return None
-
     def _span(self, children) -> Span:
-        edge = self._edge
+        """From the first positioned item of `children` to the last (_edge); unknown if none."""
         for x in children:
-            first = edge(x, False)
-            if first is not None:
-                break
+            if x is not None:
+                first = _edge(x, False)
+                if first is not None:
+                    break
         else:
             return Span.unknown(self.path)
-        for x in reversed(children):
-            end = edge(x, True)
-            if end is not None:
-                return Span(first.line, first.column, end.end_line, end.end_column, self.path)
+        for i in range(len(children) - 1, -1, -1):
+            x = children[i]
+            if x is not None:
+                end = _edge(x, True)
+                if end is not None:
+                    return Span(first.line, first.column, end.end_line, end.end_column, self.path)
         return Span.unknown(self.path)  # unreachable: `first` was found
 
     def _fail(self, message: str, span: Span):

@@ -52,6 +52,10 @@ def _callbacks(builder) -> list:
             for make, (_lhs, _size, name) in zip(T.MAKERS, T.RULES)]
 
 
+# An error entry of the dense action table: no state or rule has this number.
+ERROR_ACTION = 1 << 30
+
+
 @lru_cache(maxsize=1)
 def _lexer():
     """(regex, terminal id per group number, keyword ids per retyped terminal id, flags per id)."""
@@ -60,13 +64,32 @@ def _lexer():
     group = [-1] * (regex.groups + 1)
     for name, number in regex.groupindex.items():
         group[number] = tid[name]
-    keywords = {tid[r]: {w: tid[k] for w, k in words.items()} for r, words in T.KEYWORDS.items()}
-    ignore = frozenset(tid[n] for n in T.IGNORE)
-    newline = frozenset(tid[n] for n in T.NEWLINE_TYPES)
-    kept = frozenset(tid[n] for n in T.KEPT + T.CALLBACK_TERMINALS)
-    braces = frozenset(tid[n] for n in T.CALLBACK_TERMINALS)
-    rules = tuple((lhs, size) for lhs, size, _name in T.RULES)
-    return regex, group, keywords, ignore, newline, kept, braces, rules, tid["$END"]
+    keywords = [None] * len(T.TERMINALS)
+    for r, words in T.KEYWORDS.items():
+        keywords[tid[r]] = {w: tid[k] for w, k in words.items()}
+    # per terminal id: 0 kept out of the AST, 1 kept, 2 kept and passed to on_brace, 3 ignored,
+    # 4 ignored and may hold line breaks
+    kind = [0] * len(T.TERMINALS)
+    for names, k in ((T.KEPT, 1), (T.CALLBACK_TERMINALS, 2), (T.IGNORE, 3), (T.NEWLINE_TYPES, 4)):
+        for n in names:
+            kind[tid[n]] = k if k != 4 or n in T.IGNORE else kind[tid[n]]
+    return regex, group, keywords, kind, tid["$END"], _dense()
+
+
+@lru_cache(maxsize=1)
+def _dense():
+    """(actions, gotos, lhs, size): the LALR tables as flat lists, entry [state * width + symbol]
+    (ERROR_ACTION where the table has none), and per rule its left side and length."""
+    nt, nn = len(T.TERMINALS), len(T.NONTERMINALS)
+    actions = [ERROR_ACTION] * (len(T.ACTIONS) * nt)
+    for state, acts in enumerate(T.ACTIONS):
+        for t, act in acts.items():
+            actions[state * nt + t] = act
+    gotos = [ERROR_ACTION] * (len(T.GOTOS) * nn)
+    for state, gos in enumerate(T.GOTOS):
+        for n, to in gos.items():
+            gotos[state * nn + n] = to
+    return actions, gotos, [lhs for lhs, _size, _name in T.RULES], [size for _lhs, size, _name in T.RULES]
 
 
 def state_lexer(state: int) -> tuple[str, dict]:
@@ -116,9 +139,9 @@ def _after_units(key: tuple, callbacks: list) -> int:
 def parse_with(builder, text: str):
     """The value lark's parser returns for `text` with `builder` as its transformer (a Spec), or
     Unsupported where the fast path cannot vouch for the result."""
-    regex, group, keywords, ignore, newline, kept, braces, rules, end_id = _lexer()
+    regex, group, keywords, kind, end_id, (actions, gotos, rule_lhs, rule_size) = _lexer()
     names = T.TERMINALS
-    actions, gotos = T.ACTIONS, T.GOTOS
+    nt, nn = len(T.TERMINALS), len(T.NONTERMINALS)
     callbacks = _callbacks(builder)
     units: dict = {}
     on_brace = builder.on_brace
@@ -135,57 +158,61 @@ def parse_with(builder, text: str):
                 raise Unsupported(pos)
             tid, tok = end_id, None
         else:
-            start, pos_end = m.span()
+            start = m.start()
             if start != pos:  # a character that no terminal matches
                 raise Unsupported(pos)
-            pos = pos_end
+            pos_end = pos = m.end()
             tid = group[m.lastindex]
-            if tid in ignore:
-                if tid in newline:
-                    k = text.count("\n", start, pos_end)
-                    if k:
-                        line += k
+            k = kind[tid]
+            if k >= 3:  # ignored: only the line count moves
+                if k == 4:
+                    breaks = text.count("\n", start, pos_end)
+                    if breaks:
+                        line += breaks
                         line_start = text.rindex("\n", start, pos_end) + 1
                 continue
             value = m.group()
-            retype = keywords.get(tid)
+            retype = keywords[tid]
             if retype is not None:
                 tid = retype.get(value, tid)
-            if tid not in actions[states[-1]]:  # lexed by context here, or a syntax error
+                k = kind[tid]
+            if actions[states[-1] * nt + tid] == ERROR_ACTION:  # lexed by context here, or an error
                 tid, pos = _relex(text, start, states[-1])
-                if tid not in actions[states[-1]]:
+                if actions[states[-1] * nt + tid] == ERROR_ACTION:
                     raise Unsupported(start)
                 value, pos_end = text[start:pos], pos
+                k = kind[tid]
                 matches = regex.finditer(text, pos)
-            if tid in kept:
+            if k:
                 tok = Token(value)
                 tok.type = names[tid]
                 tok.start_pos, tok.end_pos = start, pos_end
                 tok.line = tok.end_line = line
                 tok.column = start - line_start + 1
                 tok.end_column = pos_end - line_start + 1
-                if tid in braces:
+                if k == 2:
                     on_brace(tok)
             else:
                 tok = None
         state = states[-1]
         while True:
-            act = actions[state].get(tid)
-            if act is None:
-                raise Unsupported(pos)
+            act = actions[state * nt + tid]
             if act >= 0:
+                if act == ERROR_ACTION:
+                    raise Unsupported(pos)
                 states.append(act)
                 values.append(tok)
                 break
-            call = callbacks[~act]
+            rule = ~act
+            call = callbacks[rule]
             if call is None:  # unit rules: the value stays, the top state moves (memoised)
-                key = (states[-2], state, tid)
-                state = units.get(key)
-                if state is None:
-                    state = units[key] = _after_units(key, callbacks)
+                key = (states[-2] * len(T.ACTIONS) + state) * nt + tid
+                state = units.get(key, -1)
+                if state < 0:
+                    state = units[key] = _after_units((states[-2], states[-1], tid), callbacks)
                 states[-1] = state
                 continue
-            lhs, size = rules[~act]
+            size = rule_size[rule]
             if size:
                 children = values[-size:]
                 del values[-size:]
@@ -193,7 +220,7 @@ def parse_with(builder, text: str):
                 values.append(call(children))
             else:
                 values.append(call([]))
-            state = gotos[states[-1]][lhs]
+            state = gotos[states[-1] * nn + rule_lhs[rule]]
             states.append(state)
             if state == end_state and tid == end_id:
                 return values[-1]

@@ -306,16 +306,16 @@ def fast_parse(text: str, path: str) -> A.Spec | None:
     """The AST (before close_definitions) from the fast path, or None where lark's parser must decide."""
     import gc
 
-    from .build import AstBuilder, BuildError
-    from .fastparse import Unsupported, parse_with
+    from .compiled import hot_modules
 
-    builder = AstBuilder(path)
+    fastparse, build = hot_modules()
+    builder = build.AstBuilder(path)
     builder.reset(path, text)
     collecting = gc.isenabled()
     gc.disable()  # the AST has no cycles: collections while it grows only cost (a third of the time)
     try:
-        return parse_with(builder, text)
-    except (Unsupported, BuildError):  # lark's path gives the message, at its position
+        return fastparse.parse_with(builder, text)
+    except (fastparse.Unsupported, build.BuildError):  # lark's path gives the message, at its position
         return None
     finally:
         if collecting:

@@ -1,0 +1,2 @@
+# Types for the compiled copy of build.py (setup.py): the span walk runs as C calls.
+cdef object _edge(object x, bint last)

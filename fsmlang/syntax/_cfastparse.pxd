@@ -1,0 +1,13 @@
+# Types for the compiled copy of fastparse.py (setup.py): the driver's counters and table entries
+# are C integers, so the LALR loop runs without boxing them.
+import cython
+
+@cython.locals(nt=cython.Py_ssize_t, nn=cython.Py_ssize_t, line=cython.Py_ssize_t,
+               line_start=cython.Py_ssize_t, pos=cython.Py_ssize_t, n=cython.Py_ssize_t,
+               start=cython.Py_ssize_t, pos_end=cython.Py_ssize_t, tid=cython.Py_ssize_t,
+               k=cython.Py_ssize_t, breaks=cython.Py_ssize_t, state=cython.Py_ssize_t,
+               act=cython.Py_ssize_t, rule=cython.Py_ssize_t, size=cython.Py_ssize_t,
+               key=cython.Py_ssize_t, end_state=cython.Py_ssize_t, end_id=cython.Py_ssize_t,
+               actions=list, gotos=list, rule_lhs=list, rule_size=list, kind=list, group=list,
+               keywords=list, states=list, values=list, callbacks=list, units=dict, text=str)
+cpdef parse_with(builder, str text)

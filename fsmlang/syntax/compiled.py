@@ -1,0 +1,43 @@
+"""The fast parser's two hot modules, compiled by Cython (setup.py) when built from today's sources.
+
+setup.py compiles copies of fastparse.py and build.py into _cfastparse and _cbuild, each recording
+the SHA-256 of the file it copied. `hot_modules` returns the compiled pair only while both hashes
+match the Python files beside them, so an edited source never runs as its stale compiled copy;
+otherwise (no compiler at install, or an edit since) it returns the pure modules, which give the
+same AST (tests/syntax/test_fastparse.py compares them, and fails where the compiled pair is absent).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from functools import lru_cache
+from pathlib import Path
+from types import ModuleType
+
+_HERE = Path(__file__).resolve().parent
+
+
+def _fresh(module: ModuleType, source: str) -> bool:
+    """Whether `module` was compiled from the present text of `source` (a file beside this one)."""
+    digest = hashlib.sha256((_HERE / source).read_bytes()).hexdigest()
+    return getattr(module, "SOURCE_SHA256", None) == digest
+
+
+@lru_cache(maxsize=1)
+def hot_modules() -> tuple[ModuleType, ModuleType]:
+    """(fastparse, build): the compiled pair when it is built and fresh, else the pure modules."""
+    try:
+        from . import _cbuild, _cfastparse  # type: ignore[attr-defined]
+    except ImportError:
+        _cbuild = _cfastparse = None
+    if (_cfastparse is not None and _cbuild is not None and _fresh(_cfastparse, "fastparse.py")
+            and _fresh(_cbuild, "build.py")):
+        return _cfastparse, _cbuild
+    from . import build, fastparse
+
+    return fastparse, build
+
+
+def is_compiled() -> bool:
+    """Whether the fast parser runs compiled."""
+    return hot_modules()[0].__name__.endswith("_cfastparse")
