@@ -18,6 +18,7 @@ HERE = Path(__file__).resolve().parent
 SYNTAX = HERE / "fsmlang" / "syntax"
 OUT = HERE / "build" / "cython"
 COMPILED = {"_cfastparse": "fastparse.py", "_cbuild": "build.py"}
+HAND_WRITTEN = ["_cnew"]  # Cython sources in fsmlang/syntax/
 
 
 def _copy(module: str, source: str) -> str:
@@ -45,6 +46,8 @@ def _extensions() -> list:
     except ImportError:  # no Cython: the pure modules run
         return []
     exts = [Extension(f"fsmlang.syntax.{m}", [_copy(m, s)], optional=True) for m, s in COMPILED.items()]
+    exts += [Extension(f"fsmlang.syntax.{m}", [f"fsmlang/syntax/{m}.pyx"], optional=True)
+             for m in HAND_WRITTEN]
     return cythonize(exts, language_level=3, quiet=True)
 
 

@@ -7,7 +7,7 @@ import cython
                start=cython.Py_ssize_t, pos_end=cython.Py_ssize_t, tid=cython.Py_ssize_t,
                k=cython.Py_ssize_t, breaks=cython.Py_ssize_t, state=cython.Py_ssize_t,
                act=cython.Py_ssize_t, rule=cython.Py_ssize_t, size=cython.Py_ssize_t,
-               key=cython.Py_ssize_t, end_state=cython.Py_ssize_t, end_id=cython.Py_ssize_t,
-               actions=list, gotos=list, rule_lhs=list, rule_size=list, kind=list, group=list,
+               key=cython.Py_ssize_t, code=cython.Py_ssize_t, lexers=list, lexer=tuple, end_state=cython.Py_ssize_t, end_id=cython.Py_ssize_t,
+               actions=list, gotos=list, rule_lhs=list, rule_size=list, kind=list,
                keywords=list, states=list, values=list, callbacks=list, units=dict, text=str)
 cpdef parse_with(builder, str text)

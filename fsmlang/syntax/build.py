@@ -10,6 +10,13 @@ from __future__ import annotations
 from ..diagnostics import Span
 from . import ast as A
 
+try:  # the half million nodes and spans of a large spec, made without their Python __init__
+    from ._cnew import new as _new
+except ImportError:  # not compiled: the same records through their classes
+    def _new(cls, *args):
+        """`cls(*args)`: a record made as _cnew.new makes it."""
+        return cls(*args)
+
 
 def _is_token(x) -> bool:
     """Whether `x` is a token (lark's or the fast parser's): a str of a subclass."""
@@ -42,7 +49,7 @@ def _edge(x, last: bool):
 
 
 def _tok_span(t, path: str) -> Span:
-    return Span(t.line, t.column, t.end_line or t.line, t.end_column or t.column + len(t), path)
+    return _new(Span, t.line, t.column, t.end_line or t.line, t.end_column or t.column + len(t), path)
 
 
 class AstBuilder:
@@ -87,7 +94,7 @@ class AstBuilder:
             if x is not None:
                 end = _edge(x, True)
                 if end is not None:
-                    return Span(first.line, first.column, end.end_line, end.end_column, self.path)
+                    return _new(Span, first.line, first.column, end.end_line, end.end_column, self.path)
         return Span.unknown(self.path)  # unreachable: `first` was found
 
     def _fail(self, message: str, span: Span):
@@ -95,16 +102,16 @@ class AstBuilder:
 
     # ---- top level ------------------------------------------------------------------------------
     def start(self, children):
-        return A.Spec(tuple(children), self.path)
+        return _new(A.Spec, tuple(children), self.path)
 
     def const_def(self, c):
-        return A.ConstDef(str(c[0]), c[1], self._span(c))
+        return _new(A.ConstDef, str(c[0]), c[1], self._span(c))
 
     def range_def(self, c):
-        return A.RangeDef(str(c[0]), c[1], c[2], self._span(c))
+        return _new(A.RangeDef, str(c[0]), c[1], c[2], self._span(c))
 
     def set_def(self, c):
-        return A.SetDef(str(c[0]), c[1], self._span(c))
+        return _new(A.SetDef, str(c[0]), c[1], self._span(c))
 
     def modifier(self, c):
         return str(c[0])
@@ -113,7 +120,7 @@ class AstBuilder:
         return tuple(c)
 
     def param(self, c):
-        return A.Param(str(c[0]), c[1], self._span(c))
+        return _new(A.Param, str(c[0]), c[1], self._span(c))
 
     def process_def(self, c):
         mods = frozenset(x for x in c if type(x) is str)
@@ -123,12 +130,12 @@ class AstBuilder:
         body = self._as_process(rest[3])
         locals_ = tuple(x for x in rest[4:] if isinstance(x, A.LocalDef))
         alpha, relabel, hiding = next(x for x in rest[4:] if isinstance(x, tuple))
-        return A.ProcessDef(str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
+        return _new(A.ProcessDef, str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
                             self._span(c), _tok_span(name_tok, self.path), accept)
 
     def local_def(self, c):
         name, accept, indices, body = c
-        return A.LocalDef(str(name), tuple(indices or ()), self._as_process(body), self._span(c),
+        return _new(A.LocalDef, str(name), tuple(indices or ()), self._as_process(body), self._span(c),
                           bool(accept))
 
     def accept(self, c):
@@ -136,7 +143,7 @@ class AstBuilder:
 
     def import_def(self, c):
         name, file = c
-        return A.ImportDef(str(name), str(file)[1:-1], self._span(c), _tok_span(name, self.path))
+        return _new(A.ImportDef, str(name), str(file)[1:-1], self._span(c), _tok_span(name, self.path))
 
     def suffix(self, c):
         return tuple(c)
@@ -145,10 +152,10 @@ class AstBuilder:
         return c[0]
 
     def hide(self, c):
-        return A.Hiding(False, c[1], self._span(c))
+        return _new(A.Hiding, False, c[1], self._span(c))
 
     def interface(self, c):
-        return A.Hiding(True, c[0], self._span(c))
+        return _new(A.Hiding, True, c[0], self._span(c))
 
     # ---- process terms --------------------------------------------------------------------------
     def _as_process(self, x) -> A.Term:
@@ -167,33 +174,33 @@ class AstBuilder:
                     self._fail(f"'{_labels_text(x)}' is not a process reference: after the process "
                                "name only indices such as [i+1] may follow", x.span)
                 indices.append(p.index.expr)
-            return A.Ref(parts[0].name, tuple(indices), None, x.span)
+            return _new(A.Ref, parts[0].name, tuple(indices), None, x.span)
         return x
 
     def call(self, c):
         ref = self._as_process(c[0])
-        return A.Ref(ref.name, ref.indices, tuple(c[1]), self._span(c))
+        return _new(A.Ref, ref.name, ref.indices, tuple(c[1]), self._span(c))
 
     def args(self, c):
         return tuple(c)
 
     def seq(self, c):
-        return A.Seq(tuple(self._as_process(x) for x in c), self._span(c))
+        return _new(A.Seq, tuple(self._as_process(x) for x in c), self._span(c))
 
     def if_term(self, c):
         cond, then, orelse = c
-        return A.If(cond, self._as_process(then),
+        return _new(A.If, cond, self._as_process(then),
                     None if orelse is None else self._as_process(orelse), self._span(c))
 
     def choice(self, c):
-        return A.Choice(tuple(c), self._span(c))
+        return _new(A.Choice, tuple(c), self._span(c))
 
     def guard(self, c):
         return c[0]
 
     def choice_item(self, c):
         guard, (actions, then) = c
-        return A.ChoiceItem(guard, actions, then, self._span(c))
+        return _new(A.ChoiceItem, guard, actions, then, self._span(c))
 
     def prefix(self, c):
         *actions, last = c
@@ -211,32 +218,32 @@ class AstBuilder:
         mods = frozenset(x for x in c if type(x) is str)
         rest = [x for x in c if type(x) is not str]
         name_tok, params, body, priority, hiding = rest[:5]
-        return A.CompositeDef(str(name_tok), tuple(params or ()), body, priority, hiding, mods,
+        return _new(A.CompositeDef, str(name_tok), tuple(params or ()), body, priority, hiding, mods,
                               self._span(c), _tok_span(name_tok, self.path))
 
     def comp_expr(self, c):
         body, relabel = c
         if relabel is not None:
-            return A.CRelabel(body, relabel, self._span(c))
+            return _new(A.CRelabel, body, relabel, self._span(c))
         return body
 
     def comp_forall(self, c):
-        return A.CForall(tuple(c[0]), c[1], self._span(c))
+        return _new(A.CForall, tuple(c[0]), c[1], self._span(c))
 
     def comp_if(self, c):
-        return A.CIf(c[0], c[1], c[2], self._span(c))
+        return _new(A.CIf, c[0], c[1], c[2], self._span(c))
 
     def comp_label(self, c):
-        return A.CLabel(c[0], c[1], self._span(c))
+        return _new(A.CLabel, c[0], c[1], self._span(c))
 
     def comp_share(self, c):
-        return A.CShare(c[0], c[1], self._span(c))
+        return _new(A.CShare, c[0], c[1], self._span(c))
 
     def comp_ref(self, c):
-        return A.CRef(str(c[0]), None if c[1] is None else tuple(c[1]), self._span(c))
+        return _new(A.CRef, str(c[0]), None if c[1] is None else tuple(c[1]), self._span(c))
 
     def comp_parallel(self, c):
-        return A.CParallel(tuple(c), self._span(c))
+        return _new(A.CParallel, tuple(c), self._span(c))
 
     def priority_low(self, c):
         return (False, c[0])
@@ -252,35 +259,35 @@ class AstBuilder:
         return tuple(c)
 
     def relabel_pair(self, c):
-        return A.RelabelPair(c[0], c[1], self._span(c))
+        return _new(A.RelabelPair, c[0], c[1], self._span(c))
 
     def relabel_forall(self, c):
-        return A.RelabelForall(tuple(c[0]), c[1], self._span(c))
+        return _new(A.RelabelForall, tuple(c[0]), c[1], self._span(c))
 
     # ---- labels and sets ------------------------------------------------------------------------
     def labels(self, c):
-        return A.Labels(tuple(c), self._span(c))
+        return _new(A.Labels, tuple(c), self._span(c))
 
     def lab_name(self, c):
-        return A.PName(str(c[0]), self._span(c))
+        return _new(A.PName, str(c[0]), self._span(c))
 
     def lab_upper(self, c):
-        return A.PUpper(str(c[0]), self._span(c))
+        return _new(A.PUpper, str(c[0]), self._span(c))
 
     def lab_set(self, c):
-        return A.PSet(c[0], self._span(c))
+        return _new(A.PSet, c[0], self._span(c))
 
     def lab_index(self, c):
-        return A.PIndex(c[-1], self._span(c))
+        return _new(A.PIndex, c[-1], self._span(c))
 
     def lab_dot_name(self, c):
-        return A.PName(str(c[1]), self._span(c))
+        return _new(A.PName, str(c[1]), self._span(c))
 
     def lab_dot_upper(self, c):
-        return A.PUpper(str(c[1]), self._span(c))
+        return _new(A.PUpper, str(c[1]), self._span(c))
 
     def lab_dot_set(self, c):
-        return A.PSet(c[1], self._span(c))
+        return _new(A.PSet, c[1], self._span(c))
 
     def brackets(self, c):
         return tuple(c)
@@ -289,22 +296,22 @@ class AstBuilder:
         return c[0]
 
     def index_expr(self, c):
-        return A.IndexExpr(c[0], self._span(c))
+        return _new(A.IndexExpr, c[0], self._span(c))
 
     def index_range(self, c):
-        return A.IndexRange(c[0], c[1], self._span(c))
+        return _new(A.IndexRange, c[0], c[1], self._span(c))
 
     def index_bind(self, c):
-        return A.IndexBind(str(c[0]), c[1], self._span(c))
+        return _new(A.IndexBind, str(c[0]), c[1], self._span(c))
 
     def index_set(self, c):
-        return A.IndexSet(c[0], self._span(c))
+        return _new(A.IndexSet, c[0], self._span(c))
 
     def range_literal(self, c):
-        return A.RangeLit(c[0], c[1], self._span(c))
+        return _new(A.RangeLit, c[0], c[1], self._span(c))
 
     def range_named(self, c):
-        return A.RangeRef(str(c[0]), self._span(c))
+        return _new(A.RangeRef, str(c[0]), self._span(c))
 
     def range_set(self, c):
         return c[0]
@@ -312,24 +319,24 @@ class AstBuilder:
     def set_expr(self, c):
         x = c[0]
         if _is_token(x):
-            return A.SetRef(str(x), _tok_span(x, self.path))
+            return _new(A.SetRef, str(x), _tok_span(x, self.path))
         return x
 
     def set_literal(self, c):
         elems = tuple(e for e in c if e is not None)
         if not elems and self._empty_braces:  # `{}`: its braces are its only tokens
-            return A.SetLit(elems, self._span(self._empty_braces[-1]))
-        return A.SetLit(elems, self._span(c))
+            return _new(A.SetLit, elems, self._span(self._empty_braces[-1]))
+        return _new(A.SetLit, elems, self._span(c))
 
     def set_elem(self, c):
         labels = [x for x in c if isinstance(x, A.Labels)]
-        return A.SetElem(labels[0], tuple(labels[1:]), self._span(c))
+        return _new(A.SetElem, labels[0], tuple(labels[1:]), self._span(c))
 
     def label_elem(self, c):
         """Labels; a lone set as its SetLit/SetRef; a difference (`A\\{p}`) as a SetElem."""
         labels = [x for x in c if isinstance(x, A.Labels)]
         if len(labels) > 1:
-            return A.SetElem(labels[0], tuple(labels[1:]), self._span(c))
+            return _new(A.SetElem, labels[0], tuple(labels[1:]), self._span(c))
         return labels[0]
 
     @staticmethod
@@ -340,14 +347,14 @@ class AstBuilder:
             if isinstance(p, A.PSet):
                 return p.set
             if isinstance(p, A.PUpper):
-                return A.SetRef(p.name, p.span)
+                return _new(A.SetRef, p.name, p.span)
         return x
 
     # ---- analyses -------------------------------------------------------------------------------
     def progress_def(self, c):
         name, indices, body = c
         actions, condition = body
-        return A.ProgressDef(str(name), tuple(indices or ()), actions, condition, self._span(c))
+        return _new(A.ProgressDef, str(name), tuple(indices or ()), actions, condition, self._span(c))
 
     def progress_simple(self, c):
         return (self._as_set(c[0]), None)
@@ -356,18 +363,18 @@ class AstBuilder:
         return (self._as_set(c[1]), self._as_set(c[0]))
 
     def menu_def(self, c):
-        return A.MenuDef(str(c[0]), self._as_set(c[1]), self._span(c))
+        return _new(A.MenuDef, str(c[0]), self._as_set(c[1]), self._span(c))
 
     def fluent_def(self, c):
         name, indices, init, term, initially = c
-        return A.FluentDef(str(name), tuple(indices or ()), init, term, initially, self._span(c))
+        return _new(A.FluentDef, str(name), tuple(indices or ()), init, term, initially, self._span(c))
 
     def initially(self, c):
         return c[0]
 
     def _assertion(self, kind, c):
         name, params, indices, formula, alpha = c
-        return A.AssertDef(kind, str(name), tuple(indices or ()), formula, self._span(c),
+        return _new(A.AssertDef, kind, str(name), tuple(indices or ()), formula, self._span(c),
                            tuple(params or ()), alpha, _tok_span(name, self.path))
 
     # ---- controller synthesis ---------------------------------------------------------------------
@@ -379,7 +386,7 @@ class AstBuilder:
                 where = span if span.line > 0 else _tok_span(name, self.path)
                 self._fail(f"the controllerSpec {name} has two '{key}' clauses", where)
             fields[key] = value
-        return A.ControllerSpecDef(str(name), fields.get("safety", ()), fields.get("assumption", ()),
+        return _new(A.ControllerSpecDef, str(name), fields.get("safety", ()), fields.get("assumption", ()),
                                    fields.get("liveness", ()), fields.get("controllable"),
                                    fields.get("marking"), "nonblocking" in fields, self._span(c),
                                    _tok_span(name, self.path))
@@ -409,11 +416,11 @@ class AstBuilder:
         return tuple(x for x in c if x is not None)
 
     def spec_name(self, c):
-        return A.SpecName(str(c[0]), _tok_span(c[0], self.path))
+        return _new(A.SpecName, str(c[0]), _tok_span(c[0], self.path))
 
     def controller_def(self, c):
         kind, name, env, goal = c[0], c[1], c[2], c[3]
-        return A.ControllerDef(str(name), env, A.SpecName(str(goal), _tok_span(goal, self.path)),
+        return _new(A.ControllerDef, str(name), env, _new(A.SpecName, str(goal), _tok_span(goal, self.path)),
                                str(kind) == "heuristic", self._span(c), _tok_span(name, self.path))
 
     def ltl_alpha(self, c):
@@ -429,53 +436,53 @@ class AstBuilder:
         return self._assertion("ltl_property", c)
 
     def ltl_iff(self, c):
-        return A.LBinary("<->", c[0], c[1], self._span(c))
+        return _new(A.LBinary, "<->", c[0], c[1], self._span(c))
 
     def ltl_implies(self, c):
-        return A.LBinary("->", c[0], c[1], self._span(c))
+        return _new(A.LBinary, "->", c[0], c[1], self._span(c))
 
     def ltl_or(self, c):
-        return A.LBinary("||", c[0], c[1], self._span(c))
+        return _new(A.LBinary, "||", c[0], c[1], self._span(c))
 
     def ltl_and(self, c):
-        return A.LBinary("&&", c[0], c[1], self._span(c))
+        return _new(A.LBinary, "&&", c[0], c[1], self._span(c))
 
     def ltl_until(self, c):
-        return A.LBinary("U", c[0], c[2], self._span(c))
+        return _new(A.LBinary, "U", c[0], c[2], self._span(c))
 
     def ltl_weak_until(self, c):
-        return A.LBinary("W", c[0], c[2], self._span(c))
+        return _new(A.LBinary, "W", c[0], c[2], self._span(c))
 
     def ltl_not(self, c):
-        return A.LNot(c[0], self._span(c))
+        return _new(A.LNot, c[0], self._span(c))
 
     def ltl_always(self, c):
-        return A.LUnary("[]", c[0], self._span(c))
+        return _new(A.LUnary, "[]", c[0], self._span(c))
 
     def ltl_eventually(self, c):
-        return A.LUnary("<>", c[0], self._span(c))
+        return _new(A.LUnary, "<>", c[0], self._span(c))
 
     def ltl_next(self, c):
-        return A.LUnary("X", c[1], self._span(c))
+        return _new(A.LUnary, "X", c[1], self._span(c))
 
     def ltl_forall(self, c):
-        return A.LQuant(True, tuple(c[0]), c[1], self._span(c))
+        return _new(A.LQuant, True, tuple(c[0]), c[1], self._span(c))
 
     def ltl_exists(self, c):
-        return A.LQuant(False, tuple(c[0]), c[1], self._span(c))
+        return _new(A.LQuant, False, tuple(c[0]), c[1], self._span(c))
 
     def ltl_ref(self, c):
-        return A.LRef(c[0], self._span(c))
+        return _new(A.LRef, c[0], self._span(c))
 
     def ltl_call(self, c):
-        return A.LCall(str(c[0]), tuple(c[1]), self._span(c))
+        return _new(A.LCall, str(c[0]), tuple(c[1]), self._span(c))
 
     def ltl_rigid(self, c):
-        return A.LRigid(c[0], self._span(c))
+        return _new(A.LRigid, c[0], self._span(c))
 
     def animation_def(self, c):
         name, file, *clauses = c
-        return A.AnimationDef(str(name), str(file)[1:-1], tuple(clauses), self._span(c))
+        return _new(A.AnimationDef, str(name), str(file)[1:-1], tuple(clauses), self._span(c))
 
     def anim_target(self, c):
         return ("target", str(c[0]))
@@ -499,28 +506,28 @@ class AstBuilder:
             shown = digits if len(digits) <= 20 else f"{digits[:12]}... ({len(digits)} digits)"
             self._fail(f"the number {shown} is too large: LTSA's integers are 32-bit "
                        f"(at most {2 ** 31 - 1})", self._span(c))
-        return A.Int(int(digits), self._span(c))
+        return _new(A.Int, int(digits), self._span(c))
 
     def e_var(self, c):
-        return A.Var(str(c[0]), self._span(c))
+        return _new(A.Var, str(c[0]), self._span(c))
 
     def e_name(self, c):
-        return A.Name(str(c[0]), self._span(c))
+        return _new(A.Name, str(c[0]), self._span(c))
 
     def e_label(self, c):
-        return A.Label(str(c[0])[1:], self._span(c))
+        return _new(A.Label, str(c[0])[1:], self._span(c))
 
     def e_count(self, c):
-        return A.Count(str(c[0]), self._span(c))
+        return _new(A.Count, str(c[0]), self._span(c))
 
     def e_at(self, c):
-        return A.At(str(c[0]), c[1], self._span(c))
+        return _new(A.At, str(c[0]), c[1], self._span(c))
 
     def e_neg(self, c):
-        return A.Unary("-", c[0], self._span(c))
+        return _new(A.Unary, "-", c[0], self._span(c))
 
     def e_not(self, c):
-        return A.Unary("!", c[0], self._span(c))
+        return _new(A.Unary, "!", c[0], self._span(c))
 
     def unary_expr(self, c):  # unary plus
         return c[0]
@@ -528,7 +535,7 @@ class AstBuilder:
 
 def _binary(op: str):
     def callback(self, c):
-        return A.Binary(op, c[0], c[1], self._span(c))
+        return _new(A.Binary, op, c[0], c[1], self._span(c))
     callback.__doc__ = f"`l {op} r`."
     return callback
 

@@ -58,12 +58,10 @@ ERROR_ACTION = 1 << 30
 
 @lru_cache(maxsize=1)
 def _lexer():
-    """(regex, terminal id per group number, keyword ids per retyped terminal id, flags per id)."""
-    regex = re.compile(T.PATTERN)
+    """(lexers per character, keyword ids per retyped terminal id, kind per terminal id, the end's
+    id, the dense tables). The lexer of a character code (128: any other character) is filled on
+    first use by _character_lexer."""
     tid = {name: i for i, name in enumerate(T.TERMINALS)}
-    group = [-1] * (regex.groups + 1)
-    for name, number in regex.groupindex.items():
-        group[number] = tid[name]
     keywords = [None] * len(T.TERMINALS)
     for r, words in T.KEYWORDS.items():
         keywords[tid[r]] = {w: tid[k] for w, k in words.items()}
@@ -73,7 +71,23 @@ def _lexer():
     for names, k in ((T.KEPT, 1), (T.CALLBACK_TERMINALS, 2), (T.IGNORE, 3), (T.NEWLINE_TYPES, 4)):
         for n in names:
             kind[tid[n]] = k if k != 4 or n in T.IGNORE else kind[tid[n]]
-    return regex, group, keywords, kind, tid["$END"], _dense()
+    return [None] * 129, keywords, kind, tid["$END"], _dense()
+
+
+def _character_lexer(lexers: list, code: int) -> tuple:
+    """(match, terminal id per group number) for a token starting with the character `code`
+    (128: any non-ASCII one): the root lexer's alternatives that may start with it, in its order.
+    The first of them to match is the root lexer's token there, since every alternative left out
+    fails at this character; stored in `lexers`."""
+    char = chr(code) if code < 128 else None
+    names = [n for n in T.ROOT_TERMINALS
+             if T.FIRST_CHARS[n] is None or (char is not None and char in T.FIRST_CHARS[n])]
+    regex = re.compile("|".join(f"(?P<{n}>{T.LEXER_TERMINALS[n][0]})" for n in names) or "(?!)")
+    group = [-1] * (regex.groups + 1)
+    for name, number in regex.groupindex.items():
+        group[number] = T.TERMINALS.index(name)
+    lexers[code] = found = (regex.match, group)
+    return found
 
 
 @lru_cache(maxsize=1)
@@ -139,7 +153,7 @@ def _after_units(key: tuple, callbacks: list) -> int:
 def parse_with(builder, text: str):
     """The value lark's parser returns for `text` with `builder` as its transformer (a Spec), or
     Unsupported where the fast path cannot vouch for the result."""
-    regex, group, keywords, kind, end_id, (actions, gotos, rule_lhs, rule_size) = _lexer()
+    lexers, keywords, kind, end_id, (actions, gotos, rule_lhs, rule_size) = _lexer()
     names = T.TERMINALS
     nt, nn = len(T.TERMINALS), len(T.NONTERMINALS)
     callbacks = _callbacks(builder)
@@ -150,19 +164,22 @@ def parse_with(builder, text: str):
     values: list = []
     line, line_start, pos = 1, 0, 0
     n = len(text)
-    matches = regex.finditer(text)
     while True:
-        m = next(matches, None)
-        if m is None:
-            if pos != n:
-                raise Unsupported(pos)
+        if pos == n:
             tid, tok = end_id, None
         else:
-            start = m.start()
-            if start != pos:  # a character that no terminal matches
+            code = ord(text[pos])
+            if code > 128:
+                code = 128
+            lexer = lexers[code]
+            if lexer is None:
+                lexer = _character_lexer(lexers, code)
+            m = lexer[0](text, pos)
+            if m is None:  # a character that no terminal matches
                 raise Unsupported(pos)
+            start = pos
             pos_end = pos = m.end()
-            tid = group[m.lastindex]
+            tid = lexer[1][m.lastindex]
             k = kind[tid]
             if k >= 3:  # ignored: only the line count moves
                 if k == 4:
@@ -171,7 +188,7 @@ def parse_with(builder, text: str):
                         line += breaks
                         line_start = text.rindex("\n", start, pos_end) + 1
                 continue
-            value = m.group()
+            value = text[start:pos_end]
             retype = keywords[tid]
             if retype is not None:
                 tid = retype.get(value, tid)
@@ -182,7 +199,6 @@ def parse_with(builder, text: str):
                     raise Unsupported(start)
                 value, pos_end = text[start:pos], pos
                 k = kind[tid]
-                matches = regex.finditer(text, pos)
             if k:
                 tok = Token(value)
                 tok.type = names[tid]

@@ -72,6 +72,65 @@ def _maker(child_filter, expand1: bool, size: int) -> str:
     return "lambda m: m" if source == "lambda c: m(c)" else "lambda m: " + source
 
 
+_ASCII = frozenset(map(chr, range(128)))
+
+
+def _first_chars(regexp: str) -> str | None:
+    """The ASCII characters a match of `regexp` may start with, sorted, or None when it may start
+    with any character (a class by category or negation, `.`, a flag, or a pattern that matches
+    the empty string). It may say more than the truth, never less: the fast lexer tries only these
+    terminals at a character, in the root lexer's order, and one that cannot match there only fails."""
+    try:
+        from re import _constants as C
+        from re import _parser
+    except ImportError:  # Python 3.10
+        import sre_constants as C
+        import sre_parse as _parser
+
+    def seq(items) -> tuple[frozenset, bool]:
+        out: set = set()
+        for item in items:
+            chars, nullable = one(*item)
+            out |= chars
+            if not nullable:
+                return frozenset(out), False
+        return frozenset(out), True
+
+    def one(op, arg) -> tuple[frozenset, bool]:
+        if op is C.LITERAL:
+            return frozenset({chr(arg)}), False
+        if op is C.IN:
+            out = set()
+            for kind, value in arg:
+                if kind is C.LITERAL:
+                    out.add(chr(value))
+                elif kind is C.RANGE:
+                    out |= {chr(x) for x in range(value[0], min(value[1], 127) + 1)}
+                else:  # NEGATE, CATEGORY: any character, as far as this says
+                    return _ASCII | {None}, False
+            return frozenset(out), False
+        if op is C.SUBPATTERN:
+            _group, add_flags, del_flags, sub = arg
+            if add_flags or del_flags:
+                return _ASCII | {None}, True
+            return seq(sub)
+        if op in (C.MAX_REPEAT, C.MIN_REPEAT):
+            low, _high, sub = arg
+            chars, nullable = seq(sub)
+            return chars, nullable or low == 0
+        if op is C.BRANCH:
+            parts = [seq(sub) for sub in arg[1]]
+            return frozenset().union(*(c for c, _ in parts)), any(n for _, n in parts)
+        if op in (C.ASSERT, C.ASSERT_NOT, C.AT):  # zero width: what follows decides
+            return frozenset(), True
+        return _ASCII | {None}, True  # anything else: any character
+
+    chars, nullable = seq(_parser.parse(regexp))
+    if nullable or None in chars:
+        return None
+    return "".join(sorted(c for c in chars if ord(c) < 128))
+
+
 def _canonical_states(table) -> tuple[dict, list]:
     """({lark's state: its number here}, lark's states in that order): breadth-first from the
     start, by symbol name, so the numbers do not depend on the hash seed as lark's do."""
@@ -155,6 +214,10 @@ def table_data() -> dict:
         "LEXER_TERMINALS": order,
         "NONTERMINALS": tuple(nonterminals),
         "PATTERN": scanner._mres[0].pattern,
+        # the root lexer's terminals in its order, and per terminal the characters it may start
+        # with (None: any), so the fast lexer tries at a character only those that may match there
+        "ROOT_TERMINALS": tuple(t.name for t in scanner.terminals),
+        "FIRST_CHARS": {t.name: _first_chars(t.pattern.to_regexp()) for t in scanner.terminals},
         "KEYWORDS": keywords,
         "IGNORE": tuple(sorted(lark.lexer_conf.ignore)),
         "NEWLINE_TYPES": tuple(sorted(root.newline_types)),
