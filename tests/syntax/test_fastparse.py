@@ -1,18 +1,21 @@
 """The fast parse path (fastparse.py over the generated fsp_tables.py) gives lark's AST, spans
-included, on every input it accepts, and hands every other input to lark's parser."""
+included, on every input it accepts, and hands every other input to lark's parser; so does its
+compiled copy (setup.py), which is the one in use."""
 
 from __future__ import annotations
 
 import dataclasses
+import importlib.machinery
 import itertools
 import sys
 from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from fsmlang.diagnostics import FspSyntaxError, Span
-from fsmlang.syntax import fsp_tables, gentables
+from fsmlang.syntax import build, compiled, fastparse, fsp_tables, gentables
 from fsmlang.syntax import parser as P
 from fsmlang.syntax.build import AstBuilder, BuildError
 from fsmlang.syntax.fastparse import Unsupported, parse_with, state_lexer
@@ -46,8 +49,20 @@ def fast(text: str, path: str = "t.fsp"):
     return parse_with(builder, text)
 
 
+def fast_compiled(text: str, path: str = "t.fsp"):
+    """The compiled copy's result: the AST, or "lark" where it defers."""
+    cfast, cbuild = compiled.hot_modules()
+    builder = cbuild.AstBuilder(path)
+    builder.reset(path, text)
+    try:
+        return cfast.parse_with(builder, text)
+    except (cfast.Unsupported, cbuild.BuildError):
+        return "lark"
+
+
 def agree(text: str, path: str = "t.fsp") -> str:
-    """'same' when the fast path's AST is lark's, 'lark' when it defers; fails on any difference."""
+    """'same' when the fast path's AST is lark's, 'lark' when it defers; fails on any difference,
+    and where the compiled copy does not do as the Python one does."""
     try:
         want = deep(P.lark_parse(text, path))
     except FspSyntaxError:
@@ -55,10 +70,63 @@ def agree(text: str, path: str = "t.fsp") -> str:
     try:
         got = deep(fast(text, path))
     except (Unsupported, BuildError):
+        assert fast_compiled(text, path) == "lark"
         return "lark"
     assert want is not None, f"the fast path accepts what lark refuses: {text!r}"
     assert got == want
+    assert deep(fast_compiled(text, path)) == want
     return "same"
+
+
+def test_the_compiled_parser_is_built_and_in_use():
+    # `pip install -e .` compiles it (setup.py; a C compiler and Python's headers are needed:
+    # scripts/system-packages.sh installs them where the tests run)
+    assert compiled.is_compiled(), "the compiled parser is not built: pip install -e . (needs gcc)"
+    cfast, cbuild = compiled.hot_modules()
+    assert cfast.SOURCE_SHA256 and cfast.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
+    assert build._new.__module__ == "fsmlang.syntax._cnew"
+    assert P.fast_parse("P = (a -> P).\n", "t.fsp") == fast_compiled("P = (a -> P).\n")
+
+
+def test_a_stale_compiled_copy_is_not_used(monkeypatch):
+    cfast, cbuild = compiled.hot_modules()
+    monkeypatch.setattr(cfast, "SOURCE_SHA256", "0" * 64)  # as after an edit of fastparse.py
+    compiled.hot_modules.cache_clear()
+    try:
+        assert compiled.hot_modules() == (fastparse, build)
+    finally:
+        compiled.hot_modules.cache_clear()
+
+
+def test_records_made_from_c_are_the_records_their_classes_make():
+    from fsmlang.syntax import _cnew
+    from fsmlang.syntax import ast as A
+
+    span = Span(1, 2, 3, 4, "p.fsp")
+    made = _cnew.new(Span, 1, 2, 3, 4, "p.fsp")
+    assert deep(made) == deep(span) and made.path == "p.fsp" and vars(made) == vars(span)
+    assert deep(_cnew.new(Span, 1, 2, 3, 4)) == deep(Span(1, 2, 3, 4))  # a default
+    ref = _cnew.new(A.Ref, "P")  # defaults, a default factory among them
+    assert deep(ref) == deep(A.Ref("P")) and list(vars(ref)) == list(vars(A.Ref("P")))
+    with pytest.raises(TypeError):
+        _cnew.new(A.Ref)  # a missing field: the class's own error
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        made.line = 5
+
+
+@settings(max_examples=300, deadline=None, database=None)
+@given(text=st.text(alphabet=st.sampled_from(list("aZ_0 \t\n.'\"/*-<>=|&![]{}()+,:;#@\\~^%é$")),
+                    min_size=1, max_size=12))
+def test_the_lexer_of_a_character_finds_the_root_lexers_token(text):
+    import re
+
+    root = re.compile(fsp_tables.PATTERN).match(text)
+    code = min(ord(text[0]), 128)
+    match, group = fastparse._character_lexer([None] * 129, code)
+    mine = match(text, 0)
+    assert (mine is None) == (root is None)
+    if root is not None:
+        assert (mine.group(), fsp_tables.TERMINALS[group[mine.lastindex]]) == (root.group(), root.lastgroup)
 
 
 def test_the_generated_tables_are_those_of_the_grammar():
