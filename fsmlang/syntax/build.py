@@ -94,6 +94,8 @@ class AstBuilder:
             if x is not None:
                 end = _edge(x, True)
                 if end is not None:
+                    if end is first and type(first) is Span and first.path == self.path:
+                        return first  # one node's span: the same value (spans are frozen)
                     return _new(Span, first.line, first.column, end.end_line, end.end_column, self.path)
         return Span.unknown(self.path)  # unreachable: `first` was found
 

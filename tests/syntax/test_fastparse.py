@@ -81,7 +81,8 @@ def agree(text: str, path: str = "t.fsp") -> str:
 def test_the_compiled_parser_is_built_and_in_use():
     # `pip install -e .` compiles it (setup.py; a C compiler and Python's headers are needed:
     # scripts/system-packages.sh installs them where the tests run)
-    assert compiled.is_compiled(), "the compiled parser is not built: pip install -e . (needs gcc)"
+    assert compiled.is_compiled(), ("the compiled parser is not built, or not from today's sources: "
+                                   "pip install -e . (needs gcc)")
     cfast, cbuild = compiled.hot_modules()
     assert cfast.SOURCE_SHA256 and cfast.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
     assert build._new.__module__ == "fsmlang.syntax._cnew"
