@@ -9,5 +9,8 @@ import cython
                act=cython.Py_ssize_t, rule=cython.Py_ssize_t, size=cython.Py_ssize_t,
                key=cython.Py_ssize_t, code=cython.Py_ssize_t, lexers=list, lexer=tuple, end_state=cython.Py_ssize_t, end_id=cython.Py_ssize_t,
                actions=list, gotos=list, rule_lhs=list, rule_size=list, kind=list,
-               keywords=list, states=list, values=list, callbacks=list, units=dict, text=str)
+               keywords=list, states=list, values=list, callbacks=list, units=dict, text=str, entry=tuple, ops=object, children=list)
 cpdef parse_with(builder, str text)
+
+@cython.locals(k=cython.Py_ssize_t, j=cython.Py_ssize_t, op=cython.Py_ssize_t, f=list)
+cdef list _children(tuple ops, list c)

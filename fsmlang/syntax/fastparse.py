@@ -10,8 +10,9 @@ The result is the lark path's, node for node and span for span, because every pi
    a parameter, which it reads as LTL's until; or a syntax error), the token is read again with
    that state's own lexer, built as lark builds it (`state_lexer`; a test compares all of them);
  * the parse: lark's LALR table, states and rules renumbered canonically;
- * the children each callback receives: lark's child filter of each rule (anonymous tokens left
-   out, `_rules` inlined, None for an absent `[optional]`, `?rule` of one child is that child);
+ * the children each callback receives: lark's child filter of each rule, as data (CHILD_PLANS:
+   anonymous tokens left out, `_rules` inlined, None for an absent `[optional]`, `?rule` of one
+   child is that child);
  * the callbacks: the AstBuilder that lark's path uses, with the brace callback at the same point
    of the token stream (lark lexes one token ahead of the parser, as this does).
 Any error (a syntax error, a character no terminal matches, a shape error of the builder) raises
@@ -47,9 +48,30 @@ class _Inline:
 
 
 def _callbacks(builder) -> list:
-    """Per rule: None for a unit rule, else its callback into `builder`."""
-    return [None if make is None else make(getattr(builder, name) if name else _Inline)
-            for make, (_lhs, _size, name) in zip(T.MAKERS, T.RULES)]
+    """Per rule: None for a unit rule, else (its callback into `builder`, its child plan's ops,
+    whether a lone child is its value)."""
+    return [None if plan is None else (getattr(builder, name) if name else _Inline, *plan)
+            for plan, (_lhs, _size, name) in zip(T.CHILD_PLANS, T.RULES)]
+
+
+def _children(ops: tuple, c: list) -> list:
+    """The children a rule's callback receives, by its plan `ops` (fsp_tables.CHILD_PLANS) from
+    those it parsed, `c`: as lark's child filter passes them."""
+    k = 0
+    if ops and ops[0] < 0:  # an inlined list first: grown in place, as lark does (x* costs n, not n^2)
+        f = c[~ops[0]].children
+        k = 1
+    else:
+        f = []
+    for j in range(k, len(ops)):
+        op = ops[j]
+        if op == T.NONE_CHILD:
+            f.append(None)
+        elif op >= 0:
+            f.append(c[op])
+        else:
+            f.extend(c[~op].children)
+    return f
 
 
 # An error entry of the dense action table: no state or rule has this number.
@@ -220,8 +242,8 @@ def parse_with(builder, text: str):
                 values.append(tok)
                 break
             rule = ~act
-            call = callbacks[rule]
-            if call is None:  # unit rules: the value stays, the top state moves (memoised)
+            entry = callbacks[rule]
+            if entry is None:  # unit rules: the value stays, the top state moves (memoised)
                 key = (states[-2] * len(T.ACTIONS) + state) * nt + tid
                 state = units.get(key, -1)
                 if state < 0:
@@ -233,9 +255,14 @@ def parse_with(builder, text: str):
                 children = values[-size:]
                 del values[-size:]
                 del states[-size:]
+            else:
+                children = []
+            call, ops, expand1 = entry
+            if ops is None:
                 values.append(call(children))
             else:
-                values.append(call([]))
+                children = _children(ops, children)
+                values.append(children[0] if expand1 and len(children) == 1 else call(children))
             state = gotos[states[-1] * nn + rule_lhs[rule]]
             states.append(state)
             if state == end_state and tid == end_id:

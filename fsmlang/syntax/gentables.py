@@ -34,42 +34,26 @@ def _child_filter(rule, maybe_placeholders: bool):
     return tuple((i, bool(x), 0) for i, x in made.args[0]), 0  # the no-placeholder filter
 
 
-def _callback_source(child_filter, expand1: bool, size: int) -> str:
-    """A lambda, as source, that does what lark's child filter and ExpandSingleChild do for one rule
-    before calling `m`: keep the included children (`c[i]`), splice the inlined ones
-    (`*c[i].children`), put None for absent optional parts, and pass a lone child up as it is."""
+# In a rule's child plan: the place of an absent `[optional]` part (None), beside child indices i
+# (the child as it is) and ~i (an inlined child's own children, spliced in).
+NONE_CHILD = 1 << 20
+
+
+def _child_plan(child_filter, expand1: bool, size: int):
+    """What lark's child filter and ExpandSingleChild do for one rule before its callback, as data:
+    None for a unit rule (its value is its only child), else (ops, expand1) where ops lists the
+    callback's children (NONE_CHILD, i or ~i, as above) or is None when they pass as parsed."""
     if child_filter is None:
-        parts = [f"c[{i}]" for i in range(size)]
-        direct = True
-    else:
-        to_include, append_none = child_filter
-        parts = []
-        for i, to_expand, add_none in to_include:
-            parts += ["None"] * add_none
-            parts.append(f"*c[{i}].children" if to_expand else f"c[{i}]")
-        parts += ["None"] * append_none
-        direct = False
-    if direct and not expand1:
-        return "lambda c: m(c)"
-    spliced = any(p.startswith("*") for p in parts)
-    if not spliced:  # a fixed number of children
-        if expand1 and len(parts) == 1:  # always one child: it is the value
-            return f"lambda c: {parts[0]}"
-        return f"lambda c: m([{', '.join(parts)}])"
-    call = "(f[0] if len(f) == 1 else m(f))" if expand1 else "m(f)"
-    if parts[0].startswith("*"):
-        # as lark does: the inlined list grows in place, so `x*` of n items costs n, not n^2
-        return f"lambda c: (f := {parts[0][1:]}).extend([{', '.join(parts[1:])}]) or {call}"
-    return f"lambda c: (f := [{', '.join(parts)}], {call})[1]"
-
-
-def _maker(child_filter, expand1: bool, size: int) -> str:
-    """Source of the rule's callback maker (a function of the builder's method), or None for a unit
-    rule, whose value is its child."""
-    if child_filter is None and expand1 and size == 1:
-        return "None"
-    source = _callback_source(child_filter, expand1, size)
-    return "lambda m: m" if source == "lambda c: m(c)" else "lambda m: " + source
+        if expand1 and size == 1:
+            return None
+        return (tuple(range(size)) if expand1 else None), expand1
+    to_include, append_none = child_filter
+    ops: list[int] = []
+    for i, to_expand, add_none in to_include:
+        ops += [NONE_CHILD] * add_none
+        ops.append(~i if to_expand else i)
+    ops += [NONE_CHILD] * append_none
+    return tuple(ops), expand1
 
 
 _ASCII = frozenset(map(chr, range(128)))
@@ -188,7 +172,7 @@ def table_data() -> dict:
                 gos[nid[name]] = number[arg]
         actions.append(acts)
         gotos.append(gos)
-    rules, makers = [], []
+    rules, plans = [], []
     kept = set()
     for r in lark_rules:
         name = r.alias or r.options.template_source or r.origin.name
@@ -204,7 +188,7 @@ def table_data() -> dict:
             if sym.is_term and not sym.filter_out:
                 kept.add(sym.name)
         rules.append((nid[r.origin.name], len(r.expansion), method))
-        makers.append(_maker(filt, expand1, len(r.expansion)))
+        plans.append(_child_plan(filt, expand1, len(r.expansion)))
     order = {}
     for term in lark.terminals:  # what lark's BasicLexer sorts a state's terminals by
         key = (-term.priority, -term.pattern.max_width, -len(term.pattern.value), term.name)
@@ -228,7 +212,8 @@ def table_data() -> dict:
         "ACTIONS": tuple(actions),
         "GOTOS": tuple(gotos),
         "RULES": tuple(rules),
-        "MAKERS": makers,
+        # per rule (as RULES): its child plan (_child_plan), lark's child filter as data
+        "CHILD_PLANS": tuple(plans),
     }
 
 
@@ -253,12 +238,9 @@ def render() -> str:
     """The text of fsp_tables.py."""
     parts = [_HEADER]
     data = table_data()
-    makers = data.pop("MAKERS")
+    parts.append(f"NONE_CHILD = {NONE_CHILD}\n")
     for key, value in data.items():
         parts.append(f"{key} = {pprint.pformat(value, width=100, compact=True)}\n")
-    # per rule, lark's child filter and ExpandSingleChild as code: m is the builder's method, c the
-    # rule's children as parsed; None for a unit rule (its value is its only child)
-    parts.append("MAKERS = (\n" + "".join(f"    {src},\n" for src in makers) + ")\n")
     return "\n".join(parts)
 
 
