@@ -23,6 +23,7 @@ stays lark's.
 from __future__ import annotations
 
 import re
+from array import array
 from functools import cache, lru_cache
 
 from . import fsp_tables as T
@@ -114,18 +115,20 @@ def _character_lexer(lexers: list, code: int) -> tuple:
 
 @lru_cache(maxsize=1)
 def _dense():
-    """(actions, gotos, lhs, size): the LALR tables as flat lists, entry [state * width + symbol]
-    (ERROR_ACTION where the table has none), and per rule its left side and length."""
+    """(actions, gotos, lhs, size): the LALR tables as flat arrays of C ints, entry
+    [state * width + symbol] (ERROR_ACTION where the table has none), and per rule its left side
+    and length (compiled, the driver reads them as C arrays)."""
     nt, nn = len(T.TERMINALS), len(T.NONTERMINALS)
-    actions = [ERROR_ACTION] * (len(T.ACTIONS) * nt)
+    actions = array("i", [ERROR_ACTION]) * (len(T.ACTIONS) * nt)
     for state, acts in enumerate(T.ACTIONS):
         for t, act in acts.items():
             actions[state * nt + t] = act
-    gotos = [ERROR_ACTION] * (len(T.GOTOS) * nn)
+    gotos = array("i", [ERROR_ACTION]) * (len(T.GOTOS) * nn)
     for state, gos in enumerate(T.GOTOS):
         for n, to in gos.items():
             gotos[state * nn + n] = to
-    return actions, gotos, [lhs for lhs, _size, _name in T.RULES], [size for _lhs, size, _name in T.RULES]
+    return (actions, gotos, array("i", [lhs for lhs, _size, _name in T.RULES]),
+            array("i", [size for _lhs, size, _name in T.RULES]))
 
 
 def state_lexer(state: int) -> tuple[str, dict]:
