@@ -4,9 +4,18 @@
 A record's generated __init__ (fsmlang/records.py) sets each field with object.__setattr__; this
 does the same from C (the object's class, field order, defaults and default factories included),
 for the parser's half a million AST nodes and spans. build.py falls back to calling the class.
+
+The records made here are left out of the cycle collector's lists, as CPython leaves out a tuple of
+atoms: an AST node is frozen and holds only strings, numbers, tuples and other such records, so it
+can be in no reference cycle (a cycle needs a mutable link), and reference counting frees it. Kept
+in, the first collections after a large parse visited its million objects (0.2-0.4 s).
 """
 
 from cpython.object cimport PyObject_GenericSetAttr
+
+
+cdef extern from "Python.h":
+    void PyObject_GC_UnTrack(object op)
 
 from dataclasses import MISSING
 
@@ -52,4 +61,5 @@ def new(type cls, *args):
             if type(value) is tuple and len(<tuple>value) == 2 and (<tuple>value)[0] is _FACTORY:
                 value = (<tuple>value)[1]()
         PyObject_GenericSetAttr(obj, names[i], value)
+    PyObject_GC_UnTrack(obj)
     return obj
