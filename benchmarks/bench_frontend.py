@@ -8,6 +8,7 @@ start of `fsmlang check specs/` (a fresh interpreter each time). Medians of seve
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import subprocess
 import sys
@@ -65,8 +66,9 @@ def bad_input_times(runs: int) -> list[tuple[str, int, float]]:
     return out
 
 
-def single_process_check(runs: int) -> tuple[float, int]:
-    """(median seconds, bytes) of `fsmlang check` on models.single_process_spec(2 MB)."""
+def single_process_check(runs: int) -> tuple[float, float, int]:
+    """(median wall seconds, median CPU seconds, bytes) of `fsmlang check` on
+    models.single_process_spec(2 MB)."""
     import tempfile
 
     from models import single_process_spec
@@ -78,7 +80,8 @@ def single_process_check(runs: int) -> tuple[float, int]:
         cmd = [sys.executable, "-m", "fsmlang.cli", "check", str(path)]
         code = subprocess.run(cmd, capture_output=True).returncode
         assert code == 0, f"fsmlang check of the one-process spec exited {code}"
-        return median_time(lambda: subprocess.run(cmd, capture_output=True), runs), len(text.encode())
+        wall, cpu = median_times(lambda: subprocess.run(cmd, capture_output=True), runs)
+        return wall, cpu, len(text.encode())
 
 
 def paired_medians(f, g, runs: int) -> tuple[float, float]:
@@ -91,12 +94,27 @@ def paired_medians(f, g, runs: int) -> tuple[float, float]:
 
 
 def median_time(f, runs: int) -> float:
-    times = []
+    return median_times(f, runs)[0]
+
+
+def _cpu() -> float:
+    """CPU seconds of this process and its finished children, user and system."""
+    import resource
+
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def median_times(f, runs: int) -> tuple[float, float]:
+    """Median wall seconds and median CPU seconds of f (CPU: on a loaded machine the wall time
+    includes waiting for a core; the CPU time is the work)."""
+    walls, cpus = [], []
     for _ in range(runs):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), _cpu()
         f()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+        walls.append(time.perf_counter() - t)
+        cpus.append(_cpu() - c)
+    return statistics.median(walls), statistics.median(cpus)
 
 
 def main() -> None:
@@ -107,6 +125,7 @@ def main() -> None:
 
     from fsmlang.semantics.program import Program
     from fsmlang.syntax.closing import close_definitions
+    from fsmlang.syntax.compiled import is_compiled
     from fsmlang.syntax.parser import fast_parse, grammar_parser, lark_parse, parse
 
     text = generated_spec(int(args.size_mb * 1_000_000))
@@ -117,6 +136,7 @@ def main() -> None:
     t_parse, t_lark = paired_medians(lambda: parse(text, "gen.fsp"),
                                      lambda: close_definitions(lark_parse(text, "gen.fsp"), text),
                                      args.runs)
+    cpu_parse = median_times(lambda: parse(text, "gen.fsp"), args.runs)[1]
     spec = parse(text, "gen.fsp")
 
     def compile_all():
@@ -132,14 +152,17 @@ def main() -> None:
     cmd_table = [sys.executable, "-m", "fsmlang.cli", "table", str(ROOT / "specs" / "hom_for.fsp")]
     t_table = median_time(lambda: subprocess.run(cmd_table, capture_output=True), args.runs)
     t_python = median_time(lambda: subprocess.run([sys.executable, "-c", "pass"]), args.runs)
-    t_single, single_bytes = single_process_check(max(1, args.runs // 2))
+    t_single, cpu_single, single_bytes = single_process_check(max(1, args.runs // 2))
+    load = open("/proc/loadavg").read().split()[0] if Path("/proc/loadavg").exists() else "?"
 
-    print(f"front end (medians of {args.runs} runs)")
+    print(f"front end (medians of {args.runs} runs; load average {load} on {os.cpu_count()} cores)")
     print(f"{'measure':<44}{'value':>14}")
     print(f"{'generated spec size':<44}{n_bytes / 1e6:>11.2f} MB")
     print(f"{'processes in it':<44}{n_proc:>14,}")
     print(f"{'parse (text -> AST)':<44}{t_parse:>12.2f} s")
     print(f"{'parse throughput':<44}{n_bytes / 1e6 / t_parse:>9.2f} MB/s")
+    print(f"{'parse throughput, by CPU time':<44}{n_bytes / 1e6 / cpu_parse:>9.2f} MB/s"
+          f"   compiled parser: {'yes' if is_compiled() else 'no (pure Python modules)'}")
     print(f"{'parse throughput, lark path (today before)':<44}{n_bytes / 1e6 / t_lark:>9.2f} MB/s"
           f"   fast/lark {t_lark / t_parse:.1f}x")
     print(f"{'compile every process (AST -> LTS)':<44}{t_compile:>12.2f} s")
@@ -149,6 +172,8 @@ def main() -> None:
     label = f"fsmlang check, one process, {single_bytes / 1e6:.1f} MB"
     print(f"{label:<44}{t_single:>12.2f} s   LTSA {LTSA_SINGLE_PROCESS_S} s (published), "
           f"ratio {t_single / LTSA_SINGLE_PROCESS_S:.2f}")
+    print(f"{'  the same, CPU time':<44}{cpu_single:>12.2f} s   "
+          f"ratio {cpu_single / LTSA_SINGLE_PROCESS_S:.2f}")
     print("\nbad input: `fsmlang check FILE` (exit code, wall time)")
     for name, code, t in bad_input_times(args.runs):
         print(f"  {name:<42}{code:>4}{t:>10.3f} s")
