@@ -1,15 +1,14 @@
 """The fast parser's two hot modules, compiled by Cython (setup.py) when built from today's sources.
 
-setup.py compiles copies of fastparse.py and build.py into _cfastparse and _cbuild, each recording
-the SHA-256 of the file it copied. `hot_modules` returns the compiled pair only while both hashes
-match the Python files beside them, so an edited source never runs as its stale compiled copy;
+setup.py compiles copies of fastparse.py and build.py into _cfastparse and _cbuild, each holding
+the text of the file it copied (SOURCE). `hot_modules` returns the compiled pair only while both
+texts are those of the Python files beside them, so an edited source never runs as its stale compiled copy;
 otherwise (no compiler at install, or an edit since) it returns the pure modules, which give the
 same AST (tests/syntax/test_fastparse.py compares them, and fails where the compiled pair is absent).
 """
 
 from __future__ import annotations
 
-import hashlib
 from functools import lru_cache
 from pathlib import Path
 from types import ModuleType
@@ -19,8 +18,7 @@ _HERE = Path(__file__).resolve().parent
 
 def _fresh(module: ModuleType, source: str) -> bool:
     """Whether `module` was compiled from the present text of `source` (a file beside this one)."""
-    digest = hashlib.sha256((_HERE / source).read_bytes()).hexdigest()
-    return getattr(module, "SOURCE_SHA256", None) == digest
+    return getattr(module, "SOURCE", None) == (_HERE / source).read_bytes().decode("utf-8")
 
 
 @lru_cache(maxsize=1)

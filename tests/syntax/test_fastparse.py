@@ -84,14 +84,14 @@ def test_the_compiled_parser_is_built_and_in_use():
     assert compiled.is_compiled(), ("the compiled parser is not built, or not from today's sources: "
                                    "pip install -e . (needs gcc)")
     cfast, cbuild = compiled.hot_modules()
-    assert cfast.SOURCE_SHA256 and cfast.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
+    assert cfast.SOURCE and cfast.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
     assert build._new.__module__ == "fsmlang.syntax._cnew"
     assert P.fast_parse("P = (a -> P).\n", "t.fsp") == fast_compiled("P = (a -> P).\n")
 
 
 def test_a_stale_compiled_copy_is_not_used(monkeypatch):
     cfast, cbuild = compiled.hot_modules()
-    monkeypatch.setattr(cfast, "SOURCE_SHA256", "0" * 64)  # as after an edit of fastparse.py
+    monkeypatch.setattr(cfast, "SOURCE", cfast.SOURCE + "\n")  # as after an edit of fastparse.py
     compiled.hot_modules.cache_clear()
     try:
         assert compiled.hot_modules() == (fastparse, build)
