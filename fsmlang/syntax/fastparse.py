@@ -184,7 +184,8 @@ def parse_with(builder, text: str):
     callbacks = _callbacks(builder)
     units: dict = {}
     on_brace = builder.on_brace
-    states = [T.START]
+    boxed = list(range(len(T.ACTIONS)))  # each state's number as one object: no int made per push
+    states = [boxed[T.START]]
     end_state = T.END
     values: list = []
     line, line_start, pos = 1, 0, 0
@@ -207,7 +208,7 @@ def parse_with(builder, text: str):
             tid = lexer[1][m.lastindex]
             k = kind[tid]
             if k >= 3:  # ignored: only the line count moves
-                if k == 4:
+                if k == 4 and (pos_end - start > 1 or text[start] == "\n"):
                     breaks = text.count("\n", start, pos_end)
                     if breaks:
                         line += breaks
@@ -241,7 +242,7 @@ def parse_with(builder, text: str):
             if act >= 0:
                 if act == ERROR_ACTION:
                     raise Unsupported(pos)
-                states.append(act)
+                states.append(boxed[act])
                 values.append(tok)
                 break
             rule = ~act
@@ -251,10 +252,13 @@ def parse_with(builder, text: str):
                 state = units.get(key, -1)
                 if state < 0:
                     state = units[key] = _after_units((states[-2], states[-1], tid), callbacks)
-                states[-1] = state
+                states[-1] = boxed[state]
                 continue
             size = rule_size[rule]
-            if size:
+            if size == 1:
+                children = [values.pop()]
+                states.pop()
+            elif size:
                 children = values[-size:]
                 del values[-size:]
                 del states[-size:]
@@ -267,6 +271,6 @@ def parse_with(builder, text: str):
                 children = _children(ops, children)
                 values.append(children[0] if expand1 and len(children) == 1 else call(children))
             state = gotos[states[-1] * nn + rule_lhs[rule]]
-            states.append(state)
+            states.append(boxed[state])
             if state == end_state and tid == end_id:
                 return values[-1]
