@@ -48,6 +48,26 @@ def _edge(x, last: bool):
     return None
 
 
+def _span_of(children, path: str) -> Span:
+    """From the first positioned item of `children` to the last (_edge); unknown if none."""
+    for x in children:
+        if x is not None:
+            first = _edge(x, False)
+            if first is not None:
+                break
+    else:
+        return Span.unknown(path)
+    for i in range(len(children) - 1, -1, -1):
+        x = children[i]
+        if x is not None:
+            end = _edge(x, True)
+            if end is not None:
+                if end is first and type(first) is Span and first.path == path:
+                    return first  # one node's span: the same value (spans are frozen)
+                return _new(Span, first.line, first.column, end.end_line, end.end_column, path)
+    return Span.unknown(path)  # unreachable: `first` was found
+
+
 def _tok_span(t, path: str) -> Span:
     return _new(Span, t.line, t.column, t.end_line or t.line, t.end_column or t.column + len(t), path)
 
@@ -82,22 +102,7 @@ class AstBuilder:
 
     def _span(self, children) -> Span:
         """From the first positioned item of `children` to the last (_edge); unknown if none."""
-        for x in children:
-            if x is not None:
-                first = _edge(x, False)
-                if first is not None:
-                    break
-        else:
-            return Span.unknown(self.path)
-        for i in range(len(children) - 1, -1, -1):
-            x = children[i]
-            if x is not None:
-                end = _edge(x, True)
-                if end is not None:
-                    if end is first and type(first) is Span and first.path == self.path:
-                        return first  # one node's span: the same value (spans are frozen)
-                    return _new(Span, first.line, first.column, end.end_line, end.end_column, self.path)
-        return Span.unknown(self.path)  # unreachable: `first` was found
+        return _span_of(children, self.path)
 
     def _fail(self, message: str, span: Span):
         raise BuildError(message, span.line, span.column, span.end_line, span.end_column)
@@ -107,13 +112,13 @@ class AstBuilder:
         return _new(A.Spec, tuple(children), self.path)
 
     def const_def(self, c):
-        return _new(A.ConstDef, str(c[0]), c[1], self._span(c))
+        return _new(A.ConstDef, str(c[0]), c[1], _span_of(c, self.path))
 
     def range_def(self, c):
-        return _new(A.RangeDef, str(c[0]), c[1], c[2], self._span(c))
+        return _new(A.RangeDef, str(c[0]), c[1], c[2], _span_of(c, self.path))
 
     def set_def(self, c):
-        return _new(A.SetDef, str(c[0]), c[1], self._span(c))
+        return _new(A.SetDef, str(c[0]), c[1], _span_of(c, self.path))
 
     def modifier(self, c):
         return str(c[0])
@@ -122,7 +127,7 @@ class AstBuilder:
         return tuple(c)
 
     def param(self, c):
-        return _new(A.Param, str(c[0]), c[1], self._span(c))
+        return _new(A.Param, str(c[0]), c[1], _span_of(c, self.path))
 
     def process_def(self, c):
         mods = frozenset(x for x in c if type(x) is str)
@@ -133,19 +138,20 @@ class AstBuilder:
         locals_ = tuple(x for x in rest[4:] if isinstance(x, A.LocalDef))
         alpha, relabel, hiding = next(x for x in rest[4:] if isinstance(x, tuple))
         return _new(A.ProcessDef, str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
-                            self._span(c), _tok_span(name_tok, self.path), accept)
+                            _span_of(c, self.path), _tok_span(name_tok, self.path), accept)
 
     def local_def(self, c):
         name, accept, indices, body = c
-        return _new(A.LocalDef, str(name), tuple(indices or ()), self._as_process(body), self._span(c),
-                          bool(accept))
+        return _new(A.LocalDef, str(name), tuple(indices or ()), self._as_process(body),
+                    _span_of(c, self.path), bool(accept))
 
     def accept(self, c):
         return True
 
     def import_def(self, c):
         name, file = c
-        return _new(A.ImportDef, str(name), str(file)[1:-1], self._span(c), _tok_span(name, self.path))
+        return _new(A.ImportDef, str(name), str(file)[1:-1], _span_of(c, self.path),
+                    _tok_span(name, self.path))
 
     def suffix(self, c):
         return tuple(c)
@@ -154,10 +160,10 @@ class AstBuilder:
         return c[0]
 
     def hide(self, c):
-        return _new(A.Hiding, False, c[1], self._span(c))
+        return _new(A.Hiding, False, c[1], _span_of(c, self.path))
 
     def interface(self, c):
-        return _new(A.Hiding, True, c[0], self._span(c))
+        return _new(A.Hiding, True, c[0], _span_of(c, self.path))
 
     # ---- process terms --------------------------------------------------------------------------
     def _as_process(self, x) -> A.Term:
@@ -181,28 +187,28 @@ class AstBuilder:
 
     def call(self, c):
         ref = self._as_process(c[0])
-        return _new(A.Ref, ref.name, ref.indices, tuple(c[1]), self._span(c))
+        return _new(A.Ref, ref.name, ref.indices, tuple(c[1]), _span_of(c, self.path))
 
     def args(self, c):
         return tuple(c)
 
     def seq(self, c):
-        return _new(A.Seq, tuple(self._as_process(x) for x in c), self._span(c))
+        return _new(A.Seq, tuple(self._as_process(x) for x in c), _span_of(c, self.path))
 
     def if_term(self, c):
         cond, then, orelse = c
         return _new(A.If, cond, self._as_process(then),
-                    None if orelse is None else self._as_process(orelse), self._span(c))
+                    None if orelse is None else self._as_process(orelse), _span_of(c, self.path))
 
     def choice(self, c):
-        return _new(A.Choice, tuple(c), self._span(c))
+        return _new(A.Choice, tuple(c), _span_of(c, self.path))
 
     def guard(self, c):
         return c[0]
 
     def choice_item(self, c):
         guard, (actions, then) = c
-        return _new(A.ChoiceItem, guard, actions, then, self._span(c))
+        return _new(A.ChoiceItem, guard, actions, then, _span_of(c, self.path))
 
     def prefix(self, c):
         *actions, last = c
@@ -211,7 +217,7 @@ class AstBuilder:
                 what = ("a process" if isinstance(a, (A.Ref, A.Seq, A.Choice, A.If)) or _is_token(a)
                         else "this")
                 span = getattr(a, "span", None) or (_tok_span(a, self.path) if _is_token(a)
-                                                    else self._span(c))
+                                                    else _span_of(c, self.path))
                 self._fail(f"{what} cannot be followed by '->': only action labels can", span)
         return tuple(actions), self._as_process(last)
 
@@ -221,31 +227,31 @@ class AstBuilder:
         rest = [x for x in c if type(x) is not str]
         name_tok, params, body, priority, hiding = rest[:5]
         return _new(A.CompositeDef, str(name_tok), tuple(params or ()), body, priority, hiding, mods,
-                              self._span(c), _tok_span(name_tok, self.path))
+                              _span_of(c, self.path), _tok_span(name_tok, self.path))
 
     def comp_expr(self, c):
         body, relabel = c
         if relabel is not None:
-            return _new(A.CRelabel, body, relabel, self._span(c))
+            return _new(A.CRelabel, body, relabel, _span_of(c, self.path))
         return body
 
     def comp_forall(self, c):
-        return _new(A.CForall, tuple(c[0]), c[1], self._span(c))
+        return _new(A.CForall, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def comp_if(self, c):
-        return _new(A.CIf, c[0], c[1], c[2], self._span(c))
+        return _new(A.CIf, c[0], c[1], c[2], _span_of(c, self.path))
 
     def comp_label(self, c):
-        return _new(A.CLabel, c[0], c[1], self._span(c))
+        return _new(A.CLabel, c[0], c[1], _span_of(c, self.path))
 
     def comp_share(self, c):
-        return _new(A.CShare, c[0], c[1], self._span(c))
+        return _new(A.CShare, c[0], c[1], _span_of(c, self.path))
 
     def comp_ref(self, c):
-        return _new(A.CRef, str(c[0]), None if c[1] is None else tuple(c[1]), self._span(c))
+        return _new(A.CRef, str(c[0]), None if c[1] is None else tuple(c[1]), _span_of(c, self.path))
 
     def comp_parallel(self, c):
-        return _new(A.CParallel, tuple(c), self._span(c))
+        return _new(A.CParallel, tuple(c), _span_of(c, self.path))
 
     def priority_low(self, c):
         return (False, c[0])
@@ -261,35 +267,35 @@ class AstBuilder:
         return tuple(c)
 
     def relabel_pair(self, c):
-        return _new(A.RelabelPair, c[0], c[1], self._span(c))
+        return _new(A.RelabelPair, c[0], c[1], _span_of(c, self.path))
 
     def relabel_forall(self, c):
-        return _new(A.RelabelForall, tuple(c[0]), c[1], self._span(c))
+        return _new(A.RelabelForall, tuple(c[0]), c[1], _span_of(c, self.path))
 
     # ---- labels and sets ------------------------------------------------------------------------
     def labels(self, c):
-        return _new(A.Labels, tuple(c), self._span(c))
+        return _new(A.Labels, tuple(c), _span_of(c, self.path))
 
     def lab_name(self, c):
-        return _new(A.PName, str(c[0]), self._span(c))
+        return _new(A.PName, str(c[0]), _span_of(c, self.path))
 
     def lab_upper(self, c):
-        return _new(A.PUpper, str(c[0]), self._span(c))
+        return _new(A.PUpper, str(c[0]), _span_of(c, self.path))
 
     def lab_set(self, c):
-        return _new(A.PSet, c[0], self._span(c))
+        return _new(A.PSet, c[0], _span_of(c, self.path))
 
     def lab_index(self, c):
-        return _new(A.PIndex, c[-1], self._span(c))
+        return _new(A.PIndex, c[-1], _span_of(c, self.path))
 
     def lab_dot_name(self, c):
-        return _new(A.PName, str(c[1]), self._span(c))
+        return _new(A.PName, str(c[1]), _span_of(c, self.path))
 
     def lab_dot_upper(self, c):
-        return _new(A.PUpper, str(c[1]), self._span(c))
+        return _new(A.PUpper, str(c[1]), _span_of(c, self.path))
 
     def lab_dot_set(self, c):
-        return _new(A.PSet, c[1], self._span(c))
+        return _new(A.PSet, c[1], _span_of(c, self.path))
 
     def brackets(self, c):
         return tuple(c)
@@ -298,22 +304,22 @@ class AstBuilder:
         return c[0]
 
     def index_expr(self, c):
-        return _new(A.IndexExpr, c[0], self._span(c))
+        return _new(A.IndexExpr, c[0], _span_of(c, self.path))
 
     def index_range(self, c):
-        return _new(A.IndexRange, c[0], c[1], self._span(c))
+        return _new(A.IndexRange, c[0], c[1], _span_of(c, self.path))
 
     def index_bind(self, c):
-        return _new(A.IndexBind, str(c[0]), c[1], self._span(c))
+        return _new(A.IndexBind, str(c[0]), c[1], _span_of(c, self.path))
 
     def index_set(self, c):
-        return _new(A.IndexSet, c[0], self._span(c))
+        return _new(A.IndexSet, c[0], _span_of(c, self.path))
 
     def range_literal(self, c):
-        return _new(A.RangeLit, c[0], c[1], self._span(c))
+        return _new(A.RangeLit, c[0], c[1], _span_of(c, self.path))
 
     def range_named(self, c):
-        return _new(A.RangeRef, str(c[0]), self._span(c))
+        return _new(A.RangeRef, str(c[0]), _span_of(c, self.path))
 
     def range_set(self, c):
         return c[0]
@@ -327,18 +333,18 @@ class AstBuilder:
     def set_literal(self, c):
         elems = tuple(e for e in c if e is not None)
         if not elems and self._empty_braces:  # `{}`: its braces are its only tokens
-            return _new(A.SetLit, elems, self._span(self._empty_braces[-1]))
-        return _new(A.SetLit, elems, self._span(c))
+            return _new(A.SetLit, elems, _span_of(self._empty_braces[-1], self.path))
+        return _new(A.SetLit, elems, _span_of(c, self.path))
 
     def set_elem(self, c):
         labels = [x for x in c if isinstance(x, A.Labels)]
-        return _new(A.SetElem, labels[0], tuple(labels[1:]), self._span(c))
+        return _new(A.SetElem, labels[0], tuple(labels[1:]), _span_of(c, self.path))
 
     def label_elem(self, c):
         """Labels; a lone set as its SetLit/SetRef; a difference (`A\\{p}`) as a SetElem."""
         labels = [x for x in c if isinstance(x, A.Labels)]
         if len(labels) > 1:
-            return _new(A.SetElem, labels[0], tuple(labels[1:]), self._span(c))
+            return _new(A.SetElem, labels[0], tuple(labels[1:]), _span_of(c, self.path))
         return labels[0]
 
     @staticmethod
@@ -356,7 +362,8 @@ class AstBuilder:
     def progress_def(self, c):
         name, indices, body = c
         actions, condition = body
-        return _new(A.ProgressDef, str(name), tuple(indices or ()), actions, condition, self._span(c))
+        return _new(A.ProgressDef, str(name), tuple(indices or ()), actions, condition,
+                    _span_of(c, self.path))
 
     def progress_simple(self, c):
         return (self._as_set(c[0]), None)
@@ -365,18 +372,19 @@ class AstBuilder:
         return (self._as_set(c[1]), self._as_set(c[0]))
 
     def menu_def(self, c):
-        return _new(A.MenuDef, str(c[0]), self._as_set(c[1]), self._span(c))
+        return _new(A.MenuDef, str(c[0]), self._as_set(c[1]), _span_of(c, self.path))
 
     def fluent_def(self, c):
         name, indices, init, term, initially = c
-        return _new(A.FluentDef, str(name), tuple(indices or ()), init, term, initially, self._span(c))
+        return _new(A.FluentDef, str(name), tuple(indices or ()), init, term, initially,
+                    _span_of(c, self.path))
 
     def initially(self, c):
         return c[0]
 
     def _assertion(self, kind, c):
         name, params, indices, formula, alpha = c
-        return _new(A.AssertDef, kind, str(name), tuple(indices or ()), formula, self._span(c),
+        return _new(A.AssertDef, kind, str(name), tuple(indices or ()), formula, _span_of(c, self.path),
                            tuple(params or ()), alpha, _tok_span(name, self.path))
 
     # ---- controller synthesis ---------------------------------------------------------------------
@@ -390,11 +398,11 @@ class AstBuilder:
             fields[key] = value
         return _new(A.ControllerSpecDef, str(name), fields.get("safety", ()), fields.get("assumption", ()),
                                    fields.get("liveness", ()), fields.get("controllable"),
-                                   fields.get("marking"), "nonblocking" in fields, self._span(c),
+                                   fields.get("marking"), "nonblocking" in fields, _span_of(c, self.path),
                                    _tok_span(name, self.path))
 
     def _clause(self, key, c):
-        return (key, c[0] if c else True, self._span(c) if c else Span.unknown(self.path))
+        return (key, c[0] if c else True, _span_of(c, self.path) if c else Span.unknown(self.path))
 
     def spec_safety(self, c):
         return self._clause("safety", c)
@@ -423,7 +431,7 @@ class AstBuilder:
     def controller_def(self, c):
         kind, name, env, goal = c[0], c[1], c[2], c[3]
         return _new(A.ControllerDef, str(name), env, _new(A.SpecName, str(goal), _tok_span(goal, self.path)),
-                               str(kind) == "heuristic", self._span(c), _tok_span(name, self.path))
+                               str(kind) == "heuristic", _span_of(c, self.path), _tok_span(name, self.path))
 
     def ltl_alpha(self, c):
         return c[0]
@@ -438,53 +446,53 @@ class AstBuilder:
         return self._assertion("ltl_property", c)
 
     def ltl_iff(self, c):
-        return _new(A.LBinary, "<->", c[0], c[1], self._span(c))
+        return _new(A.LBinary, "<->", c[0], c[1], _span_of(c, self.path))
 
     def ltl_implies(self, c):
-        return _new(A.LBinary, "->", c[0], c[1], self._span(c))
+        return _new(A.LBinary, "->", c[0], c[1], _span_of(c, self.path))
 
     def ltl_or(self, c):
-        return _new(A.LBinary, "||", c[0], c[1], self._span(c))
+        return _new(A.LBinary, "||", c[0], c[1], _span_of(c, self.path))
 
     def ltl_and(self, c):
-        return _new(A.LBinary, "&&", c[0], c[1], self._span(c))
+        return _new(A.LBinary, "&&", c[0], c[1], _span_of(c, self.path))
 
     def ltl_until(self, c):
-        return _new(A.LBinary, "U", c[0], c[2], self._span(c))
+        return _new(A.LBinary, "U", c[0], c[2], _span_of(c, self.path))
 
     def ltl_weak_until(self, c):
-        return _new(A.LBinary, "W", c[0], c[2], self._span(c))
+        return _new(A.LBinary, "W", c[0], c[2], _span_of(c, self.path))
 
     def ltl_not(self, c):
-        return _new(A.LNot, c[0], self._span(c))
+        return _new(A.LNot, c[0], _span_of(c, self.path))
 
     def ltl_always(self, c):
-        return _new(A.LUnary, "[]", c[0], self._span(c))
+        return _new(A.LUnary, "[]", c[0], _span_of(c, self.path))
 
     def ltl_eventually(self, c):
-        return _new(A.LUnary, "<>", c[0], self._span(c))
+        return _new(A.LUnary, "<>", c[0], _span_of(c, self.path))
 
     def ltl_next(self, c):
-        return _new(A.LUnary, "X", c[1], self._span(c))
+        return _new(A.LUnary, "X", c[1], _span_of(c, self.path))
 
     def ltl_forall(self, c):
-        return _new(A.LQuant, True, tuple(c[0]), c[1], self._span(c))
+        return _new(A.LQuant, True, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def ltl_exists(self, c):
-        return _new(A.LQuant, False, tuple(c[0]), c[1], self._span(c))
+        return _new(A.LQuant, False, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def ltl_ref(self, c):
-        return _new(A.LRef, c[0], self._span(c))
+        return _new(A.LRef, c[0], _span_of(c, self.path))
 
     def ltl_call(self, c):
-        return _new(A.LCall, str(c[0]), tuple(c[1]), self._span(c))
+        return _new(A.LCall, str(c[0]), tuple(c[1]), _span_of(c, self.path))
 
     def ltl_rigid(self, c):
-        return _new(A.LRigid, c[0], self._span(c))
+        return _new(A.LRigid, c[0], _span_of(c, self.path))
 
     def animation_def(self, c):
         name, file, *clauses = c
-        return _new(A.AnimationDef, str(name), str(file)[1:-1], tuple(clauses), self._span(c))
+        return _new(A.AnimationDef, str(name), str(file)[1:-1], tuple(clauses), _span_of(c, self.path))
 
     def anim_target(self, c):
         return ("target", str(c[0]))
@@ -507,29 +515,29 @@ class AstBuilder:
         if len(digits) > 10 or int(digits) > 2 ** 31 - 1:  # never converts a huge literal
             shown = digits if len(digits) <= 20 else f"{digits[:12]}... ({len(digits)} digits)"
             self._fail(f"the number {shown} is too large: LTSA's integers are 32-bit "
-                       f"(at most {2 ** 31 - 1})", self._span(c))
-        return _new(A.Int, int(digits), self._span(c))
+                       f"(at most {2 ** 31 - 1})", _span_of(c, self.path))
+        return _new(A.Int, int(digits), _span_of(c, self.path))
 
     def e_var(self, c):
-        return _new(A.Var, str(c[0]), self._span(c))
+        return _new(A.Var, str(c[0]), _span_of(c, self.path))
 
     def e_name(self, c):
-        return _new(A.Name, str(c[0]), self._span(c))
+        return _new(A.Name, str(c[0]), _span_of(c, self.path))
 
     def e_label(self, c):
-        return _new(A.Label, str(c[0])[1:], self._span(c))
+        return _new(A.Label, str(c[0])[1:], _span_of(c, self.path))
 
     def e_count(self, c):
-        return _new(A.Count, str(c[0]), self._span(c))
+        return _new(A.Count, str(c[0]), _span_of(c, self.path))
 
     def e_at(self, c):
-        return _new(A.At, str(c[0]), c[1], self._span(c))
+        return _new(A.At, str(c[0]), c[1], _span_of(c, self.path))
 
     def e_neg(self, c):
-        return _new(A.Unary, "-", c[0], self._span(c))
+        return _new(A.Unary, "-", c[0], _span_of(c, self.path))
 
     def e_not(self, c):
-        return _new(A.Unary, "!", c[0], self._span(c))
+        return _new(A.Unary, "!", c[0], _span_of(c, self.path))
 
     def unary_expr(self, c):  # unary plus
         return c[0]
@@ -537,7 +545,7 @@ class AstBuilder:
 
 def _binary(op: str):
     def callback(self, c):
-        return _new(A.Binary, op, c[0], c[1], self._span(c))
+        return _new(A.Binary, op, c[0], c[1], _span_of(c, self.path))
     callback.__doc__ = f"`l {op} r`."
     return callback
 
