@@ -214,19 +214,18 @@ def parse_with(builder, text: str):
                         line += breaks
                         line_start = text.rindex("\n", start, pos_end) + 1
                 continue
-            value = text[start:pos_end]
             retype = keywords[tid]
             if retype is not None:
-                tid = retype.get(value, tid)
+                tid = retype.get(text[start:pos_end], tid)
                 k = kind[tid]
             if actions[states[-1] * nt + tid] == ERROR_ACTION:  # lexed by context here, or an error
                 tid, pos = _relex(text, start, states[-1])
                 if actions[states[-1] * nt + tid] == ERROR_ACTION:
                     raise Unsupported(start)
-                value, pos_end = text[start:pos], pos
+                pos_end = pos
                 k = kind[tid]
-            if k:
-                tok = Token(value)
+            if k:  # a token the builder reads: its text and place
+                tok = Token(text[start:pos_end])
                 tok.type = names[tid]
                 tok.start_pos, tok.end_pos = start, pos_end
                 tok.line = tok.end_line = line
