@@ -55,9 +55,9 @@ def _callbacks(builder) -> list:
             for plan, (_lhs, _size, name) in zip(T.CHILD_PLANS, T.RULES)]
 
 
-def _children(ops: tuple, c: list) -> list:
-    """The children a rule's callback receives, by its plan `ops` (fsp_tables.CHILD_PLANS) from
-    those it parsed, `c`: as lark's child filter passes them."""
+def _children(ops: tuple, c: list, none_child: int) -> list:
+    """The children a rule's callback receives, by its plan `ops` (fsp_tables.CHILD_PLANS, where
+    `none_child` stands for None) from those it parsed, `c`: as lark's child filter passes them."""
     k = 0
     if ops and ops[0] < 0:  # an inlined list first: grown in place, as lark does (x* costs n, not n^2)
         f = c[~ops[0]].children
@@ -66,7 +66,7 @@ def _children(ops: tuple, c: list) -> list:
         f = []
     for j in range(k, len(ops)):
         op = ops[j]
-        if op == T.NONE_CHILD:
+        if op == none_child:
             f.append(None)
         elif op >= 0:
             f.append(c[op])
@@ -184,7 +184,8 @@ def parse_with(builder, text: str):
     callbacks = _callbacks(builder)
     units: dict = {}
     on_brace = builder.on_brace
-    boxed = list(range(len(T.ACTIONS)))  # each state's number as one object: no int made per push
+    ns, error_action, none_child = len(T.ACTIONS), ERROR_ACTION, T.NONE_CHILD
+    boxed = list(range(ns))  # each state's number as one object: no int made per push
     states = [boxed[T.START]]
     end_state = T.END
     values: list = []
@@ -218,9 +219,9 @@ def parse_with(builder, text: str):
             if retype is not None:
                 tid = retype.get(text[start:pos_end], tid)
                 k = kind[tid]
-            if actions[states[-1] * nt + tid] == ERROR_ACTION:  # lexed by context here, or an error
+            if actions[states[-1] * nt + tid] == error_action:  # lexed by context here, or an error
                 tid, pos = _relex(text, start, states[-1])
-                if actions[states[-1] * nt + tid] == ERROR_ACTION:
+                if actions[states[-1] * nt + tid] == error_action:
                     raise Unsupported(start)
                 pos_end = pos
                 k = kind[tid]
@@ -239,7 +240,7 @@ def parse_with(builder, text: str):
         while True:
             act = actions[state * nt + tid]
             if act >= 0:
-                if act == ERROR_ACTION:
+                if act == error_action:
                     raise Unsupported(pos)
                 states.append(boxed[act])
                 values.append(tok)
@@ -247,7 +248,7 @@ def parse_with(builder, text: str):
             rule = ~act
             entry = callbacks[rule]
             if entry is None:  # unit rules: the value stays, the top state moves (memoised)
-                key = (states[-2] * len(T.ACTIONS) + state) * nt + tid
+                key = (states[-2] * ns + state) * nt + tid
                 state = units.get(key, -1)
                 if state < 0:
                     state = units[key] = _after_units((states[-2], states[-1], tid), callbacks)
@@ -267,7 +268,7 @@ def parse_with(builder, text: str):
             if ops is None:
                 values.append(call(children))
             else:
-                children = _children(ops, children)
+                children = _children(ops, children, none_child)
                 values.append(children[0] if expand1 and len(children) == 1 else call(children))
             state = gotos[states[-1] * nn + rule_lhs[rule]]
             states.append(boxed[state])
