@@ -219,9 +219,10 @@ def parse_with(builder, text: str):
             if retype is not None:
                 tid = retype.get(text[start:pos_end], tid)
                 k = kind[tid]
-            if actions[states[-1] * nt + tid] == error_action:  # lexed by context here, or an error
-                tid, pos = _relex(text, start, states[-1])
-                if actions[states[-1] * nt + tid] == error_action:
+            top = states[-1]
+            if actions[top * nt + tid] == error_action:  # lexed by context here, or an error
+                tid, pos = _relex(text, start, top)
+                if actions[top * nt + tid] == error_action:
                     raise Unsupported(start)
                 pos_end = pos
                 k = kind[tid]
@@ -248,10 +249,11 @@ def parse_with(builder, text: str):
             rule = ~act
             entry = callbacks[rule]
             if entry is None:  # unit rules: the value stays, the top state moves (memoised)
-                key = (states[-2] * ns + state) * nt + tid
+                below = states[-2]
+                key = (below * ns + state) * nt + tid
                 state = units.get(key, -1)
                 if state < 0:
-                    state = units[key] = _after_units((states[-2], states[-1], tid), callbacks)
+                    state = units[key] = _after_units((below, states[-1], tid), callbacks)
                 states[-1] = boxed[state]
                 continue
             size = rule_size[rule]
@@ -270,7 +272,8 @@ def parse_with(builder, text: str):
             else:
                 children = _children(ops, children, none_child)
                 values.append(children[0] if expand1 and len(children) == 1 else call(children))
-            state = gotos[states[-1] * nn + rule_lhs[rule]]
+            top = states[-1]
+            state = gotos[top * nn + rule_lhs[rule]]
             states.append(boxed[state])
             if state == end_state and tid == end_id:
                 return values[-1]
