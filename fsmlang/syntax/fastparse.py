@@ -1,15 +1,17 @@
-"""FSP text -> AST without lark at run time: lark's own LALR tables (fsp_tables.py) and one regex.
+"""FSP text -> AST without lark at run time: lark's own LALR tables and lexer (fsp_tables.py).
 
 The result is the lark path's, node for node and span for span, because every piece is lark's:
- * the tokens: one compiled alternation of the grammar's terminals in lark's order (the root lexer
-   of its contextual lexer). lark's contextual lexer matches, in each parser state, the first
+ * the tokens: the alternation of the grammar's terminals in lark's order (the root lexer of its
+   contextual lexer), tried at each character only over the terminals that may start with that
+   character (FIRST_CHARS: the others fail there, so the first match is the same; a test compares
+   the two). lark's contextual lexer matches, in each parser state, the first
    alternative among that state's terminals in the same order; when the root lexer's token is one
    the state accepts, every alternative before it failed to match here, so the state's lexer finds
    the same token (a keyword matched as a name and retyped, as lark's `unless` does, included).
    When the state does not accept it (`controller`, which the root lexer reads as a name; `U` as
    a parameter, which it reads as LTL's until; or a syntax error), the token is read again with
    that state's own lexer, built as lark builds it (`state_lexer`; a test compares all of them);
- * the parse: lark's LALR table, states and rules renumbered canonically;
+ * the parse: lark's LALR table, states and rules renumbered canonically (dense arrays here);
  * the children each callback receives: lark's child filter of each rule, as data (CHILD_PLANS:
    anonymous tokens left out, `_rules` inlined, None for an absent `[optional]`, `?rule` of one
    child is that child);
