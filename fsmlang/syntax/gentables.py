@@ -34,42 +34,85 @@ def _child_filter(rule, maybe_placeholders: bool):
     return tuple((i, bool(x), 0) for i, x in made.args[0]), 0  # the no-placeholder filter
 
 
-def _callback_source(child_filter, expand1: bool, size: int) -> str:
-    """A lambda, as source, that does what lark's child filter and ExpandSingleChild do for one rule
-    before calling `m`: keep the included children (`c[i]`), splice the inlined ones
-    (`*c[i].children`), put None for absent optional parts, and pass a lone child up as it is."""
+# In a rule's child plan: the place of an absent `[optional]` part (None), beside child indices i
+# (the child as it is) and ~i (an inlined child's own children, spliced in).
+NONE_CHILD = 1 << 20
+
+
+def _child_plan(child_filter, expand1: bool, size: int):
+    """What lark's child filter and ExpandSingleChild do for one rule before its callback, as data:
+    None for a unit rule (its value is its only child), else (ops, expand1) where ops lists the
+    callback's children (NONE_CHILD, i or ~i, as above) or is None when they pass as parsed."""
     if child_filter is None:
-        parts = [f"c[{i}]" for i in range(size)]
-        direct = True
-    else:
-        to_include, append_none = child_filter
-        parts = []
-        for i, to_expand, add_none in to_include:
-            parts += ["None"] * add_none
-            parts.append(f"*c[{i}].children" if to_expand else f"c[{i}]")
-        parts += ["None"] * append_none
-        direct = False
-    if direct and not expand1:
-        return "lambda c: m(c)"
-    spliced = any(p.startswith("*") for p in parts)
-    if not spliced:  # a fixed number of children
-        if expand1 and len(parts) == 1:  # always one child: it is the value
-            return f"lambda c: {parts[0]}"
-        return f"lambda c: m([{', '.join(parts)}])"
-    call = "(f[0] if len(f) == 1 else m(f))" if expand1 else "m(f)"
-    if parts[0].startswith("*"):
-        # as lark does: the inlined list grows in place, so `x*` of n items costs n, not n^2
-        return f"lambda c: (f := {parts[0][1:]}).extend([{', '.join(parts[1:])}]) or {call}"
-    return f"lambda c: (f := [{', '.join(parts)}], {call})[1]"
+        if expand1 and size == 1:
+            return None
+        return (tuple(range(size)) if expand1 else None), expand1
+    to_include, append_none = child_filter
+    ops: list[int] = []
+    for i, to_expand, add_none in to_include:
+        ops += [NONE_CHILD] * add_none
+        ops.append(~i if to_expand else i)
+    ops += [NONE_CHILD] * append_none
+    return tuple(ops), expand1
 
 
-def _maker(child_filter, expand1: bool, size: int) -> str:
-    """Source of the rule's callback maker (a function of the builder's method), or None for a unit
-    rule, whose value is its child."""
-    if child_filter is None and expand1 and size == 1:
-        return "None"
-    source = _callback_source(child_filter, expand1, size)
-    return "lambda m: m" if source == "lambda c: m(c)" else "lambda m: " + source
+_ASCII = frozenset(map(chr, range(128)))
+
+
+def _first_chars(regexp: str) -> str | None:
+    """The ASCII characters a match of `regexp` may start with, sorted, or None when it may start
+    with any character (a class by category or negation, `.`, a flag, or a pattern that matches
+    the empty string). It may say more than the truth, never less: the fast lexer tries only these
+    terminals at a character, in the root lexer's order, and one that cannot match there only fails."""
+    try:
+        from re import _constants as C
+        from re import _parser
+    except ImportError:  # Python 3.10
+        import sre_constants as C
+        import sre_parse as _parser
+
+    def seq(items) -> tuple[frozenset, bool]:
+        out: set = set()
+        for item in items:
+            chars, nullable = one(*item)
+            out |= chars
+            if not nullable:
+                return frozenset(out), False
+        return frozenset(out), True
+
+    def one(op, arg) -> tuple[frozenset, bool]:
+        if op is C.LITERAL:
+            return frozenset({chr(arg)}), False
+        if op is C.IN:
+            out = set()
+            for kind, value in arg:
+                if kind is C.LITERAL:
+                    out.add(chr(value))
+                elif kind is C.RANGE:
+                    out |= {chr(x) for x in range(value[0], min(value[1], 127) + 1)}
+                else:  # NEGATE, CATEGORY: any character, as far as this says
+                    return _ASCII | {None}, False
+            return frozenset(out), False
+        if op is C.SUBPATTERN:
+            _group, add_flags, del_flags, sub = arg
+            if add_flags or del_flags:
+                return _ASCII | {None}, True
+            return seq(sub)
+        if op in (C.MAX_REPEAT, C.MIN_REPEAT):
+            low, _high, sub = arg
+            chars, nullable = seq(sub)
+            return chars, nullable or low == 0
+        if op is C.BRANCH:
+            parts = [seq(sub) for sub in arg[1]]
+            return frozenset().union(*(c for c, _ in parts)), any(n for _, n in parts)
+        if op in (C.ASSERT, C.ASSERT_NOT, C.AT):  # zero width: what follows decides
+            return frozenset(), True
+        return _ASCII | {None}, True  # anything else: any character
+
+    chars, nullable = seq(_parser.parse(regexp))
+    if nullable or None in chars:
+        return None
+    return "".join(sorted(c for c in chars if ord(c) < 128))
 
 
 def _canonical_states(table) -> tuple[dict, list]:
@@ -129,7 +172,7 @@ def table_data() -> dict:
                 gos[nid[name]] = number[arg]
         actions.append(acts)
         gotos.append(gos)
-    rules, makers = [], []
+    rules, plans = [], []
     kept = set()
     for r in lark_rules:
         name = r.alias or r.options.template_source or r.origin.name
@@ -145,7 +188,7 @@ def table_data() -> dict:
             if sym.is_term and not sym.filter_out:
                 kept.add(sym.name)
         rules.append((nid[r.origin.name], len(r.expansion), method))
-        makers.append(_maker(filt, expand1, len(r.expansion)))
+        plans.append(_child_plan(filt, expand1, len(r.expansion)))
     order = {}
     for term in lark.terminals:  # what lark's BasicLexer sorts a state's terminals by
         key = (-term.priority, -term.pattern.max_width, -len(term.pattern.value), term.name)
@@ -155,6 +198,10 @@ def table_data() -> dict:
         "LEXER_TERMINALS": order,
         "NONTERMINALS": tuple(nonterminals),
         "PATTERN": scanner._mres[0].pattern,
+        # the root lexer's terminals in its order, and per terminal the characters it may start
+        # with (None: any), so the fast lexer tries at a character only those that may match there
+        "ROOT_TERMINALS": tuple(t.name for t in scanner.terminals),
+        "FIRST_CHARS": {t.name: _first_chars(t.pattern.to_regexp()) for t in scanner.terminals},
         "KEYWORDS": keywords,
         "IGNORE": tuple(sorted(lark.lexer_conf.ignore)),
         "NEWLINE_TYPES": tuple(sorted(root.newline_types)),
@@ -165,7 +212,8 @@ def table_data() -> dict:
         "ACTIONS": tuple(actions),
         "GOTOS": tuple(gotos),
         "RULES": tuple(rules),
-        "MAKERS": makers,
+        # per rule (as RULES): its child plan (_child_plan), lark's child filter as data
+        "CHILD_PLANS": tuple(plans),
     }
 
 
@@ -190,12 +238,9 @@ def render() -> str:
     """The text of fsp_tables.py."""
     parts = [_HEADER]
     data = table_data()
-    makers = data.pop("MAKERS")
+    parts.append(f"NONE_CHILD = {NONE_CHILD}\n")
     for key, value in data.items():
         parts.append(f"{key} = {pprint.pformat(value, width=100, compact=True)}\n")
-    # per rule, lark's child filter and ExpandSingleChild as code: m is the builder's method, c the
-    # rule's children as parsed; None for a unit rule (its value is its only child)
-    parts.append("MAKERS = (\n" + "".join(f"    {src},\n" for src in makers) + ")\n")
     return "\n".join(parts)
 
 
