@@ -23,6 +23,9 @@ ROOT = Path(__file__).resolve().parents[2]
 SPEC = "P = (a -> b -> P).\nQ = (b -> STOP).\n||S = (P || Q).\n"
 # files of fsmlang/ that the package never reads at run time, so an install need not carry them
 NOT_READ = {"studio/refresh_vendor.sh": "the maintainer's script that fetches the vendored files"}
+# what a build makes from the sources (the compiled parser: C files and extension modules), which
+# an install makes again or goes without (the pure modules are the fallback)
+BUILT = ("*.so", "*.c")
 
 
 def _run(cmd: list[str], cwd: Path, env: dict) -> subprocess.CompletedProcess:
@@ -35,7 +38,7 @@ def installed(tmp_path_factory) -> tuple[Path, Path, dict]:
     base = tmp_path_factory.mktemp("install")
     src = base / "src"
     shutil.copytree(ROOT / "fsmlang", src / "fsmlang",
-                    ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+                    ignore=shutil.ignore_patterns("__pycache__", "*.pyc", *BUILT))
     for name in ("pyproject.toml", "README.md"):
         shutil.copy(ROOT / name, src / name)
     venv = base / "venv"
@@ -63,7 +66,8 @@ def test_every_file_of_the_package_is_installed(installed):
                   "import fsmlang, pathlib; print(pathlib.Path(fsmlang.__file__).parent)"], cwd, env)
     package = Path(where.stdout.strip())
     tree = {p.relative_to(ROOT / "fsmlang").as_posix() for p in (ROOT / "fsmlang").rglob("*")
-            if p.is_file() and "__pycache__" not in p.parts}
+            if p.is_file() and "__pycache__" not in p.parts
+            and not any(p.match(pattern) for pattern in BUILT)}
     missing = sorted(f for f in tree - set(NOT_READ) if not (package / f).is_file())
     assert not missing
 
