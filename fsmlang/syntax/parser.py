@@ -364,7 +364,7 @@ def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
         found = "end of file" if at_end else _token_text(tok)
         width = 1 if at_end else max(1, len(str(tok)))
         msg = f"unexpected {found}"
-        exp = _describe_expected(acceptable)
+        exp = _describe_expected(expected & acceptable or acceptable)
         if exp:
             msg += f"; {exp}"
         hint = None
