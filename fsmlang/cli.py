@@ -106,6 +106,17 @@ def _size(text: str) -> int:
         raise argparse.ArgumentTypeError(str(e)) from None
 
 
+def _seconds(text: str) -> float:
+    """argparse type for a positive number of seconds."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got '{text}'")
+    return value
+
+
 def _add_limits(p: argparse.ArgumentParser) -> None:
     """The resource limits every verb takes."""
     g = p.add_argument_group("limits")
@@ -114,29 +125,38 @@ def _add_limits(p: argparse.ArgumentParser) -> None:
     g.add_argument("--max-memory", type=_size, default=None, metavar="SIZE",
                    help="stop a state space before its tables need more memory than this "
                         "(default: a quarter of this machine's RAM, at most 4G)")
+    g.add_argument("--time-limit", type=_seconds, default=None, metavar="SECONDS",
+                   help="stop building or searching a state space past this much wall time, with a "
+                        "message (exit 2) (default: no limit)")
 
 
 @contextlib.contextmanager
 def _limits(args: argparse.Namespace):
-    """The verb's --max-file-size and --max-memory in force while it runs (then the previous ones:
-    main() called in-process, as tests and the pytest plugin do, leaves no limit behind)."""
+    """The verb's --max-file-size, --max-memory and --time-limit in force while it runs (then the
+    previous ones: main() called in-process, as tests and the pytest plugin do, leaves no limit
+    behind)."""
     from . import fileio
 
     old_size = fileio.max_file_size()
     budget = None
     if getattr(args, "max_file_size", None):
         fileio.set_max_file_size(args.max_file_size)
-    if getattr(args, "max_memory", None):  # imported only when given: a light start otherwise
+    memory, seconds = getattr(args, "max_memory", None), getattr(args, "time_limit", None)
+    if memory or seconds:  # imported only when given: a light start otherwise
         from .model import budget
 
-        old_memory = budget._state["max_memory"]
-        budget.set_max_memory(args.max_memory)
+        old_memory, old_limit = budget._state["max_memory"], budget.time_limit()
+        if memory:
+            budget.set_max_memory(memory)
+        if seconds:
+            budget.set_time_limit(seconds)
     try:
         yield
     finally:
         fileio.set_max_file_size(old_size)
         if budget is not None:
             budget.set_max_memory(old_memory)
+            budget.set_time_limit(old_limit)
 
 
 _OUTPUTS = {"output": "file", "render": "file", "out": "dir"}  # option dest -> kind of path

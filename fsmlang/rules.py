@@ -176,8 +176,8 @@ RULES: dict[str, Rule] = _rules(
          "P = (a -> P). // fsmlang: ignore[no_such_rule]", tunable=False),
     Rule("state_explosion", "State space limit", "error", "limit",
          "A state space grew past --max-states or --max-memory (or the BDD engine past "
-         "--max-nodes), elaborating one process made more states and transitions than --max-states "
-         "allows, or a range has more than ten million values.",
+         "--max-nodes), its work ran past --time-limit, elaborating one process made more "
+         "states and transitions than --max-states allows, or a range has more than ten million values.",
          "P = (a -> b -> c -> P).", ("check", "--max-states", "2"), tunable=False),
     Rule("symbolic", "Checked with BDDs", "note", "note",
          "Which engine answered: the BDD engine checks deadlock, safety, progress and LTL "

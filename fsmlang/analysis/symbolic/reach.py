@@ -91,7 +91,11 @@ class _Search:
         return reached - max(0, ends - 1)
 
     def guard(self) -> None:
-        """Raise StateExplosionError when the manager holds more nodes than allowed."""
+        """Raise StateExplosionError when the manager holds more nodes than allowed, or past the
+        time limit (between BDD operations: CUDD's own steps are not interrupted)."""
+        from ...model import budget
+
+        budget.check_time("symbolic search", None, f"after {self.depth + 1} BFS layers")
         if self.max_nodes is None:
             return
         nodes = self.mgr.live_nodes()
