@@ -32,7 +32,17 @@ def _guarded(default=None):
 
 def register(server) -> None:
     """Register every feature on `server` (an FspServer)."""
-    feature, guarded = server.feature, _guarded
+    # each part registers its own methods; no method is registered twice
+    _register_lifecycle(server)
+    _register_document_sync(server)
+    _register_queries(server)
+    _register_edits(server)
+    _register_commands(server)
+
+
+def _register_lifecycle(server) -> None:
+    """The session's own methods: initialize (workspace roots, settings), shutdown, configuration."""
+    feature = server.feature
 
     @feature(T.INITIALIZE)
     async def initialize(ls, params: T.InitializeParams):
@@ -52,6 +62,11 @@ def register(server) -> None:
     async def did_change_configuration(ls, params: T.DidChangeConfigurationParams):
         ls.settings.update(params.settings)
 
+
+def _register_document_sync(server) -> None:
+    """The open documents' text kept current: open, change and close (which clears its diagnostics)."""
+    feature = server.feature
+
     @feature(T.TEXT_DOCUMENT_DID_OPEN)
     async def did_open(ls, params: T.DidOpenTextDocumentParams):
         d = params.text_document
@@ -68,6 +83,12 @@ def register(server) -> None:
         if doc is not None and doc.task is not None:
             doc.task.cancel()
         ls.text_document_publish_diagnostics(T.PublishDiagnosticsParams(params.text_document.uri, []))
+
+
+def _register_queries(server) -> None:
+    """The read-only answers (hover, navigation, symbols, completion, semantic tokens); each is
+    guarded: a failing request is logged and answered with its empty value."""
+    feature, guarded = server.feature, _guarded
 
     @feature(T.TEXT_DOCUMENT_HOVER)
     @guarded()
@@ -100,6 +121,23 @@ def register(server) -> None:
     async def on_workspace_symbol(ls, params: T.WorkspaceSymbolParams):
         return navigation.workspace_symbols(params.query, ls.files)
 
+    @feature(T.TEXT_DOCUMENT_COMPLETION, T.CompletionOptions(trigger_characters=[".", "|"]))
+    @guarded(None)
+    async def on_completion(ls, params: T.CompletionParams):
+        a = await ls.analysis(params.text_document.uri)
+        return completion.completions(a, offset(a.index, params.position))
+
+    @feature(T.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL, tokens.LEGEND)
+    @guarded(None)
+    async def on_semantic_tokens(ls, params: T.SemanticTokensParams):
+        a = await ls.analysis(params.text_document.uri)
+        return tokens.semantic_tokens(a.index)
+
+
+def _register_edits(server) -> None:
+    """The answers that change a document: formatting (whole or a range) and quick fixes."""
+    feature, guarded = server.feature, _guarded
+
     @feature(T.TEXT_DOCUMENT_FORMATTING)
     @guarded(None)
     async def on_formatting(ls, params: T.DocumentFormattingParams):
@@ -113,12 +151,6 @@ def register(server) -> None:
         return formatting.format_edits(a.index, a.path, offset(a.index, params.range.start),
                                        offset(a.index, params.range.end))
 
-    @feature(T.TEXT_DOCUMENT_COMPLETION, T.CompletionOptions(trigger_characters=[".", "|"]))
-    @guarded(None)
-    async def on_completion(ls, params: T.CompletionParams):
-        a = await ls.analysis(params.text_document.uri)
-        return completion.completions(a, offset(a.index, params.position))
-
     @feature(T.TEXT_DOCUMENT_CODE_ACTION,
              T.CodeActionOptions(code_action_kinds=[T.CodeActionKind.QuickFix]))
     @guarded([])
@@ -126,11 +158,9 @@ def register(server) -> None:
         a = await ls.analysis(params.text_document.uri)
         return actions.code_actions(params.text_document.uri, a.index, params.context.diagnostics)
 
-    @feature(T.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL, tokens.LEGEND)
-    @guarded(None)
-    async def on_semantic_tokens(ls, params: T.SemanticTokensParams):
-        a = await ls.analysis(params.text_document.uri)
-        return tokens.semantic_tokens(a.index)
+
+def _register_commands(server) -> None:
+    """The workspace commands an editor calls: the check targets of a document."""
 
     @server.command(TARGETS_COMMAND)
     async def targets(ls, *args):
