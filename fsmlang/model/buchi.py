@@ -82,7 +82,14 @@ class _Nodes:
 def _rule(nodes: _Nodes, f, negate: bool):
     """How the NNF of `f` (or not f) is made: the (subformula, negate) pairs it needs and a function
     of their node ids that builds it."""
-    mk = nodes.make
+    # the formula classes are unrelated (no subclassing), so the order of the tests does not matter
+    if isinstance(f, (Next, Eventually, Always, Until, Release, WeakUntil)):
+        return _temporal_rule(nodes.make, f, negate)
+    return _propositional_rule(nodes.make, f, negate)
+
+
+def _propositional_rule(mk, f, negate: bool):
+    """`_rule` for a constant, an atom or a boolean connective (negation pushed into the operands)."""
     if isinstance(f, TrueF):
         return (), lambda _: mk(FALSE if negate else TRUE)
     if isinstance(f, FalseF):
@@ -91,10 +98,6 @@ def _rule(nodes: _Nodes, f, negate: bool):
         return (), lambda _: mk(NOT_ATOM if negate else ATOM, f.name)
     if isinstance(f, Not):
         return ((f.operand, not negate),), lambda ids: ids[0]
-    if isinstance(f, Release):
-        return ((f.left, negate), (f.right, negate)), lambda ids: mk(UNTIL if negate else RELEASE, *ids)
-    if isinstance(f, Until):
-        return ((f.left, negate), (f.right, negate)), lambda ids: mk(RELEASE if negate else UNTIL, *ids)
     if isinstance(f, (And, Or)):
         conj = isinstance(f, And) != negate
         return ((f.left, negate), (f.right, negate)), lambda ids: mk(AND if conj else OR, *ids)
@@ -107,6 +110,15 @@ def _rule(nodes: _Nodes, f, negate: bool):
                 return mk(OR, mk(AND, lf, rt), mk(AND, rf, lt))
             return mk(AND, mk(OR, lt, rf), mk(OR, rt, lf))
         return ((f.left, True), (f.left, False), (f.right, True), (f.right, False)), iff
+    raise TypeError(f"not an LTL formula: {f!r}")
+
+
+def _temporal_rule(mk, f, negate: bool):
+    """`_rule` for a temporal operator, over U, R and X alone (negation swaps U and R)."""
+    if isinstance(f, Release):
+        return ((f.left, negate), (f.right, negate)), lambda ids: mk(UNTIL if negate else RELEASE, *ids)
+    if isinstance(f, Until):
+        return ((f.left, negate), (f.right, negate)), lambda ids: mk(RELEASE if negate else UNTIL, *ids)
     if isinstance(f, Next):  # X is self-dual on infinite words
         return ((f.operand, negate),), lambda ids: mk(NEXT, ids[0])
     if isinstance(f, Eventually):  # <> x == true U x
@@ -115,12 +127,11 @@ def _rule(nodes: _Nodes, f, negate: bool):
     if isinstance(f, Always):  # [] x == false R x
         return ((f.operand, negate),), lambda ids: (mk(UNTIL, mk(TRUE), ids[0]) if negate
                                                     else mk(RELEASE, mk(FALSE), ids[0]))
-    if isinstance(f, WeakUntil):  # a W b == b R (a or b)
-        def weak(ids):
-            left, right = ids
-            return mk(UNTIL if negate else RELEASE, right, mk(AND if negate else OR, left, right))
-        return ((f.left, negate), (f.right, negate)), weak
-    raise TypeError(f"not an LTL formula: {f!r}")
+    # WeakUntil, the one left (_rule sends only these six here): a W b == b R (a or b)
+    def weak(ids):
+        left, right = ids
+        return mk(UNTIL if negate else RELEASE, right, mk(AND if negate else OR, left, right))
+    return ((f.left, negate), (f.right, negate)), weak
 
 
 def _nnf_id(nodes: _Nodes, formula, negate: bool = False) -> int:
