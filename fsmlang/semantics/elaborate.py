@@ -224,6 +224,18 @@ class SequentialCompiler:
     # ---- sequential composition -----------------------------------------------------------------
     def _insert(self, parts: list, last, scope: Scope, origin: str, start: int | None = None) -> int:
         """Insert the machines of `A;B;...` before the state `last` names; returns the entry state."""
+        # order matters for the state numbers: the parts are compiled first, then the state after
+        # them is made, then the inserted machines' states (as LTSA numbers them)
+        machines = self._inserted_machines(parts, scope)
+        after = self._state_after(last, scope, origin)
+        if not machines:
+            if start is not None:
+                self._alias(start, after, None)
+            return after
+        return self._entry_of_inserted(machines, after, start)
+
+    def _inserted_machines(self, parts: list, scope: Scope) -> list[LTS]:
+        """The compiled machines of the parts before the last ';' (those that are just END left out)."""
         machines: list[LTS] = []
         for p in parts:
             if not isinstance(p, A.Ref) or p.indices:
@@ -237,18 +249,19 @@ class SequentialCompiler:
             if lts.n_transitions == 0 and 0 in lts.end_states:
                 continue  # a machine that is just END contributes nothing, as in LTSA
             machines.append(lts)
+        return machines
+
+    def _state_after(self, last, scope: Scope, origin: str) -> int:
+        """The state a sequential composition goes on to: its last part's (END when there is none)."""
         if last is None:
-            after = self._special(A.End(Span.unknown()))
-        else:
-            after = self._target(last, scope, origin, None) if not isinstance(last, A.Ref) or \
-                last.args is not None else self._ref_state(last, scope)
-        if not machines:
-            if start is not None:
-                self._alias(start, after, None)
-            return after
-        # chain the machines: each END goes to the next machine's start, the last to `after`
-        entry = None
-        blocks = []
+            return self._special(A.End(Span.unknown()))
+        return self._target(last, scope, origin, None) if not isinstance(last, A.Ref) or \
+            last.args is not None else self._ref_state(last, scope)
+
+    def _entry_of_inserted(self, machines: list[LTS], after: int, start: int | None) -> int:
+        """The entry state of `machines` copied in one after another: each END goes to the next
+        machine's start, the last one's to `after`; the first machine starts at `start` if given."""
+        blocks = []  # blocks[k][i]: the state here of machines[k]'s state i
         for k, lts in enumerate(machines):
             ids = []
             for i, nm in enumerate(lts.state_names):
@@ -257,8 +270,6 @@ class SequentialCompiler:
                 else:
                     ids.append(self.m.new_state(f"{lts.name}.{nm}", None))
             blocks.append(ids)
-            if entry is None:
-                entry = ids[0]
         for k, lts in enumerate(machines):
             ids = blocks[k]
             nxt = blocks[k + 1][0] if k + 1 < len(machines) else after
@@ -273,7 +284,7 @@ class SequentialCompiler:
                 self.m.add(ids[s], action, dst, None)
             for action in lts.alphabet:  # an inserted machine brings its whole alphabet
                 self.m.action(action)
-        return entry
+        return blocks[0][0]
 
     # ---- step 2: aliases --------------------------------------------------------------------------
     def _alias(self, state: int, target: int, span: Span | None) -> None:
