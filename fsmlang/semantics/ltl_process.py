@@ -16,6 +16,7 @@ a violation (it stays in the accepting-nothing sink), and a subset with a run in
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from ..model.lts import ERROR, LTS, TAU
@@ -31,22 +32,40 @@ _SINK = (-1, -1)  # the run was rejected by the automaton: nothing it sees can v
 def formula_process(program: Program, adef: A.AssertDef, params: dict[str, Value],
                     name: str) -> LTS:
     """The process of a `constraint` (no ERROR) or an `ltl_property` (a property with ERROR)."""
-    from ..model import minimise
-    from ..model.buchi import buchi_automaton
-    from ..model.formulas import Not, atoms_of
-    from ..model.ops import reachable_part
-    from .temporal import Lowering, fluents
+    from ..model.formulas import atoms_of
+    from .temporal import fluents
 
     scope = Scope(program.globals, params, {})
+    formula, ba = _safety_automaton(program, adef, scope)
+    flu = fluents(program)
+    atoms = atoms_of(formula)
+    used_fluents = sorted(a for a in atoms if a in flu)
+    actions = _alphabet(atoms, used_fluents, flu, adef, scope)
+    step = _run_step(ba, [flu[f] for f in used_fluents])
+    start_bits = sum(1 << i for i, f in enumerate(used_fluents) if flu[f].initially)
+    n_subsets, transitions = _subset_transitions(frozenset({(start_bits, 0)}), actions, step)
+    return _formula_lts(name, adef, n_subsets, actions, transitions)
+
+
+def _safety_automaton(program: Program, adef: A.AssertDef, scope: Scope):
+    """The lowered formula and the Büchi automaton of its negation; refused unless it is safety."""
+    from ..model.buchi import buchi_automaton
+    from ..model.formulas import Not
+    from .temporal import Lowering
+
     formula = Lowering(program).formula(adef.formula, scope)
     ba = buchi_automaton(Not(formula))
     if not ba.is_safety:
         fail(f"the {adef.kind} {adef.name} is not a safety formula: LTSA builds a process only "
              "from a formula whose violations are finite traces", adef.name_span or adef.span,
              code="ltl_not_safety")
-    flu = fluents(program)
-    atoms = atoms_of(formula)
-    used_fluents = sorted(a for a in atoms if a in flu)
+    return formula, ba
+
+
+def _alphabet(atoms: set[str], used_fluents: list[str], flu: dict, adef: A.AssertDef,
+              scope: Scope) -> list[str]:
+    """The process's actions in order: the formula's actions, its fluents' initiating and terminating
+    actions, then the definition's own alphabet extension (each action once, first place kept)."""
     alphabet: dict[str, None] = {}
     for a in sorted(atoms - set(used_fluents)):
         alphabet.setdefault(a, None)
@@ -56,9 +75,12 @@ def formula_process(program: Program, adef: A.AssertDef, params: dict[str, Value
     if adef.alpha is not None:
         for a in set_values(adef.alpha, scope):
             alphabet.setdefault(a, None)
-    actions = list(alphabet)
+    return list(alphabet)
 
-    bit = {f: i for i, f in enumerate(used_fluents)}
+
+def _run_step(ba, used: list) -> Callable[[tuple[int, int], str], frozenset | None]:
+    """The move of one automaton run on an action: a run is (fluent bits, automaton state), bit i
+    the value of the fluent `used[i]`, or _SINK once the automaton has rejected it."""
     pos = [frozenset(ba.positive[q]) for q in range(ba.n_states)]
     neg = [frozenset(ba.negative[q]) for q in range(ba.n_states)]
 
@@ -67,12 +89,12 @@ def formula_process(program: Program, adef: A.AssertDef, params: dict[str, Value
         if pair == _SINK:
             return frozenset({_SINK})
         bits, q = pair
-        for f in used_fluents:
-            if action in flu[f].initiating:
-                bits |= 1 << bit[f]
-            elif action in flu[f].terminating:
-                bits &= ~(1 << bit[f])
-        true = {f for f in used_fluents if bits >> bit[f] & 1} | {action}
+        for i, fluent in enumerate(used):
+            if action in fluent.initiating:
+                bits |= 1 << i
+            elif action in fluent.terminating:
+                bits &= ~(1 << i)
+        true = {fluent.name for i, fluent in enumerate(used) if bits >> i & 1} | {action}
         out = set()
         for r in ba.successors[q]:
             if pos[r] <= true and not (neg[r] & true):
@@ -81,30 +103,51 @@ def formula_process(program: Program, adef: A.AssertDef, params: dict[str, Value
                 out.add((bits, r))
         return frozenset(out or {_SINK})
 
-    start_bits = sum(1 << bit[f] for f in used_fluents if flu[f].initially)
-    subsets = [frozenset({(start_bits, 0)})]
-    index = {subsets[0]: 0}
+    return step
+
+
+def _subset_transitions(start: frozenset, actions: list[str],
+                        step: Callable[[tuple[int, int], str], frozenset | None],
+                        ) -> tuple[int, set[tuple[int, int, int]]]:
+    """The subset construction from `start`: the number of subsets and the transitions between them
+    (action k is actions[k - 1]; a subset with a run that violates on the action goes to ERROR)."""
+    subsets = [start]
+    index = {start: 0}
     transitions: set[tuple[int, int, int]] = set()
     i = 0
     while i < len(subsets):  # breadth first, subsets numbered as found
         for k, action in enumerate(actions, start=1):
-            target: set = set()
-            for pair in subsets[i]:
-                moved = step(pair, action)
-                if moved is None:
-                    target = None
-                    break
-                target |= moved
+            target = _subset_after(subsets[i], action, step)
             if target is None:
                 transitions.add((i, k, ERROR))
                 continue
-            key = frozenset(target)
-            if key not in index:
-                index[key] = len(subsets)
-                subsets.append(key)
-            transitions.add((i, k, index[key]))
+            if target not in index:
+                index[target] = len(subsets)
+                subsets.append(target)
+            transitions.add((i, k, index[target]))
         i += 1
-    raw = LTS(name, tuple(str(j) for j in range(len(subsets))), (TAU, *actions),
+    return len(subsets), transitions
+
+
+def _subset_after(subset: frozenset, action: str, step) -> frozenset | None:
+    """The runs of `subset` after `action` (None: one of them violates, which makes it certain)."""
+    target: set = set()
+    for pair in subset:
+        moved = step(pair, action)
+        if moved is None:
+            return None
+        target |= moved
+    return frozenset(target)
+
+
+def _formula_lts(name: str, adef: A.AssertDef, n_subsets: int, actions: list[str],
+                 transitions: set[tuple[int, int, int]]) -> LTS:
+    """The minimised process of the subset construction: a property, or for a `constraint` the same
+    process without its moves to ERROR."""
+    from ..model import minimise
+    from ..model.ops import reachable_part
+
+    raw = LTS(name, tuple(str(j) for j in range(n_subsets)), (TAU, *actions),
               tuple(sorted(transitions)), span=adef.name_span, is_property=True)
     lts = reachable_part(minimise.strong(raw))
     lts = LTS(name, tuple(str(j) for j in range(lts.n_states)), lts.actions, lts.transitions,
