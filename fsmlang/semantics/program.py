@@ -85,8 +85,17 @@ class Program:
         return prog
 
     def _declare(self, d, seen: dict[str, Span]) -> None:
-        g = self.globals
+        """Enter one top-level definition in its table, its name first claimed in its namespace."""
         name = getattr(d, "name", None)
+        self._claim_name(d, name, seen)
+        if isinstance(d, (A.ConstDef, A.RangeDef, A.SetDef)):
+            self._evaluate_declaration(d, name)
+        else:
+            self._index_definition(d, name)
+
+    @staticmethod
+    def _claim_name(d, name: str | None, seen: dict[str, Span]) -> None:
+        """Record `d`'s name in `seen` (namespace, name) -> span; a second definition is refused."""
         space = _NAMESPACE.get(type(d))
         if isinstance(d, A.AssertDef):
             # a constraint is referenced as a process; assertions have their own table
@@ -99,15 +108,22 @@ class Program:
                 fail(f"'{name}' is defined twice (first at line {first.line})", d.span,
                      code="duplicate")
             seen[key] = getattr(d, "name_span", None) or d.span
+
+    def _evaluate_declaration(self, d, name: str) -> None:
+        """A `const`, `range` or `set`, evaluated now (over the declarations before it) into globals."""
+        g = self.globals
         scope = Scope(g)
         if isinstance(d, A.ConstDef):
             g.consts[name] = evaluate(d.expr, scope)
         elif isinstance(d, A.RangeDef):
             r = range_values(d.lo, d.hi, scope, d.span)
             g.ranges[name] = (r.start, r.stop - 1)
-        elif isinstance(d, A.SetDef):
+        else:
             g.sets[name] = set_values(d.set, scope)
-        elif isinstance(d, A.ProcessDef):
+
+    def _index_definition(self, d, name: str | None) -> None:
+        """Any other definition, kept by name (or in order) for compiling and checking later."""
+        if isinstance(d, A.ProcessDef):
             self.processes[name] = d
         elif isinstance(d, A.CompositeDef):
             self.composites[name] = d
