@@ -7,6 +7,7 @@ import json
 import math
 import sys
 from collections import deque
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +48,7 @@ class ProgressBar:
 
 
 def _check_finite(name: str, value) -> None:
+    """Refuse a float argument that is NaN or infinite (UsageError naming it)."""
     if isinstance(value, float) and not math.isfinite(value):
         raise UsageError(f"{name} must be a finite number, got {value!r}")
 
@@ -101,18 +103,8 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
     Bad arguments raise UsageError; a spec that does not fit the task's bindings lists what is off.
     """
     info = get_task(task)
-    for name, value in (("robots", robots), ("steps", steps), ("seed", seed), ("fps", fps),
-                        ("duration", duration)):
-        _check_finite(name, value)
-    if shape is not None and shape not in SHAPES:
-        raise UsageError(f"unknown formation shape {shape!r}; choose one of {', '.join(SHAPES)}")
-    steps = info.steps if steps is None else check_count("steps", steps)
-    seed = check_count("seed", seed, 0)
-    if not fps > 0 or (duration is not None and not duration > 0):
-        raise UsageError("--fps and --duration must be positive numbers")
-    kind = None if render_path is None else Path(render_path).suffix.lower()
-    if kind is not None and kind not in RENDER_SUFFIXES:
-        raise UsageError(f"--render needs a .gif, .mp4 or .png file name, got {str(render_path)!r}")
+    steps, seed, kind = _checked_arguments(info.steps, robots, steps, seed, shape, render_path, fps,
+                                           duration)
     params = dict(params or {})
     if shape is not None:
         params["shape"] = shape
@@ -124,6 +116,51 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
 
         check_mp4()
     shown = set(_frame_steps(steps, sim.dt, fps, duration)) if kind in (".gif", ".mp4") else set()
+    bar = ProgressBar(steps, True if progress else None, f"simulate {task}")
+    try:
+        recording = _recorded_run(sim, steps, kind, shown, render_path, bar)
+    finally:
+        bar.close()
+    metrics = _rounded({"task": task, **sim.metrics(), "steps": sim.step_count, "seed": seed})
+    if out_dir is not None:
+        _write_run_files(Path(out_dir), metrics, sim.trace)
+    if render_path is not None:
+        _write_pictures(sim, Path(render_path), kind, recording, fps, bar.enabled or progress)
+    return metrics
+
+
+def _checked_arguments(default_steps: int, robots, steps, seed, shape, render_path, fps,
+                       duration) -> tuple[int, int, str | None]:
+    """The run's steps and seed and the suffix of the picture asked for (None: no picture), every
+    argument checked first (UsageError names the first that is off)."""
+    for name, value in (("robots", robots), ("steps", steps), ("seed", seed), ("fps", fps),
+                        ("duration", duration)):
+        _check_finite(name, value)
+    if shape is not None and shape not in SHAPES:
+        raise UsageError(f"unknown formation shape {shape!r}; choose one of {', '.join(SHAPES)}")
+    steps = default_steps if steps is None else check_count("steps", steps)
+    seed = check_count("seed", seed, 0)
+    if not fps > 0 or (duration is not None and not duration > 0):
+        raise UsageError("--fps and --duration must be positive numbers")
+    kind = None if render_path is None else Path(render_path).suffix.lower()
+    if kind is not None and kind not in RENDER_SUFFIXES:
+        raise UsageError(f"--render needs a .gif, .mp4 or .png file name, got {str(render_path)!r}")
+    return steps, seed, kind
+
+
+@dataclass
+class _Recording:
+    """What a run keeps for its pictures: the animation's frames, the recent positions (the
+    trails), and whether the force map was already drawn."""
+
+    frames: list
+    recent: deque
+    field_drawn: bool
+
+
+def _recorded_run(sim, steps: int, kind: str | None, shown: set[int], render_path,
+                  bar: ProgressBar) -> _Recording:
+    """Step `sim` `steps` times, keeping a frame at each step in `shown` and the trails' samples."""
     # recent positions for the pictures' trails: TRAIL_SECONDS of them, ten samples a trail
     from .render import TRAIL_SECONDS
 
@@ -132,41 +169,41 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
     recent: deque = deque(maxlen=keep // every + 1)
     frames = [snapshot(sim)] if 0 in shown else []
     field_drawn = kind == ".png"  # the force map is drawn once, in the run's second half
-    bar = ProgressBar(steps, True if progress else None, f"simulate {task}")
-    try:
-        for k in range(1, steps + 1):
-            sim.step()
-            if kind is not None and k % every == 0:
-                recent.append(sim.pos.copy())
-            if k in shown:
-                frames.append(snapshot(sim, list(recent)[:-1] if k % every == 0 else list(recent)))
-                if not field_drawn and 2 * k >= steps:
-                    field_drawn = _draw_field(sim, Path(render_path), attracted_only=True)
-            if k % 50 == 0 or k == steps:
-                bar.update(k)
-    finally:
-        bar.close()
-    metrics = _rounded({"task": task, **sim.metrics(), "steps": sim.step_count, "seed": seed})
-    if out_dir is not None:
-        out = Path(out_dir)
-        write_atomically(out / "metrics.json",
-                           (json.dumps(metrics, indent=2, sort_keys=True) + "\n").encode())
-        lines = io.StringIO()
-        for entry in sim.trace:
-            lines.write(json.dumps(entry) + "\n")
-        write_atomically(out / "trace.jsonl", lines.getvalue().encode())
-    if render_path is not None:
-        from .render import metric_plot, scene_image, write_animation
+    for k in range(1, steps + 1):
+        sim.step()
+        if kind is not None and k % every == 0:
+            recent.append(sim.pos.copy())
+        if k in shown:
+            frames.append(snapshot(sim, list(recent)[:-1] if k % every == 0 else list(recent)))
+            if not field_drawn and 2 * k >= steps:
+                field_drawn = _draw_field(sim, Path(render_path), attracted_only=True)
+        if k % 50 == 0 or k == steps:
+            bar.update(k)
+    return _Recording(frames, recent, field_drawn)
 
-        path = Path(render_path)
-        if kind == ".png":
-            scene_image(sim, snapshot(sim, list(recent)), path)
-        else:
-            if bar.enabled or progress:
-                sys.stderr.write(f"rendering {len(frames)} frames to {path} ...\n")
-                sys.stderr.flush()
-            write_animation(sim, frames, path, fps)
-            metric_plot(sim, path.with_name(path.stem + "_metrics.png"))
-            if not field_drawn:
-                _draw_field(sim, path, attracted_only=False)
-    return metrics
+
+def _write_run_files(out: Path, metrics: dict, trace) -> None:
+    """metrics.json and trace.jsonl (one state change a line) in `out`, each written atomically."""
+    write_atomically(out / "metrics.json",
+                     (json.dumps(metrics, indent=2, sort_keys=True) + "\n").encode())
+    lines = io.StringIO()
+    for entry in trace:
+        lines.write(json.dumps(entry) + "\n")
+    write_atomically(out / "trace.jsonl", lines.getvalue().encode())
+
+
+def _write_pictures(sim, path: Path, kind: str, recording: _Recording, fps: float,
+                    verbose: bool) -> None:
+    """The last frame (.png), or the animation with its metrics plot and force map beside it."""
+    from .render import metric_plot, scene_image, write_animation
+
+    if kind == ".png":
+        scene_image(sim, snapshot(sim, list(recording.recent)), path)
+        return
+    if verbose:
+        sys.stderr.write(f"rendering {len(recording.frames)} frames to {path} ...\n")
+        sys.stderr.flush()
+    write_animation(sim, recording.frames, path, fps)
+    metric_plot(sim, path.with_name(path.stem + "_metrics.png"))
+    if not recording.field_drawn:
+        _draw_field(sim, path, attracted_only=False)
