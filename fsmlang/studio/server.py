@@ -189,11 +189,32 @@ def create_app(root: str | Path, token: str) -> Starlette:
     hub = Hub()
     static = static_dir()
 
+    async def on_error(request: Request, exc: Exception) -> Response:
+        assert isinstance(exc, WorkspaceError)
+        return JSONResponse({"error": str(exc)}, status_code=exc.status)
+
+    # every route sits behind TokenGuard; a WorkspaceError anywhere is a JSON answer with its status
+    routes = [*_page_routes(static, token), *_file_routes(workspace, hub), *_analysis_routes(),
+              WebSocketRoute("/ws", _socket_endpoint(hub))]
+    app = Starlette(routes=routes, middleware=[Middleware(TokenGuard, token=token)],
+                    exception_handlers={WorkspaceError: on_error})
+    app.state.hub = hub  # the open tabs and their jobs (tests look at them)
+    return app
+
+
+def _page_routes(static: Path, token: str) -> list:
+    """The page (which sets the token cookie) and its static files."""
     async def index(request: Request) -> Response:
         response = FileResponse(static / "index.html", headers={"Cache-Control": "no-store"})
         response.set_cookie(COOKIE, token, httponly=True, samesite="strict")
         return response
 
+    return [Route("/", index), Mount("/static", StaticFiles(directory=static), name="static")]
+
+
+def _file_routes(workspace: Workspace, hub: Hub) -> list:
+    """The workspace's files: the list, reading one, and saving one (409 with the disk's text when
+    it changed since the page read it; the other tabs are told of a save)."""
     async def files(request: Request) -> Response:
         return JSONResponse({"root": workspace.root.name, "files": workspace.files(),
                              "initial": workspace.initial})
@@ -214,6 +235,14 @@ def create_app(root: str | Path, token: str) -> Starlette:
         await hub.saved(path, saved.version, body.get("session"))
         return JSONResponse({"ok": True, "version": saved.version})
 
+    return [Route("/api/files", files),
+            Route("/api/file", read_file, methods=["GET"]),
+            Route("/api/file", write_file, methods=["PUT"])]
+
+
+def _analysis_routes() -> list:
+    """The quick answers on a posted spec text: diagnostics, formatting, the syntax tables, and the
+    generated controller module (422 with the rendered messages when the spec is refused)."""
     async def diagnostics(request: Request) -> Response:
         text = _text_of(await _json_body(request))
         return JSONResponse(await asyncio.to_thread(analysis.diagnose, text))
@@ -241,10 +270,14 @@ def create_app(root: str | Path, token: str) -> Starlette:
         return Response(code, media_type="text/x-python",
                         headers={"Content-Disposition": f'attachment; filename="{name}"'})
 
-    async def on_error(request: Request, exc: Exception) -> Response:
-        assert isinstance(exc, WorkspaceError)
-        return JSONResponse({"error": str(exc)}, status_code=exc.status)
+    return [Route("/api/diagnostics", diagnostics, methods=["POST"]),
+            Route("/api/format", format_text, methods=["POST"]),
+            Route("/api/syntax", syntax),
+            Route("/api/controller", controller, methods=["POST"])]
 
+
+def _socket_endpoint(hub: Hub):
+    """The WebSocket of one tab: its requests dispatched in turn, its work stopped when it closes."""
     async def socket(ws: WebSocket) -> None:
         await ws.accept()
         session = Session(ws, hub)
@@ -264,22 +297,7 @@ def create_app(root: str | Path, token: str) -> Starlette:
             hub.sessions.discard(session)
             session.stop()
 
-    routes = [
-        Route("/", index),
-        Route("/api/files", files),
-        Route("/api/file", read_file, methods=["GET"]),
-        Route("/api/file", write_file, methods=["PUT"]),
-        Route("/api/diagnostics", diagnostics, methods=["POST"]),
-        Route("/api/format", format_text, methods=["POST"]),
-        Route("/api/syntax", syntax),
-        Route("/api/controller", controller, methods=["POST"]),
-        WebSocketRoute("/ws", socket),
-        Mount("/static", StaticFiles(directory=static), name="static"),
-    ]
-    app = Starlette(routes=routes, middleware=[Middleware(TokenGuard, token=token)],
-                    exception_handlers={WorkspaceError: on_error})
-    app.state.hub = hub  # the open tabs and their jobs (tests look at them)
-    return app
+    return socket
 
 
 async def _dispatch(session: Session, m: dict) -> None:
