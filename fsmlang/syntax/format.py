@@ -291,23 +291,10 @@ def format_source(text: str, path: str = "<string>") -> str:
     after_comment = False  # an own-line comment or a '//' comment came just before
     spec_body = False  # inside the braces of a controllerSpec (its clauses), at any depth
 
-    def continuation_indent() -> int:
-        if groups:
-            return groups[-1][1] + 1
-        return BODY_INDENT if in_def else 0
-
     for i, lx in enumerate(lexemes):
         tok = lx.token
         if tok.kind == "comment":
-            own_line = lx.newline_before or prev is None
-            if own_line:
-                w.request_break(groups[-1][1] + 1 if groups else 0, lx.blank_before)
-                w.write(tok.text, False)
-            else:
-                w.append_trailing(tok.text)
-            after_comment = own_line or tok.text.startswith("//")
-            if after_comment:
-                w.ensure_break(continuation_indent())
+            after_comment = _write_comment(w, lx, prev is None, groups, in_def)
             continue
         op = tok.text if tok.kind == "op" else None
         depth = len(groups) + angle_depth
@@ -342,7 +329,7 @@ def format_source(text: str, path: str = "<string>") -> str:
                 w.request_break(BODY_INDENT if op is None else 0)
 
             elif after_comment:
-                w.ensure_break(continuation_indent())
+                w.ensure_break(_continuation_indent(groups, in_def))
         if lx.blank_before and w.pending_break:
             w.pending_blank = True
         if not space and prev is not None and not w.pending_break and _would_merge(prev, tok):
@@ -356,36 +343,79 @@ def format_source(text: str, path: str = "<string>") -> str:
         if not starts_def:
             in_head = in_head and (tok.text in _MODIFIERS or op == "||")
 
-        # Bracket bookkeeping.
-        if op in _OPEN:
-            # a controllerSpec's body is one clause a line: its contents sit at BODY_INDENT
-            opens_spec = def_keyword == "controllerSpec" and not groups
-            spec_body = spec_body or opens_spec
-            groups.append((i, BODY_INDENT - 1, False) if opens_spec else (i, col, i in broken))
-        elif op in _CLOSE and groups:
-            groups.pop()
-            spec_body = spec_body and bool(groups)
-        elif def_keyword == "fluent" and op == "<":
+        # Bracket bookkeeping ('<' and '>' are never in _OPEN or _CLOSE).
+        spec_body = _track_group(groups, i, op, col, i in broken, def_keyword, spec_body)
+        if def_keyword == "fluent" and op == "<":
             angle_depth += 1
             tight_next = True
         elif def_keyword == "fluent" and op == ">" and angle_depth:
             angle_depth -= 1
 
-        # Breaks after the token.
-        if (op == "=" and not groups and dot_terminated and i + 1 in broken
-                and w.column > LONG_HEAD):
-            w.request_break(BODY_INDENT)  # a long head puts its choice on the next line
-        if op == "," and groups and groups[-1][2]:  # a relabelling laid out one pair a line
-            w.request_break(groups[-1][1] + 1)
-        if len(groups) + angle_depth == 0 and in_def:
-            if op == "," and dot_terminated:
-                w.request_break(0)
-            elif op == "." and not lx.label_dot and (dot_terminated
-                                                     or _next_starts_definition(lexemes, i)):
-                w.request_break(0)
-                in_def = False
+        in_def = _break_after(w, lexemes, i, groups, len(groups) + angle_depth, broken, in_def,
+                              dot_terminated)
         prev = tok
     return w.text()
+
+
+def _continuation_indent(groups: list[tuple[int, int, bool]], in_def: bool) -> int:
+    """The indent of a line that continues the current one: inside the innermost open bracket, else
+    the body's indent inside a definition (0 between definitions)."""
+    if groups:
+        return groups[-1][1] + 1
+    return BODY_INDENT if in_def else 0
+
+
+def _write_comment(w: _Writer, lx: _Lexeme, first: bool, groups: list[tuple[int, int, bool]],
+                   in_def: bool) -> bool:
+    """Write a comment on its own line (as it stood) or trailing the current one; returns whether
+    the next token must start a new line (after an own-line comment or a '//' one)."""
+    text = lx.token.text
+    own_line = lx.newline_before or first
+    if own_line:
+        w.request_break(groups[-1][1] + 1 if groups else 0, lx.blank_before)
+        w.write(text, False)
+    else:
+        w.append_trailing(text)
+    after_comment = own_line or text.startswith("//")
+    if after_comment:
+        w.ensure_break(_continuation_indent(groups, in_def))
+    return after_comment
+
+
+def _track_group(groups: list[tuple[int, int, bool]], i: int, op: str | None, col: int, broken: bool,
+                 def_keyword: str, spec_body: bool) -> bool:
+    """Push the bracket lexeme i opens on `groups` (pop the one it closes); returns whether the
+    tokens after it are inside a controllerSpec's braces."""
+    if op in _OPEN:
+        # a controllerSpec's body is one clause a line: its contents sit at BODY_INDENT
+        opens_spec = def_keyword == "controllerSpec" and not groups
+        groups.append((i, BODY_INDENT - 1, False) if opens_spec else (i, col, broken))
+        return spec_body or opens_spec
+    if op in _CLOSE and groups:
+        groups.pop()
+        return spec_body and bool(groups)
+    return spec_body
+
+
+def _break_after(w: _Writer, lexemes: list[_Lexeme], i: int, groups: list[tuple[int, int, bool]],
+                 depth: int, broken: set[int], in_def: bool, dot_terminated: bool) -> bool:
+    """Request the line break that follows lexeme i, if any (`depth`: the brackets open after it);
+    returns whether its definition goes on after it."""
+    lx = lexemes[i]
+    op = lx.token.text if lx.token.kind == "op" else None
+    if (op == "=" and not groups and dot_terminated and i + 1 in broken
+            and w.column > LONG_HEAD):
+        w.request_break(BODY_INDENT)  # a long head puts its choice on the next line
+    if op == "," and groups and groups[-1][2]:  # a relabelling laid out one pair a line
+        w.request_break(groups[-1][1] + 1)
+    if depth == 0 and in_def:
+        if op == "," and dot_terminated:
+            w.request_break(0)
+        elif op == "." and not lx.label_dot and (dot_terminated
+                                                 or _next_starts_definition(lexemes, i)):
+            w.request_break(0)
+            return False
+    return in_def
 
 
 def _ends_operand(tok: Token, def_keyword: str) -> bool:
