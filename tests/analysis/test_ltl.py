@@ -130,22 +130,23 @@ def test_atoms_of():
 
 
 # ---- the automaton against a direct evaluation on lasso words -----------------------------------
+def _succ(i, word, loop):
+    """The position after i on the lasso (the last one is followed by `loop`)."""
+    return i + 1 if i + 1 < len(word) else loop
+
+
+def _future(i, word, loop):
+    """The positions reachable from i, in order, each once (the lasso unrolled until it repeats)."""
+    seen, out = set(), []
+    while i not in seen:
+        seen.add(i)
+        out.append(i)
+        i = _succ(i, word, loop)
+    return out
+
+
 def holds(f, word, i, loop):
     """Whether f holds at position i of the lasso word word[:loop] (word[loop:])^omega."""
-    n = len(word)
-
-    def succ(j):
-        return j + 1 if j + 1 < n else loop
-
-    # positions reachable from i, in order, each once (the lasso unrolled until it repeats)
-    def future(j):
-        seen, out = set(), []
-        while j not in seen:
-            seen.add(j)
-            out.append(j)
-            j = succ(j)
-        return out
-
     if isinstance(f, TrueF):
         return True
     if isinstance(f, FalseF):
@@ -160,14 +161,19 @@ def holds(f, word, i, loop):
         return holds(f.left, word, i, loop) or holds(f.right, word, i, loop)
     if isinstance(f, Implies):
         return not holds(f.left, word, i, loop) or holds(f.right, word, i, loop)
+    return _holds_temporal(f, word, i, loop)
+
+
+def _holds_temporal(f, word, i, loop):
+    """`holds` for X, [], <>, U and W."""
     if isinstance(f, Next):
-        return holds(f.operand, word, succ(i), loop)
+        return holds(f.operand, word, _succ(i, word, loop), loop)
     if isinstance(f, Always):
-        return all(holds(f.operand, word, j, loop) for j in future(i))
+        return all(holds(f.operand, word, j, loop) for j in _future(i, word, loop))
     if isinstance(f, Eventually):
-        return any(holds(f.operand, word, j, loop) for j in future(i))
+        return any(holds(f.operand, word, j, loop) for j in _future(i, word, loop))
     if isinstance(f, (Until, WeakUntil)):
-        for j in future(i):
+        for j in _future(i, word, loop):
             if holds(f.right, word, j, loop):
                 return True
             if not holds(f.left, word, j, loop):

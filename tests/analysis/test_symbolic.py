@@ -26,8 +26,8 @@ ERROR = -1
 
 # ---- a tiny reference: explicit BFS over tuples of local states ----------------------------------
 
-def reference(components: list[LTS]) -> dict:
-    """States, transitions, shortest deadlock/ERROR distances of ||components, by explicit BFS."""
+def _joint_moves(components: list[LTS]):
+    """The function giving (label, successor or ERROR) for every joint alternative from a state."""
     labels: dict[str, list[int]] = {}
     for i, c in enumerate(components):
         for a in c.alphabet:
@@ -59,6 +59,11 @@ def reference(components: list[LTS]) -> dict:
                 out.append((label, tuple(nxt)))
         return out
 
+    return moves
+
+
+def _end_test(components: list[LTS]):
+    """The function saying whether a joint state is the composite's END (LTSA's rule)."""
     def terminates(c):  # LTSA's endseq > 0
         return bool(c.end_states) and min(c.end_states) > 0
 
@@ -69,6 +74,13 @@ def reference(components: list[LTS]) -> dict:
     def is_end(state):
         return can_end and all(s == min(c.end_states) for c, s in zip(components, state) if c.end_states)
 
+    return is_end
+
+
+def reference(components: list[LTS]) -> dict:
+    """States, transitions, shortest deadlock/ERROR distances of ||components, by explicit BFS."""
+    moves = _joint_moves(components)
+    is_end = _end_test(components)
     start = (0,) * len(components)
     dist = {start: 0}
     queue = deque([start])
