@@ -61,6 +61,7 @@ class _Nodes:
         self._ids: dict[tuple, int] = {}
 
     def make(self, kind: int, a=None, b=None) -> int:
+        """The id of the node (kind, a, b), made on first use (some trivial forms simplified)."""
         if kind in (AND, OR, UNTIL, RELEASE) and a == b:
             return a  # x && x, x || x, x U x and x R x are all x
         if kind in (UNTIL, RELEASE) and a == self._ids.get((TRUE if kind == UNTIL else FALSE, None, None)) \
@@ -276,6 +277,7 @@ class Buchi:
 
     @property
     def n_states(self) -> int:
+        """The number of states, the initial pseudo-state 0 included."""
         return len(self.successors)
 
     @property
@@ -349,6 +351,7 @@ def buchi_automaton(formula) -> Buchi:
     atoms = sorted({kinds[x][1] for n in nodes for x in n.old if kinds[x][0] in (ATOM, NOT_ATOM)})
 
     def lits(q: int, positive: bool) -> frozenset[str]:
+        """The atoms tableau node q requires true (`positive`) or false; none at the initial state."""
         if q == 0:
             return frozenset()
         want = ATOM if positive else NOT_ATOM

@@ -11,7 +11,8 @@ semantics as fsmlang.analysis.ltl: the formula is read on the states after each 
 change on their initiating and terminating actions. The subset construction runs over
 (fluent values, automaton state) pairs; a run the automaton cannot continue can no longer lead to
 a violation (it stays in the accepting-nothing sink), and a subset with a run in a doomed state
-(every continuation violates) is ERROR. The alphabet is the formula's actions and its fluents'.
+(every continuation violates) is ERROR. The alphabet is the formula's actions and its fluents', then
+the definition's alphabet extension if it has one.
 """
 
 from __future__ import annotations

@@ -47,6 +47,7 @@ class TokenGuard:
         self.app, self.token = app, token
 
     def _token_of(self, scope: Scope) -> str:
+        """The token a request carries: the URL's `token`, else the header or the cookie ('' if none)."""
         from urllib.parse import parse_qs
 
         query = parse_qs(scope.get("query_string", b"").decode("latin-1"))

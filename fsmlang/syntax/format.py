@@ -1,9 +1,10 @@
-"""Canonical FSP layout (`fsmlang fmt`) on a small tokenizer shared with the Pygments lexer.
+"""Canonical FSP layout (`fsmlang fmt`) on a small tokenizer shared with the Pygments lexer and the
+language server.
 
 The formatter changes only the whitespace between tokens, so a formatted spec is the same token
-sequence as the original and means the same thing; comments and blank lines between definitions are
-kept. The layout is a function of the tokens, comments and kept blank lines alone, which makes
-formatting idempotent.
+sequence as the original and means the same thing (verified_format checks it against the parser's
+AST before anything is written); comments and blank lines between definitions are kept. The layout
+is a function of the tokens, comments and kept blank lines alone, which makes formatting idempotent.
 """
 
 from __future__ import annotations
@@ -180,9 +181,11 @@ class _Writer:
 
     @property
     def current(self) -> str:
+        """The text of the current (unfinished) line."""
         return "".join(self._parts)
 
     def _append(self, text: str) -> None:
+        """Add `text` to the current line, keeping the column after it."""
         if not text:
             return
         self._parts.append(text)
@@ -190,11 +193,13 @@ class _Writer:
         self._column = len(text) - nl - 1 if nl >= 0 else self._column + len(text)
 
     def _flush(self) -> None:
+        """End the current line (trailing blanks dropped)."""
         self.lines.append(self.current.rstrip())
         self._parts, self._column = [], 0
 
     @property
     def at_line_start(self) -> bool:
+        """Whether nothing is written on the current line yet."""
         return not self._parts
 
     @property
@@ -203,6 +208,7 @@ class _Writer:
         return self._column
 
     def request_break(self, indent: int, blank: bool = False) -> None:
+        """Make the next text start a line at `indent` (after a blank line if `blank`)."""
         self.pending_break = True
         self.pending_blank = self.pending_blank or blank
         self.indent = indent
@@ -233,6 +239,7 @@ class _Writer:
             self._append(" " + text)
 
     def text(self) -> str:
+        """The whole output: its lines, no trailing blank line, one newline at the end."""
         if self.current.strip():
             self.lines.append(self.current.rstrip())
         while self.lines and self.lines[-1] == "":
