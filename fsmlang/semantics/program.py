@@ -3,9 +3,18 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
+from itertools import islice
 
-from ..diagnostics import Diagnostic, FspSemanticError, Span, did_you_mean, error
+from ..diagnostics import (
+    Diagnostic,
+    FspSemanticError,
+    Span,
+    StateExplosionError,
+    did_you_mean,
+    error,
+)
 from ..model.lts import LTS
 from ..syntax import ast as A
 from .elaborate import SequentialCompiler, instance_name, parameter_values
@@ -14,12 +23,15 @@ from .scope import (
     Scope,
     Value,
     as_int,
+    bounded,
+    capped,
     evaluate,
     expand_labels,
     fail,
     index_bindings,
     label_names,
     range_values,
+    refuse_past_cap,
     set_values,
 )
 
@@ -329,12 +341,17 @@ class Program:
         pairs: list[tuple[str, str]] = []
         for d in defs:
             if isinstance(d, A.RelabelForall):
-                for sc in index_scopes(d.indices, scope):
+                for sc in capped(index_scopes(d.indices, scope), d.span, "this forall gives",
+                                 "relabellings", "use smaller ranges in the forall"):
                     pairs.extend(self.relabel_pairs(d.defs, sc))
+                    refuse_past_cap(len(pairs), d.span, "this relabelling has", "pairs",
+                                    "relabel fewer actions at once")
                 continue
-            for new, sc in expand_labels(d.new, scope):
-                for old in label_names(d.old, sc):
-                    pairs.append((new, old))
+            for new, sc in bounded(expand_labels(d.new, scope), d.new.span):
+                pairs.extend((new, old) for old in label_names(d.old, sc))
+                # new and old are bounded; so is their product
+                refuse_past_cap(len(pairs), d.new.span, "this relabelling has", "pairs",
+                                "relabel fewer actions at once")
         return pairs
 
     def system(self, name: str, args: tuple[Value, ...] | None = None, *, span: Span | None = None):
@@ -411,7 +428,9 @@ class Program:
 
         out = []
         for p in self.progress:
-            for values, sc in index_bindings(p.indices, Scope(self.globals)):
+            for values, sc in capped(index_bindings(p.indices, Scope(self.globals)), p.span,
+                                     "this progress header gives", "instances",
+                                     "use smaller ranges in the progress header"):
                 name = p.name + "".join(f"[{v}]" for v in values)
                 actions = frozenset(set_values(p.actions, sc))
                 cond = None if p.condition is None else frozenset(set_values(p.condition, sc))
@@ -459,7 +478,7 @@ class Program:
                 tasks.append(("post", _concat, len(c.items)))
                 tasks.extend(("eval", item, scope) for item in reversed(c.items))
             elif isinstance(c, A.CLabel):
-                named = list(expand_labels(c.labels, scope))
+                named = list(bounded(expand_labels(c.labels, scope), c.labels.span))
 
                 def labelled(parts, names=tuple(n for n, _ in named)):
                     return [_each(item, lambda m, label=label: ops.prefix(m, label))
@@ -469,12 +488,17 @@ class Program:
             elif isinstance(c, A.CShare):
                 labels = label_names(c.labels, scope)
 
-                def shared(parts, labels=labels):
-                    return [_each(item, lambda m: ops.share(m, labels)) for item in parts[0]]
+                def shared(parts, labels=labels, span=c.span):
+                    with _explosion_at(span):
+                        return [_each(item, lambda m: ops.share(m, labels)) for item in parts[0]]
                 tasks.append(("post", shared, 1))
                 tasks.append(("eval", c.body, scope))
             elif isinstance(c, A.CForall):
-                scopes = list(index_scopes(c.indices, scope))
+                scopes = list(islice(index_scopes(c.indices, scope), MAX_COMPONENTS + 1))
+                if len(scopes) > MAX_COMPONENTS:  # (before the 10,000,000 scopes are all made)
+                    fail(f"this composition has more than {MAX_COMPONENTS:,} parts (its forall and "
+                         "labels multiply them)", c.span, code="state_explosion",
+                         hint="compose fewer instances, or reduce the ranges of its forall headers")
                 tasks.append(("post", _concat, len(scopes)))
                 tasks.extend(("eval", c.body, sc) for sc in reversed(scopes))
             elif isinstance(c, A.CIf):
@@ -486,8 +510,9 @@ class Program:
             elif isinstance(c, A.CRelabel):
                 pairs = self.relabel_pairs(c.defs, scope)
 
-                def relabelled(parts, pairs=pairs):
-                    return [self._relabel_item(item, pairs) for item in parts[0]]
+                def relabelled(parts, pairs=pairs, span=c.span):
+                    with _explosion_at(span):
+                        return [self._relabel_item(item, pairs) for item in parts[0]]
                 tasks.append(("post", relabelled, 1))
                 tasks.append(("eval", c.body, scope))
             else:
@@ -592,6 +617,17 @@ class _Group:
 def _concat(parts: list[list]) -> list:
     """The items of several sub-expressions, in order."""
     return [item for items in parts for item in items]
+
+
+@contextmanager
+def _explosion_at(span: Span):
+    """Re-raise a state explosion of the operator being applied at the operator (`{a,b}::P`), not
+    at the definition of the machine it was applied to."""
+    try:
+        yield
+    except StateExplosionError as e:
+        d = e.diagnostics[0]
+        raise StateExplosionError([error(d.code, d.message, span, d.hint)]) from None
 
 
 def _each(item, f):

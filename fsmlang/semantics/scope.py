@@ -7,16 +7,21 @@ what LTSA prints in traces) and writes state names FSP-style (`C[2]`).
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Union
+from typing import TypeVar, Union
 
 from ..diagnostics import FspSemanticError, Span, did_you_mean, error
 from ..records import record, seal
 from ..syntax import ast as A
 
 Value = Union[int, str]
+T = TypeVar("T")
 INT_MIN, INT_MAX = -(2 ** 31), 2 ** 31 - 1
+MAX_SET_ACTIONS = 1_000_000  # [actions] in one set, label list or relabelling: its parts multiply,
+# so `{a,b}.{a,b}. ...` thirty times over is 2**30 actions; past this the spec is refused, not run
+MAX_SET_CHARACTERS = 50_000_000  # [characters] of all the actions of one such label, together
+_MEMORY_EVERY = 4096  # [actions] how often a growing set looks at the memory budget
 
 
 def fail(message: str, span: Span, hint: str | None = None, code: str = "semantic"):
@@ -210,6 +215,40 @@ def set_named(name: str, scope: Scope, span: Span) -> tuple[str, ...]:
     fail(f"the set '{name}' is not defined", span, hint, code="undefined")
 
 
+def refuse_past_cap(count: int, span: Span, subject: str, unit: str, hint: str) -> None:
+    """The positioned error for `count` things past MAX_SET_ACTIONS (read when called)."""
+    if count > MAX_SET_ACTIONS:
+        fail(f"{subject} more than {MAX_SET_ACTIONS:,} {unit}", span, hint, code="state_explosion")
+
+
+def capped(items: Iterable[T], span: Span, subject: str, unit: str, hint: str) -> Iterator[T]:
+    """`items`, refused with a positioned error past MAX_SET_ACTIONS of them or past the memory
+    budget: for the places that keep every value of a header or label at once."""
+    count = 0
+    for item in items:
+        count += 1
+        refuse_past_cap(count, span, subject, unit, hint)
+        if count % _MEMORY_EVERY == 0:
+            from ..model import budget
+
+            budget.check(f"{subject} {unit.split()[0]}", span, f"{count:,} {unit.split()[0]} so far")
+        yield item
+
+
+def bounded(walk: Iterator[tuple[str, Scope]], span: Span) -> Iterator[tuple[str, Scope]]:
+    """`walk` (an expand_labels), refused past MAX_SET_ACTIONS actions, MAX_SET_CHARACTERS of their
+    text (a label of 1,000 parts costs 1,000 times a short one), or the memory budget."""
+    chars = 0
+    for name, sc in capped(walk, span, "this label denotes", "actions (its sets and ranges "
+                           "multiply them)", "use fewer or smaller sets and ranges in one label"):
+        chars += len(name)
+        if chars > MAX_SET_CHARACTERS:
+            fail(f"the actions of this label are more than {MAX_SET_CHARACTERS:,} characters long "
+                 "in all (its sets and ranges multiply them)", span,
+                 "use fewer or smaller sets and ranges in one label", code="state_explosion")
+        yield name, sc
+
+
 def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:
     """The actions of a set expression (or a label element: labels, or a set minus others), in
     order, without repeats."""
@@ -219,13 +258,16 @@ def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:
         return tuple(dict.fromkeys(label_names(s, scope)))
     out: dict[str, None] = {}
     for elem in (s,) if isinstance(s, A.SetElem) else s.elems:
-        names = [n for n, _ in expand_labels(elem.labels, scope)]
+        names = [n for n, _ in bounded(expand_labels(elem.labels, scope), elem.labels.span)]
         minus: set[str] = set()
         for m in elem.minus:
-            minus.update(n for n, _ in expand_labels(m, scope))
+            minus.update(n for n, _ in bounded(expand_labels(m, scope), m.span))
         for n in names:
             if n not in minus:
                 out.setdefault(n, None)
+        # each element is bounded; so is their union
+        refuse_past_cap(len(out), elem.span, "this set has", "actions",
+                        "use fewer or smaller sets and ranges in one set")
     return tuple(out)
 
 
@@ -383,5 +425,5 @@ def _part_values(p, sc: Scope) -> Iterator[tuple[str, Scope]]:
 
 
 def label_names(labels: A.Labels, scope: Scope) -> list[str]:
-    """The actions of a label expression, without the bindings."""
-    return [n for n, _ in expand_labels(labels, scope)]
+    """The actions of a label expression, without the bindings (at most MAX_SET_ACTIONS)."""
+    return [n for n, _ in bounded(expand_labels(labels, scope), labels.span)]
