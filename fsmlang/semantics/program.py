@@ -494,11 +494,7 @@ class Program:
                 tasks.append(("post", shared, 1))
                 tasks.append(("eval", c.body, scope))
             elif isinstance(c, A.CForall):
-                scopes = list(islice(index_scopes(c.indices, scope), MAX_COMPONENTS + 1))
-                if len(scopes) > MAX_COMPONENTS:  # (before the 10,000,000 scopes are all made)
-                    fail(f"this composition has more than {MAX_COMPONENTS:,} parts (its forall and "
-                         "labels multiply them)", c.span, code="state_explosion",
-                         hint="compose fewer instances, or reduce the ranges of its forall headers")
+                scopes = _forall_scopes(c, scope)
                 tasks.append(("post", _concat, len(scopes)))
                 tasks.extend(("eval", c.body, sc) for sc in reversed(scopes))
             elif isinstance(c, A.CIf):
@@ -665,3 +661,14 @@ def _refs_of_comp(c) -> Iterable[A.CRef]:
             if c.orelse is not None:
                 stack.append(c.orelse)
             stack.append(c.then)
+
+
+def _forall_scopes(c: A.CForall, scope: Scope) -> list[Scope]:
+    """The scopes of a composition's `forall` header, in order; refused past MAX_COMPONENTS, before
+    the rest are made (a header over 10,000,000 values is not enumerated)."""
+    scopes = list(islice(index_scopes(c.indices, scope), MAX_COMPONENTS + 1))
+    if len(scopes) > MAX_COMPONENTS:
+        fail(f"this composition has more than {MAX_COMPONENTS:,} parts (its forall and "
+             "labels multiply them)", c.span, code="state_explosion",
+             hint="compose fewer instances, or reduce the ranges of its forall headers")
+    return scopes
