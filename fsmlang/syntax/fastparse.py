@@ -1,17 +1,20 @@
-"""FSP text -> AST without lark at run time: lark's own LALR tables (fsp_tables.py) and one regex.
+"""FSP text -> AST without lark at run time: lark's own LALR tables and lexer (fsp_tables.py).
 
 The result is the lark path's, node for node and span for span, because every piece is lark's:
- * the tokens: one compiled alternation of the grammar's terminals in lark's order (the root lexer
-   of its contextual lexer). lark's contextual lexer matches, in each parser state, the first
+ * the tokens: the alternation of the grammar's terminals in lark's order (the root lexer of its
+   contextual lexer), tried at each character only over the terminals that may start with that
+   character (FIRST_CHARS: the others fail there, so the first match is the same; a test compares
+   the two). lark's contextual lexer matches, in each parser state, the first
    alternative among that state's terminals in the same order; when the root lexer's token is one
    the state accepts, every alternative before it failed to match here, so the state's lexer finds
    the same token (a keyword matched as a name and retyped, as lark's `unless` does, included).
    When the state does not accept it (`controller`, which the root lexer reads as a name; `U` as
    a parameter, which it reads as LTL's until; or a syntax error), the token is read again with
    that state's own lexer, built as lark builds it (`state_lexer`; a test compares all of them);
- * the parse: lark's LALR table, states and rules renumbered canonically;
- * the children each callback receives: lark's child filter of each rule (anonymous tokens left
-   out, `_rules` inlined, None for an absent `[optional]`, `?rule` of one child is that child);
+ * the parse: lark's LALR table, states and rules renumbered canonically (dense arrays here);
+ * the children each callback receives: lark's child filter of each rule, as data (CHILD_PLANS:
+   anonymous tokens left out, `_rules` inlined, None for an absent `[optional]`, `?rule` of one
+   child is that child);
  * the callbacks: the AstBuilder that lark's path uses, with the brace callback at the same point
    of the token stream (lark lexes one token ahead of the parser, as this does).
 Any error (a syntax error, a character no terminal matches, a shape error of the builder) raises
@@ -22,6 +25,7 @@ stays lark's.
 from __future__ import annotations
 
 import re
+from array import array
 from functools import cache, lru_cache
 
 from . import fsp_tables as T
@@ -47,26 +51,86 @@ class _Inline:
 
 
 def _callbacks(builder) -> list:
-    """Per rule: None for a unit rule, else its callback into `builder`."""
-    return [None if make is None else make(getattr(builder, name) if name else _Inline)
-            for make, (_lhs, _size, name) in zip(T.MAKERS, T.RULES)]
+    """Per rule: None for a unit rule, else (its callback into `builder`, its child plan's ops,
+    whether a lone child is its value)."""
+    return [None if plan is None else (getattr(builder, name) if name else _Inline, *plan)
+            for plan, (_lhs, _size, name) in zip(T.CHILD_PLANS, T.RULES)]
+
+
+def _children(ops: tuple, c: list, none_child: int) -> list:
+    """The children a rule's callback receives, by its plan `ops` (fsp_tables.CHILD_PLANS, where
+    `none_child` stands for None) from those it parsed, `c`: as lark's child filter passes them."""
+    k = 0
+    if ops and ops[0] < 0:  # an inlined list first: grown in place, as lark does (x* costs n, not n^2)
+        f = c[~ops[0]].children
+        k = 1
+    else:
+        f = []
+    for j in range(k, len(ops)):
+        op = ops[j]
+        if op == none_child:
+            f.append(None)
+        elif op >= 0:
+            f.append(c[op])
+        else:
+            f.extend(c[~op].children)
+    return f
+
+
+# An error entry of the dense action table: no state or rule has this number.
+ERROR_ACTION = 1 << 30
 
 
 @lru_cache(maxsize=1)
 def _lexer():
-    """(regex, terminal id per group number, keyword ids per retyped terminal id, flags per id)."""
-    regex = re.compile(T.PATTERN)
+    """(lexers per character, keyword ids per retyped terminal id, kind per terminal id, the end's
+    id, the dense tables). The lexer of a character code (128: any other character) is filled on
+    first use by _character_lexer."""
     tid = {name: i for i, name in enumerate(T.TERMINALS)}
+    keywords = [None] * len(T.TERMINALS)
+    for r, words in T.KEYWORDS.items():
+        keywords[tid[r]] = {w: tid[k] for w, k in words.items()}
+    # per terminal id: 0 kept out of the AST, 1 kept, 2 kept and passed to on_brace, 3 ignored,
+    # 4 ignored and may hold line breaks
+    kind = [0] * len(T.TERMINALS)
+    for names, k in ((T.KEPT, 1), (T.CALLBACK_TERMINALS, 2), (T.IGNORE, 3), (T.NEWLINE_TYPES, 4)):
+        for n in names:
+            kind[tid[n]] = k if k != 4 or n in T.IGNORE else kind[tid[n]]
+    return [None] * 129, keywords, kind, tid["$END"], _dense()
+
+
+def _character_lexer(lexers: list, code: int) -> tuple:
+    """(match, terminal id per group number) for a token starting with the character `code`
+    (128: any non-ASCII one): the root lexer's alternatives that may start with it, in its order.
+    The first of them to match is the root lexer's token there, since every alternative left out
+    fails at this character; stored in `lexers`."""
+    char = chr(code) if code < 128 else None
+    names = [n for n in T.ROOT_TERMINALS
+             if T.FIRST_CHARS[n] is None or (char is not None and char in T.FIRST_CHARS[n])]
+    regex = re.compile("|".join(f"(?P<{n}>{T.LEXER_TERMINALS[n][0]})" for n in names) or "(?!)")
     group = [-1] * (regex.groups + 1)
     for name, number in regex.groupindex.items():
-        group[number] = tid[name]
-    keywords = {tid[r]: {w: tid[k] for w, k in words.items()} for r, words in T.KEYWORDS.items()}
-    ignore = frozenset(tid[n] for n in T.IGNORE)
-    newline = frozenset(tid[n] for n in T.NEWLINE_TYPES)
-    kept = frozenset(tid[n] for n in T.KEPT + T.CALLBACK_TERMINALS)
-    braces = frozenset(tid[n] for n in T.CALLBACK_TERMINALS)
-    rules = tuple((lhs, size) for lhs, size, _name in T.RULES)
-    return regex, group, keywords, ignore, newline, kept, braces, rules, tid["$END"]
+        group[number] = T.TERMINALS.index(name)
+    lexers[code] = found = (regex.match, group)
+    return found
+
+
+@lru_cache(maxsize=1)
+def _dense():
+    """(actions, gotos, lhs, size): the LALR tables as flat arrays of C ints, entry
+    [state * width + symbol] (ERROR_ACTION where the table has none), and per rule its left side
+    and length (compiled, the driver reads them as C arrays)."""
+    nt, nn = len(T.TERMINALS), len(T.NONTERMINALS)
+    actions = array("i", [ERROR_ACTION]) * (len(T.ACTIONS) * nt)
+    for state, acts in enumerate(T.ACTIONS):
+        for t, act in acts.items():
+            actions[state * nt + t] = act
+    gotos = array("i", [ERROR_ACTION]) * (len(T.GOTOS) * nn)
+    for state, gos in enumerate(T.GOTOS):
+        for n, to in gos.items():
+            gotos[state * nn + n] = to
+    return (actions, gotos, array("i", [lhs for lhs, _size, _name in T.RULES]),
+            array("i", [size for _lhs, size, _name in T.RULES]))
 
 
 def state_lexer(state: int) -> tuple[str, dict]:
@@ -116,84 +180,102 @@ def _after_units(key: tuple, callbacks: list) -> int:
 def parse_with(builder, text: str):
     """The value lark's parser returns for `text` with `builder` as its transformer (a Spec), or
     Unsupported where the fast path cannot vouch for the result."""
-    regex, group, keywords, ignore, newline, kept, braces, rules, end_id = _lexer()
+    lexers, keywords, kind, end_id, (actions, gotos, rule_lhs, rule_size) = _lexer()
     names = T.TERMINALS
-    actions, gotos = T.ACTIONS, T.GOTOS
+    nt, nn = len(T.TERMINALS), len(T.NONTERMINALS)
     callbacks = _callbacks(builder)
     units: dict = {}
     on_brace = builder.on_brace
-    states = [T.START]
+    ns, error_action, none_child = len(T.ACTIONS), ERROR_ACTION, T.NONE_CHILD
+    boxed = list(range(ns))  # each state's number as one object: no int made per push
+    states = [boxed[T.START]]
     end_state = T.END
     values: list = []
     line, line_start, pos = 1, 0, 0
     n = len(text)
-    matches = regex.finditer(text)
     while True:
-        m = next(matches, None)
-        if m is None:
-            if pos != n:
-                raise Unsupported(pos)
+        if pos == n:
             tid, tok = end_id, None
         else:
-            start, pos_end = m.span()
-            if start != pos:  # a character that no terminal matches
+            code = ord(text[pos])
+            if code > 128:
+                code = 128
+            lexer = lexers[code]
+            if lexer is None:
+                lexer = _character_lexer(lexers, code)
+            m = lexer[0](text, pos)
+            if m is None:  # a character that no terminal matches
                 raise Unsupported(pos)
-            pos = pos_end
-            tid = group[m.lastindex]
-            if tid in ignore:
-                if tid in newline:
-                    k = text.count("\n", start, pos_end)
-                    if k:
-                        line += k
+            start = pos
+            pos_end = pos = m.end()
+            tid = lexer[1][m.lastindex]
+            k = kind[tid]
+            if k >= 3:  # ignored: only the line count moves
+                if k == 4 and (pos_end - start > 1 or text[start] == "\n"):
+                    breaks = text.count("\n", start, pos_end)
+                    if breaks:
+                        line += breaks
                         line_start = text.rindex("\n", start, pos_end) + 1
                 continue
-            value = m.group()
-            retype = keywords.get(tid)
+            retype = keywords[tid]
             if retype is not None:
-                tid = retype.get(value, tid)
-            if tid not in actions[states[-1]]:  # lexed by context here, or a syntax error
-                tid, pos = _relex(text, start, states[-1])
-                if tid not in actions[states[-1]]:
+                tid = retype.get(text[start:pos_end], tid)
+                k = kind[tid]
+            top = states[-1]
+            if actions[top * nt + tid] == error_action:  # lexed by context here, or an error
+                tid, pos = _relex(text, start, top)
+                if actions[top * nt + tid] == error_action:
                     raise Unsupported(start)
-                value, pos_end = text[start:pos], pos
-                matches = regex.finditer(text, pos)
-            if tid in kept:
-                tok = Token(value)
+                pos_end = pos
+                k = kind[tid]
+            if k:  # a token the builder reads: its text and place
+                tok = Token(text[start:pos_end])
                 tok.type = names[tid]
                 tok.start_pos, tok.end_pos = start, pos_end
                 tok.line = tok.end_line = line
                 tok.column = start - line_start + 1
                 tok.end_column = pos_end - line_start + 1
-                if tid in braces:
+                if k == 2:
                     on_brace(tok)
             else:
                 tok = None
         state = states[-1]
         while True:
-            act = actions[state].get(tid)
-            if act is None:
-                raise Unsupported(pos)
+            act = actions[state * nt + tid]
             if act >= 0:
-                states.append(act)
+                if act == error_action:
+                    raise Unsupported(pos)
+                states.append(boxed[act])
                 values.append(tok)
                 break
-            call = callbacks[~act]
-            if call is None:  # unit rules: the value stays, the top state moves (memoised)
-                key = (states[-2], state, tid)
-                state = units.get(key)
-                if state is None:
-                    state = units[key] = _after_units(key, callbacks)
-                states[-1] = state
+            rule = ~act
+            entry = callbacks[rule]
+            if entry is None:  # unit rules: the value stays, the top state moves (memoised)
+                below = states[-2]
+                key = (below * ns + state) * nt + tid
+                state = units.get(key, -1)
+                if state < 0:
+                    state = units[key] = _after_units((below, states[-1], tid), callbacks)
+                states[-1] = boxed[state]
                 continue
-            lhs, size = rules[~act]
-            if size:
+            size = rule_size[rule]
+            if size == 1:
+                children = [values.pop()]
+                states.pop()
+            elif size:
                 children = values[-size:]
                 del values[-size:]
                 del states[-size:]
+            else:
+                children = []
+            call, ops, expand1 = entry
+            if ops is None:
                 values.append(call(children))
             else:
-                values.append(call([]))
-            state = gotos[states[-1]][lhs]
-            states.append(state)
+                children = _children(ops, children, none_child)
+                values.append(children[0] if expand1 and len(children) == 1 else call(children))
+            top = states[-1]
+            state = gotos[top * nn + rule_lhs[rule]]
+            states.append(boxed[state])
             if state == end_state and tid == end_id:
                 return values[-1]
