@@ -84,15 +84,7 @@ def _first_chars(regexp: str) -> str | None:
         if op is C.LITERAL:
             return frozenset({chr(arg)}), False
         if op is C.IN:
-            out = set()
-            for kind, value in arg:
-                if kind is C.LITERAL:
-                    out.add(chr(value))
-                elif kind is C.RANGE:
-                    out |= {chr(x) for x in range(value[0], min(value[1], 127) + 1)}
-                else:  # NEGATE, CATEGORY: any character, as far as this says
-                    return _ASCII | {None}, False
-            return frozenset(out), False
+            return _class_chars(arg, C), False
         if op is C.SUBPATTERN:
             _group, add_flags, del_flags, sub = arg
             if add_flags or del_flags:
@@ -113,6 +105,20 @@ def _first_chars(regexp: str) -> str | None:
     if nullable or None in chars:
         return None
     return "".join(sorted(c for c in chars if ord(c) < 128))
+
+
+def _class_chars(items, C) -> frozenset:
+    """The ASCII characters a character class `[...]` (sre's IN items, C its constants) matches;
+    with None among them when it may match any character (a negation or a category)."""
+    out: set = set()
+    for kind, value in items:
+        if kind is C.LITERAL:
+            out.add(chr(value))
+        elif kind is C.RANGE:
+            out |= {chr(x) for x in range(value[0], min(value[1], 127) + 1)}
+        else:  # NEGATE, CATEGORY: any character, as far as this says
+            return _ASCII | {None}
+    return frozenset(out)
 
 
 def _canonical_states(table) -> tuple[dict, list]:
