@@ -61,6 +61,7 @@ class _Nodes:
         self._ids: dict[tuple, int] = {}
 
     def make(self, kind: int, a=None, b=None) -> int:
+        """The id of the node (kind, a, b), made on first use (some trivial forms simplified)."""
         if kind in (AND, OR, UNTIL, RELEASE) and a == b:
             return a  # x && x, x || x, x U x and x R x are all x
         if kind in (UNTIL, RELEASE) and a == self._ids.get((TRUE if kind == UNTIL else FALSE, None, None)) \
@@ -82,7 +83,14 @@ class _Nodes:
 def _rule(nodes: _Nodes, f, negate: bool):
     """How the NNF of `f` (or not f) is made: the (subformula, negate) pairs it needs and a function
     of their node ids that builds it."""
-    mk = nodes.make
+    # the formula classes are unrelated (no subclassing), so the order of the tests does not matter
+    if isinstance(f, (Next, Eventually, Always, Until, Release, WeakUntil)):
+        return _temporal_rule(nodes.make, f, negate)
+    return _propositional_rule(nodes.make, f, negate)
+
+
+def _propositional_rule(mk, f, negate: bool):
+    """`_rule` for a constant, an atom or a boolean connective (negation pushed into the operands)."""
     if isinstance(f, TrueF):
         return (), lambda _: mk(FALSE if negate else TRUE)
     if isinstance(f, FalseF):
@@ -91,10 +99,6 @@ def _rule(nodes: _Nodes, f, negate: bool):
         return (), lambda _: mk(NOT_ATOM if negate else ATOM, f.name)
     if isinstance(f, Not):
         return ((f.operand, not negate),), lambda ids: ids[0]
-    if isinstance(f, Release):
-        return ((f.left, negate), (f.right, negate)), lambda ids: mk(UNTIL if negate else RELEASE, *ids)
-    if isinstance(f, Until):
-        return ((f.left, negate), (f.right, negate)), lambda ids: mk(RELEASE if negate else UNTIL, *ids)
     if isinstance(f, (And, Or)):
         conj = isinstance(f, And) != negate
         return ((f.left, negate), (f.right, negate)), lambda ids: mk(AND if conj else OR, *ids)
@@ -107,6 +111,15 @@ def _rule(nodes: _Nodes, f, negate: bool):
                 return mk(OR, mk(AND, lf, rt), mk(AND, rf, lt))
             return mk(AND, mk(OR, lt, rf), mk(OR, rt, lf))
         return ((f.left, True), (f.left, False), (f.right, True), (f.right, False)), iff
+    raise TypeError(f"not an LTL formula: {f!r}")
+
+
+def _temporal_rule(mk, f, negate: bool):
+    """`_rule` for a temporal operator, over U, R and X alone (negation swaps U and R)."""
+    if isinstance(f, Release):
+        return ((f.left, negate), (f.right, negate)), lambda ids: mk(UNTIL if negate else RELEASE, *ids)
+    if isinstance(f, Until):
+        return ((f.left, negate), (f.right, negate)), lambda ids: mk(RELEASE if negate else UNTIL, *ids)
     if isinstance(f, Next):  # X is self-dual on infinite words
         return ((f.operand, negate),), lambda ids: mk(NEXT, ids[0])
     if isinstance(f, Eventually):  # <> x == true U x
@@ -115,12 +128,11 @@ def _rule(nodes: _Nodes, f, negate: bool):
     if isinstance(f, Always):  # [] x == false R x
         return ((f.operand, negate),), lambda ids: (mk(UNTIL, mk(TRUE), ids[0]) if negate
                                                     else mk(RELEASE, mk(FALSE), ids[0]))
-    if isinstance(f, WeakUntil):  # a W b == b R (a or b)
-        def weak(ids):
-            left, right = ids
-            return mk(UNTIL if negate else RELEASE, right, mk(AND if negate else OR, left, right))
-        return ((f.left, negate), (f.right, negate)), weak
-    raise TypeError(f"not an LTL formula: {f!r}")
+    # WeakUntil, the one left (_rule sends only these six here): a W b == b R (a or b)
+    def weak(ids):
+        left, right = ids
+        return mk(UNTIL if negate else RELEASE, right, mk(AND if negate else OR, left, right))
+    return ((f.left, negate), (f.right, negate)), weak
 
 
 def _nnf_id(nodes: _Nodes, formula, negate: bool = False) -> int:
@@ -265,6 +277,7 @@ class Buchi:
 
     @property
     def n_states(self) -> int:
+        """The number of states, the initial pseudo-state 0 included."""
         return len(self.successors)
 
     @property
@@ -338,6 +351,7 @@ def buchi_automaton(formula) -> Buchi:
     atoms = sorted({kinds[x][1] for n in nodes for x in n.old if kinds[x][0] in (ATOM, NOT_ATOM)})
 
     def lits(q: int, positive: bool) -> frozenset[str]:
+        """The atoms tableau node q requires true (`positive`) or false; none at the initial state."""
         if q == 0:
             return frozenset()
         want = ATOM if positive else NOT_ATOM

@@ -97,8 +97,17 @@ class Program:
         return prog
 
     def _declare(self, d, seen: dict[str, Span]) -> None:
-        g = self.globals
+        """Enter one top-level definition in its table, its name first claimed in its namespace."""
         name = getattr(d, "name", None)
+        self._claim_name(d, name, seen)
+        if isinstance(d, (A.ConstDef, A.RangeDef, A.SetDef)):
+            self._evaluate_declaration(d, name)
+        else:
+            self._index_definition(d, name)
+
+    @staticmethod
+    def _claim_name(d, name: str | None, seen: dict[str, Span]) -> None:
+        """Record `d`'s name in `seen` (namespace, name) -> span; a second definition is refused."""
         space = _NAMESPACE.get(type(d))
         if isinstance(d, A.AssertDef):
             # a constraint is referenced as a process; assertions have their own table
@@ -111,15 +120,22 @@ class Program:
                 fail(f"'{name}' is defined twice (first at line {first.line})", d.span,
                      code="duplicate")
             seen[key] = getattr(d, "name_span", None) or d.span
+
+    def _evaluate_declaration(self, d, name: str) -> None:
+        """A `const`, `range` or `set`, evaluated now (over the declarations before it) into globals."""
+        g = self.globals
         scope = Scope(g)
         if isinstance(d, A.ConstDef):
             g.consts[name] = evaluate(d.expr, scope)
         elif isinstance(d, A.RangeDef):
             r = range_values(d.lo, d.hi, scope, d.span)
             g.ranges[name] = (r.start, r.stop - 1)
-        elif isinstance(d, A.SetDef):
+        else:
             g.sets[name] = set_values(d.set, scope)
-        elif isinstance(d, A.ProcessDef):
+
+    def _index_definition(self, d, name: str | None) -> None:
+        """Any other definition, kept by name (or in order) for compiling and checking later."""
+        if isinstance(d, A.ProcessDef):
             self.processes[name] = d
         elif isinstance(d, A.CompositeDef):
             self.composites[name] = d
@@ -478,11 +494,7 @@ class Program:
                 tasks.append(("post", shared, 1))
                 tasks.append(("eval", c.body, scope))
             elif isinstance(c, A.CForall):
-                scopes = list(islice(index_scopes(c.indices, scope), MAX_COMPONENTS + 1))
-                if len(scopes) > MAX_COMPONENTS:  # (before the 10,000,000 scopes are all made)
-                    fail(f"this composition has more than {MAX_COMPONENTS:,} parts (its forall and "
-                         "labels multiply them)", c.span, code="state_explosion",
-                         hint="compose fewer instances, or reduce the ranges of its forall headers")
+                scopes = _forall_scopes(c, scope)
                 tasks.append(("post", _concat, len(scopes)))
                 tasks.extend(("eval", c.body, sc) for sc in reversed(scopes))
             elif isinstance(c, A.CIf):
@@ -649,3 +661,14 @@ def _refs_of_comp(c) -> Iterable[A.CRef]:
             if c.orelse is not None:
                 stack.append(c.orelse)
             stack.append(c.then)
+
+
+def _forall_scopes(c: A.CForall, scope: Scope) -> list[Scope]:
+    """The scopes of a composition's `forall` header, in order; refused past MAX_COMPONENTS, before
+    the rest are made (a header over 10,000,000 values is not enumerated)."""
+    scopes = list(islice(index_scopes(c.indices, scope), MAX_COMPONENTS + 1))
+    if len(scopes) > MAX_COMPONENTS:
+        fail(f"this composition has more than {MAX_COMPONENTS:,} parts (its forall and "
+             "labels multiply them)", c.span, code="state_explosion",
+             hint="compose fewer instances, or reduce the ranges of its forall headers")
+    return scopes
