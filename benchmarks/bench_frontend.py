@@ -39,7 +39,7 @@ def generated_spec(target_bytes: int) -> str:
 
 BAD_INPUTS = {  # each must exit 2 with file:line:col (tests/cli/test_bad_input.py pins the texts)
     "syntax.fsp": b"P = (a -> P)\nQ = (b -> Q).\n",
-    "undefined.fsp": b"P = (a -> Q).\n",
+    "undefined.fsp": b"P = (a -> P).\n||S = (P || Q).\n",  # (an undefined local is ERROR, as in LTSA)
     "divzero.fsp": b"const N = 3/0\nP = (a -> P).\n",
     "unguarded.fsp": b"P = Q,\nQ = P.\n",
     "latin1.fsp": "P = (caf\u00e9 -> P).\n".encode("latin-1"),
