@@ -114,10 +114,33 @@ def _strip_comments(text: str) -> str:
     return re.sub(r"//[^\n]*|/\*(?:.|\n)*?\*/", blank, text)
 
 
+def _deepest_nesting(blank: str) -> int:
+    """The deepest bracket nesting of `blank` (comments blanked), a closer without an opener read as
+    none, as the parser's error walk reads it: one step per bracket, the other characters dropped
+    first at C speed (bytes.translate), since they are the most of any spec."""
+    marks = blank.encode("utf-8", "surrogatepass").translate(None, _NOT_BRACKETS)
+    depth = deepest = 0
+    for b in marks:
+        if b in _OPENERS:
+            depth += 1
+            if depth > deepest:
+                deepest = depth
+        elif depth:
+            depth -= 1
+    return deepest
+
+
+_OPENERS = frozenset(b"([{")
+_NOT_BRACKETS = bytes(c for c in range(256) if c not in b"([{)]}")
+
+
 def _check_nesting(text: str, path: str) -> None:
     """Refuse absurd nesting before parsing, so no recursion limit can be hit later."""
-    depth = 0
-    for m in _BRACKET.finditer(_strip_comments(text)):
+    blank = _strip_comments(text)
+    if _deepest_nesting(blank) <= MAX_NESTING:
+        return
+    depth = 0  # find the first bracket past the limit, for the message
+    for m in _BRACKET.finditer(blank):
         if m.group() in "([{":
             depth += 1
             if depth > MAX_NESTING:

@@ -237,3 +237,17 @@ def test_a_string_not_closed_on_its_line_is_named():
     assert _error_text('import "foo\nP = (a -> P).\n').startswith(
         "t.fsp:1:8: error: this string is not closed on its line: '\"' has no closing '\"'")
     assert "not closed" not in _error_text('P = "x".\n')
+
+
+@given(st.text(alphabet="([{)]}a ", max_size=300))
+def test_deepest_nesting_is_the_walk_that_never_goes_below_zero(text):
+    from fsmlang.syntax.parser import _deepest_nesting
+
+    depth = deepest = 0
+    for ch in text:  # the reference: one step per bracket, a closer without an opener ignored
+        if ch in "([{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch in ")]}":
+            depth = max(0, depth - 1)
+    assert _deepest_nesting(text) == deepest
