@@ -299,15 +299,7 @@ class Foraging(TaskSim):
             visible, not_visible, carrying, close, targets = kernel.perceive_colours(
                 np.ascontiguousarray(self.pos), idx, dist, self.carrying_colour, self._bin_x,
                 self._bin_y, tuple(self.attractors[c] for c in COLOURS), SENSOR_RANGE, BIN_RADIUS)
-            rel = {"on": self.switched_on, "off": ~self.switched_on}
-            for ci, c in enumerate(COLOURS):
-                self._nearest[c] = (idx[ci], dist[ci])
-                names = self._releaser_names[ci]
-                rel[names[0]], rel[names[1]] = visible[ci], not_visible[ci]
-                rel[names[2]], rel[names[3]] = carrying[ci], close[ci]
-                pc.targets[c] = targets[ci]
-                pc.targets[names[4]] = self._bin_targets[c]
-            return rel
+            return self._releasers(pc, idx, dist, visible, not_visible, carrying, close, targets)
         visible = dist <= SENSOR_RANGE
         carrying = self.carrying_colour == self._colour_column  # (colours, n)
         not_visible = ~(visible | carrying)
@@ -321,16 +313,24 @@ class Foraging(TaskSim):
             dy *= dy
             dx += dy
             close[colour, held] = np.sqrt(dx, out=dx) <= BIN_RADIUS
+        targets = []
+        for ci, c in enumerate(COLOURS):  # the nearest visible attractor, else the robot itself
+            target = self.pos.copy()
+            seen = visible[ci]
+            target[seen] = self.attractors[c].take(idx[ci][seen], axis=0)
+            targets.append(target)
+        return self._releasers(pc, idx, dist, visible, not_visible, carrying, close, targets)
+
+    def _releasers(self, pc, idx, dist, visible, not_visible, carrying, close, targets) -> dict:
+        """The releaser arrays by name from the per-colour rows (both perceive paths make the same
+        rows), with each colour's nearest attractor and targets recorded on the way."""
         rel = {"on": self.switched_on, "off": ~self.switched_on}
         for ci, c in enumerate(COLOURS):
             self._nearest[c] = (idx[ci], dist[ci])
             names = self._releaser_names[ci]
             rel[names[0]], rel[names[1]] = visible[ci], not_visible[ci]
             rel[names[2]], rel[names[3]] = carrying[ci], close[ci]
-            target = self.pos.copy()
-            seen = visible[ci]
-            target[seen] = self.attractors[c].take(idx[ci][seen], axis=0)
-            pc.targets[c] = target
+            pc.targets[c] = targets[ci]
             pc.targets[names[4]] = self._bin_targets[c]
         return rel
 
