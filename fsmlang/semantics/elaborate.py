@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
 from ..model.lts import ERROR, LTS, TAU, ltsa_reachable_order, unique_state_names
 from ..syntax import ast as A
+from . import scope as _scope
 from .scope import Scope, Value, as_int, evaluate, expand_labels, fail, index_bindings, static_label
 
 if TYPE_CHECKING:
@@ -51,6 +52,7 @@ class _Machine:
     stop_state: int | None = None
     end_state: int | None = None
     budget: _Budget | None = None
+    action_chars: int = 0  # [characters] of the alphabet's names so far (bounded: MAX_SET_CHARACTERS)
 
     def new_state(self, name: str, span: Span | None = None) -> int:
         budget = self.budget
@@ -75,6 +77,13 @@ class _Machine:
             budget.spend(len(self.names), len(self.transitions), span)
         number = self.alphabet.get(action)
         if number is None:
+            self.action_chars += len(action)
+            cap = _scope.MAX_SET_CHARACTERS  # read when used: tests lower it
+            if self.action_chars > cap:  # long names multiplied: a label of many sets
+                fail(f"the actions of this process are more than {cap:,} characters "
+                     "long in all (its labels' sets and ranges multiply them)",
+                     span or Span.unknown(), "use fewer or smaller sets and ranges in one label",
+                     code="state_explosion")
             number = self.action(action)
         self.transitions.append((src, number, dst))
         self.trans_spans.append(span)

@@ -78,3 +78,17 @@ def test_renaming_a_large_machine_one_to_one_is_not_refused(cli, tmp_path, low_c
     code, out, _ = cli("check", f)
     assert code == 0, out
     assert "S (composite): 1 state, 2000 transitions" in out
+
+
+def test_a_process_whose_action_names_multiply_stops_at_the_character_cap(cli, tmp_path,
+                                                                          monkeypatch):
+    # 2^12 actions of 23 characters each: past a 50,000-character cap long before the
+    # transitions budget (a label of 1,000 such sets took 30 s and 4 GiB to reach the memory error)
+    monkeypatch.setattr(scope, "MAX_SET_CHARACTERS", 50_000)
+    f = tmp_path / "m.fsp"
+    f.write_text(f"P = ({TWELVE} -> P).\n")
+    code, out, err = cli("check", f)
+    assert code == 2, out + err
+    assert (f"{f}:1:7: error: the actions of this process are more than 50,000 characters long "
+            "in all (its labels' sets and ranges multiply them)") in out, out
+    assert "hint: use fewer or smaller sets and ranges in one label" in out
