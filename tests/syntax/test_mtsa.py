@@ -74,13 +74,18 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize(("source", "first", "hint"), CASES)
-def test_mtsa_only_syntax_is_named_at_its_place(source, first, hint):
+def _assert_first_error(source: str, first: str, hint: str) -> None:
+    """The first error of `source` renders its first line as `first` (after the path) with `hint`."""
     with pytest.raises(FspSyntaxError) as info:
         parse(source, "m.lts")
     d = info.value.diagnostics[0]
     assert render(d, source).splitlines()[0] == "m.lts:" + first
     assert d.hint == hint
+
+
+@pytest.mark.parametrize(("source", "first", "hint"), CASES)
+def test_mtsa_only_syntax_is_named_at_its_place(source, first, hint):
+    _assert_first_error(source, first, hint)
 
 
 def test_an_action_named_like_an_mtsa_keyword_is_still_an_action():
@@ -127,11 +132,7 @@ FORMULA_CASES = [
 
 @pytest.mark.parametrize(("source", "first", "hint"), FORMULA_CASES)
 def test_suffixes_and_differences_in_formulas_and_actions(source, first, hint):
-    with pytest.raises(FspSyntaxError) as info:
-        parse(source, "m.lts")
-    d = info.value.diagnostics[0]
-    assert render(d, source).splitlines()[0] == "m.lts:" + first
-    assert d.hint == hint
+    _assert_first_error(source, first, hint)
 
 
 def test_the_suggested_braces_parse_and_an_alphabet_extension_stays_accepted():
