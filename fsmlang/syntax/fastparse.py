@@ -4,7 +4,11 @@ The result is the lark path's, node for node and span for span, because every pi
  * the tokens: the alternation of the grammar's terminals in lark's order (the root lexer of its
    contextual lexer), tried at each character only over the terminals that may start with that
    character (FIRST_CHARS: the others fail there, so the first match is the same; a test compares
-   the two). lark's contextual lexer matches, in each parser state, the first
+   the two). The alternatives of a simple shape (SCAN_SHAPES: literals, ASCII classes, one final
+   greedy repeat) are matched by _scan without the regex engine, in the same order, up to the
+   first that cannot fail or the first that needs the regex, which then matches from that
+   character as before (so compiled, a name or a number costs a C loop, not a match object).
+   lark's contextual lexer matches, in each parser state, the first
    alternative among that state's terminals in the same order; when the root lexer's token is one
    the state accepts, every alternative before it failed to match here, so the state's lexer finds
    the same token (a keyword matched as a name and retyped, as lark's `unless` does, included).
@@ -84,7 +88,7 @@ ERROR_ACTION = 1 << 30
 @lru_cache(maxsize=1)
 def _lexer():
     """(lexers per character, keyword ids per retyped terminal id, kind per terminal id, the end's
-    id, the dense tables). The lexer of a character code (128: any other character) is filled on
+    id, the dense tables, the scan plans). The lexer of a character code (128: any other character) is filled on
     first use by _character_lexer."""
     tid = {name: i for i, name in enumerate(T.TERMINALS)}
     keywords = [None] * len(T.TERMINALS)
@@ -96,7 +100,117 @@ def _lexer():
     for names, k in ((T.KEPT, 1), (T.CALLBACK_TERMINALS, 2), (T.IGNORE, 3), (T.NEWLINE_TYPES, 4)):
         for n in names:
             kind[tid[n]] = k if k != 4 or n in T.IGNORE else kind[tid[n]]
-    return [None] * 129, keywords, kind, tid["$END"], _dense()
+    return [None] * 129, keywords, kind, tid["$END"], _dense(), _scan_plans()
+
+
+# A step of a character's scan plan (_scan_plans): match a shape, or defer to the regex engine.
+SHAPE_STEP, REGEX_STEP = 0, 1
+# What _scan returns where the regex engine decides (a step needs it), or where nothing matches.
+SCAN_REGEX, SCAN_NONE = -1, -2
+# _scan packs (end, terminal id) as end * TID_BASE + id (a terminal id is below it).
+TID_BASE = 256
+
+
+def _shape_cannot_fail(shape: tuple, char: str) -> bool:
+    """Whether `shape` (SCAN_SHAPES) matches wherever its text starts with `char`."""
+    singles, final, least = shape
+    if not singles:
+        return char in final
+    return len(singles) == 1 and char in singles[0] and (final is None or least == 0)
+
+
+# The layout of _scan_plans' array: per character code (129 of them) its first step and its
+# number of steps, then the steps, STEP_SIZE ints each (fields at the offsets below), then the
+# class numbers the steps' one-character parts name.
+PLAN_HEADER, STEP_SIZE = 2 * 129, 6
+KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST = range(STEP_SIZE)
+
+
+def _scan_plans() -> tuple[array, array]:
+    """(plan, members): per character code (128: any other character), the root lexer's
+    alternatives that may start with it, in its order, as steps for _scan (layout above): a
+    shape's match (SCAN_SHAPES), up to the first that cannot fail there or the first of no shape
+    (the regex engine's from there on); members[class * 129 + code] says whether a class holds a
+    character."""
+    classes: dict[str, int] = {}
+    members = bytearray()
+
+    def class_number(chars: str) -> int:
+        nonlocal members
+        if chars not in classes:
+            classes[chars] = len(classes)
+            row = bytearray(129)
+            for c in chars:
+                row[ord(c)] = 1
+            members += row
+        return classes[chars]
+
+    header, steps, singles = array("i"), [], []
+    for code in range(129):
+        char = chr(code) if code < 128 else None
+        header.append(len(steps))
+        for name in T.ROOT_TERMINALS:
+            chars = T.FIRST_CHARS[name]
+            if chars is not None and (char is None or char not in chars):
+                continue
+            shape = T.SCAN_SHAPES[name]
+            tid = T.TERMINALS.index(name)
+            if shape is None or char is None:
+                steps.append([REGEX_STEP, tid, 0, 0, -1, 0])
+                break
+            one_chars, rest, least = shape
+            steps.append([SHAPE_STEP, tid, len(singles), len(one_chars),
+                          -1 if rest is None else class_number(rest), least])
+            singles.extend(class_number(c) for c in one_chars)
+            if _shape_cannot_fail(shape, char):
+                break
+        header.append(len(steps) - header[-1])
+    assert len(T.TERMINALS) < TID_BASE
+    at_singles = PLAN_HEADER + STEP_SIZE * len(steps)
+    plan = header
+    for step in steps:
+        step[SINGLES] += at_singles
+        plan.extend(step)
+    plan.extend(singles)
+    return plan, array("B", members)
+
+
+def _scan(text: str, pos: int, n: int, code: int, plan, members) -> int:
+    """The root lexer's token at `pos` (whose character's code, 128 for any non-ASCII one, is
+    `code`) as end * TID_BASE + terminal id, where a shape decides; SCAN_REGEX where the regex
+    engine must (an alternative of no shape is reached), SCAN_NONE where no alternative matches."""
+    at = PLAN_HEADER + STEP_SIZE * (plan[2 * code] - 1)
+    last = at + STEP_SIZE * plan[2 * code + 1]
+    while at < last:
+        at += STEP_SIZE
+        if plan[at + KIND] == REGEX_STEP:
+            return SCAN_REGEX
+        p = pos
+        matched = True
+        for j in range(plan[at + SINGLES], plan[at + SINGLES] + plan[at + N_SINGLES]):
+            if p >= n:
+                matched = False
+                break
+            c = ord(text[p])
+            if not members[plan[j] * 129 + (c if c < 128 else 128)]:
+                matched = False
+                break
+            p += 1
+        if not matched:
+            continue
+        f = plan[at + FINAL]
+        if f >= 0:
+            q = p
+            while q < n:
+                c = ord(text[q])
+                if not members[f * 129 + (c if c < 128 else 128)]:
+                    break
+                q += 1
+            if q - p < plan[at + LEAST]:
+                continue
+            p = q
+        return p * TID_BASE + plan[at + TID]
+    return SCAN_NONE
 
 
 def _character_lexer(lexers: list, code: int) -> tuple:
@@ -180,7 +294,7 @@ def _after_units(key: tuple, callbacks: list) -> int:
 def parse_with(builder, text: str):
     """The value lark's parser returns for `text` with `builder` as its transformer (a Spec), or
     Unsupported where the fast path cannot vouch for the result."""
-    lexers, keywords, kind, end_id, (actions, gotos, rule_lhs, rule_size) = _lexer()
+    lexers, keywords, kind, end_id, (actions, gotos, rule_lhs, rule_size), (plan, members) = _lexer()
     names = T.TERMINALS
     nt, nn = len(T.TERMINALS), len(T.NONTERMINALS)
     callbacks = _callbacks(builder)
@@ -200,15 +314,20 @@ def parse_with(builder, text: str):
             code = ord(text[pos])
             if code > 128:
                 code = 128
-            lexer = lexers[code]
-            if lexer is None:
-                lexer = _character_lexer(lexers, code)
-            m = lexer[0](text, pos)
-            if m is None:  # a character that no terminal matches
-                raise Unsupported(pos)
             start = pos
-            pos_end = pos = m.end()
-            tid = lexer[1][m.lastindex]
+            found = _scan(text, pos, n, code, plan, members)
+            if found >= 0:
+                pos_end = pos = found // TID_BASE
+                tid = found % TID_BASE
+            else:
+                lexer = lexers[code]
+                if lexer is None:
+                    lexer = _character_lexer(lexers, code)
+                m = lexer[0](text, pos) if found == SCAN_REGEX else None
+                if m is None:  # a character that no terminal matches
+                    raise Unsupported(pos)
+                pos_end = pos = m.end()
+                tid = lexer[1][m.lastindex]
             k = kind[tid]
             if k >= 3:  # ignored: only the line count moves
                 if k == 4 and (pos_end - start > 1 or text[start] == "\n"):

@@ -107,6 +107,38 @@ def _first_chars(regexp: str) -> str | None:
     return "".join(sorted(c for c in chars if ord(c) < 128))
 
 
+def _scan_shape(regexp: str):
+    """`regexp` as a shape the fast lexer matches without the regex engine, or None: (the
+    one-character classes it starts with, each an ASCII string, then a class repeated greedily to
+    its end or None, that repeat's least count). Only a pattern that is exactly this qualifies
+    (literals and classes of ASCII characters, one final `x*` or `x+`), so a match of the shape is
+    the regex's match: nothing follows the repeat that could make it give characters back."""
+    try:
+        from re import _constants as C
+        from re import _parser
+    except ImportError:  # Python 3.10
+        import sre_constants as C
+        import sre_parse as _parser
+
+    def one_char(op, arg):
+        chars = {chr(arg)} if op is C.LITERAL else _class_chars(arg, C) if op is C.IN else {None}
+        return None if None in chars or any(ord(c) > 127 for c in chars) else "".join(sorted(chars))
+
+    items = list(_parser.parse(regexp))
+    final, least = None, 0
+    if items and items[-1][0] is C.MAX_REPEAT:
+        low, high, sub = items.pop()[1]
+        if high is not C.MAXREPEAT or low > 1 or len(sub) != 1:
+            return None
+        final, least = one_char(*list(sub)[0]), low
+        if final is None:
+            return None
+    singles = tuple(one_char(op, arg) for op, arg in items)
+    if None in singles or not (singles or final):
+        return None
+    return singles, final, least
+
+
 def _class_chars(items, C) -> frozenset:
     """The ASCII characters a character class `[...]` (sre's IN items, C its constants) matches;
     with None among them when it may match any character (a negation or a category)."""
@@ -208,6 +240,9 @@ def table_data() -> dict:
         # with (None: any), so the fast lexer tries at a character only those that may match there
         "ROOT_TERMINALS": tuple(t.name for t in scanner.terminals),
         "FIRST_CHARS": {t.name: _first_chars(t.pattern.to_regexp()) for t in scanner.terminals},
+        # per root terminal, its shape for the fast lexer's own matcher (_scan_shape), or None
+        # where the regex engine must match it
+        "SCAN_SHAPES": {t.name: _scan_shape(t.pattern.to_regexp()) for t in scanner.terminals},
         "KEYWORDS": keywords,
         "IGNORE": tuple(sorted(lark.lexer_conf.ignore)),
         "NEWLINE_TYPES": tuple(sorted(root.newline_types)),

@@ -130,6 +130,48 @@ def test_the_lexer_of_a_character_finds_the_root_lexers_token(text):
         assert (mine.group(), fsp_tables.TERMINALS[group[mine.lastindex]]) == (root.group(), root.lastgroup)
 
 
+def _root_token_or_regex(text: str, pos: int):
+    """(end, terminal) of the root lexer's token at `pos` as _scan gives it, "regex" where _scan
+    defers to the regex engine, None where nothing matches."""
+    plan, members = fastparse._lexer()[-1]
+    found = fastparse._scan(text, pos, len(text), min(ord(text[pos]), 128), plan, members)
+    if found == fastparse.SCAN_REGEX:
+        return "regex"
+    if found == fastparse.SCAN_NONE:
+        return None
+    return found // fastparse.TID_BASE, fsp_tables.TERMINALS[found % fastparse.TID_BASE]
+
+
+@settings(max_examples=500, deadline=None, database=None)
+@given(text=st.text(alphabet=st.sampled_from(list("aZ_0 \t\n.'\"/*-<>=|&![]{}()+,:;#@\\~^%é$")),
+                    min_size=1, max_size=12))
+def test_the_shape_scanner_finds_the_root_lexers_token_or_defers(text):
+    import re
+
+    root = re.compile(fsp_tables.PATTERN).match(text)
+    mine = _root_token_or_regex(text, 0)
+    if mine != "regex":
+        assert mine == (None if root is None else (root.end(), root.lastgroup))
+
+
+def test_the_shape_scanner_decides_most_tokens_of_the_corpus_as_the_root_lexer():
+    import re
+
+    root = re.compile(fsp_tables.PATTERN)
+    decided = total = 0
+    for path in [*sorted(SPECS.glob("*.fsp")), *corpus_files()][:80]:
+        text = path.read_text(encoding="utf-8", errors="replace")
+        pos = 0
+        while pos < len(text) and (m := root.match(text, pos)) is not None:
+            mine = _root_token_or_regex(text, pos)
+            total += 1
+            if mine != "regex":
+                decided += 1
+                assert mine == (m.end(), m.lastgroup), (path.name, pos)
+            pos = m.end()
+    assert total > 10_000 and decided > 0.9 * total  # names, numbers, blanks, operators: no regex
+
+
 def test_the_generated_tables_are_those_of_the_grammar():
     # after an edit of fsp.lark: python -m fsmlang.syntax.gentables
     assert Path(fsp_tables.__file__).read_text(encoding="utf-8") == gentables.render()
