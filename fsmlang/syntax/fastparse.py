@@ -88,8 +88,8 @@ ERROR_ACTION = 1 << 30
 @lru_cache(maxsize=1)
 def _lexer():
     """(lexers per character, keyword ids per retyped terminal id, kind per terminal id, the end's
-    id, the dense tables, the scan plans). The lexer of a character code (128: any other character) is filled on
-    first use by _character_lexer."""
+    id, the dense tables, the scan plans). The lexer of a character code (128: any other
+    character) is filled on first use by _character_lexer."""
     tid = {name: i for i, name in enumerate(T.TERMINALS)}
     keywords = [None] * len(T.TERMINALS)
     for r, words in T.KEYWORDS.items():
