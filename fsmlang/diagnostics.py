@@ -9,7 +9,7 @@ from dataclasses import field
 from .records import record, seal
 
 
-@record(order=True)
+@record(order=True, slots=True)
 class Span:
     """A region of a source file: 1-based line and column, end exclusive in column."""
 

@@ -9,10 +9,13 @@ behaves as the dataclass does (tests/test_records.py compares every record of th
 dataclass twin): the same `__init__` (signature, defaults, default factories, `__post_init__`),
 `__repr__`, `__eq__`, `__hash__`, orderings, frozen `__setattr__`/`__delattr__`, `__match_args__`
 and `__dataclass_fields__`, so `dataclasses.fields`, `replace` and `is_dataclass` work unchanged, and
-type checkers read them as dataclasses (PEP 681). What the package does not use is refused with
-TypeError at import rather than done differently: base classes, `ClassVar`, `InitVar`, keyword-only
-or `init=False` fields, own methods of those names. A record used before its module's seal() has
-no constructor (TypeError), so a forgotten seal cannot pass unnoticed.
+type checkers read them as dataclasses (PEP 681). `@record(slots=True)` is `dataclass(frozen=True,
+slots=True)`: the class is made again with `__slots__` (no instance dict, so a record is smaller and
+made and freed faster; the parser makes half a million AST nodes and spans of one large spec).
+What the package does not use is refused with TypeError at import rather than done differently:
+base classes, `ClassVar`, `InitVar`, keyword-only or `init=False` fields, own methods of those names.
+A record used before its module's seal() has no constructor (TypeError), so a forgotten seal cannot
+pass unnoticed.
 """
 from __future__ import annotations
 
@@ -67,8 +70,9 @@ class _Factory:
 _FACTORY = _Factory()
 
 
-# Classes decorated but not yet sealed, by module; each entry (class, eq, order).
-_PENDING: dict[str, list[tuple[type, bool, bool]]] = {}
+# Classes decorated but not yet sealed, by module; each entry (class, eq, order, its fields when
+# read before the class was made again with slots, else None).
+_PENDING: dict[str, list[tuple[type, bool, bool, list[Field] | None]]] = {}
 
 
 @overload
@@ -78,22 +82,50 @@ def record(cls: type[_T], /) -> type[_T]: ...
 
 @overload
 @dataclass_transform(frozen_default=True)
-def record(*, eq: bool = True, order: bool = False) -> Callable[[type[_T]], type[_T]]: ...
+def record(*, eq: bool = True, order: bool = False,
+           slots: bool = False) -> Callable[[type[_T]], type[_T]]: ...
 
 
-def record(cls=None, /, *, eq=True, order=False):
-    """`@record` is `@dataclass(frozen=True)`; `@record(eq=False)` and `@record(order=True)` as
-    dataclass's. The class gets its methods when its module calls `seal(__name__)`."""
+def record(cls=None, /, *, eq=True, order=False, slots=False):
+    """`@record` is `@dataclass(frozen=True)`; `@record(eq=False)`, `@record(order=True)` and
+    `@record(slots=True)` as dataclass's. The class gets its methods when its module calls
+    `seal(__name__)`."""
     if order and not eq:
         raise ValueError("eq must be true if order is true")
 
     def collect(c: type) -> type:
         if c.__bases__ != (object,):
             raise TypeError(f"{c.__name__}: a record has no base class")
-        _PENDING.setdefault(c.__module__, []).append((c, eq, order))
+        fields = None
+        if slots:  # the defaults are read off the class before its slots replace them
+            fields = _fields(c)
+            c = _with_slots(c, fields)
+        _PENDING.setdefault(c.__module__, []).append((c, eq, order, fields))
         return c
 
     return collect if cls is None else collect(cls)
+
+
+def _with_slots(cls: type, fields: list[Field]) -> type:
+    """`cls` made again with a slot per field and no instance dict, as dataclass(slots=True) does."""
+    names = tuple(f.name for f in fields)
+    namespace = {k: v for k, v in cls.__dict__.items()
+                 if k not in names and k not in ("__dict__", "__weakref__")}
+    namespace["__slots__"] = names
+    made = type(cls)(cls.__name__, cls.__bases__, namespace)
+    made.__qualname__ = cls.__qualname__
+    return made
+
+
+def _getstate(self) -> list:
+    """A slotted record's state for pickle and copy: its field values in order (as dataclasses')."""
+    return [getattr(self, name) for name in self.__dataclass_fields__]
+
+
+def _setstate(self, state: list) -> None:
+    """Restore `_getstate`'s state into a new slotted record (frozen: set as __init__ sets)."""
+    for name, value in zip(self.__dataclass_fields__, state):
+        object.__setattr__(self, name, value)
 
 
 def seal(module: str) -> None:
@@ -102,7 +134,8 @@ def seal(module: str) -> None:
     pending = _PENDING.pop(module, [])
     lines: list[str] = []
     namespace: dict[str, object] = {"__object_setattr": object.__setattr__, "__factory": _FACTORY}
-    plans = [(i, cls, _fields(cls), eq, order) for i, (cls, eq, order) in enumerate(pending)]
+    plans = [(i, cls, fields or _fields(cls), eq, order)
+             for i, (cls, eq, order, fields) in enumerate(pending)]
     for i, cls, fields, _, _ in plans:
         lines += _init_source(i, fields, namespace, hasattr(cls, "__post_init__"))
     exec("\n".join(lines), namespace)  # noqa: S102 - our own generated source, as dataclasses does
@@ -243,3 +276,5 @@ def _install(cls: type, fields: list[Field], init: Callable, eq: bool, order: bo
     cls.__dataclass_fields__ = {f.name: f for f in fields}  # type: ignore[attr-defined]
     cls.__dataclass_params__ = _params(eq, order)  # type: ignore[attr-defined]
     cls.__match_args__ = tuple(f.name for f in fields)  # type: ignore[attr-defined]
+    if "__slots__" in cls.__dict__:  # frozen and slotted: pickled by state, as dataclasses does
+        cls.__getstate__, cls.__setstate__ = _getstate, _setstate  # type: ignore[attr-defined]

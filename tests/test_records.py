@@ -5,11 +5,13 @@ module source executed with `@dataclass(frozen=True, ...)` in place of `@record(
 signatures, fields, equality, hashing, repr, immutability, `replace` and `__match_args__` must agree.
 """
 
+import copy
 import dataclasses
 import importlib
 import inspect
 import operator
 import pathlib
+import pickle
 import re
 import types
 
@@ -44,6 +46,14 @@ RECORDS = [(m, n) for m in MODULES
            for n in (c for _, c in DECORATED.findall(pathlib.Path(importlib.import_module(m).__file__)
                                                      .read_text()))]
 PLACE = Span(3, 4, 3, 9, "x.fsp")
+
+
+def _class_attribute(cls: type, name: str):
+    """What `cls` holds under a field's name: its default, or its slot (as its kind and name)."""
+    value = vars(cls).get(name)
+    if isinstance(value, types.MemberDescriptorType):
+        return ("slot", value.__name__, value.__objclass__.__qualname__)
+    return value
 # Arguments a record checks in __post_init__ (both variants must construct).
 SPECIAL = {"Fluent": lambda v: {"initiating": frozenset({f"a{v}"}), "terminating": frozenset({"b"})},
            "LTS": lambda v: {"state_names": (f"S{v}", "T"), "actions": ("tau", f"a{v}"),
@@ -100,9 +110,9 @@ def test_a_record_matches_its_dataclass_twin(module, name):
     dunders = {n for n in vars(twin) if n.startswith("__")} - caches
     assert {n for n in vars(mine) if n.startswith("__")} - caches == dunders
     assert mine.__doc__ == twin.__doc__
-    for f in dataclasses.fields(twin):  # class attributes: the default, or none
-        assert (f.name in vars(mine), vars(mine).get(f.name)) == \
-            (f.name in vars(twin), vars(twin).get(f.name))
+    for f in dataclasses.fields(twin):  # class attributes: the default, the slot, or none
+        assert (f.name in vars(mine), _class_attribute(mine, f.name)) == \
+            (f.name in vars(twin), _class_attribute(twin, f.name))
     a, b = _values(mine, 0), _values(mine, 1)
     xa, xb, ya, yb = mine(**a), mine(**b), twin(**a), twin(**b)
     assert repr(xa) == repr(ya) and repr(xb) == repr(yb)
@@ -121,6 +131,10 @@ def test_a_record_matches_its_dataclass_twin(module, name):
     assert (xa == dataclasses.replace(xa, **places)) == (ya == dataclasses.replace(ya, **places))
     assert repr(dataclasses.replace(xa, **b)) == repr(yb)
     assert dataclasses.astuple(xa) == dataclasses.astuple(ya)
+    assert hasattr(xa, "__dict__") == hasattr(ya, "__dict__")  # slots as the twin's
+    for clone in (copy.copy, copy.deepcopy):
+        assert _outcome(lambda c=clone: repr(c(xa))) == _outcome(lambda c=clone: repr(c(ya)))
+    assert repr(pickle.loads(pickle.dumps(xa))) == repr(xa)  # (the twin's module cannot be imported)
     positional = [a[f.name] for f in dataclasses.fields(mine)]
     assert repr(mine(*positional)) == repr(xa) and (mine(*positional) == xa) == (twin(*positional) == ya)
     defaults = {f.name for f in dataclasses.fields(twin)

@@ -20,35 +20,35 @@ def _span() -> Span:
 
 
 # ---- expressions -------------------------------------------------------------------------------
-@record
+@record(slots=True)
 class Int:
     """An integer literal."""
     value: int
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Label:
     """A quoted label constant such as 'pat1 (its value is the string 'pat1' without the quote)."""
     value: str
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Var:
     """A lower-case bound variable (an index variable)."""
     name: str
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Name:
     """An upper-case name in an expression: a constant, a parameter, or a range/set (in an index)."""
     name: str
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Unary:
     """`-e` or `!e`."""
     op: str
@@ -56,7 +56,7 @@ class Unary:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Binary:
     """`l op r` for the arithmetic, comparison, logical and bitwise operators."""
     op: str
@@ -65,14 +65,14 @@ class Binary:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Count:
     """`#S`: the number of elements of set S."""
     set_name: str
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class At:
     """`@(S, i)`: the i-th element of set S."""
     set_name: str
@@ -84,7 +84,7 @@ Expr = Union[Int, Label, Var, Name, Unary, Binary, Count, At]
 
 
 # ---- ranges, sets and action labels ------------------------------------------------------------
-@record
+@record(slots=True)
 class RangeLit:
     """`lo..hi`."""
     lo: Expr
@@ -92,14 +92,14 @@ class RangeLit:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class RangeRef:
     """A named range or set used as an index domain (`R`)."""
     name: str
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class SetElem:
     """One element of a set literal: labels, minus others (`Value\\{[c]}`)."""
     labels: Labels
@@ -107,14 +107,14 @@ class SetElem:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class SetLit:
     """`{a, b[1..2], S}`."""
     elems: tuple[SetElem, ...]
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class SetRef:
     """A set named by a `set` declaration."""
     name: str
@@ -124,14 +124,14 @@ class SetRef:
 SetExpr = Union[SetLit, SetRef]
 
 
-@record
+@record(slots=True)
 class IndexExpr:
     """`[e]`: a single value (or, when e is a range/set name, all of it)."""
     expr: Expr
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class IndexRange:
     """`[lo..hi]`: every value of an anonymous range."""
     lo: Expr
@@ -139,7 +139,7 @@ class IndexRange:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class IndexBind:
     """`[v:D]`: binds v to each value of the domain D (a range literal, a name, or a set)."""
     var: str
@@ -147,7 +147,7 @@ class IndexBind:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class IndexSet:
     """`[{a,b}]`: each element of a set literal."""
     set: SetLit
@@ -157,28 +157,28 @@ class IndexSet:
 Index = Union[IndexExpr, IndexRange, IndexBind, IndexSet]
 
 
-@record
+@record(slots=True)
 class PName:
     """A lower-case name part of a label (`a`, or `b` in `a.b`)."""
     name: str
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class PUpper:
     """An upper-case name part: a set name in a label, or the process name of a reference."""
     name: str
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class PSet:
     """A set literal part (`{a,b}` or `.{a,b}`)."""
     set: SetLit
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class PIndex:
     """An index part (`[i]`, `[i:R]`)."""
     index: Index
@@ -188,7 +188,7 @@ class PIndex:
 Part = Union[PName, PUpper, PSet, PIndex]
 
 
-@record
+@record(slots=True)
 class Labels:
     """An action-label expression denoting one or more actions: `a[i:R].b`, `{a,b}.c`, `S`."""
     parts: tuple[Part, ...]
@@ -196,25 +196,25 @@ class Labels:
 
 
 # ---- sequential processes ----------------------------------------------------------------------
-@record
+@record(slots=True)
 class Stop:
     """STOP: no action is possible (a deadlock)."""
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class End:
     """END: successful termination."""
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Error:
     """ERROR: the error state (-1)."""
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Ref:
     """A reference to a local or top-level process: `P`, `P[i+1]`, `P(3)`."""
     name: str
@@ -223,14 +223,14 @@ class Ref:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Seq:
     """Sequential composition `P;Q;R`: each but the last must terminate (END)."""
     parts: tuple[Term, ...]
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class ChoiceItem:
     """`when g a -> b -> P`: optional guard, the action labels in order, the continuation."""
     guard: Expr | None
@@ -239,14 +239,14 @@ class ChoiceItem:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Choice:
     """`(item | item | ...)`."""
     items: tuple[ChoiceItem, ...]
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class If:
     """`if e then P else Q` (else optional: then STOP... as LTSA, no else means no behaviour)."""
     cond: Expr
@@ -258,7 +258,7 @@ class If:
 Term = Union[Stop, End, Error, Ref, Seq, Choice, If]
 
 
-@record
+@record(slots=True)
 class RelabelPair:
     """`new/old` in a relabelling."""
     new: Labels
@@ -266,7 +266,7 @@ class RelabelPair:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class RelabelForall:
     """`forall [i:R] {new/old, ...}` in a relabelling."""
     indices: tuple[Index, ...]
@@ -277,7 +277,7 @@ class RelabelForall:
 RelabelDef = Union[RelabelPair, RelabelForall]
 
 
-@record
+@record(slots=True)
 class Hiding:
     """`\\S` (hide S) or `@S` (interface: hide all but S)."""
     interface: bool
@@ -285,7 +285,7 @@ class Hiding:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class Param:
     """`N=3` in a process head."""
     name: str
@@ -293,7 +293,7 @@ class Param:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class LocalDef:
     """`NAME[i:R][j:S] = body` inside a process definition (`NAME@ = ...`: an accepting state)."""
     name: str
@@ -303,7 +303,7 @@ class LocalDef:
     accept: bool = False
 
 
-@record
+@record(slots=True)
 class ProcessDef:
     """A sequential process definition, its local definitions and its suffix operators."""
     name: str
@@ -319,7 +319,7 @@ class ProcessDef:
     accept: bool = False  # `P@ = ...`: the start state is accepting
 
 
-@record
+@record(slots=True)
 class ImportDef:
     """`import P = "file.aut"`: a process read from an Aldebaran file (relative to the spec)."""
     name: str
@@ -329,7 +329,7 @@ class ImportDef:
 
 
 # ---- composites --------------------------------------------------------------------------------
-@record
+@record(slots=True)
 class CRef:
     """A process or composite named in a composition, with arguments."""
     name: str
@@ -337,14 +337,14 @@ class CRef:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class CParallel:
     """`(A || B || ...)`."""
     items: tuple[CompExpr, ...]
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class CLabel:
     """`a:P` (or `{a,b}:P`: one labelled copy per label, in parallel)."""
     labels: Labels
@@ -352,7 +352,7 @@ class CLabel:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class CShare:
     """`{a,b}::P`: every action of P shared under each prefix."""
     labels: Labels
@@ -360,7 +360,7 @@ class CShare:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class CForall:
     """`forall [i:R] body`: the parallel composition of body for each binding."""
     indices: tuple[Index, ...]
@@ -368,7 +368,7 @@ class CForall:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class CIf:
     """`if e then A else B` in a composition."""
     cond: Expr
@@ -377,7 +377,7 @@ class CIf:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class CRelabel:
     """`body /{new/old, ...}`."""
     body: CompExpr
@@ -388,7 +388,7 @@ class CRelabel:
 CompExpr = Union[CRef, CParallel, CLabel, CShare, CForall, CIf, CRelabel]
 
 
-@record
+@record(slots=True)
 class CompositeDef:
     """`||NAME(params) = body << S \\ H.`"""
     name: str
@@ -402,7 +402,7 @@ class CompositeDef:
 
 
 # ---- declarations and analyses -----------------------------------------------------------------
-@record
+@record(slots=True)
 class ConstDef:
     """`const N = e`."""
     name: str
@@ -410,7 +410,7 @@ class ConstDef:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class RangeDef:
     """`range R = lo..hi`."""
     name: str
@@ -419,7 +419,7 @@ class RangeDef:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class SetDef:
     """`set S = {...}`."""
     name: str
@@ -432,7 +432,7 @@ class SetDef:
 LabelElem = Union[SetLit, SetRef, Labels, SetElem]
 
 
-@record
+@record(slots=True)
 class ProgressDef:
     """`progress P[i:R] = {a}` or `progress P = if {c} then {a}` (`progress P = a` too)."""
     name: str
@@ -442,7 +442,7 @@ class ProgressDef:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class MenuDef:
     """`menu M = {...}` or `menu M = {a,b}.x` (steers LTSA's animator; kept)."""
     name: str
@@ -450,7 +450,7 @@ class MenuDef:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class FluentDef:
     """`fluent F[i:R] = <initiating, terminating> initially e`."""
     name: str
@@ -461,14 +461,14 @@ class FluentDef:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class LNot:
     """`!f`."""
     operand: Formula
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class LUnary:
     """`[]f`, `<>f` or `X f` (op is '[]', '<>' or 'X')."""
     op: str
@@ -476,7 +476,7 @@ class LUnary:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class LBinary:
     """`f op g` with op in && || -> <-> U W."""
     op: str
@@ -485,7 +485,7 @@ class LBinary:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class LQuant:
     """`forall [i:R] f` or `exists [i:R] f`."""
     forall: bool
@@ -494,14 +494,14 @@ class LQuant:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class LRef:
     """An atom: a fluent or assertion name (upper case) or action labels (lower case)."""
     labels: Labels
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class LCall:
     """`F(2)`: a parameterised assertion, with arguments."""
     name: str
@@ -509,7 +509,7 @@ class LCall:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class LRigid:
     """`rigid(e)`: a constant truth value."""
     expr: Expr
@@ -519,7 +519,7 @@ class LRigid:
 Formula = Union[LNot, LUnary, LBinary, LQuant, LRef, LRigid, LCall]
 
 
-@record
+@record(slots=True)
 class AssertDef:
     """`assert NAME(P=1) = formula + {a}` (kind also 'constraint' or 'ltl_property')."""
     kind: str
@@ -532,7 +532,7 @@ class AssertDef:
     name_span: Span = _span()
 
 
-@record
+@record(slots=True)
 class AnimationDef:
     """`animation NAME = "file" target T compose {A/{..} || B} actions {x/y} controls {...}`.
 
@@ -545,14 +545,14 @@ class AnimationDef:
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class SpecName:
     """A name listed in a controllerSpec clause (`safety = {P}`), with its place."""
     name: str
     span: Span = _span()
 
 
-@record
+@record(slots=True)
 class ControllerSpecDef:
     """MTSA's `controllerSpec G = {safety = {P} assumption = {A} liveness = {L} controllable = {a}
     marking = {m} nonblocking}` (every clause optional, in any order)."""
@@ -567,7 +567,7 @@ class ControllerSpecDef:
     name_span: Span = _span()
 
 
-@record
+@record(slots=True)
 class ControllerDef:
     """`controller ||C = (ENV)~{G}.` (`heuristic` for MTSA's on-the-fly form): a synthesised process."""
     name: str
@@ -582,7 +582,7 @@ Definition = Union[ConstDef, RangeDef, SetDef, ProcessDef, CompositeDef, Progres
                    FluentDef, AssertDef, AnimationDef, ImportDef, ControllerSpecDef, ControllerDef]
 
 
-@record
+@record(slots=True)
 class Spec:
     """A whole FSP file: its definitions in text order."""
     definitions: tuple[Definition, ...]
