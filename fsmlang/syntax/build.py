@@ -12,10 +12,15 @@ from . import ast as A
 
 try:  # the half million nodes and spans of a large spec, made without their Python __init__
     from ._cnew import new as _new
+    from ._cnew import span_between as _between
 except ImportError:  # not compiled: the same records through their classes
     def _new(cls, *args):
         """`cls(*args)`: a record made as _cnew.new makes it."""
         return cls(*args)
+
+    def _between(first, last, path: str) -> Span:
+        """The span from the start of `first` to the end of `last` (each a token or a Span)."""
+        return Span(first.line, first.column, last.end_line, last.end_column, path)
 
 
 def _is_token(x) -> bool:
@@ -37,14 +42,15 @@ def _edge(x, last: bool):
     column, end_line and end_column; None when nothing in `x` has a place."""
     if isinstance(x, str):  # a token, or a modifier word (no place)
         return None if type(x) is str else x
-    sp = getattr(x, "span", None)
-    if sp is not None:
-        return sp if sp.line > 0 else None
-    if isinstance(x, (tuple, list)):
+    if isinstance(x, (tuple, list)):  # (before getattr, which would raise and catch for them)
         for y in (reversed(x) if last else x):
             found = _edge(y, last)
             if found is not None:
                 return found
+        return None
+    sp = getattr(x, "span", None)
+    if sp is not None:
+        return sp if sp.line > 0 else None
     return None
 
 
@@ -64,7 +70,7 @@ def _span_of(children, path: str) -> Span:
             if end is not None:
                 if end is first and type(first) is Span and first.path == path:
                     return first  # one node's span: the same value (spans are frozen)
-                return _new(Span, first.line, first.column, end.end_line, end.end_column, path)
+                return _between(first, end, path)
     return Span.unknown(path)  # unreachable: `first` was found
 
 

@@ -45,6 +45,21 @@ class Token(str):
     __slots__ = ("type", "start_pos", "end_pos", "line", "column", "end_line", "end_column")
 
 
+def _plain_token(cls: type, value: str, kind: str, start_pos: int, end_pos: int, line: int,
+                 column: int, end_line: int, end_column: int) -> Token:
+    """A token as _cnew.token makes it (the compiled one stores the slots from C)."""
+    tok = cls(value)
+    tok.type, tok.start_pos, tok.end_pos = kind, start_pos, end_pos
+    tok.line, tok.column, tok.end_line, tok.end_column = line, column, end_line, end_column
+    return tok
+
+
+try:
+    from ._cnew import token as _token
+except ImportError:  # not compiled
+    _token = _plain_token
+
+
 class _Inline:
     """What an inlined rule (`_definition`, `x*`) passes up: children its parent splices in."""
 
@@ -61,12 +76,13 @@ def _callbacks(builder) -> list:
             for plan, (_lhs, _size, name) in zip(T.CHILD_PLANS, T.RULES)]
 
 
-def _children(ops: tuple, c: list, none_child: int) -> list:
+def _children(ops: tuple, c: list, base: int, none_child: int) -> list:
     """The children a rule's callback receives, by its plan `ops` (fsp_tables.CHILD_PLANS, where
-    `none_child` stands for None) from those it parsed, `c`: as lark's child filter passes them."""
+    `none_child` stands for None) from those it parsed, `c[base:]` (read in place, not copied): as
+    lark's child filter passes them."""
     k = 0
     if ops and ops[0] < 0:  # an inlined list first: grown in place, as lark does (x* costs n, not n^2)
-        f = c[~ops[0]].children
+        f = c[base + ~ops[0]].children
         k = 1
     else:
         f = []
@@ -75,9 +91,9 @@ def _children(ops: tuple, c: list, none_child: int) -> list:
         if op == none_child:
             f.append(None)
         elif op >= 0:
-            f.append(c[op])
+            f.append(c[base + op])
         else:
-            f.extend(c[~op].children)
+            f.extend(c[base + ~op].children)
     return f
 
 
@@ -348,12 +364,8 @@ def parse_with(builder, text: str):
                 pos_end = pos
                 k = kind[tid]
             if k:  # a token the builder reads: its text and place
-                tok = Token(text[start:pos_end])
-                tok.type = names[tid]
-                tok.start_pos, tok.end_pos = start, pos_end
-                tok.line = tok.end_line = line
-                tok.column = start - line_start + 1
-                tok.end_column = pos_end - line_start + 1
+                tok = _token(Token, text[start:pos_end], names[tid], start, pos_end, line,
+                             start - line_start + 1, line, pos_end - line_start + 1)
                 if k == 2:
                     on_brace(tok)
             else:
@@ -378,21 +390,19 @@ def parse_with(builder, text: str):
                 states[-1] = boxed[state]
                 continue
             size = rule_size[rule]
-            if size == 1:
-                children = [values.pop()]
-                states.pop()
-            elif size:
-                children = values[-size:]
-                del values[-size:]
-                del states[-size:]
-            else:
-                children = []
             call, ops, expand1 = entry
+            base = len(values) - size  # the rule's children are values[base:]
             if ops is None:
-                values.append(call(children))
+                children = values[base:]
             else:
-                children = _children(ops, children, none_child)
-                values.append(children[0] if expand1 and len(children) == 1 else call(children))
+                children = _children(ops, values, base, none_child)
+            for _popped in range(size):  # (one by one: no slice object made)
+                values.pop()
+                states.pop()
+            if ops is not None and expand1 and len(children) == 1:
+                values.append(children[0])
+            else:
+                values.append(call(children))
             top = states[-1]
             state = gotos[top * nn + rule_lhs[rule]]
             states.append(boxed[state])

@@ -5,6 +5,7 @@ compiled copy (setup.py), which is the one in use."""
 from __future__ import annotations
 
 import dataclasses
+import gc
 import importlib.machinery
 import itertools
 import sys
@@ -99,16 +100,36 @@ def test_a_stale_compiled_copy_is_not_used(monkeypatch):
         compiled.hot_modules.cache_clear()
 
 
+def test_tokens_made_from_c_are_the_tokens_python_makes():
+    from fsmlang.syntax import _cnew
+
+    fields = ("LOWERID", 3, 6, 2, 1, 2, 4)
+    made = _cnew.token(fastparse.Token, "abc", *fields)
+    plain = fastparse._plain_token(fastparse.Token, "abc", *fields)
+    assert type(made) is type(plain) is fastparse.Token and made == plain == "abc"
+    assert [getattr(made, f) for f in _cnew.TOKEN_FIELDS] == [getattr(plain, f) for f in _cnew.TOKEN_FIELDS]
+    assert set(_cnew.TOKEN_FIELDS) == set(fastparse.Token.__slots__)
+
+
 def test_records_made_from_c_are_the_records_their_classes_make():
+    from fsmlang.diagnostics import Diagnostic
     from fsmlang.syntax import _cnew
     from fsmlang.syntax import ast as A
 
+    def fields(x) -> list:
+        return [(f.name, getattr(x, f.name)) for f in dataclasses.fields(x)]
+
     span = Span(1, 2, 3, 4, "p.fsp")
-    made = _cnew.new(Span, 1, 2, 3, 4, "p.fsp")
-    assert deep(made) == deep(span) and made.path == "p.fsp" and vars(made) == vars(span)
+    made = _cnew.new(Span, 1, 2, 3, 4, "p.fsp")  # a slotted record: stored into its slots
+    assert deep(made) == deep(span) and made.path == "p.fsp" and fields(made) == fields(span)
+    assert not hasattr(made, "__dict__") and not gc.is_tracked(made)
     assert deep(_cnew.new(Span, 1, 2, 3, 4)) == deep(Span(1, 2, 3, 4))  # a default
     ref = _cnew.new(A.Ref, "P")  # defaults, a default factory among them
-    assert deep(ref) == deep(A.Ref("P")) and list(vars(ref)) == list(vars(A.Ref("P")))
+    assert deep(ref) == deep(A.Ref("P")) and fields(ref) == fields(A.Ref("P"))
+    between = _cnew.span_between(Span(1, 2, 3, 4, "a"), Span(5, 6, 7, 8, "b"), "q.fsp")
+    assert deep(between) == deep(Span(1, 2, 7, 8, "q.fsp")) and not gc.is_tracked(between)
+    note = _cnew.new(Diagnostic, "note", "x", "m", span)  # a record with a dict: set as attributes
+    assert vars(note) == vars(Diagnostic("note", "x", "m", span))
     with pytest.raises(TypeError):
         _cnew.new(A.Ref)  # a missing field: the class's own error
     with pytest.raises(dataclasses.FrozenInstanceError):
