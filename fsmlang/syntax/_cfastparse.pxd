@@ -24,4 +24,9 @@ cdef Py_ssize_t _scan(str text, Py_ssize_t pos, Py_ssize_t n, Py_ssize_t code, i
 
 # The scan plan's layout and _scan's codes: C constants, so _scan's arithmetic stays in C.
 cdef Py_ssize_t PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
+cdef Py_ssize_t AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS, NO_AHEAD, AHEAD, NOT_AHEAD
 cdef Py_ssize_t SHAPE_STEP, REGEX_STEP, SCAN_REGEX, SCAN_NONE, TID_BASE
+
+@cython.locals(q=cython.Py_ssize_t, f=cython.Py_ssize_t, c=cython.Py_ssize_t, found=cython.bint)
+cdef bint _ahead_holds(str text, Py_ssize_t p, Py_ssize_t n, int[:] plan, Py_ssize_t at,
+                       unsigned char[:] members)

@@ -5,9 +5,10 @@ The result is the lark path's, node for node and span for span, because every pi
    contextual lexer), tried at each character only over the terminals that may start with that
    character (FIRST_CHARS: the others fail there, so the first match is the same; a test compares
    the two). The alternatives of a simple shape (SCAN_SHAPES: literals, ASCII classes, one final
-   greedy repeat) are matched by _scan without the regex engine, in the same order, up to the
-   first that cannot fail or the first that needs the regex, which then matches from that
-   character as before (so compiled, a name or a number costs a C loop, not a match object).
+   greedy repeat, one final lookahead) are matched by _scan without the regex engine, in the
+   same order, up to the first that cannot fail or the first that needs the regex, which then
+   matches from that character as before (so compiled, a name, a number or a dot costs a C loop,
+   not a match object).
    lark's contextual lexer matches, in each parser state, the first
    alternative among that state's terminals in the same order; when the root lexer's token is one
    the state accepts, every alternative before it failed to match here, so the state's lexer finds
@@ -129,17 +130,21 @@ TID_BASE = 256
 
 def _shape_cannot_fail(shape: tuple, char: str) -> bool:
     """Whether `shape` (SCAN_SHAPES) matches wherever its text starts with `char`."""
-    singles, final, least = shape
+    singles, final, least, ahead = shape
+    if ahead is not None:
+        return False
     if not singles:
         return char in final
     return len(singles) == 1 and char in singles[0] and (final is None or least == 0)
 
 
 # The layout of _scan_plans' array: per character code (129 of them) its first step and its
-# number of steps, then the steps, STEP_SIZE ints each (fields at the offsets below), then the
-# class numbers the steps' one-character parts name.
-PLAN_HEADER, STEP_SIZE = 2 * 129, 6
-KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST = range(STEP_SIZE)
+# number of steps, then the steps, STEP_SIZE ints each (fields at the offsets below: a lookahead's
+# kind is one of NO_AHEAD, AHEAD, NOT_AHEAD; a class -1 is none), then the class numbers the steps'
+# one-character parts name.
+PLAN_HEADER, STEP_SIZE = 2 * 129, 9
+KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST, AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS = range(STEP_SIZE)
+NO_AHEAD, AHEAD, NOT_AHEAD = range(3)
 
 
 def _scan_plans() -> tuple[array, array]:
@@ -172,11 +177,16 @@ def _scan_plans() -> tuple[array, array]:
             shape = T.SCAN_SHAPES[name]
             tid = T.TERMINALS.index(name)
             if shape is None or char is None:
-                steps.append([REGEX_STEP, tid, 0, 0, -1, 0])
+                steps.append([REGEX_STEP, tid, 0, 0, -1, 0, NO_AHEAD, -1, -1])
                 break
-            one_chars, rest, least = shape
+            one_chars, rest, least, ahead = shape
+            look = [NO_AHEAD, -1, -1]
+            if ahead is not None:
+                positive, skip, chars = ahead
+                look = [AHEAD if positive else NOT_AHEAD, class_number(skip) if skip else -1,
+                        class_number(chars)]
             steps.append([SHAPE_STEP, tid, len(singles), len(one_chars),
-                          -1 if rest is None else class_number(rest), least])
+                          -1 if rest is None else class_number(rest), least, *look])
             singles.extend(class_number(c) for c in one_chars)
             if _shape_cannot_fail(shape, char):
                 break
@@ -225,8 +235,28 @@ def _scan(text: str, pos: int, n: int, code: int, plan, members) -> int:
             if q - p < plan[at + LEAST]:
                 continue
             p = q
+        if plan[at + AHEAD_KIND] != NO_AHEAD and not _ahead_holds(text, p, n, plan, at, members):
+            continue
         return p * TID_BASE + plan[at + TID]
     return SCAN_NONE
+
+
+def _ahead_holds(text: str, p: int, n: int, plan, at: int, members) -> bool:
+    """Whether the lookahead of the step at `at` holds at `p`: its skipped class passed over, the
+    next character is (AHEAD) or is not (NOT_AHEAD) in its class; the end of the text is in none."""
+    q = p
+    f = plan[at + AHEAD_SKIP]
+    if f >= 0:
+        while q < n:
+            c = ord(text[q])
+            if not members[f * 129 + (c if c < 128 else 128)]:
+                break
+            q += 1
+    found = False
+    if q < n:
+        c = ord(text[q])
+        found = members[plan[at + AHEAD_CLASS] * 129 + (c if c < 128 else 128)] != 0
+    return found == (plan[at + AHEAD_KIND] == AHEAD)
 
 
 def _character_lexer(lexers: list, code: int) -> tuple:

@@ -109,10 +109,13 @@ def _first_chars(regexp: str) -> str | None:
 
 def _scan_shape(regexp: str):
     """`regexp` as a shape the fast lexer matches without the regex engine, or None: (the
-    one-character classes it starts with, each an ASCII string, then a class repeated greedily to
-    its end or None, that repeat's least count). Only a pattern that is exactly this qualifies
-    (literals and classes of ASCII characters, one final `x*` or `x+`), so a match of the shape is
-    the regex's match: nothing follows the repeat that could make it give characters back."""
+    one-character classes it starts with, each an ASCII string; then a class repeated greedily or
+    None, and that repeat's least count; then a lookahead or None). Only a pattern that is exactly
+    this qualifies (literals and classes of ASCII characters, one final `x*` or `x+`, then at most
+    one `(?=s*c)` or `(?!s*c)` with classes s and c disjoint), so a match of the shape is the
+    regex's match: nothing follows the repeat that could make it give characters back, and the
+    lookahead's `s*` skipped greedily finds the one character c is tried at (what it skips is
+    never in c). A lookahead is (whether it must match, the skipped class or "", c)."""
     try:
         from re import _constants as C
         from re import _parser
@@ -120,23 +123,52 @@ def _scan_shape(regexp: str):
         import sre_constants as C
         import sre_parse as _parser
 
-    def one_char(op, arg):
-        chars = {chr(arg)} if op is C.LITERAL else _class_chars(arg, C) if op is C.IN else {None}
-        return None if None in chars or any(ord(c) > 127 for c in chars) else "".join(sorted(chars))
-
     items = list(_parser.parse(regexp))
+    ahead = None
+    if items and items[-1][0] in (C.ASSERT, C.ASSERT_NOT):
+        op, (direction, sub) = items.pop()
+        ahead = _lookahead(op is C.ASSERT, direction, list(sub), C)
+        if ahead is None:
+            return None
     final, least = None, 0
     if items and items[-1][0] is C.MAX_REPEAT:
-        low, high, sub = items.pop()[1]
-        if high is not C.MAXREPEAT or low > 1 or len(sub) != 1:
-            return None
-        final, least = one_char(*list(sub)[0]), low
+        final, least = _greedy_class(items.pop()[1], C)
         if final is None:
             return None
-    singles = tuple(one_char(op, arg) for op, arg in items)
+    singles = tuple(_one_char(op, arg, C) for op, arg in items)
     if None in singles or not (singles or final):
         return None
-    return singles, final, least
+    return singles, final, least, ahead
+
+
+def _one_char(op, arg, C) -> str | None:
+    """The ASCII characters one LITERAL or IN item matches, as a sorted string; None otherwise."""
+    chars = {chr(arg)} if op is C.LITERAL else _class_chars(arg, C) if op is C.IN else {None}
+    return None if None in chars or any(ord(c) > 127 for c in chars) else "".join(sorted(chars))
+
+
+def _greedy_class(repeat, C) -> tuple[str | None, int]:
+    """(class, least) of a MAX_REPEAT item `x*` or `x+` of one class x; (None, 0) otherwise."""
+    low, high, sub = repeat
+    if high is not C.MAXREPEAT or low > 1 or len(sub) != 1:
+        return None, 0
+    return _one_char(*list(sub)[0], C), low
+
+
+def _lookahead(positive: bool, direction: int, sub: list, C):
+    """A lookahead `(?=s*c)` / `(?!s*c)` as (positive, s or "", c); None for any other assertion."""
+    if direction != 1 or not sub:
+        return None
+    skip = ""
+    if len(sub) == 2 and sub[0][0] is C.MAX_REPEAT:
+        skip, least = _greedy_class(sub[0][1], C)
+        if skip is None or least != 0:
+            return None
+        sub = sub[1:]
+    chars = _one_char(*sub[0], C) if len(sub) == 1 else None
+    if chars is None or set(skip) & set(chars):
+        return None
+    return positive, skip, chars
 
 
 def _class_chars(items, C) -> frozenset:
