@@ -8,7 +8,18 @@ modifier word this builder made) is never a token. It imports no lark, so the fa
 from __future__ import annotations
 
 from ..diagnostics import Span
-from . import ast as A
+
+# The node classes by name: compiled, a module global is a cached look-up, `ast.X` a getattr.
+# isort: off
+from .ast import (AnimationDef, AssertDef, At, Binary, CForall, CIf, CLabel, CParallel, CRef,
+                  CRelabel, CShare, Choice, ChoiceItem, CompositeDef, ConstDef, ControllerDef,
+                  ControllerSpecDef, Count, End, Error, FluentDef, Hiding, If, ImportDef, IndexBind,
+                  IndexExpr, IndexRange, IndexSet, Int, LBinary, LCall, LNot, LQuant, LRef, LRigid,
+                  LUnary, Label, Labels, LocalDef, MenuDef, Name, PIndex, PName, PSet, PUpper,
+                  Param, ProcessDef, ProgressDef, RangeDef, RangeLit, RangeRef, Ref, RelabelForall,
+                  RelabelPair, Seq, SetDef, SetElem, SetLit, SetRef, Spec, SpecName, Stop, Term,
+                  Unary, Var)
+# isort: on
 
 try:  # the half million nodes and spans of a large spec, made without their Python __init__
     from ._cnew import new as _new
@@ -115,16 +126,16 @@ class AstBuilder:
 
     # ---- top level ------------------------------------------------------------------------------
     def start(self, children):
-        return _new(A.Spec, tuple(children), self.path)
+        return _new(Spec, tuple(children), self.path)
 
     def const_def(self, c):
-        return _new(A.ConstDef, str(c[0]), c[1], _span_of(c, self.path))
+        return _new(ConstDef, str(c[0]), c[1], _span_of(c, self.path))
 
     def range_def(self, c):
-        return _new(A.RangeDef, str(c[0]), c[1], c[2], _span_of(c, self.path))
+        return _new(RangeDef, str(c[0]), c[1], c[2], _span_of(c, self.path))
 
     def set_def(self, c):
-        return _new(A.SetDef, str(c[0]), c[1], _span_of(c, self.path))
+        return _new(SetDef, str(c[0]), c[1], _span_of(c, self.path))
 
     def modifier(self, c):
         return str(c[0])
@@ -133,7 +144,7 @@ class AstBuilder:
         return tuple(c)
 
     def param(self, c):
-        return _new(A.Param, str(c[0]), c[1], _span_of(c, self.path))
+        return _new(Param, str(c[0]), c[1], _span_of(c, self.path))
 
     def process_def(self, c):
         mods = frozenset(x for x in c if type(x) is str)
@@ -141,14 +152,14 @@ class AstBuilder:
         # name, params (or None), accept (True or None), body, local definitions..., suffix
         name_tok, params, accept = rest[0], rest[1] or (), bool(rest[2])
         body = self._as_process(rest[3])
-        locals_ = tuple(x for x in rest[4:] if isinstance(x, A.LocalDef))
+        locals_ = tuple(x for x in rest[4:] if isinstance(x, LocalDef))
         alpha, relabel, hiding = next(x for x in rest[4:] if isinstance(x, tuple))
-        return _new(A.ProcessDef, str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
+        return _new(ProcessDef, str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
                             _span_of(c, self.path), _tok_span(name_tok, self.path), accept)
 
     def local_def(self, c):
         name, accept, indices, body = c
-        return _new(A.LocalDef, str(name), tuple(indices or ()), self._as_process(body),
+        return _new(LocalDef, str(name), tuple(indices or ()), self._as_process(body),
                     _span_of(c, self.path), bool(accept))
 
     def accept(self, c):
@@ -156,7 +167,7 @@ class AstBuilder:
 
     def import_def(self, c):
         name, file = c
-        return _new(A.ImportDef, str(name), str(file)[1:-1], _span_of(c, self.path),
+        return _new(ImportDef, str(name), str(file)[1:-1], _span_of(c, self.path),
                     _tok_span(name, self.path))
 
     def suffix(self, c):
@@ -166,61 +177,61 @@ class AstBuilder:
         return c[0]
 
     def hide(self, c):
-        return _new(A.Hiding, False, c[1], _span_of(c, self.path))
+        return _new(Hiding, False, c[1], _span_of(c, self.path))
 
     def interface(self, c):
-        return _new(A.Hiding, True, c[0], _span_of(c, self.path))
+        return _new(Hiding, True, c[0], _span_of(c, self.path))
 
     # ---- process terms --------------------------------------------------------------------------
-    def _as_process(self, x) -> A.Term:
+    def _as_process(self, x) -> Term:
         """Interpret a label-shaped element as a process reference where a process must stand."""
         if _is_token(x):
             span = _tok_span(x, self.path)
-            return {"STOP": A.Stop, "END": A.End, "ERROR": A.Error}[x.type](span)
-        if isinstance(x, A.Labels):
+            return {"STOP": Stop, "END": End, "ERROR": Error}[x.type](span)
+        if isinstance(x, Labels):
             parts = x.parts
-            if not isinstance(parts[0], A.PUpper):
+            if not isinstance(parts[0], PUpper):
                 self._fail(f"'{_labels_text(x)}' is an action, but a process is expected here "
                            "(a process name starts with an upper-case letter)", x.span)
             indices = []
             for p in parts[1:]:
-                if not isinstance(p, A.PIndex) or not isinstance(p.index, A.IndexExpr):
+                if not isinstance(p, PIndex) or not isinstance(p.index, IndexExpr):
                     self._fail(f"'{_labels_text(x)}' is not a process reference: after the process "
                                "name only indices such as [i+1] may follow", x.span)
                 indices.append(p.index.expr)
-            return _new(A.Ref, parts[0].name, tuple(indices), None, x.span)
+            return _new(Ref, parts[0].name, tuple(indices), None, x.span)
         return x
 
     def call(self, c):
         ref = self._as_process(c[0])
-        return _new(A.Ref, ref.name, ref.indices, tuple(c[1]), _span_of(c, self.path))
+        return _new(Ref, ref.name, ref.indices, tuple(c[1]), _span_of(c, self.path))
 
     def args(self, c):
         return tuple(c)
 
     def seq(self, c):
-        return _new(A.Seq, tuple(self._as_process(x) for x in c), _span_of(c, self.path))
+        return _new(Seq, tuple(self._as_process(x) for x in c), _span_of(c, self.path))
 
     def if_term(self, c):
         cond, then, orelse = c
-        return _new(A.If, cond, self._as_process(then),
+        return _new(If, cond, self._as_process(then),
                     None if orelse is None else self._as_process(orelse), _span_of(c, self.path))
 
     def choice(self, c):
-        return _new(A.Choice, tuple(c), _span_of(c, self.path))
+        return _new(Choice, tuple(c), _span_of(c, self.path))
 
     def guard(self, c):
         return c[0]
 
     def choice_item(self, c):
         guard, (actions, then) = c
-        return _new(A.ChoiceItem, guard, actions, then, _span_of(c, self.path))
+        return _new(ChoiceItem, guard, actions, then, _span_of(c, self.path))
 
     def prefix(self, c):
         *actions, last = c
         for a in actions:
-            if not isinstance(a, A.Labels):
-                what = ("a process" if isinstance(a, (A.Ref, A.Seq, A.Choice, A.If)) or _is_token(a)
+            if not isinstance(a, Labels):
+                what = ("a process" if isinstance(a, (Ref, Seq, Choice, If)) or _is_token(a)
                         else "this")
                 span = getattr(a, "span", None) or (_tok_span(a, self.path) if _is_token(a)
                                                     else _span_of(c, self.path))
@@ -232,32 +243,32 @@ class AstBuilder:
         mods = frozenset(x for x in c if type(x) is str)
         rest = [x for x in c if type(x) is not str]
         name_tok, params, body, priority, hiding = rest[:5]
-        return _new(A.CompositeDef, str(name_tok), tuple(params or ()), body, priority, hiding, mods,
+        return _new(CompositeDef, str(name_tok), tuple(params or ()), body, priority, hiding, mods,
                               _span_of(c, self.path), _tok_span(name_tok, self.path))
 
     def comp_expr(self, c):
         body, relabel = c
         if relabel is not None:
-            return _new(A.CRelabel, body, relabel, _span_of(c, self.path))
+            return _new(CRelabel, body, relabel, _span_of(c, self.path))
         return body
 
     def comp_forall(self, c):
-        return _new(A.CForall, tuple(c[0]), c[1], _span_of(c, self.path))
+        return _new(CForall, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def comp_if(self, c):
-        return _new(A.CIf, c[0], c[1], c[2], _span_of(c, self.path))
+        return _new(CIf, c[0], c[1], c[2], _span_of(c, self.path))
 
     def comp_label(self, c):
-        return _new(A.CLabel, c[0], c[1], _span_of(c, self.path))
+        return _new(CLabel, c[0], c[1], _span_of(c, self.path))
 
     def comp_share(self, c):
-        return _new(A.CShare, c[0], c[1], _span_of(c, self.path))
+        return _new(CShare, c[0], c[1], _span_of(c, self.path))
 
     def comp_ref(self, c):
-        return _new(A.CRef, str(c[0]), None if c[1] is None else tuple(c[1]), _span_of(c, self.path))
+        return _new(CRef, str(c[0]), None if c[1] is None else tuple(c[1]), _span_of(c, self.path))
 
     def comp_parallel(self, c):
-        return _new(A.CParallel, tuple(c), _span_of(c, self.path))
+        return _new(CParallel, tuple(c), _span_of(c, self.path))
 
     def priority_low(self, c):
         return (False, c[0])
@@ -273,35 +284,35 @@ class AstBuilder:
         return tuple(c)
 
     def relabel_pair(self, c):
-        return _new(A.RelabelPair, c[0], c[1], _span_of(c, self.path))
+        return _new(RelabelPair, c[0], c[1], _span_of(c, self.path))
 
     def relabel_forall(self, c):
-        return _new(A.RelabelForall, tuple(c[0]), c[1], _span_of(c, self.path))
+        return _new(RelabelForall, tuple(c[0]), c[1], _span_of(c, self.path))
 
     # ---- labels and sets ------------------------------------------------------------------------
     def labels(self, c):
-        return _new(A.Labels, tuple(c), _span_of(c, self.path))
+        return _new(Labels, tuple(c), _span_of(c, self.path))
 
     def lab_name(self, c):
-        return _new(A.PName, str(c[0]), _span_of(c, self.path))
+        return _new(PName, str(c[0]), _span_of(c, self.path))
 
     def lab_upper(self, c):
-        return _new(A.PUpper, str(c[0]), _span_of(c, self.path))
+        return _new(PUpper, str(c[0]), _span_of(c, self.path))
 
     def lab_set(self, c):
-        return _new(A.PSet, c[0], _span_of(c, self.path))
+        return _new(PSet, c[0], _span_of(c, self.path))
 
     def lab_index(self, c):
-        return _new(A.PIndex, c[-1], _span_of(c, self.path))
+        return _new(PIndex, c[-1], _span_of(c, self.path))
 
     def lab_dot_name(self, c):
-        return _new(A.PName, str(c[1]), _span_of(c, self.path))
+        return _new(PName, str(c[1]), _span_of(c, self.path))
 
     def lab_dot_upper(self, c):
-        return _new(A.PUpper, str(c[1]), _span_of(c, self.path))
+        return _new(PUpper, str(c[1]), _span_of(c, self.path))
 
     def lab_dot_set(self, c):
-        return _new(A.PSet, c[1], _span_of(c, self.path))
+        return _new(PSet, c[1], _span_of(c, self.path))
 
     def brackets(self, c):
         return tuple(c)
@@ -310,22 +321,22 @@ class AstBuilder:
         return c[0]
 
     def index_expr(self, c):
-        return _new(A.IndexExpr, c[0], _span_of(c, self.path))
+        return _new(IndexExpr, c[0], _span_of(c, self.path))
 
     def index_range(self, c):
-        return _new(A.IndexRange, c[0], c[1], _span_of(c, self.path))
+        return _new(IndexRange, c[0], c[1], _span_of(c, self.path))
 
     def index_bind(self, c):
-        return _new(A.IndexBind, str(c[0]), c[1], _span_of(c, self.path))
+        return _new(IndexBind, str(c[0]), c[1], _span_of(c, self.path))
 
     def index_set(self, c):
-        return _new(A.IndexSet, c[0], _span_of(c, self.path))
+        return _new(IndexSet, c[0], _span_of(c, self.path))
 
     def range_literal(self, c):
-        return _new(A.RangeLit, c[0], c[1], _span_of(c, self.path))
+        return _new(RangeLit, c[0], c[1], _span_of(c, self.path))
 
     def range_named(self, c):
-        return _new(A.RangeRef, str(c[0]), _span_of(c, self.path))
+        return _new(RangeRef, str(c[0]), _span_of(c, self.path))
 
     def range_set(self, c):
         return c[0]
@@ -333,42 +344,42 @@ class AstBuilder:
     def set_expr(self, c):
         x = c[0]
         if _is_token(x):
-            return _new(A.SetRef, str(x), _tok_span(x, self.path))
+            return _new(SetRef, str(x), _tok_span(x, self.path))
         return x
 
     def set_literal(self, c):
         elems = tuple(e for e in c if e is not None)
         if not elems and self._empty_braces:  # `{}`: its braces are its only tokens
-            return _new(A.SetLit, elems, _span_of(self._empty_braces[-1], self.path))
-        return _new(A.SetLit, elems, _span_of(c, self.path))
+            return _new(SetLit, elems, _span_of(self._empty_braces[-1], self.path))
+        return _new(SetLit, elems, _span_of(c, self.path))
 
     def set_elem(self, c):
-        labels = [x for x in c if isinstance(x, A.Labels)]
-        return _new(A.SetElem, labels[0], tuple(labels[1:]), _span_of(c, self.path))
+        labels = [x for x in c if isinstance(x, Labels)]
+        return _new(SetElem, labels[0], tuple(labels[1:]), _span_of(c, self.path))
 
     def label_elem(self, c):
         """Labels; a lone set as its SetLit/SetRef; a difference (`A\\{p}`) as a SetElem."""
-        labels = [x for x in c if isinstance(x, A.Labels)]
+        labels = [x for x in c if isinstance(x, Labels)]
         if len(labels) > 1:
-            return _new(A.SetElem, labels[0], tuple(labels[1:]), _span_of(c, self.path))
+            return _new(SetElem, labels[0], tuple(labels[1:]), _span_of(c, self.path))
         return labels[0]
 
     @staticmethod
     def _as_set(x):
         """A label element where a set stands: `{a,b}` and `S` become the set itself."""
-        if isinstance(x, A.Labels) and len(x.parts) == 1:
+        if isinstance(x, Labels) and len(x.parts) == 1:
             p = x.parts[0]
-            if isinstance(p, A.PSet):
+            if isinstance(p, PSet):
                 return p.set
-            if isinstance(p, A.PUpper):
-                return _new(A.SetRef, p.name, p.span)
+            if isinstance(p, PUpper):
+                return _new(SetRef, p.name, p.span)
         return x
 
     # ---- analyses -------------------------------------------------------------------------------
     def progress_def(self, c):
         name, indices, body = c
         actions, condition = body
-        return _new(A.ProgressDef, str(name), tuple(indices or ()), actions, condition,
+        return _new(ProgressDef, str(name), tuple(indices or ()), actions, condition,
                     _span_of(c, self.path))
 
     def progress_simple(self, c):
@@ -378,11 +389,11 @@ class AstBuilder:
         return (self._as_set(c[1]), self._as_set(c[0]))
 
     def menu_def(self, c):
-        return _new(A.MenuDef, str(c[0]), self._as_set(c[1]), _span_of(c, self.path))
+        return _new(MenuDef, str(c[0]), self._as_set(c[1]), _span_of(c, self.path))
 
     def fluent_def(self, c):
         name, indices, init, term, initially = c
-        return _new(A.FluentDef, str(name), tuple(indices or ()), init, term, initially,
+        return _new(FluentDef, str(name), tuple(indices or ()), init, term, initially,
                     _span_of(c, self.path))
 
     def initially(self, c):
@@ -390,7 +401,7 @@ class AstBuilder:
 
     def _assertion(self, kind, c):
         name, params, indices, formula, alpha = c
-        return _new(A.AssertDef, kind, str(name), tuple(indices or ()), formula, _span_of(c, self.path),
+        return _new(AssertDef, kind, str(name), tuple(indices or ()), formula, _span_of(c, self.path),
                            tuple(params or ()), alpha, _tok_span(name, self.path))
 
     # ---- controller synthesis ---------------------------------------------------------------------
@@ -402,7 +413,7 @@ class AstBuilder:
                 where = span if span.line > 0 else _tok_span(name, self.path)
                 self._fail(f"the controllerSpec {name} has two '{key}' clauses", where)
             fields[key] = value
-        return _new(A.ControllerSpecDef, str(name), fields.get("safety", ()), fields.get("assumption", ()),
+        return _new(ControllerSpecDef, str(name), fields.get("safety", ()), fields.get("assumption", ()),
                                    fields.get("liveness", ()), fields.get("controllable"),
                                    fields.get("marking"), "nonblocking" in fields, _span_of(c, self.path),
                                    _tok_span(name, self.path))
@@ -432,11 +443,11 @@ class AstBuilder:
         return tuple(x for x in c if x is not None)
 
     def spec_name(self, c):
-        return _new(A.SpecName, str(c[0]), _tok_span(c[0], self.path))
+        return _new(SpecName, str(c[0]), _tok_span(c[0], self.path))
 
     def controller_def(self, c):
         kind, name, env, goal = c[0], c[1], c[2], c[3]
-        return _new(A.ControllerDef, str(name), env, _new(A.SpecName, str(goal), _tok_span(goal, self.path)),
+        return _new(ControllerDef, str(name), env, _new(SpecName, str(goal), _tok_span(goal, self.path)),
                                str(kind) == "heuristic", _span_of(c, self.path), _tok_span(name, self.path))
 
     def ltl_alpha(self, c):
@@ -452,53 +463,53 @@ class AstBuilder:
         return self._assertion("ltl_property", c)
 
     def ltl_iff(self, c):
-        return _new(A.LBinary, "<->", c[0], c[1], _span_of(c, self.path))
+        return _new(LBinary, "<->", c[0], c[1], _span_of(c, self.path))
 
     def ltl_implies(self, c):
-        return _new(A.LBinary, "->", c[0], c[1], _span_of(c, self.path))
+        return _new(LBinary, "->", c[0], c[1], _span_of(c, self.path))
 
     def ltl_or(self, c):
-        return _new(A.LBinary, "||", c[0], c[1], _span_of(c, self.path))
+        return _new(LBinary, "||", c[0], c[1], _span_of(c, self.path))
 
     def ltl_and(self, c):
-        return _new(A.LBinary, "&&", c[0], c[1], _span_of(c, self.path))
+        return _new(LBinary, "&&", c[0], c[1], _span_of(c, self.path))
 
     def ltl_until(self, c):
-        return _new(A.LBinary, "U", c[0], c[2], _span_of(c, self.path))
+        return _new(LBinary, "U", c[0], c[2], _span_of(c, self.path))
 
     def ltl_weak_until(self, c):
-        return _new(A.LBinary, "W", c[0], c[2], _span_of(c, self.path))
+        return _new(LBinary, "W", c[0], c[2], _span_of(c, self.path))
 
     def ltl_not(self, c):
-        return _new(A.LNot, c[0], _span_of(c, self.path))
+        return _new(LNot, c[0], _span_of(c, self.path))
 
     def ltl_always(self, c):
-        return _new(A.LUnary, "[]", c[0], _span_of(c, self.path))
+        return _new(LUnary, "[]", c[0], _span_of(c, self.path))
 
     def ltl_eventually(self, c):
-        return _new(A.LUnary, "<>", c[0], _span_of(c, self.path))
+        return _new(LUnary, "<>", c[0], _span_of(c, self.path))
 
     def ltl_next(self, c):
-        return _new(A.LUnary, "X", c[1], _span_of(c, self.path))
+        return _new(LUnary, "X", c[1], _span_of(c, self.path))
 
     def ltl_forall(self, c):
-        return _new(A.LQuant, True, tuple(c[0]), c[1], _span_of(c, self.path))
+        return _new(LQuant, True, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def ltl_exists(self, c):
-        return _new(A.LQuant, False, tuple(c[0]), c[1], _span_of(c, self.path))
+        return _new(LQuant, False, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def ltl_ref(self, c):
-        return _new(A.LRef, c[0], _span_of(c, self.path))
+        return _new(LRef, c[0], _span_of(c, self.path))
 
     def ltl_call(self, c):
-        return _new(A.LCall, str(c[0]), tuple(c[1]), _span_of(c, self.path))
+        return _new(LCall, str(c[0]), tuple(c[1]), _span_of(c, self.path))
 
     def ltl_rigid(self, c):
-        return _new(A.LRigid, c[0], _span_of(c, self.path))
+        return _new(LRigid, c[0], _span_of(c, self.path))
 
     def animation_def(self, c):
         name, file, *clauses = c
-        return _new(A.AnimationDef, str(name), str(file)[1:-1], tuple(clauses), _span_of(c, self.path))
+        return _new(AnimationDef, str(name), str(file)[1:-1], tuple(clauses), _span_of(c, self.path))
 
     def anim_target(self, c):
         return ("target", str(c[0]))
@@ -522,28 +533,28 @@ class AstBuilder:
             shown = digits if len(digits) <= 20 else f"{digits[:12]}... ({len(digits)} digits)"
             self._fail(f"the number {shown} is too large: LTSA's integers are 32-bit "
                        f"(at most {2 ** 31 - 1})", _span_of(c, self.path))
-        return _new(A.Int, int(digits), _span_of(c, self.path))
+        return _new(Int, int(digits), _span_of(c, self.path))
 
     def e_var(self, c):
-        return _new(A.Var, str(c[0]), _span_of(c, self.path))
+        return _new(Var, str(c[0]), _span_of(c, self.path))
 
     def e_name(self, c):
-        return _new(A.Name, str(c[0]), _span_of(c, self.path))
+        return _new(Name, str(c[0]), _span_of(c, self.path))
 
     def e_label(self, c):
-        return _new(A.Label, str(c[0])[1:], _span_of(c, self.path))
+        return _new(Label, str(c[0])[1:], _span_of(c, self.path))
 
     def e_count(self, c):
-        return _new(A.Count, str(c[0]), _span_of(c, self.path))
+        return _new(Count, str(c[0]), _span_of(c, self.path))
 
     def e_at(self, c):
-        return _new(A.At, str(c[0]), c[1], _span_of(c, self.path))
+        return _new(At, str(c[0]), c[1], _span_of(c, self.path))
 
     def e_neg(self, c):
-        return _new(A.Unary, "-", c[0], _span_of(c, self.path))
+        return _new(Unary, "-", c[0], _span_of(c, self.path))
 
     def e_not(self, c):
-        return _new(A.Unary, "!", c[0], _span_of(c, self.path))
+        return _new(Unary, "!", c[0], _span_of(c, self.path))
 
     def unary_expr(self, c):  # unary plus
         return c[0]
@@ -551,7 +562,7 @@ class AstBuilder:
 
 def _binary(op: str):
     def callback(self, c):
-        return _new(A.Binary, op, c[0], c[1], _span_of(c, self.path))
+        return _new(Binary, op, c[0], c[1], _span_of(c, self.path))
     callback.__doc__ = f"`l {op} r`."
     return callback
 
@@ -563,7 +574,7 @@ for _name, _op in {"e_or": "||", "e_and": "&&", "e_bor": "|", "e_xor": "^", "e_b
     setattr(AstBuilder, _name, _binary(_op))
 
 
-def _labels_text(labels: A.Labels) -> str:
+def _labels_text(labels: Labels) -> str:
     """A short rendering of labels for messages."""
     from .printer import print_labels
 
