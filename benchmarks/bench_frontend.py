@@ -165,7 +165,8 @@ def main() -> None:
     print(f"{'parse (text -> AST)':<44}{t_parse:>12.2f} s")
     print(f"{'parse throughput':<44}{n_bytes / 1e6 / t_parse:>9.2f} MB/s")
     print(f"{'parse throughput, by CPU time':<44}{n_bytes / 1e6 / cpu_parse:>9.2f} MB/s"
-          f"   compiled parser: {'yes' if is_compiled() else 'no (pure Python modules)'}")
+          f"   goal 5 MB/s (issue 17); compiled parser: "
+          f"{'yes' if is_compiled() else 'no (pure Python modules)'}")
     print(f"{'parse throughput, lark path (today before)':<44}{n_bytes / 1e6 / t_lark:>9.2f} MB/s"
           f"   fast/lark {t_lark / t_parse:.1f}x")
     print(f"{'compile every process (AST -> LTS)':<44}{t_compile:>12.2f} s")
