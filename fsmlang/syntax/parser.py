@@ -134,9 +134,9 @@ _OPENERS = frozenset(b"([{")
 _NOT_BRACKETS = bytes(c for c in range(256) if c not in b"([{)]}")
 
 
-def _check_nesting(text: str, path: str) -> None:
-    """Refuse absurd nesting before parsing, so no recursion limit can be hit later."""
-    blank = _strip_comments(text)
+def _check_nesting(text: str, path: str, blank: str) -> None:
+    """Refuse absurd nesting before parsing, so no recursion limit can be hit later (`blank`: the
+    text with its comments blanked, _strip_comments)."""
     if _deepest_nesting(blank) <= MAX_NESTING:
         return
     depth = 0  # find the first bracket past the limit, for the message
@@ -448,7 +448,8 @@ def _in_assertion(text: str, offset: int) -> bool:
 
 def parse(text: str, path: str = "<string>") -> A.Spec:
     """Parse FSP text into an AST; raises FspSyntaxError (positioned) on the first syntax error."""
-    if not _strip_comments(text).strip():
+    blank = _strip_comments(text)  # (once: both pre-checks read it)
+    if blank.isspace() or not blank:
         raise FspSyntaxError([error("empty", "the file has no definitions", Span(1, 1, 1, 2, path),
                                     hint="a spec defines at least one process, e.g. P = (a -> P).")])
     if re.match(r"\s*des\s*\(", text):
@@ -456,7 +457,7 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
                                               "not an FSP spec", Span(1, 1, 1, 4, path),
                                     hint="`fsmlang lts FILE.aut` and `fsmlang equiv` read it; "
                                          "`fsmlang lts FILE.aut -f dot` converts it")])
-    _check_nesting(text, path)
+    _check_nesting(text, path, blank)
     spec = fast_parse(text, path)
     if spec is None:
         spec = lark_parse(text, path)
