@@ -145,33 +145,27 @@ def span_between(first, last, str path):
         if (<tuple>plan)[2] is None:  # not slotted: through its attributes
             return new(Span, first.line, first.column, last.end_line, last.end_column, path)
         _SPAN, _SPAN_AT = Span, (<tuple>plan)[2]
-    # a Span's or a token's fields read from their slots (the token's in TOKEN_FIELDS order)
-    cls = type(first)
-    if cls is _SPAN:
-        line, column = _slot(first, _SPAN_AT[0]), _slot(first, _SPAN_AT[1])
-    else:
-        at = _TOKEN_OFFSETS.get(cls)
-        if at is None:
-            line, column = first.line, first.column
-        else:
-            line, column = _slot(first, (<tuple>at)[3]), _slot(first, (<tuple>at)[4])
-    cls = type(last)
-    if cls is _SPAN:
-        end_line, end_column = _slot(last, _SPAN_AT[2]), _slot(last, _SPAN_AT[3])
-    else:
-        at = _TOKEN_OFFSETS.get(cls)
-        if at is None:
-            end_line, end_column = last.end_line, last.end_column
-        else:
-            end_line, end_column = _slot(last, (<tuple>at)[5]), _slot(last, (<tuple>at)[6])
     obj = PyType_GenericAlloc(_SPAN, 0)  # every slot empty (NULL)
-    _store(obj, <Py_ssize_t>_SPAN_AT[0], line)
-    _store(obj, <Py_ssize_t>_SPAN_AT[1], column)
-    _store(obj, <Py_ssize_t>_SPAN_AT[2], end_line)
-    _store(obj, <Py_ssize_t>_SPAN_AT[3], end_column)
+    _copy_place(obj, 0, first, 3, "line")
+    _copy_place(obj, 1, first, 4, "column")
+    _copy_place(obj, 2, last, 5, "end_line")
+    _copy_place(obj, 3, last, 6, "end_column")
     _store(obj, <Py_ssize_t>_SPAN_AT[4], path)
     PyObject_GC_UnTrack(obj)
     return obj
+
+
+cdef inline void _copy_place(object span, int field, object x, int in_token, str name) except *:
+    """Store field `name` of `x` into the new Span's field number `field`: read from x's slot
+    when x is a Span (the same field) or a token made by `token` (TOKEN_FIELDS' number
+    `in_token`), else as its attribute."""
+    cls = type(x)
+    if cls is _SPAN:
+        value = _slot(x, _SPAN_AT[field])
+    else:
+        at = _TOKEN_OFFSETS.get(cls)
+        value = getattr(x, name) if at is None else _slot(x, (<tuple>at)[in_token])
+    _store(span, <Py_ssize_t>_SPAN_AT[field], value)
 
 
 cdef inline object _slot(object obj, object offset):
