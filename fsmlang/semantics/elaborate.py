@@ -9,9 +9,10 @@ depth-first search from the start state, dropping what is unreachable.
 
 from __future__ import annotations
 
-from bisect import bisect_left
+import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from itertools import islice
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
@@ -327,10 +328,11 @@ class SequentialCompiler:
     # ---- step 3: transitions ----------------------------------------------------------------------
     def _choice(self, state: int, choice: A.Choice, scope: Scope) -> None:
         m = self.m
-        explicit = m.explicit
-        origin = m.names[state]
+        explicit, alphabet, budget = m.explicit, m.alphabet, m.budget
+        trans, trans_spans, names = m.transitions, m.trans_spans, m.names
         for item in choice.items:
-            if item.guard is not None and not as_int(evaluate(item.guard, scope), item.guard):
+            guard = item.guard
+            if guard is not None and not as_int(evaluate(guard, scope), guard):
                 continue
             actions, then = item.actions, item.then
             if len(actions) == 1 and type(then) is A.Ref and then.args is None:
@@ -339,10 +341,16 @@ class SequentialCompiler:
                 name = static_label(label)
                 if name is not None:
                     dst = None if then.indices else explicit.get(then.name)
-                    m.add(state, name, self._ref_state(then, scope) if dst is None else dst,
-                          label.span)
+                    if dst is None:
+                        dst = self._ref_state(then, scope)
+                    number = alphabet.get(name)
+                    if number is None or len(names) + len(trans) >= budget.due:
+                        m.add(state, name, dst, label.span)  # a new action, or the budget is due
+                    else:  # what m.add does for a known action below the budget's next look
+                        trans.append((state, number, dst))
+                        trans_spans.append(label.span)
                     continue
-            self._chain(state, actions, then, scope, origin, item.span)
+            self._chain(state, actions, then, scope, names[state], item.span)
 
     def _chain(self, state: int, actions: Sequence[A.Labels], then: A.Term, scope: Scope,
                origin: str, span: Span) -> None:
@@ -426,8 +434,8 @@ class SequentialCompiler:
         aliased = m.aliases.keys()
         if not trans or not aliased:
             return trans, spans
-        srcs, _, dsts = zip(*trans)
-        if aliased.isdisjoint(srcs) and aliased.isdisjoint(dsts):
+        if aliased.isdisjoint({s for s, _, _ in trans}) and \
+                aliased.isdisjoint({d for _, _, d in trans}):
             return trans, spans
         kept = [((rmap[s], a, rmap[d]), sp) for (s, a, d), sp in zip(trans, spans)
                 if rmap[s] != ERROR]
@@ -439,8 +447,7 @@ class SequentialCompiler:
         for key, body, scope, span in self._definitions:
             if type(body) is not A.Choice:  # (a choice is no alias: it has no step 2)
                 self._crunch(key, body, scope, span)
-        for key, body, scope, _span in self._definitions:
-            self._transitions(key, body, scope)
+        self._all_transitions()
         m = self.m
         rmap = self._resolved()
         start = rmap[0]
@@ -452,23 +459,39 @@ class SequentialCompiler:
             start = 0
         trans, spans = self._collapsed(rmap)
         moves = sorted(trans)  # each state's moves adjacent, by action then target: LTSA's order
-        order = ltsa_reachable_order(_Targets(moves), start)
+        targets: list[list[int]] = [[] for _ in range(len(m.names))]
+        for s, _, d in moves:
+            targets[s].append(d)
+        order = ltsa_reachable_order(targets, start)
         number: list[int | None] = [None] * (len(m.names) + 1)  # pre-state -> state; None: unreached
         for i, s in enumerate(order):
             number[s] = i
         number[-1] = ERROR
-        keys = [(number[s], a, number[d]) for s, a, d in trans]  # (source None: not reached)
-        tspans: dict[tuple[int, int, int], Span] = {}
-        for key, sp in zip(keys, spans):  # the first place written wins, as LTSA's first transition
-            if sp is not None and key[0] is not None and key not in tspans:
-                tspans[key] = sp
-        if len(order) < len(m.names):
-            keys = [k for k in keys if k[0] is not None]
+        transitions = _renumbered(moves, targets, order, number)
         ends = frozenset(number[e] for e in m.end_states if number[e] is not None)
-        lts = LTS(self.name, tuple(unique_state_names([m.names[s] for s in order])),
-                  (TAU, *m.alphabet), tuple(sorted(set(keys))), ends,
-                  state_spans=tuple(m.spans[s] for s in order), transition_spans=tspans,
+        names = [m.names[s] for s in order]
+        lts = LTS(self.name, tuple(names if len(set(names)) == len(names) else
+                                   unique_state_names(names)),
+                  (TAU, *m.alphabet), transitions, ends,
+                  state_spans=tuple(map(m.spans.__getitem__, order)),
+                  transition_spans=_first_spans(trans, spans, number, len(transitions)),
                   span=self.pdef.name_span)
+        unreachable = self._unreachable(rmap, number) if len(order) < len(m.names) else []
+        return lts, self._warnings(), unreachable
+
+    def _all_transitions(self) -> None:
+        """Step 3 over every definition in text order; a plain choice goes straight to _choice."""
+        explicit, accepting = self.m.explicit, self._accepting
+        for key, body, scope, _span in self._definitions:
+            if type(body) is A.Choice and key not in accepting:
+                self._choice(explicit[key], body, scope)  # what _transitions does for it
+            else:
+                self._transitions(key, body, scope)
+
+    def _unreachable(self, rmap: list[int], number: list[int | None]) -> list[tuple[str, Span | None]]:
+        """The explicit states never reached (name, place of definition), each name once, in
+        definition order; a state whose alias target is reached counts as reached."""
+        m = self.m
         unreachable = []
         reported: set[str] = set()
         for key, pre in m.explicit.items():
@@ -478,7 +501,7 @@ class SequentialCompiler:
                 if label not in reported:
                     reported.add(label)
                     unreachable.append((label, m.spans[pre]))
-        return lts, self._warnings(), unreachable
+        return unreachable
 
     def _warnings(self) -> list[Diagnostic]:
         """One warning per reference that named undefined states, however many it named."""
@@ -504,23 +527,44 @@ class SequentialCompiler:
         return out
 
 
-class _Targets:
-    """The targets of each state's moves, in move order: the successor view ltsa_reachable_order walks.
+def _renumbered(moves: list[tuple[int, int, int]], targets: list[list[int]], order: list[int],
+                number: list[int | None]) -> tuple[tuple[int, int, int], ...]:
+    """The moves of the reached states renumbered, sorted and without duplicates: the LTS's
+    transitions (what `sorted(set(...))` of the renumbered moves gives).
 
-    Invariant: `moves` is sorted, so the moves of one source are adjacent (found by bisection).
+    `moves` is sorted, so a state's moves are adjacent (targets[s] holds as many as it has) and in
+    action order; they are taken state by state in the new order, which is then sorted already
+    unless a state has two moves on one action (their targets' new numbers may come in another
+    order, or coincide): only then is the whole sorted.
     """
+    first = [0]
+    for t in targets:
+        first.append(first[-1] + len(t))
+    out = []
+    for i, s in enumerate(order):
+        out += [(i, a, number[d]) for _, a, d in moves[first[s]:first[s + 1]]]
+    if all(map(operator.lt, out, islice(out, 1, None))):
+        return tuple(out)
+    return tuple(sorted(set(out)))
 
-    def __init__(self, moves: list[tuple[int, int, int]]):
-        self.moves = moves
 
-    def __getitem__(self, s: int) -> list[int]:
-        moves = self.moves
-        k = bisect_left(moves, (s,))
-        out = []
-        while k < len(moves) and moves[k][0] == s:
-            out.append(moves[k][2])
-            k += 1
-        return out
+def _first_spans(trans: list[tuple[int, int, int]], spans: list[Span | None],
+                 number: list[int | None], n_transitions: int) -> dict[tuple[int, int, int], Span]:
+    """Each renumbered transition's place in the text: the first place it was written (as LTSA's
+    first transition), keyed in the order the transitions were made; unreached ones left out.
+
+    When every move was reached, each is one transition and each has a place, that is the moves'
+    keys zipped with their places (built in C)."""
+    keys = list(zip(map(number.__getitem__, [s for s, _, _ in trans]), [a for _, a, _ in trans],
+                    map(number.__getitem__, [d for _, _, d in trans])))
+    # (a Span is always true, None is not: all() finds a missing place without calling Span.__eq__)
+    if n_transitions == len(trans) and all(spans) and None not in number:
+        return dict(zip(keys, spans))
+    tspans: dict[tuple[int, int, int], Span] = {}
+    for key, sp in zip(keys, spans):
+        if sp is not None and key[0] is not None and key not in tspans:
+            tspans[key] = sp
+    return tspans
 
 
 _NAME_LIMIT = 240  # longer prefix-state names keep their head and tail (no quadratic growth)
