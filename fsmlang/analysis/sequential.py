@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Sequence
+from itertools import accumulate
 
 from ..model.lts import ERROR, LTS
 from .findings import Finding
@@ -28,53 +29,64 @@ MAX_TRANSITIONS = 3_000_000
 class SequentialGraph:
     """The reachable part of one LTS in breadth-first order: ids, parents, edges in LTSA's order.
 
-    Invariant: `order[i]` is the LTS state with BFS id i; `out[i]` lists (action, dst id or ERROR) in
-    the LTS's transition order, which is LTSA's eligible-transition order for a lone process.
+    Invariant: `order[i]` is the LTS state with BFS id i; `acts[i]` and `dsts[i]` are the actions and
+    the targets (BFS ids, or ERROR) of its moves, side by side, in the LTS's transition order, which is
+    LTSA's eligible-transition order for a lone process.
     """
 
     def __init__(self, lts: LTS):
-        table = lts.out_table()
-        ident = {0: 0}
         order = [0]
         self.parent = [-1]
         self.via = [0]
         self.depth = [0]
-        self.out: list[list[tuple[int, int]]] = []
+        self.acts: list[list[int]] = []
+        self.dsts: list[list[int]] = []
         self.first_error: tuple[int, int] | None = None
         self.error_edges: list[tuple[int, int]] = []  # (src id, action), in queue order
+        self.lts = lts
+        self.order = order
+        self._breadth_first(lts.transitions, _first_moves(lts.transitions, lts.n_states))
+        end = min(lts.end_states) if lts.end_states else -1
+        can_end = end > 0  # LTSA's isEND for one component (see packed.PackedTables)
+        stuck = [s for s in range(len(order)) if not self.dsts[s]]
+        self.ends = [s for s in stuck if can_end and order[s] == end]
+        self.deadlocks = [s for s in stuck if not (can_end and order[s] == end)]
+        self.n_transitions = sum(map(len, self.dsts))
+
+    def _breadth_first(self, trans: Sequence[tuple[int, int, int]], first: list[int]) -> None:
+        """Number the reachable states in queue order, recording each one's moves, parent and depth
+        and the moves into ERROR (the state's moves are trans[first[s]:first[s + 1]])."""
+        order, parent, via, depth = self.order, self.parent, self.via, self.depth
+        ident = [-1] * (len(first) - 1)  # LTS state -> BFS id (-1: not reached yet)
+        ident[0] = 0
         fresh_next = 0  # states of depth d+1 found so far, while depth d is expanded
         cur_depth = 0
         i = 0
         while i < len(order):
-            if self.depth[i] != cur_depth:
-                cur_depth, fresh_next = self.depth[i], 0
-            edges = []
-            for a, d in table[order[i]]:
+            if depth[i] != cur_depth:
+                cur_depth, fresh_next = depth[i], 0
+            s = order[i]
+            acts, dsts = [], []
+            for _, a, d in trans[first[s]:first[s + 1]]:
+                acts.append(a)
                 if d == ERROR:
                     if self.first_error is None:
                         self.first_error = (cur_depth + 1, fresh_next)
                     self.error_edges.append((i, a))
-                    edges.append((a, ERROR))
+                    dsts.append(ERROR)
                     continue
-                j = ident.get(d)
-                if j is None:
+                j = ident[d]
+                if j < 0:
                     j = ident[d] = len(order)
                     order.append(d)
-                    self.parent.append(i)
-                    self.via.append(a)
-                    self.depth.append(cur_depth + 1)
+                    parent.append(i)
+                    via.append(a)
+                    depth.append(cur_depth + 1)
                     fresh_next += 1
-                edges.append((a, j))
-            self.out.append(edges)
+                dsts.append(j)
+            self.acts.append(acts)
+            self.dsts.append(dsts)
             i += 1
-        self.lts = lts
-        self.order = order
-        end = min(lts.end_states) if lts.end_states else -1
-        can_end = end > 0  # LTSA's isEND for one component (see packed.PackedTables)
-        stuck = [s for s in range(len(order)) if not self.out[s]]
-        self.ends = [s for s in stuck if can_end and order[s] == end]
-        self.deadlocks = [s for s in stuck if not (can_end and order[s] == end)]
-        self.n_transitions = sum(len(e) for e in self.out)
 
     @property
     def n_reached(self) -> int:
@@ -102,6 +114,15 @@ class SequentialGraph:
     def state_label(self, state: int) -> str:
         """The LTS's own name for a BFS id."""
         return self.lts.state_names[self.order[state]]
+
+
+def _first_moves(trans: Sequence[tuple[int, int, int]], n: int) -> list[int]:
+    """first[s]: the place of state s's first move in the sorted transitions (first[n]: their
+    number), so trans[first[s]:first[s + 1]] are the moves of s."""
+    first = [0] * (n + 1)
+    for s, _, _ in trans:
+        first[s + 1] += 1
+    return list(accumulate(first))
 
 
 def explore_sequential(lts: LTS) -> tuple[SequentialGraph, SearchResult]:
@@ -135,52 +156,50 @@ def _components(g: SequentialGraph) -> list[int]:
 
     Kept here rather than taken from networkx or scipy: either import alone costs more than the
     whole check of a small spec, and this is the only graph question the lone-process path asks.
+    Each state on the depth-first path keeps an iterator over its targets, resumed where it left
+    off; a state is on Tarjan's stack exactly while it is numbered and not yet labelled.
     """
     n = g.n_reached
+    dsts = g.dsts
     index = [-1] * n
     low = [0] * n
     label = [-1] * n
-    on_stack = [False] * n
     stack: list[int] = []
     counter = 0
     comps = 0
     for root in range(n):
         if index[root] >= 0:
             continue
-        work = [(root, 0)]
         index[root] = low[root] = counter
         counter += 1
         stack.append(root)
-        on_stack[root] = True
+        work = [(root, iter(dsts[root]))]
         while work:
-            v, k = work[-1]
-            edges = g.out[v]
-            if k < len(edges):
-                work[-1] = (v, k + 1)
-                w = edges[k][1]
+            v, targets = work[-1]
+            for w in targets:
                 if w < 0:
                     continue
-                if index[w] < 0:
+                if index[w] < 0:  # a tree edge: w is explored first, v resumed after it
                     index[w] = low[w] = counter
                     counter += 1
                     stack.append(w)
-                    on_stack[w] = True
-                    work.append((w, 0))
-                elif on_stack[w]:
-                    low[v] = min(low[v], index[w])
-                continue
-            work.pop()
-            if work:
-                u = work[-1][0]
-                low[u] = min(low[u], low[v])
-            if low[v] == index[v]:
-                while True:  # v is the root of a component: pop it
-                    w = stack.pop()
-                    on_stack[w] = False
-                    label[w] = comps
-                    if w == v:
-                        break
-                comps += 1
+                    work.append((w, iter(dsts[w])))
+                    break
+                if label[w] < 0 and index[w] < low[v]:  # w on the stack
+                    low[v] = index[w]
+            else:  # every target of v seen
+                work.pop()
+                if work:
+                    u = work[-1][0]
+                    if low[v] < low[u]:
+                        low[u] = low[v]
+                if low[v] == index[v]:
+                    while True:  # v is the root of a component: pop it
+                        w = stack.pop()
+                        label[w] = comps
+                        if w == v:
+                            break
+                    comps += 1
     return label
 
 
@@ -188,10 +207,14 @@ def _terminal_sets(g: SequentialGraph) -> list[tuple[list[int], frozenset[int]]]
     """(states ascending, visible action ids) of each terminal set, ordered by the smallest state."""
     label = _components(g)
     is_open = set()
-    for v, edges in enumerate(g.out):
-        for _a, w in edges:
-            if w < 0 or label[w] != label[v]:
-                is_open.add(label[v])
+    for v, targets in enumerate(g.dsts):
+        lb = label[v]
+        if lb in is_open:
+            continue
+        for w in targets:
+            if w < 0 or label[w] != lb:
+                is_open.add(lb)
+                break
     members: dict[int, list[int]] = {}
     acts: dict[int, set[int]] = {}
     for v in range(g.n_reached):
@@ -199,13 +222,15 @@ def _terminal_sets(g: SequentialGraph) -> list[tuple[list[int], frozenset[int]]]
         if lb in is_open:
             continue
         members.setdefault(lb, []).append(v)
-        acts.setdefault(lb, set()).update(a for a, _w in g.out[v] if a != 0)  # 0 is tau
+        acts.setdefault(lb, set()).update(g.acts[v])
+    for present in acts.values():
+        present.discard(0)  # 0 is tau
     return sorted(((m, frozenset(acts[lb])) for lb, m in members.items()), key=lambda x: x[0][0])
 
 
 def _cycle(g: SequentialGraph, root: int) -> list[int]:
     """A cycle through `root`: its first transition, then a breadth-first shortest way back."""
-    first = next(((a, w) for a, w in g.out[root] if w >= 0), None)
+    first = next(((a, w) for a, w in zip(g.acts[root], g.dsts[root]) if w >= 0), None)
     if first is None:
         return []
     act, nxt = first
@@ -215,7 +240,7 @@ def _cycle(g: SequentialGraph, root: int) -> list[int]:
     queue = deque([nxt])
     while queue and root not in pred:
         u = queue.popleft()
-        for _a, w in g.out[u]:
+        for w in g.dsts[u]:
             if w >= 0 and w not in pred:
                 pred[w] = u
                 queue.append(w)
@@ -223,7 +248,7 @@ def _cycle(g: SequentialGraph, root: int) -> list[int]:
     v = root
     while v != nxt:
         u = pred[v]
-        path.append(next(a for a, w in g.out[u] if w == v))  # the first edge u -> v
+        path.append(next(a for a, w in zip(g.acts[u], g.dsts[u]) if w == v))  # the first edge u -> v
         v = u
     path.reverse()
     return [act, *path]
