@@ -23,7 +23,7 @@ def nondeterminism_findings(lts: LTS, severity: str = "warning") -> list[Finding
     twice = sorted({(s, a) for (s, a, _), (s2, a2, _) in zip(trans, trans[1:])
                     if s == s2 and a == a2 and a != 0})
     out = []
-    spans = lts.transition_spans or {}
+    spans = (lts.transition_spans or {}) if twice else {}  # (read only to place a finding)
     for s, a in twice:
         k = bisect_left(trans, (s, a, ERROR))
         dests = []

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import operator
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import field
 from itertools import islice
 
@@ -148,6 +148,45 @@ class LTS:
         from ..report.picture import picture
 
         return picture(self, "svg").decode("utf-8")
+
+
+class LazyMapping(Mapping):
+    """A read-only mapping made by `make()` on its first use, then that mapping's answers.
+
+    For a table most uses never read: LTS.transition_spans of an elaborated process (one entry per
+    transition) is read only to place a finding, and building it was a tenth of elaborating a
+    2 MB spec. Invariant: `make` is called at most once, and its result never changes after.
+    """
+
+    __slots__ = ("_make", "_made")
+
+    def __init__(self, make: Callable[[], Mapping]):
+        self._make: Callable[[], Mapping] | None = make
+        self._made: Mapping | None = None
+
+    def _mapping(self) -> Mapping:
+        if self._made is None:
+            self._made = self._make()  # type: ignore[misc]
+            self._make = None  # (what it held is freed)
+        return self._made
+
+    def __getitem__(self, key):
+        return self._mapping()[key]
+
+    def __iter__(self):
+        return iter(self._mapping())
+
+    def __len__(self) -> int:
+        return len(self._mapping())
+
+    def __contains__(self, key) -> bool:
+        return key in self._mapping()
+
+    def get(self, key, default=None):
+        return self._mapping().get(key, default)
+
+    def __repr__(self) -> str:
+        return repr(self._mapping())
 
 
 def _well_formed(transitions: Sequence[tuple[int, int, int]], n: int, na: int) -> bool:

@@ -16,7 +16,7 @@ from itertools import islice
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
-from ..model.lts import ERROR, LTS, TAU, ltsa_reachable_order, unique_state_names
+from ..model.lts import ERROR, LTS, TAU, LazyMapping, ltsa_reachable_order, unique_state_names
 from ..syntax import ast as A
 from . import scope as _scope
 from .scope import Scope, Value, as_int, evaluate, expand_labels, fail, index_bindings, static_label
@@ -474,7 +474,8 @@ class SequentialCompiler:
                                    unique_state_names(names)),
                   (TAU, *m.alphabet), transitions, ends,
                   state_spans=tuple(map(m.spans.__getitem__, order)),
-                  transition_spans=_first_spans(trans, spans, number, len(transitions)),
+                  transition_spans=LazyMapping(lambda: _first_spans(trans, spans, number,
+                                                                    len(transitions))),
                   span=self.pdef.name_span)
         unreachable = self._unreachable(rmap, number) if len(order) < len(m.names) else []
         return lts, self._warnings(), unreachable
