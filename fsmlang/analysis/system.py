@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -79,8 +80,7 @@ def check_system(
     findings = prog = None
     if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS and \
             system.n_states <= max_states:
-        graph, result = explore_sequential(system)
-        clean = result.verdict == "OK" and not (run_progress and progress_sequential(graph, progress))
+        result, clean = _sequential(system, progress, run_progress)
         if clean:
             findings, prog = [], []
     if findings is None:
@@ -95,3 +95,19 @@ def check_system(
         name=result.name, states=result.states, transitions=result.transitions, findings=findings,
         safety=result.verdict, progress="VIOLATION" if prog else "OK", search=result, _system=system,
     )
+
+
+def _sequential(lts: LTS, progress: Sequence[ProgressSpec], run_progress: bool) -> tuple[SearchResult, bool]:
+    """The lone-process search of `lts`, and whether it found nothing (safety, and progress if run).
+
+    The cycle collector is paused meanwhile: the graph's lists hold no cycles and stay reachable
+    until the answer is made, so collecting while they grow finds nothing to free."""
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        graph, result = explore_sequential(lts)
+        return result, result.verdict == "OK" and not (run_progress and
+                                                       progress_sequential(graph, progress))
+    finally:
+        if collecting:
+            gc.enable()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Callable, Iterable, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -234,6 +235,12 @@ class Program:
                  span or pdef.span, code="recursion")
         self._check_instance_depth(name, args, span or pdef.span)
         self._in_progress[key] = None
+        # the cycle collector paused while the machine is built: its lists, tuples and dicts hold no
+        # cycles and stay reachable until the LTS is made, so a collection while they grow finds
+        # nothing to free (and cost a tenth of elaborating a 2 MB spec); no frame is added for it,
+        # as nested instances (P(N) -> P(N+1)) spend the stack
+        collecting = gc.isenabled()
+        gc.disable()
         try:
             params = parameter_values(pdef, args, Scope(self.globals), span or pdef.span)
             comp = SequentialCompiler(self, pdef, params, instance_name(name, args))
@@ -245,6 +252,8 @@ class Program:
             lts = self._process_modifiers(lts, pdef.modifiers)
         finally:
             self._in_progress.pop(key, None)
+            if collecting:
+                gc.enable()
         self._cache[key] = lts
         return lts
 
