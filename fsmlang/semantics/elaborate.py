@@ -162,10 +162,19 @@ class SequentialCompiler:
         self._definitions.append((key, pdef.body, self.scope, pdef.name_span))
         if pdef.accept:
             self._accepting.add(key)
+        m, scope, definitions = self.m, self.scope, self._definitions
+        explicit = m.explicit
         for loc in pdef.locals:
-            if loc.name in ("STOP", "END", "ERROR"):
-                fail(f"'{loc.name}' is reserved and cannot name a local process", loc.span)
-            bindings = index_bindings(loc.indices, self.scope) if loc.indices else (((), self.scope),)
+            name, indices, span = loc.name, loc.indices, loc.span
+            if name in ("STOP", "END", "ERROR"):
+                fail(f"'{name}' is reserved and cannot name a local process", span)
+            if not indices and name not in explicit:  # `S1 = ...`, as exported specs are written
+                explicit[name] = m.new_state(name, span)
+                definitions.append((name, loc.body, scope, span))
+                if loc.accept:
+                    self._accepting.add(name)
+                continue
+            bindings = index_bindings(indices, scope) if indices else (((), scope),)
             for values, sc in bindings:
                 key = state_key(loc.name, values) if values else loc.name  # (a name has no '.')
                 if key in self.m.explicit:
