@@ -196,10 +196,12 @@ def _well_formed(transitions: Sequence[tuple[int, int, int]], n: int, na: int) -
     columns = list(zip(*transitions))
     if len(columns) != 3:
         return False
-    srcs, acts, dsts = columns
-    return (0 <= min(srcs) and max(srcs) < n and 0 <= min(acts) and max(acts) < na
-            and -1 <= min(dsts) and max(dsts) < n
-            and all(map(operator.lt, transitions, islice(transitions, 1, None))))
+    if not all(map(operator.lt, transitions, islice(transitions, 1, None))):
+        return False
+    # sorted: the first and the last transition bound the sources
+    _, acts, dsts = columns
+    return (0 <= transitions[0][0] and transitions[-1][0] < n and 0 <= min(acts) and max(acts) < na
+            and -1 <= min(dsts) and max(dsts) < n)
 
 
 def make_lts(
