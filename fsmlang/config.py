@@ -123,6 +123,8 @@ def inline_suppressions(text: str, path: str) -> tuple[dict[int, frozenset[str] 
     error per unknown rule name in them (at the name)."""
     out: dict[int, frozenset[str] | None] = {}
     problems: list[Diagnostic] = []
+    if "fsmlang" not in text:  # no line can hold one (a scan in C, not a split of every line)
+        return out, problems
     for number, line in enumerate(text.splitlines(), 1):
         if "fsmlang" not in line:
             continue
