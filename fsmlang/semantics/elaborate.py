@@ -503,6 +503,9 @@ class SequentialCompiler:
         definition order; a state whose alias target is reached counts as reached."""
         m = self.m
         unreachable = []
+        if all(rmap[pre] == ERROR or number[rmap[pre]] is not None
+               for pre, k in enumerate(number[:-1]) if k is None):
+            return unreachable  # (each state not reached stands for one reached, as `P = S0`)
         reported: set[str] = set()
         for key, pre in m.explicit.items():
             target = rmap[pre]
