@@ -302,13 +302,18 @@ def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=()
 def check_file(path: str, *, target: str | None = None, max_states: int | None = None,
                engine: str = "explicit", controllers: bool = False,
                max_nodes: int | None = None, policy: Policy | None = None,
-               reduction: str = "por") -> FileResult:
+               reduction: str = "por", keep: list[Loaded] | None = None) -> FileResult:
     """Every check of one spec file; errors in the input become diagnostics, not exceptions.
 
     `policy` (default: every rule at its default severity) chooses the rules that run and their
     severities; `// fsmlang: ignore[...]` comments in the file drop findings on their lines.
     `reduction` ("por" or "none") is used where progress does not run (see check_system).
+    With `keep`, the loaded spec is left in it (the one left before is let go first) instead of
+    freed on return: a caller about to end its process (the CLI) need not spend the time, a tenth
+    of a second for the two million objects of a 2 MB spec.
     """
+    if keep:
+        keep.clear()
     freeze = gc.get_freeze_count() == 0  # (what a caller froze stays as it is)
     try:
         with _collector_paused():
@@ -317,6 +322,8 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
                 gc.freeze()  # the text, the AST and the tables: nothing later collects them
     except FsmlangError as e:
         return FileResult(path, e.source, e.diagnostics, ())
+    if keep is not None:
+        keep.append(loaded)
     try:
         return check_loaded(loaded, target=target, max_states=max_states, engine=engine,
                             controllers=controllers, max_nodes=max_nodes, policy=policy,
@@ -486,12 +493,13 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
                 controllers: bool = False, max_nodes: int | None = None,
                 select: Sequence[str] | None = None, ignore: Sequence[str] = (),
                 error: Sequence[str] = (), warning: Sequence[str] = (),
-                reduction: str = "por") -> list[FileResult]:
+                reduction: str = "por", keep: list[Loaded] | None = None) -> list[FileResult]:
     """Check every spec file named by `paths`; one FileResult per file, in order.
 
     Each file's rules come from the configuration found upward from it (`fsmlang.toml`, or
     `[tool.fsmlang]` in `pyproject.toml`) with `select`/`ignore`/`error`/`warning` on top; an unknown
     rule name, here or in a configuration file, raises UsageError before any file is checked.
+    `keep` as in check_file (the last file's loaded spec is left in it).
     """
     command_line = Selection.of(COMMAND_LINE, select, ignore, error, warning)
     finder = ConfigFinder()
@@ -505,7 +513,7 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
             continue
         out.append(check_file(path, target=target, max_states=max_states, engine=engine,
                               controllers=controllers, max_nodes=max_nodes, policy=policies[path],
-                              reduction=reduction))
+                              reduction=reduction, keep=keep))
     return out
 
 

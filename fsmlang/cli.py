@@ -12,6 +12,7 @@ import contextlib
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 # verb -> one-line help; the module fsmlang.commands.<verb> has register(parser) and run(args) -> int.
 # Modules are imported only to register their arguments; heavy imports stay inside run().
@@ -208,14 +209,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     from .diagnostics import EnvironmentFailure, FsmlangError, UsageError, render
     from .fileio import install_signal_cleanup
 
+    ends_process = argv is None  # the console script (or python -m): the process ends with main
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(_chosen_verb(argv))
     args = parser.parse_args(argv)
+    args._ends_process = ends_process and args.verb in _QUICK_EXIT
     install_signal_cleanup()
     try:
         with _limits(args):
             _check_outputs(args)
-            return int(args._run(args))
+            code = int(args._run(args))
+        if args._ends_process:
+            _exit_now(code)
+        return code
     except FsmlangError as e:
         source = _source_of(e)
         for d in e.diagnostics:
@@ -251,6 +257,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except Exception as e:  # a bug: say so and where to report it
         return _internal_error(e)
+
+
+# Verbs whose process, run as the console script, ends without freeing what it made: `check` of a
+# 2 MB spec spent a tenth of a second freeing its two million AST objects (and more at exit).
+_QUICK_EXIT = {"check"}
+
+
+def _exit_now(code: int) -> NoReturn:
+    """End the process with `code` as the interpreter's own exit would, but without freeing its
+    objects one by one: the atexit functions run and the output is flushed first."""
+    import atexit
+    import os
+
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def _internal_error(e: BaseException) -> int:

@@ -57,12 +57,14 @@ def run(args: argparse.Namespace) -> int:
 
     if args.max_states is not None and args.max_states <= 0:
         raise UsageError("--max-states must be a positive number")
+    # when the process ends with this verb (cli.main's quick exit), the last spec is not freed
+    keep = [] if getattr(args, "_ends_process", False) else None
     results = check_paths(args.paths, target=args.target, strict=args.strict,
                           max_states=args.max_states, engine=args.engine,
                           controllers=args.controllers, max_nodes=args.max_nodes,
                           select=_names(args.select), ignore=_names(args.ignore) or (),
                           error=_names(args.error) or (), warning=_names(args.warning) or (),
-                          reduction=args.reduction)
+                          reduction=args.reduction, keep=keep)
     if args.trace_dir:
         from ..report.tracefile import write_trace_dir
 
