@@ -298,10 +298,12 @@ def ltsa_reachable_order(successors: Sequence[Iterable[int]], start: int = 0) ->
 
     Iterative depth-first search with an explicit stack: a state takes the next number when it is
     popped unvisited; its successors not yet numbered (ERROR, -1, never) are then pushed in the order
-    given (ascending action, then target), so the last pushed is explored first.
+    given (ascending action, then target), so the last pushed is explored first. Each successor is a
+    state or ERROR. All of them are pushed (in C): one numbered already, or ERROR (marked seen from
+    the start), is passed over when popped, which leaves the order of the others as it was.
     """
     order: list[int] = []
-    seen: set[int] = set()
+    seen: set[int] = {ERROR}
     stack = [start]
     while stack:
         v = stack.pop()
@@ -309,7 +311,7 @@ def ltsa_reachable_order(successors: Sequence[Iterable[int]], start: int = 0) ->
             continue
         seen.add(v)
         order.append(v)
-        stack.extend(d for d in successors[v] if d >= 0 and d not in seen)
+        stack += successors[v]
     return order
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from itertools import islice
+from itertools import accumulate, chain, islice
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
@@ -546,16 +546,13 @@ def _renumbered(moves: list[tuple[int, int, int]], targets: list[list[int]], ord
     transitions (what `sorted(set(...))` of the renumbered moves gives).
 
     `moves` is sorted, so a state's moves are adjacent (targets[s] holds as many as it has) and in
-    action order; they are taken state by state in the new order, which is then sorted already
-    unless a state has two moves on one action (their targets' new numbers may come in another
-    order, or coincide): only then is the whole sorted.
+    action order; they are taken state by state in the new order (the states' slices chained in C),
+    which is then sorted already unless a state has two moves on one action (their targets' new
+    numbers may come in another order, or coincide): only then is the whole sorted.
     """
-    first = [0]
-    for t in targets:
-        first.append(first[-1] + len(t))
-    out = []
-    for i, s in enumerate(order):
-        out += [(i, a, number[d]) for _, a, d in moves[first[s]:first[s + 1]]]
+    first = list(accumulate(map(len, targets), initial=0))
+    slices = map(slice, map(first.__getitem__, order), map(first.__getitem__, map((1).__add__, order)))
+    out = [(number[s], a, number[d]) for s, a, d in chain.from_iterable(map(moves.__getitem__, slices))]
     if all(map(operator.lt, out, islice(out, 1, None))):
         return tuple(out)
     return tuple(sorted(set(out)))
