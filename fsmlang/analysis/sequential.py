@@ -151,23 +151,53 @@ def explore_sequential(lts: LTS) -> tuple[SequentialGraph, SearchResult]:
     return g, result
 
 
-def _components(g: SequentialGraph) -> list[int]:
-    """Strongly connected component label of each state (iterative Tarjan, edges to ERROR ignored).
+def _components(g: SequentialGraph) -> tuple[list[int], int]:
+    """Strongly connected component label of each state (edges to ERROR ignored), and how many.
 
-    Kept here rather than taken from networkx or scipy: either import alone costs more than the
-    whole check of a small spec, and this is the only graph question the lone-process path asks.
-    Each state on the depth-first path keeps an iterator over its targets, resumed where it left
-    off; a state is on Tarjan's stack exactly while it is numbered and not yet labelled.
+    The start state's component is the states that reach it (every state is reached from it),
+    found by one backward search; Tarjan's algorithm labels the others, passing over those as over
+    any finished component. A process that always can return to its start (the common case) is one
+    component, and Tarjan has nothing left to do.
     """
     n = g.n_reached
-    dsts = g.dsts
     index = [-1] * n
-    low = [0] * n
     label = [-1] * n
+    for v in _reaching_start(g):
+        index[v] = label[v] = 0
+    return label, _tarjan(g, index, label, 1)
+
+
+def _reaching_start(g: SequentialGraph) -> set[int]:
+    """The states from which the start state (BFS id 0) can be reached, itself included."""
+    preds: list[list[int]] = [[] for _ in range(g.n_reached)]
+    for v, targets in enumerate(g.dsts):
+        for w in targets:
+            if w >= 0:
+                preds[w].append(v)
+    seen: set[int] = set()
+    stack = [0]
+    while stack:  # (every predecessor pushed in C; one seen already is passed over when popped)
+        v = stack.pop()
+        if v not in seen:
+            seen.add(v)
+            stack += preds[v]
+    return seen
+
+
+def _tarjan(g: SequentialGraph, index: list[int], label: list[int], comps: int) -> int:
+    """Label the components of the states not yet numbered (index -1), from `comps` on, with
+    iterative Tarjan; returns the number of labels then used. Kept here rather than taken from
+    networkx or scipy: either import alone costs more than the whole check of a small spec.
+
+    Each state on the depth-first path keeps an iterator over its targets, resumed where it left
+    off; a state is on Tarjan's stack exactly while it is numbered and not yet labelled (a state
+    labelled before is a finished component).
+    """
+    dsts = g.dsts
+    low = [0] * len(index)
     stack: list[int] = []
-    counter = 0
-    comps = 0
-    for root in range(n):
+    counter = 1  # (the states labelled before were numbered 0)
+    for root in range(len(index)):
         if index[root] >= 0:
             continue
         index[root] = low[root] = counter
@@ -200,21 +230,16 @@ def _components(g: SequentialGraph) -> list[int]:
                         if w == v:
                             break
                     comps += 1
-    return label
+    return comps
 
 
 def _terminal_sets(g: SequentialGraph) -> list[tuple[list[int], frozenset[int]]]:
     """(states ascending, visible action ids) of each terminal set, ordered by the smallest state."""
-    label = _components(g)
-    is_open = set()
-    for v, targets in enumerate(g.dsts):
-        lb = label[v]
-        if lb in is_open:
-            continue
-        for w in targets:
-            if w < 0 or label[w] != lb:
-                is_open.add(lb)
-                break
+    label, comps = _components(g)
+    if comps == 1:  # one component: it is terminal unless a move leads to ERROR
+        return [] if g.error_edges else \
+            [(list(range(g.n_reached)), frozenset(set().union(*g.acts)) - {0})]  # 0 is tau
+    is_open = _open_components(g, label)
     members: dict[int, list[int]] = {}
     acts: dict[int, set[int]] = {}
     for v in range(g.n_reached):
@@ -226,6 +251,20 @@ def _terminal_sets(g: SequentialGraph) -> list[tuple[list[int], frozenset[int]]]
     for present in acts.values():
         present.discard(0)  # 0 is tau
     return sorted(((m, frozenset(acts[lb])) for lb, m in members.items()), key=lambda x: x[0][0])
+
+
+def _open_components(g: SequentialGraph, label: list[int]) -> set[int]:
+    """The components some move leaves (to another component, or to ERROR)."""
+    is_open = set()
+    for v, targets in enumerate(g.dsts):
+        lb = label[v]
+        if lb in is_open:
+            continue
+        for w in targets:
+            if w < 0 or label[w] != lb:
+                is_open.add(lb)
+                break
+    return is_open
 
 
 def _cycle(g: SequentialGraph, root: int) -> list[int]:

@@ -1,6 +1,8 @@
 """The numpy-free check of one process answers exactly as the numpy engine on every corpus process."""
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fsmlang.analysis.progress import ProgressSpec, progress_findings
 from fsmlang.analysis.search import as_product, search
@@ -58,3 +60,21 @@ def test_error_end_deadlock_and_progress_with_conditions():
     stop = lts_from_labelled("Q", ["A", "B", "E"], [(0, "a", 1), (1, "b", 2), (0, "c", 2)])
     _same(stop)
     _same(stop.with_end_states(frozenset({2})))
+
+
+@st.composite
+def _graphs(draw):
+    """A random LTS: some states return to the start, some fall into cycles of their own, some stop or
+    reach ERROR (so the start's component is the whole process, or one of several)."""
+    n = draw(st.integers(1, 9))
+    moves = draw(st.lists(st.tuples(st.integers(0, n - 1), st.sampled_from("abct"),
+                                    st.integers(-1, n - 1)), max_size=24))
+    labelled = [(s, "tau" if a == "t" else a, d) for s, a, d in moves]
+    return lts_from_labelled("P", [f"S{k}" for k in range(n)], labelled)
+
+
+@settings(max_examples=300, deadline=None)
+@given(_graphs())
+def test_random_processes_are_answered_as_the_numpy_engine_answers(lts):
+    _same(lts)
+    _same(lts, [ProgressSpec("A", frozenset({"a"})), ProgressSpec("C", frozenset({"b"}), frozenset({"c"}))])
