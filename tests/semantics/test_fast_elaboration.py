@@ -103,3 +103,22 @@ def test_check_file_leaves_the_collector_on_and_nothing_frozen(tmp_path, text):
     frozen = gc.get_freeze_count()
     check_file(str(path))
     assert gc.isenabled() and gc.get_freeze_count() == frozen
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 2), st.integers(-1, 5)), max_size=30),
+       st.integers(0, 5))
+def test_renumbering_gives_the_sorted_distinct_renumbered_moves(trans, start):
+    # (a state can have two moves on one action, or one move twice: then the order must be remade)
+    from fsmlang.model.lts import ltsa_reachable_order
+    from fsmlang.semantics.elaborate import _renumbered
+
+    moves = sorted(trans)
+    targets = [[d for s2, _, d in moves if s2 == s] for s in range(6)]
+    order = ltsa_reachable_order(targets, start)
+    number = [None] * 7
+    for i, s in enumerate(order):
+        number[s] = i
+    number[-1] = -1
+    want = tuple(sorted({(number[s], a, number[d]) for s, a, d in moves if number[s] is not None}))
+    assert _renumbered(moves, targets, order, number) == want
