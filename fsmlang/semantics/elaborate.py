@@ -565,10 +565,10 @@ def _first_spans(trans: list[tuple[int, int, int]], spans: list[Span | None],
 
     When every move was reached, each is one transition and each has a place, that is the moves'
     keys zipped with their places (built in C)."""
-    keys = list(zip(map(number.__getitem__, [s for s, _, _ in trans]), [a for _, a, _ in trans],
-                    map(number.__getitem__, [d for _, _, d in trans])))
+    srcs = list(map(number.__getitem__, [s for s, _, _ in trans]))  # (None: not reached)
+    keys = list(zip(srcs, [a for _, a, _ in trans], map(number.__getitem__, [d for _, _, d in trans])))
     # (a Span is always true, None is not: all() finds a missing place without calling Span.__eq__)
-    if n_transitions == len(trans) and all(spans) and None not in number:
+    if n_transitions == len(trans) and all(spans) and None not in srcs:
         return dict(zip(keys, spans))
     tspans: dict[tuple[int, int, int], Span] = {}
     for key, sp in zip(keys, spans):
