@@ -59,13 +59,12 @@ class SequentialGraph:
         order, parent, via, depth = self.order, self.parent, self.via, self.depth
         ident = [-1] * (len(first) - 1)  # LTS state -> BFS id (-1: not reached yet)
         ident[0] = 0
+        all_acts, all_dsts = self.acts, self.dsts
         fresh_next = 0  # states of depth d+1 found so far, while depth d is expanded
         cur_depth = 0
-        i = 0
-        while i < len(order):
+        for i, s in enumerate(order):  # (order grows while it is walked: the queue)
             if depth[i] != cur_depth:
                 cur_depth, fresh_next = depth[i], 0
-            s = order[i]
             acts, dsts = [], []
             for _, a, d in trans[first[s]:first[s + 1]]:
                 acts.append(a)
@@ -84,9 +83,8 @@ class SequentialGraph:
                     depth.append(cur_depth + 1)
                     fresh_next += 1
                 dsts.append(j)
-            self.acts.append(acts)
-            self.dsts.append(dsts)
-            i += 1
+            all_acts.append(acts)
+            all_dsts.append(dsts)
 
     @property
     def n_reached(self) -> int:

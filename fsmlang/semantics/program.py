@@ -173,13 +173,17 @@ class Program:
         for p in self.processes.values():
             seen_locals: dict[str, Span] = {}
             for loc in p.locals:
-                if loc.name == p.name and not loc.indices:
-                    errs.append(error("duplicate", f"the local process {loc.name} has the name of "
+                name = loc.name
+                if name not in seen_locals and name != p.name:  # (the common case: nothing to say)
+                    seen_locals[name] = loc.span
+                    continue
+                if name == p.name and not loc.indices:
+                    errs.append(error("duplicate", f"the local process {name} has the name of "
                                                    "its process", loc.span))
-                if loc.name in seen_locals and not loc.indices:
-                    errs.append(error("duplicate", f"{loc.name} is defined twice in {p.name}",
+                if name in seen_locals and not loc.indices:
+                    errs.append(error("duplicate", f"{name} is defined twice in {p.name}",
                                       loc.span))
-                seen_locals.setdefault(loc.name, loc.span)
+                seen_locals.setdefault(name, loc.span)
         for c in self.composites.values():
             for ref in _refs_of_comp(c.body):
                 if ref.name not in top:
