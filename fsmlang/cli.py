@@ -213,13 +213,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(_chosen_verb(argv))
     args = parser.parse_args(argv)
-    args._ends_process = ends_process and args.verb in _QUICK_EXIT
+    quick = ends_process and args.verb in _QUICK_EXIT
+    args._keep = [] if quick else None  # what the verb leaves unfreed, alive until _exit_now
     install_signal_cleanup()
     try:
         with _limits(args):
             _check_outputs(args)
             code = int(args._run(args))
-        if args._ends_process:
+        if quick:
             _exit_now(code)
         return code
     except FsmlangError as e:

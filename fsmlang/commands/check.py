@@ -57,8 +57,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.max_states is not None and args.max_states <= 0:
         raise UsageError("--max-states must be a positive number")
-    # when the process ends with this verb (cli.main's quick exit), the last spec is not freed
-    keep = [] if getattr(args, "_ends_process", False) else None
+    # when the process ends with this verb (cli.main's quick exit), the last spec is not freed:
+    # it is left in main's list, alive until the process ends
+    keep = getattr(args, "_keep", None)
     results = check_paths(args.paths, target=args.target, strict=args.strict,
                           max_states=args.max_states, engine=args.engine,
                           controllers=args.controllers, max_nodes=args.max_nodes,

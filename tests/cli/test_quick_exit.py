@@ -56,3 +56,26 @@ def test_check_file_keeps_the_last_spec_only(tmp_path):
         spec.write_text(f"P{k} = (a -> P{k}).\n")
         assert not check_file(str(spec), keep=keep).has_errors
         assert [loaded.path for loaded in keep] == [str(spec)]
+
+
+def test_the_loaded_spec_is_never_freed_when_the_console_program_ends(tmp_path):
+    spec = tmp_path / "p.fsp"
+    spec.write_text(SPECS["clean"])
+    probe = ("import sys, weakref\n"
+             "import fsmlang.check as check\n"
+             "load, refs = check.load, []\n"
+             "def watched(path):\n"
+             "    loaded = load(path)\n"
+             "    refs.append(weakref.ref(loaded.program, lambda _: print('freed', file=sys.stderr)))\n"
+             "    return loaded\n"
+             "check.load = watched\n"
+             "from fsmlang.cli import main\n"
+             f"sys.argv = ['fsmlang', 'check', {str(spec)!r}]\n"
+             "sys.exit(main())\n")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    assert done.returncode == 0 and "freed" not in done.stderr
+    # in-process, main(argv) leaves nothing behind: the spec is freed when the check is done
+    inproc = probe.replace("sys.argv = ['fsmlang', 'check', ", "sys.exit(main(['check', ")
+    inproc = inproc.replace("]\nsys.exit(main())\n", "]))\n")
+    done = subprocess.run([sys.executable, "-c", inproc], capture_output=True, text=True)
+    assert done.returncode == 0 and "freed" in done.stderr
