@@ -155,7 +155,8 @@ class LazyMapping(Mapping):
 
     For a table most uses never read: LTS.transition_spans of an elaborated process (one entry per
     transition) is read only to place a finding, and building it was a tenth of elaborating a
-    2 MB spec. Invariant: `make` is called at most once, and its result never changes after.
+    2 MB spec. Invariant: `make` is a pure function, called once (by each of two threads that ask
+    at the same moment, at worst), and the mapping it made is never changed after.
     """
 
     __slots__ = ("_make", "_made")
@@ -165,10 +166,14 @@ class LazyMapping(Mapping):
         self._made: Mapping | None = None
 
     def _mapping(self) -> Mapping:
-        if self._made is None:
-            self._made = self._make()  # type: ignore[misc]
+        made = self._made
+        if made is None:
+            make = self._make
+            if make is None:  # another thread made it meanwhile
+                return self._made  # type: ignore[return-value]
+            made = self._made = make()
             self._make = None  # (what it held is freed)
-        return self._made
+        return made
 
     def __getitem__(self, key):
         return self._mapping()[key]
