@@ -150,9 +150,16 @@ class SequentialCompiler:
         # references to undefined states, one entry per place in the text:
         # (first state named, count, whether the name itself is undefined)
         self._undefined: dict[Span, list] = {}
-        self.local_names = {pdef.name} | {d.name for d in pdef.locals}
+        self._local_names: set[str] | None = None  # (made when a reference names no state)
         self._definitions: list[tuple[StateKey, A.Term, Scope, Span]] = []
         self._accepting: set[StateKey] = set()  # `P@ = ...` (LTSA's accepting states)
+
+    @property
+    def local_names(self) -> set[str]:
+        """The process's name and its local processes' names (asked only about an undefined state)."""
+        if self._local_names is None:
+            self._local_names = {self.pdef.name} | {d.name for d in self.pdef.locals}
+        return self._local_names
 
     # ---- step 1: explicit states ----------------------------------------------------------------
     def _explicit_states(self) -> None:
