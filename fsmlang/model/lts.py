@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import operator
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import field
 from itertools import islice
 
@@ -150,6 +150,50 @@ class LTS:
         return picture(self, "svg").decode("utf-8")
 
 
+class LazyMapping(Mapping):
+    """A read-only mapping made by `make()` on its first use, then that mapping's answers.
+
+    For a table most uses never read: LTS.transition_spans of an elaborated process (one entry per
+    transition) is read only to place a finding, and building it was a tenth of elaborating a
+    2 MB spec. Invariant: `make` is a pure function, called once (by each of two threads that ask
+    at the same moment, at worst), and the mapping it made is never changed after.
+    """
+
+    __slots__ = ("_make", "_made")
+
+    def __init__(self, make: Callable[[], Mapping]):
+        self._make: Callable[[], Mapping] | None = make
+        self._made: Mapping | None = None
+
+    def _mapping(self) -> Mapping:
+        made = self._made
+        if made is None:
+            make = self._make
+            if make is None:  # another thread made it meanwhile
+                return self._made  # type: ignore[return-value]
+            made = self._made = make()
+            self._make = None  # (what it held is freed)
+        return made
+
+    def __getitem__(self, key):
+        return self._mapping()[key]
+
+    def __iter__(self):
+        return iter(self._mapping())
+
+    def __len__(self) -> int:
+        return len(self._mapping())
+
+    def __contains__(self, key) -> bool:
+        return key in self._mapping()
+
+    def get(self, key, default=None):
+        return self._mapping().get(key, default)
+
+    def __repr__(self) -> str:
+        return repr(self._mapping())
+
+
 def _well_formed(transitions: Sequence[tuple[int, int, int]], n: int, na: int) -> bool:
     """The transition invariants of LTS, checked column by column and pair by pair in C loops."""
     if not transitions:
@@ -157,10 +201,12 @@ def _well_formed(transitions: Sequence[tuple[int, int, int]], n: int, na: int) -
     columns = list(zip(*transitions))
     if len(columns) != 3:
         return False
-    srcs, acts, dsts = columns
-    return (0 <= min(srcs) and max(srcs) < n and 0 <= min(acts) and max(acts) < na
-            and -1 <= min(dsts) and max(dsts) < n
-            and all(map(operator.lt, transitions, islice(transitions, 1, None))))
+    if not all(map(operator.lt, transitions, islice(transitions, 1, None))):
+        return False
+    # sorted: the first and the last transition bound the sources
+    _, acts, dsts = columns
+    return (0 <= transitions[0][0] and transitions[-1][0] < n and 0 <= min(acts) and max(acts) < na
+            and -1 <= min(dsts) and max(dsts) < n)
 
 
 def make_lts(
@@ -257,10 +303,12 @@ def ltsa_reachable_order(successors: Sequence[Iterable[int]], start: int = 0) ->
 
     Iterative depth-first search with an explicit stack: a state takes the next number when it is
     popped unvisited; its successors not yet numbered (ERROR, -1, never) are then pushed in the order
-    given (ascending action, then target), so the last pushed is explored first.
+    given (ascending action, then target), so the last pushed is explored first. Each successor is a
+    state or ERROR. All of them are pushed (in C): one numbered already, or ERROR (marked seen from
+    the start), is passed over when popped, which leaves the order of the others as it was.
     """
     order: list[int] = []
-    seen: set[int] = set()
+    seen: set[int] = {ERROR}
     stack = [start]
     while stack:
         v = stack.pop()
@@ -268,7 +316,7 @@ def ltsa_reachable_order(successors: Sequence[Iterable[int]], start: int = 0) ->
             continue
         seen.add(v)
         order.append(v)
-        stack.extend(d for d in successors[v] if d >= 0 and d not in seen)
+        stack += successors[v]
     return order
 
 

@@ -9,13 +9,14 @@ depth-first search from the start state, dropping what is unreachable.
 
 from __future__ import annotations
 
-from bisect import bisect_left
+import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from itertools import accumulate, chain, islice
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
-from ..model.lts import ERROR, LTS, TAU, ltsa_reachable_order, unique_state_names
+from ..model.lts import ERROR, LTS, TAU, LazyMapping, ltsa_reachable_order, unique_state_names
 from ..syntax import ast as A
 from . import scope as _scope
 from .scope import Scope, Value, as_int, evaluate, expand_labels, fail, index_bindings, static_label
@@ -149,9 +150,16 @@ class SequentialCompiler:
         # references to undefined states, one entry per place in the text:
         # (first state named, count, whether the name itself is undefined)
         self._undefined: dict[Span, list] = {}
-        self.local_names = {pdef.name} | {d.name for d in pdef.locals}
+        self._local_names: set[str] | None = None  # (made when a reference names no state)
         self._definitions: list[tuple[StateKey, A.Term, Scope, Span]] = []
         self._accepting: set[StateKey] = set()  # `P@ = ...` (LTSA's accepting states)
+
+    @property
+    def local_names(self) -> set[str]:
+        """The process's name and its local processes' names (asked only about an undefined state)."""
+        if self._local_names is None:
+            self._local_names = {self.pdef.name} | {d.name for d in self.pdef.locals}
+        return self._local_names
 
     # ---- step 1: explicit states ----------------------------------------------------------------
     def _explicit_states(self) -> None:
@@ -161,10 +169,19 @@ class SequentialCompiler:
         self._definitions.append((key, pdef.body, self.scope, pdef.name_span))
         if pdef.accept:
             self._accepting.add(key)
+        m, scope, definitions = self.m, self.scope, self._definitions
+        explicit = m.explicit
         for loc in pdef.locals:
-            if loc.name in ("STOP", "END", "ERROR"):
-                fail(f"'{loc.name}' is reserved and cannot name a local process", loc.span)
-            bindings = index_bindings(loc.indices, self.scope) if loc.indices else (((), self.scope),)
+            name, indices, span = loc.name, loc.indices, loc.span
+            if name in ("STOP", "END", "ERROR"):
+                fail(f"'{name}' is reserved and cannot name a local process", span)
+            if not indices and name not in explicit:  # `S1 = ...`, as exported specs are written
+                explicit[name] = m.new_state(name, span)
+                definitions.append((name, loc.body, scope, span))
+                if loc.accept:
+                    self._accepting.add(name)
+                continue
+            bindings = index_bindings(indices, scope) if indices else (((), scope),)
             for values, sc in bindings:
                 key = state_key(loc.name, values) if values else loc.name  # (a name has no '.')
                 if key in self.m.explicit:
@@ -327,10 +344,11 @@ class SequentialCompiler:
     # ---- step 3: transitions ----------------------------------------------------------------------
     def _choice(self, state: int, choice: A.Choice, scope: Scope) -> None:
         m = self.m
-        explicit = m.explicit
-        origin = m.names[state]
+        explicit, alphabet, budget = m.explicit, m.alphabet, m.budget
+        trans, trans_spans, names = m.transitions, m.trans_spans, m.names
         for item in choice.items:
-            if item.guard is not None and not as_int(evaluate(item.guard, scope), item.guard):
+            guard = item.guard
+            if guard is not None and not as_int(evaluate(guard, scope), guard):
                 continue
             actions, then = item.actions, item.then
             if len(actions) == 1 and type(then) is A.Ref and then.args is None:
@@ -339,10 +357,16 @@ class SequentialCompiler:
                 name = static_label(label)
                 if name is not None:
                     dst = None if then.indices else explicit.get(then.name)
-                    m.add(state, name, self._ref_state(then, scope) if dst is None else dst,
-                          label.span)
+                    if dst is None:
+                        dst = self._ref_state(then, scope)
+                    number = alphabet.get(name)
+                    if number is None or len(names) + len(trans) >= budget.due:
+                        m.add(state, name, dst, label.span)  # a new action, or the budget is due
+                    else:  # what m.add does for a known action below the budget's next look
+                        trans.append((state, number, dst))
+                        trans_spans.append(label.span)
                     continue
-            self._chain(state, actions, then, scope, origin, item.span)
+            self._chain(state, actions, then, scope, names[state], item.span)
 
     def _chain(self, state: int, actions: Sequence[A.Labels], then: A.Term, scope: Scope,
                origin: str, span: Span) -> None:
@@ -426,8 +450,8 @@ class SequentialCompiler:
         aliased = m.aliases.keys()
         if not trans or not aliased:
             return trans, spans
-        srcs, _, dsts = zip(*trans)
-        if aliased.isdisjoint(srcs) and aliased.isdisjoint(dsts):
+        if aliased.isdisjoint({s for s, _, _ in trans}) and \
+                aliased.isdisjoint({d for _, _, d in trans}):
             return trans, spans
         kept = [((rmap[s], a, rmap[d]), sp) for (s, a, d), sp in zip(trans, spans)
                 if rmap[s] != ERROR]
@@ -439,8 +463,7 @@ class SequentialCompiler:
         for key, body, scope, span in self._definitions:
             if type(body) is not A.Choice:  # (a choice is no alias: it has no step 2)
                 self._crunch(key, body, scope, span)
-        for key, body, scope, _span in self._definitions:
-            self._transitions(key, body, scope)
+        self._all_transitions()
         m = self.m
         rmap = self._resolved()
         start = rmap[0]
@@ -452,24 +475,44 @@ class SequentialCompiler:
             start = 0
         trans, spans = self._collapsed(rmap)
         moves = sorted(trans)  # each state's moves adjacent, by action then target: LTSA's order
-        order = ltsa_reachable_order(_Targets(moves), start)
+        targets: list[list[int]] = [[] for _ in range(len(m.names))]
+        for s, _, d in moves:
+            targets[s].append(d)
+        order = ltsa_reachable_order(targets, start)
         number: list[int | None] = [None] * (len(m.names) + 1)  # pre-state -> state; None: unreached
         for i, s in enumerate(order):
             number[s] = i
         number[-1] = ERROR
-        keys = [(number[s], a, number[d]) for s, a, d in trans]  # (source None: not reached)
-        tspans: dict[tuple[int, int, int], Span] = {}
-        for key, sp in zip(keys, spans):  # the first place written wins, as LTSA's first transition
-            if sp is not None and key[0] is not None and key not in tspans:
-                tspans[key] = sp
-        if len(order) < len(m.names):
-            keys = [k for k in keys if k[0] is not None]
+        transitions = _renumbered(moves, targets, order, number)
         ends = frozenset(number[e] for e in m.end_states if number[e] is not None)
-        lts = LTS(self.name, tuple(unique_state_names([m.names[s] for s in order])),
-                  (TAU, *m.alphabet), tuple(sorted(set(keys))), ends,
-                  state_spans=tuple(m.spans[s] for s in order), transition_spans=tspans,
+        names = [m.names[s] for s in order]
+        lts = LTS(self.name, tuple(names if len(set(names)) == len(names) else
+                                   unique_state_names(names)),
+                  (TAU, *m.alphabet), transitions, ends,
+                  state_spans=tuple(map(m.spans.__getitem__, order)),
+                  transition_spans=LazyMapping(lambda: _first_spans(trans, spans, number,
+                                                                    len(transitions))),
                   span=self.pdef.name_span)
+        unreachable = self._unreachable(rmap, number) if len(order) < len(m.names) else []
+        return lts, self._warnings(), unreachable
+
+    def _all_transitions(self) -> None:
+        """Step 3 over every definition in text order; a plain choice goes straight to _choice."""
+        explicit, accepting = self.m.explicit, self._accepting
+        for key, body, scope, _span in self._definitions:
+            if type(body) is A.Choice and key not in accepting:
+                self._choice(explicit[key], body, scope)  # what _transitions does for it
+            else:
+                self._transitions(key, body, scope)
+
+    def _unreachable(self, rmap: list[int], number: list[int | None]) -> list[tuple[str, Span | None]]:
+        """The explicit states never reached (name, place of definition), each name once, in
+        definition order; a state whose alias target is reached counts as reached."""
+        m = self.m
         unreachable = []
+        if all(rmap[pre] == ERROR or number[rmap[pre]] is not None
+               for pre, k in enumerate(number[:-1]) if k is None):
+            return unreachable  # (each state not reached stands for one reached, as `P = S0`)
         reported: set[str] = set()
         for key, pre in m.explicit.items():
             target = rmap[pre]
@@ -478,7 +521,7 @@ class SequentialCompiler:
                 if label not in reported:
                     reported.add(label)
                     unreachable.append((label, m.spans[pre]))
-        return lts, self._warnings(), unreachable
+        return unreachable
 
     def _warnings(self) -> list[Diagnostic]:
         """One warning per reference that named undefined states, however many it named."""
@@ -504,23 +547,41 @@ class SequentialCompiler:
         return out
 
 
-class _Targets:
-    """The targets of each state's moves, in move order: the successor view ltsa_reachable_order walks.
+def _renumbered(moves: list[tuple[int, int, int]], targets: list[list[int]], order: list[int],
+                number: list[int | None]) -> tuple[tuple[int, int, int], ...]:
+    """The moves of the reached states renumbered, sorted and without duplicates: the LTS's
+    transitions (what `sorted(set(...))` of the renumbered moves gives).
 
-    Invariant: `moves` is sorted, so the moves of one source are adjacent (found by bisection).
+    `moves` is sorted, so a state's moves are adjacent (targets[s] holds as many as it has) and in
+    action order; they are taken state by state in the new order (the states' slices chained in C),
+    which is then sorted already unless a state has two moves on one action (their targets' new
+    numbers may come in another order, or coincide): only then is the whole sorted.
     """
+    first = list(accumulate(map(len, targets), initial=0))
+    slices = map(slice, map(first.__getitem__, order), map(first.__getitem__, map((1).__add__, order)))
+    out = [(number[s], a, number[d]) for s, a, d in chain.from_iterable(map(moves.__getitem__, slices))]
+    if all(map(operator.lt, out, islice(out, 1, None))):
+        return tuple(out)
+    return tuple(sorted(set(out)))
 
-    def __init__(self, moves: list[tuple[int, int, int]]):
-        self.moves = moves
 
-    def __getitem__(self, s: int) -> list[int]:
-        moves = self.moves
-        k = bisect_left(moves, (s,))
-        out = []
-        while k < len(moves) and moves[k][0] == s:
-            out.append(moves[k][2])
-            k += 1
-        return out
+def _first_spans(trans: list[tuple[int, int, int]], spans: list[Span | None],
+                 number: list[int | None], n_transitions: int) -> dict[tuple[int, int, int], Span]:
+    """Each renumbered transition's place in the text: the first place it was written (as LTSA's
+    first transition), keyed in the order the transitions were made; unreached ones left out.
+
+    When every move was reached, each is one transition and each has a place, that is the moves'
+    keys zipped with their places (built in C)."""
+    srcs = list(map(number.__getitem__, [s for s, _, _ in trans]))  # (None: not reached)
+    keys = list(zip(srcs, [a for _, a, _ in trans], map(number.__getitem__, [d for _, _, d in trans])))
+    # (a Span is always true, None is not: all() finds a missing place without calling Span.__eq__)
+    if n_transitions == len(trans) and all(spans) and None not in srcs:
+        return dict(zip(keys, spans))
+    tspans: dict[tuple[int, int, int], Span] = {}
+    for key, sp in zip(keys, spans):
+        if sp is not None and key[0] is not None and key not in tspans:
+            tspans[key] = sp
+    return tspans
 
 
 _NAME_LIMIT = 240  # longer prefix-state names keep their head and tail (no quadratic growth)
