@@ -18,15 +18,22 @@ cpdef parse_with(builder, str text)
 cdef list _children(tuple ops, list c, Py_ssize_t base, Py_ssize_t none_child)
 
 @cython.locals(last=cython.Py_ssize_t, at=cython.Py_ssize_t, p=cython.Py_ssize_t, q=cython.Py_ssize_t,
-               j=cython.Py_ssize_t, c=cython.Py_ssize_t, f=cython.Py_ssize_t, matched=cython.bint)
+               j=cython.Py_ssize_t, f=cython.Py_ssize_t, matched=cython.bint)
 cdef Py_ssize_t _scan(str text, Py_ssize_t pos, Py_ssize_t n, Py_ssize_t code, int[:] plan,
                       unsigned char[:] members)
+
+@cython.locals(c=cython.Py_ssize_t)
+cdef inline bint _in_class(str text, Py_ssize_t q, Py_ssize_t n, Py_ssize_t f,
+                           unsigned char[:] members)
+
+cdef inline Py_ssize_t _run_end(str text, Py_ssize_t q, Py_ssize_t n, Py_ssize_t f,
+                                unsigned char[:] members)
 
 # The scan plan's layout and _scan's codes: C constants, so _scan's arithmetic stays in C.
 cdef Py_ssize_t PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
 cdef Py_ssize_t AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS, NO_AHEAD, AHEAD, NOT_AHEAD
 cdef Py_ssize_t SHAPE_STEP, REGEX_STEP, SCAN_REGEX, SCAN_NONE, TID_BASE
 
-@cython.locals(q=cython.Py_ssize_t, f=cython.Py_ssize_t, c=cython.Py_ssize_t, found=cython.bint)
+@cython.locals(q=cython.Py_ssize_t, skip=cython.Py_ssize_t)
 cdef bint _ahead_holds(str text, Py_ssize_t p, Py_ssize_t n, int[:] plan, Py_ssize_t at,
                        unsigned char[:] members)

@@ -201,6 +201,21 @@ def _scan_plans() -> tuple[array, array]:
     return plan, array("B", members)
 
 
+def _in_class(text: str, q: int, n: int, f: int, members) -> bool:
+    """Whether text[q] is a character (there is one: q < n) of class `f` (_scan_plans)."""
+    if q >= n:
+        return False
+    c = ord(text[q])
+    return members[f * 129 + (c if c < 128 else 128)] != 0
+
+
+def _run_end(text: str, q: int, n: int, f: int, members) -> int:
+    """The end of the run of class `f` characters starting at `q` (q itself if none)."""
+    while _in_class(text, q, n, f, members):
+        q += 1
+    return q
+
+
 def _scan(text: str, pos: int, n: int, code: int, plan, members) -> int:
     """The root lexer's token at `pos` (whose character's code, 128 for any non-ASCII one, is
     `code`) as end * TID_BASE + terminal id, where a shape decides; SCAN_REGEX where the regex
@@ -214,11 +229,7 @@ def _scan(text: str, pos: int, n: int, code: int, plan, members) -> int:
         p = pos
         matched = True
         for j in range(plan[at + SINGLES], plan[at + SINGLES] + plan[at + N_SINGLES]):
-            if p >= n:
-                matched = False
-                break
-            c = ord(text[p])
-            if not members[plan[j] * 129 + (c if c < 128 else 128)]:
+            if not _in_class(text, p, n, plan[j], members):
                 matched = False
                 break
             p += 1
@@ -226,12 +237,7 @@ def _scan(text: str, pos: int, n: int, code: int, plan, members) -> int:
             continue
         f = plan[at + FINAL]
         if f >= 0:
-            q = p
-            while q < n:
-                c = ord(text[q])
-                if not members[f * 129 + (c if c < 128 else 128)]:
-                    break
-                q += 1
+            q = _run_end(text, p, n, f, members)
             if q - p < plan[at + LEAST]:
                 continue
             p = q
@@ -244,19 +250,9 @@ def _scan(text: str, pos: int, n: int, code: int, plan, members) -> int:
 def _ahead_holds(text: str, p: int, n: int, plan, at: int, members) -> bool:
     """Whether the lookahead of the step at `at` holds at `p`: its skipped class passed over, the
     next character is (AHEAD) or is not (NOT_AHEAD) in its class; the end of the text is in none."""
-    q = p
-    f = plan[at + AHEAD_SKIP]
-    if f >= 0:
-        while q < n:
-            c = ord(text[q])
-            if not members[f * 129 + (c if c < 128 else 128)]:
-                break
-            q += 1
-    found = False
-    if q < n:
-        c = ord(text[q])
-        found = members[plan[at + AHEAD_CLASS] * 129 + (c if c < 128 else 128)] != 0
-    return found == (plan[at + AHEAD_KIND] == AHEAD)
+    skip = plan[at + AHEAD_SKIP]
+    q = p if skip < 0 else _run_end(text, p, n, skip, members)
+    return _in_class(text, q, n, plan[at + AHEAD_CLASS], members) == (plan[at + AHEAD_KIND] == AHEAD)
 
 
 def _character_lexer(lexers: list, code: int) -> tuple:
