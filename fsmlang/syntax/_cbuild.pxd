@@ -2,6 +2,3 @@
 import cython
 
 cdef object _edge(object x, bint last)
-
-@cython.locals(i=cython.Py_ssize_t)
-cdef object _span_of(object children, str path)

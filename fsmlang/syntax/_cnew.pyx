@@ -13,6 +13,7 @@ can be in no reference cycle (a cycle needs a mutable link), and reference count
 in, the first collections after a large parse visited its million objects (0.2-0.4 s).
 """
 
+from cpython.bytes cimport PyBytes_AS_STRING
 from cpython.object cimport PyObject_GenericSetAttr
 from cpython.ref cimport PyObject, Py_INCREF
 
@@ -27,16 +28,38 @@ cdef extern from "Python.h":
         PyMemberDef *d_member
     int T_OBJECT_EX
 
+import struct
 from dataclasses import MISSING
 from types import MemberDescriptorType
 
 cdef dict _PLANS = {}
 cdef object _FACTORY = object()
 
+# The last plan looked up per hash of a class's address (a direct-mapped cache in front of _PLANS,
+# which owns both the class and the plan, so the borrowed pointers here stay valid).
+cdef enum:
+    CACHE_SIZE = 256
+cdef PyObject* _cached_cls[CACHE_SIZE]
+cdef PyObject* _cached_plan[CACHE_SIZE]
+
+
+cdef inline Py_ssize_t _cache_line(type cls):
+    return (<size_t><PyObject*>cls >> 4) & (CACHE_SIZE - 1)
+
+
+cdef Py_ssize_t _member_offset(object slot, type owner):
+    """The offset of `slot` when it is an object member descriptor of `owner` itself, else -1."""
+    if (type(slot) is not MemberDescriptorType or slot.__objclass__ is not owner
+            or (<PyMemberDescrObject*>slot).d_member.type != T_OBJECT_EX):
+        return -1
+    return (<PyMemberDescrObject*>slot).d_member.offset
+
 
 cdef tuple _plan(type cls):
     """(field names, defaults, slot offsets or None): a default is the value, _FACTORY paired with a
-    factory, or MISSING; the offsets where every field is an object slot of the class itself."""
+    factory, or MISSING; the offsets (packed C Py_ssize_t) where every field is an object slot of
+    the class itself."""
+    cdef Py_ssize_t at
     names = []
     defaults = []
     for f in cls.__dataclass_fields__.values():
@@ -49,15 +72,27 @@ cdef tuple _plan(type cls):
             defaults.append(MISSING)
     offsets = []
     for name in names:
-        slot = cls.__dict__.get(name)
-        if (type(slot) is not MemberDescriptorType or slot.__objclass__ is not cls
-                or (<PyMemberDescrObject*>slot).d_member.type != T_OBJECT_EX):
+        at = _member_offset(cls.__dict__.get(name), cls)
+        if at < 0:
             offsets = None
             break
-        offsets.append((<PyMemberDescrObject*>slot).d_member.offset)
-    plan = (tuple(names), tuple(defaults), None if offsets is None else tuple(offsets))
+        offsets.append(at)
+    packed = None if offsets is None else struct.pack(f"{len(offsets)}n", *offsets)
+    plan = (tuple(names), tuple(defaults), packed)
     _PLANS[cls] = plan
     return plan
+
+
+cdef inline tuple _plan_of(type cls):
+    """The plan of `cls`, from the cache, _PLANS, or made."""
+    cdef Py_ssize_t line = _cache_line(cls)
+    if _cached_cls[line] == <PyObject*>cls:
+        return <tuple>_cached_plan[line]
+    plan = _PLANS.get(cls)
+    if plan is None:
+        plan = _plan(cls)
+    _cached_cls[line], _cached_plan[line] = <PyObject*>cls, <PyObject*>plan
+    return <tuple>plan
 
 
 cdef inline void _store(object obj, Py_ssize_t offset, object value):
@@ -66,15 +101,22 @@ cdef inline void _store(object obj, Py_ssize_t offset, object value):
     (<PyObject**>((<char*><PyObject*>obj) + offset))[0] = <PyObject*>value
 
 
+cdef inline object _slot(object obj, Py_ssize_t offset):
+    """The value in the object slot at `offset` of `obj`; AttributeError where it is empty."""
+    cdef PyObject* value = (<PyObject**>((<char*><PyObject*>obj) + offset))[0]
+    if value == NULL:
+        raise AttributeError("an empty slot")
+    return <object>value
+
+
 def new(type cls, *args):
     """`cls(*args)` for a record class `cls`, its fields set directly."""
-    plan = _PLANS.get(cls)
-    if plan is None:
-        plan = _plan(cls)
-    cdef tuple names = (<tuple>plan)[0]
-    cdef tuple defaults = (<tuple>plan)[1]
-    offsets = (<tuple>plan)[2]
+    cdef tuple plan = _plan_of(cls)
+    cdef tuple names = plan[0]
+    cdef tuple defaults = plan[1]
+    offsets = plan[2]
     cdef Py_ssize_t i, n = len(args), size = len(names)
+    cdef Py_ssize_t* at = NULL if offsets is None else <Py_ssize_t*>PyBytes_AS_STRING(offsets)
     if n > size:
         return cls(*args)  # the class's own error
     for i in range(n, size):
@@ -88,27 +130,35 @@ def new(type cls, *args):
             value = defaults[i]
             if type(value) is tuple and len(<tuple>value) == 2 and (<tuple>value)[0] is _FACTORY:
                 value = (<tuple>value)[1]()
-        if offsets is None:
+        if at == NULL:
             PyObject_GenericSetAttr(obj, names[i], value)
         else:
-            _store(obj, <Py_ssize_t>(<tuple>offsets)[i], value)
+            _store(obj, at[i], value)
     PyObject_GC_UnTrack(obj)
     return obj
 
 
-cdef dict _TOKEN_OFFSETS = {}
 TOKEN_FIELDS = ("type", "start_pos", "end_pos", "line", "column", "end_line", "end_column")
+cdef dict _TOKEN_OFFSETS = {}  # token class -> its TOKEN_FIELDS slot offsets (packed)
+cdef PyObject* _TOKEN = NULL  # the first token class made here (the fast parser's), and its offsets
+cdef Py_ssize_t _TOKEN_AT[7]
 
 
-cdef tuple _token_offsets(type cls):
+cdef bytes _token_offsets(type cls):
     """The offsets of the slots TOKEN_FIELDS of `cls` (a str subclass with those slots), in order."""
+    global _TOKEN
+    cdef Py_ssize_t k
     offsets = []
     for name in TOKEN_FIELDS:
-        slot = cls.__dict__[name]
-        if type(slot) is not MemberDescriptorType or slot.__objclass__ is not cls:
+        at = _member_offset(cls.__dict__[name], cls)
+        if at < 0:
             raise TypeError(f"{cls.__name__}.{name} is not a slot of the class")
-        offsets.append((<PyMemberDescrObject*>slot).d_member.offset)
-    found = _TOKEN_OFFSETS[cls] = tuple(offsets)
+        offsets.append(at)
+    found = _TOKEN_OFFSETS[cls] = struct.pack("7n", *offsets)
+    if _TOKEN == NULL:  # (kept alive by _TOKEN_OFFSETS)
+        _TOKEN = <PyObject*>cls
+        for k in range(7):
+            _TOKEN_AT[k] = offsets[k]
     return found
 
 
@@ -117,60 +167,159 @@ def token(type cls, str value, kind, start_pos, end_pos, line, column, end_line,
     offsets = _TOKEN_OFFSETS.get(cls)
     if offsets is None:
         offsets = _token_offsets(cls)
-    cdef tuple at = <tuple>offsets
+    cdef Py_ssize_t* at = <Py_ssize_t*>PyBytes_AS_STRING(offsets)
     obj = cls(value)  # every slot empty (NULL)
-    _store(obj, <Py_ssize_t>at[0], kind)
-    _store(obj, <Py_ssize_t>at[1], start_pos)
-    _store(obj, <Py_ssize_t>at[2], end_pos)
-    _store(obj, <Py_ssize_t>at[3], line)
-    _store(obj, <Py_ssize_t>at[4], column)
-    _store(obj, <Py_ssize_t>at[5], end_line)
-    _store(obj, <Py_ssize_t>at[6], end_column)
+    _store(obj, at[0], kind)
+    _store(obj, at[1], start_pos)
+    _store(obj, at[2], end_pos)
+    _store(obj, at[3], line)
+    _store(obj, at[4], column)
+    _store(obj, at[5], end_line)
+    _store(obj, at[6], end_column)
     return obj
 
 
-cdef type _SPAN = None
-cdef tuple _SPAN_AT = None
+# ---- spans: Span(line, column, end_line, end_column, path) --------------------------------------
+cdef type _SPAN = None  # the Span class, once known
+cdef bint _SPAN_SLOTTED = False  # whether its five fields are object slots, at _SPAN_AT
+cdef Py_ssize_t _SPAN_AT[5]
+
+
+cdef void _know_span() except *:
+    """Set _SPAN, and _SPAN_AT where Span is slotted."""
+    global _SPAN, _SPAN_SLOTTED
+    from fsmlang.diagnostics import Span
+
+    offsets = _plan_of(Span)[2]
+    if offsets is not None:
+        for k in range(5):
+            _SPAN_AT[k] = (<Py_ssize_t*>PyBytes_AS_STRING(offsets))[k]
+    _SPAN, _SPAN_SLOTTED = Span, offsets is not None
 
 
 def span_between(first, last, str path):
     """Span(first.line, first.column, last.end_line, last.end_column, path), stored into its slots."""
-    global _SPAN, _SPAN_AT
-    if _SPAN is None:
-        from fsmlang.diagnostics import Span
+    return _between(first, last, path)
 
-        plan = _PLANS.get(Span)
-        if plan is None:
-            plan = _plan(Span)
-        if (<tuple>plan)[2] is None:  # not slotted: through its attributes
-            return new(Span, first.line, first.column, last.end_line, last.end_column, path)
-        _SPAN, _SPAN_AT = Span, (<tuple>plan)[2]
+
+cdef object _between(object first, object last, str path):
+    """span_between, called from C."""
+    if _SPAN is None:
+        _know_span()
+    if not _SPAN_SLOTTED:  # through its attributes
+        return new(_SPAN, first.line, first.column, last.end_line, last.end_column, path)
     obj = PyType_GenericAlloc(_SPAN, 0)  # every slot empty (NULL)
-    _copy_place(obj, 0, first, 3, "line")
-    _copy_place(obj, 1, first, 4, "column")
-    _copy_place(obj, 2, last, 5, "end_line")
-    _copy_place(obj, 3, last, 6, "end_column")
-    _store(obj, <Py_ssize_t>_SPAN_AT[4], path)
+    _store(obj, _SPAN_AT[0], _place(first, 0, 3, "line"))
+    _store(obj, _SPAN_AT[1], _place(first, 1, 4, "column"))
+    _store(obj, _SPAN_AT[2], _place(last, 2, 5, "end_line"))
+    _store(obj, _SPAN_AT[3], _place(last, 3, 6, "end_column"))
+    _store(obj, _SPAN_AT[4], path)
     PyObject_GC_UnTrack(obj)
     return obj
 
 
-cdef inline void _copy_place(object span, int field, object x, int in_token, str name) except *:
-    """Store field `name` of `x` into the new Span's field number `field`: read from x's slot
-    when x is a Span (the same field) or a token made by `token` (TOKEN_FIELDS' number
-    `in_token`), else as its attribute."""
-    cls = type(x)
+cdef inline object _place(object x, int field, int in_token, str name):
+    """Field `name` of `x`: from its slot when x is a Span (Span field number `field`) or a token
+    made by `token` (TOKEN_FIELDS' number `in_token`), else as its attribute."""
+    cdef type cls = type(x)
     if cls is _SPAN:
-        value = _slot(x, _SPAN_AT[field])
+        return _slot(x, _SPAN_AT[field])
+    if <PyObject*>cls == _TOKEN:
+        return _slot(x, _TOKEN_AT[in_token])
+    offsets = _TOKEN_OFFSETS.get(cls)
+    if offsets is None:
+        return getattr(x, name)
+    return _slot(x, (<Py_ssize_t*>PyBytes_AS_STRING(offsets))[in_token])
+
+
+# ---- a node's span from its children: build.py's _span_of and _edge, read from slots -------------
+cdef dict _SPAN_SLOT = {}  # type -> offset of its `span` object slot, or -1 (read as an attribute)
+cdef PyObject* _slot_cls[CACHE_SIZE]  # a direct-mapped cache in front of it (_SPAN_SLOT owns the classes)
+cdef Py_ssize_t _slot_at[CACHE_SIZE]
+
+
+cdef Py_ssize_t _span_slot(type cls) except -2:
+    """The offset of the `span` object slot that attribute reads of `cls`'s instances find (the
+    first `span` of its MRO is a member descriptor: a data descriptor, so no instance dict
+    shadows it), else -1."""
+    cdef Py_ssize_t line = _cache_line(cls)
+    if _slot_cls[line] == <PyObject*>cls:
+        return _slot_at[line]
+    found = _SPAN_SLOT.get(cls)
+    cdef Py_ssize_t offset = -1
+    if found is not None:
+        offset = <Py_ssize_t>found
     else:
-        at = _TOKEN_OFFSETS.get(cls)
-        value = getattr(x, name) if at is None else _slot(x, (<tuple>at)[in_token])
-    _store(span, <Py_ssize_t>_SPAN_AT[field], value)
+        for base in cls.__mro__:
+            slot = (<type>base).__dict__.get("span")
+            if slot is not None:
+                offset = _member_offset(slot, <type>base)
+                break
+        _SPAN_SLOT[cls] = offset
+    _slot_cls[line], _slot_at[line] = <PyObject*>cls, offset
+    return offset
 
 
-cdef inline object _slot(object obj, object offset):
-    """The value in the object slot at `offset` of `obj`; AttributeError where it is empty."""
-    cdef PyObject* value = (<PyObject**>((<char*><PyObject*>obj) + <Py_ssize_t>offset))[0]
-    if value == NULL:
-        raise AttributeError("an empty slot")
-    return <object>value
+cdef object _positioned_span(object x):
+    """x.span (None where x has none), when it is a known Span (line > 0), else None."""
+    cdef Py_ssize_t offset = _span_slot(type(x))
+    cdef PyObject* value
+    if offset >= 0:
+        value = (<PyObject**>((<char*><PyObject*>x) + offset))[0]
+        if value == NULL:
+            return None
+        sp = <object>value
+    else:
+        sp = getattr(x, "span", None)
+    if sp is None:
+        return None
+    line = _slot(sp, _SPAN_AT[0]) if type(sp) is _SPAN and _SPAN_SLOTTED else sp.line
+    return sp if line > 0 else None
+
+
+cdef object _edge(object x, bint last):
+    """build._edge: the first (or the last) positioned item of `x` (a token or a Span), or None."""
+    cdef Py_ssize_t i, n
+    if isinstance(x, str):  # a token, or a modifier word (no place)
+        return None if type(x) is str else x
+    if isinstance(x, (tuple, list)):
+        n = len(x)
+        for i in range(n):
+            found = _edge(x[n - 1 - i] if last else x[i], last)
+            if found is not None:
+                return found
+        return None
+    if x is None:
+        return None
+    return _positioned_span(x)
+
+
+cdef inline object _path_of(object span):
+    """span.path of a Span."""
+    return _slot(span, _SPAN_AT[4]) if _SPAN_SLOTTED else span.path
+
+
+def span_of(children, str path):
+    """build._span_of: from the first positioned item of `children` (a list) to the last; unknown
+    if none; one node's own span where it is the only positioned item (and of this path)."""
+    cdef Py_ssize_t i, n = len(children)
+    if _SPAN is None:
+        _know_span()
+    first = None
+    for i in range(n):
+        x = children[i]
+        if x is not None:
+            first = _edge(x, False)
+            if first is not None:
+                break
+    if first is None:
+        return _SPAN.unknown(path)
+    for i in range(n - 1, -1, -1):
+        x = children[i]
+        if x is not None:
+            end = _edge(x, True)
+            if end is not None:
+                if end is first and type(first) is _SPAN and _path_of(first) == path:
+                    return first  # one node's span: the same value (spans are frozen)
+                return _between(first, end, path)
+    return _SPAN.unknown(path)  # unreachable: `first` was found

@@ -21,17 +21,14 @@ from .ast import (AnimationDef, AssertDef, At, Binary, CForall, CIf, CLabel, CPa
                   Unary, Var)
 # isort: on
 
-try:  # the half million nodes and spans of a large spec, made without their Python __init__
-    from ._cnew import new as _new
-    from ._cnew import span_between as _between
-except ImportError:  # not compiled: the same records through their classes
-    def _new(cls, *args):
-        """`cls(*args)`: a record made as _cnew.new makes it."""
-        return cls(*args)
+def _plain_new(cls, *args):
+    """`cls(*args)`: a record made as _cnew.new makes it."""
+    return cls(*args)
 
-    def _between(first, last, path: str) -> Span:
-        """The span from the start of `first` to the end of `last` (each a token or a Span)."""
-        return Span(first.line, first.column, last.end_line, last.end_column, path)
+
+def _plain_between(first, last, path: str) -> Span:
+    """The span from the start of `first` to the end of `last` (each a token or a Span)."""
+    return Span(first.line, first.column, last.end_line, last.end_column, path)
 
 
 def _is_token(x) -> bool:
@@ -65,7 +62,7 @@ def _edge(x, last: bool):
     return None
 
 
-def _span_of(children, path: str) -> Span:
+def _plain_span_of(children, path: str) -> Span:
     """From the first positioned item of `children` to the last (_edge); unknown if none."""
     for x in children:
         if x is not None:
@@ -83,6 +80,15 @@ def _span_of(children, path: str) -> Span:
                     return first  # one node's span: the same value (spans are frozen)
                 return _between(first, end, path)
     return Span.unknown(path)  # unreachable: `first` was found
+
+
+try:  # the half million nodes and spans of a large spec, made from C (the same records, read
+    # from and stored into their slots; a test compares them)
+    from ._cnew import new as _new
+    from ._cnew import span_between as _between
+    from ._cnew import span_of as _span_of
+except ImportError:  # not compiled: the same records through their classes
+    _new, _between, _span_of = _plain_new, _plain_between, _plain_span_of
 
 
 def _tok_span(t, path: str) -> Span:
