@@ -333,6 +333,13 @@ def _after_units(key: tuple, callbacks: list) -> int:
         top = T.GOTOS[below][T.RULES[~act][0]]
 
 
+def _grown(states: array) -> array:
+    """A copy of the state stack `states` with room for as many states again (64 at least)."""
+    grown = array("i", states)
+    grown.extend(array("i", [0]) * max(64, len(states)))
+    return grown
+
+
 def parse_with(builder, text: str):
     """The value lark's parser returns for `text` with `builder` as its transformer (a Spec), or
     Unsupported where the fast path cannot vouch for the result."""
@@ -343,8 +350,9 @@ def parse_with(builder, text: str):
     units: dict = {}
     on_brace = builder.on_brace
     ns, error_action, none_child = len(T.ACTIONS), ERROR_ACTION, T.NONE_CHILD
-    boxed = list(range(ns))  # each state's number as one object: no int made per push
-    states = [boxed[T.START]]
+    states = _grown(array("i"))  # the state stack: states[0..sp], C ints (no object per push)
+    sp = 0
+    states[0] = T.START
     end_state = T.END
     values: list = []
     line, line_start, pos = 1, 0, 0
@@ -382,7 +390,7 @@ def parse_with(builder, text: str):
             if retype is not None:
                 tid = retype.get(text[start:pos_end], tid)
                 k = kind[tid]
-            top = states[-1]
+            top = states[sp]
             if actions[top * nt + tid] == error_action:  # lexed by context here, or an error
                 tid, pos = _relex(text, start, top)
                 if actions[top * nt + tid] == error_action:
@@ -396,24 +404,27 @@ def parse_with(builder, text: str):
                     on_brace(tok)
             else:
                 tok = None
-        state = states[-1]
+        state = states[sp]
         while True:
             act = actions[state * nt + tid]
             if act >= 0:
                 if act == error_action:
                     raise Unsupported(pos)
-                states.append(boxed[act])
+                sp += 1
+                if sp == len(states):
+                    states = _grown(states)
+                states[sp] = act
                 values.append(tok)
                 break
             rule = ~act
             entry = callbacks[rule]
             if entry is None:  # unit rules: the value stays, the top state moves (memoised)
-                below = states[-2]
+                below = states[sp - 1]
                 key = (below * ns + state) * nt + tid
                 state = units.get(key, -1)
                 if state < 0:
-                    state = units[key] = _after_units((below, states[-1], tid), callbacks)
-                states[-1] = boxed[state]
+                    state = units[key] = _after_units((below, states[sp], tid), callbacks)
+                states[sp] = state
                 continue
             size = rule_size[rule]
             call, ops, expand1 = entry
@@ -422,15 +433,17 @@ def parse_with(builder, text: str):
                 children = values[base:]
             else:
                 children = _children(ops, values, base, none_child)
-            for _popped in range(size):  # (one by one: no slice object made)
+            for _popped in range(size):  # (one by one: cheaper than a slice deletion)
                 values.pop()
-                states.pop()
+            sp -= size
             if ops is not None and expand1 and len(children) == 1:
                 values.append(children[0])
             else:
                 values.append(call(children))
-            top = states[-1]
-            state = gotos[top * nn + rule_lhs[rule]]
-            states.append(boxed[state])
+            state = gotos[states[sp] * nn + rule_lhs[rule]]
+            sp += 1
+            if sp == len(states):
+                states = _grown(states)
+            states[sp] = state
             if state == end_state and tid == end_id:
                 return values[-1]
