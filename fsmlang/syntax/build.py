@@ -103,6 +103,9 @@ class AstBuilder:
     the grammar's anonymous punctuation is not passed to callbacks, so `(a -> P)` spans `a -> P`).
     """
 
+    __slots__ = ("path", "text", "_open_braces", "_empty_braces")  # (a callback reads self.path
+    #                                                                   from a slot, not a dict)
+
     def __init__(self, path: str = "<string>"):
         self.path = path
         self.reset(path, "")

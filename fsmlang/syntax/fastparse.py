@@ -356,6 +356,7 @@ def parse_with(builder, text: str):
     end_state = T.END
     values: list = []
     line, line_start, pos = 1, 0, 0
+    line_box = line
     n = len(text)
     while True:
         if pos == n:
@@ -384,11 +385,14 @@ def parse_with(builder, text: str):
                     breaks = text.count("\n", start, pos_end)
                     if breaks:
                         line += breaks
+                        line_box = line  # (one int object per line, not two per token)
                         line_start = text.rindex("\n", start, pos_end) + 1
                 continue
             retype = keywords[tid]
+            value = None
             if retype is not None:
-                tid = retype.get(text[start:pos_end], tid)
+                value = text[start:pos_end]  # (hashed once: the token reuses it)
+                tid = retype.get(value, tid)
                 k = kind[tid]
             top = states[sp]
             if actions[top * nt + tid] == error_action:  # lexed by context here, or an error
@@ -397,9 +401,12 @@ def parse_with(builder, text: str):
                     raise Unsupported(start)
                 pos_end = pos
                 k = kind[tid]
+                value = None
             if k:  # a token the builder reads: its text and place
-                tok = _token(Token, text[start:pos_end], names[tid], start, pos_end, line,
-                             start - line_start + 1, line, pos_end - line_start + 1)
+                if value is None:
+                    value = text[start:pos_end]
+                tok = _token(Token, value, names[tid], start, pos_end, line_box,
+                             start - line_start + 1, line_box, pos_end - line_start + 1)
                 if k == 2:
                     on_brace(tok)
             else:
