@@ -61,19 +61,11 @@ except ImportError:  # not compiled
     _token = _plain_token
 
 
-class _Inline:
-    """What an inlined rule (`_definition`, `x*`) passes up: children its parent splices in."""
-
-    __slots__ = ("children",)
-
-    def __init__(self, children: list):
-        self.children = children
-
-
 def _callbacks(builder) -> list:
-    """Per rule: None for a unit rule, else (its callback into `builder`, its child plan's ops,
-    whether a lone child is its value)."""
-    return [None if plan is None else (getattr(builder, name) if name else _Inline, *plan)
+    """Per rule: None for a unit rule, else (its callback into `builder`, or None for an inlined
+    rule (`_definition`, `x*`), whose value is the list of children its parent splices in; its
+    child plan's ops; whether a lone child is its value)."""
+    return [None if plan is None else (getattr(builder, name) if name else None, *plan)
             for plan, (_lhs, _size, name) in zip(T.CHILD_PLANS, T.RULES)]
 
 
@@ -83,7 +75,7 @@ def _children(ops: tuple, c: list, base: int, none_child: int) -> list:
     lark's child filter passes them."""
     k = 0
     if ops and ops[0] < 0:  # an inlined list first: grown in place, as lark does (x* costs n, not n^2)
-        f = c[base + ~ops[0]].children
+        f = c[base + ~ops[0]]
         k = 1
     else:
         f = []
@@ -94,7 +86,7 @@ def _children(ops: tuple, c: list, base: int, none_child: int) -> list:
         elif op >= 0:
             f.append(c[base + op])
         else:
-            f.extend(c[base + ~op].children)
+            f.extend(c[base + ~op])
     return f
 
 
@@ -445,6 +437,8 @@ def parse_with(builder, text: str):
             sp -= size
             if ops is not None and expand1 and len(children) == 1:
                 values.append(children[0])
+            elif call is None:  # an inlined rule: its children, for its parent to splice in
+                values.append(children)
             else:
                 values.append(call(children))
             state = gotos[states[sp] * nn + rule_lhs[rule]]
