@@ -10,7 +10,7 @@ import cython
                key=cython.Py_ssize_t, ns=cython.Py_ssize_t, error_action=cython.Py_ssize_t,
                none_child=cython.Py_ssize_t, top=cython.Py_ssize_t, below=cython.Py_ssize_t, code=cython.Py_ssize_t, lexers=list, lexer=tuple, end_state=cython.Py_ssize_t, end_id=cython.Py_ssize_t,
                actions=cython.int[:], gotos=cython.int[:], rule_lhs=cython.int[:], rule_size=cython.int[:], kind=list,
-               keywords=list, states=cython.int[:], sp=cython.Py_ssize_t, line_box=object, value=str, values=list, callbacks=list, units=dict, text=str, entry=tuple, ops=object, children=list, found=cython.Py_ssize_t, base=cython.Py_ssize_t, _popped=cython.Py_ssize_t,
+               keywords=list, states=cython.int[:], sp=cython.Py_ssize_t, line_box=object, value=str, retype=dict, values=list, callbacks=list, units=dict, text=str, entry=tuple, ops=object, children=list, found=cython.Py_ssize_t, base=cython.Py_ssize_t, _popped=cython.Py_ssize_t,
                plan=cython.int[:], members=cython.uchar[:])
 cpdef parse_with(builder, str text)
 

@@ -302,6 +302,11 @@ cdef inline object _path_of(object span):
 def span_of(children, str path):
     """build._span_of: from the first positioned item of `children` (a list) to the last; unknown
     if none; one node's own span where it is the only positioned item (and of this path)."""
+    return _span_of(children, path)
+
+
+cdef object _span_of(object children, str path):
+    """span_of, called from C."""
     cdef Py_ssize_t i, n = len(children)
     if _SPAN is None:
         _know_span()
@@ -323,3 +328,64 @@ def span_of(children, str path):
                     return first  # one node's span: the same value (spans are frozen)
                 return _between(first, end, path)
     return _SPAN.unknown(path)  # unreachable: `first` was found
+
+
+# ---- nodes made from their children by position alone (build.NODE_RULES) -------------------------
+cdef enum:
+    CHILD, TEXT, ALL, CONST  # build.CHILD, TEXT, ALL, CONST: how a field comes from the children
+    MAX_FIELDS = 4
+
+
+cdef class NodeMaker:
+    """Makes cls(field..., span_of(children, path)) from a rule's children, each field as
+    build._field takes it: what build's NODE_RULES method returns, made from C."""
+
+    cdef type cls
+    cdef str path
+    cdef tuple consts
+    cdef Py_ssize_t n
+    cdef Py_ssize_t kind[MAX_FIELDS]
+    cdef Py_ssize_t index[MAX_FIELDS]
+    cdef Py_ssize_t at[MAX_FIELDS + 1]  # the slot offsets of the fields and the span
+
+    def __call__(self, list c):
+        cdef Py_ssize_t i, j, k
+        span = _span_of(c, self.path)  # (taking the fields has no effect on it, nor it on them)
+        obj = PyType_GenericAlloc(self.cls, 0)  # every slot empty (NULL): freed as it is on error
+        for i in range(self.n):
+            k, j = self.kind[i], self.index[i]
+            if k == CHILD:
+                value = c[j]
+            elif k == TEXT:
+                value = str(c[j])
+            elif k == ALL:
+                value = tuple(c)
+            else:
+                value = self.consts[i]
+            _store(obj, self.at[i], value)
+        _store(obj, self.at[self.n], span)
+        PyObject_GC_UnTrack(obj)
+        return obj
+
+
+def node_maker(type cls, tuple fields, str path):
+    """A NodeMaker for a NODE_RULES rule (fields: its (how, index or constant) pairs), or None
+    where `cls` is not a slotted record of exactly those fields and a span, or the fields are
+    more than it holds."""
+    cdef tuple plan = _plan_of(cls)
+    cdef Py_ssize_t i, n = len(fields)
+    if plan[2] is None or len(plan[0]) != n + 1 or n > MAX_FIELDS:
+        return None
+    cdef Py_ssize_t* at = <Py_ssize_t*>PyBytes_AS_STRING(plan[2])
+    cdef NodeMaker made = NodeMaker.__new__(NodeMaker)
+    made.cls, made.path, made.n = cls, path, n
+    consts = []
+    for i in range(n):
+        how, arg = fields[i]
+        made.kind[i] = how
+        made.index[i] = arg if how in (CHILD, TEXT) else 0
+        consts.append(arg if how == CONST else None)
+        made.at[i] = at[i]
+    made.at[n] = at[n]
+    made.consts = tuple(consts)
+    return made

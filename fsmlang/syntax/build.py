@@ -85,10 +85,11 @@ def _plain_span_of(children, path: str) -> Span:
 try:  # the half million nodes and spans of a large spec, made from C (the same records, read
     # from and stored into their slots; a test compares them)
     from ._cnew import new as _new
+    from ._cnew import node_maker as _node_maker
     from ._cnew import span_between as _between
     from ._cnew import span_of as _span_of
 except ImportError:  # not compiled: the same records through their classes
-    _new, _between, _span_of = _plain_new, _plain_between, _plain_span_of
+    _new, _between, _span_of, _node_maker = _plain_new, _plain_between, _plain_span_of, None
 
 
 def _tok_span(t, path: str) -> Span:
@@ -126,6 +127,16 @@ class AstBuilder:
                 self._empty_braces.append((opening, tok))
         return tok
 
+    def callback(self, name: str):
+        """What the fast parser calls for grammar rule `name`: a NODE_RULES node made from C where
+        the compiled module is built (the node its method makes), else the method."""
+        recipe = NODE_RULES.get(name)
+        if recipe is not None and _node_maker is not None:
+            made = _node_maker(recipe[0], recipe[1:], self.path)
+            if made is not None:
+                return made
+        return getattr(self, name)
+
     def _span(self, children) -> Span:
         """From the first positioned item of `children` to the last (_edge); unknown if none."""
         return _span_of(children, self.path)
@@ -137,23 +148,11 @@ class AstBuilder:
     def start(self, children):
         return _new(Spec, tuple(children), self.path)
 
-    def const_def(self, c):
-        return _new(ConstDef, str(c[0]), c[1], _span_of(c, self.path))
-
-    def range_def(self, c):
-        return _new(RangeDef, str(c[0]), c[1], c[2], _span_of(c, self.path))
-
-    def set_def(self, c):
-        return _new(SetDef, str(c[0]), c[1], _span_of(c, self.path))
-
     def modifier(self, c):
         return str(c[0])
 
     def params(self, c):
         return tuple(c)
-
-    def param(self, c):
-        return _new(Param, str(c[0]), c[1], _span_of(c, self.path))
 
     def process_def(self, c):
         mods = frozenset(x for x in c if type(x) is str)
@@ -184,12 +183,6 @@ class AstBuilder:
 
     def alpha_ext(self, c):
         return c[0]
-
-    def hide(self, c):
-        return _new(Hiding, False, c[1], _span_of(c, self.path))
-
-    def interface(self, c):
-        return _new(Hiding, True, c[0], _span_of(c, self.path))
 
     # ---- process terms --------------------------------------------------------------------------
     def _as_process(self, x) -> Term:
@@ -226,9 +219,6 @@ class AstBuilder:
         return _new(If, cond, self._as_process(then),
                     None if orelse is None else self._as_process(orelse), _span_of(c, self.path))
 
-    def choice(self, c):
-        return _new(Choice, tuple(c), _span_of(c, self.path))
-
     def guard(self, c):
         return c[0]
 
@@ -264,20 +254,8 @@ class AstBuilder:
     def comp_forall(self, c):
         return _new(CForall, tuple(c[0]), c[1], _span_of(c, self.path))
 
-    def comp_if(self, c):
-        return _new(CIf, c[0], c[1], c[2], _span_of(c, self.path))
-
-    def comp_label(self, c):
-        return _new(CLabel, c[0], c[1], _span_of(c, self.path))
-
-    def comp_share(self, c):
-        return _new(CShare, c[0], c[1], _span_of(c, self.path))
-
     def comp_ref(self, c):
         return _new(CRef, str(c[0]), None if c[1] is None else tuple(c[1]), _span_of(c, self.path))
-
-    def comp_parallel(self, c):
-        return _new(CParallel, tuple(c), _span_of(c, self.path))
 
     def priority_low(self, c):
         return (False, c[0])
@@ -292,60 +270,15 @@ class AstBuilder:
     def relabel_set(self, c):
         return tuple(c)
 
-    def relabel_pair(self, c):
-        return _new(RelabelPair, c[0], c[1], _span_of(c, self.path))
-
     def relabel_forall(self, c):
         return _new(RelabelForall, tuple(c[0]), c[1], _span_of(c, self.path))
 
     # ---- labels and sets ------------------------------------------------------------------------
-    def labels(self, c):
-        return _new(Labels, tuple(c), _span_of(c, self.path))
-
-    def lab_name(self, c):
-        return _new(PName, str(c[0]), _span_of(c, self.path))
-
-    def lab_upper(self, c):
-        return _new(PUpper, str(c[0]), _span_of(c, self.path))
-
-    def lab_set(self, c):
-        return _new(PSet, c[0], _span_of(c, self.path))
-
-    def lab_index(self, c):
-        return _new(PIndex, c[-1], _span_of(c, self.path))
-
-    def lab_dot_name(self, c):
-        return _new(PName, str(c[1]), _span_of(c, self.path))
-
-    def lab_dot_upper(self, c):
-        return _new(PUpper, str(c[1]), _span_of(c, self.path))
-
-    def lab_dot_set(self, c):
-        return _new(PSet, c[1], _span_of(c, self.path))
-
     def brackets(self, c):
         return tuple(c)
 
     def bracket(self, c):
         return c[0]
-
-    def index_expr(self, c):
-        return _new(IndexExpr, c[0], _span_of(c, self.path))
-
-    def index_range(self, c):
-        return _new(IndexRange, c[0], c[1], _span_of(c, self.path))
-
-    def index_bind(self, c):
-        return _new(IndexBind, str(c[0]), c[1], _span_of(c, self.path))
-
-    def index_set(self, c):
-        return _new(IndexSet, c[0], _span_of(c, self.path))
-
-    def range_literal(self, c):
-        return _new(RangeLit, c[0], c[1], _span_of(c, self.path))
-
-    def range_named(self, c):
-        return _new(RangeRef, str(c[0]), _span_of(c, self.path))
 
     def range_set(self, c):
         return c[0]
@@ -471,50 +404,14 @@ class AstBuilder:
     def ltl_property_def(self, c):
         return self._assertion("ltl_property", c)
 
-    def ltl_iff(self, c):
-        return _new(LBinary, "<->", c[0], c[1], _span_of(c, self.path))
-
-    def ltl_implies(self, c):
-        return _new(LBinary, "->", c[0], c[1], _span_of(c, self.path))
-
-    def ltl_or(self, c):
-        return _new(LBinary, "||", c[0], c[1], _span_of(c, self.path))
-
-    def ltl_and(self, c):
-        return _new(LBinary, "&&", c[0], c[1], _span_of(c, self.path))
-
-    def ltl_until(self, c):
-        return _new(LBinary, "U", c[0], c[2], _span_of(c, self.path))
-
-    def ltl_weak_until(self, c):
-        return _new(LBinary, "W", c[0], c[2], _span_of(c, self.path))
-
-    def ltl_not(self, c):
-        return _new(LNot, c[0], _span_of(c, self.path))
-
-    def ltl_always(self, c):
-        return _new(LUnary, "[]", c[0], _span_of(c, self.path))
-
-    def ltl_eventually(self, c):
-        return _new(LUnary, "<>", c[0], _span_of(c, self.path))
-
-    def ltl_next(self, c):
-        return _new(LUnary, "X", c[1], _span_of(c, self.path))
-
     def ltl_forall(self, c):
         return _new(LQuant, True, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def ltl_exists(self, c):
         return _new(LQuant, False, tuple(c[0]), c[1], _span_of(c, self.path))
 
-    def ltl_ref(self, c):
-        return _new(LRef, c[0], _span_of(c, self.path))
-
     def ltl_call(self, c):
         return _new(LCall, str(c[0]), tuple(c[1]), _span_of(c, self.path))
-
-    def ltl_rigid(self, c):
-        return _new(LRigid, c[0], _span_of(c, self.path))
 
     def animation_def(self, c):
         name, file, *clauses = c
@@ -544,43 +441,108 @@ class AstBuilder:
                        f"(at most {2 ** 31 - 1})", _span_of(c, self.path))
         return _new(Int, int(digits), _span_of(c, self.path))
 
-    def e_var(self, c):
-        return _new(Var, str(c[0]), _span_of(c, self.path))
-
-    def e_name(self, c):
-        return _new(Name, str(c[0]), _span_of(c, self.path))
-
     def e_label(self, c):
         return _new(Label, str(c[0])[1:], _span_of(c, self.path))
-
-    def e_count(self, c):
-        return _new(Count, str(c[0]), _span_of(c, self.path))
-
-    def e_at(self, c):
-        return _new(At, str(c[0]), c[1], _span_of(c, self.path))
-
-    def e_neg(self, c):
-        return _new(Unary, "-", c[0], _span_of(c, self.path))
-
-    def e_not(self, c):
-        return _new(Unary, "!", c[0], _span_of(c, self.path))
 
     def unary_expr(self, c):  # unary plus
         return c[0]
 
 
-def _binary(op: str):
-    def callback(self, c):
-        return _new(Binary, op, c[0], c[1], _span_of(c, self.path))
-    callback.__doc__ = f"`l {op} r`."
-    return callback
+# ---- nodes made from their children by position alone -------------------------------------------
+CHILD, TEXT, ALL, CONST = range(4)  # how a node field comes from a rule's children: the child at
+#                                     an index (-1: the last), that child's text, every child (a
+#                                     tuple), or a constant; _cnew.NodeMaker reads the same codes
+
+# rule -> (node class, (how, index or constant) for each of its fields but the last, the span over
+# all the children): AstBuilder's methods for these rules are made from this table (_node_method);
+# compiled, _cnew makes the same nodes from C (AstBuilder.callback).
+NODE_RULES: dict[str, tuple] = {
+    "const_def": (ConstDef, (TEXT, 0), (CHILD, 1)),
+    "range_def": (RangeDef, (TEXT, 0), (CHILD, 1), (CHILD, 2)),
+    "set_def": (SetDef, (TEXT, 0), (CHILD, 1)),
+    "param": (Param, (TEXT, 0), (CHILD, 1)),
+    "hide": (Hiding, (CONST, False), (CHILD, 1)),
+    "interface": (Hiding, (CONST, True), (CHILD, 0)),
+    "choice": (Choice, (ALL, None)),
+    "comp_if": (CIf, (CHILD, 0), (CHILD, 1), (CHILD, 2)),
+    "comp_label": (CLabel, (CHILD, 0), (CHILD, 1)),
+    "comp_share": (CShare, (CHILD, 0), (CHILD, 1)),
+    "comp_parallel": (CParallel, (ALL, None)),
+    "relabel_pair": (RelabelPair, (CHILD, 0), (CHILD, 1)),
+    "labels": (Labels, (ALL, None)),
+    "lab_name": (PName, (TEXT, 0)),
+    "lab_upper": (PUpper, (TEXT, 0)),
+    "lab_set": (PSet, (CHILD, 0)),
+    "lab_index": (PIndex, (CHILD, -1)),
+    "lab_dot_name": (PName, (TEXT, 1)),
+    "lab_dot_upper": (PUpper, (TEXT, 1)),
+    "lab_dot_set": (PSet, (CHILD, 1)),
+    "index_expr": (IndexExpr, (CHILD, 0)),
+    "index_range": (IndexRange, (CHILD, 0), (CHILD, 1)),
+    "index_bind": (IndexBind, (TEXT, 0), (CHILD, 1)),
+    "index_set": (IndexSet, (CHILD, 0)),
+    "range_literal": (RangeLit, (CHILD, 0), (CHILD, 1)),
+    "range_named": (RangeRef, (TEXT, 0)),
+    "ltl_iff": (LBinary, (CONST, "<->"), (CHILD, 0), (CHILD, 1)),
+    "ltl_implies": (LBinary, (CONST, "->"), (CHILD, 0), (CHILD, 1)),
+    "ltl_or": (LBinary, (CONST, "||"), (CHILD, 0), (CHILD, 1)),
+    "ltl_and": (LBinary, (CONST, "&&"), (CHILD, 0), (CHILD, 1)),
+    "ltl_until": (LBinary, (CONST, "U"), (CHILD, 0), (CHILD, 2)),
+    "ltl_weak_until": (LBinary, (CONST, "W"), (CHILD, 0), (CHILD, 2)),
+    "ltl_not": (LNot, (CHILD, 0)),
+    "ltl_always": (LUnary, (CONST, "[]"), (CHILD, 0)),
+    "ltl_eventually": (LUnary, (CONST, "<>"), (CHILD, 0)),
+    "ltl_next": (LUnary, (CONST, "X"), (CHILD, 1)),
+    "ltl_ref": (LRef, (CHILD, 0)),
+    "ltl_rigid": (LRigid, (CHILD, 0)),
+    "e_var": (Var, (TEXT, 0)),
+    "e_name": (Name, (TEXT, 0)),
+    "e_count": (Count, (TEXT, 0)),
+    "e_at": (At, (TEXT, 0), (CHILD, 1)),
+    "e_neg": (Unary, (CONST, "-"), (CHILD, 0)),
+    "e_not": (Unary, (CONST, "!"), (CHILD, 0)),
+    "e_or": (Binary, (CONST, "||"), (CHILD, 0), (CHILD, 1)),
+    "e_and": (Binary, (CONST, "&&"), (CHILD, 0), (CHILD, 1)),
+    "e_bor": (Binary, (CONST, "|"), (CHILD, 0), (CHILD, 1)),
+    "e_xor": (Binary, (CONST, "^"), (CHILD, 0), (CHILD, 1)),
+    "e_band": (Binary, (CONST, "&"), (CHILD, 0), (CHILD, 1)),
+    "e_eq": (Binary, (CONST, "=="), (CHILD, 0), (CHILD, 1)),
+    "e_ne": (Binary, (CONST, "!="), (CHILD, 0), (CHILD, 1)),
+    "e_lt": (Binary, (CONST, "<"), (CHILD, 0), (CHILD, 1)),
+    "e_le": (Binary, (CONST, "<="), (CHILD, 0), (CHILD, 1)),
+    "e_gt": (Binary, (CONST, ">"), (CHILD, 0), (CHILD, 1)),
+    "e_ge": (Binary, (CONST, ">="), (CHILD, 0), (CHILD, 1)),
+    "e_shl": (Binary, (CONST, "<<"), (CHILD, 0), (CHILD, 1)),
+    "e_shr": (Binary, (CONST, ">>"), (CHILD, 0), (CHILD, 1)),
+    "e_add": (Binary, (CONST, "+"), (CHILD, 0), (CHILD, 1)),
+    "e_sub": (Binary, (CONST, "-"), (CHILD, 0), (CHILD, 1)),
+    "e_mul": (Binary, (CONST, "*"), (CHILD, 0), (CHILD, 1)),
+    "e_div": (Binary, (CONST, "/"), (CHILD, 0), (CHILD, 1)),
+    "e_mod": (Binary, (CONST, "%"), (CHILD, 0), (CHILD, 1)),
+}
 
 
-for _name, _op in {"e_or": "||", "e_and": "&&", "e_bor": "|", "e_xor": "^", "e_band": "&",
-                   "e_eq": "==", "e_ne": "!=", "e_lt": "<", "e_le": "<=", "e_gt": ">", "e_ge": ">=",
-                   "e_shl": "<<", "e_shr": ">>", "e_add": "+", "e_sub": "-", "e_mul": "*",
-                   "e_div": "/", "e_mod": "%"}.items():
-    setattr(AstBuilder, _name, _binary(_op))
+def _field(how: tuple, c: list):
+    """One field of a NODE_RULES node from its rule's children `c`."""
+    kind, arg = how
+    if kind == CHILD:
+        return c[arg]
+    if kind == TEXT:
+        return str(c[arg])
+    return tuple(c) if kind == ALL else arg
+
+
+def _node_method(name: str, cls: type, fields: tuple):
+    """The AstBuilder method of NODE_RULES' rule `name`."""
+    def method(self, c):
+        return _new(cls, *[_field(how, c) for how in fields], _span_of(c, self.path))
+    method.__name__ = name
+    method.__doc__ = f"`{name}`: a {cls.__name__} from its children (NODE_RULES)."
+    return method
+
+
+for _name, (_cls, *_fields) in NODE_RULES.items():
+    setattr(AstBuilder, _name, _node_method(_name, _cls, tuple(_fields)))
 
 
 def _labels_text(labels: Labels) -> str:

@@ -62,10 +62,10 @@ except ImportError:  # not compiled
 
 
 def _callbacks(builder) -> list:
-    """Per rule: None for a unit rule, else (its callback into `builder`, or None for an inlined
-    rule (`_definition`, `x*`), whose value is the list of children its parent splices in; its
-    child plan's ops; whether a lone child is its value)."""
-    return [None if plan is None else (getattr(builder, name) if name else None, *plan)
+    """Per rule: None for a unit rule, else (its callback, from `builder.callback`, or None for
+    an inlined rule (`_definition`, `x*`), whose value is the list of children its parent splices
+    in; its child plan's ops; whether a lone child is its value)."""
+    return [None if plan is None else (builder.callback(name) if name else None, *plan)
             for plan, (_lhs, _size, name) in zip(T.CHILD_PLANS, T.RULES)]
 
 

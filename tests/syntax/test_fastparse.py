@@ -137,16 +137,18 @@ def test_records_made_from_c_are_the_records_their_classes_make():
 
 
 def test_spans_made_from_c_are_the_spans_python_makes(monkeypatch):
-    # build.py's plain _span_of, _between and _new (the ones that run without the compiled module)
-    # against _cnew's, on every shipped spec, the corpus and a generated spec
+    # build.py's plain _span_of, _between and _new and its NODE_RULES methods (what runs without
+    # the compiled module) against _cnew's, on every shipped spec, the corpus and a generated spec
     texts = [p.read_text(encoding="utf-8", errors="replace")
              for p in [*sorted(SPECS.glob("*.fsp")), *corpus_files()]]
     texts.append(generated_spec(20_000))
     with_c = [_ast_or_none(t) for t in texts]
     assert build._span_of.__module__ == "fsmlang.syntax._cnew"
+    assert type(AstBuilder("t.fsp").callback("lab_name")).__name__ == "NodeMaker"
     monkeypatch.setattr(build, "_span_of", build._plain_span_of)
     monkeypatch.setattr(build, "_between", build._plain_between)
     monkeypatch.setattr(build, "_new", build._plain_new)
+    monkeypatch.setattr(build, "_node_maker", None)  # NODE_RULES through their methods
     plain = [_ast_or_none(t) for t in texts]
     assert sum(x is not None for x in plain) > 50  # (the others defer to lark)
     assert plain == with_c
