@@ -212,36 +212,26 @@ def move(pos, vel, acc, dt, a_max, v_max, radius, ii, jj, x_min, x_max, y_min, y
 
 
 @njit(cache=True, nogil=True)
-def nearest_in_segments(pos, pts, bounds, ids, skip):  # pragma: no cover - compiled
-    """Per segment c of `pts` (rows bounds[c]:bounds[c + 1], each non-empty) and robot r: ids of
-    the nearest point and its distance sqrt(dx² + dy²) (np.linalg.norm's bits), the first of equal
-    ones and a NaN first, as argmin and min give them; (-1, inf) where skip[c, r]."""
-    segments = bounds.shape[0] - 1
-    n = pos.shape[0]
-    idx = np.empty((segments, n), np.intp)
-    dist = np.empty((segments, n))
-    for c in range(segments):
-        for r in range(n):
-            if skip[c, r]:
-                idx[c, r] = -1
-                dist[c, r] = np.inf
-                continue
-            best_q = -1
-            best = 0.0
-            for q in range(bounds[c], bounds[c + 1]):
-                dx = pos[r, 0] - pts[q, 0]
-                dx *= dx
-                dy = pos[r, 1] - pts[q, 1]
-                dy *= dy
-                dx += dy
-                d = np.sqrt(dx)
-                if best_q < 0 or d < best or (np.isnan(d) and not np.isnan(best)):
-                    best_q, best = q, d
-                if np.isnan(best):
-                    break
-            idx[c, r] = ids[best_q]
-            dist[c, r] = best
-    return idx, dist
+def _nearest_free(pos, r, pts, status):  # pragma: no cover - compiled
+    """(index, distance) of the nearest point of `pts` whose status is 0 (free) to robot r, points
+    in index order, distance sqrt(dx² + dy²) (np.linalg.norm's bits): the first of equal ones and a
+    NaN first, as argmin and min over the free points give them (the caller ensures one is free)."""
+    best_q = -1
+    best = 0.0
+    for q in range(pts.shape[0]):
+        if status[q] != 0:
+            continue
+        dx = pos[r, 0] - pts[q, 0]
+        dx *= dx
+        dy = pos[r, 1] - pts[q, 1]
+        dy *= dy
+        dx += dy
+        d = np.sqrt(dx)
+        if best_q < 0 or d < best or (np.isnan(d) and not np.isnan(best)):
+            best_q, best = q, d
+        if np.isnan(best):
+            break
+    return best_q, best
 
 
 @njit(cache=True, nogil=True)
@@ -275,18 +265,18 @@ def pd_force(e_pos, e_vel, c_pos, c_vel, eps):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
-def grasp(acquiring, carrying, carrying_colour, nearest, pos, points, status, reach
+def grasp(acquires, states, carrying, carrying_colour, nearest, pos, points, status, reach
           ):  # pragma: no cover - compiled
-    """Foraging.after_move for one group of all robots: per colour, robots acquiring it with a free
-    hand grasp the nearest free point they touch (sqrt(dx² + dy²) <= reach; of robots touching one
-    point, the lowest index); then carried points move with their robots."""
+    """Foraging.after_move for one group of all robots: per colour, robots acquiring it (acquires
+    of their state) with a free hand grasp the nearest free point they touch (sqrt(dx² + dy²) <=
+    reach; of robots touching one point, the lowest index); then carried points move with them."""
     n = pos.shape[0]
     for ci in range(len(points)):
         pts = points[ci]
         claimed = np.zeros(pts.shape[0], np.bool_)
         for r in range(n):
             k = nearest[ci, r]
-            if acquiring[r] != ci or carrying[r] >= 0 or k < 0:
+            if acquires[states[r]] != ci or carrying[r] >= 0 or k < 0:
                 continue
             dx = pos[r, 0] - pts[k, 0]
             dx *= dx
@@ -307,20 +297,45 @@ def grasp(acquiring, carrying, carrying_colour, nearest, pos, points, status, re
 
 
 @njit(cache=True, nogil=True)
-def perceive_colours(pos, idx, dist, carrying_colour, bin_x, bin_y, points, sensor_range,
-                     bin_radius):  # pragma: no cover - compiled
-    """Foraging._perceive_all's arrays from the nearest free points (idx, dist of shape
-    (colours, n)): visible, not visible, carrying, close to the bin, and each colour's target (the
-    nearest point when visible, else the robot's own position)."""
-    colours, n = idx.shape
+def _dense_ok(status, n, max_query):  # pragma: no cover - compiled
+    """Whether every colour has a free point and (free points) x n <= max_query for each: when
+    Foraging searches every robot against every free point at once."""
+    for c in range(len(status)):
+        free = 0
+        for q in range(status[c].shape[0]):
+            if status[c][q] == 0:
+                free += 1
+        if free == 0 or free * n > max_query:
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True)
+def forage_percepts(pos, points, status, not_reading, states, carrying_colour, bin_x, bin_y,
+                    sensor_range, bin_radius, max_query):  # pragma: no cover - compiled
+    """Foraging's dense perception of one group of all robots with perfect sensors, in one loop:
+    (ok, idx, dist, visible, not visible, carrying, close to the bin, targets), each (colours, n)
+    (targets (colours, n, 2)), as Foraging._nearest_all_dense then _perceive_all give them;
+    ok False (arrays unset) when that search would not be dense (_dense_ok)."""
+    colours = len(points)
+    n = pos.shape[0]
+    idx = np.empty((colours, n), np.intp)
+    dist = np.empty((colours, n))
     visible = np.empty((colours, n), np.bool_)
     unseen = np.empty((colours, n), np.bool_)
     carrying = np.empty((colours, n), np.bool_)
     close = np.zeros((colours, n), np.bool_)
     target = np.empty((colours, n, 2))
+    if not _dense_ok(status, n, max_query):
+        return False, idx, dist, visible, unseen, carrying, close, target
     for ci in range(colours):
         pts = points[ci]
         for r in range(n):
+            if not_reading[ci, states[r]]:  # nobody reads the search: (-1, inf)
+                idx[ci, r] = -1
+                dist[ci, r] = np.inf
+            else:
+                idx[ci, r], dist[ci, r] = _nearest_free(pos, r, pts, status[ci])
             v = dist[ci, r] <= sensor_range
             c = carrying_colour[r] == ci
             visible[ci, r] = v
@@ -339,4 +354,4 @@ def perceive_colours(pos, idx, dist, carrying_colour, bin_x, bin_y, points, sens
             else:
                 target[ci, r, 0] = pos[r, 0]
                 target[ci, r, 1] = pos[r, 1]
-    return visible, unseen, carrying, close, target
+    return True, idx, dist, visible, unseen, carrying, close, target

@@ -167,19 +167,41 @@ def test_compiled_move_is_integrate_then_resolve_contacts(seed, n, side, crowd):
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 20), sizes=st.lists(st.integers(1, 30),
                                                                               min_size=1, max_size=3))
-def test_compiled_nearest_search_is_argmin_and_min(seed, n, sizes):
+def test_compiled_foraging_percepts_are_argmin_min_and_the_releaser_rules(seed, n, sizes):
     from fsmlang.sim import densejit
 
     rng = np.random.default_rng(seed)
     pos = rng.integers(0, 4, (n, 2)).astype(float)  # a small grid: ties and zero distances
-    pts = rng.integers(0, 4, (sum(sizes), 2)).astype(float)
-    ids = rng.permutation(100)[:len(pts)]
-    bounds = np.cumsum([0] + sizes)
-    skip = rng.random((len(sizes), n)) < 0.3
-    idx, dist = densejit.nearest_in_segments(pos, pts, bounds, ids, skip)
+    points = tuple(rng.integers(0, 4, (m, 2)).astype(float) for m in sizes)
+    status = tuple(np.where(rng.random(m) < 0.4, rng.integers(1, 3, m), 0).astype(np.int8)
+                   for m in sizes)
+    for s in status:  # every colour keeps a free point
+        s[rng.integers(len(s))] = 0
+    states = rng.integers(0, 3, n)
+    not_reading = rng.random((len(sizes), 3)) < 0.3
+    carrying_colour = rng.integers(-1, len(sizes), n).astype(np.int8)
+    bin_x, bin_y = rng.integers(0, 4, (2, len(sizes))).astype(float)
+    ok, idx, dist, visible, unseen, carrying, close, target = densejit.forage_percepts(
+        pos, points, status, not_reading, states, carrying_colour, bin_x, bin_y, 1.5, 1.0, 10**6)
+    assert ok
     for c in range(len(sizes)):
-        seg = slice(bounds[c], bounds[c + 1])
-        d = np.linalg.norm(pos[:, None, :] - pts[None, seg], axis=2)
-        want_idx = np.where(skip[c], -1, ids[seg].take(d.argmin(axis=1)))
-        want_dist = np.where(skip[c], np.inf, d.min(axis=1))
+        free = np.flatnonzero(status[c] == 0)
+        d = np.linalg.norm(pos[:, None, :] - points[c][None, free], axis=2)
+        skip = not_reading[c].take(states)
+        want_idx = np.where(skip, -1, free.take(d.argmin(axis=1)))
+        want_dist = np.where(skip, np.inf, d.min(axis=1))
         assert np.array_equal(idx[c], want_idx) and _same_bits(dist[c], want_dist)
+        seen, held = want_dist <= 1.5, carrying_colour == c
+        assert np.array_equal(visible[c], seen) and np.array_equal(carrying[c], held)
+        assert np.array_equal(unseen[c], ~(seen | held))
+        at_bin = np.linalg.norm(pos - (bin_x[c], bin_y[c]), axis=1) <= 1.0
+        assert np.array_equal(close[c], held & at_bin)
+        want_target = np.where(seen[:, None], points[c][np.maximum(want_idx, 0)], pos)
+        assert _same_bits(target[c], want_target)
+    # not dense: a colour with no free point, or more robots x free points than the bound
+    most = max(np.count_nonzero(s == 0) for s in status)
+    gone = (np.ones(sizes[0], np.int8), *status[1:])
+    assert not densejit.forage_percepts(pos, points, gone, not_reading, states, carrying_colour,
+                                        bin_x, bin_y, 1.5, 1.0, 10**6)[0]
+    assert not densejit.forage_percepts(pos, points, status, not_reading, states, carrying_colour,
+                                        bin_x, bin_y, 1.5, 1.0, n * most - 1)[0]

@@ -16,7 +16,6 @@ specs: `Foraging(None, n, rng, team=[(red_lts, 2), (blue_lts, 2)])` (heterogeneo
 from __future__ import annotations
 
 from collections.abc import Sequence
-from itertools import accumulate
 
 import numpy as np
 
@@ -158,6 +157,8 @@ class Foraging(TaskSim):
         self._releaser_names = [(f"{c}_visible", f"not_{c}_visible", f"{c}_in_gripper",
                                  f"close_to_{c}_bin", f"{c}_bin") for c in COLOURS]
         self._all_rows = np.arange(n_robots)
+        self._nearest_stack: np.ndarray | None = None  # (colours, n) nearest attractors, when stacked
+        self._reach = self.robot.radius + ATTRACTOR_RADIUS + GRASP_MARGIN  # grasping distance
 
     def _outside(self, pts: np.ndarray, obs: np.ndarray) -> np.ndarray:
         """`pts` with each point inside an obstacle (plus a robot radius) pushed out radially."""
@@ -227,11 +228,6 @@ class Foraging(TaskSim):
             return None
         pts = np.concatenate([self.attractors[c].take(f, axis=0) for c, f in zip(COLOURS, free)])
         skip = self._not_reading.take(self.groups[0].controller.states, axis=1)
-        kernel = compiled_kernels()
-        if kernel is not None:  # the same search in one compiled loop (same bits)
-            bounds = np.array([0, *accumulate(sizes)], dtype=np.intp)
-            return kernel.nearest_in_segments(np.ascontiguousarray(self.pos), pts, bounds,
-                                              np.concatenate(free), skip)
         # |robot - point| column by column: sqrt(dx² + dy²), the bits of np.linalg.norm
         dx = self.pos[:, 0, None] - pts[:, 0]
         dx *= dx
@@ -254,11 +250,17 @@ class Foraging(TaskSim):
 
     def perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
         """Releasers from what each robot sees; targets: nearest attractors and the bins."""
-        found = None
         if self.options.fov >= 360.0 and self.options.sensor_noise <= 0:
-            found = self._nearest_all_dense()
-        if found is not None:
-            return self._perceive_all(pc, *found)
+            kernel = compiled_kernels()
+            if kernel is not None:  # the dense search and its releasers in one compiled loop
+                rel = self._perceive_compiled(kernel, pc)
+                if rel is not None:
+                    return rel
+            else:
+                found = self._nearest_all_dense()
+                if found is not None:
+                    return self._perceive_all(pc, *found)
+        self._nearest_stack = None
         rel = {"on": self.switched_on, "off": ~self.switched_on}
         for ci, c in enumerate(COLOURS):
             idx, dist = self._nearest_free(c, self._robots_reading(c))
@@ -290,16 +292,26 @@ class Foraging(TaskSim):
             pc.targets[f"{c}_bin"] = self._bin_targets[c]
         return rel
 
+    def _per_colour(self) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+        """(attractor positions, attractor statuses) of every colour, as the compiled loops take them."""
+        return (tuple(self.attractors[c] for c in COLOURS),
+                tuple(self.attractor_status[c] for c in COLOURS))
+
+    def _perceive_compiled(self, kernel, pc: Percepts) -> dict[str, np.ndarray] | None:
+        """_nearest_all_dense then _perceive_all by the compiled loops' `kernel` (the same arrays),
+        or None where _nearest_all_dense gives None (perceive then goes the general way)."""
+        if not self._whole:
+            return None
+        ok, idx, dist, *found = kernel.forage_percepts(
+            np.ascontiguousarray(self.pos), *self._per_colour(), self._not_reading,
+            self.groups[0].controller.states, self.carrying_colour, self._bin_x, self._bin_y,
+            SENSOR_RANGE, BIN_RADIUS, DENSE_QUERY_MAX)
+        return self._releasers(pc, idx, dist, *found) if ok else None
+
     def _perceive_all(self, pc: Percepts, idx: np.ndarray, dist: np.ndarray
                       ) -> dict[str, np.ndarray]:
         """perceive() of perfect sensors from (colours, n) nearest-attractor arrays: every colour's
         releasers in one array each (its rows are the colours'), the same values."""
-        kernel = compiled_kernels()
-        if kernel is not None:  # the same arrays from one compiled loop
-            visible, not_visible, carrying, close, targets = kernel.perceive_colours(
-                np.ascontiguousarray(self.pos), idx, dist, self.carrying_colour, self._bin_x,
-                self._bin_y, tuple(self.attractors[c] for c in COLOURS), SENSOR_RANGE, BIN_RADIUS)
-            return self._releasers(pc, idx, dist, visible, not_visible, carrying, close, targets)
         visible = dist <= SENSOR_RANGE
         carrying = self.carrying_colour == self._colour_column  # (colours, n)
         not_visible = ~(visible | carrying)
@@ -325,6 +337,7 @@ class Foraging(TaskSim):
         """The releaser arrays by name from the per-colour rows (both perceive paths make the same
         rows), with each colour's nearest attractor and targets recorded on the way."""
         rel = {"on": self.switched_on, "off": ~self.switched_on}
+        self._nearest_stack = idx  # every colour's nearest attractor, one row each (after_move)
         for ci, c in enumerate(COLOURS):
             self._nearest[c] = (idx[ci], dist[ci])
             names = self._releaser_names[ci]
@@ -350,11 +363,12 @@ class Foraging(TaskSim):
         """ACQUIRE_x robots grasp the x attractor they touch; carried attractors move with robots."""
         kernel = compiled_kernels() if self._whole and len(self._nearest) == len(COLOURS) else None
         if kernel is not None:  # the same rule in one compiled loop
-            kernel.grasp(self._acquires[0].take(self.groups[0].controller.states), self.carrying,
-                         self.carrying_colour, np.array([self._nearest[c][0] for c in COLOURS]),
-                         np.ascontiguousarray(self.pos), tuple(self.attractors[c] for c in COLOURS),
-                         tuple(self.attractor_status[c] for c in COLOURS),
-                         self.robot.radius + ATTRACTOR_RADIUS + GRASP_MARGIN)
+            nearest = self._nearest_stack
+            if nearest is None:
+                nearest = np.array([self._nearest[c][0] for c in COLOURS])
+            kernel.grasp(self._acquires[0], self.groups[0].controller.states, self.carrying,
+                         self.carrying_colour, nearest, np.ascontiguousarray(self.pos),
+                         *self._per_colour(), self._reach)
             return
         if self._whole:  # per robot: colour index it acquires, or -1
             acquiring = self._acquires[0].take(self.groups[0].controller.states)
