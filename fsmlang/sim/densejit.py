@@ -235,32 +235,54 @@ def _nearest_free(pos, r, pts, status):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
+def _pd_term(a, b, c, eps):  # pragma: no cover - compiled
+    """fields._pd_force's term of one row x = (a, b): (c d)(x / d), d = |x|, with its arithmetic
+    (1 / d, or 0 for d <= eps)."""
+    d = a * a
+    d += b * b
+    d = np.sqrt(d)
+    inv = 0.0 if d <= eps else 1.0 / d
+    d *= c
+    fx = a * inv
+    fx *= d
+    fy = b * inv
+    fy *= d
+    return fx, fy
+
+
+@njit(cache=True, nogil=True)
 def pd_force(e_pos, e_vel, c_pos, c_vel, eps):  # pragma: no cover - compiled
-    """fields._pd_force: per row (c_p d_p)(e_p / d_p) + (c_v d_v)(e_v / d_v), d = |e|, with its
-    arithmetic (1 / d, or 0 for d <= eps)."""
+    """fields._pd_force: per row (c_p d_p)(e_p / d_p) + (c_v d_v)(e_v / d_v), d = |e|."""
     k = e_pos.shape[0]
     out = np.empty((k, 2))
     for r in range(k):
-        for col in range(2):
-            x = e_pos if col == 0 else e_vel
-            c = c_pos if col == 0 else c_vel
-            a = x[r, 0]
-            b = x[r, 1]
-            d = a * a
-            d += b * b
-            d = np.sqrt(d)
-            inv = 0.0 if d <= eps else 1.0 / d
-            d *= c
-            fx = a * inv
-            fx *= d
-            fy = b * inv
-            fy *= d
-            if col == 0:
-                out[r, 0] = fx
-                out[r, 1] = fy
-            else:
-                out[r, 0] += fx
-                out[r, 1] += fy
+        out[r, 0], out[r, 1] = _pd_term(e_pos[r, 0], e_pos[r, 1], c_pos, eps)
+        fx, fy = _pd_term(e_vel[r, 0], e_vel[r, 1], c_vel, eps)
+        out[r, 0] += fx
+        out[r, 1] += fy
+    return out
+
+
+@njit(cache=True, nogil=True)
+def pd_rows(pos, vel, target, target_vel, still, rows, c_pos, c_vel, eps
+            ):  # pragma: no cover - compiled
+    """pd_force of robots `rows` with e_pos = target - pos and e_vel = target_vel - vel (0.0 - vel
+    when `still`) read from their rows, as fields.attractive_rows gathers and subtracts them."""
+    k = rows.shape[0]
+    out = np.empty((k, 2))
+    for t in range(k):
+        r = rows[t]
+        out[t, 0], out[t, 1] = _pd_term(target[r, 0] - pos[r, 0], target[r, 1] - pos[r, 1],
+                                        c_pos, eps)
+        if still:
+            vx = 0.0 - vel[r, 0]
+            vy = 0.0 - vel[r, 1]
+        else:
+            vx = target_vel[r, 0] - vel[r, 0]
+            vy = target_vel[r, 1] - vel[r, 1]
+        fx, fy = _pd_term(vx, vy, c_vel, eps)
+        out[t, 0] += fx
+        out[t, 1] += fy
     return out
 
 

@@ -55,11 +55,36 @@ def attractive_force(
     return mag_pos[..., None] * u_pos + mag_vel[..., None] * u_vel
 
 
-def _compiled_kernels():
-    """fsmlang.sim.dense.compiled_kernels() (imported on first use: dense imports this module)."""
-    from .dense import compiled_kernels
+def attractive_rows(pos: np.ndarray, vel: np.ndarray, target: np.ndarray,
+                    target_vel: np.ndarray | None, rows: np.ndarray, alpha_p: float,
+                    alpha_v: float, m: float = 2.0, n: float = 2.0) -> np.ndarray:
+    """attractive_force of robots `rows` from their rows of (n, 2) pos, vel, target and target_vel
+    (None: a still target); for m = n = 2 one compiled loop gathers and computes them, once loaded
+    (the same bits: the same subtractions, then _pd_force's arithmetic)."""
+    kernel = _compiled_kernels()
+    if kernel is None or m != 2.0 or n != 2.0 or min(alpha_p, alpha_v) <= 0:
+        v_tar = 0.0 if target_vel is None else target_vel.take(rows, axis=0)  # still: 0.0 - v
+        return attractive_force(pos.take(rows, axis=0), vel.take(rows, axis=0),
+                                target.take(rows, axis=0), v_tar, alpha_p, alpha_v, m, n)
+    target = np.ascontiguousarray(target, dtype=np.float64)
+    still = target_vel is None
+    return kernel.pd_rows(np.ascontiguousarray(pos, dtype=np.float64),
+                          np.ascontiguousarray(vel, dtype=np.float64), target,
+                          target if still else np.ascontiguousarray(target_vel, dtype=np.float64),
+                          still, np.asarray(rows, dtype=np.intp), m * alpha_p, n * alpha_v, _EPS)
 
-    return compiled_kernels()
+
+_dense_module = None  # fsmlang.sim.dense, once imported
+
+
+def _compiled_kernels():
+    """fsmlang.sim.dense.compiled_kernels() (dense imported on first use: it imports this module)."""
+    global _dense_module
+    if _dense_module is None:
+        from . import dense
+
+        _dense_module = dense
+    return _dense_module.compiled_kernels()
 
 
 def _pd_force(e_pos: np.ndarray, e_vel: np.ndarray, c_pos: float, c_vel: float) -> np.ndarray:

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fields import attractive_force
+from .fields import attractive_rows
 from .world import clip_norm
 
 STEER_TIME = 0.5  # [s] time constant that turns a desired velocity into an acceleration
@@ -162,10 +162,8 @@ def _attract(target: str, alpha_p: float, alpha_v: float, m: float = 2.0, n: flo
              ) -> SchemaFn:
     """Ge & Cui attraction to the named target, tracking its velocity when one is perceived."""
     def fn(pc: Percepts, rows: np.ndarray) -> np.ndarray:
-        v_tar = pc.target_vel.get(target)
-        v_tar = 0.0 if v_tar is None else v_tar.take(rows, axis=0)  # still: 0.0 - v, as zeros - v
-        return attractive_force(pc.pos.take(rows, axis=0), pc.vel.take(rows, axis=0),
-                                pc.targets[target].take(rows, axis=0), v_tar, alpha_p, alpha_v, m, n)
+        return attractive_rows(pc.pos, pc.vel, pc.targets[target], pc.target_vel.get(target), rows,
+                               alpha_p, alpha_v, m, n)
     return fn
 
 

@@ -205,3 +205,25 @@ def test_compiled_foraging_percepts_are_argmin_min_and_the_releaser_rules(seed, 
                                         bin_x, bin_y, 1.5, 1.0, 10**6)[0]
     assert not densejit.forage_percepts(pos, points, status, not_reading, states, carrying_colour,
                                         bin_x, bin_y, 1.5, 1.0, n * most - 1)[0]
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+@pytest.mark.parametrize("moving", [False, True])
+@pytest.mark.parametrize("seed", range(3))
+def test_attraction_of_rows_is_attractive_force_of_the_gathered_rows(compiled, moving, seed,
+                                                                     monkeypatch):
+    from fsmlang.sim import dense, densejit
+    from fsmlang.sim.fields import attractive_force, attractive_rows
+
+    monkeypatch.setattr(dense, "_compiled", densejit if compiled else None)
+    rng = np.random.default_rng(seed)
+    pos, vel, target = (rng.integers(-2, 3, (12, 2)) * 0.5 for _ in range(3))  # zeros and ties
+    target[3] = pos[3]  # a robot on its target: the zero-distance rule
+    target_vel = rng.normal(0, 1, (12, 2)) if moving else None
+    bins = np.broadcast_to(np.array([1.0, -2.0]), (12, 2))  # a bin: one row for every robot
+    rows = rng.permutation(12)[:7]
+    for aim in (target, bins):
+        got = attractive_rows(pos, vel, aim, target_vel, rows, 0.5, 0.7)
+        v_tar = 0.0 if target_vel is None else target_vel[rows]
+        want = attractive_force(pos[rows], vel[rows], aim[rows], v_tar, 0.5, 0.7)
+        assert _same_bits(got, want)
