@@ -35,6 +35,7 @@ class CommandClass:
     merged: Behaviour
     aimed: tuple[_Aimed, ...]
     slot: np.ndarray  # per state of the spec: its position in `states`, or -1 when not in the class
+    clamped: np.ndarray  # slot with -1 as 0 (an index for every state)
 
 
 def _signature(b: Behaviour) -> tuple | None:
@@ -67,7 +68,17 @@ def _classes(state_names: Sequence[str], behaviours: Mapping[str, Behaviour]) ->
             terms.append((w, schema))
         slot = np.full(len(state_names), -1, dtype=np.intp)
         slot[members] = np.arange(len(members))
-        out.append(CommandClass(tuple(members), behaviour(first.name, *terms), tuple(aimed), slot))
+        out.append(CommandClass(tuple(members), behaviour(first.name, *terms), tuple(aimed), slot,
+                                np.maximum(slot, 0)))
+    return out
+
+
+def _rows(stacked: np.ndarray, picks: np.ndarray, robots: np.ndarray | None, n: int) -> np.ndarray:
+    """An (n, 2) percept: row robots[k] is stacked[picks[k]] (robots None: row k, for every k)."""
+    if robots is None:
+        return stacked.take(picks, axis=0)
+    out = np.empty((n, 2))
+    out[robots] = stacked.take(picks, axis=0)
     return out
 
 
@@ -81,25 +92,18 @@ class CommandPlan:
         self.class_of_state = np.full(len(self.state_names), -1, dtype=np.intp)
         for c, cls in enumerate(self.classes):
             self.class_of_state[list(cls.states)] = c
+        self._robots = np.arange(0)  # _arange's kept 0..n-1
 
     def write(self, pc: Percepts, states: np.ndarray, rows: np.ndarray | None,
               acc: np.ndarray) -> None:
         """acc[rows[k]] = command of robot rows[k] in state states[k] (rows None: robot k)."""
-        if len(self.classes) == 1:
-            cls_of = None
-        else:
-            cls_of = self.class_of_state.take(states)
-        for c, cls in enumerate(self.classes):
-            local = np.arange(len(states)) if cls_of is None else (cls_of == c).nonzero()[0]
-            if len(local) == 0:
-                continue
+        for cls, local in self._split(states):
             robots = local if rows is None else rows.take(local)
             if not cls.aimed:
                 acc[robots] = cls.merged.command(pc, robots)
                 continue
-            which = cls.slot.take(states.take(local))  # per robot: its state's place in the class
-            if not self._gather(pc, cls, which, robots):  # mixed moving and still targets
-                self._per_state(pc, cls, states, local, robots, acc)
+            if not self._gather(pc, cls, states, local, robots, rows is None):  # mixed moving and
+                self._per_state(pc, cls, states, local, robots, acc)  # still targets
                 continue
             try:
                 acc[robots] = cls.merged.command(pc, robots)
@@ -108,28 +112,58 @@ class CommandPlan:
                     pc.targets.pop(a.key, None)
                     pc.target_vel.pop(a.key, None)
 
-    @staticmethod
-    def _gather(pc: Percepts, cls: CommandClass, which: np.ndarray, robots: np.ndarray) -> bool:
+    def _split(self, states: np.ndarray) -> list[tuple[CommandClass, np.ndarray]]:
+        """(class, the positions k whose states[k] are in it, increasing) of each class in use, from
+        one stable sort of the positions by class (not a comparison and a search per class)."""
+        if len(self.classes) == 1:
+            return [(self.classes[0], np.arange(len(states)))]
+        cls_of = self.class_of_state.take(states)
+        order = cls_of.argsort(kind="stable")  # by class; within one, in increasing position
+        out, lo = [], 0
+        for cls, count in zip(self.classes, np.bincount(cls_of, minlength=len(self.classes)).tolist()):
+            if count:
+                out.append((cls, order[lo:lo + count]))
+                lo += count
+        return out
+
+    def _arange(self, n: int) -> np.ndarray:
+        """0, 1, ..., n - 1 (kept: the same n comes back every step; never written to)."""
+        if len(self._robots) != n:
+            self._robots = np.arange(n)
+        return self._robots
+
+    def _gather(self, pc: Percepts, cls: CommandClass, states: np.ndarray, local: np.ndarray,
+                robots: np.ndarray, whole: bool) -> bool:
         """Put each aimed term's per-robot percept rows under its synthetic key; False (nothing put)
-        when some of its percepts move and others have no velocity and the schema tells them apart."""
+        when some of its percepts move and others have no velocity and the schema tells them apart.
+
+        `whole`: states[k] is robot k's, for every robot; each robot then reads its row of its own
+        state's percept (of the class's first state's when its state is in no class: never read),
+        so the rows come from one take, with no scatter into an empty array."""
         n = len(pc.pos)
-        picks = which * n + robots  # row of the stacked percepts each robot reads
+        whole = whole and len(states) == n
+        if whole:
+            picks = cls.clamped.take(states)
+            picks *= n
+            picks += self._arange(n)  # row of the stacked percepts each robot reads
+        else:
+            picks = cls.slot.take(states.take(local))
+            picks *= n
+            picks += robots
+        vels = pc.target_vel
         for a in cls.aimed:
-            moving = [p in pc.target_vel for p in a.percepts]
+            moving = [p in vels for p in a.percepts] if vels else [False]
             if any(moving) and not all(moving) and not a.still_is_zero:
                 for b in cls.aimed:
                     pc.targets.pop(b.key, None)
-                    pc.target_vel.pop(b.key, None)
+                    vels.pop(b.key, None)
                 return False
-            target = np.empty((n, 2))
-            target[robots] = np.concatenate([pc.targets[p] for p in a.percepts]).take(picks, axis=0)
-            pc.targets[a.key] = target
+            pc.targets[a.key] = _rows(np.concatenate([pc.targets[p] for p in a.percepts]), picks,
+                                      None if whole else robots, n)
             if any(moving):
                 zero = np.zeros((n, 2))
-                vel = np.empty((n, 2))
-                vel[robots] = np.concatenate([pc.target_vel.get(p, zero)
-                                              for p in a.percepts]).take(picks, axis=0)
-                pc.target_vel[a.key] = vel
+                vels[a.key] = _rows(np.concatenate([vels.get(p, zero) for p in a.percepts]), picks,
+                                    None if whole else robots, n)
         return True
 
     def _per_state(self, pc: Percepts, cls: CommandClass, states: np.ndarray, local: np.ndarray,

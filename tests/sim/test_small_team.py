@@ -98,19 +98,22 @@ def test_command_classes_group_states_that_differ_only_in_their_aim():
     assert [cls.states for cls in plan.classes] == [(0, 1, 2), (3,), (4, 5), (6,)]
 
 
+@pytest.mark.parametrize("whole", [False, True])
 @pytest.mark.parametrize("moving", [(), ("a",), ("a", "b", "c")])
 @pytest.mark.parametrize("seed", range(4))
-def test_command_plan_is_one_command_per_state(moving, seed):
+def test_command_plan_is_one_command_per_state(moving, seed, whole):
     rng = np.random.default_rng(seed)
-    n = 12
+    n = 30 if whole else 12
     behaviours = behaviours_from_table(TABLE)
     names = tuple(TABLE)
     plan = CommandPlan(names, behaviours)
     states = rng.integers(0, len(names), n)
-    rows = rng.permutation(30)[:n]  # a group's rows among 30 robots
+    if seed == 3:  # some classes empty, one state alone
+        states = np.where(states < 3, states, 1)
+    rows = np.arange(30) if whole else rng.permutation(30)[:n]  # a group's rows among 30 robots
     pc = _percepts(rng, 30, moving)
     got = np.full((30, 2), np.nan)
-    plan.write(pc, states, rows, got)
+    plan.write(pc, states, None if whole else rows, got)
     want = np.full((30, 2), np.nan)
     for s, name in enumerate(names):
         pick = rows[states == s]
