@@ -132,6 +132,17 @@ def _clip(x, limit):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
+def steer(force, desired, vel, rows, v_max, steer_time):  # pragma: no cover - compiled
+    """schemas.Behaviour.command's velocity part, in place: force += (world.clip_norm(desired,
+    v_max) - vel[rows]) / steer_time, row by row with its arithmetic."""
+    clipped = _clip(desired, v_max)
+    for t in range(rows.shape[0]):
+        r = rows[t]
+        force[t, 0] += (clipped[t, 0] - vel[r, 0]) / steer_time
+        force[t, 1] += (clipped[t, 1] - vel[r, 1]) / steer_time
+
+
+@njit(cache=True, nogil=True)
 def move(pos, vel, acc, dt, a_max, v_max, radius, ii, jj, x_min, x_max, y_min, y_max, passes,
          tol):  # pragma: no cover - compiled
     """world.integrate then world.resolve_contacts (every pair swept, no obstacles): new pos, vel."""

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .dense import compiled_kernels
 from .fields import attractive_rows
 from .world import clip_norm
 
@@ -119,9 +120,20 @@ class Behaviour:
         if force is None:
             force = np.zeros((len(rows), 2))
         if desired is not None:
-            desired = clip_norm(desired, percepts.v_max)
-            force += (desired - percepts.vel.take(rows, axis=0)) / STEER_TIME
+            _steer(force, desired, percepts, rows)
         return force
+
+
+def _steer(force: np.ndarray, desired: np.ndarray, percepts: Percepts, rows: np.ndarray) -> None:
+    """force += (desired clipped to v_max - the rows' velocities) / STEER_TIME, in place; in one
+    compiled loop once it is loaded and the sums are float64 (the same arithmetic, row by row)."""
+    kernel = compiled_kernels()
+    if kernel is not None and force.dtype == desired.dtype == np.float64:
+        kernel.steer(force, desired, np.ascontiguousarray(percepts.vel, dtype=np.float64),
+                     np.asarray(rows, dtype=np.intp), percepts.v_max, STEER_TIME)
+        return
+    desired = clip_norm(desired, percepts.v_max)
+    force += (desired - percepts.vel.take(rows, axis=0)) / STEER_TIME
 
 
 def _start(term: np.ndarray, k: int) -> np.ndarray:

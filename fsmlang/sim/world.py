@@ -405,7 +405,7 @@ def wander_directions(direction: np.ndarray, timer: np.ndarray, rng: np.random.G
     """Noise schema state: each robot keeps a random unit heading for `persistence` seconds [s]."""
     timer = timer - dt
     renew = timer <= 0.0
-    k = int(renew.sum())
+    k = np.count_nonzero(renew)
     if k:
         angle = rng.uniform(0.0, 2.0 * np.pi, k)
         direction = direction.copy()

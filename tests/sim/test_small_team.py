@@ -230,3 +230,19 @@ def test_attraction_of_rows_is_attractive_force_of_the_gathered_rows(compiled, m
         v_tar = 0.0 if target_vel is None else target_vel[rows]
         want = attractive_force(pos[rows], vel[rows], aim[rows], v_tar, 0.5, 0.7)
         assert _same_bits(got, want)
+
+
+@pytest.mark.parametrize("moving", [(), ("a", "b")])
+@pytest.mark.parametrize("seed", range(3))
+def test_behaviours_give_the_same_bits_with_the_compiled_loops(moving, seed, monkeypatch):
+    from fsmlang.sim import dense, densejit
+
+    rng = np.random.default_rng(seed)
+    pc = _percepts(rng, 30, moving)  # desired speeds on both sides of v_max = 0.5
+    pc.vel[:5] = 0.0  # still robots: 0.0 - 0.0 and -0.0 sums
+    rows = rng.permutation(30)[:17]
+    for name, b in behaviours_from_table(TABLE).items():
+        monkeypatch.setattr(dense, "_compiled", None)
+        want = b.command(pc, rows)
+        monkeypatch.setattr(dense, "_compiled", densejit)
+        assert _same_bits(b.command(pc, rows), want), name

@@ -259,7 +259,8 @@ class TaskSim(ABC):
         else:
             pairs = neighbour_pairs(self.pos, self.radius)
             rep = total_repulsion(self.pos, self.vel, pairs, self.arena, self.robot, self.gains)
-        self.unavoidable_events += int(np.add.reduce(rep.unavoidable))
+        if np.count_nonzero(rep.unavoidable):  # mostly none: a count is cheaper than a sum
+            self.unavoidable_events += int(np.add.reduce(rep.unavoidable))
         self.wander, self.wander_timer = wander_directions(
             self.wander, self.wander_timer, self.rng, self.dt, WANDER_PERSISTENCE)
         pc = Percepts(self.pos, self.vel, self.robot.v_max, self.robot.radius, rep.force,
@@ -279,9 +280,9 @@ class TaskSim(ABC):
             before = ctl.states.copy()
             ctl.step(matrix)
             after = ctl.states
-            changed = (before != after).nonzero()[0]
-            if len(changed):
-                self._record(g, changed, before, after)
+            changed = before != after
+            if np.count_nonzero(changed):  # most steps change no state
+                self._record(g, changed.nonzero()[0], before, after)
             g.plan.write(pc, after, None if whole else g.rows, acc)
         finite = np.isfinite(acc)
         bad = None if np.count_nonzero(finite) == finite.size else ~finite.all(axis=1)

@@ -157,6 +157,7 @@ class Foraging(TaskSim):
         self._releaser_names = [(f"{c}_visible", f"not_{c}_visible", f"{c}_in_gripper",
                                  f"close_to_{c}_bin", f"{c}_bin") for c in COLOURS]
         self._all_rows = np.arange(n_robots)
+        self._sample_names = tuple(f"delivered_{c}" for c in COLOURS)  # sample()'s keys
         self._nearest_stack: np.ndarray | None = None  # (colours, n) nearest attractors, when stacked
         self._reach = self.robot.radius + ATTRACTOR_RADIUS + GRASP_MARGIN  # grasping distance
 
@@ -294,8 +295,8 @@ class Foraging(TaskSim):
 
     def _per_colour(self) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
         """(attractor positions, attractor statuses) of every colour, as the compiled loops take them."""
-        return (tuple(self.attractors[c] for c in COLOURS),
-                tuple(self.attractor_status[c] for c in COLOURS))
+        return (tuple(map(self.attractors.__getitem__, COLOURS)),
+                tuple(map(self.attractor_status.__getitem__, COLOURS)))
 
     def _perceive_compiled(self, kernel, pc: Percepts) -> dict[str, np.ndarray] | None:
         """_nearest_all_dense then _perceive_all by the compiled loops' `kernel` (the same arrays),
@@ -403,7 +404,7 @@ class Foraging(TaskSim):
 
     def sample(self) -> dict:
         """Deliveries so far per colour."""
-        return {f"delivered_{c}": self.delivered[c] for c in COLOURS}
+        return dict(zip(self._sample_names, map(self.delivered.__getitem__, COLOURS)))
 
     def metrics(self) -> dict:
         """delivered per colour, state visits, NaN and saturation counts."""
