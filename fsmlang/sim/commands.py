@@ -138,8 +138,8 @@ class CommandPlan:
         when some of its percepts move and others have no velocity and the schema tells them apart.
 
         `whole`: states[k] is robot k's, for every robot; each robot then reads its row of its own
-        state's percept (of the class's first state's when its state is in no class: never read),
-        so the rows come from one take, with no scatter into an empty array."""
+        state's percept (a robot of another class, of this class's first state's: never read), so
+        the rows come from one take, with no scatter into an empty array."""
         n = len(pc.pos)
         whole = whole and len(states) == n
         if whole:

@@ -26,7 +26,7 @@ from .world import (
 )
 
 COMPILE_AFTER = 1000  # steps a process runs before the compiled loops are loaded: numba's import
-#                       (~0.5 s) then pays for itself (~40 us a step saved at 10 robots)
+#                       (~0.5 s) then pays for itself (~250 us a step saved at 10 robots)
 _calls = 0  # simulator steps run by this process so far (until the compiled loops are loaded)
 _compiled = None  # the densejit module once loaded
 
