@@ -132,6 +132,17 @@ def _clip(x, limit):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
+def steer(force, desired, vel, rows, v_max, steer_time):  # pragma: no cover - compiled
+    """schemas.Behaviour.command's velocity part, in place: force += (world.clip_norm(desired,
+    v_max) - vel[rows]) / steer_time, row by row with its arithmetic."""
+    clipped = _clip(desired, v_max)
+    for t in range(rows.shape[0]):
+        r = rows[t]
+        force[t, 0] += (clipped[t, 0] - vel[r, 0]) / steer_time
+        force[t, 1] += (clipped[t, 1] - vel[r, 1]) / steer_time
+
+
+@njit(cache=True, nogil=True)
 def move(pos, vel, acc, dt, a_max, v_max, radius, ii, jj, x_min, x_max, y_min, y_max, passes,
          tol):  # pragma: no cover - compiled
     """world.integrate then world.resolve_contacts (every pair swept, no obstacles): new pos, vel."""
@@ -212,81 +223,93 @@ def move(pos, vel, acc, dt, a_max, v_max, radius, ii, jj, x_min, x_max, y_min, y
 
 
 @njit(cache=True, nogil=True)
-def nearest_in_segments(pos, pts, bounds, ids, skip):  # pragma: no cover - compiled
-    """Per segment c of `pts` (rows bounds[c]:bounds[c + 1], each non-empty) and robot r: ids of
-    the nearest point and its distance sqrt(dx² + dy²) (np.linalg.norm's bits), the first of equal
-    ones and a NaN first, as argmin and min give them; (-1, inf) where skip[c, r]."""
-    segments = bounds.shape[0] - 1
-    n = pos.shape[0]
-    idx = np.empty((segments, n), np.intp)
-    dist = np.empty((segments, n))
-    for c in range(segments):
-        for r in range(n):
-            if skip[c, r]:
-                idx[c, r] = -1
-                dist[c, r] = np.inf
-                continue
-            best_q = -1
-            best = 0.0
-            for q in range(bounds[c], bounds[c + 1]):
-                dx = pos[r, 0] - pts[q, 0]
-                dx *= dx
-                dy = pos[r, 1] - pts[q, 1]
-                dy *= dy
-                dx += dy
-                d = np.sqrt(dx)
-                if best_q < 0 or d < best or (np.isnan(d) and not np.isnan(best)):
-                    best_q, best = q, d
-                if np.isnan(best):
-                    break
-            idx[c, r] = ids[best_q]
-            dist[c, r] = best
-    return idx, dist
+def _nearest_free(pos, r, pts, status):  # pragma: no cover - compiled
+    """(index, distance) of the nearest point of `pts` whose status is 0 (free) to robot r, points
+    in index order, distance sqrt(dx² + dy²) (np.linalg.norm's bits): the first of equal ones and a
+    NaN first, as argmin and min over the free points give them (the caller ensures one is free)."""
+    best_q = -1
+    best = 0.0
+    for q in range(pts.shape[0]):
+        if status[q] != 0:
+            continue
+        dx = pos[r, 0] - pts[q, 0]
+        dx *= dx
+        dy = pos[r, 1] - pts[q, 1]
+        dy *= dy
+        dx += dy
+        d = np.sqrt(dx)
+        if best_q < 0 or d < best or (np.isnan(d) and not np.isnan(best)):
+            best_q, best = q, d
+        if np.isnan(best):
+            break
+    return best_q, best
+
+
+@njit(cache=True, nogil=True)
+def _pd_term(a, b, c, eps):  # pragma: no cover - compiled
+    """fields._pd_force's term of one row x = (a, b): (c d)(x / d), d = |x|, with its arithmetic
+    (1 / d, or 0 for d <= eps)."""
+    d = a * a
+    d += b * b
+    d = np.sqrt(d)
+    inv = 0.0 if d <= eps else 1.0 / d
+    d *= c
+    fx = a * inv
+    fx *= d
+    fy = b * inv
+    fy *= d
+    return fx, fy
 
 
 @njit(cache=True, nogil=True)
 def pd_force(e_pos, e_vel, c_pos, c_vel, eps):  # pragma: no cover - compiled
-    """fields._pd_force: per row (c_p d_p)(e_p / d_p) + (c_v d_v)(e_v / d_v), d = |e|, with its
-    arithmetic (1 / d, or 0 for d <= eps)."""
+    """fields._pd_force: per row (c_p d_p)(e_p / d_p) + (c_v d_v)(e_v / d_v), d = |e|."""
     k = e_pos.shape[0]
     out = np.empty((k, 2))
     for r in range(k):
-        for col in range(2):
-            x = e_pos if col == 0 else e_vel
-            c = c_pos if col == 0 else c_vel
-            a = x[r, 0]
-            b = x[r, 1]
-            d = a * a
-            d += b * b
-            d = np.sqrt(d)
-            inv = 0.0 if d <= eps else 1.0 / d
-            d *= c
-            fx = a * inv
-            fx *= d
-            fy = b * inv
-            fy *= d
-            if col == 0:
-                out[r, 0] = fx
-                out[r, 1] = fy
-            else:
-                out[r, 0] += fx
-                out[r, 1] += fy
+        out[r, 0], out[r, 1] = _pd_term(e_pos[r, 0], e_pos[r, 1], c_pos, eps)
+        fx, fy = _pd_term(e_vel[r, 0], e_vel[r, 1], c_vel, eps)
+        out[r, 0] += fx
+        out[r, 1] += fy
     return out
 
 
 @njit(cache=True, nogil=True)
-def grasp(acquiring, carrying, carrying_colour, nearest, pos, points, status, reach
+def pd_rows(pos, vel, target, target_vel, still, rows, c_pos, c_vel, eps
+            ):  # pragma: no cover - compiled
+    """pd_force of robots `rows` with e_pos = target - pos and e_vel = target_vel - vel (0.0 - vel
+    when `still`) read from their rows, as fields.attractive_rows gathers and subtracts them."""
+    k = rows.shape[0]
+    out = np.empty((k, 2))
+    for t in range(k):
+        r = rows[t]
+        out[t, 0], out[t, 1] = _pd_term(target[r, 0] - pos[r, 0], target[r, 1] - pos[r, 1],
+                                        c_pos, eps)
+        if still:
+            vx = 0.0 - vel[r, 0]
+            vy = 0.0 - vel[r, 1]
+        else:
+            vx = target_vel[r, 0] - vel[r, 0]
+            vy = target_vel[r, 1] - vel[r, 1]
+        fx, fy = _pd_term(vx, vy, c_vel, eps)
+        out[t, 0] += fx
+        out[t, 1] += fy
+    return out
+
+
+@njit(cache=True, nogil=True)
+def grasp(acquires, states, carrying, carrying_colour, nearest, pos, points, status, reach
           ):  # pragma: no cover - compiled
-    """Foraging.after_move for one group of all robots: per colour, robots acquiring it with a free
-    hand grasp the nearest free point they touch (sqrt(dx² + dy²) <= reach; of robots touching one
-    point, the lowest index); then carried points move with their robots."""
+    """Foraging.after_move for one group of all robots: per colour, robots acquiring it (acquires
+    of their state) with a free hand grasp the nearest free point they touch (sqrt(dx² + dy²) <=
+    reach; of robots touching one point, the lowest index); then carried points move with them."""
     n = pos.shape[0]
     for ci in range(len(points)):
         pts = points[ci]
         claimed = np.zeros(pts.shape[0], np.bool_)
         for r in range(n):
             k = nearest[ci, r]
-            if acquiring[r] != ci or carrying[r] >= 0 or k < 0:
+            if acquires[states[r]] != ci or carrying[r] >= 0 or k < 0:
                 continue
             dx = pos[r, 0] - pts[k, 0]
             dx *= dx
@@ -307,20 +330,45 @@ def grasp(acquiring, carrying, carrying_colour, nearest, pos, points, status, re
 
 
 @njit(cache=True, nogil=True)
-def perceive_colours(pos, idx, dist, carrying_colour, bin_x, bin_y, points, sensor_range,
-                     bin_radius):  # pragma: no cover - compiled
-    """Foraging._perceive_all's arrays from the nearest free points (idx, dist of shape
-    (colours, n)): visible, not visible, carrying, close to the bin, and each colour's target (the
-    nearest point when visible, else the robot's own position)."""
-    colours, n = idx.shape
+def _dense_ok(status, n, max_query):  # pragma: no cover - compiled
+    """Whether every colour has a free point and (free points) x n <= max_query for each: when
+    Foraging searches every robot against every free point at once."""
+    for c in range(len(status)):
+        free = 0
+        for q in range(status[c].shape[0]):
+            if status[c][q] == 0:
+                free += 1
+        if free == 0 or free * n > max_query:
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True)
+def forage_percepts(pos, points, status, not_reading, states, carrying_colour, bin_x, bin_y,
+                    sensor_range, bin_radius, max_query):  # pragma: no cover - compiled
+    """Foraging's dense perception of one group of all robots with perfect sensors, in one loop:
+    (ok, idx, dist, visible, not visible, carrying, close to the bin, targets), each (colours, n)
+    (targets (colours, n, 2)), as Foraging._nearest_all_dense then _perceive_all give them;
+    ok False (arrays unset) when that search would not be dense (_dense_ok)."""
+    colours = len(points)
+    n = pos.shape[0]
+    idx = np.empty((colours, n), np.intp)
+    dist = np.empty((colours, n))
     visible = np.empty((colours, n), np.bool_)
     unseen = np.empty((colours, n), np.bool_)
     carrying = np.empty((colours, n), np.bool_)
     close = np.zeros((colours, n), np.bool_)
     target = np.empty((colours, n, 2))
+    if not _dense_ok(status, n, max_query):
+        return False, idx, dist, visible, unseen, carrying, close, target
     for ci in range(colours):
         pts = points[ci]
         for r in range(n):
+            if not_reading[ci, states[r]]:  # nobody reads the search: (-1, inf)
+                idx[ci, r] = -1
+                dist[ci, r] = np.inf
+            else:
+                idx[ci, r], dist[ci, r] = _nearest_free(pos, r, pts, status[ci])
             v = dist[ci, r] <= sensor_range
             c = carrying_colour[r] == ci
             visible[ci, r] = v
@@ -339,4 +387,4 @@ def perceive_colours(pos, idx, dist, carrying_colour, bin_x, bin_y, points, sens
             else:
                 target[ci, r, 0] = pos[r, 0]
                 target[ci, r, 1] = pos[r, 1]
-    return visible, unseen, carrying, close, target
+    return True, idx, dist, visible, unseen, carrying, close, target

@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fields import attractive_force
+from .dense import compiled_kernels
+from .fields import attractive_rows
 from .world import clip_norm
 
 STEER_TIME = 0.5  # [s] time constant that turns a desired velocity into an acceleration
@@ -119,9 +120,20 @@ class Behaviour:
         if force is None:
             force = np.zeros((len(rows), 2))
         if desired is not None:
-            desired = clip_norm(desired, percepts.v_max)
-            force += (desired - percepts.vel.take(rows, axis=0)) / STEER_TIME
+            _steer(force, desired, percepts, rows)
         return force
+
+
+def _steer(force: np.ndarray, desired: np.ndarray, percepts: Percepts, rows: np.ndarray) -> None:
+    """force += (desired clipped to v_max - the rows' velocities) / STEER_TIME, in place; in one
+    compiled loop once it is loaded and the sums are float64 (the same arithmetic, row by row)."""
+    kernel = compiled_kernels()
+    if kernel is not None and force.dtype == desired.dtype == np.float64:
+        kernel.steer(force, desired, np.ascontiguousarray(percepts.vel, dtype=np.float64),
+                     np.asarray(rows, dtype=np.intp), percepts.v_max, STEER_TIME)
+        return
+    desired = clip_norm(desired, percepts.v_max)
+    force += (desired - percepts.vel.take(rows, axis=0)) / STEER_TIME
 
 
 def _start(term: np.ndarray, k: int) -> np.ndarray:
@@ -162,10 +174,8 @@ def _attract(target: str, alpha_p: float, alpha_v: float, m: float = 2.0, n: flo
              ) -> SchemaFn:
     """Ge & Cui attraction to the named target, tracking its velocity when one is perceived."""
     def fn(pc: Percepts, rows: np.ndarray) -> np.ndarray:
-        v_tar = pc.target_vel.get(target)
-        v_tar = 0.0 if v_tar is None else v_tar.take(rows, axis=0)  # still: 0.0 - v, as zeros - v
-        return attractive_force(pc.pos.take(rows, axis=0), pc.vel.take(rows, axis=0),
-                                pc.targets[target].take(rows, axis=0), v_tar, alpha_p, alpha_v, m, n)
+        return attractive_rows(pc.pos, pc.vel, pc.targets[target], pc.target_vel.get(target), rows,
+                               alpha_p, alpha_v, m, n)
     return fn
 
 

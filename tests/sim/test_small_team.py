@@ -98,19 +98,22 @@ def test_command_classes_group_states_that_differ_only_in_their_aim():
     assert [cls.states for cls in plan.classes] == [(0, 1, 2), (3,), (4, 5), (6,)]
 
 
+@pytest.mark.parametrize("whole", [False, True])
 @pytest.mark.parametrize("moving", [(), ("a",), ("a", "b", "c")])
 @pytest.mark.parametrize("seed", range(4))
-def test_command_plan_is_one_command_per_state(moving, seed):
+def test_command_plan_is_one_command_per_state(moving, seed, whole):
     rng = np.random.default_rng(seed)
-    n = 12
+    n = 30 if whole else 12
     behaviours = behaviours_from_table(TABLE)
     names = tuple(TABLE)
     plan = CommandPlan(names, behaviours)
     states = rng.integers(0, len(names), n)
-    rows = rng.permutation(30)[:n]  # a group's rows among 30 robots
+    if seed == 3:  # some classes empty, one state alone
+        states = np.where(states < 3, states, 1)
+    rows = np.arange(30) if whole else rng.permutation(30)[:n]  # a group's rows among 30 robots
     pc = _percepts(rng, 30, moving)
     got = np.full((30, 2), np.nan)
-    plan.write(pc, states, rows, got)
+    plan.write(pc, states, None if whole else rows, got)
     want = np.full((30, 2), np.nan)
     for s, name in enumerate(names):
         pick = rows[states == s]
@@ -167,19 +170,79 @@ def test_compiled_move_is_integrate_then_resolve_contacts(seed, n, side, crowd):
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 20), sizes=st.lists(st.integers(1, 30),
                                                                               min_size=1, max_size=3))
-def test_compiled_nearest_search_is_argmin_and_min(seed, n, sizes):
+def test_compiled_foraging_percepts_are_argmin_min_and_the_releaser_rules(seed, n, sizes):
     from fsmlang.sim import densejit
 
     rng = np.random.default_rng(seed)
     pos = rng.integers(0, 4, (n, 2)).astype(float)  # a small grid: ties and zero distances
-    pts = rng.integers(0, 4, (sum(sizes), 2)).astype(float)
-    ids = rng.permutation(100)[:len(pts)]
-    bounds = np.cumsum([0] + sizes)
-    skip = rng.random((len(sizes), n)) < 0.3
-    idx, dist = densejit.nearest_in_segments(pos, pts, bounds, ids, skip)
+    points = tuple(rng.integers(0, 4, (m, 2)).astype(float) for m in sizes)
+    status = tuple(np.where(rng.random(m) < 0.4, rng.integers(1, 3, m), 0).astype(np.int8)
+                   for m in sizes)
+    for s in status:  # every colour keeps a free point
+        s[rng.integers(len(s))] = 0
+    states = rng.integers(0, 3, n)
+    not_reading = rng.random((len(sizes), 3)) < 0.3
+    carrying_colour = rng.integers(-1, len(sizes), n).astype(np.int8)
+    bin_x, bin_y = rng.integers(0, 4, (2, len(sizes))).astype(float)
+    ok, idx, dist, visible, unseen, carrying, close, target = densejit.forage_percepts(
+        pos, points, status, not_reading, states, carrying_colour, bin_x, bin_y, 1.5, 1.0, 10**6)
+    assert ok
     for c in range(len(sizes)):
-        seg = slice(bounds[c], bounds[c + 1])
-        d = np.linalg.norm(pos[:, None, :] - pts[None, seg], axis=2)
-        want_idx = np.where(skip[c], -1, ids[seg].take(d.argmin(axis=1)))
-        want_dist = np.where(skip[c], np.inf, d.min(axis=1))
+        free = np.flatnonzero(status[c] == 0)
+        d = np.linalg.norm(pos[:, None, :] - points[c][None, free], axis=2)
+        skip = not_reading[c].take(states)
+        want_idx = np.where(skip, -1, free.take(d.argmin(axis=1)))
+        want_dist = np.where(skip, np.inf, d.min(axis=1))
         assert np.array_equal(idx[c], want_idx) and _same_bits(dist[c], want_dist)
+        seen, held = want_dist <= 1.5, carrying_colour == c
+        assert np.array_equal(visible[c], seen) and np.array_equal(carrying[c], held)
+        assert np.array_equal(unseen[c], ~(seen | held))
+        at_bin = np.linalg.norm(pos - (bin_x[c], bin_y[c]), axis=1) <= 1.0
+        assert np.array_equal(close[c], held & at_bin)
+        want_target = np.where(seen[:, None], points[c][np.maximum(want_idx, 0)], pos)
+        assert _same_bits(target[c], want_target)
+    # not dense: a colour with no free point, or more robots x free points than the bound
+    most = max(np.count_nonzero(s == 0) for s in status)
+    gone = (np.ones(sizes[0], np.int8), *status[1:])
+    assert not densejit.forage_percepts(pos, points, gone, not_reading, states, carrying_colour,
+                                        bin_x, bin_y, 1.5, 1.0, 10**6)[0]
+    assert not densejit.forage_percepts(pos, points, status, not_reading, states, carrying_colour,
+                                        bin_x, bin_y, 1.5, 1.0, n * most - 1)[0]
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+@pytest.mark.parametrize("moving", [False, True])
+@pytest.mark.parametrize("seed", range(3))
+def test_attraction_of_rows_is_attractive_force_of_the_gathered_rows(compiled, moving, seed,
+                                                                     monkeypatch):
+    from fsmlang.sim import dense, densejit
+    from fsmlang.sim.fields import attractive_force, attractive_rows
+
+    monkeypatch.setattr(dense, "_compiled", densejit if compiled else None)
+    rng = np.random.default_rng(seed)
+    pos, vel, target = (rng.integers(-2, 3, (12, 2)) * 0.5 for _ in range(3))  # zeros and ties
+    target[3] = pos[3]  # a robot on its target: the zero-distance rule
+    target_vel = rng.normal(0, 1, (12, 2)) if moving else None
+    bins = np.broadcast_to(np.array([1.0, -2.0]), (12, 2))  # a bin: one row for every robot
+    rows = rng.permutation(12)[:7]
+    for aim in (target, bins):
+        got = attractive_rows(pos, vel, aim, target_vel, rows, 0.5, 0.7)
+        v_tar = 0.0 if target_vel is None else target_vel[rows]
+        want = attractive_force(pos[rows], vel[rows], aim[rows], v_tar, 0.5, 0.7)
+        assert _same_bits(got, want)
+
+
+@pytest.mark.parametrize("moving", [(), ("a", "b")])
+@pytest.mark.parametrize("seed", range(3))
+def test_behaviours_give_the_same_bits_with_the_compiled_loops(moving, seed, monkeypatch):
+    from fsmlang.sim import dense, densejit
+
+    rng = np.random.default_rng(seed)
+    pc = _percepts(rng, 30, moving)  # desired speeds on both sides of v_max = 0.5
+    pc.vel[:5] = 0.0  # still robots: 0.0 - 0.0 and -0.0 sums
+    rows = rng.permutation(30)[:17]
+    for name, b in behaviours_from_table(TABLE).items():
+        monkeypatch.setattr(dense, "_compiled", None)
+        want = b.command(pc, rows)
+        monkeypatch.setattr(dense, "_compiled", densejit)
+        assert _same_bits(b.command(pc, rows), want), name
