@@ -348,7 +348,8 @@ cdef class NodeMaker:
     cdef Py_ssize_t index[MAX_FIELDS]
     cdef Py_ssize_t at[MAX_FIELDS + 1]  # the slot offsets of the fields and the span
 
-    def __call__(self, list c):
+    cdef object make(self, list c):
+        """The node of the rule whose children are `c`."""
         cdef Py_ssize_t i, j, k
         span = _span_of(c, self.path)  # (taking the fields has no effect on it, nor it on them)
         obj = PyType_GenericAlloc(self.cls, 0)  # every slot empty (NULL): freed as it is on error
@@ -369,9 +370,10 @@ cdef class NodeMaker:
 
 
 def node_maker(type cls, tuple fields, str path):
-    """A NodeMaker for a NODE_RULES rule (fields: its (how, index or constant) pairs), or None
-    where `cls` is not a slotted record of exactly those fields and a span, or the fields are
-    more than it holds."""
+    """The function of a rule's children making its NODE_RULES node (fields: its (how, index or
+    constant) pairs) through a NodeMaker (a function, not the maker itself, as a function is
+    called without an argument tuple), or None where `cls` is not a slotted record of exactly
+    those fields and a span, or the fields are more than a maker holds."""
     cdef tuple plan = _plan_of(cls)
     cdef Py_ssize_t i, n = len(fields)
     if plan[2] is None or len(plan[0]) != n + 1 or n > MAX_FIELDS:
@@ -388,4 +390,7 @@ def node_maker(type cls, tuple fields, str path):
         made.at[i] = at[i]
     made.at[n] = at[n]
     made.consts = tuple(consts)
-    return made
+
+    def make(list c):
+        return made.make(c)
+    return make

@@ -144,7 +144,7 @@ def test_spans_made_from_c_are_the_spans_python_makes(monkeypatch):
     texts.append(generated_spec(20_000))
     with_c = [_ast_or_none(t) for t in texts]
     assert build._span_of.__module__ == "fsmlang.syntax._cnew"
-    assert type(AstBuilder("t.fsp").callback("lab_name")).__name__ == "NodeMaker"
+    assert AstBuilder("t.fsp").callback("lab_name").__module__ == "fsmlang.syntax._cnew"
     monkeypatch.setattr(build, "_span_of", build._plain_span_of)
     monkeypatch.setattr(build, "_between", build._plain_between)
     monkeypatch.setattr(build, "_new", build._plain_new)
