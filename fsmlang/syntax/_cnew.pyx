@@ -14,7 +14,7 @@ in, the first collections after a large parse visited its million objects (0.2-0
 """
 
 from cpython.bytes cimport PyBytes_AS_STRING
-from cpython.object cimport PyObject_GenericSetAttr
+from cpython.object cimport PyObject_GenericSetAttr, PyTypeObject
 from cpython.ref cimport PyObject, Py_INCREF
 
 
@@ -148,6 +148,8 @@ cdef bytes _token_offsets(type cls):
     """The offsets of the slots TOKEN_FIELDS of `cls` (a str subclass with those slots), in order."""
     global _TOKEN
     cdef Py_ssize_t k
+    if not issubclass(cls, str) or cls.__init__ is not str.__init__:
+        raise TypeError(f"{cls.__name__} is not a str subclass made by str.__new__ alone")
     offsets = []
     for name in TOKEN_FIELDS:
         at = _member_offset(cls.__dict__[name], cls)
@@ -164,11 +166,16 @@ cdef bytes _token_offsets(type cls):
 
 def token(type cls, str value, kind, start_pos, end_pos, line, column, end_line, end_column):
     """`cls(value)` (a str subclass with the slots TOKEN_FIELDS) with those slots set, in that order."""
-    offsets = _TOKEN_OFFSETS.get(cls)
-    if offsets is None:
-        offsets = _token_offsets(cls)
-    cdef Py_ssize_t* at = <Py_ssize_t*>PyBytes_AS_STRING(offsets)
-    obj = cls(value)  # every slot empty (NULL)
+    cdef Py_ssize_t* at = _TOKEN_AT
+    if <PyObject*>cls != _TOKEN:
+        offsets = _TOKEN_OFFSETS.get(cls)
+        if offsets is None:
+            offsets = _token_offsets(cls)
+        if <PyObject*>cls != _TOKEN:  # (the first class registered is _TOKEN)
+            at = <Py_ssize_t*>PyBytes_AS_STRING(offsets)
+    args = (value,)
+    # cls(value), every slot empty (NULL), without type.__call__: cls has str's __init__ (a no-op)
+    obj = (<PyTypeObject*>cls).tp_new(cls, <PyObject*>args, NULL)
     _store(obj, at[0], kind)
     _store(obj, at[1], start_pos)
     _store(obj, at[2], end_pos)

@@ -110,6 +110,15 @@ def test_tokens_made_from_c_are_the_tokens_python_makes():
     assert [getattr(made, f) for f in _cnew.TOKEN_FIELDS] == [getattr(plain, f) for f in _cnew.TOKEN_FIELDS]
     assert set(_cnew.TOKEN_FIELDS) == set(fastparse.Token.__slots__)
 
+    class WithInit(str):  # an __init__ the C path would skip: refused
+        __slots__ = _cnew.TOKEN_FIELDS
+
+        def __init__(self, value):
+            super().__init__()
+
+    with pytest.raises(TypeError, match="made by str.__new__ alone"):
+        _cnew.token(WithInit, "abc", *fields)
+
 
 def test_records_made_from_c_are_the_records_their_classes_make():
     from fsmlang.diagnostics import Diagnostic
