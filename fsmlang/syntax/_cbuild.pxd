@@ -2,3 +2,5 @@
 import cython
 
 cdef object _edge(object x, bint last)
+
+cdef bint _is_token(object x)

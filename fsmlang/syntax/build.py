@@ -155,13 +155,13 @@ class AstBuilder:
         return tuple(c)
 
     def process_def(self, c):
-        mods = frozenset(x for x in c if type(x) is str)
+        mods = frozenset([x for x in c if type(x) is str])  # (lists, not generators: cheaper compiled)
         rest = [x for x in c if type(x) is not str]
         # name, params (or None), accept (True or None), body, local definitions..., suffix
         name_tok, params, accept = rest[0], rest[1] or (), bool(rest[2])
         body = self._as_process(rest[3])
-        locals_ = tuple(x for x in rest[4:] if isinstance(x, LocalDef))
-        alpha, relabel, hiding = next(x for x in rest[4:] if isinstance(x, tuple))
+        locals_ = tuple([x for x in rest[4:] if isinstance(x, LocalDef)])
+        alpha, relabel, hiding = [x for x in rest[4:] if isinstance(x, tuple)][0]
         return _new(ProcessDef, str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
                             _span_of(c, self.path), _tok_span(name_tok, self.path), accept)
 
@@ -239,7 +239,7 @@ class AstBuilder:
 
     # ---- composites -----------------------------------------------------------------------------
     def composite_def(self, c):
-        mods = frozenset(x for x in c if type(x) is str)
+        mods = frozenset([x for x in c if type(x) is str])
         rest = [x for x in c if type(x) is not str]
         name_tok, params, body, priority, hiding = rest[:5]
         return _new(CompositeDef, str(name_tok), tuple(params or ()), body, priority, hiding, mods,
@@ -434,7 +434,10 @@ class AstBuilder:
 
     # ---- expressions ----------------------------------------------------------------------------
     def e_int(self, c):
-        digits = str(c[0]).lstrip("0") or "0"
+        text = str(c[0])
+        if len(text) <= 9:  # below 2**31 whatever its digits (INT is /[0-9]+/)
+            return _new(Int, int(text), _span_of(c, self.path))
+        digits = text.lstrip("0") or "0"
         if len(digits) > 10 or int(digits) > 2 ** 31 - 1:  # never converts a huge literal
             shown = digits if len(digits) <= 20 else f"{digits[:12]}... ({len(digits)} digits)"
             self._fail(f"the number {shown} is too large: LTSA's integers are 32-bit "
