@@ -6,6 +6,9 @@ does the same from C (the object's class, field order, defaults and default fact
 for the parser's half a million AST nodes and spans. build.py falls back to calling the class.
 A slotted record (`@record(slots=True)`: the AST and Span) has its fields stored straight into its
 slots, found at the offsets its slot descriptors give; any other record through its attributes.
+The fast parser's tokens are made the same way (`token`), a node's span is computed from its
+children here (`span_of`, build.py's `_span_of` reading slots), and so is every node of a
+build.NODE_RULES rule (`node_maker`); a test compares all of them with build.py's plain functions.
 
 The records made here are left out of the cycle collector's lists, as CPython leaves out a tuple of
 atoms: an AST node is frozen and holds only strings, numbers, tuples and other such records, so it

@@ -20,8 +20,10 @@ The result is the lark path's, node for node and span for span, because every pi
  * the children each callback receives: lark's child filter of each rule, as data (CHILD_PLANS:
    anonymous tokens left out, `_rules` inlined, None for an absent `[optional]`, `?rule` of one
    child is that child);
- * the callbacks: the AstBuilder that lark's path uses, with the brace callback at the same point
-   of the token stream (lark lexes one token ahead of the parser, as this does).
+ * the callbacks: the AstBuilder that lark's path uses (through `AstBuilder.callback`, which gives
+   a NODE_RULES rule's node maker where it is compiled: the node its method makes), with the brace
+   callback at the same point of the token stream (lark lexes one token ahead of the parser, as
+   this does).
 Any error (a syntax error, a character no terminal matches, a shape error of the builder) raises
 Unsupported or BuildError, and the caller parses again with lark, so every message and position
 stays lark's.
