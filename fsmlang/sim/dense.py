@@ -13,7 +13,9 @@ import numpy as np
 
 from .fields import _EPS, neighbour_radius, repulsive_force
 from .world import (
+    _FILTER_REL,
     CONTACT_PASSES,
+    CONTACT_SLACK,
     CONTACT_TOL,
     FILTER_MIN_PAIRS,
     Arena,
@@ -72,6 +74,22 @@ def compiled_kernels():
     """The compiled small-team module (fsmlang.sim.densejit) when this process has loaded it, else
     None: a caller with a numpy path of the same bits uses it only once it is there."""
     return _compiled
+
+
+def compiled_move(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float, pairs: Pairs,
+                  arena: Arena, robot: RobotSpec, kernel=None) -> tuple[np.ndarray, np.ndarray] | None:
+    """world.integrate then world.resolve_contacts by the compiled loop `kernel` (the loaded one
+    by default), same bits; None without a kernel or with obstacles (numpy's job then)."""
+    kernel = _compiled if kernel is None else kernel
+    if kernel is None or len(arena.obstacles):
+        return None
+    a = arena
+    return kernel.move(np.ascontiguousarray(pos, dtype=np.float64),
+                       np.ascontiguousarray(vel, dtype=np.float64),
+                       np.ascontiguousarray(acc, dtype=np.float64), dt, robot.a_max, robot.v_max,
+                       robot.radius, pairs.i, pairs.j, a.x_min, a.x_max, a.y_min, a.y_max,
+                       CONTACT_PASSES, CONTACT_TOL, len(pairs.i) >= FILTER_MIN_PAIRS,
+                       2.0 * robot.radius + CONTACT_SLACK, CONTACT_SLACK, _FILTER_REL)
 
 
 class DenseField:
@@ -209,16 +227,9 @@ class DenseField:
     def move(self, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float,
              pairs: Pairs) -> tuple[np.ndarray, np.ndarray] | None:
         """world.integrate then world.resolve_contacts in compiled code (same bits), or None when
-        the compiled loop is not loaded or the contact sweeps would narrow their pairs."""
-        kernel = _kernel(self.compiled)
-        if kernel is None or len(pairs.i) >= FILTER_MIN_PAIRS:
-            return None
-        a, robot = self.arena, self.robot
-        return kernel.move(np.ascontiguousarray(pos, dtype=np.float64),
-                           np.ascontiguousarray(vel, dtype=np.float64),
-                           np.ascontiguousarray(acc, dtype=np.float64), dt, robot.a_max,
-                           robot.v_max, robot.radius, pairs.i, pairs.j, a.x_min, a.x_max, a.y_min,
-                           a.y_max, CONTACT_PASSES, CONTACT_TOL)
+        the compiled loop is not loaded."""
+        return compiled_move(pos, vel, acc, dt, pairs, self.arena, self.robot,
+                             _kernel(self.compiled))
 
     def _all_terms(self, pos: np.ndarray, vel: np.ndarray) -> tuple[Pairs, RepulsionResult]:
         """__call__'s result from fields.repulsive_force on every term (and its saturation rule)."""

@@ -143,80 +143,138 @@ def steer(force, desired, vel, rows, v_max, steer_time):  # pragma: no cover - c
 
 
 @njit(cache=True, nogil=True)
-def move(pos, vel, acc, dt, a_max, v_max, radius, ii, jj, x_min, x_max, y_min, y_max, passes,
-         tol):  # pragma: no cover - compiled
-    """world.integrate then world.resolve_contacts (every pair swept, no obstacles): new pos, vel."""
+def _contact_pass(pos, vel, ii, jj, radius, tol, dist, dxy):  # pragma: no cover - compiled
+    """One of world.resolve_contacts' pair sweeps over pairs (ii, jj), in place; whether any pair
+    touched (and so moved)."""
     n = pos.shape[0]
+    k = ii.shape[0]
+    for t in range(k):  # every pair measured at the pass's start, as numpy does
+        dxy[t, 0] = pos[jj[t], 0] - pos[ii[t], 0]
+        dxy[t, 1] = pos[jj[t], 1] - pos[ii[t], 1]
+        sq = dxy[t, 0] * dxy[t, 0]
+        sq += dxy[t, 1] * dxy[t, 1]
+        dist[t] = np.sqrt(sq)
+    touching = 0
+    for t in range(k):
+        if 2.0 * radius - dist[t] > tol:
+            touching += 1
+    if not touching:
+        return False
+    # pushes: per robot, the sum over its pairs as j minus the sum over its pairs as i
+    # (np.bincount's order: pairs in index order), then the same for the closing speeds
+    as_j = np.zeros((n, 2))
+    as_i = np.zeros((n, 2))
+    dv_i = np.zeros((n, 2))
+    dv_j = np.zeros((n, 2))
+    for t in range(k):
+        over = 2.0 * radius - dist[t]
+        if not over > tol:
+            continue
+        d = dist[t]
+        if d > 1e-12:
+            nx = dxy[t, 0] / d
+            ny = dxy[t, 1] / d
+        else:
+            nx = 1.0
+            ny = 0.0
+        half = 0.5 * over
+        px = half * nx
+        py = half * ny
+        a, b = ii[t], jj[t]
+        as_j[b, 0] += px
+        as_j[b, 1] += py
+        as_i[a, 0] += px
+        as_i[a, 1] += py
+        cx = vel[a, 0] - vel[b, 0]
+        cy = vel[a, 1] - vel[b, 1]
+        closing = cx * nx
+        closing += cy * ny
+        closing += 0.0  # einsum's sum starts from +0.0
+        c = 0.5 * closing if closing > 0 else 0.0
+        dv_i[a, 0] += c * nx
+        dv_i[a, 1] += c * ny
+        dv_j[b, 0] += c * nx
+        dv_j[b, 1] += c * ny
+    for r in range(n):
+        for q in range(2):
+            pos[r, q] += as_j[r, q] - as_i[r, q]
+            vel[r, q] -= dv_i[r, q] - dv_j[r, q]
+    return True
+
+
+@njit(cache=True, nogil=True)
+def _clamp(pos, vel, lo, hi):  # pragma: no cover - compiled
+    """Robots inside the walls, in place; a clamped coordinate loses its speed."""
+    for r in range(pos.shape[0]):
+        for q in range(2):
+            p = pos[r, q]
+            c = lo[q] if p < lo[q] else p  # np.maximum (a NaN stays NaN)
+            c = hi[q] if c > hi[q] else c  # np.minimum
+            if c != p:
+                vel[r, q] = 0.0
+                pos[r, q] = c
+
+
+@njit(cache=True, nogil=True)
+def _drifted(pos, anchor, slack, rel):  # pragma: no cover - compiled
+    """world.resolve_contacts' test for finding `close` again: 2 max|pos - anchor| (1 + rel) >=
+    slack - rel, false when a distance is NaN (as np.max's NaN compares)."""
+    top = 0.0
+    for r in range(pos.shape[0]):
+        dx = pos[r, 0] - anchor[r, 0]
+        dy = pos[r, 1] - anchor[r, 1]
+        sq = dx * dx
+        sq += dy * dy
+        if np.isnan(sq):
+            return False
+        if r == 0 or sq > top:
+            top = sq
+    return 2.0 * np.sqrt(top) * (1.0 + rel) >= slack - rel
+
+
+@njit(cache=True, nogil=True)
+def _close(pos, all_i, all_j, limit):  # pragma: no cover - compiled
+    """The pairs (in order) whose centre distance, as world._pair_distances computes it, is below
+    `limit`."""
+    k = all_i.shape[0]
+    keep = np.empty(k, np.intp)
+    m = 0
+    for t in range(k):
+        dx = pos[all_j[t], 0] - pos[all_i[t], 0]
+        dx *= dx
+        dy = pos[all_j[t], 1] - pos[all_i[t], 1]
+        dy *= dy
+        dx += dy
+        if np.sqrt(dx) < limit:
+            keep[m] = t
+            m += 1
+    return all_i[keep[:m]], all_j[keep[:m]]
+
+
+@njit(cache=True, nogil=True)
+def move(pos, vel, acc, dt, a_max, v_max, radius, ii, jj, x_min, x_max, y_min, y_max, passes,
+         tol, narrow, within, slack, rel):  # pragma: no cover - compiled
+    """world.integrate then world.resolve_contacts (no obstacles): new pos, vel. With `narrow`
+    the sweeps test only the pairs within `within` (+ rel), found again once a robot has drifted
+    half of `slack`, as resolve_contacts does from FILTER_MIN_PAIRS pairs on."""
     acc = _clip(acc, a_max)
     want = vel + acc * dt
     vel = _clip(want, v_max)
     pos = pos + vel * dt
     lo = (x_min + radius, y_min + radius)
     hi = (x_max - radius, y_max - radius)
-    k = ii.shape[0]
-    dist = np.empty(k)
-    dxy = np.empty((k, 2))
+    i, j = ii, jj
+    anchor = pos  # replaced by a copy when `close` is first found
+    found = False
+    dist = np.empty(ii.shape[0])
+    dxy = np.empty((ii.shape[0], 2))
     for _ in range(passes):
-        moved = False
-        for t in range(k):  # every pair measured at the pass's start, as numpy does
-            dxy[t, 0] = pos[jj[t], 0] - pos[ii[t], 0]
-            dxy[t, 1] = pos[jj[t], 1] - pos[ii[t], 1]
-            sq = dxy[t, 0] * dxy[t, 0]
-            sq += dxy[t, 1] * dxy[t, 1]
-            dist[t] = np.sqrt(sq)
-        touching = 0
-        for t in range(k):
-            if 2.0 * radius - dist[t] > tol:
-                touching += 1
-        if touching:
-            moved = True
-            # pushes: per robot, the sum over its pairs as j minus the sum over its pairs as i
-            # (np.bincount's order: pairs in index order), then the same for the closing speeds
-            as_j = np.zeros((n, 2))
-            as_i = np.zeros((n, 2))
-            dv_i = np.zeros((n, 2))
-            dv_j = np.zeros((n, 2))
-            for t in range(k):
-                over = 2.0 * radius - dist[t]
-                if not over > tol:
-                    continue
-                d = dist[t]
-                if d > 1e-12:
-                    nx = dxy[t, 0] / d
-                    ny = dxy[t, 1] / d
-                else:
-                    nx = 1.0
-                    ny = 0.0
-                half = 0.5 * over
-                px = half * nx
-                py = half * ny
-                a, b = ii[t], jj[t]
-                as_j[b, 0] += px
-                as_j[b, 1] += py
-                as_i[a, 0] += px
-                as_i[a, 1] += py
-                cx = vel[a, 0] - vel[b, 0]
-                cy = vel[a, 1] - vel[b, 1]
-                closing = cx * nx
-                closing += cy * ny
-                closing += 0.0  # einsum's sum starts from +0.0
-                c = 0.5 * closing if closing > 0 else 0.0
-                dv_i[a, 0] += c * nx
-                dv_i[a, 1] += c * ny
-                dv_j[b, 0] += c * nx
-                dv_j[b, 1] += c * ny
-            for r in range(n):
-                for q in range(2):
-                    pos[r, q] += as_j[r, q] - as_i[r, q]
-                    vel[r, q] -= dv_i[r, q] - dv_j[r, q]
-        for r in range(n):  # inside the walls; a clamped coordinate loses its speed
-            for q in range(2):
-                p = pos[r, q]
-                c = lo[q] if p < lo[q] else p  # np.maximum (a NaN stays NaN)
-                c = hi[q] if c > hi[q] else c  # np.minimum
-                if c != p:
-                    vel[r, q] = 0.0
-                    pos[r, q] = c
+        if narrow and (not found or _drifted(pos, anchor, slack, rel)):
+            i, j = _close(pos, ii, jj, within + rel)
+            anchor = pos.copy()
+            found = True
+        moved = i.shape[0] > 0 and _contact_pass(pos, vel, i, j, radius, tol, dist, dxy)
+        _clamp(pos, vel, lo, hi)
         if not moved:
             break
     return pos, vel

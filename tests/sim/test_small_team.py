@@ -159,12 +159,29 @@ def test_compiled_move_is_integrate_then_resolve_contacts(seed, n, side, crowd):
     acc = rng.normal(0, 2.0, (n, 2))
     field = DenseField(n, arena, ROBOT, GAINS, compiled=True)
     pairs, _ = field(pos, vel)
-    moved = field.move(pos, vel, acc, 0.1, pairs)
-    if len(pairs.i) >= 256:  # the sweeps would narrow their pairs: numpy's job
-        assert moved is None
-        return
+    moved = field.move(pos, vel, acc, 0.1, pairs)  # from 256 pairs on, the sweeps narrow them
     want = resolve_contacts(*integrate(pos, vel, acc, 0.1, ROBOT), pairs, arena, ROBOT)
     assert _same_bits(moved[0], want[0]) and _same_bits(moved[1], want[1])
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(49, 400), crowd=st.sampled_from([0.3, 1.0]))
+def test_compiled_move_of_large_teams_is_integrate_then_resolve_contacts(seed, n, crowd):
+    """Large teams' cKDTree pairs (mostly >= 256: the sweeps narrow them) through the compiled
+    move: numpy's integrate then resolve_contacts, bit for bit."""
+    from fsmlang.sim import densejit
+    from fsmlang.sim.dense import compiled_move
+    from fsmlang.sim.world import integrate, resolve_contacts
+
+    rng = np.random.default_rng(seed)
+    arena, pos, vel = _world(rng, n, float(np.sqrt(n * 1.25)), crowd)
+    acc = rng.normal(0, 2.0, (n, 2))
+    pairs = neighbour_pairs(pos, search_radius(ROBOT, GAINS))
+    moved = compiled_move(pos, vel, acc, 0.1, pairs, arena, ROBOT, densejit)
+    want = resolve_contacts(*integrate(pos, vel, acc, 0.1, ROBOT), pairs, arena, ROBOT)
+    assert _same_bits(moved[0], want[0]) and _same_bits(moved[1], want[1])
+    with_obstacles = Arena(arena.x_min, arena.x_max, arena.y_min, arena.y_max, [[1.0, 1.0, 0.3]])
+    assert compiled_move(pos, vel, acc, 0.1, pairs, with_obstacles, ROBOT, densejit) is None
 
 
 @settings(max_examples=40, deadline=None)

@@ -17,7 +17,7 @@ import numpy as np
 from ...diagnostics import UsageError, did_you_mean
 from ...model.lts import LTS
 from ..commands import CommandPlan
-from ..dense import DenseField, step_taken
+from ..dense import DenseField, compiled_move, step_taken
 from ..schemas import Behaviour, Percepts
 from ..world import (
     DENSE_MAX_ROBOTS,
@@ -294,7 +294,10 @@ class TaskSim(ABC):
                                                         self.robot, TURN_RATE)
             self.pos, self.vel = resolve_contacts(pos, vel, pairs, self.arena, self.robot)
         else:
-            moved = None if dense is None else dense.move(self.pos, self.vel, acc, self.dt, pairs)
+            if dense is None:  # the compiled sweeps once loaded, without obstacles (same bits)
+                moved = compiled_move(self.pos, self.vel, acc, self.dt, pairs, self.arena, self.robot)
+            else:
+                moved = dense.move(self.pos, self.vel, acc, self.dt, pairs)
             if moved is None:
                 pos, vel = integrate(self.pos, self.vel, acc, self.dt, self.robot)
                 moved = resolve_contacts(pos, vel, pairs, self.arena, self.robot)
