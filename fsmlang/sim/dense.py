@@ -92,6 +92,23 @@ def compiled_move(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float, 
                        2.0 * robot.radius + CONTACT_SLACK, CONTACT_SLACK, _FILTER_REL)
 
 
+def compiled_repulsion(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Arena,
+                       robot: RobotSpec, gains: RepulsionGains, kernel=None) -> RepulsionResult | None:
+    """world.total_repulsion by the compiled field loop `kernel` (the loaded one by default), same
+    bits; None without a kernel or with obstacles (numpy's job then)."""
+    kernel = _compiled if kernel is None else kernel
+    if kernel is None or len(arena.obstacles):
+        return None
+    a = arena
+    # an infinite search radius keeps every given pair in reach, as total_repulsion takes them
+    force, unavoidable, _, _ = kernel.dense_field(
+        np.ascontiguousarray(pos, dtype=np.float64), np.ascontiguousarray(vel, np.float64),
+        pairs.i, pairs.j, a.x_min, a.x_max, a.y_min, a.y_max, robot.radius, np.inf,
+        neighbour_radius(gains.rho_0, 2.0 * robot.v_max, robot.a_max), gains.eta, gains.rho_0,
+        robot.a_max, _EPS, _FILTER_REL)
+    return RepulsionResult(force, unavoidable)
+
+
 class DenseField:
     """Pairs within the search radius and total repulsion for `n` robots in an arena without
     obstacles (world.total_repulsion handles obstacles)."""
@@ -142,19 +159,17 @@ class DenseField:
 
         Column by column (1-D arrays cost numpy less than (k, 2) ones), with fields.repulsive_force's
         arithmetic element for element; the force is then evaluated only on the terms in force (the
-        others are exact zeros, which leave every sum's bits unchanged). A step with a saturated
-        ('unavoidable') term goes through _all_terms, the plain evaluation."""
+        others are exact zeros, which leave every sum's bits unchanged). Without the compiled loop,
+        a step with a saturated ('unavoidable') term goes through _all_terms, the plain evaluation."""
         n, k, robot, g = self.n, self.k, self.robot, self.gains
         kernel = _kernel(self.compiled)
         if kernel is not None:
             a = self.arena
-            force, i, j, saturated = kernel.dense_field(
+            force, unavoidable, i, j = kernel.dense_field(
                 np.ascontiguousarray(pos, dtype=np.float64), np.ascontiguousarray(vel, np.float64),
                 self.i, self.j, a.x_min, a.x_max, a.y_min, a.y_max, robot.radius, self.radius2,
-                self.reach, g.eta, g.rho_0, robot.a_max, _EPS)
-            if saturated:
-                return self._all_terms(pos, vel)
-            return Pairs(i, j), RepulsionResult(force, np.zeros(n, dtype=np.intp))
+                self.reach, g.eta, g.rho_0, robot.a_max, _EPS, _FILTER_REL)
+            return Pairs(i, j), RepulsionResult(force, unavoidable)
         flat = pos.ravel()
         ext = np.concatenate([flat, self.wall_xy])
         px, py = flat.take(self.self_x), flat.take(self.self_y)

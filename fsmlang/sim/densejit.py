@@ -3,7 +3,7 @@
 The loop does DenseField.__call__'s arithmetic term by term in the same order (IEEE +, -, *, /, sqrt,
 no fused multiply-add: numba compiles without fast-math), and sums each robot's forces in the order
 np.bincount does (terms in index order, then the pairs' reactions), so the result is bit for bit
-the numpy path's. A step with a saturated ('unavoidable') term reports it and is redone by numpy.
+the numpy path's; saturated ('unavoidable') terms follow world.total_repulsion's braking rule.
 Imported only once a process has run enough small-team steps to win back numba's import (~0.5 s).
 """
 
@@ -15,105 +15,165 @@ from numba import njit
 __all__ = ["dense_field", "move"]
 
 
+@njit(cache=True, nogil=True, inline="always")  # per term: a call would cost more
+def _wall_geometry(pos, r, w, bounds, radius):  # pragma: no cover - compiled
+    """Robot r's term of wall w (x_min, x_max, y_min, y_max): (d = wall point - p, |d|, surface
+    gap), as world._wall_contacts and fields.repulsive_force compute them."""
+    if w < 2:  # x walls: the other point is (wall, y)
+        dx = bounds[w] - pos[r, 0]
+        dy = pos[r, 1] - pos[r, 1]
+        gap = pos[r, 0]
+    else:
+        dx = pos[r, 0] - pos[r, 0]
+        dy = bounds[w] - pos[r, 1]
+        gap = pos[r, 1]
+    sq = dx * dx
+    sq += dy * dy
+    gap *= 1.0 if w % 2 == 0 else -1.0  # x - x_min or x_max - x, exactly
+    gap += -bounds[w] if w % 2 == 0 else bounds[w]
+    gap -= radius
+    return dx, dy, np.sqrt(sq), gap
+
+
+@njit(cache=True, nogil=True, inline="always")  # per term: a call would cost more
+def _out_of_field(pos, vel, i, j, radius, rho_0, a_max, rel):  # pragma: no cover - compiled
+    """Whether pair (i, j) is surely receding or out of the field's reach, world.pairs_in_field's
+    test (with its arithmetic and margin `rel`): its repulsion is then an exact zero."""
+    dx = pos[j, 0] - pos[i, 0]
+    dy = pos[j, 1] - pos[i, 1]
+    ux = vel[i, 0] - vel[j, 0]
+    uy = vel[i, 1] - vel[j, 1]
+    dot = ux * dx
+    dot += uy * dy
+    d2 = dx * dx
+    d2 += dy * dy
+    s2 = ux * ux
+    s2 += uy * uy
+    if not dot > -rel * (s2 + d2):
+        return True
+    reach = s2 * ((1.0 + rel) / (2.0 * a_max))
+    reach += 2.0 * radius + rho_0 + rel
+    reach *= reach
+    return not d2 < reach
+
+
+@njit(cache=True, nogil=True, inline="always")  # per term: a call would cost more
+def _term_force(dx, dy, norm, rho, rx, ry, eta, rho_0, a_max, eps):  # pragma: no cover - compiled
+    """fields.repulsive_force of one approaching term in reach: (0 none, 1 in force, 2 saturated,
+    fx, fy), with its arithmetic."""
+    inv = 0.0 if norm <= eps else 1.0 / norm
+    nx = dx * inv
+    ny = dy * inv
+    v_ro = rx * nx
+    v_ro += ry * ny
+    v_ro += 0.0  # einsum's sum starts from +0.0
+    rho_m = v_ro if v_ro > 0.0 else 0.0
+    rho_m *= rho_m
+    rho_m /= 2.0 * a_max
+    g = rho - rho_m
+    if not v_ro > 0.0:
+        return 0, 0.0, 0.0
+    if g <= 0.0:  # unavoidable: full braking away, a_max along -n_RO
+        return 2, -a_max * nx, -a_max * ny
+    if not g < rho_0:
+        return 0, 0.0, 0.0
+    gs = g * g
+    k1 = -eta / gs * (1.0 + v_ro / a_max)
+    k2 = eta * v_ro / (rho * a_max * gs)
+    fx = k1 * nx
+    fx += k2 * (rx - v_ro * nx)
+    fy = k1 * ny
+    fy += k2 * (ry - v_ro * ny)
+    return 1, fx, fy
+
+
+@njit(cache=True, nogil=True)
+def _saturate(force, t_row, t_j, t_f, t_sat, m, a_max):  # pragma: no cover - compiled
+    """world.total_repulsion's rule for robots with saturated terms, in place: their force is a_max
+    along the sum of those terms (np.bincount's order), 0 if that is ~0; returns the counts."""
+    n = force.shape[0]
+    count = np.zeros(n, np.intp)
+    brake = np.zeros((n, 2))
+    for q in range(m):
+        if t_sat[q]:
+            count[t_row[q]] += 1
+            brake[t_row[q], 0] += t_f[q, 0]
+            brake[t_row[q], 1] += t_f[q, 1]
+    for q in range(m):
+        if t_sat[q] and t_j[q] >= 0:
+            count[t_j[q]] += 1
+            brake[t_j[q], 0] += -t_f[q, 0]
+            brake[t_j[q], 1] += -t_f[q, 1]
+    for r in range(n):
+        if count[r] > 0:
+            sq = brake[r, 0] * brake[r, 0]
+            sq += brake[r, 1] * brake[r, 1]
+            norm = np.sqrt(sq)
+            for c in range(2):
+                force[r, c] = brake[r, c] / norm * a_max if norm > 1e-12 else 0.0
+    return count
+
+
 @njit(cache=True, nogil=True)
 def dense_field(pos, vel, ii, jj, x_min, x_max, y_min, y_max, radius, radius2, reach, eta,
-                rho_0, a_max, eps):  # pragma: no cover - compiled
-    """(force (n, 2), pair i, pair j, saturated): pairs within the search, total repulsion."""
+                rho_0, a_max, eps, rel):  # pragma: no cover - compiled
+    """(force (n, 2), unavoidable (n,), pair i, pair j): world.total_repulsion's force, and of the
+    pairs (ii, jj) those within the search (squared distance <= radius2). With radius2 = inf
+    every pair counts and pairs out of the field are skipped early (the pair lists then miss them)."""
     n = pos.shape[0]
     k = ii.shape[0]
-    force = np.zeros((n, 2))
     keep_i = np.empty(k, np.intp)
     keep_j = np.empty(k, np.intp)
     kept = 0
-    # the terms in force, in term order: robot pushed, force, and whether it is a pair (its j)
+    # the terms in force, in term order (pairs, then each robot's walls): robot pushed, force,
+    # saturated, and for a pair its j (-1 for a wall)
     t_row = np.empty(k + 4 * n, np.intp)
     t_j = np.empty(k + 4 * n, np.intp)
-    t_fx = np.empty(k + 4 * n)
-    t_fy = np.empty(k + 4 * n)
+    t_f = np.empty((k + 4 * n, 2))
+    t_sat = np.zeros(k + 4 * n, np.bool_)
     m = 0
+    every = radius2 == np.inf
+    for t in range(k):
+        r = ii[t]
+        o = jj[t]
+        if every and _out_of_field(pos, vel, r, o, radius, rho_0, a_max, rel):
+            continue  # kept, and exerts no force (nor saturates)
+        dx = pos[o, 0] - pos[r, 0]
+        dy = pos[o, 1] - pos[r, 1]
+        sq = dx * dx
+        sq += dy * dy
+        if not sq <= radius2:
+            continue
+        keep_i[kept] = r
+        keep_j[kept] = o
+        kept += 1
+        norm = np.sqrt(sq)
+        kind, fx, fy = _term_force(dx, dy, norm, norm - 2.0 * radius, vel[r, 0] - vel[o, 0],
+                                   vel[r, 1] - vel[o, 1], eta, rho_0, a_max, eps)
+        if kind:
+            t_row[m], t_j[m], t_f[m, 0], t_f[m, 1], t_sat[m] = r, o, fx, fy, kind == 2
+            m += 1
     bounds = (x_min, x_max, y_min, y_max)
-    signs = (1.0, -1.0, 1.0, -1.0)
-    offsets = (-x_min, x_max, -y_min, y_max)
-    for t in range(k + 4 * n):
-        if t < k:
-            r = ii[t]
-            o = jj[t]
-            dx = pos[o, 0] - pos[r, 0]
-            dy = pos[o, 1] - pos[r, 1]
-            sq = dx * dx
-            sq += dy * dy
-            in_reach = sq <= radius2
-            if in_reach:
-                keep_i[kept] = r
-                keep_j[kept] = o
-                kept += 1
-            norm = np.sqrt(sq)
-            rho = norm - 2.0 * radius
-            ox = vel[o, 0]
-            oy = vel[o, 1]
-        else:
-            r = (t - k) // 4
-            w = (t - k) % 4
-            o = -1
-            if w < 2:  # x walls: the other point is (wall, y)
-                dx = bounds[w] - pos[r, 0]
-                dy = pos[r, 1] - pos[r, 1]
-                gap = pos[r, 0]
-            else:
-                dx = pos[r, 0] - pos[r, 0]
-                dy = bounds[w] - pos[r, 1]
-                gap = pos[r, 1]
-            sq = dx * dx
-            sq += dy * dy
-            norm = np.sqrt(sq)
-            gap *= signs[w]
-            gap += offsets[w]
-            gap -= radius
-            rho = gap
-            in_reach = gap < reach
-            ox = 0.0
-            oy = 0.0
-        if norm <= eps:
-            inv = 0.0
-        else:
-            inv = 1.0 / norm
-        nx = dx * inv
-        ny = dy * inv
-        rx = vel[r, 0] - ox
-        ry = vel[r, 1] - oy
-        v_ro = rx * nx
-        v_ro += ry * ny
-        v_ro += 0.0
-        rho_m = v_ro if v_ro > 0.0 else 0.0
-        rho_m *= rho_m
-        rho_m /= 2.0 * a_max
-        g = rho - rho_m
-        if not (v_ro > 0.0 and in_reach):
-            continue
-        if g <= 0.0:
-            return force, keep_i[:0], keep_j[:0], True
-        if not (g > 0.0 and g < rho_0):
-            continue
-        gs = g * g
-        k1 = -eta / gs * (1.0 + v_ro / a_max)
-        k2 = eta * v_ro / (rho * a_max * gs)
-        fx = k1 * nx
-        fx += k2 * (rx - v_ro * nx)
-        fy = k1 * ny
-        fy += k2 * (ry - v_ro * ny)
-        t_row[m] = r
-        t_j[m] = o
-        t_fx[m] = fx
-        t_fy[m] = fy
-        m += 1
+    for r in range(n):
+        for w in range(4):
+            dx, dy, norm, gap = _wall_geometry(pos, r, w, bounds, radius)
+            if not gap < reach:
+                continue
+            kind, fx, fy = _term_force(dx, dy, norm, gap, vel[r, 0] - 0.0, vel[r, 1] - 0.0, eta,
+                                       rho_0, a_max, eps)
+            if kind:
+                t_row[m], t_j[m], t_f[m, 0], t_f[m, 1], t_sat[m] = r, -1, fx, fy, kind == 2
+                m += 1
+    force = np.zeros((n, 2))
     for q in range(m):  # np.bincount's order: each term on its robot, then the pairs' reactions
-        force[t_row[q], 0] += t_fx[q]
-        force[t_row[q], 1] += t_fy[q]
+        force[t_row[q], 0] += t_f[q, 0]
+        force[t_row[q], 1] += t_f[q, 1]
     for q in range(m):
         if t_j[q] >= 0:
-            force[t_j[q], 0] += -t_fx[q]
-            force[t_j[q], 1] += -t_fy[q]
-    return force, keep_i[:kept].copy(), keep_j[:kept].copy(), False
+            force[t_j[q], 0] += -t_f[q, 0]
+            force[t_j[q], 1] += -t_f[q, 1]
+    count = _saturate(force, t_row, t_j, t_f, t_sat, m, a_max)
+    return force, count, keep_i[:kept].copy(), keep_j[:kept].copy()
 
 
 @njit(cache=True, nogil=True)

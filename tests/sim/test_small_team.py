@@ -165,6 +165,33 @@ def test_compiled_move_is_integrate_then_resolve_contacts(seed, n, side, crowd):
 
 
 @settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(49, 400), crowd=st.sampled_from([0.3, 1.0]),
+       spaced=st.booleans())
+def test_compiled_repulsion_of_large_teams_is_total_repulsion(seed, n, crowd, spaced):
+    """Large teams' cKDTree pairs through the compiled field loop: total_repulsion's force bit for
+    bit (saturated terms too: most packed worlds have some; spaced ones have none), and None
+    (numpy's job) when the arena has obstacles."""
+    from fsmlang.sim import densejit
+    from fsmlang.sim.dense import compiled_repulsion
+
+    rng = np.random.default_rng(seed)
+    arena, pos, vel = _world(rng, n, float(np.sqrt(n * 1.25)), crowd)
+    if spaced:  # a jittered 0.5 m grid at up to 0.2 m/s: repulsion in force, none saturated
+        side = int(np.ceil(np.sqrt(n)))
+        pos = 0.5 + 0.5 * np.stack(np.divmod(np.arange(n), side), 1) + rng.uniform(-0.03, 0.03,
+                                                                                  (n, 2))
+        vel *= 0.4
+    pairs = neighbour_pairs(pos, search_radius(ROBOT, GAINS))
+    got = compiled_repulsion(pos, vel, pairs, arena, ROBOT, GAINS, densejit)
+    want = total_repulsion(pos, vel, pairs, arena, ROBOT, GAINS)
+    assert not spaced or not want.unavoidable.any()
+    assert _same_bits(got.force, want.force.astype(float))  # world: int zeros when no term
+    assert np.array_equal(got.unavoidable, want.unavoidable)
+    with_obstacles = Arena(arena.x_min, arena.x_max, arena.y_min, arena.y_max, [[1.0, 1.0, 0.3]])
+    assert compiled_repulsion(pos, vel, pairs, with_obstacles, ROBOT, GAINS, densejit) is None
+
+
+@settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(49, 400), crowd=st.sampled_from([0.3, 1.0]))
 def test_compiled_move_of_large_teams_is_integrate_then_resolve_contacts(seed, n, crowd):
     """Large teams' cKDTree pairs (mostly >= 256: the sweeps narrow them) through the compiled

@@ -17,7 +17,7 @@ import numpy as np
 from ...diagnostics import UsageError, did_you_mean
 from ...model.lts import LTS
 from ..commands import CommandPlan
-from ..dense import DenseField, compiled_move, step_taken
+from ..dense import DenseField, compiled_move, compiled_repulsion, step_taken
 from ..schemas import Behaviour, Percepts
 from ..world import (
     DENSE_MAX_ROBOTS,
@@ -258,7 +258,9 @@ class TaskSim(ABC):
             pairs, rep = dense(self.pos, self.vel)
         else:
             pairs = neighbour_pairs(self.pos, self.radius)
-            rep = total_repulsion(self.pos, self.vel, pairs, self.arena, self.robot, self.gains)
+            rep = compiled_repulsion(self.pos, self.vel, pairs, self.arena, self.robot, self.gains)
+            if rep is None:  # numpy's: before the compiled loops load, or obstacles
+                rep = total_repulsion(self.pos, self.vel, pairs, self.arena, self.robot, self.gains)
         if np.count_nonzero(rep.unavoidable):  # mostly none: a count is cheaper than a sum
             self.unavoidable_events += int(np.add.reduce(rep.unavoidable))
         self.wander, self.wander_timer = wander_directions(
