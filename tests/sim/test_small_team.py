@@ -159,12 +159,56 @@ def test_compiled_move_is_integrate_then_resolve_contacts(seed, n, side, crowd):
     acc = rng.normal(0, 2.0, (n, 2))
     field = DenseField(n, arena, ROBOT, GAINS, compiled=True)
     pairs, _ = field(pos, vel)
-    moved = field.move(pos, vel, acc, 0.1, pairs)
-    if len(pairs.i) >= 256:  # the sweeps would narrow their pairs: numpy's job
-        assert moved is None
-        return
+    moved = field.move(pos, vel, acc, 0.1, pairs)  # from 256 pairs on, the sweeps narrow them
     want = resolve_contacts(*integrate(pos, vel, acc, 0.1, ROBOT), pairs, arena, ROBOT)
     assert _same_bits(moved[0], want[0]) and _same_bits(moved[1], want[1])
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(49, 400), crowd=st.sampled_from([0.3, 1.0]),
+       spaced=st.booleans())
+def test_compiled_repulsion_of_large_teams_is_total_repulsion(seed, n, crowd, spaced):
+    """Large teams' cKDTree pairs through the compiled field loop: total_repulsion's force bit for
+    bit (saturated terms too: most packed worlds have some; spaced ones have none), and None
+    (numpy's job) when the arena has obstacles."""
+    from fsmlang.sim import densejit
+    from fsmlang.sim.dense import compiled_repulsion
+
+    rng = np.random.default_rng(seed)
+    arena, pos, vel = _world(rng, n, float(np.sqrt(n * 1.25)), crowd)
+    if spaced:  # a jittered 0.5 m grid at up to 0.2 m/s: repulsion in force, none saturated
+        side = int(np.ceil(np.sqrt(n)))
+        pos = 0.5 + 0.5 * np.stack(np.divmod(np.arange(n), side), 1) + rng.uniform(-0.03, 0.03,
+                                                                                  (n, 2))
+        vel *= 0.4
+    pairs = neighbour_pairs(pos, search_radius(ROBOT, GAINS))
+    got = compiled_repulsion(pos, vel, pairs, arena, ROBOT, GAINS, densejit)
+    want = total_repulsion(pos, vel, pairs, arena, ROBOT, GAINS)
+    assert not spaced or not want.unavoidable.any()
+    assert _same_bits(got.force, want.force.astype(float))  # world: int zeros when no term
+    assert np.array_equal(got.unavoidable, want.unavoidable)
+    with_obstacles = Arena(arena.x_min, arena.x_max, arena.y_min, arena.y_max, [[1.0, 1.0, 0.3]])
+    assert compiled_repulsion(pos, vel, pairs, with_obstacles, ROBOT, GAINS, densejit) is None
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(49, 400), crowd=st.sampled_from([0.3, 1.0]))
+def test_compiled_move_of_large_teams_is_integrate_then_resolve_contacts(seed, n, crowd):
+    """Large teams' cKDTree pairs (mostly >= 256: the sweeps narrow them) through the compiled
+    move: numpy's integrate then resolve_contacts, bit for bit."""
+    from fsmlang.sim import densejit
+    from fsmlang.sim.dense import compiled_move
+    from fsmlang.sim.world import integrate, resolve_contacts
+
+    rng = np.random.default_rng(seed)
+    arena, pos, vel = _world(rng, n, float(np.sqrt(n * 1.25)), crowd)
+    acc = rng.normal(0, 2.0, (n, 2))
+    pairs = neighbour_pairs(pos, search_radius(ROBOT, GAINS))
+    moved = compiled_move(pos, vel, acc, 0.1, pairs, arena, ROBOT, densejit)
+    want = resolve_contacts(*integrate(pos, vel, acc, 0.1, ROBOT), pairs, arena, ROBOT)
+    assert _same_bits(moved[0], want[0]) and _same_bits(moved[1], want[1])
+    with_obstacles = Arena(arena.x_min, arena.x_max, arena.y_min, arena.y_max, [[1.0, 1.0, 0.3]])
+    assert compiled_move(pos, vel, acc, 0.1, pairs, with_obstacles, ROBOT, densejit) is None
 
 
 @settings(max_examples=40, deadline=None)
