@@ -15,6 +15,15 @@ from numba import njit
 __all__ = ["dense_field", "move"]
 
 
+@njit(cache=True, nogil=True, inline="always")  # per point: a call would cost more
+def _norm2(dx, dy):  # pragma: no cover - compiled
+    """sqrt(dx² + dy²) with np.linalg.norm's bits on a 2-vector (squares summed in that order)."""
+    dx *= dx
+    dy *= dy
+    dx += dy
+    return np.sqrt(dx)
+
+
 @njit(cache=True, nogil=True, inline="always")  # per term: a call would cost more
 def _wall_geometry(pos, r, w, bounds, radius):  # pragma: no cover - compiled
     """Robot r's term of wall w (x_min, x_max, y_min, y_max): (d = wall point - p, |d|, surface
@@ -300,12 +309,8 @@ def _close(pos, all_i, all_j, limit):  # pragma: no cover - compiled
     keep = np.empty(k, np.intp)
     m = 0
     for t in range(k):
-        dx = pos[all_j[t], 0] - pos[all_i[t], 0]
-        dx *= dx
-        dy = pos[all_j[t], 1] - pos[all_i[t], 1]
-        dy *= dy
-        dx += dy
-        if np.sqrt(dx) < limit:
+        dist = _norm2(pos[all_j[t], 0] - pos[all_i[t], 0], pos[all_j[t], 1] - pos[all_i[t], 1])
+        if dist < limit:
             keep[m] = t
             m += 1
     return all_i[keep[:m]], all_j[keep[:m]]
@@ -350,12 +355,7 @@ def _nearest_free(pos, r, pts, status):  # pragma: no cover - compiled
     for q in range(pts.shape[0]):
         if status[q] != 0:
             continue
-        dx = pos[r, 0] - pts[q, 0]
-        dx *= dx
-        dy = pos[r, 1] - pts[q, 1]
-        dy *= dy
-        dx += dy
-        d = np.sqrt(dx)
+        d = _norm2(pos[r, 0] - pts[q, 0], pos[r, 1] - pts[q, 1])
         if best_q < 0 or d < best or (np.isnan(d) and not np.isnan(best)):
             best_q, best = q, d
         if np.isnan(best):
@@ -429,12 +429,8 @@ def grasp(acquires, states, carrying, carrying_colour, nearest, pos, points, sta
             k = nearest[ci, r]
             if acquires[states[r]] != ci or carrying[r] >= 0 or k < 0:
                 continue
-            dx = pos[r, 0] - pts[k, 0]
-            dx *= dx
-            dy = pos[r, 1] - pts[k, 1]
-            dy *= dy
-            dx += dy
-            if not np.sqrt(dx) <= reach or claimed[k]:
+            dist = _norm2(pos[r, 0] - pts[k, 0], pos[r, 1] - pts[k, 1])
+            if not dist <= reach or claimed[k]:
                 continue
             claimed[k] = True
             if status[ci][k] == 0:
@@ -493,12 +489,7 @@ def forage_percepts(pos, points, status, not_reading, states, carrying_colour, b
             carrying[ci, r] = c
             unseen[ci, r] = not (v or c)
             if c:
-                dx = pos[r, 0] - bin_x[ci]
-                dx *= dx
-                dy = pos[r, 1] - bin_y[ci]
-                dy *= dy
-                dx += dy
-                close[ci, r] = np.sqrt(dx) <= bin_radius
+                close[ci, r] = _norm2(pos[r, 0] - bin_x[ci], pos[r, 1] - bin_y[ci]) <= bin_radius
             if v:
                 target[ci, r, 0] = pts[idx[ci, r], 0]
                 target[ci, r, 1] = pts[idx[ci, r], 1]
