@@ -1,9 +1,10 @@
-"""The optional compiled parser: fastparse.py and build.py compiled by Cython, as they are.
+"""The optional compiled parser: build.py compiled by Cython as it is, and two Cython modules.
 
-Each compiled module is a copy of its Python source (written under build/cython/, with the typing
-file fsmlang/syntax/_c<name>.pxd beside it and the source's text appended as SOURCE), so the Python
-file stays the one source: fsmlang.syntax.compiled uses the compiled pair only while both texts are
-those of the files in the package, and the pure modules otherwise. Without a C compiler the extensions are
+build.py's compiled module is a copy of it (written under build/cython/, with the typing file
+fsmlang/syntax/_cbuild.pxd beside it and the source's text appended as SOURCE), so the Python file
+stays the one source: fsmlang.syntax.compiled uses it only while that text is build.py's, and the
+pure modules otherwise. The driver _cparse.pyx (fastparse.py's parse_with in C) and the record
+constructor _cnew.pyx are written in Cython. Without a C compiler the extensions are
 skipped (optional) and the pure modules run; tests/syntax/test_fastparse.py fails then, so a build
 failure cannot pass unnoticed where the tests run.
 """
@@ -16,8 +17,8 @@ from setuptools import Extension, setup
 HERE = Path(__file__).resolve().parent
 SYNTAX = HERE / "fsmlang" / "syntax"
 OUT = HERE / "build" / "cython"
-COMPILED = {"_cfastparse": "fastparse.py", "_cbuild": "build.py"}
-HAND_WRITTEN = ["_cnew"]  # Cython sources in fsmlang/syntax/
+COMPILED = {"_cbuild": "build.py"}
+HAND_WRITTEN = ["_cnew", "_cparse"]  # Cython sources in fsmlang/syntax/
 
 
 def _copy(module: str, source: str) -> str:

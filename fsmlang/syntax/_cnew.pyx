@@ -6,9 +6,11 @@ does the same from C (the object's class, field order, defaults and default fact
 for the parser's half a million AST nodes and spans. build.py falls back to calling the class.
 A slotted record (`@record(slots=True)`: the AST and Span) has its fields stored straight into its
 slots, found at the offsets its slot descriptors give; any other record through its attributes.
-The fast parser's tokens are made the same way (`token`), a node's span is computed from its
-children here (`span_of`, build.py's `_span_of` reading slots), and so is every node of a
-build.NODE_RULES rule (`node_maker`); a test compares all of them with build.py's plain functions.
+The pure fast parser's tokens are made the same way (`token`); the compiled driver's (_cparse.pyx)
+are `Token`s, their fields C values. A node's span is computed from its children here (`span_of`,
+build.py's `_span_of` reading slots), and so is every node of a build.NODE_RULES rule
+(`NodeMaker`, from a children list or, for the driver, in place on its value stack); a test
+compares all of them with build.py's plain functions.
 
 The records made here are left out of the cycle collector's lists, as CPython leaves out a tuple of
 atoms: an AST node is frozen and holds only strings, numbers, tuples and other such records, so it
@@ -16,13 +18,18 @@ can be in no reference cycle (a cycle needs a mutable link), and reference count
 in, the first collections after a large parse visited its million objects (0.2-0.4 s).
 """
 
+cimport cython
 from cpython.bytes cimport PyBytes_AS_STRING
 from cpython.object cimport PyObject_GenericSetAttr, PyTypeObject
 from cpython.ref cimport PyObject, Py_INCREF
+from cpython.tuple cimport PyTuple_New
 
 
 cdef extern from "Python.h":
     void PyObject_GC_UnTrack(object op)
+    PyObject* PyList_GET_ITEM(object list, Py_ssize_t i)
+    Py_ssize_t PyList_GET_SIZE(object list)
+    void PyTuple_SET_ITEM(object tuple, Py_ssize_t i, object item)  # steals a reference
     object PyType_GenericAlloc(type t, Py_ssize_t n)
     ctypedef struct PyMemberDef:
         int type
@@ -114,6 +121,11 @@ cdef inline object _slot(object obj, Py_ssize_t offset):
 
 def new(type cls, *args):
     """`cls(*args)` for a record class `cls`, its fields set directly."""
+    return _new_from(cls, args)
+
+
+cdef object _new_from(type cls, tuple args):
+    """new(cls, *args), called from C."""
     cdef tuple plan = _plan_of(cls)
     cdef tuple names = plan[0]
     cdef tuple defaults = plan[1]
@@ -189,6 +201,33 @@ def token(type cls, str value, kind, start_pos, end_pos, line, column, end_line,
     return obj
 
 
+@cython.freelist(1024)
+cdef class Token:
+    """A token of the compiled driver (_cparse.pyx): its text and lark's Token fields, stored as C
+    values and boxed only where read. Not a str, unlike lark's tokens: build.py reads every token
+    through str() and its fields (build._is_token knows both kinds)."""
+
+    def __str__(self) -> str:
+        return self.value
+
+    def __len__(self) -> int:
+        return len(self.value)
+
+    def __repr__(self) -> str:
+        return f"Token({self.type!r}, {self.value!r})"
+
+
+cdef inline Py_ssize_t _token_field(Token t, int in_token):
+    """A Token's field number `in_token` of TOKEN_FIELDS (3 to 6: line, column, end_line, end_column)."""
+    if in_token == 3:
+        return t.line
+    if in_token == 4:
+        return t.column
+    if in_token == 5:
+        return t.end_line
+    return t.end_column
+
+
 # ---- spans: Span(line, column, end_line, end_column, path) --------------------------------------
 cdef type _SPAN = None  # the Span class, once known
 cdef bint _SPAN_SLOTTED = False  # whether its five fields are object slots, at _SPAN_AT
@@ -232,6 +271,8 @@ cdef inline object _place(object x, int field, int in_token, str name):
     """Field `name` of `x`: from its slot when x is a Span (Span field number `field`) or a token
     made by `token` (TOKEN_FIELDS' number `in_token`), else as its attribute."""
     cdef type cls = type(x)
+    if cls is Token:
+        return _token_field(<Token>x, in_token)
     if cls is _SPAN:
         return _slot(x, _SPAN_AT[field])
     if <PyObject*>cls == _TOKEN:
@@ -290,6 +331,8 @@ cdef object _positioned_span(object x):
 cdef object _edge(object x, bint last):
     """build._edge: the first (or the last) positioned item of `x` (a token or a Span), or None."""
     cdef Py_ssize_t i, n
+    if type(x) is Token:
+        return x
     if isinstance(x, str):  # a token, or a modifier word (no place)
         return None if type(x) is str else x
     if isinstance(x, (tuple, list)):
@@ -317,20 +360,26 @@ def span_of(children, str path):
 
 cdef object _span_of(object children, str path):
     """span_of, called from C."""
-    cdef Py_ssize_t i, n = len(children)
+    c = children if type(children) is list else list(children)
+    return _span_over(c, 0, PyList_GET_SIZE(c), path)
+
+
+cdef object _span_over(list c, Py_ssize_t lo, Py_ssize_t hi, str path):
+    """_span_of of the children c[lo:hi] (read in place)."""
+    cdef Py_ssize_t i
     if _SPAN is None:
         _know_span()
     first = None
-    for i in range(n):
-        x = children[i]
+    for i in range(lo, hi):
+        x = <object>PyList_GET_ITEM(c, i)
         if x is not None:
             first = _edge(x, False)
             if first is not None:
                 break
     if first is None:
         return _SPAN.unknown(path)
-    for i in range(n - 1, -1, -1):
-        x = children[i]
+    for i in range(hi - 1, lo - 1, -1):
+        x = <object>PyList_GET_ITEM(c, i)
         if x is not None:
             end = _edge(x, True)
             if end is not None:
@@ -343,20 +392,22 @@ cdef object _span_of(object children, str path):
 # ---- nodes made from their children by position alone (build.NODE_RULES) -------------------------
 cdef enum:
     CHILD, TEXT, ALL, CONST  # build.CHILD, TEXT, ALL, CONST: how a field comes from the children
-    MAX_FIELDS = 4
+
+
+cdef inline object _text(object x):
+    """str(x), a Token's text without a copy."""
+    return (<Token>x).value if type(x) is Token else str(x)
 
 
 cdef class NodeMaker:
     """Makes cls(field..., span_of(children, path)) from a rule's children, each field as
-    build._field takes it: what build's NODE_RULES method returns, made from C."""
+    build._field takes it: what build's NODE_RULES method returns, made from C. Fields (.pxd):
+    per field its kind and child index; the slot offsets `at` of the fields and the span; for
+    make_raw, per field the position of its child among the rule's parsed values (-1: None) and
+    the positions of ALL's children."""
 
-    cdef type cls
-    cdef str path
-    cdef tuple consts
-    cdef Py_ssize_t n
-    cdef Py_ssize_t kind[MAX_FIELDS]
-    cdef Py_ssize_t index[MAX_FIELDS]
-    cdef Py_ssize_t at[MAX_FIELDS + 1]  # the slot offsets of the fields and the span
+    def __call__(self, list c):
+        return self.make(c)
 
     cdef object make(self, list c):
         """The node of the rule whose children are `c`."""
@@ -368,7 +419,7 @@ cdef class NodeMaker:
             if k == CHILD:
                 value = c[j]
             elif k == TEXT:
-                value = str(c[j])
+                value = _text(c[j])
             elif k == ALL:
                 value = tuple(c)
             else:
@@ -378,12 +429,68 @@ cdef class NodeMaker:
         PyObject_GC_UnTrack(obj)
         return obj
 
+    cdef bint use_plan(self, object ops, Py_ssize_t none_child, Py_ssize_t size) except -1:
+        """Prepare make_raw for a rule of `size` symbols and child plan `ops` (fastparse._children's;
+        None: every parsed value is a child); False where the plan splices an inlined list (the
+        children are not at fixed places)."""
+        cdef Py_ssize_t i, j, op
+        if ops is None:
+            positions = tuple(range(size))
+        else:
+            positions = []
+            for op in ops:
+                if op < 0:
+                    return False
+                positions.append(-1 if op == none_child else op)
+            positions = tuple(positions)
+        for i in range(self.n):
+            j = self.index[i]
+            if self.kind[i] == CHILD or self.kind[i] == TEXT:
+                self.raw[i] = positions[j]  # (j = -1: the last)
+        self.all_raw = positions
+        return True
+
+    cdef object make_raw(self, list v, Py_ssize_t base, Py_ssize_t size):
+        """make() of the rule whose parsed values are v[base:base + size] (use_plan prepared the
+        places of its children): the same node, with no children list. The span runs over the
+        parsed values, whose only values that are not children are None (the anonymous tokens),
+        which spans pass over."""
+        cdef Py_ssize_t i, j, k, r
+        span = _span_over(v, base, base + size, self.path)
+        obj = PyType_GenericAlloc(self.cls, 0)  # every slot empty (NULL): freed as it is on error
+        for i in range(self.n):
+            k = self.kind[i]
+            if k == CHILD or k == TEXT:
+                r = self.raw[i]
+                value = None if r < 0 else <object>PyList_GET_ITEM(v, base + r)
+                if k == TEXT:
+                    value = _text(value)
+            elif k == ALL:
+                value = self._all(v, base, size)
+            else:
+                value = self.consts[i]
+            _store(obj, self.at[i], value)
+        _store(obj, self.at[self.n], span)
+        PyObject_GC_UnTrack(obj)
+        return obj
+
+    cdef tuple _all(self, list v, Py_ssize_t base, Py_ssize_t size):
+        """tuple(children) of make_raw's rule."""
+        cdef Py_ssize_t i, r, m = len(self.all_raw)
+        cdef tuple t = PyTuple_New(m)
+        for i in range(m):
+            r = <Py_ssize_t>self.all_raw[i]
+            x = None if r < 0 else <object>PyList_GET_ITEM(v, base + r)
+            Py_INCREF(x)
+            PyTuple_SET_ITEM(t, i, x)
+        return t
+
 
 def node_maker(type cls, tuple fields, str path):
-    """The function of a rule's children making its NODE_RULES node (fields: its (how, index or
-    constant) pairs) through a NodeMaker (a function, not the maker itself, as a function is
-    called without an argument tuple), or None where `cls` is not a slotted record of exactly
-    those fields and a span, or the fields are more than a maker holds."""
+    """The NodeMaker of a rule's NODE_RULES node (fields: its (how, index or constant) pairs): called
+    with the rule's children, or from the compiled driver in place on its value stack; None where
+    `cls` is not a slotted record of exactly those fields and a span, or the fields are more than
+    a maker holds."""
     cdef tuple plan = _plan_of(cls)
     cdef Py_ssize_t i, n = len(fields)
     if plan[2] is None or len(plan[0]) != n + 1 or n > MAX_FIELDS:
@@ -400,7 +507,88 @@ def node_maker(type cls, tuple fields, str path):
         made.at[i] = at[i]
     made.at[n] = at[n]
     made.consts = tuple(consts)
+    return made
 
-    def make(list c):
-        return made.make(c)
-    return make
+
+# ---- the two hot rules of no fixed shape: build.AstBuilder's prefix and choice_item -------------
+cdef enum:
+    PREFIX, CHOICE_ITEM
+
+cdef type _Labels = None  # fsmlang.syntax.ast's classes, once a RuleMaker is made
+cdef type _PUpper, _PIndex, _IndexExpr, _Ref, _ChoiceItem
+cdef dict _ENDINGS  # a terminal's name -> the node a process of that one token is (_as_process)
+
+
+cdef void _know_ast() except *:
+    global _Labels, _PUpper, _PIndex, _IndexExpr, _Ref, _ChoiceItem, _ENDINGS
+    from fsmlang.syntax import ast as A
+
+    _PUpper, _PIndex, _IndexExpr, _Ref, _ChoiceItem = A.PUpper, A.PIndex, A.IndexExpr, A.Ref, A.ChoiceItem
+    _ENDINGS = {"STOP": A.Stop, "END": A.End, "ERROR": A.Error}
+    _Labels = A.Labels
+
+
+cdef object _as_process(object x, str path):
+    """build.AstBuilder._as_process(x) where x is one of the driver's values, for its usual cases
+    (a process token, a process reference, a term); None where the method must decide (its errors)."""
+    cdef tuple parts
+    cdef Py_ssize_t i
+    if type(x) is Token:
+        cls = _ENDINGS.get((<Token>x).type)
+        return None if cls is None else _new_from(<type>cls, (_between(x, x, path),))
+    if type(x) is _Labels:
+        parts = x.parts
+        if len(parts) == 0 or type(parts[0]) is not _PUpper:
+            return None
+        indices = []
+        for i in range(1, len(parts)):
+            p = parts[i]
+            if type(p) is not _PIndex:
+                return None
+            index = p.index
+            if type(index) is not _IndexExpr:
+                return None
+            indices.append(index.expr)
+        return _new_from(_Ref, (parts[0].name, tuple(indices), None, x.span))
+    if isinstance(x, (str, _Labels)):
+        return None
+    return x
+
+
+cdef class RuleMaker:
+    """build.AstBuilder's `prefix` or `choice_item` in C for the usual shape of its children; the
+    method itself (`method`) for any other, which makes what it makes or raises its error."""
+
+    def __call__(self, list c):
+        return self.make(c)
+
+    cdef object make(self, list c):
+        cdef Py_ssize_t i, n = len(c)
+        if self.rule == PREFIX:  # (actions..., process): ((actions...), the process)
+            if n == 0:
+                return self.method(c)
+            for i in range(n - 1):
+                if type(c[i]) is not _Labels:
+                    return self.method(c)
+            last = _as_process(c[n - 1], self.path)
+            if last is None:
+                return self.method(c)
+            return (tuple(c[:n - 1]), last)
+        if n == 2:  # (guard, (actions, process)): a ChoiceItem
+            then = c[1]
+            if type(then) is tuple and len(<tuple>then) == 2:
+                return _new_from(_ChoiceItem, (c[0], (<tuple>then)[0], (<tuple>then)[1],
+                                               _span_of(c, self.path)))
+        return self.method(c)
+
+
+def rule_maker(str name, method, str path):
+    """The RuleMaker of rule `name` (`method`: the builder's method of it), None for a rule it has none of."""
+    if name not in ("prefix", "choice_item"):
+        return None
+    if _Labels is None:
+        _know_ast()
+    cdef RuleMaker made = RuleMaker.__new__(RuleMaker)
+    made.rule = PREFIX if name == "prefix" else CHOICE_ITEM
+    made.method, made.path = method, path
+    return made

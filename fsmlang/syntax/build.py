@@ -1,8 +1,10 @@
 """Grammar rules -> AST. Builds only; the few shape errors it finds raise BuildError.
 
 Both parsers call it: lark's (as its transformer, with lark's tokens) and the fast one (fastparse.py,
-with its own tokens); a token of either is a str subclass with lark's fields, so a plain str (a
-modifier word this builder made) is never a token. It imports no lark, so the fast path needs none.
+with its own tokens, or its compiled driver _cparse.pyx, with _cnew.Token). A token has lark's
+fields and is read through str(): lark's and fastparse.py's are str subclasses, so a plain str (a
+modifier word this builder made) is never a token; _cnew's is not a str. It imports no lark, so
+the fast path needs none.
 """
 
 from __future__ import annotations
@@ -32,8 +34,8 @@ def _plain_between(first, last, path: str) -> Span:
 
 
 def _is_token(x) -> bool:
-    """Whether `x` is a token (lark's or the fast parser's): a str of a subclass."""
-    return isinstance(x, str) and type(x) is not str
+    """Whether `x` is a token: lark's or fastparse.py's (a str of a subclass), or a _cnew.Token."""
+    return type(x) is _CToken or (isinstance(x, str) and type(x) is not str)
 
 
 class BuildError(Exception):
@@ -48,8 +50,10 @@ class BuildError(Exception):
 def _edge(x, last: bool):
     """The first (or the last) positioned item of `x`: a token or a Span, both of which have line,
     column, end_line and end_column; None when nothing in `x` has a place."""
-    if isinstance(x, str):  # a token, or a modifier word (no place)
-        return None if type(x) is str else x
+    if _is_token(x):
+        return x
+    if isinstance(x, str):  # a modifier word (no place)
+        return None
     if isinstance(x, (tuple, list)):  # (before getattr, which would raise and catch for them)
         for y in (reversed(x) if last else x):
             found = _edge(y, last)
@@ -84,12 +88,15 @@ def _plain_span_of(children, path: str) -> Span:
 
 try:  # the half million nodes and spans of a large spec, made from C (the same records, read
     # from and stored into their slots; a test compares them)
+    from ._cnew import Token as _CToken
     from ._cnew import new as _new
     from ._cnew import node_maker as _node_maker
+    from ._cnew import rule_maker as _rule_maker
     from ._cnew import span_between as _between
     from ._cnew import span_of as _span_of
 except ImportError:  # not compiled: the same records through their classes
     _new, _between, _span_of, _node_maker = _plain_new, _plain_between, _plain_span_of, None
+    _CToken = _rule_maker = None
 
 
 def _tok_span(t, path: str) -> Span:
@@ -119,7 +126,7 @@ class AstBuilder:
 
     def on_brace(self, tok):
         """Lexer callback for '{' and '}': remembers empty pairs, which give `{}` its position."""
-        if tok == "{":
+        if str(tok) == "{":
             self._open_braces.append(tok)
         elif self._open_braces:
             opening = self._open_braces.pop()
@@ -128,11 +135,16 @@ class AstBuilder:
         return tok
 
     def callback(self, name: str):
-        """What the fast parser calls for grammar rule `name`: a NODE_RULES node made from C where
-        the compiled module is built (the node its method makes), else the method."""
+        """What the fast parser calls for grammar rule `name`: where the compiled module is built,
+        a NODE_RULES node made from C, or prefix and choice_item in C for their usual shape (the
+        node its method makes); else the method."""
         recipe = NODE_RULES.get(name)
         if recipe is not None and _node_maker is not None:
             made = _node_maker(recipe[0], recipe[1:], self.path)
+            if made is not None:
+                return made
+        if _rule_maker is not None:
+            made = _rule_maker(name, getattr(self, name), self.path)
             if made is not None:
                 return made
         return getattr(self, name)

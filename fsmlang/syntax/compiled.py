@@ -1,8 +1,8 @@
-"""The fast parser's two hot modules, compiled by Cython (setup.py) when built from today's sources.
+"""The fast parser's hot modules, compiled (setup.py) when built from today's sources.
 
-setup.py compiles copies of fastparse.py and build.py into _cfastparse and _cbuild, each holding
-the text of the file it copied (SOURCE). `hot_modules` returns the compiled pair only while both
-texts are those of the Python files beside them, so an edited source never runs as its stale compiled copy;
+setup.py compiles the driver _cparse.pyx (fastparse.parse_with in C) and a copy of build.py into
+_cbuild, which holds the text of the file it copied (SOURCE). `hot_modules` returns the compiled
+pair only while that text is build.py's, so an edited builder never runs as its stale compiled copy;
 otherwise (no compiler at install, or an edit since) it returns the pure modules, which give the
 same AST (tests/syntax/test_fastparse.py compares them, and fails where the compiled pair is absent).
 """
@@ -23,14 +23,13 @@ def _fresh(module: ModuleType, source: str) -> bool:
 
 @lru_cache(maxsize=1)
 def hot_modules() -> tuple[ModuleType, ModuleType]:
-    """(fastparse, build): the compiled pair when it is built and fresh, else the pure modules."""
+    """(the driver, the builder): the compiled pair when it is built and fresh, else fastparse and build."""
     try:
-        from . import _cbuild, _cfastparse  # type: ignore[attr-defined]
+        from . import _cbuild, _cparse  # type: ignore[attr-defined]
     except ImportError:
-        _cbuild = _cfastparse = None
-    if (_cfastparse is not None and _cbuild is not None and _fresh(_cfastparse, "fastparse.py")
-            and _fresh(_cbuild, "build.py")):
-        return _cfastparse, _cbuild
+        _cbuild = _cparse = None
+    if _cparse is not None and _cbuild is not None and _fresh(_cbuild, "build.py"):
+        return _cparse, _cbuild
     from . import build, fastparse
 
     return fastparse, build
@@ -38,4 +37,4 @@ def hot_modules() -> tuple[ModuleType, ModuleType]:
 
 def is_compiled() -> bool:
     """Whether the fast parser runs compiled."""
-    return hot_modules()[0].__name__.endswith("_cfastparse")
+    return hot_modules()[0].__name__.endswith("_cparse")

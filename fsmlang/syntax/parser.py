@@ -110,7 +110,10 @@ def _line_col(text: str, offset: int) -> tuple[int, int]:
 def _strip_comments(text: str) -> str:
     """The text with comments blanked out (same length, newlines kept) for the pre-parse scans."""
     def blank(m):
-        return re.sub(r"[^\n]", " ", m.group(0))
+        found = m.group(0)
+        if found[1] == "/":  # a line comment: no line break in it
+            return " " * len(found)
+        return re.sub(r"[^\n]", " ", found)
     return re.sub(r"//[^\n]*|/\*(?:.|\n)*?\*/", blank, text)
 
 
@@ -130,14 +133,27 @@ def _deepest_nesting(blank: str) -> int:
     return deepest
 
 
+def _nesting_bound(blank: str) -> int:
+    """A bound of _deepest_nesting(blank) at C speed: the height of its matched bracket pairs (the
+    innermost pairs removed, a pass each) plus the openers left unmatched; deepest <= bound <=
+    2 * deepest, since every bracket open at a place is one of those pairs or those openers."""
+    marks = blank.encode("utf-8", "surrogatepass").translate(_AS_PARENS, _NOT_BRACKETS)
+    height = 0
+    while b"()" in marks and height <= MAX_NESTING:
+        marks = marks.replace(b"()", b"")
+        height += 1
+    return height + marks.count(b"(")
+
+
 _OPENERS = frozenset(b"([{")
 _NOT_BRACKETS = bytes(c for c in range(256) if c not in b"([{)]}")
+_AS_PARENS = bytes.maketrans(b"[{]}", b"(())")
 
 
 def _check_nesting(text: str, path: str, blank: str) -> None:
     """Refuse absurd nesting before parsing, so no recursion limit can be hit later (`blank`: the
     text with its comments blanked, _strip_comments)."""
-    if _deepest_nesting(blank) <= MAX_NESTING:
+    if _nesting_bound(blank) <= MAX_NESTING or _deepest_nesting(blank) <= MAX_NESTING:
         return
     depth = 0  # find the first bracket past the limit, for the message
     for m in _BRACKET.finditer(blank):

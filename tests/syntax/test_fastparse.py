@@ -1,6 +1,6 @@
 """The fast parse path (fastparse.py over the generated fsp_tables.py) gives lark's AST, spans
 included, on every input it accepts, and hands every other input to lark's parser; so does its
-compiled copy (setup.py), which is the one in use."""
+compiled driver (_cparse.pyx, with build.py's compiled copy), which is the one in use."""
 
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ def deep(x):
         return tuple(deep(y) for y in x)
     if isinstance(x, frozenset):
         return ("frozenset", *sorted(map(str, x)))
-    if isinstance(x, str) and type(x) is not str:  # a token: its text and place
+    if build._is_token(x):  # a token: its text and place
         return ("token", x.type, str(x), x.line, x.column, x.end_line, x.end_column)
     return x
 
@@ -51,7 +51,7 @@ def fast(text: str, path: str = "t.fsp"):
 
 
 def fast_compiled(text: str, path: str = "t.fsp"):
-    """The compiled copy's result: the AST, or "lark" where it defers."""
+    """The compiled driver's result: the AST, or "lark" where it defers."""
     cfast, cbuild = compiled.hot_modules()
     builder = cbuild.AstBuilder(path)
     builder.reset(path, text)
@@ -85,14 +85,16 @@ def test_the_compiled_parser_is_built_and_in_use():
     assert compiled.is_compiled(), ("the compiled parser is not built, or not from today's sources: "
                                    "pip install -e . (needs gcc)")
     cfast, cbuild = compiled.hot_modules()
-    assert cfast.SOURCE and cfast.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
+    for module in (cfast, cbuild):
+        assert module.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
+    assert cfast.__name__ == "fsmlang.syntax._cparse" and cbuild.SOURCE
     assert build._new.__module__ == "fsmlang.syntax._cnew"
     assert P.fast_parse("P = (a -> P).\n", "t.fsp") == fast_compiled("P = (a -> P).\n")
 
 
 def test_a_stale_compiled_copy_is_not_used(monkeypatch):
     cfast, cbuild = compiled.hot_modules()
-    monkeypatch.setattr(cfast, "SOURCE", cfast.SOURCE + "\n")  # as after an edit of fastparse.py
+    monkeypatch.setattr(cbuild, "SOURCE", cbuild.SOURCE + "\n")  # as after an edit of build.py
     compiled.hot_modules.cache_clear()
     try:
         assert compiled.hot_modules() == (fastparse, build)
@@ -147,20 +149,23 @@ def test_records_made_from_c_are_the_records_their_classes_make():
 
 def test_spans_made_from_c_are_the_spans_python_makes(monkeypatch):
     # build.py's plain _span_of, _between and _new and its NODE_RULES methods (what runs without
-    # the compiled module) against _cnew's, on every shipped spec, the corpus and a generated spec
+    # the compiled module) against _cnew's and the compiled driver's, on every shipped spec, the
+    # corpus and a generated spec
     texts = [p.read_text(encoding="utf-8", errors="replace")
              for p in [*sorted(SPECS.glob("*.fsp")), *corpus_files()]]
     texts.append(generated_spec(20_000))
     with_c = [_ast_or_none(t) for t in texts]
+    driver = [None if x == "lark" else deep(x) for x in map(fast_compiled, texts)]  # makers in place
     assert build._span_of.__module__ == "fsmlang.syntax._cnew"
-    assert AstBuilder("t.fsp").callback("lab_name").__module__ == "fsmlang.syntax._cnew"
+    assert type(AstBuilder("t.fsp").callback("lab_name")).__module__ == "fsmlang.syntax._cnew"
     monkeypatch.setattr(build, "_span_of", build._plain_span_of)
     monkeypatch.setattr(build, "_between", build._plain_between)
     monkeypatch.setattr(build, "_new", build._plain_new)
     monkeypatch.setattr(build, "_node_maker", None)  # NODE_RULES through their methods
+    monkeypatch.setattr(build, "_rule_maker", None)  # and prefix and choice_item
     plain = [_ast_or_none(t) for t in texts]
     assert sum(x is not None for x in plain) > 50  # (the others defer to lark)
-    assert plain == with_c
+    assert plain == with_c == driver
 
 
 def _ast_or_none(text: str):

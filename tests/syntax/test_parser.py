@@ -251,3 +251,11 @@ def test_deepest_nesting_is_the_walk_that_never_goes_below_zero(text):
         elif ch in ")]}":
             depth = max(0, depth - 1)
     assert _deepest_nesting(text) == deepest
+
+
+@given(st.text(alphabet="([{)]}a ", max_size=300))
+def test_the_nesting_bound_is_between_the_deepest_nesting_and_twice_it(text):
+    from fsmlang.syntax.parser import _deepest_nesting, _nesting_bound
+
+    deepest = _deepest_nesting(text)
+    assert deepest <= _nesting_bound(text) <= 2 * deepest

@@ -1,0 +1,393 @@
+# cython: language_level=3, boundscheck=False, wraparound=False, initializedcheck=False
+"""fastparse.parse_with in C: the same tables, the same steps, the same AST, span for span.
+
+fastparse.py is the parser and its reference (it runs where this module is not built, and a test
+compares the two on every shipped spec, the corpus and generated ones); this is its accelerator,
+as CPython's _json is json's. What differs is only how the values are held:
+ * the state stack, the tables, the scan plans and the per-rule recipes are C arrays;
+ * a token is a _cnew.Token, its fields C values (boxed only where a callback reads them), made
+   only for the tokens a callback receives; a name is looked up among the keywords only where a
+   keyword of its first character and length exists;
+ * a build.NODE_RULES node is made in place from the value stack (NodeMaker.make_raw), with no
+   children list; a rule whose value is its one child (`?rule`) calls nothing;
+ * the values a reduction consumes are dropped from the end of the stack without a slice.
+The rare paths (a regular expression's match, a token read again by its parser state's lexer,
+the unit-reduction memo) call fastparse's own functions.
+"""
+
+from cpython.ref cimport PyObject, Py_INCREF, Py_XDECREF
+from libc.stdlib cimport free, realloc
+
+from fsmlang.syntax._cnew cimport NodeMaker, RuleMaker, Token
+
+cdef extern from "Python.h":
+    Py_ssize_t PyUnicode_GET_LENGTH(object)
+    int PyUnicode_KIND(object)
+    void* PyUnicode_DATA(object)
+    Py_UCS4 PyUnicode_READ(int kind, void* data, Py_ssize_t i)
+    object PyUnicode_Substring(object, Py_ssize_t, Py_ssize_t)
+    PyObject* PyList_GET_ITEM(object, Py_ssize_t)
+    Py_ssize_t PyList_GET_SIZE(object)
+    void Py_SET_SIZE(object, Py_ssize_t)
+
+from . import fastparse as F
+from . import fsp_tables as T
+
+Unsupported = F.Unsupported
+
+# A rule's recipe (per parse: the builder's callbacks decide it).
+cdef enum:
+    R_UNIT, R_ONE, R_MAKER, R_MAKER_LIST, R_RULE, R_CALL
+    MAX_TERMINALS = 256  # fastparse.TID_BASE
+
+# ---- the tables, once per process (fastparse._lexer's, as C arrays) -----------------------------
+cdef bint _ready = False
+cdef object _keep  # the memoryviews that own the arrays below
+cdef int* _actions
+cdef int* _gotos
+cdef int* _rule_lhs
+cdef int* _rule_size
+cdef int* _plan
+cdef unsigned char* _members
+cdef int _kind[MAX_TERMINALS]
+cdef list _keywords, _lexers, _names
+cdef Py_ssize_t _nt, _nn, _ns, _end_id, _start, _end_state, _error, _none_child
+# per terminal with keywords: bit L of _kw_lengths set where a keyword has L characters (L < 64),
+# bit c of _kw_first[.][c >> 6] where one starts with character c (ASCII)
+cdef unsigned long long _kw_lengths[MAX_TERMINALS]
+cdef unsigned long long _kw_first[MAX_TERMINALS][2]
+# fastparse's scan-plan layout
+cdef Py_ssize_t PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
+cdef Py_ssize_t AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS, NO_AHEAD, AHEAD, REGEX_STEP
+cdef Py_ssize_t SCAN_REGEX, SCAN_NONE, TID_BASE
+
+
+cdef void _load() except *:
+    """Fill the tables from fastparse._lexer()."""
+    global _ready, _keep, _actions, _gotos, _rule_lhs, _rule_size, _plan, _members
+    global _keywords, _lexers, _names, _nt, _nn, _ns, _end_id, _start, _end_state, _error, _none_child
+    global PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
+    global AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS, NO_AHEAD, AHEAD, REGEX_STEP
+    global SCAN_REGEX, SCAN_NONE, TID_BASE
+    cdef int[::1] actions, gotos, lhs, size, plan
+    cdef unsigned char[::1] members
+    cdef Py_ssize_t t, c
+    lexers, keywords, kind, end_id, (a, g, l, s), (p, m) = F._lexer()
+    actions, gotos, lhs, size, plan, members = a, g, l, s, p, m
+    _keep = (actions, gotos, lhs, size, plan, members)
+    _actions, _gotos, _rule_lhs, _rule_size = &actions[0], &gotos[0], &lhs[0], &size[0]
+    _plan, _members = &plan[0], &members[0]
+    assert len(T.TERMINALS) <= MAX_TERMINALS and F.TID_BASE == MAX_TERMINALS
+    _nt, _nn, _ns = len(T.TERMINALS), len(T.NONTERMINALS), len(T.ACTIONS)
+    _end_id, _start, _end_state = end_id, T.START, T.END
+    _error, _none_child = F.ERROR_ACTION, T.NONE_CHILD
+    _keywords, _lexers, _names = keywords, lexers, list(T.TERMINALS)
+    for t in range(_nt):
+        _kind[t] = kind[t]
+        _kw_lengths[t] = 0
+        _kw_first[t][0] = _kw_first[t][1] = 0
+        if keywords[t] is not None:
+            for word in keywords[t]:
+                c = ord(word[0])
+                if len(word) >= 64 or c >= 128:  # (none such: then every name is looked up)
+                    _kw_lengths[t] = ~0ULL
+                    _kw_first[t][0] = _kw_first[t][1] = ~0ULL
+                    break
+                _kw_lengths[t] |= 1ULL << len(word)
+                _kw_first[t][c >> 6] |= 1ULL << (c & 63)
+    PLAN_HEADER, STEP_SIZE, KIND, TID = F.PLAN_HEADER, F.STEP_SIZE, F.KIND, F.TID
+    SINGLES, N_SINGLES, FINAL, LEAST = F.SINGLES, F.N_SINGLES, F.FINAL, F.LEAST
+    AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS = F.AHEAD_KIND, F.AHEAD_SKIP, F.AHEAD_CLASS
+    NO_AHEAD, AHEAD, REGEX_STEP = F.NO_AHEAD, F.AHEAD, F.REGEX_STEP
+    SCAN_REGEX, SCAN_NONE, TID_BASE = F.SCAN_REGEX, F.SCAN_NONE, F.TID_BASE
+    _ready = True
+
+
+cdef inline bint _may_be_keyword(Py_ssize_t tid, Py_ssize_t first, Py_ssize_t length):
+    """Whether a keyword of the retyped terminal `tid` has this first character and length."""
+    if length >= 64 or first >= 128:
+        return _kw_lengths[tid] == ~0ULL
+    return (_kw_lengths[tid] >> length) & 1 and (_kw_first[tid][first >> 6] >> (first & 63)) & 1
+
+
+# ---- the root lexer's token at a place: fastparse._scan ------------------------------------------
+cdef inline bint _in_class(int kind, void* data, Py_ssize_t q, Py_ssize_t n, Py_ssize_t f):
+    cdef Py_ssize_t c
+    if q >= n:
+        return False
+    c = <Py_ssize_t>PyUnicode_READ(kind, data, q)
+    return _members[f * 129 + (c if c < 128 else 128)] != 0
+
+
+cdef Py_ssize_t _scan(int kind, void* data, Py_ssize_t pos, Py_ssize_t n, Py_ssize_t code):
+    """fastparse._scan: end * TID_BASE + terminal id, SCAN_REGEX or SCAN_NONE."""
+    cdef Py_ssize_t at = PLAN_HEADER + STEP_SIZE * (_plan[2 * code] - 1)
+    cdef Py_ssize_t last = at + STEP_SIZE * _plan[2 * code + 1]
+    cdef Py_ssize_t p, q, j, f, skip
+    cdef bint matched
+    while at < last:
+        at += STEP_SIZE
+        if _plan[at + KIND] == REGEX_STEP:
+            return SCAN_REGEX
+        p = pos
+        matched = True
+        for j in range(_plan[at + SINGLES], _plan[at + SINGLES] + _plan[at + N_SINGLES]):
+            if not _in_class(kind, data, p, n, _plan[j]):
+                matched = False
+                break
+            p += 1
+        if not matched:
+            continue
+        f = _plan[at + FINAL]
+        if f >= 0:
+            q = p
+            while _in_class(kind, data, q, n, f):
+                q += 1
+            if q - p < _plan[at + LEAST]:
+                continue
+            p = q
+        if _plan[at + AHEAD_KIND] != NO_AHEAD:
+            skip = _plan[at + AHEAD_SKIP]
+            q = p
+            if skip >= 0:
+                while _in_class(kind, data, q, n, skip):
+                    q += 1
+            if _in_class(kind, data, q, n, _plan[at + AHEAD_CLASS]) != (_plan[at + AHEAD_KIND] == AHEAD):
+                continue
+        return p * TID_BASE + _plan[at + TID]
+    return SCAN_NONE
+
+
+# ---- per-rule recipes ----------------------------------------------------------------------------
+cdef class _Recipes:
+    """Per rule (fastparse._callbacks of one builder): its recipe, the position of its one child
+    (R_ONE; -1: None), its callback or maker, its child plan and whether a lone child is its value."""
+
+    cdef unsigned char* kind
+    cdef Py_ssize_t* one
+    cdef unsigned char* expand1
+    cdef list call, ops, callbacks
+
+    def __dealloc__(self):
+        free(self.kind)
+        free(self.one)
+        free(self.expand1)
+
+
+cdef _Recipes _recipes(builder):
+    cdef Py_ssize_t r, n = len(T.RULES)
+    cdef _Recipes rec = _Recipes.__new__(_Recipes)
+    rec.callbacks = F._callbacks(builder)
+    rec.kind = <unsigned char*>realloc(NULL, n)
+    rec.one = <Py_ssize_t*>realloc(NULL, n * sizeof(Py_ssize_t))
+    rec.expand1 = <unsigned char*>realloc(NULL, n)
+    if rec.kind == NULL or rec.one == NULL or rec.expand1 == NULL:
+        raise MemoryError()
+    rec.call, rec.ops = [None] * n, [None] * n
+    for r in range(n):
+        entry = rec.callbacks[r]
+        rec.one[r], rec.expand1[r] = -1, 0
+        if entry is None:
+            rec.kind[r] = R_UNIT
+            continue
+        call, ops, expand1 = entry
+        rec.call[r], rec.ops[r], rec.expand1[r] = call, ops, bool(expand1)
+        rec.kind[r] = R_CALL
+        if ops is not None and expand1 and len(ops) == 1 and (ops[0] >= 0):  # always one child
+            rec.kind[r] = R_ONE
+            rec.one[r] = -1 if ops[0] == _none_child else ops[0]
+        elif ops is not None and expand1:
+            pass  # a child count that varies: as fastparse does
+        elif type(call) is NodeMaker:
+            use_plan = (<NodeMaker>call).use_plan(ops, _none_child, _rule_size[r])
+            rec.kind[r] = R_MAKER if use_plan else R_MAKER_LIST
+        elif type(call) is RuleMaker:
+            rec.kind[r] = R_RULE
+    return rec
+
+
+cdef list _children(tuple ops, list c, Py_ssize_t base):
+    """fastparse._children: the children a rule's callback receives."""
+    cdef Py_ssize_t k = 0, j, op
+    cdef list f
+    if ops and <Py_ssize_t>ops[0] < 0:  # an inlined list first: grown in place
+        f = c[base + ~(<Py_ssize_t>ops[0])]
+        k = 1
+    else:
+        f = []
+    for j in range(k, len(ops)):
+        op = ops[j]
+        if op == _none_child:
+            f.append(None)
+        elif op >= 0:
+            f.append(<object>PyList_GET_ITEM(c, base + op))
+        else:
+            f.extend(<list>PyList_GET_ITEM(c, base + ~op))
+    return f
+
+
+cdef inline void _truncate(list v, Py_ssize_t base):
+    """del v[base:], from the end (as list.pop does)."""
+    cdef Py_ssize_t i = PyList_GET_SIZE(v)
+    cdef PyObject* item
+    while i > base:
+        i -= 1
+        item = PyList_GET_ITEM(v, i)
+        Py_SET_SIZE(v, i)
+        Py_XDECREF(item)
+
+
+cdef inline Token _token(str value, Py_ssize_t tid, Py_ssize_t start, Py_ssize_t end,
+                         Py_ssize_t line, Py_ssize_t line_start):
+    cdef Token t = Token.__new__(Token)
+    t.value, t.type = value, <str>PyList_GET_ITEM(_names, tid)
+    t.start_pos, t.end_pos = start, end
+    t.line, t.column = line, start - line_start + 1
+    t.end_line, t.end_column = line, end - line_start + 1
+    return t
+
+
+def parse_with(builder, str text):
+    """fastparse.parse_with: the value lark's parser returns for `text` with `builder` as its
+    transformer, or Unsupported where the fast path cannot vouch for the result."""
+    if not _ready:
+        _load()
+    cdef _Recipes rec = _recipes(builder)
+    cdef int* states = NULL
+    try:
+        return _parse(builder, text, rec, &states)
+    finally:
+        free(states)
+
+
+cdef object _parse(builder, str text, _Recipes rec, int** stack):
+    cdef int kind = PyUnicode_KIND(text)
+    cdef void* data = PyUnicode_DATA(text)
+    cdef Py_ssize_t n = PyUnicode_GET_LENGTH(text)
+    cdef Py_ssize_t cap = 256, sp = 0, pos = 0, start, pos_end, tid, k, found, code, i
+    cdef Py_ssize_t line = 1, line_start = 0, state, act, rule, size, base, top, key, below
+    cdef Py_ssize_t c
+    cdef int rk
+    cdef int* states = <int*>realloc(NULL, cap * sizeof(int))
+    cdef list values = []
+    cdef dict units = {}
+    cdef str value
+    cdef int* grown
+    stack[0] = states
+    if states == NULL:
+        raise MemoryError()
+    states[0] = _start
+    on_brace = builder.on_brace
+    while True:
+        if pos == n:
+            tid, tok = _end_id, None
+        else:
+            c = <Py_ssize_t>PyUnicode_READ(kind, data, pos)
+            code = c if c < 128 else 128
+            start = pos
+            found = _scan(kind, data, pos, n, code)
+            if found >= 0:
+                pos = found // TID_BASE
+                tid = found % TID_BASE
+            else:
+                lexer = _lexers[code]
+                if lexer is None:
+                    lexer = F._character_lexer(_lexers, code)
+                m = lexer[0](text, pos) if found == SCAN_REGEX else None
+                if m is None:  # a character that no terminal matches
+                    raise Unsupported(pos)
+                pos = m.end()
+                tid = lexer[1][m.lastindex]
+            pos_end = pos
+            k = _kind[tid]
+            if k >= 3:  # ignored: only the line count moves
+                if k == 4:
+                    for i in range(start, pos_end):
+                        if PyUnicode_READ(kind, data, i) == 10:  # a line break
+                            line += 1
+                            line_start = i + 1
+                continue
+            value = None
+            if _kw_lengths[tid] and _may_be_keyword(tid, c, pos_end - start):
+                value = PyUnicode_Substring(text, start, pos_end)
+                retyped = (<dict>PyList_GET_ITEM(_keywords, tid)).get(value)
+                if retyped is not None:
+                    tid = retyped
+                    k = _kind[tid]
+            top = states[sp]
+            if _actions[top * _nt + tid] == _error:  # lexed by context here, or an error
+                tid, pos = F._relex(text, start, top)
+                if _actions[top * _nt + tid] == _error:
+                    raise Unsupported(start)
+                pos_end = pos
+                k = _kind[tid]
+                value = None
+            if k:  # a token the builder reads: its text and place
+                if value is None:
+                    value = PyUnicode_Substring(text, start, pos_end)
+                tok = _token(value, tid, start, pos_end, line, line_start)
+                if k == 2:
+                    on_brace(tok)
+            else:
+                tok = None
+        state = states[sp]
+        while True:
+            act = _actions[state * _nt + tid]
+            if act >= 0:
+                if act == _error:
+                    raise Unsupported(pos)
+                sp += 1
+                if sp == cap:
+                    cap *= 2
+                    grown = <int*>realloc(states, cap * sizeof(int))
+                    if grown == NULL:
+                        raise MemoryError()
+                    states = stack[0] = grown
+                states[sp] = act
+                values.append(tok)
+                break
+            rule = ~act
+            rk = rec.kind[rule]
+            if rk == R_UNIT:  # the value stays, the top state moves (memoised)
+                below = states[sp - 1]
+                key = (below * _ns + state) * _nt + tid
+                found = units.get(key, -1)
+                if found < 0:
+                    found = units[key] = F._after_units((below, states[sp], tid), rec.callbacks)
+                state = states[sp] = found
+                continue
+            size = _rule_size[rule]
+            base = PyList_GET_SIZE(values) - size  # the rule's values are values[base:]
+            if rk == R_MAKER:
+                made = (<NodeMaker>PyList_GET_ITEM(rec.call, rule)).make_raw(values, base, size)
+            elif rk == R_ONE:
+                i = rec.one[rule]
+                made = None if i < 0 else <object>PyList_GET_ITEM(values, base + i)
+            else:
+                ops = <object>PyList_GET_ITEM(rec.ops, rule)
+                call = <object>PyList_GET_ITEM(rec.call, rule)
+                children = values[base:] if ops is None else _children(ops, values, base)
+                if ops is not None and rec.expand1[rule] and len(children) == 1:
+                    made = children[0]
+                elif rk == R_MAKER_LIST:
+                    made = (<NodeMaker>call).make(children)
+                elif rk == R_RULE:
+                    made = (<RuleMaker>call).make(children)
+                elif call is None:  # an inlined rule: its children, for its parent to splice in
+                    made = children
+                else:
+                    made = call(children)
+            _truncate(values, base)
+            values.append(made)
+            sp -= size
+            state = _gotos[states[sp] * _nn + _rule_lhs[rule]]
+            sp += 1
+            if sp == cap:
+                cap *= 2
+                grown = <int*>realloc(states, cap * sizeof(int))
+                if grown == NULL:
+                    raise MemoryError()
+                states = stack[0] = grown
+            states[sp] = state
+            if state == _end_state and tid == _end_id:
+                return <object>PyList_GET_ITEM(values, PyList_GET_SIZE(values) - 1)
