@@ -31,3 +31,4 @@ cdef class RuleMaker:
     cdef object method
     cdef str path
     cdef object make(self, list c)
+    cdef object _process_def(self, list c)

@@ -30,6 +30,8 @@ cdef extern from "Python.h":
     PyObject* PyList_GET_ITEM(object list, Py_ssize_t i)
     Py_ssize_t PyList_GET_SIZE(object list)
     void PyTuple_SET_ITEM(object tuple, Py_ssize_t i, object item)  # steals a reference
+    bint PyObject_IS_GC(object op)
+    bint PyObject_GC_IsTracked(object op)
     object PyType_GenericAlloc(type t, Py_ssize_t n)
     ctypedef struct PyMemberDef:
         int type
@@ -103,6 +105,18 @@ cdef inline tuple _plan_of(type cls):
         plan = _plan(cls)
     _cached_cls[line], _cached_plan[line] = <PyObject*>cls, <PyObject*>plan
     return <tuple>plan
+
+
+cdef object _atomic(object t):
+    """`t` (a new tuple or frozenset of AST values) left out of the cycle collector's lists where
+    none of its items is in them, as the records here are: it can then be in no cycle. (CPython's
+    collector concludes as much of such a tuple itself, but only in a pass over every one: 25-35
+    ms after a 1 MB parse, whose 95,000 tuples would wait for it.)"""
+    for x in t:
+        if PyObject_IS_GC(x) and PyObject_GC_IsTracked(x):
+            return t
+    PyObject_GC_UnTrack(t)
+    return t
 
 
 cdef inline void _store(object obj, Py_ssize_t offset, object value):
@@ -421,7 +435,7 @@ cdef class NodeMaker:
             elif k == TEXT:
                 value = _text(c[j])
             elif k == ALL:
-                value = tuple(c)
+                value = _atomic(tuple(c))
             else:
                 value = self.consts[i]
             _store(obj, self.at[i], value)
@@ -483,7 +497,7 @@ cdef class NodeMaker:
             x = None if r < 0 else <object>PyList_GET_ITEM(v, base + r)
             Py_INCREF(x)
             PyTuple_SET_ITEM(t, i, x)
-        return t
+        return _atomic(t)
 
 
 def node_maker(type cls, tuple fields, str path):
@@ -510,20 +524,23 @@ def node_maker(type cls, tuple fields, str path):
     return made
 
 
-# ---- the two hot rules of no fixed shape: build.AstBuilder's prefix and choice_item -------------
+# ---- the hot rules of no fixed shape: build.AstBuilder's methods of them, in C --------------------
+RULE_MAKERS = ("prefix", "choice_item", "e_int", "local_def", "process_def")
 cdef enum:
-    PREFIX, CHOICE_ITEM
+    PREFIX, CHOICE_ITEM, E_INT, LOCAL_DEF, PROCESS_DEF  # RULE_MAKERS' numbers
 
 cdef type _Labels = None  # fsmlang.syntax.ast's classes, once a RuleMaker is made
-cdef type _PUpper, _PIndex, _IndexExpr, _Ref, _ChoiceItem
+cdef type _PUpper, _PIndex, _IndexExpr, _Ref, _ChoiceItem, _Int, _LocalDef, _ProcessDef
 cdef dict _ENDINGS  # a terminal's name -> the node a process of that one token is (_as_process)
 
 
 cdef void _know_ast() except *:
-    global _Labels, _PUpper, _PIndex, _IndexExpr, _Ref, _ChoiceItem, _ENDINGS
+    global _Labels, _PUpper, _PIndex, _IndexExpr, _Ref, _ChoiceItem, _Int, _LocalDef, _ProcessDef
+    global _ENDINGS
     from fsmlang.syntax import ast as A
 
     _PUpper, _PIndex, _IndexExpr, _Ref, _ChoiceItem = A.PUpper, A.PIndex, A.IndexExpr, A.Ref, A.ChoiceItem
+    _Int, _LocalDef, _ProcessDef = A.Int, A.LocalDef, A.ProcessDef
     _ENDINGS = {"STOP": A.Stop, "END": A.End, "ERROR": A.Error}
     _Labels = A.Labels
 
@@ -549,21 +566,36 @@ cdef object _as_process(object x, str path):
             if type(index) is not _IndexExpr:
                 return None
             indices.append(index.expr)
-        return _new_from(_Ref, (parts[0].name, tuple(indices), None, x.span))
+        return _new_from(_Ref, (parts[0].name, _atomic(tuple(indices)), None, x.span))
     if isinstance(x, (str, _Labels)):
         return None
     return x
 
 
 cdef class RuleMaker:
-    """build.AstBuilder's `prefix` or `choice_item` in C for the usual shape of its children; the
-    method itself (`method`) for any other, which makes what it makes or raises its error."""
+    """build.AstBuilder's method of a RULE_MAKERS rule in C for the usual shape of its children
+    (the driver's tokens among them); the method itself (`method`) for any other, which makes what
+    it makes or raises its error."""
 
     def __call__(self, list c):
         return self.make(c)
 
     cdef object make(self, list c):
         cdef Py_ssize_t i, n = len(c)
+        if self.rule == E_INT:  # a literal of at most 9 digits (a larger one is the method's)
+            x = c[0] if n == 1 else None
+            if type(x) is Token and len((<Token>x).value) <= 9:
+                return _new_from(_Int, (int((<Token>x).value), _span_of(c, self.path)))
+            return self.method(c)
+        if self.rule == LOCAL_DEF:  # (name, accept, indices, body)
+            if n == 4 and type(c[0]) is Token:
+                body = _as_process(c[3], self.path)
+                if body is not None:
+                    return _new_from(_LocalDef, ((<Token>c[0]).value, _atomic(tuple(c[2] or ())), body,
+                                                 _span_of(c, self.path), bool(c[1])))
+            return self.method(c)
+        if self.rule == PROCESS_DEF:
+            return self._process_def(c)
         if self.rule == PREFIX:  # (actions..., process): ((actions...), the process)
             if n == 0:
                 return self.method(c)
@@ -573,7 +605,7 @@ cdef class RuleMaker:
             last = _as_process(c[n - 1], self.path)
             if last is None:
                 return self.method(c)
-            return (tuple(c[:n - 1]), last)
+            return (_atomic(tuple(c[:n - 1])), last)
         if n == 2:  # (guard, (actions, process)): a ChoiceItem
             then = c[1]
             if type(then) is tuple and len(<tuple>then) == 2:
@@ -582,13 +614,38 @@ cdef class RuleMaker:
         return self.method(c)
 
 
+    cdef object _process_def(self, list c):
+        """AstBuilder.process_def: modifier words, then (name, params, accept, body, local
+        definitions..., suffix (alphabet, relabelling, hiding))."""
+        mods, rest = [], []
+        for x in c:
+            (mods if type(x) is str else rest).append(x)
+        name = rest[0] if len(rest) >= 4 else None
+        body = _as_process(rest[3], self.path) if type(name) is Token else None
+        if body is None:
+            return self.method(c)
+        locals_, suffix = [], None
+        for x in rest[4:]:
+            if isinstance(x, _LocalDef):
+                locals_.append(x)
+            elif suffix is None and isinstance(x, tuple):
+                suffix = x
+        if suffix is None or len(suffix) != 3:
+            return self.method(c)
+        return _new_from(_ProcessDef, ((<Token>name).value, rest[1] or (), body, _atomic(tuple(locals_)),
+                                       suffix[0], suffix[1], suffix[2], _atomic(frozenset(mods)),
+                                       _span_of(c, self.path), _between(name, name, self.path),
+                                       bool(rest[2])))
+
+
 def rule_maker(str name, method, str path):
-    """The RuleMaker of rule `name` (`method`: the builder's method of it), None for a rule it has none of."""
-    if name not in ("prefix", "choice_item"):
+    """The RuleMaker of rule `name` (`method`: the builder's method of it), None for a rule not in
+    RULE_MAKERS."""
+    if name not in RULE_MAKERS:
         return None
     if _Labels is None:
         _know_ast()
     cdef RuleMaker made = RuleMaker.__new__(RuleMaker)
-    made.rule = PREFIX if name == "prefix" else CHOICE_ITEM
+    made.rule = RULE_MAKERS.index(name)
     made.method, made.path = method, path
     return made

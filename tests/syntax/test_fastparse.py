@@ -147,6 +147,28 @@ def test_records_made_from_c_are_the_records_their_classes_make():
         made.line = 5
 
 
+def test_the_compiled_drivers_ast_tuples_are_left_to_reference_counting():
+    # a tuple of records made in C holds only untracked records, so it is untracked too: the cycle
+    # collector's first pass after a large parse would otherwise visit every one of them
+    spec = fast_compiled("P = (a -> b[1] -> P | c -> Q[2]),\nQ[i:0..2] = (d -> P).\n")
+    tuples = []
+
+    def walk(x):
+        if type(x) is tuple:
+            tuples.append(x)
+        if dataclasses.is_dataclass(x):
+            for f in dataclasses.fields(x):
+                walk(getattr(x, f.name))
+        elif isinstance(x, tuple):
+            for y in x:
+                walk(y)
+
+    walk(spec.definitions[0])
+    made_in_c = [t for t in tuples if t and all(dataclasses.is_dataclass(y) for y in t)]
+    assert len(made_in_c) >= 5 and not any(gc.is_tracked(t) for t in made_in_c)
+    assert not gc.is_tracked(spec.definitions[0].modifiers)
+
+
 def test_spans_made_from_c_are_the_spans_python_makes(monkeypatch):
     # build.py's plain _span_of, _between and _new and its NODE_RULES methods (what runs without
     # the compiled module) against _cnew's and the compiled driver's, on every shipped spec, the
