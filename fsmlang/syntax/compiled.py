@@ -26,7 +26,7 @@ def hot_modules() -> tuple[ModuleType, ModuleType]:
     """(the driver, the builder): the compiled pair when it is built and fresh, else fastparse and build."""
     try:
         from . import _cbuild, _cparse  # type: ignore[attr-defined]
-    except ImportError:
+    except (ImportError, ValueError):  # not built; or (ValueError) _cnew rebuilt since _cparse was
         _cbuild = _cparse = None
     if _cparse is not None and _cbuild is not None and _fresh(_cbuild, "build.py"):
         return _cparse, _cbuild

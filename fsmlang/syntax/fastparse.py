@@ -27,6 +27,9 @@ The result is the lark path's, node for node and span for span, because every pi
 Any error (a syntax error, a character no terminal matches, a shape error of the builder) raises
 Unsupported or BuildError, and the caller parses again with lark, so every message and position
 stays lark's.
+This module is the parser and its reference; _cparse.pyx is its compiled accelerator (the same
+tables and steps, tokens and nodes made in C), which runs where it is built (compiled.py), and a
+test compares the two on every shipped spec, the corpus and generated specs.
 """
 
 from __future__ import annotations

@@ -63,7 +63,7 @@ def fast_compiled(text: str, path: str = "t.fsp"):
 
 def agree(text: str, path: str = "t.fsp") -> str:
     """'same' when the fast path's AST is lark's, 'lark' when it defers; fails on any difference,
-    and where the compiled copy does not do as the Python one does."""
+    and where the compiled driver does not do as the Python one does."""
     try:
         want = deep(P.lark_parse(text, path))
     except FspSyntaxError:
