@@ -22,16 +22,20 @@ from .analysis.findings import FileResult, Finding, TargetResult, Verdict, Verdi
 from .analysis.static import nondeterminism_findings, unreachable_findings
 from .config import COMMAND_LINE, ConfigFinder, Policy, Selection, inline_suppressions
 from .diagnostics import Diagnostic, FsmlangError, Span, StateExplosionError, did_you_mean, error
+from .fileio import STDIN
 from .loading import SPEC_SUFFIXES, Loaded, load
 from .model.lts import LTS
 
 
 def spec_files(paths: Iterable[str | Path]) -> list[tuple[str, Diagnostic | None]]:
-    """The spec files named by `paths` (folders searched recursively for .fsp and .lts), in order."""
+    """The spec files named by `paths` (folders searched recursively for .fsp and .lts; `-` the
+    standard input), in order."""
     out: list[tuple[str, Diagnostic | None]] = []
     for p in paths:
         path = Path(p)
-        if path.is_dir():
+        if str(p) == STDIN:
+            out.append((STDIN, None))
+        elif path.is_dir():
             found = sorted(f for f in path.rglob("*") if f.suffix in SPEC_SUFFIXES and f.is_file())
             if not found:
                 out.append((str(path), error("io", "this folder holds no .fsp or .lts files",

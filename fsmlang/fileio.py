@@ -1,9 +1,10 @@
 """File input and output with limits: capped reads, atomic writes, outputs that never clobber inputs.
 
 Reads stop at a size cap (so /dev/zero or a multi-GB file cannot exhaust memory) and never block on
-opening a FIFO. Writes go to a temporary file in the target's folder, named
-`.NAME.fsmlang-PID.tmp` so a later run can tell a stale one (its process is gone) and remove it,
-then an atomic rename; an interrupted write (SIGINT, SIGTERM) removes its temporary file.
+opening a FIFO; the path `-` (STDIN) reads the standard input, as Unix tools do. Writes go to a
+temporary file in the target's folder, named `.NAME.fsmlang-PID.tmp` so a later run can tell a
+stale one (its process is gone) and remove it, then an atomic rename; an interrupted write (SIGINT,
+SIGTERM) removes its temporary file.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from pathlib import Path
 
 from .diagnostics import SourceError, Span, UsageError, error
 
+STDIN = "-"  # the path that names the standard input
 DEFAULT_MAX_FILE_SIZE = 64 * 2 ** 20  # [bytes] the largest spec read; FSP specs are kilobytes
 _limits = {"max_file_size": DEFAULT_MAX_FILE_SIZE}
 _pending: set[str] = set()  # temporary files being written now (removed on exit or signal)
@@ -69,7 +71,8 @@ def read_limited(path: str | os.PathLike, limit: int | None = None) -> bytes:
     p = str(path)
     limit = max_file_size() if limit is None else limit
     try:
-        fd = os.open(p, os.O_RDONLY | os.O_NONBLOCK)
+        # (a copy of the standard input's descriptor: closing it below leaves stdin open)
+        fd = os.dup(0) if p == STDIN else os.open(p, os.O_RDONLY | os.O_NONBLOCK)
     except IsADirectoryError:
         raise _io_error(p, "is a directory, not a spec file") from None
     except OSError as e:

@@ -210,6 +210,9 @@ def run(args: argparse.Namespace) -> int:
     from ._target import load_target
 
     path = Path(args.file)
+    if str(path) == "-":
+        raise UsageError("-: animate reads its commands from the standard input, so the spec must "
+                         "be a file")
     if not path.exists():  # a folder or FIFO is the loader's to explain
         raise UsageError(f"{path}: no such file")
     t = load_target(path, args.target, long_names=args.long_names)

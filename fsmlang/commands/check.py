@@ -10,7 +10,8 @@ FORMATS = ("text", "json", "sarif", "junit")
 
 def register(p: argparse.ArgumentParser) -> None:
     """Arguments of `check`."""
-    p.add_argument("paths", nargs="+", metavar="PATH", help="spec files or folders (.fsp, .lts)")
+    p.add_argument("paths", nargs="+", metavar="PATH",
+                   help="spec files or folders (.fsp, .lts); - reads the standard input")
     p.add_argument("--target", "-t", help="check only this process or composite")
     p.add_argument("--format", "-f", choices=FORMATS, default="text", help="report format")
     p.add_argument("--strict", action="store_true", help="warnings (e.g. unreachable states) fail too")

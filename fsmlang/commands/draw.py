@@ -115,7 +115,7 @@ def _load_to_draw(args: argparse.Namespace):
 def run(args: argparse.Namespace) -> int:
     """Compile the target, choose what to draw, draw it, and write the picture atomically."""
     from ..diagnostics import UsageError
-    from ..fileio import write_atomically
+    from ..fileio import STDIN, write_atomically
     from ..report.picture import components_picture, picture
     from ._target import components, load_components
 
@@ -123,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
     fmt = out.suffix.lower().lstrip(".")
     if fmt not in FORMATS:
         raise UsageError(f"-o {out}: the picture must end in .svg or .png")
-    if not Path(args.file).exists():  # a folder or FIFO is the loader's to explain
+    if args.file != STDIN and not Path(args.file).exists():  # a folder or FIFO: the loader's to explain
         raise UsageError(f"{args.file}: no such file")
     if not out.parent.is_dir():
         raise UsageError(f"-o {out}: folder {out.parent} does not exist")

@@ -70,3 +70,21 @@ def test_a_whole_file_message_names_no_position(cli, tmp_path):
     code, _, err = cli("draw", tmp_path, "-o", tmp_path / "x.svg")
     assert code == 2
     assert f"{tmp_path}: error: is a directory, not a spec file" in err and ":0:0" not in err
+
+
+@pytest.mark.parametrize("verb", [["lts", "--format", "aut"], ["table"], ["compile", "-o", "OUT"],
+                                  ["draw", "-o", "OUT.svg", "--engine", "python"], ["check"]])
+def test_a_dash_reads_the_standard_input_in_every_verb(tmp_path, verb):
+    args = [str(tmp_path / a) if a.startswith("OUT") else a for a in verb]
+    p = subprocess.run([FSMLANG, args[0], "-", *args[1:]], input=SPEC, capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+
+
+def test_a_spec_on_the_standard_input_is_named_dash_in_messages():
+    p = subprocess.run([FSMLANG, "check", "-"], input="P = (a -> b).\n", capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 2 and "-:1:" in p.stdout + p.stderr
+    closed = subprocess.run(f"{FSMLANG} check - <&-", shell=True, capture_output=True, text=True,
+                            timeout=120)
+    assert closed.returncode == 2 and "-: error: cannot read: Bad file descriptor" in closed.stdout
