@@ -247,147 +247,169 @@ cdef inline Token _token(str value, Py_ssize_t tid, Py_ssize_t start, Py_ssize_t
     return t
 
 
+# ---- the lexer: the text read one token ahead of the parser, as lark's is -------------------------
+cdef struct Lexer:
+    int kind  # the text's PEP 393 kind and data
+    void* data
+    Py_ssize_t n, pos  # its length; where the next token starts
+    Py_ssize_t line, line_start  # the line at pos (1-based) and the offset where it starts
+
+
+cdef Py_ssize_t _next_terminal(Lexer* lx, str text, Py_ssize_t* start) except -2:
+    """The root lexer's terminal of the next token that is not ignored, its text from *start to
+    lx.pos (the end's id at the end of the text); the line count moved over what it passes."""
+    cdef Py_ssize_t c, code, found, tid, i
+    while True:
+        start[0] = lx.pos
+        if lx.pos == lx.n:
+            return _end_id
+        c = <Py_ssize_t>PyUnicode_READ(lx.kind, lx.data, lx.pos)
+        code = c if c < 128 else 128
+        found = _scan(lx.kind, lx.data, lx.pos, lx.n, code)
+        if found >= 0:
+            lx.pos = found // TID_BASE
+            tid = found % TID_BASE
+        else:
+            lexer = _lexers[code]
+            if lexer is None:
+                lexer = F._character_lexer(_lexers, code)
+            m = lexer[0](text, lx.pos) if found == SCAN_REGEX else None
+            if m is None:  # a character that no terminal matches
+                raise Unsupported(lx.pos)
+            lx.pos = m.end()
+            tid = lexer[1][m.lastindex]
+        if _kind[tid] < 3:
+            return tid
+        if _kind[tid] == 4:  # ignored, and may hold line breaks
+            for i in range(start[0], lx.pos):
+                if PyUnicode_READ(lx.kind, lx.data, i) == 10:
+                    lx.line += 1
+                    lx.line_start = i + 1
+
+
+cdef object _read_token(Lexer* lx, str text, Py_ssize_t top, Py_ssize_t* tid_out):
+    """The next token as the parser in state `top` reads it: its terminal in *tid_out (a keyword
+    retyped, as lark's `unless` does; read again by the state's own lexer where the state does not
+    accept the root lexer's), and the Token a callback receives, None where none does."""
+    cdef Py_ssize_t start, tid = _next_terminal(lx, text, &start)
+    cdef str value = None
+    tid_out[0] = tid
+    if tid == _end_id:
+        return None
+    if _kw_lengths[tid] and _may_be_keyword(tid, <Py_ssize_t>PyUnicode_READ(lx.kind, lx.data, start),
+                                            lx.pos - start):
+        value = PyUnicode_Substring(text, start, lx.pos)
+        retyped = (<dict>PyList_GET_ITEM(_keywords, tid)).get(value)
+        if retyped is not None:
+            tid = retyped
+    if _actions[top * _nt + tid] == _error:  # lexed by context here, or an error
+        tid, lx.pos = F._relex(text, start, top)
+        if _actions[top * _nt + tid] == _error:
+            raise Unsupported(start)
+        value = None
+    tid_out[0] = tid
+    if not _kind[tid]:  # anonymous: the builder never sees it
+        return None
+    if value is None:
+        value = PyUnicode_Substring(text, start, lx.pos)
+    return _token(value, tid, start, lx.pos, lx.line, lx.line_start)
+
+
+# ---- the parser --------------------------------------------------------------------------------
+cdef struct Stack:
+    int* states  # the LALR states, states[0..sp]
+    Py_ssize_t sp, cap
+
+
+cdef void _push(Stack* st, Py_ssize_t state) except *:
+    cdef int* grown
+    st.sp += 1
+    if st.sp == st.cap:
+        grown = <int*>realloc(st.states, 2 * st.cap * sizeof(int))
+        if grown == NULL:
+            raise MemoryError()
+        st.states, st.cap = grown, 2 * st.cap
+    st.states[st.sp] = <int>state
+
+
+cdef object _reduced(_Recipes rec, list values, Py_ssize_t rule, Py_ssize_t size):
+    """The value a reduction by `rule` (not a unit rule) makes of the parser's last `size` values."""
+    cdef Py_ssize_t i, base = PyList_GET_SIZE(values) - size
+    cdef int rk = rec.kind[rule]
+    if rk == R_MAKER:
+        return (<NodeMaker>PyList_GET_ITEM(rec.call, rule)).make_raw(values, base, size)
+    if rk == R_ONE:
+        i = rec.one[rule]
+        return None if i < 0 else <object>PyList_GET_ITEM(values, base + i)
+    ops = <object>PyList_GET_ITEM(rec.ops, rule)
+    call = <object>PyList_GET_ITEM(rec.call, rule)
+    children = values[base:] if ops is None else _children(ops, values, base)
+    if ops is not None and rec.expand1[rule] and len(children) == 1:
+        return children[0]
+    if rk == R_MAKER_LIST:
+        return (<NodeMaker>call).make(children)
+    if rk == R_RULE:
+        return (<RuleMaker>call).make(children)
+    if call is None:  # an inlined rule: its children, for its parent to splice in
+        return children
+    return call(children)
+
+
 def parse_with(builder, str text):
     """fastparse.parse_with: the value lark's parser returns for `text` with `builder` as its
     transformer, or Unsupported where the fast path cannot vouch for the result."""
     if not _ready:
         _load()
     cdef _Recipes rec = _recipes(builder)
-    cdef int* states = NULL
+    cdef Stack st
+    st.sp, st.cap = 0, 256
+    st.states = <int*>realloc(NULL, st.cap * sizeof(int))
+    if st.states == NULL:
+        raise MemoryError()
     try:
-        return _parse(builder, text, rec, &states)
+        return _parse(builder, text, rec, &st)
     finally:
-        free(states)
+        free(st.states)
 
 
-cdef object _parse(builder, str text, _Recipes rec, int** stack):
-    cdef int kind = PyUnicode_KIND(text)
-    cdef void* data = PyUnicode_DATA(text)
-    cdef Py_ssize_t n = PyUnicode_GET_LENGTH(text)
-    cdef Py_ssize_t cap = 256, sp = 0, pos = 0, start, pos_end, tid, k, found, code, i
-    cdef Py_ssize_t line = 1, line_start = 0, state, act, rule, size, base, top, key, below
-    cdef Py_ssize_t c
-    cdef int rk
-    cdef int* states = <int*>realloc(NULL, cap * sizeof(int))
+cdef object _parse(builder, str text, _Recipes rec, Stack* st):
+    """parse_with's loop: shift each token, reduce while the table says so, to the accepting state."""
+    cdef Lexer lx
+    cdef Py_ssize_t tid, state, act, rule, size, key, below, found
     cdef list values = []
     cdef dict units = {}
-    cdef str value
-    cdef int* grown
-    stack[0] = states
-    if states == NULL:
-        raise MemoryError()
-    states[0] = _start
+    lx.kind, lx.data, lx.n = PyUnicode_KIND(text), PyUnicode_DATA(text), PyUnicode_GET_LENGTH(text)
+    lx.pos, lx.line, lx.line_start = 0, 1, 0
+    st.states[0] = _start
     on_brace = builder.on_brace
     while True:
-        if pos == n:
-            tid, tok = _end_id, None
-        else:
-            c = <Py_ssize_t>PyUnicode_READ(kind, data, pos)
-            code = c if c < 128 else 128
-            start = pos
-            found = _scan(kind, data, pos, n, code)
-            if found >= 0:
-                pos = found // TID_BASE
-                tid = found % TID_BASE
-            else:
-                lexer = _lexers[code]
-                if lexer is None:
-                    lexer = F._character_lexer(_lexers, code)
-                m = lexer[0](text, pos) if found == SCAN_REGEX else None
-                if m is None:  # a character that no terminal matches
-                    raise Unsupported(pos)
-                pos = m.end()
-                tid = lexer[1][m.lastindex]
-            pos_end = pos
-            k = _kind[tid]
-            if k >= 3:  # ignored: only the line count moves
-                if k == 4:
-                    for i in range(start, pos_end):
-                        if PyUnicode_READ(kind, data, i) == 10:  # a line break
-                            line += 1
-                            line_start = i + 1
-                continue
-            value = None
-            if _kw_lengths[tid] and _may_be_keyword(tid, c, pos_end - start):
-                value = PyUnicode_Substring(text, start, pos_end)
-                retyped = (<dict>PyList_GET_ITEM(_keywords, tid)).get(value)
-                if retyped is not None:
-                    tid = retyped
-                    k = _kind[tid]
-            top = states[sp]
-            if _actions[top * _nt + tid] == _error:  # lexed by context here, or an error
-                tid, pos = F._relex(text, start, top)
-                if _actions[top * _nt + tid] == _error:
-                    raise Unsupported(start)
-                pos_end = pos
-                k = _kind[tid]
-                value = None
-            if k:  # a token the builder reads: its text and place
-                if value is None:
-                    value = PyUnicode_Substring(text, start, pos_end)
-                tok = _token(value, tid, start, pos_end, line, line_start)
-                if k == 2:
-                    on_brace(tok)
-            else:
-                tok = None
-        state = states[sp]
+        tok = _read_token(&lx, text, st.states[st.sp], &tid)
+        if tok is not None and _kind[tid] == 2:
+            on_brace(tok)
+        state = st.states[st.sp]
         while True:
             act = _actions[state * _nt + tid]
-            if act >= 0:
+            if act >= 0:  # shift
                 if act == _error:
-                    raise Unsupported(pos)
-                sp += 1
-                if sp == cap:
-                    cap *= 2
-                    grown = <int*>realloc(states, cap * sizeof(int))
-                    if grown == NULL:
-                        raise MemoryError()
-                    states = stack[0] = grown
-                states[sp] = act
+                    raise Unsupported(lx.pos)
+                _push(st, act)
                 values.append(tok)
                 break
             rule = ~act
-            rk = rec.kind[rule]
-            if rk == R_UNIT:  # the value stays, the top state moves (memoised)
-                below = states[sp - 1]
+            if rec.kind[rule] == R_UNIT:  # the value stays, the top state moves (memoised)
+                below = st.states[st.sp - 1]
                 key = (below * _ns + state) * _nt + tid
                 found = units.get(key, -1)
                 if found < 0:
-                    found = units[key] = F._after_units((below, states[sp], tid), rec.callbacks)
-                state = states[sp] = found
+                    found = units[key] = F._after_units((below, state, tid), rec.callbacks)
+                state = st.states[st.sp] = found
                 continue
             size = _rule_size[rule]
-            base = PyList_GET_SIZE(values) - size  # the rule's values are values[base:]
-            if rk == R_MAKER:
-                made = (<NodeMaker>PyList_GET_ITEM(rec.call, rule)).make_raw(values, base, size)
-            elif rk == R_ONE:
-                i = rec.one[rule]
-                made = None if i < 0 else <object>PyList_GET_ITEM(values, base + i)
-            else:
-                ops = <object>PyList_GET_ITEM(rec.ops, rule)
-                call = <object>PyList_GET_ITEM(rec.call, rule)
-                children = values[base:] if ops is None else _children(ops, values, base)
-                if ops is not None and rec.expand1[rule] and len(children) == 1:
-                    made = children[0]
-                elif rk == R_MAKER_LIST:
-                    made = (<NodeMaker>call).make(children)
-                elif rk == R_RULE:
-                    made = (<RuleMaker>call).make(children)
-                elif call is None:  # an inlined rule: its children, for its parent to splice in
-                    made = children
-                else:
-                    made = call(children)
-            _truncate(values, base)
+            made = _reduced(rec, values, rule, size)
+            _truncate(values, PyList_GET_SIZE(values) - size)
             values.append(made)
-            sp -= size
-            state = _gotos[states[sp] * _nn + _rule_lhs[rule]]
-            sp += 1
-            if sp == cap:
-                cap *= 2
-                grown = <int*>realloc(states, cap * sizeof(int))
-                if grown == NULL:
-                    raise MemoryError()
-                states = stack[0] = grown
-            states[sp] = state
+            st.sp -= size
+            state = _gotos[st.states[st.sp] * _nn + _rule_lhs[rule]]
+            _push(st, state)
             if state == _end_state and tid == _end_id:
                 return <object>PyList_GET_ITEM(values, PyList_GET_SIZE(values) - 1)
