@@ -15,7 +15,7 @@ The rare paths (a regular expression's match, a token read again by its parser s
 the unit-reduction memo) call fastparse's own functions.
 """
 
-from cpython.ref cimport PyObject, Py_INCREF, Py_XDECREF
+from cpython.ref cimport PyObject, Py_XDECREF
 from libc.stdlib cimport free, realloc
 
 from fsmlang.syntax._cnew cimport NodeMaker, RuleMaker, Token
@@ -35,7 +35,9 @@ from . import fsp_tables as T
 
 Unsupported = F.Unsupported
 
-# A rule's recipe (per parse: the builder's callbacks decide it).
+# A rule's recipe (per parse: the builder's callbacks decide it): a unit rule (no value of its own);
+# its one child's value; a NodeMaker in place on the stack, or from its children list; a RuleMaker;
+# any other callback (or an inlined rule's list), as fastparse calls it.
 cdef enum:
     R_UNIT, R_ONE, R_MAKER, R_MAKER_LIST, R_RULE, R_CALL
     MAX_TERMINALS = 256  # fastparse.TID_BASE
@@ -175,6 +177,7 @@ cdef class _Recipes:
 
 
 cdef _Recipes _recipes(builder):
+    """The recipe of every rule for `builder` (fastparse._callbacks' entries, sorted by kind)."""
     cdef Py_ssize_t r, n = len(T.RULES)
     cdef _Recipes rec = _Recipes.__new__(_Recipes)
     rec.callbacks = F._callbacks(builder)
