@@ -191,7 +191,7 @@ def _source_of(e) -> str | None:
     if not path or path.startswith("<") or e.diagnostics[0].span.line <= 0:
         return None
     try:
-        from .syntax.parser import read_source
+        from .syntax.source import read_source
 
         return read_source(path)
     except Exception:  # noqa: BLE001 - no caret is better than a second error

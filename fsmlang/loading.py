@@ -30,7 +30,7 @@ def _looks_like_path(source: str | Path) -> bool:
 
 def read(source: str | Path) -> tuple[str, str, list[Diagnostic]]:
     """(path, text, warnings) of a path or of FSP text given directly."""
-    from .syntax.parser import read_source
+    from .syntax.source import read_source
 
     warnings: list[Diagnostic] = []
     if _looks_like_path(source):

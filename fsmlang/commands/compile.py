@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     from ..controller.codegen import SpecOrigin, sha256_of_bytes
     from ..diagnostics import FsmlangError, UsageError
     from ..fileio import read_limited
-    from ..syntax.parser import decode_source
+    from ..syntax.source import decode_source
     from ._target import load_target
 
     path = Path(args.file)

@@ -47,7 +47,7 @@ def layout(data: bytes, path: str) -> tuple[str, str]:
     """
     from ..diagnostics import SourceError
     from ..syntax.format import verified_format
-    from ..syntax.parser import decode_source
+    from ..syntax.source import decode_source
 
     warnings: list = []
     text = decode_source(data, path, warnings)

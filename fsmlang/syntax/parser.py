@@ -1,4 +1,5 @@
-"""The lark facade: source bytes or text -> AST, and the only place lark's errors become fsmlang's."""
+"""The lark facade: spec text -> AST, by the fast path or lark's parser (whose errors explain.py
+puts in words); the pre-parse checks; FSP's reserved words."""
 
 from __future__ import annotations
 
@@ -6,31 +7,12 @@ import re
 import threading
 from functools import lru_cache
 from importlib import resources
-from pathlib import Path
 
-from ..diagnostics import FspSyntaxError, SourceError, Span, error, normalise_newlines, warning
+from ..diagnostics import FspSyntaxError, Span, error
 from . import ast as A
+from .source import line_col, strip_comments
 
 MAX_NESTING = 200  # deeper bracket nesting is refused with a positioned error (no recursion blow-up)
-
-# How a person would say the grammar's pattern terminals; a terminal that is a fixed string (a
-# keyword or a symbol: `'->'`, `'..'`, `'assert'`) is said as that string, read off the grammar itself
-# (`_terminal_words`), so no hand-written table can pair a name with the wrong symbol.
-_WORDS = {
-    "END_DOT": "'.'", "LABEL_DOT": "'.'", "UPPERID": "a name starting with an upper-case letter",
-    "LOWERID": "an action label", "INT": "a number", "QUOTED": "a quoted label", "STRING": "a string",
-}
-# The symbols that close or continue a construct are listed first: they are the likely fix.
-_FIRST = ("'->'", "'..'", "'.'", "')'", "']'", "'}'", "','", "'|'", "'='")
-# Expected at the start of a definition: said as one phrase instead of a list of every keyword.
-_DEFINITION_STARTS = frozenset({"CONST", "RANGE", "SET", "PROPERTY"})
-_DEFINITION_WORDS = ("the start of a definition (a process name, '||', const, range, set, property, "
-                     "progress, fluent, assert, ...)")
-
-_DEF_HEAD = re.compile(
-    r"(?m)^[ \t]*(?:(?:property|minimal|deterministic|compose)\s+)*(?:\|\|\s*)?([A-Z][A-Za-z0-9_]*)"
-    r"(?:\s*\[[^\]\n]*\])*\s*(?:\([^)\n]*\))?\s*=")
-
 
 _LOCK = threading.Lock()
 
@@ -58,63 +40,6 @@ def _parser_and_builder():
 def grammar_parser():
     """The cached LALR parser (its output is the AST)."""
     return _parser_and_builder()[0]
-
-
-def decode_source(data: bytes, path: str, warnings: list | None = None) -> str:
-    """UTF-8 text from file bytes, or a SourceError naming the place of the first bad byte.
-
-    Bytes that are not UTF-8 but stand only inside comments (LTSA reads files in the platform's
-    encoding, and public specs carry such comments) are replaced by U+FFFD with a warning appended
-    to `warnings`; anywhere else they are an error.
-    """
-    if b"\x00" in data:
-        off = data.index(b"\x00")
-        line = data.count(b"\n", 0, off) + 1
-        col = off - (data.rfind(b"\n", 0, off) + 1) + 1
-        raise SourceError([error("binary", "this is not a text file (it contains NUL bytes)",
-                                 Span(line, col, line, col + 1, path))])
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        text = data.decode("utf-8", "surrogateescape")
-        code = _strip_comments(text)
-        bad = [i for i, ch in enumerate(code) if "\udc80" <= ch <= "\udcff"]
-        first = [i for i, ch in enumerate(text) if "\udc80" <= ch <= "\udcff"][0]
-        line, col = _line_col(text, bad[0] if bad else first)
-        where = Span(line, col, line, col + 1, path)
-        byte = data[e.start]
-        if bad:
-            raise SourceError([error("encoding", f"this file is not UTF-8 text (byte 0x{byte:02x} "
-                                                 "cannot be decoded)", where,
-                                     hint="save the file as UTF-8")]) from None
-        text = "".join("\ufffd" if "\udc80" <= ch <= "\udcff" else ch for ch in text)
-        if warnings is not None:
-            warnings.append(warning("encoding", f"bytes that are not UTF-8 (first 0x{byte:02x}) "
-                                                "in comments were replaced", where,
-                                    hint="save the file as UTF-8"))
-    return normalise_newlines(text[1:] if text.startswith("\ufeff") else text)
-
-
-def read_source(path: str | Path, warnings: list | None = None) -> str:
-    """The text of a spec file (UTF-8), with fsmlang's errors for unreadable, huge or non-text files."""
-    from ..fileio import read_limited
-
-    return decode_source(read_limited(path), str(path), warnings)
-
-
-def _line_col(text: str, offset: int) -> tuple[int, int]:
-    line = text.count("\n", 0, offset) + 1
-    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
-
-
-def _strip_comments(text: str) -> str:
-    """The text with comments blanked out (same length, newlines kept) for the pre-parse scans."""
-    def blank(m):
-        found = m.group(0)
-        if found[1] == "/":  # a line comment: no line break in it
-            return " " * len(found)
-        return re.sub(r"[^\n]", " ", found)
-    return re.sub(r"//[^\n]*|/\*(?:.|\n)*?\*/", blank, text)
 
 
 def _deepest_nesting(blank: str) -> int:
@@ -152,7 +77,7 @@ _AS_PARENS = bytes.maketrans(b"[{]}", b"(())")
 
 def _check_nesting(text: str, path: str, blank: str) -> None:
     """Refuse absurd nesting before parsing, so no recursion limit can be hit later (`blank`: the
-    text with its comments blanked, _strip_comments)."""
+    text with its comments blanked, strip_comments)."""
     if _nesting_bound(blank) <= MAX_NESTING or _deepest_nesting(blank) <= MAX_NESTING:
         return
     depth = 0  # find the first bracket past the limit, for the message
@@ -160,7 +85,7 @@ def _check_nesting(text: str, path: str, blank: str) -> None:
         if m.group() in "([{":
             depth += 1
             if depth > MAX_NESTING:
-                line, col = _line_col(text, m.start())
+                line, col = line_col(text, m.start())
                 raise FspSyntaxError([error("nesting", f"brackets nested more than {MAX_NESTING} "
                                                        "levels deep", Span(line, col, line, col + 1, path),
                                             hint="split the definition into named local processes")])
@@ -169,20 +94,6 @@ def _check_nesting(text: str, path: str, blank: str) -> None:
 
 
 _BRACKET = re.compile(r"[(\[{)\]}]")
-
-
-def _definition_before(text: str, offset: int) -> str | None:
-    """The name of the definition that the text at `offset` belongs to: a process's local
-    definitions (`, COUNT[i:R] = ...`, after a comma) belong to the process that starts them."""
-    blank = _strip_comments(text)
-    last = None
-    for m in _DEF_HEAD.finditer(blank, 0, offset):
-        j = m.start() - 1
-        while j >= 0 and blank[j].isspace():  # each blank run is walked once: linear in all
-            j -= 1
-        if j < 0 or blank[j] != ",":
-            last = m.group(1)
-    return last
 
 
 @lru_cache(maxsize=1)
@@ -205,266 +116,9 @@ def grammar_keywords() -> frozenset[str]:
     return frozenset(out - {"U", "W", "X"})
 
 
-def _terminal_words() -> dict[str, str]:
-    """Every terminal of the grammar -> its words: fixed strings quoted, patterns from _WORDS."""
-    words = {t.name: f"'{t.pattern.value}'" for t in grammar_parser().terminals
-             if t.pattern.type == "str"}
-    words.update(_WORDS)
-    return words
-
-
-def _describe_expected(expected) -> str:
-    if _DEFINITION_STARTS <= set(expected):
-        return "expected " + _DEFINITION_WORDS
-    table = _terminal_words()
-    words = sorted({table.get(t, "") for t in expected} - {""},
-                   key=lambda w: (_FIRST.index(w) if w in _FIRST else len(_FIRST), w))
-    if not words:
-        return ""
-    if len(words) > 6:
-        words = words[:6] + ["..."]
-    return "expected " + ", ".join(words)
-
-
-def _token_text(tok) -> str:
-    if tok.type == "$END":
-        return "the end of the file"
-    return f"'{tok}'"
-
-
-def _unclosed_error(text: str, path: str, exc) -> FspSyntaxError | None:
-    """The error for a block comment or string that is never closed, where `exc` stopped at its
-    opening (the lexer cannot read it as a comment or string, so it sees a stray '/' or '"')."""
-    tok = getattr(exc, "token", None)
-    offset = getattr(exc, "pos_in_stream", None) if tok is None else getattr(tok, "start_pos", None)
-    if offset is None or offset >= len(text):
-        return None
-    line, col = _line_col(text, offset)
-    if text.startswith("/*", offset) and "*/" not in text[offset + 2:]:
-        return FspSyntaxError([error("syntax", "this comment is never closed: '/*' has no '*/' after it",
-                                     Span(line, col, line, col + 2, path))])
-    if text[offset] == '"' and '"' not in text[offset + 1:].split("\n", 1)[0]:
-        return FspSyntaxError([error("syntax", "this string is not closed on its line: '\"' has no "
-                                     "closing '\"'", Span(line, col, line, col + 1, path))])
-    return None
-
-
-def _mtsa_error(text: str, path: str, exc) -> FspSyntaxError | None:
-    """The error for an MTSA-only construct where `exc` stopped (fsmlang.syntax.mtsa names it)."""
-    from .mtsa import mtsa_construct
-
-    tok = getattr(exc, "token", None)
-    if tok is not None and tok.type == "$END":
-        return None
-    offset = getattr(exc, "pos_in_stream", None) if tok is None else getattr(tok, "start_pos", None)
-    if offset is None or offset >= len(text):
-        return None
-    expected = set(getattr(exc, "expected", ()) or getattr(exc, "accepts", ()) or ())
-    found = mtsa_construct(_strip_comments(text), offset, _DEFINITION_STARTS <= expected)
-    if found is None:
-        return None
-    line, col = _line_col(text, found.start)
-    end_line, end_col = _line_col(text, found.end)
-    return FspSyntaxError([error("syntax", found.message, Span(line, col, end_line, end_col, path),
-                                 found.hint)])
-
-
-def _formula_suffix_error(text: str, path: str, tok, expected: set) -> FspSyntaxError | None:
-    """The error for a process suffix (`\\`, `@`, `/`) inside or after an assertion's formula, or
-    a set difference where an action stands.
-
-    LTSA reads after a formula only `+ {extra alphabet}`; a label set in a formula or in a prefix
-    may be a set difference, which fsmlang reads inside braces (`{{a, b}\\{b}}`, as in sets)."""
-    if tok is None or tok.type == "$END" or str(tok) not in ("\\", "@", "/"):
-        return None
-    offset = tok.start_pos
-    in_formula = _in_assertion(text, offset)
-    as_action = (not in_formula and str(tok) == "\\"
-                 and "'->'" in {_terminal_words().get(t) for t in expected})
-    if not (as_action or in_formula):
-        return None
-    line, col = _line_col(text, offset)
-    where = Span(line, col, line, col + 1, path)
-    before = _strip_comments(text)[:offset].rstrip()
-    if str(tok) == "\\" and (before.endswith("}") or as_action):
-        opened = _opening_brace(before) if before.endswith("}") else None
-        name = re.search(r"[A-Za-z_][A-Za-z0-9_]*$", before)
-        left = before[opened:] if opened is not None else name.group(0) if name else "{...}"
-        after = _strip_comments(text)[offset + 1:].lstrip()
-        closed = _closing_brace(after) if after.startswith("{") else None
-        right = after[:closed + 1] if closed is not None else "{...}"
-        place = "an action" if as_action else "a formula"
-        return FspSyntaxError([error("syntax", f"a set difference in {place} stands inside braces "
-                                               "in fsmlang", where,
-                                     f"write {{{left}\\{right}}} (LTSA also reads {left}\\{right}; "
-                                     "fsmlang reads a difference inside braces, as in sets and fluents)")])
-    what = {"\\": "", "@": " (an interface)", "/": " (a relabelling)"}[str(tok)]
-    return FspSyntaxError([error("syntax", f"'{tok}'{what} cannot follow a formula or a name in it",
-                                 where, "as in LTSA, an assertion takes only + {extra alphabet} after "
-                                        "its formula; a set difference is written inside braces: "
-                                        "{S\\{a}}")])
-
-
-def _closing_brace(text: str) -> int | None:
-    """The offset of the '}' that closes the '{' starting `text`."""
-    depth = 0
-    for i, ch in enumerate(text):
-        if ch == "{":
-            depth += 1
-        elif ch == "}":
-            depth -= 1
-            if depth == 0:
-                return i
-    return None
-
-
-def _opening_brace(text: str) -> int | None:
-    """The offset of the '{' that the '}' ending `text` closes."""
-    depth = 0
-    for i in range(len(text) - 1, -1, -1):
-        if text[i] == "}":
-            depth += 1
-        elif text[i] == "{":
-            depth -= 1
-            if depth == 0:
-                return i
-    return None
-
-
-def _acceptable(exc) -> set[str]:
-    """The terminals the parser could shift where `exc` stopped. lark's `expected` is the LALR
-    state's lookahead set, which merges contexts (END_DOT after `a[2]` inside a choice); its
-    `accepts` replays the parser on each one, so a message never asks for what cannot follow."""
-    try:
-        accepts = getattr(exc, "accepts", None)
-    except Exception:  # the replay needs the interactive parser; without it, the state's set
-        accepts = None
-    return set(accepts or getattr(exc, "expected", ()) or ())
-
-
-def _syntax_error(text: str, path: str, exc) -> FspSyntaxError:
-    """Translate a lark exception into a positioned FspSyntaxError with a message in words."""
-    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
-
-    from .build import BuildError
-
-    if isinstance(exc, BuildError):
-        span = Span(exc.line, exc.column, exc.end_line, exc.end_column, path)
-        return FspSyntaxError([error("syntax", exc.message, span)])
-    unclosed = _unclosed_error(text, path, exc)
-    if unclosed is not None:
-        return unclosed
-    mtsa = _mtsa_error(text, path, exc)
-    if mtsa is not None:
-        return mtsa
-    in_formula = _formula_suffix_error(text, path, getattr(exc, "token", None),
-                                       set(getattr(exc, "expected", ()) or ()))
-    if in_formula is not None:
-        return in_formula
-    if isinstance(exc, UnexpectedCharacters):
-        line, col = exc.line, exc.column
-        ch = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else "?"
-        return FspSyntaxError([error("syntax", f"unexpected character '{ch}'",
-                                     Span(line, col, line, col + 1, path))])
-    if isinstance(exc, (UnexpectedToken, UnexpectedEOF)):
-        tok = getattr(exc, "token", None)
-        expected = set(getattr(exc, "expected", ()) or ())  # the state's lookaheads
-        acceptable = _acceptable(exc)
-        at_end = tok is None or tok.type == "$END"
-        offset = len(text) if at_end else tok.start_pos
-        if "END_DOT" in expected and tok is not None and tok.type == "LABEL_DOT":
-            line, col = _line_col(text, offset)
-            before = text[:offset].rsplit("\n", 1)[-1]
-            hint = ("a set is declared with one pair of braces: write set S = {{a, b}.c}"
-                    if re.match(r"\s*set\b", before) else
-                    "a definition ends with '.' and a line break; a '.' followed by a name joins labels")
-            return FspSyntaxError([error("syntax", "a '.' that joins labels cannot follow here",
-                                         Span(line, col, line, col + 1, path), hint)])
-        if "END_DOT" in acceptable:
-            # the definition before this token is not finished: point just after its last character
-            back = len(_strip_comments(text)[:offset].rstrip())
-            name = _definition_before(text, back)
-            line, col = _line_col(text, back)
-            what = f"the definition of {name}" if name else "the definition"
-            found = "the end of the file" if at_end else f"'{tok}'"
-            hint = None
-            if not at_end and str(tok) in ("+", "/", "\\", "@", ">>", "<<"):
-                line, col = _line_col(text, offset)
-                hint = ("a process's suffixes come in LTSA's order: + {extra alphabet}, then "
-                        "/{relabelling}, then \\{hidden} or @{interface}; a composite's: "
-                        "/{relabelling}, then << or >> {priority}, then \\ or @")
-                return FspSyntaxError([error("syntax", f"'{tok}' is out of place at the end of {what}",
-                                             Span(line, col, line, col + len(str(tok)), path), hint)])
-            return FspSyntaxError([error("syntax", f"missing '.' at the end of {what} (found {found})",
-                                         Span(line, col, line, col + 1, path))])
-        if at_end:  # point just after the last character, so the source line can be shown
-            offset = len(_strip_comments(text).rstrip())
-        line, col = _line_col(text, offset)
-        found = "end of file" if at_end else _token_text(tok)
-        width = 1 if at_end else max(1, len(str(tok)))
-        msg = f"unexpected {found}"
-        exp = _describe_expected(expected & acceptable or acceptable)
-        if exp:
-            msg += f"; {exp}"
-        hint = None
-        if not at_end and tok.type == "LOWERID" and "UPPERID" in expected:
-            name = str(tok)
-            hint = (f"process names start with an upper-case letter: did you mean "
-                    f"'{name[0].upper()}{name[1:]}'?")
-        if not at_end and str(tok) in _LTL_BINARY and _in_assertion(text, offset) \
-                or _formula_split(text, offset):
-            hint = ("as in LTSA, the formula of an assertion is a unary one ([]..., <>..., !..., a "
-                    "name): put a binary formula in parentheses, e.g. assert A = (p -> q)")
-        return FspSyntaxError([error("syntax", msg, Span(line, col, line, col + width, path),
-                                     hint)])
-    return FspSyntaxError([error("syntax", str(exc).splitlines()[0], Span(1, 1, 1, 2, path))])
-
-
-_LTL_BINARY = {"->", "<->", "&&", "||", "U", "W"}
-_DEF_START = re.compile(r"(?m)^[ \t]*(assert|constraint|ltl_property|[A-Za-z|]+)")
-
-
-_FORMULA_PIECE = re.compile(r"<->|->|&&|\|\||\b[UW]\b|[()\[\]{}]")
-
-
-def _binary_at_top(text: str, offset: int) -> bool:
-    """Whether the formula of the assertion being read at `offset` has a binary operator outside
-    brackets before `offset` (`assert A = F || G` reads `|| G` as the start of a composite)."""
-    blank = _strip_comments(text)[:offset]
-    starts = [m for m in _DEF_START.finditer(blank) if m.group(1) in ("assert", "constraint",
-                                                                        "ltl_property")]
-    if not starts:
-        return False
-    eq = blank.find("=", starts[-1].end())
-    depth = 0
-    for m in _FORMULA_PIECE.finditer(blank, eq + 1 if eq >= 0 else len(blank)):
-        piece = m.group()
-        if piece in "([{":
-            depth += 1
-        elif piece in ")]}":
-            depth = max(0, depth - 1)
-        elif depth == 0:
-            return True
-    return False
-
-
-def _formula_split(text: str, offset: int) -> bool:
-    """Whether the error at `offset` follows an assertion whose formula went on past a binary
-    operator at its top level: `|| G` after `assert A = F` is read as a composite `||G = ...`."""
-    bar = _strip_comments(text).rfind("||", 0, offset)
-    return any(_in_assertion(text, p) and _binary_at_top(text, p)
-               for p in {offset, bar + 2} if p >= 2)
-
-
-def _in_assertion(text: str, offset: int) -> bool:
-    """Whether the definition being read at `offset` is an assertion (its line starts one)."""
-    starts = list(_DEF_START.finditer(_strip_comments(text)[:offset]))
-    return bool(starts) and starts[-1].group(1) in ("assert", "constraint", "ltl_property")
-
-
 def parse(text: str, path: str = "<string>") -> A.Spec:
     """Parse FSP text into an AST; raises FspSyntaxError (positioned) on the first syntax error."""
-    blank = _strip_comments(text)  # (once: both pre-checks read it)
+    blank = strip_comments(text)  # (once: both pre-checks read it)
     if blank.isspace() or not blank:
         raise FspSyntaxError([error("empty", "the file has no definitions", Span(1, 1, 1, 2, path),
                                     hint="a spec defines at least one process, e.g. P = (a -> P).")])
@@ -508,6 +162,7 @@ def lark_parse(text: str, path: str) -> A.Spec:
     from lark.exceptions import LarkError, VisitError
 
     from .build import BuildError
+    from .explain import syntax_error
 
     parser, builder = _parser_and_builder()
     try:
@@ -515,11 +170,11 @@ def lark_parse(text: str, path: str) -> A.Spec:
             builder.reset(path, text)
             spec = parser.parse(text)
     except BuildError as e:
-        raise _syntax_error(text, path, e) from None
+        raise syntax_error(text, path, e) from None
     except VisitError as e:
         if isinstance(e.orig_exc, BuildError):
-            raise _syntax_error(text, path, e.orig_exc) from None
+            raise syntax_error(text, path, e.orig_exc) from None
         raise
     except LarkError as e:
-        raise _syntax_error(text, path, e) from None
+        raise syntax_error(text, path, e) from None
     return spec

@@ -15,11 +15,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fsmlang.diagnostics import FspSyntaxError, Span
+from fsmlang.diagnostics import FspSyntaxError, Span, normalise_newlines
 from fsmlang.syntax import build, compiled, fastparse, fsp_tables, gentables
 from fsmlang.syntax import parser as P
 from fsmlang.syntax.build import AstBuilder, BuildError
 from fsmlang.syntax.fastparse import Unsupported, parse_with, state_lexer
+from fsmlang.syntax.source import read_source
 
 from ..corpus import SPECS, corpus_files
 from ..robustness import harness as H
@@ -263,7 +264,7 @@ def test_the_generated_tables_are_those_of_the_grammar():
 @pytest.mark.parametrize("path", sorted(SPECS.rglob("*.fsp")) + corpus_files(), ids=lambda p: p.name)
 def test_every_spec_and_corpus_file_parses_as_lark_parses_it(path):
     try:
-        text = P.read_source(path)
+        text = read_source(path)
     except FspSyntaxError:
         return
     agree(text, str(path))
@@ -284,7 +285,7 @@ def test_corpus_mutants_parse_as_lark_parses_them_or_go_to_lark():
     seen = set()
     for text in itertools.islice(H.mutants(17), 400):
         if isinstance(text, str) and "\x00" not in text:
-            seen.add(agree(P.normalise_newlines(text)))
+            seen.add(agree(normalise_newlines(text)))
     assert seen == {"same", "lark"}
 
 
@@ -314,7 +315,7 @@ def test_words_lexed_by_context_parse_as_lark_parses_them(text):
     "/* a comment\nover lines */ P = (a -> P).\n// last",
 ])
 def test_edge_cases_of_the_lexer_parse_as_lark_parses_them(text):
-    assert agree(P.normalise_newlines(text)) == "same"
+    assert agree(normalise_newlines(text)) == "same"
 
 
 @pytest.mark.parametrize("text", [

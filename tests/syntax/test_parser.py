@@ -8,8 +8,9 @@ from hypothesis import strategies as st
 
 from fsmlang.diagnostics import FsmlangError, FspSyntaxError, SourceError, render
 from fsmlang.syntax import ast as A
-from fsmlang.syntax.parser import decode_source, parse, read_source
+from fsmlang.syntax.parser import parse
 from fsmlang.syntax.printer import print_spec
+from fsmlang.syntax.source import decode_source, read_source
 from tests.corpus import PAPER_HOM_FOR as HOM_FOR
 from tests.corpus import corpus_files, needs_corpus
 
