@@ -50,10 +50,10 @@ assert SOMEONE = []<>exists[i:ID] IN[i]
 assert BOTH_LIVE = forall[i:ID] []<>enter[i]
 assert ALL = (SOMEONE && BOTH_LIVE)
 """
-    from fsmlang.check import _ltl_findings
+    from fsmlang.explored import ltl_findings
 
     loaded = fsmlang.load(spec)
     lts = loaded.program.compile("CARS")
-    found = {f.details["assertion"]: f for f in _ltl_findings(loaded, lts)}
+    found = {f.details["assertion"]: f for f in ltl_findings(loaded, lts)}
     assert set(found) == {"NEVER_BOTH"}
     assert len(found["NEVER_BOTH"].trace) == 2
