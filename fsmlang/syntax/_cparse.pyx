@@ -32,8 +32,9 @@ cdef extern from "Python.h":
 
 from . import fastparse as F
 from . import fsp_tables as T
+from . import scan as S
 
-Unsupported = F.Unsupported
+Unsupported = S.Unsupported
 
 # A rule's recipe (per parse: the builder's callbacks decide it): a unit rule (no value of its own);
 # its one child's value; a NodeMaker in place on the stack, or from its children list; a RuleMaker;
@@ -79,7 +80,7 @@ cdef void _load() except *:
     _keep = (actions, gotos, lhs, size, plan, members)
     _actions, _gotos, _rule_lhs, _rule_size = &actions[0], &gotos[0], &lhs[0], &size[0]
     _plan, _members = &plan[0], &members[0]
-    assert len(T.TERMINALS) <= MAX_TERMINALS and F.TID_BASE == MAX_TERMINALS
+    assert len(T.TERMINALS) <= MAX_TERMINALS and S.TID_BASE == MAX_TERMINALS
     _nt, _nn, _ns = len(T.TERMINALS), len(T.NONTERMINALS), len(T.ACTIONS)
     _end_id, _start, _end_state = end_id, T.START, T.END
     _error, _none_child = F.ERROR_ACTION, T.NONE_CHILD
@@ -97,11 +98,11 @@ cdef void _load() except *:
                     break
                 _kw_lengths[t] |= 1ULL << len(word)
                 _kw_first[t][c >> 6] |= 1ULL << (c & 63)
-    PLAN_HEADER, STEP_SIZE, KIND, TID = F.PLAN_HEADER, F.STEP_SIZE, F.KIND, F.TID
-    SINGLES, N_SINGLES, FINAL, LEAST = F.SINGLES, F.N_SINGLES, F.FINAL, F.LEAST
-    AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS = F.AHEAD_KIND, F.AHEAD_SKIP, F.AHEAD_CLASS
-    NO_AHEAD, AHEAD, REGEX_STEP = F.NO_AHEAD, F.AHEAD, F.REGEX_STEP
-    SCAN_REGEX, SCAN_NONE, TID_BASE = F.SCAN_REGEX, F.SCAN_NONE, F.TID_BASE
+    PLAN_HEADER, STEP_SIZE, KIND, TID = S.PLAN_HEADER, S.STEP_SIZE, S.KIND, S.TID
+    SINGLES, N_SINGLES, FINAL, LEAST = S.SINGLES, S.N_SINGLES, S.FINAL, S.LEAST
+    AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS = S.AHEAD_KIND, S.AHEAD_SKIP, S.AHEAD_CLASS
+    NO_AHEAD, AHEAD, REGEX_STEP = S.NO_AHEAD, S.AHEAD, S.REGEX_STEP
+    SCAN_REGEX, SCAN_NONE, TID_BASE = S.SCAN_REGEX, S.SCAN_NONE, S.TID_BASE
     _ready = True
 
 
@@ -112,7 +113,7 @@ cdef inline bint _may_be_keyword(Py_ssize_t tid, Py_ssize_t first, Py_ssize_t le
     return (_kw_lengths[tid] >> length) & 1 and (_kw_first[tid][first >> 6] >> (first & 63)) & 1
 
 
-# ---- the root lexer's token at a place: fastparse._scan ------------------------------------------
+# ---- the root lexer's token at a place: scan.scan ------------------------------------------
 cdef inline bint _in_class(int kind, void* data, Py_ssize_t q, Py_ssize_t n, Py_ssize_t f):
     cdef Py_ssize_t c
     if q >= n:
@@ -122,7 +123,7 @@ cdef inline bint _in_class(int kind, void* data, Py_ssize_t q, Py_ssize_t n, Py_
 
 
 cdef Py_ssize_t _scan(int kind, void* data, Py_ssize_t pos, Py_ssize_t n, Py_ssize_t code):
-    """fastparse._scan: end * TID_BASE + terminal id, SCAN_REGEX or SCAN_NONE."""
+    """scan.scan: end * TID_BASE + terminal id, SCAN_REGEX or SCAN_NONE."""
     cdef Py_ssize_t at = PLAN_HEADER + STEP_SIZE * (_plan[2 * code] - 1)
     cdef Py_ssize_t last = at + STEP_SIZE * _plan[2 * code + 1]
     cdef Py_ssize_t p, q, j, f, skip
@@ -275,7 +276,7 @@ cdef Py_ssize_t _next_terminal(Lexer* lx, str text, Py_ssize_t* start) except -2
         else:
             lexer = _lexers[code]
             if lexer is None:
-                lexer = F._character_lexer(_lexers, code)
+                lexer = S.character_lexer(_lexers, code)
             m = lexer[0](text, lx.pos) if found == SCAN_REGEX else None
             if m is None:  # a character that no terminal matches
                 raise Unsupported(lx.pos)
@@ -306,7 +307,7 @@ cdef object _read_token(Lexer* lx, str text, Py_ssize_t top, Py_ssize_t* tid_out
         if retyped is not None:
             tid = retyped
     if _actions[top * _nt + tid] == _error:  # lexed by context here, or an error
-        tid, lx.pos = F._relex(text, start, top)
+        tid, lx.pos = S.relex(text, start, top)
         if _actions[top * _nt + tid] == _error:
             raise Unsupported(start)
         value = None

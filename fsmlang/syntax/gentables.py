@@ -292,7 +292,7 @@ def table_data() -> dict:
 
 def lark_state_lexers() -> dict[int, tuple[str, dict]]:
     """Per state (numbered as in the tables): lark's contextual lexer there, as (its regular
-    expression, {retyped terminal: {word: keyword}}), for the test of fastparse's copy of it."""
+    expression, {retyped terminal: {word: keyword}}), for the test of scan.py's copy of it."""
     from .parser import grammar_parser
 
     frontend = grammar_parser().parser

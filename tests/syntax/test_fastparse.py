@@ -16,10 +16,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fsmlang.diagnostics import FspSyntaxError, Span, normalise_newlines
-from fsmlang.syntax import build, compiled, fastparse, fsp_tables, gentables
+from fsmlang.syntax import build, compiled, fastparse, fsp_tables, gentables, scan
 from fsmlang.syntax import parser as P
 from fsmlang.syntax.build import AstBuilder, BuildError
-from fsmlang.syntax.fastparse import Unsupported, parse_with, state_lexer
+from fsmlang.syntax.fastparse import Unsupported, parse_with
+from fsmlang.syntax.scan import state_lexer
 from fsmlang.syntax.source import read_source
 
 from ..corpus import SPECS, corpus_files
@@ -207,7 +208,7 @@ def test_the_lexer_of_a_character_finds_the_root_lexers_token(text):
 
     root = re.compile(fsp_tables.PATTERN).match(text)
     code = min(ord(text[0]), 128)
-    match, group = fastparse._character_lexer([None] * 129, code)
+    match, group = scan.character_lexer([None] * 129, code)
     mine = match(text, 0)
     assert (mine is None) == (root is None)
     if root is not None:
@@ -218,12 +219,12 @@ def _root_token_or_regex(text: str, pos: int):
     """(end, terminal) of the root lexer's token at `pos` as _scan gives it, "regex" where _scan
     defers to the regex engine, None where nothing matches."""
     plan, members = fastparse._lexer()[-1]
-    found = fastparse._scan(text, pos, len(text), min(ord(text[pos]), 128), plan, members)
-    if found == fastparse.SCAN_REGEX:
+    found = scan.scan(text, pos, len(text), min(ord(text[pos]), 128), plan, members)
+    if found == scan.SCAN_REGEX:
         return "regex"
-    if found == fastparse.SCAN_NONE:
+    if found == scan.SCAN_NONE:
         return None
-    return found // fastparse.TID_BASE, fsp_tables.TERMINALS[found % fastparse.TID_BASE]
+    return found // scan.TID_BASE, fsp_tables.TERMINALS[found % scan.TID_BASE]
 
 
 @settings(max_examples=500, deadline=None, database=None)
