@@ -24,6 +24,7 @@ cdef class NodeMaker:
     cdef object make(self, list c)
     cdef bint use_plan(self, object ops, Py_ssize_t none_child, Py_ssize_t size) except -1
     cdef object make_raw(self, list v, Py_ssize_t base, Py_ssize_t size)
+    cdef object _node(self, list v, Py_ssize_t base, Py_ssize_t size, bint in_place)
     cdef tuple _all(self, list v, Py_ssize_t base, Py_ssize_t size)
 
 cdef class RuleMaker:

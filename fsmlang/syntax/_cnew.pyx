@@ -425,23 +425,7 @@ cdef class NodeMaker:
 
     cdef object make(self, list c):
         """The node of the rule whose children are `c`."""
-        cdef Py_ssize_t i, j, k
-        span = _span_of(c, self.path)  # (taking the fields has no effect on it, nor it on them)
-        obj = PyType_GenericAlloc(self.cls, 0)  # every slot empty (NULL): freed as it is on error
-        for i in range(self.n):
-            k, j = self.kind[i], self.index[i]
-            if k == CHILD:
-                value = c[j]
-            elif k == TEXT:
-                value = _text(c[j])
-            elif k == ALL:
-                value = _atomic(tuple(c))
-            else:
-                value = self.consts[i]
-            _store(obj, self.at[i], value)
-        _store(obj, self.at[self.n], span)
-        PyObject_GC_UnTrack(obj)
-        return obj
+        return self._node(c, 0, len(c), False)
 
     cdef bint use_plan(self, object ops, Py_ssize_t none_child, Py_ssize_t size) except -1:
         """Prepare make_raw for a rule of `size` symbols and child plan `ops` (fastparse._children's;
@@ -469,18 +453,26 @@ cdef class NodeMaker:
         places of its children): the same node, with no children list. The span runs over the
         parsed values, whose only values that are not children are None (the anonymous tokens),
         which spans pass over."""
-        cdef Py_ssize_t i, j, k, r
-        span = _span_over(v, base, base + size, self.path)
+        return self._node(v, base, size, True)
+
+    cdef object _node(self, list v, Py_ssize_t base, Py_ssize_t size, bint in_place):
+        """The node of the rule whose values are v[base:base + size]: its parsed values in place
+        (make_raw), or its children list (make: v itself, base 0)."""
+        cdef Py_ssize_t i, k, r
+        span = _span_over(v, base, base + size, self.path)  # (the fields do not change it)
         obj = PyType_GenericAlloc(self.cls, 0)  # every slot empty (NULL): freed as it is on error
         for i in range(self.n):
             k = self.kind[i]
             if k == CHILD or k == TEXT:
-                r = self.raw[i]
-                value = None if r < 0 else <object>PyList_GET_ITEM(v, base + r)
+                if in_place:
+                    r = self.raw[i]
+                    value = None if r < 0 else <object>PyList_GET_ITEM(v, base + r)
+                else:
+                    value = v[self.index[i]]  # (checked; -1: the last)
                 if k == TEXT:
                     value = _text(value)
             elif k == ALL:
-                value = self._all(v, base, size)
+                value = self._all(v, base, size) if in_place else _atomic(tuple(v))
             else:
                 value = self.consts[i]
             _store(obj, self.at[i], value)
