@@ -27,7 +27,8 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shape", choices=SHAPES, help="formation shape (default wedge)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="a task parameter: kinematics=unicycle, sensor_noise=0.05, fov=120, "
-                             "policy=fair, obstacles=3, soccer opponent=paper, ...")
+                             "noise_tau=5, miss_prob=0.1, policy=fair, obstacles=3, soccer "
+                             "opponent=paper, ...")
     parser.add_argument("--out", metavar="DIR", help="write DIR/metrics.json and DIR/trace.jsonl")
     parser.add_argument("--render", metavar="FILE",
                         help="FILE.gif or FILE.mp4: an animation of the run, with FILE_metrics.png "

@@ -61,11 +61,26 @@ def _non_negative(name: str, text: str) -> float:
     return 0.0 if text.strip() in ("0", "0.0") else _positive(name, text)
 
 
+def _probability(name: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"--param {name}: {text!r} is not a number") from None
+    if not 0 <= value < 1:
+        raise UsageError(f"--param {name}: {text!r} must be a probability in [0, 1)")
+    return value
+
+
+def _range(name: str, text: str) -> float:
+    return math.inf if text.strip().lower() == "inf" else _positive(name, text)
+
+
 def _parser(kind):
     """The --param parser of a registry parameter kind."""
     if isinstance(kind, tuple):
         return _choice(kind)
-    return {"positive": _positive, "non-negative": _non_negative, "count": _count}[kind]
+    return {"positive": _positive, "non-negative": _non_negative, "count": _count,
+            "probability": _probability, "range": _range}[kind]
 
 
 # task -> parameter -> parser(name, text) -> value; each reaches the task's world (the registry).
@@ -76,7 +91,8 @@ def _parser(kind):
 _BOUNDS = {"radius": (5, "m"), "v_max": (50, "m/s"), "a_max": (500, "m/s^2"),
            "eta": (1e3, "m^2/s^2"), "rho_0": (50, "m"), "spacing": (100, "m"),
            "sensor_noise": (100, "m"), "fov": (360, "deg"), "attractors": (1000, "per colour per robot"),
-           "obstacles": (10_000, "obstacles")}
+           "obstacles": (10_000, "obstacles"), "noise_tau": (1e4, "s"), "sensor_bias": (100, "m"),
+           "false_rate": (1e3, "1/s")}
 
 
 def _param_parser(name: str, kind):

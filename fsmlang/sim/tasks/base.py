@@ -7,6 +7,7 @@ task events (pick-ups, kicks, goals). Robots driven by different specs form sepa
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -19,6 +20,7 @@ from ...model.lts import LTS
 from ..commands import CommandPlan
 from ..dense import DenseField, compiled_move, compiled_repulsion, step_taken
 from ..schemas import Behaviour, Percepts
+from ..sensors import Sensors
 from ..world import (
     DENSE_MAX_ROBOTS,
     Arena,
@@ -48,10 +50,15 @@ def load_spec(spec: str | Path | LTS) -> LTS:
 
 @dataclass(frozen=True)
 class SimOptions:
-    """What every task can vary: kinematics, sensing, releaser policy and extra obstacles."""
+    """What every task can vary: kinematics, sensing (sensors.py), releaser policy, extra obstacles."""
 
     kinematics: str = "holonomic"  # or "unicycle": moves only along its heading, turns at TURN_RATE
-    sensor_noise: float = 0.0  # [m] std dev of every perceived object position
+    sensor_noise: float = 0.0  # [m] std dev of the error on every perceived object position
+    noise_tau: float = 0.0  # [s] correlation time of that error (AR(1)); 0: fresh every step
+    sensor_bias: float = 0.0  # [m] std dev of each robot's constant offset (calibration error)
+    miss_prob: float = 0.0  # [probability] that a look misses an object it could see
+    false_rate: float = 0.0  # [1/s] false detections per robot per second (when it sees nothing)
+    sensor_range: float = math.inf  # [m] objects reported farther than this are not seen
     fov: float = 360.0  # [deg] objects outside +-fov/2 of the heading are not seen
     policy: str = "spec-order"  # or "fair": which releaser fires when several are true
     obstacles: int = 0  # random disc obstacles added to the task's own
@@ -59,8 +66,15 @@ class SimOptions:
     def __post_init__(self) -> None:
         if self.kinematics not in ("holonomic", "unicycle"):
             raise UsageError(f"kinematics must be 'holonomic' or 'unicycle', got {self.kinematics!r}")
-        if not (np.isfinite(self.sensor_noise) and self.sensor_noise >= 0):
-            raise UsageError(f"sensor_noise must be a finite number >= 0, got {self.sensor_noise!r}")
+        for name, unit in (("sensor_noise", "m"), ("noise_tau", "s"), ("sensor_bias", "m"),
+                           ("false_rate", "1/s")):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and np.isfinite(value) and value >= 0):
+                raise UsageError(f"{name} must be a finite number >= 0 [{unit}], got {value!r}")
+        if not (isinstance(self.miss_prob, (int, float)) and 0 <= self.miss_prob < 1):
+            raise UsageError(f"miss_prob must be a probability in [0, 1), got {self.miss_prob!r}")
+        if not (isinstance(self.sensor_range, (int, float)) and self.sensor_range > 0):
+            raise UsageError(f"sensor_range must be a number > 0 [m], got {self.sensor_range!r}")
         if not (np.isfinite(self.fov) and 0 < self.fov <= 360):
             raise UsageError(f"fov must be in (0, 360] degrees, got {self.fov!r}")
         if int(self.obstacles) != self.obstacles or self.obstacles < 0:
@@ -152,6 +166,7 @@ class TaskSim(ABC):
         self.options = SimOptions() if options is None else options
         # sensing and the fair policy draw from their own stream, so they leave the world's unchanged
         self.sense_rng = np.random.default_rng(rng.bit_generator.seed_seq.spawn(1)[0])
+        self.sensors = Sensors(self.options, self.sense_rng, self.dt)
         n = len(pos)
         self.pos = np.asarray(pos, float)
         self.vel = np.zeros((n, 2))
@@ -190,19 +205,16 @@ class TaskSim(ABC):
 
     def in_view(self, points: np.ndarray) -> np.ndarray:
         """Whether each robot sees its row of `points` (n, 2) inside its field of view."""
-        if self.options.fov >= 360.0:
-            return np.ones(self.n, bool)
-        d = points - self.pos
-        bearing = np.arctan2(d[:, 1], d[:, 0]) - self.heading
-        off = np.abs((bearing + np.pi) % (2 * np.pi) - np.pi)
-        return off <= np.radians(self.options.fov) / 2
+        return self.sensors.in_view(self.pos, self.heading, points)
 
-    def sensed(self, points: np.ndarray) -> np.ndarray:
-        """Each robot's perception of its row of `points`: the true point plus sensor noise."""
-        sigma = self.options.sensor_noise
-        if sigma <= 0:
-            return points
-        return points + self.sense_rng.normal(0.0, sigma, np.shape(points))
+    def sensed(self, points: np.ndarray, channel: str = "objects") -> np.ndarray:
+        """Each robot's reported position of its row of `points`: true point, bias and error."""
+        return self.sensors.positions(channel, points)
+
+    def look(self, channel: str, points: np.ndarray, candidates: np.ndarray | None = None,
+             reach: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
+        """(reported positions, detected) of each robot's row of `points` (sensors.Sensors.look)."""
+        return self.sensors.look(channel, self.pos, self.heading, points, candidates, reach)
 
     def random_obstacles(self, k: int, keep_clear: np.ndarray, radius: tuple[float, float],
                          clearance: float) -> np.ndarray:

@@ -40,6 +40,9 @@ BIN_RADIUS = 0.6  # [m] delivery area around a bin centre
 ALPHA_P = 0.5  # [1/s^2] Ge & Cui position gain α_p (m = 2: force 2α_p·distance)
 ALPHA_V = 0.7  # [1/s] Ge & Cui velocity gain α_v (n = 2: force 2α_v·relative speed)
 WANDER_SPEED = 0.4  # [m/s]
+GIVE_UP_PROGRESS = 0.1  # [m] an ACQUIRE_x robot that gets no closer than this in `give_up` s gives up
+GIVE_UP = 30.0  # [s] default give-up time: longer than any approach of an unjammed robot (arena 10 m+)
+GIVE_UP_CHECK = 10  # [steps] how often progress toward the attractor is sampled
 ROBOT = RobotSpec()  # radius 0.15 m, 0.5 m/s, 1 m/s^2
 GAINS = RepulsionGains()  # eta 0.02 m^2/s^2, rho_0 0.5 m
 DENSE_QUERY_MAX = 20_000  # robots x attractors below which nearest attractors are found densely
@@ -100,7 +103,7 @@ class Foraging(TaskSim):
                  area_per_robot: float = AREA_PER_ROBOT,
                  team: Sequence[tuple[LTS, int]] | None = None,
                  attractors: float = ATTRACTORS_PER_COLOUR_PER_ROBOT,
-                 options: SimOptions | None = None) -> None:
+                 options: SimOptions | None = None, give_up: float = GIVE_UP) -> None:
         behaviours = behaviours_from_table(_behaviour_table())
         if team is None:
             team = [(default_lts() if lts is None else lts, n_robots)]
@@ -160,6 +163,16 @@ class Foraging(TaskSim):
         self._sample_names = tuple(f"delivered_{c}" for c in COLOURS)  # sample()'s keys
         self._nearest_stack: np.ndarray | None = None  # (colours, n) nearest attractors, when stacked
         self._reach = self.robot.radius + ATTRACTOR_RADIUS + GRASP_MARGIN  # grasping distance
+        if not (np.isfinite(give_up) and give_up >= 0):
+            raise UsageError(f"give_up must be a finite number of seconds >= 0, got {give_up!r}")
+        self.give_up_steps = int(round(give_up / self.dt))  # 0: never give up (the paper's HOM_FOR)
+        self.give_ups = 0  # times an ACQUIRE_x robot gave up (an attribute: the metrics keep their keys)
+        # per robot and colour: closest approach of this acquisition, the step it was made, and
+        # the step until which the robot ignores the colour after giving up
+        self._best = np.full((n_robots, len(COLOURS)), np.inf)
+        self._since = np.zeros((n_robots, len(COLOURS)), dtype=np.int64)
+        self._ignore_until = np.zeros((n_robots, len(COLOURS)), dtype=np.int64)
+        self._ignoring_ends = 0  # the step after which no robot ignores any colour
 
     def _outside(self, pts: np.ndarray, obs: np.ndarray) -> np.ndarray:
         """`pts` with each point inside an obstacle (plus a robot radius) pushed out radially."""
@@ -250,8 +263,57 @@ class Foraging(TaskSim):
         return idx, dist
 
     def perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
+        """Releasers from what each robot sees (after any give-up); targets: attractors and bins."""
+        rel = self._perceive(pc)
+        return self._apply_give_up(rel) if self.give_up_steps else rel
+
+    def _acquiring(self) -> np.ndarray:
+        """Per robot: the colour index its current state acquires, or -1."""
+        if self._whole:
+            return self._acquires[0].take(self.groups[0].controller.states)
+        acquiring = np.full(self.n, -1, dtype=np.int8)
+        for g, acquires in zip(self.groups, self._acquires):
+            acquiring[g.rows] = acquires.take(g.controller.states)
+        return acquiring
+
+    def _apply_give_up(self, rel: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The give-up releaser: an ACQUIRE_x robot that came no GIVE_UP_PROGRESS closer to its x
+        attractor in `give_up` seconds (jammed round it by teammates, orbiting it on a unicycle) sees
+        no x attractor for the next `give_up` seconds, so not_x_visible sends it back to WANDER.
+        Progress is sampled every GIVE_UP_CHECK steps (the check is cheap beside the step then)."""
+        now = self.step_count
+        if now % GIVE_UP_CHECK == 0:
+            self._check_progress(now)
+        if now < self._ignoring_ends:
+            for ci, c in enumerate(COLOURS):
+                ignoring = self._ignore_until[:, ci] > now
+                if np.count_nonzero(ignoring):
+                    visible = rel[f"{c}_visible"] & ~ignoring
+                    rel[f"{c}_visible"] = visible
+                    rel[f"not_{c}_visible"] = ~(visible | (self.carrying_colour == ci))
+        return rel
+
+    def _check_progress(self, now: int) -> None:
+        """Record each acquiring robot's closest approach; start ignoring for those that made none."""
+        acquiring = self._acquiring()
+        for ci, c in enumerate(COLOURS):
+            dist = self._nearest[c][1]
+            mine = acquiring == ci
+            best, since = self._best[:, ci], self._since[:, ci]
+            better = ~mine | (dist < best - GIVE_UP_PROGRESS)
+            best[better] = np.where(mine[better], dist[better], np.inf)
+            since[better] = now
+            stuck = mine & (now - since >= self.give_up_steps)
+            if np.count_nonzero(stuck):
+                self.give_ups += int(np.count_nonzero(stuck))
+                self._ignore_until[stuck, ci] = now + self.give_up_steps
+                self._ignoring_ends = now + self.give_up_steps
+                best[stuck] = np.inf
+                since[stuck] = now
+
+    def _perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
         """Releasers from what each robot sees; targets: nearest attractors and the bins."""
-        if self.options.fov >= 360.0 and self.options.sensor_noise <= 0:
+        if self.sensors.perfect:
             kernel = compiled_kernels()
             if kernel is not None:  # the dense search and its releasers in one compiled loop
                 rel = self._perceive_compiled(kernel, pc)
@@ -269,9 +331,9 @@ class Foraging(TaskSim):
             visible = dist <= SENSOR_RANGE
             carrying = self.carrying_colour == ci
             seen = None
-            if self.options.fov < 360.0 or self.options.sensor_noise > 0:
-                seen = self.sensed(self.attractors[c][np.maximum(idx, 0)])
-                visible &= self.in_view(seen)
+            if not self.sensors.perfect:
+                seen, visible = self.look(c, self.attractors[c][np.maximum(idx, 0)], visible,
+                                          SENSOR_RANGE)
             rel[f"{c}_visible"] = visible
             rel[f"not_{c}_visible"] = ~(visible | carrying)
             rel[f"{c}_in_gripper"] = carrying
@@ -371,12 +433,7 @@ class Foraging(TaskSim):
                          self.carrying_colour, nearest, np.ascontiguousarray(self.pos),
                          *self._per_colour(), self._reach)
             return
-        if self._whole:  # per robot: colour index it acquires, or -1
-            acquiring = self._acquires[0].take(self.groups[0].controller.states)
-        else:
-            acquiring = np.full(self.n, -1, dtype=np.int8)
-            for g, acquires in zip(self.groups, self._acquires):
-                acquiring[g.rows] = acquires.take(g.controller.states)
+        acquiring = self._acquiring()
         reach = self.robot.radius + ATTRACTOR_RADIUS + GRASP_MARGIN
         free_hand = self.carrying < 0
         for ci, c in enumerate(COLOURS):
@@ -421,8 +478,9 @@ def build(team, robots: int, rng: np.random.Generator, **params) -> Foraging:
     robot = RobotSpec(**{k: own.pop(k, getattr(ROBOT, k)) for k in ("radius", "v_max", "a_max")})
     gains = RepulsionGains(**{k: own.pop(k, getattr(GAINS, k)) for k in ("eta", "rho_0")})
     attractors = own.pop("attractors", ATTRACTORS_PER_COLOUR_PER_ROBOT)
+    give_up = own.pop("give_up", GIVE_UP)
     if own:
         raise UsageError(f"foraging has no parameter {', '.join(own)}")
     team = None if team is None else [(default_lts() if lts is None else lts, k) for lts, k in team]
     return Foraging(None, robots, rng, robot=robot, gains=gains, team=team, attractors=attractors,
-                    options=options)
+                    options=options, give_up=give_up)

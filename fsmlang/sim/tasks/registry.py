@@ -8,6 +8,7 @@ plus its world class. Building a world imports the task's module only then (the 
 from __future__ import annotations
 
 import importlib
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
@@ -26,13 +27,18 @@ class Param:
     """A sweepable parameter: its default and its kind ("positive", "non-negative" or a choice tuple)."""
 
     default: object
-    kind: str | tuple[str, ...] = "positive"
+    kind: str | tuple[str, ...] = "positive"  # or "non-negative", "count", "probability", "range"
 
 
 # Parameters every task has: the robots' kinematics, their sensors and the releaser policy.
 COMMON_PARAMS: dict[str, Param] = {
     "kinematics": Param("holonomic", KINEMATICS),
-    "sensor_noise": Param(0.0, "non-negative"),  # [m] std dev of perceived positions
+    "sensor_noise": Param(0.0, "non-negative"),  # [m] std dev of perceived positions' error
+    "noise_tau": Param(0.0, "non-negative"),  # [s] its correlation time (AR(1)); 0: fresh each step
+    "sensor_bias": Param(0.0, "non-negative"),  # [m] std dev of each robot's constant offset
+    "miss_prob": Param(0.0, "probability"),  # chance a look misses an object it could see
+    "false_rate": Param(0.0, "non-negative"),  # [1/s] false detections per robot per second
+    "sensor_range": Param(math.inf, "range"),  # [m] detection range; inf: the task's own only
     "fov": Param(360.0, "positive"),  # [deg] field of view around the heading
     "policy": Param("spec-order", POLICIES),
     "obstacles": Param(0, "count"),  # random disc obstacles added to the task's own
@@ -77,7 +83,8 @@ TASKS: dict[str, Task] = {t.name: t for t in (
          lambda m: float(sum(m["delivered"].values())),
          {"radius": Param(0.15), "v_max": Param(0.5), "a_max": Param(1.0), "eta": Param(0.02),
           "rho_0": Param(0.5),
-          "attractors": Param(10.0)}),  # per colour per robot, = foraging.ATTRACTORS_PER_COLOUR_PER_ROBOT
+          "attractors": Param(10.0),  # per colour per robot, = foraging.ATTRACTORS_PER_COLOUR_PER_ROBOT
+          "give_up": Param(30.0, "non-negative")}),  # [s] = foraging.GIVE_UP; 0: never
     Task("soccer", "soccer:build", 10, 12000, "goal_difference", _goal_difference,
          {"opponent": Param("same", ("same", "paper"))}, fixed_robots=10, side=5),
     Task("formation", "formation:build", 4, 3000, "mean_position_error",

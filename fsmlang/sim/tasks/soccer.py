@@ -210,8 +210,9 @@ class Soccer(Tactics, BallPhysics, TaskSim):
     # ---- perception ----------------------------------------------------------------------------
     def perceive(self, pc: Percepts) -> dict[str, np.ndarray]:
         """Releasers per robot (their meaning depends on the role) and the steering targets."""
-        seen = self.sensed(np.broadcast_to(self.ball, self.pos.shape))  # each robot's view of the ball
-        in_view = self.in_view(seen)
+        # each robot's view of the ball: where it reports it, and whether it detects it at all
+        seen, in_view = self.look("ball", np.broadcast_to(self.ball, self.pos.shape),
+                                  reach=float(np.hypot(FIELD_LENGTH, FIELD_WIDTH)))
         dist = np.linalg.norm(self.pos - seen, axis=1)
         gap = dist - ROBOT.radius - BALL_RADIUS
         ball_in_sector = in_sectors(seen, self.lo, self.hi) & in_view
