@@ -8,14 +8,14 @@ import pytest
 from fsmlang.diagnostics import UsageError
 from fsmlang.model.lts import lts_from_labelled
 from fsmlang.sim import SimEnv, run_simulation
-from fsmlang.sim.tasks.foraging import HOM_FOR_STATES
+from fsmlang.sim.tasks.foraging import default_lts
 from fsmlang.sim.tasks.formation import slot_offsets
 
 
 def test_foraging_delivers_both_colours_and_visits_every_state():
     m = run_simulation("foraging", robots=4, steps=3000, seed=3)
     assert m["delivered"]["red"] > 0 and m["delivered"]["blue"] > 0
-    assert set(m["state_visits"]) == set(HOM_FOR_STATES)
+    assert set(m["state_visits"]) == set(default_lts().state_names)
     assert all(v > 0 for v in m["state_visits"].values())
     assert m["nan_events"] == 0 and m["steps"] == 3000 and m["seed"] == 3
 
@@ -124,3 +124,14 @@ def test_tree_and_dense_attractor_searches_agree(monkeypatch):
         seen = dist <= foraging.SENSOR_RANGE
         assert np.array_equal(seen, dist_dense <= foraging.SENSOR_RANGE)
         assert np.array_equal(idx[seen], idx_dense[seen])
+
+
+def test_foragings_default_team_is_read_from_the_shipped_spec_file(tmp_path, monkeypatch):
+    from fsmlang.sim import make_task
+    from fsmlang.sim.tasks import registry
+
+    assert make_task("foraging").groups[0].lts.name == "HOM_FOR"
+    text = (registry.SHIPPED_SPECS / "hom_for.fsp").read_text()
+    (tmp_path / "hom_for.fsp").write_text(text.replace("HOM_FOR ", "EDITED_FOR ", 1))
+    monkeypatch.setattr(registry, "SHIPPED_SPECS", tmp_path)
+    assert make_task("foraging").groups[0].lts.name == "EDITED_FOR"  # the file, not a copy in code

@@ -20,7 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ...diagnostics import UsageError
-from ...model.lts import LTS, lts_from_labelled
+from ...model.lts import LTS
 from ..dense import compiled_kernels
 from ..nearest import NearestFreeIndex
 from ..schemas import Percepts, behaviours_from_table
@@ -47,20 +47,16 @@ ROBOT = RobotSpec()  # radius 0.15 m, 0.5 m/s, 1 m/s^2
 GAINS = RepulsionGains()  # eta 0.02 m^2/s^2, rho_0 0.5 m
 DENSE_QUERY_MAX = 20_000  # robots x attractors below which nearest attractors are found densely
 
-# The paper's HOM_FOR (Table 1), used when no spec is given: (src, action, dst) in spec order.
-HOM_FOR_STATES = ("OFF", "WANDER", "ACQUIRE_RED", "DELIVER_RED", "ACQUIRE_BLUE", "DELIVER_BLUE")
-HOM_FOR_TRANSITIONS = (
-    (0, "on", 1), (1, "red_visible", 2), (1, "blue_visible", 4), (1, "off", 0),
-    (2, "red_in_gripper", 3), (2, "not_red_visible", 1), (3, "close_to_red_bin", 1),
-    (4, "blue_in_gripper", 5), (4, "not_blue_visible", 1), (5, "close_to_blue_bin", 1),
-)
+HOM_FOR_SPEC = "hom_for.fsp"  # the paper's HOM_FOR (Table 1), shipped with the package
 RELEASERS = ("on", "red_visible", "blue_visible", "off", "red_in_gripper", "not_red_visible",
              "close_to_red_bin", "blue_in_gripper", "not_blue_visible", "close_to_blue_bin")
 
 
 def default_lts() -> LTS:
-    """HOM_FOR as printed in the paper."""
-    return lts_from_labelled("HOM_FOR", HOM_FOR_STATES, HOM_FOR_TRANSITIONS)
+    """HOM_FOR as printed in the paper, read from its shipped spec file (one source: specs/hom_for.fsp)."""
+    from .registry import shipped_spec
+
+    return shipped_spec(HOM_FOR_SPEC)
 
 
 def _behaviour_table() -> dict:
