@@ -12,12 +12,15 @@ robots that behave alike:
 Two behavioural differences, under their own names:
 
 * ``social_entropy`` (Balch's sense: difference of *policies*): the distance between two robots'
-  controllers is the fraction of situations in which they choose different behaviours. A situation
-  is a current state (any state of the team's specs) and a truth value for every releaser of the
-  team's specs; a controller's choice there is the state it moves to under its releaser policy (or
-  stays in; a controller without that state is "elsewhere"), and with the fair policy a distribution
-  over those, compared by total variation. Identical specs are at distance 0 whatever they happened
-  to meet; a red and a blue specialist differ wherever one would collect and the other not.
+  controllers is the fraction of situations in which they choose different behaviours, each
+  situation weighted by how often the team's robots met it in the run (sim/situations.py;
+  ``social_entropy_uniform`` weighs every situation alike, ones perception never produces included).
+  A situation is a current state (any state of the team's specs) and a truth value for every
+  releaser of the team's specs; a controller's choice there is the state it moves to under its
+  releaser policy (or stays in; a controller without that state is "elsewhere"), and with the fair
+  policy a distribution over those, compared by total variation. Identical specs are at distance 0
+  whatever they happened to meet; a red and a blue specialist differ wherever one would collect and
+  the other not.
 * ``occupancy_entropy`` (the earlier measure, a difference of *outcomes*): the total-variation
   distance between two robots' state-occupancy distributions (the fractions of the run spent in each
   state). Robots running one spec differ by what they met, so identical HOM_FOR robots score > 0.
@@ -151,22 +154,29 @@ def _valuations(k: int) -> np.ndarray:
 
 
 def _choices(table, policy: str, states: Sequence[str], releasers: Sequence[str],
-             valuations: np.ndarray) -> np.ndarray:
-    """(situations, outcomes) probabilities of the next state; outcomes are `states` + elsewhere."""
+             where: np.ndarray, valuations: np.ndarray) -> np.ndarray:
+    """(situations, outcomes) probabilities of the next state; outcomes are `states` + elsewhere.
+
+    Situation i is state `states[where[i]]` with the releasers `valuations[i]` (columns `releasers`).
+    """
     from ..controller.runtime import NOT_ENABLED
 
     m, n_out = len(valuations), len(states) + 1
-    out = np.zeros((len(states) * m, n_out))
+    out = np.zeros((m, n_out))
     cols = [releasers.index(r) for r in table.releasers]
     own = {name: k for k, name in enumerate(table.state_names)}
     nxt = np.array(table.next_state, dtype=np.intp).reshape(len(table.state_names), len(cols))
     for si, s in enumerate(states):
-        block = out[si * m:(si + 1) * m]
+        sel = np.flatnonzero(where == si)
+        if len(sel) == 0:
+            continue
+        block = np.zeros((len(sel), n_out))
         if s not in own:
             block[:, -1] = 1.0  # this controller is never in s
+            out[sel] = block
             continue
         row = nxt[own[s]]
-        live = valuations[:, cols] & (row != NOT_ENABLED)  # (m, k_c)
+        live = valuations[sel][:, cols] & (row != NOT_ENABLED)  # (m_s, k_c)
         target = np.array([states.index(table.state_names[d]) if d >= 0 else si for d in row],
                           dtype=np.intp)
         count = live.sum(axis=1)
@@ -174,18 +184,41 @@ def _choices(table, policy: str, states: Sequence[str], releasers: Sequence[str]
         if policy == "fair":
             weight = live / np.maximum(count, 1)[:, None]
             for j in range(len(cols)):
-                np.add.at(block, (np.arange(m), np.full(m, target[j])), weight[:, j])
+                np.add.at(block, (np.arange(len(sel)), np.full(len(sel), target[j])), weight[:, j])
         else:  # spec order: the first true enabled releaser in the controller's own order
             first = live.argmax(axis=1)
             fired = count > 0
             block[np.flatnonzero(fired), target[first[fired]]] = 1.0
+        out[sel] = block
     return out
 
 
-def policy_differences(specs: Sequence, policy: str = "spec-order") -> np.ndarray:
+def _situation_rows(states: list[str], releasers: list[str], situations
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """(state index per situation, (m, k) valuations over `releasers`, weights or None = uniform).
+
+    Uniform: every state with every truth assignment (state-major). Visited (a
+    sim.situations.Situations): its rows, a releaser it does not record counted false."""
+    if situations is None:
+        vals = _valuations(len(releasers))
+        return np.repeat(np.arange(len(states)), len(vals)), np.tile(vals, (len(states), 1)), None
+    for s in situations.states:
+        if s not in states:
+            states.append(s)  # met but in no controller: every controller is "elsewhere"
+    vals = np.zeros((len(situations.states), len(releasers)), dtype=bool)
+    for j, r in enumerate(releasers):
+        if r in situations.releasers:
+            vals[:, j] = situations.valuations[:, situations.releasers.index(r)]
+    where = np.array([states.index(s) for s in situations.states], dtype=np.intp)
+    return where, vals, np.asarray(situations.weights, float)
+
+
+def policy_differences(specs: Sequence, policy: str = "spec-order", situations=None) -> np.ndarray:
     """(robots, robots) fraction of situations in which two robots' controllers choose differently.
 
     `specs[i]` is robot i's LTS (or controller table); robots on one spec are at distance 0.
+    `situations`: None weighs every (state, releaser valuation) alike; a sim.situations.Situations
+    weighs each by how often the team met it (an empty one gives distance 0: nothing was met).
     """
     from ..controller.table import ControllerTable, controller_table
 
@@ -196,11 +229,16 @@ def policy_differences(specs: Sequence, policy: str = "spec-order") -> np.ndarra
     for t in tables:
         states += [s for s in t.state_names if s not in states]
         releasers += [r for r in t.releasers if r not in releasers]
-    vals = _valuations(len(releasers))
-    choice = [_choices(t, policy, states, releasers, vals) for t in tables]
+    where, vals, weights = _situation_rows(states, releasers, situations)
+    choice = [_choices(t, policy, states, releasers, where, vals) for t in tables]
     d = np.zeros((len(tables), len(tables)))
+    total = None if weights is None else float(weights.sum())
     for i, j in itertools.combinations(range(len(tables)), 2):
-        d[i, j] = d[j, i] = 0.5 * np.abs(choice[i] - choice[j]).sum(axis=1).mean()
+        differ = 0.5 * np.abs(choice[i] - choice[j]).sum(axis=1)
+        if weights is None:
+            d[i, j] = d[j, i] = differ.mean()
+        else:
+            d[i, j] = d[j, i] = float(differ @ weights) / total if total else 0.0
     index = {id(x): k for k, x in enumerate(distinct)}
     which = np.array([index[id(x)] for x in specs], dtype=np.intp)
     return d[np.ix_(which, which)]
@@ -208,12 +246,17 @@ def policy_differences(specs: Sequence, policy: str = "spec-order") -> np.ndarra
 
 def team_diversity(trace: Iterable[Mapping], initial_states: Sequence[str], steps: int,
                    spec_of_robot: Sequence[str], controllers: Sequence | None = None,
-                   policy: str = "spec-order") -> dict[str, float]:
-    """The diversity columns of one run: Balch's hierarchic entropy of the controllers
-    (`controllers[i]`: robot i's LTS), the same over state occupancy, simple entropy by spec."""
+                   policy: str = "spec-order", situations=None) -> dict[str, float]:
+    """The diversity columns of one team's run: Balch's hierarchic entropy of the controllers
+    (`controllers[i]`: robot i's LTS) over the situations the team met (`situations`, a
+    sim.situations.Situations; social_entropy) and over every situation alike
+    (social_entropy_uniform), the same over state occupancy, and the simple entropy by spec."""
     _, occ = occupancy_from_trace(trace, initial_states, steps)
     out = {"occupancy_entropy": hierarchic_social_entropy(behavioural_differences(occ)),
            "caste_entropy": simple_social_entropy(spec_of_robot)}
     if controllers is not None:
-        out["social_entropy"] = hierarchic_social_entropy(policy_differences(controllers, policy))
+        uniform = hierarchic_social_entropy(policy_differences(controllers, policy))
+        out["social_entropy"] = uniform if situations is None else \
+            hierarchic_social_entropy(policy_differences(controllers, policy, situations))
+        out["social_entropy_uniform"] = uniform
     return out

@@ -20,7 +20,8 @@ KEY_COLUMNS = ("task", "specs", "robots", "seed", "steps")
 # what identifies a run for resumption (with the parameters): the spec's content, not its path text
 RUN_KEY_COLUMNS = ("task", "robots", "seed", "steps", "spec_sha256", "fsmlang")
 # after the key, before the metrics
-LEAD_COLUMNS = ("team", "social_entropy", "occupancy_entropy", "caste_entropy")
+LEAD_COLUMNS = ("team", "diversity_of", "social_entropy", "social_entropy_uniform", "occupancy_entropy",
+                "caste_entropy")
 RESULTS_NAME = "results.csv"
 
 Row = dict[str, str]

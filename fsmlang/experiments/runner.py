@@ -55,24 +55,51 @@ def team_label(run: Run) -> str:
     return ",".join(parts)
 
 
-def run_one(run: Run) -> dict[str, object]:
-    """Simulate `run` and return its row: key columns, team, diversity and flattened metrics."""
-    sim = build_sim(run)
-    initial = sim.states_by_robot()
-    for _ in range(run.steps):
-        sim.step()
+def team_rows(sim) -> dict[str, list[int]]:
+    """The robots of each team of `sim`, teams in order (soccer: west, then east)."""
+    out: dict[str, list[int]] = {}
+    for r, team in enumerate(sim.teams_of_robots()):
+        out.setdefault(team, []).append(r)
+    return out
+
+
+def diversity_columns(sim, initial: list[str], steps: int) -> dict[str, object]:
+    """Diversity per team: the first team's (the one a sweep's team plays: soccer's west) under the
+    plain names with `diversity_of` naming it; any other team's prefixed by its name (east_...)."""
     spec_of_robot = [""] * sim.n
+    controllers = [None] * sim.n
     for group in sim.groups:  # castes for the simple entropy: robots partitioned by their spec
         for r in group.rows:
             spec_of_robot[int(r)] = group.lts.name
+            controllers[int(r)] = group.lts
+    out: dict[str, object] = {}
+    for k, (team, rows) in enumerate(team_rows(sim).items()):
+        number = {r: i for i, r in enumerate(rows)}  # the team's robots renumbered 0..len-1
+        trace = [{**e, "robot": number[e["robot"]]} for e in sim.trace if e["robot"] in number]
+        situations = None if sim.situations is None else sim.situations.of_team(team)
+        columns = team_diversity(trace, [initial[r] for r in rows], steps,
+                                 [spec_of_robot[r] for r in rows], [controllers[r] for r in rows],
+                                 sim.options.policy, situations)
+        if k == 0:
+            out["diversity_of"] = team
+            out.update(columns)
+        else:
+            out.update({f"{team}_{name}": v for name, v in columns.items()})
+    return out
+
+
+def run_one(run: Run) -> dict[str, object]:
+    """Simulate `run` and return its row: key columns, team, diversity and flattened metrics."""
+    from ..sim.situations import SituationLog
+
+    sim = build_sim(run)
+    sim.situations = SituationLog(sim.teams_of_robots())
+    initial = sim.states_by_robot()
+    for _ in range(run.steps):
+        sim.step()
     row: dict[str, object] = dict(run.key_fields())
     row["team"] = team_label(run)
-    controllers = [None] * sim.n
-    for group in sim.groups:
-        for r in group.rows:
-            controllers[int(r)] = group.lts
-    row.update(team_diversity(sim.trace, initial, run.steps, spec_of_robot, controllers,
-                              sim.options.policy))
+    row.update(diversity_columns(sim, initial, run.steps))
     for name, value in flatten_metrics(sim.metrics()).items():
         row.setdefault(name, value)  # a metric that repeats a parameter (formation's shape) is dropped
     return row

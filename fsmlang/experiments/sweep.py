@@ -68,7 +68,7 @@ def _metric_names(runs: Sequence[Run]) -> set[str]:
             raise UsageError(f"{run.task} with {dict(run.params)}: {e}") from None
         sim.step()
         names.update(flatten_metrics(sim.metrics()))
-    return names | {"social_entropy", "occupancy_entropy", "caste_entropy"}
+    return names | {"social_entropy", "social_entropy_uniform", "occupancy_entropy", "caste_entropy"}
 
 
 def run_sweep(task: str, out_dir: str | Path, specs: Sequence[str] = (), teams: Sequence[str] = (),

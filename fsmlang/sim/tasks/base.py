@@ -182,11 +182,16 @@ class TaskSim(ABC):
         self.history: list[dict] = []
         self.last_percepts: Percepts | None = None
         self._dense: DenseField | None = None  # small teams' all-pairs field, built at the first step
+        self.situations = None  # a sim.situations.SituationLog to fill each step, when attached
 
     @property
     def n(self) -> int:
         """Number of robots."""
         return len(self.pos)
+
+    def teams_of_robots(self) -> list[str]:
+        """The team each robot plays for (one team, "team", unless the task has sides)."""
+        return ["team"] * self.n
 
     def states_by_robot(self) -> list[str]:
         """The FSM state name of every robot, robot order."""
@@ -279,7 +284,7 @@ class TaskSim(ABC):
             self.wander, self.wander_timer, self.rng, self.dt, WANDER_PERSISTENCE)
         pc = Percepts(self.pos, self.vel, self.robot.v_max, self.robot.radius, rep.force,
                       self.wander, self.arena.obstacles, pairs)
-        releasers = self.perceive(pc)
+        releasers = self._releasers_of(pc)
         self.last_percepts = pc  # what the behaviours saw this step (force maps read it)
         acc = np.zeros((self.n, 2))
         for g in self.groups:
@@ -324,6 +329,13 @@ class TaskSim(ABC):
         sample = self.sample()
         if sample:
             self.history.append({"step": self.step_count, **sample})
+
+    def _releasers_of(self, pc: Percepts) -> dict[str, np.ndarray]:
+        """perceive(pc), counted into the situation log (if one is attached) before anything moves."""
+        releasers = self.perceive(pc)
+        if self.situations is not None:
+            self.situations.record(self.groups, releasers)
+        return releasers
 
     def _record(self, g: Group, changed: np.ndarray, before: np.ndarray, after: np.ndarray) -> None:
         """Trace and count the state changes of `g`'s robots `changed`, then tell the task."""

@@ -204,6 +204,10 @@ class Soccer(Tactics, BallPhysics, TaskSim):
                 ctl.releasers else np.zeros(len(ctl.state_names), bool)
             self._kinds.append(kick_kinds(ctl.state_names, hit))
 
+    def teams_of_robots(self) -> list[str]:
+        """West's five, then east's (TEAM_NAMES)."""
+        return [TEAM_NAMES[int(t)] for t in self.team]
+
     def _kickoff_positions(self, rng: np.random.Generator) -> np.ndarray:
         return self.home + rng.normal(0.0, 0.02, self.home.shape)
 
