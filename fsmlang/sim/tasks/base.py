@@ -119,6 +119,16 @@ def make_team_controller(lts: LTS, n: int):
 Releaser = Callable[[np.ndarray], np.ndarray]  # rows -> bool per row
 
 
+@dataclass(frozen=True)
+class Sensed:
+    """What the first half of a step found, for its second half (TaskSim.sense -> TaskSim.act)."""
+
+    pairs: object  # the neighbour pairs of this step's positions
+    dense: DenseField | None  # the small-team field, when it computed the repulsion
+    pc: Percepts
+    releasers: dict[str, np.ndarray]  # releaser name -> bool (n,)
+
+
 @dataclass
 class Group:
     """Robots (`rows`) that run one spec, with its controller, behaviours and releasers."""
@@ -264,7 +274,11 @@ class TaskSim(ABC):
 
     # ---- the step ------------------------------------------------------------------------------
     def step(self) -> None:
-        """Advance the world by one fixed time step."""
+        """Advance the world by one fixed time step: sense, then act on what was sensed."""
+        self.act(self.sense())
+
+    def sense(self) -> Sensed:
+        """The step's first half: repulsion, wander headings, perception and releasers."""
         step_taken()
         n = self.n
         dense = None
@@ -286,6 +300,17 @@ class TaskSim(ABC):
                       self.wander, self.arena.obstacles, pairs)
         releasers = self._releasers_of(pc)
         self.last_percepts = pc  # what the behaviours saw this step (force maps read it)
+        return Sensed(pairs, dense, pc, releasers)
+
+    def act(self, sensed: Sensed, choose: Callable | None = None, steer: Callable | None = None
+            ) -> None:
+        """The step's second half: controllers, behaviours, physics, task events, records.
+
+        The learning interfaces (sim/envs) take over here: `choose(group)` gives the group's rows
+        a next state each (an index of its controller's states, -1: the spec's own choice) after
+        the controller has stepped; `steer(acc)` rewrites the (n, 2) accelerations in place.
+        """
+        pairs, dense, pc, releasers = sensed.pairs, sensed.dense, sensed.pc, sensed.releasers
         acc = np.zeros((self.n, 2))
         for g in self.groups:
             ctl = g.controller
@@ -298,11 +323,34 @@ class TaskSim(ABC):
                                          ctl.releasers)
             before = ctl.states.copy()
             ctl.step(matrix)
+            if choose is not None:
+                self._chosen(g, choose(g), before)
             after = ctl.states
             changed = before != after
             if np.count_nonzero(changed):  # most steps change no state
                 self._record(g, changed.nonzero()[0], before, after)
             g.plan.write(pc, after, None if whole else g.rows, acc)
+        if steer is not None:
+            steer(acc)
+        self._move(acc, pairs, dense)
+        self.step_count += 1
+        self.after_move()
+        sample = self.sample()
+        if sample:
+            self.history.append({"step": self.step_count, **sample})
+
+    def _chosen(self, g: Group, chosen: np.ndarray, before: np.ndarray) -> None:
+        """Put `g`'s robots in the states `chosen` for them (-1: keep the controller's move), each
+        move labelled with the first of its releasers that leads there (-1 for staying)."""
+        ctl = g.controller
+        for k in np.flatnonzero(chosen >= 0):
+            target = int(chosen[k])
+            leads = np.flatnonzero(ctl.next_table[before[k]] == target)
+            ctl.states[k] = target
+            ctl.last_actions[k] = int(leads[0]) if target != before[k] and len(leads) else -1
+
+    def _move(self, acc: np.ndarray, pairs, dense) -> None:
+        """Integrate the accelerations `acc` (non-finite rows zeroed and counted) and resolve contacts."""
         finite = np.isfinite(acc)
         bad = None if np.count_nonzero(finite) == finite.size else ~finite.all(axis=1)
         if bad is not None:
@@ -324,11 +372,6 @@ class TaskSim(ABC):
         if self.options.kinematics == "holonomic" and self.options.fov < 360.0:
             moving = np.einsum("ij,ij->i", self.vel, self.vel) > 1e-12
             self.heading[moving] = np.arctan2(self.vel[moving, 1], self.vel[moving, 0])
-        self.step_count += 1
-        self.after_move()
-        sample = self.sample()
-        if sample:
-            self.history.append({"step": self.step_count, **sample})
 
     def _releasers_of(self, pc: Percepts) -> dict[str, np.ndarray]:
         """perceive(pc), counted into the situation log (if one is attached) before anything moves."""
