@@ -1,4 +1,5 @@
-"""A gym-like front to the three tasks: make_task() builds one from checked arguments; SimEnv steps it.
+"""A gym-like front to the three tasks: make_task() builds one from checked arguments; SimEnv steps it
+(for learning, fsmlang.sim.envs has PettingZoo and Gymnasium environments).
 
     env = SimEnv("formation", seed=1)
     obs = env.reset(); obs, reward, done, info = env.step()

@@ -133,6 +133,7 @@ class Foraging(TaskSim):
         self.carrying_colour = np.full(n_robots, -1, dtype=np.int8)  # index into COLOURS
         self.switched_on = np.ones(n_robots, dtype=bool)
         self.delivered = {c: 0 for c in COLOURS}
+        self.delivered_by = np.zeros(n_robots, dtype=np.int64)  # attractors each robot delivered
         self._nearest: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         # attractor trees kept across steps; answers remembered per robot
         self._index = {c: NearestFreeIndex(n_robots) for c in COLOURS}
@@ -415,6 +416,7 @@ class Foraging(TaskSim):
                 self.attractor_status[c][k] = 2
                 self.attractors[c][k] = self.bins[c]
                 self.delivered[c] += 1
+                self.delivered_by[r] += 1
                 self.carrying[r] = -1
                 self.carrying_colour[r] = -1
 
