@@ -15,7 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-MAX_RELEASERS = 62  # a valuation is packed into one int64 code
+MAX_RELEASERS = 40  # a situation is packed into one int64: team | state (16 bits) | releasers
+STATE_BITS = 16
+BUFFERED = 1 << 20  # situation codes held before they are folded into counts
 
 
 @dataclass(frozen=True)
@@ -30,37 +32,74 @@ class Situations:
 
 
 class SituationLog:
-    """Robot-step counts of (team, state, releaser valuation), filled by TaskSim.step."""
+    """Robot-step counts of (team, state, releaser valuation), filled by TaskSim.step.
+
+    A step only packs each robot's situation into an int64 code and buffers it (cheap beside the
+    step); codes are counted when BUFFERED have gathered and when the counts are read.
+    """
 
     def __init__(self, team_of_robot: Sequence[str]) -> None:
         self.teams = tuple(dict.fromkeys(team_of_robot))
         self._team = np.array([self.teams.index(t) for t in team_of_robot], dtype=np.int64)
         self.releasers: tuple[str, ...] | None = None  # fixed at the first record (sorted names)
-        self._bits: np.ndarray | None = None
-        self.counts: dict[tuple[int, str, int], int] = {}  # (team index, state, code) -> robot-steps
+        self._state_names: list[tuple[str, ...]] = []  # per group, its controller's states
+        self._buffer: list[list[np.ndarray]] = []  # per group, codes not yet counted
+        self._buffered = 0
+        self._counts: list[dict[int, int]] = []  # per group, code -> robot-steps
 
     def record(self, groups: Sequence, releasers: Mapping[str, np.ndarray]) -> None:
-        """Count each group's robots' (team, current state, releaser valuation) of this step."""
+        """Buffer each group's robots' (team, current state, releaser valuation) of this step."""
         if self.releasers is None:
-            self.releasers = tuple(sorted(releasers))[:MAX_RELEASERS]
-            self._bits = np.left_shift(1, np.arange(len(self.releasers), dtype=np.int64))
-        for g in groups:
-            rows = g.rows
-            truth = np.stack([np.asarray(releasers[r], bool)[rows] for r in self.releasers], axis=1)
-            code = truth.astype(np.int64) @ self._bits
-            keys = np.stack([self._team[rows], g.controller.states.astype(np.int64), code])
-            found, counts = np.unique(keys, axis=1, return_counts=True)
-            names = g.controller.state_names
-            for (team, state, c), k in zip(found.T.tolist(), counts.tolist()):
-                key = (team, names[state], c)
-                self.counts[key] = self.counts.get(key, 0) + k
+            names = tuple(sorted(releasers))
+            if len(names) > MAX_RELEASERS:
+                raise ValueError(f"a situation log packs at most {MAX_RELEASERS} releasers, "
+                                 f"got {len(names)}")
+            self.releasers = names
+            self._state_names = [tuple(g.controller.state_names) for g in groups]
+            self._buffer = [[] for _ in groups]
+            self._counts = [{} for _ in groups]
+            k = len(names)
+            self._team_bits = self._team << (k + STATE_BITS)
+            self._bits = np.left_shift(1, np.arange(k, dtype=np.int64))
+        k = len(self.releasers)
+        truth = np.stack([releasers[name] for name in self.releasers], axis=1)  # (n, k) bool
+        code = truth.view(np.uint8) @ self._bits  # one small matrix product packs the bits
+        code |= self._team_bits
+        for gi, g in enumerate(groups):
+            states = g.controller.states.astype(np.int64) << k
+            self._buffer[gi].append(states | code[g.rows] if len(g.rows) != len(code) or not
+                                    g.covers_all else states | code)
+            self._buffered += len(g.rows)
+        if self._buffered >= BUFFERED:
+            self._fold()
+
+    def _fold(self) -> None:
+        """Count the buffered codes."""
+        for gi, parts in enumerate(self._buffer):
+            if not parts:
+                continue
+            found, counts = np.unique(np.concatenate(parts), return_counts=True)
+            into = self._counts[gi]
+            for c, m in zip(found.tolist(), counts.tolist()):
+                into[c] = into.get(c, 0) + m
+            parts.clear()
+        self._buffered = 0
 
     def of_team(self, team: str) -> Situations:
         """The situations the robots of `team` met, with how often."""
+        self._fold()
         t = self.teams.index(team)
-        items = sorted((s, c, k) for (tt, s, c), k in self.counts.items() if tt == t)
         names = self.releasers or ()
-        codes = np.array([c for _, c, _ in items], dtype=np.int64)
-        vals = ((codes[:, None] >> np.arange(len(names), dtype=np.int64)) & 1).astype(bool)
-        return Situations(tuple(s for s, _, _ in items), vals.reshape(len(items), len(names)),
-                          names, np.array([k for _, _, k in items], dtype=float))
+        k = len(names)
+        merged: dict[tuple[str, int], int] = {}
+        for states, counts in zip(self._state_names, self._counts):
+            for c, m in counts.items():
+                if c >> (k + STATE_BITS) != t:
+                    continue
+                key = (states[(c >> k) & ((1 << STATE_BITS) - 1)], c & ((1 << k) - 1))
+                merged[key] = merged.get(key, 0) + m
+        items = sorted(merged.items())
+        codes = np.array([c for (_, c), _ in items], dtype=np.int64)
+        vals = ((codes[:, None] >> np.arange(k, dtype=np.int64)) & 1).astype(bool)
+        return Situations(tuple(s for (s, _), _ in items), vals.reshape(len(items), k), names,
+                          np.array([m for _, m in items], dtype=float))
