@@ -29,6 +29,8 @@ BENCHMARKS = [
      ["--runs", "1", "--progress"]),
     ("team controller", "bench_controller.py", [], []),
     ("simulator", "bench_sim.py", [], ["--repeats", "2"]),
+    ("realism: unicycle foraging beside holonomic, seeds 0-9", "bench_realism.py", [],
+     ["--seeds", "3"]),
     ("controller synthesis: N robots sharing a bin", "bench_synthesis.py", ["--runs", "1"],
      ["--runs", "1", "-n", "2", "4", "6"]),
     ("studio: diagnostics latency, with and without a big check", "bench_studio.py", [],

@@ -22,3 +22,20 @@ def test_the_seed_2_jam_stalls_without_give_up_and_clears_with_it():
 
 def test_the_default_holonomic_run_never_gives_up_here():
     assert _delivered(1500) == (_delivered(1500, give_up=0.0)[0], 0)
+
+
+def test_unicycle_robots_with_realistic_sensors_still_forage():
+    """A 180-degree view, a 0.1 m error correlated over 2 s and one look in ten missed, on a unicycle:
+    at least half the holonomic deliveries over seeds 0-2 (3,000 steps, seeds 0-9: 0.7-1.1 of them)."""
+    realistic = {"kinematics": "unicycle", "fov": 180.0, "sensor_noise": 0.1, "noise_tau": 2.0,
+                 "miss_prob": 0.1}
+    totals = []
+    for params in ({}, realistic):
+        total = 0
+        for seed in range(3):
+            sim = make_task("foraging", robots=4, seed=seed, **params)
+            for _ in range(1000):
+                sim.step()
+            total += sum(sim.delivered.values())
+        totals.append(total)
+    assert totals[1] >= totals[0] / 2 > 0
