@@ -100,3 +100,16 @@ def test_perfect_sensors_leave_the_run_bit_identical_to_the_default():
         a.step()
         b.step()
     assert np.array_equal(a.pos, b.pos) and a.trace == b.trace
+
+
+def test_a_biased_ball_sensor_spoils_soccer_kicks():
+    def kicks(**params) -> int:
+        total = 0
+        for seed in range(2):
+            sim = make_task("soccer", seed=seed, **params)
+            for _ in range(600):
+                sim.step()
+            total += sum(sim.metrics()["kicks"].values())
+        return total
+
+    assert kicks(sensor_bias=0.2) <= kicks() / 2  # a 0.2 m offset misses a 0.02 m ball
