@@ -92,7 +92,7 @@ _BOUNDS = {"radius": (5, "m"), "v_max": (50, "m/s"), "a_max": (500, "m/s^2"),
            "eta": (1e3, "m^2/s^2"), "rho_0": (50, "m"), "spacing": (100, "m"),
            "sensor_noise": (100, "m"), "fov": (360, "deg"), "attractors": (1000, "per colour per robot"),
            "obstacles": (10_000, "obstacles"), "noise_tau": (1e4, "s"), "sensor_bias": (100, "m"),
-           "false_rate": (1e3, "1/s")}
+           "false_rate": (1e3, "1/s"), "give_up": (1e5, "s")}
 
 
 def _param_parser(name: str, kind):
