@@ -43,11 +43,18 @@ def summarise(rows: Sequence[Mapping[str, str]], column: str, param_names: Seque
     return {c: {n: np.array(v) for n, v in sorted(per.items())} for c, per in out.items()}
 
 
+def measured_team(rows: Sequence[Mapping[str, str]]) -> str:
+    """The label suffix ' (west)' when the rows' diversity columns measure one side (soccer), else ''."""
+    teams = {r.get("diversity_of", "") for r in rows}
+    return f" ({teams.pop()})" if len(teams) == 1 and next(iter(teams)) not in ("", "team") else ""
+
+
 def summary_table(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequence[str]) -> str:
     """A Markdown table: configuration, robots, runs, metric and social entropy as mean ± sd."""
     values = summarise(rows, metric, param_names)
     entropy = summarise(rows, "social_entropy", param_names)
-    lines = [f"| configuration | robots | runs | {metric} | social_entropy |", "|---|---:|---:|---:|---:|"]
+    lines = [f"| configuration | robots | runs | {metric} | social_entropy{measured_team(rows)} |",
+             "|---|---:|---:|---:|---:|"]
     for config, per in values.items():
         for n, v in per.items():
             e = entropy.get(config, {}).get(n, np.array([]))
@@ -76,7 +83,8 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], metric: str, param_names: Sequ
     task = rows[0]["task"] if rows else ""
     steps = sorted({r["steps"] for r in rows}, key=int)
     for ax, column, title in ((panels[0], metric, f"{metric}"),
-                              (panels[1], "social_entropy", "hierarchic social entropy [bits]")):
+                              (panels[1], "social_entropy",
+                               f"hierarchic social entropy{measured_team(rows)} [bits]")):
         configs = summarise(rows, column, param_names)
         for k, (config, per) in enumerate(configs.items()):
             # configurations side by side at each size, so their bars and dots do not hide each other

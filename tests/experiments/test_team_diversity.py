@@ -75,3 +75,12 @@ def test_the_diversity_sweep_script_runs_on_a_tiny_size(tmp_path):
     assert lines[0].startswith("specialists,seed,team,delivered,social_entropy")
     assert [line.split(",")[0] for line in lines[1:]] == ["0", "1", "2"]  # 0...N specialists
     assert float(lines[1].split(",")[4]) == 0.0  # all generalists: no diversity
+
+
+def test_the_summary_table_says_which_team_its_entropy_measures():
+    from fsmlang.experiments.plots import summary_table
+
+    row = {"task": "soccer", "specs": "x", "robots": "10", "goal_difference": "1",
+           "social_entropy": "0.0", "diversity_of": "west"}
+    assert "| social_entropy (west) |" in summary_table([row], "goal_difference", [])
+    assert "| social_entropy |" in summary_table([{**row, "diversity_of": "team"}], "goal_difference", [])
