@@ -119,3 +119,21 @@ def test_the_docs_learning_example_runs(capsys):
     lines = capsys.readouterr().out.splitlines()
     assert [line.split(":")[0] for line in lines] == ["episode 0", "episode 1", "episode 2",
                                                        "random soccer"]
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_every_masked_choice_is_the_next_state(task):
+    env = parallel_env(task, action="state", max_steps=60)
+    obs, _ = env.reset(seed=2)
+    rng = np.random.default_rng(0)
+    moves = 0
+    while env.agents:
+        actions = {a: int(rng.choice(np.flatnonzero(obs[a]["action_mask"]))) for a in env.agents}
+        before = {a: int(obs[a]["state"]) for a in env.agents}
+        obs, *_ = env.step(actions)
+        assert all(int(obs[a]["state"]) == actions[a] for a in actions)
+        assert all(obs[a]["action_mask"][actions[a]] == 1 for a in actions)  # staying stays allowed
+        moves += sum(actions[a] != before[a] for a in actions)
+    assert moves > 0
+    labels = set(env.core.releaser_names) | {"reset"}  # soccer's restarts send players to OFF
+    assert all(e["action"] in labels for e in env.core.sim.trace if "action" in e)
