@@ -83,9 +83,10 @@ def _forage(steps: int = 1200, **params) -> tuple[int, int]:
 
 def test_each_model_changes_foraging_where_it_should():
     perfect, perfect_visits = _forage()
-    fresh, _ = _forage(sensor_noise=0.5)
-    correlated, _ = _forage(sensor_noise=0.5, noise_tau=10.0)
-    assert correlated <= 0.9 * fresh  # a slow error misleads; a fresh one averages out
+    fresh, _ = _forage(sensor_noise=1.0)  # seeds 0-2: 70 perfect, 64 fresh, 41 correlated
+    correlated, _ = _forage(sensor_noise=1.0, noise_tau=30.0)
+    assert fresh >= 0.8 * perfect  # 1 m of fresh noise averages out (issue 32: "barely matters")
+    assert correlated <= 0.8 * fresh  # the same 1 m drifting over 30 s misleads
     assert _forage(sensor_bias=0.5)[0] <= 0.7 * perfect
     assert _forage(sensor_range=1.0)[0] < perfect
     assert _forage(miss_prob=0.5)[1] >= 5 * perfect_visits  # ACQUIRE <-> WANDER at every miss
