@@ -84,6 +84,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"fsmlang {__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
     sub.required = True
+    parser.verb_parsers = {}  # verb -> its parser, which reports what is wrong with its arguments
     for verb, text in VERBS.items():
         if only is not None and verb != only:
             continue  # only `fsmlang --help` and an unknown verb list the verbs
@@ -94,6 +95,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         mod.register(p)
         _add_limits(p)
         p.set_defaults(_run=mod.run)
+        parser.verb_parsers[verb] = p
     return parser
 
 
@@ -212,7 +214,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     ends_process = argv is None  # the console script (or python -m): the process ends with main
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(_chosen_verb(argv))
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:  # said by the verb's parser (its usage, `fsmlang VERB: error: ...`) when past the verb
+        verb_at = argv.index(args.verb)
+        said_by = parser if any(a in argv[:verb_at] for a in unknown) else parser.verb_parsers[args.verb]
+        said_by.error(f"unrecognized arguments: {' '.join(unknown)}")
     quick = ends_process and args.verb in _QUICK_EXIT
     args._keep = [] if quick else None  # what the verb leaves unfreed, alive until _exit_now
     install_signal_cleanup()

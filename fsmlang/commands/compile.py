@@ -20,7 +20,7 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="the process or composite to compile (default: the spec's default target)")
     parser.add_argument("-o", "--output", metavar="OUT",
                         help="where to write the code (atomically); standard output when absent or -")
-    parser.add_argument("--format", choices=("python", "json", "c"),
+    parser.add_argument("--format", "-f", choices=("python", "json", "c"),
                         help="python module, JSON table or C header "
                              "(default: from OUT's suffix .py/.json/.h, else python)")
     parser.add_argument("--long-names", action="store_true",

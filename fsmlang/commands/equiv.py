@@ -22,7 +22,8 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--relation", choices=RELATIONS, default="strong",
                         help="strong or weak (observational) bisimulation, or trace equivalence "
                              "(default: strong)")
-    parser.add_argument("--format", choices=("text", "json"), default="text")
+    parser.add_argument("--format", "-f", choices=("text", "json"), default="text",
+                        help="the verdict as a sentence, or as JSON (default: text)")
 
 
 def split_target(spec: str, default_file: str) -> tuple[str, str]:
