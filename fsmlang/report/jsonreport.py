@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
-from ..analysis.findings import FileResult
+from ..analysis.findings import FileResult, TargetResult
 from ..rules import FINDING_CODES, RULES
 
 SCHEMA_ID = "fsmlang.check/1"
@@ -124,8 +124,24 @@ SCHEMA: dict = {
 }
 
 
+SEARCHES = ("deadlock", "property", "progress")  # the searches a target's report says were not run
+
+
+def searches_not_run(t: TargetResult) -> list[str]:
+    """The searches (deadlock, property, progress) left out by rule selection: the text report says
+    them in one note, which the summary counts."""
+    return [c for c in getattr(t, "not_checked", ()) if c in SEARCHES]
+
+
+def assertion_notes(t: TargetResult) -> int:
+    """How many asserts the report gives a note: not checked, or violated with a note."""
+    return sum(1 for v in getattr(t, "properties", ()) if v.kind == "assert" and
+               (v.verdict == "not_checked" or (v.verdict == "violated" and v.note)))
+
+
 def summary(results: Sequence[FileResult], *, strict: bool = False) -> dict:
-    """Counts over all files: errors, warnings and notes count findings and diagnostics alike.
+    """Counts over all files: errors, warnings and notes count findings and diagnostics alike, and
+    notes also the text report's notes that are no finding (searches not run, asserts unchecked).
 
     `failed` is what the exit code follows (`fsmlang.check.exit_code` is non-zero exactly then): an
     error anywhere, or a warning when `strict`. Notes (e.g. which engine answered) never fail.
@@ -138,6 +154,8 @@ def summary(results: Sequence[FileResult], *, strict: bool = False) -> dict:
         for severity in [d.severity for d in fr.diagnostics] + \
                 [f.severity for t in fr.targets for f in t.findings]:
             counts[severity] = counts.get(severity, 0) + 1
+        # the notes the text report prints that are no finding: searches not run, asserts unchecked
+        counts["note"] += sum(bool(searches_not_run(t)) + assertion_notes(t) for t in fr.targets)
     return {
         "files": len(results),
         "targets": targets,

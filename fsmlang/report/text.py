@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from ..analysis.findings import FileResult, Finding, TargetResult
 from ..diagnostics import Diagnostic
 from ..diagnostics import render as render_diagnostic
-from .jsonreport import summary
+from .jsonreport import searches_not_run, summary
 
 INDENT = "    "  # trace actions sit one level below their heading, as in LTSA's output
 
@@ -129,7 +129,7 @@ def target_lines(t: TargetResult) -> list[str]:
             lines.append("  No deadlocks/errors")
         elif "deadlock" not in off or "property" not in off:
             lines.append("  No deadlocks" if "property" in off else "  No errors")
-    searched_off = [c for c in off if c in ("deadlock", "property", "progress")]
+    searched_off = searches_not_run(t)
     if searched_off:  # the LTL ones are said per assertion; the static ones pass silently
         lines.append(f"  note: not checked (rules not selected): {', '.join(searched_off)}")
     for f in sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property")):
