@@ -121,7 +121,10 @@ def _seconds(text: str) -> float:
 
 
 def _add_limits(p: argparse.ArgumentParser) -> None:
-    """The resource limits every verb takes."""
+    """The resource limits every verb takes, and --all."""
+    p.add_argument("--all", action="store_true",
+                   help="print every message; by default the messages of one kind at one place "
+                        "are said once, with their count")
     g = p.add_argument_group("limits")
     g.add_argument("--max-file-size", type=_size, default=None, metavar="SIZE",
                    help="refuse spec files larger than this (default 64M)")
@@ -208,7 +211,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     import errno
 
-    from .diagnostics import EnvironmentFailure, FsmlangError, UsageError, render
+    from .diagnostics import EnvironmentFailure, FsmlangError, UsageError, grouped, more_like_it, render
     from .fileio import install_signal_cleanup
 
     ends_process = argv is None  # the console script (or python -m): the process ends with main
@@ -231,8 +234,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return code
     except FsmlangError as e:
         source = _source_of(e)
-        for d in e.diagnostics:
+        everything = getattr(args, "all", False)
+        for d, n in ([(d, 1) for d in e.diagnostics] if everything else grouped(e.diagnostics)):
             print(render(d, source), file=sys.stderr)
+            if n > 1:
+                print(more_like_it(d, n), file=sys.stderr)
         return EXIT_INPUT
     except BrokenPipeError:
         return EXIT_OK

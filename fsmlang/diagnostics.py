@@ -121,6 +121,23 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
 _LINE_BREAKS = re.compile("\r\n|[\r\u2028\u2029\x85]")
 
 
+def grouped(diagnostics: Iterable[Diagnostic]) -> list[tuple[Diagnostic, int]]:
+    """Each diagnostic that starts a run of its kind (severity, code, place, hint) with the run's size,
+    in order of first appearance: a composite's 192 states that each reach ERROR at one definition
+    are one error said once with its count, not 768 lines."""
+    groups: dict[tuple, list] = {}
+    for d in diagnostics:
+        key = (d.severity, d.code, d.span.path, d.span.line, d.span.column, d.hint)
+        groups.setdefault(key, [d, 0])[1] += 1
+    return [(first, n) for first, n in groups.values()]
+
+
+def more_like_it(d: Diagnostic, n: int, how: str = "--all prints each") -> str:
+    """The line after the first of `n` diagnostics of one kind at one place: how many more, and
+    how to see them."""
+    return f"  ... and {n - 1:,} more {d.code} {d.severity}s at this place ({how})"
+
+
 def normalise_newlines(text: str) -> str:
     """CRLF, a lone CR and the Unicode line separators as '\\n', so that the parser, every verb and
     the caret rendering count lines alike (a form feed stays blank space, as in LTSA's lexer)."""

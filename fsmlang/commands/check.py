@@ -75,7 +75,9 @@ def run(args: argparse.Namespace) -> int:
         except OSError as e:
             raise UsageError(f"--trace-dir {args.trace_dir}: {e.strerror or e}") from None
     module = {"text": "text", "json": "jsonreport", "sarif": "sarif", "junit": "junit"}[args.format]
-    text = importlib.import_module(f"fsmlang.report.{module}").render(results, strict=args.strict)
+    options = {"every": args.all} if module == "text" else {}  # the others list every finding
+    text = importlib.import_module(f"fsmlang.report.{module}").render(results, strict=args.strict,
+                                                                      **options)
     if args.output:
         from ..fileio import write_atomically
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..analysis.findings import FileResult, Finding, TargetResult
-from ..diagnostics import Diagnostic
+from ..diagnostics import Diagnostic, grouped, more_like_it
 from ..diagnostics import render as render_diagnostic
 from .jsonreport import searches_not_run, summary
 
@@ -110,10 +110,32 @@ def is_explored(t: TargetResult) -> bool:
     return bool(getattr(t, "explored", True))
 
 
-def target_lines(t: TargetResult) -> list[str]:
+# LTSA's own answers (one per search) are never grouped; fsmlang's checks report one finding a state
+_SEARCHES = ("deadlock", "property", "progress", "ltl")
+MORE = "--all or --format json lists each"  # how to see the findings a group counts
+
+
+def _grouped_findings(findings: Sequence[Finding]) -> list[tuple[Finding, int]]:
+    """Each finding with how many of its kind (check, severity, line) it stands for: the first of
+    41 states with the same nondeterminism is shown, the other 40 counted."""
+    groups: dict[tuple, list] = {}
+    for i, f in enumerate(findings):
+        key = (i,) if f.check in _SEARCHES else (f.check, f.severity, f.span.line if f.span else 0)
+        groups.setdefault(key, [f, 0])[1] += 1
+    return [(f, n) for f, n in groups.values()]
+
+
+def _more_findings(f: Finding, n: int) -> str:
+    """The line under the first of `n` grouped findings."""
+    where = f" at line {f.span.line}" if f.span and f.span.line > 0 else ""
+    return f"  ... and {n - 1:,} more {f.check} {f.severity}s{where} ({MORE})"
+
+
+def target_lines(t: TargetResult, *, every: bool = False) -> list[str]:
     """The header of a target, `No deadlocks/errors` when its safety holds, then its findings.
 
     Like LTSA, safety (deadlock and property) is reported first; progress and the rest follow.
+    fsmlang's own findings of one kind on one line are said once with their count, unless `every`.
     """
     head = (f"{t.name} ({t.kind}): {_plural(t.states, 'state')}"
             + (f", {_plural(t.transitions, 'transition')}" if t.transitions >= 0 else ""))
@@ -132,8 +154,11 @@ def target_lines(t: TargetResult) -> list[str]:
     searched_off = searches_not_run(t)
     if searched_off:  # the LTL ones are said per assertion; the static ones pass silently
         lines.append(f"  note: not checked (rules not selected): {', '.join(searched_off)}")
-    for f in sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property")):
+    ordered = sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property"))
+    for f, n in ([(f, 1) for f in ordered] if every else _grouped_findings(ordered)):
         lines += [f"  {line}" for block in finding_lines(f) for line in block.split("\n")]
+        if n > 1:
+            lines.append(f"  {_more_findings(f, n)}")
     lines += [f"  {line}" for line in assertion_lines(t)]
     return lines
 
@@ -164,15 +189,18 @@ def diagnostic_text(d: Diagnostic, fr: FileResult) -> str:
     return f"{fr.path}: {d.severity}: {d.message}{hint}"
 
 
-def render(results: Sequence[FileResult], *, strict: bool = False) -> str:
-    """The whole report: each file, its diagnostics, its targets, then one summary line."""
+def render(results: Sequence[FileResult], *, strict: bool = False, every: bool = False) -> str:
+    """The whole report: each file, its diagnostics, its targets, then one summary line; repeats of
+    one kind at one place are counted after the first, unless `every`."""
     out: list[str] = []
     for fr in results:
         out.append(f"== {fr.path}")
-        for d in fr.diagnostics:
+        for d, n in ([(d, 1) for d in fr.diagnostics] if every else grouped(fr.diagnostics)):
             out.append(diagnostic_text(d, fr))
+            if n > 1:
+                out.append(more_like_it(d, n, MORE))
         for t in fr.targets:
-            out += target_lines(t)
+            out += target_lines(t, every=every)
         out.append("")
     s = summary(results, strict=strict)
     verdict = "FAILED" if s["failed"] else "OK"
