@@ -8,6 +8,7 @@ from __future__ import annotations
 from ..model.lts import ERROR, LTS
 
 HELP = "commands: a number or an action name, back, trace, reset, help, quit"
+SEE_HELP = "Type help for the commands."  # ends the message of a command that is no move here
 
 
 class Animator:
@@ -87,6 +88,9 @@ class Animator:
         from ..diagnostics import did_you_mean
 
         hint = did_you_mean(command, [a for a, _ in enabled])
-        known = "" if command in self.lts.actions else " (not in the alphabet)"
-        return (f"'{command}' is not enabled here{known}"
-                + (f"; {hint}" if hint else "") + f"; {HELP}")
+        known = command in self.lts.actions
+        if hint is None and not known:  # a slip of an action that is not enabled here either
+            hint = did_you_mean(command, self.lts.alphabet)
+            hint = hint and f"{hint} It is not enabled here either."
+        text = f"'{command}' is not enabled here" + ("" if known else " (not in the alphabet)")
+        return text + (f"; {hint}" if hint else ".") + f" {SEE_HELP}"

@@ -20,6 +20,7 @@ from typing import TextIO
 
 from ..analysis.animator import HELP, Animator
 from ..model.lts import LTS
+from ._replay import end_divergence
 
 REPLAY_HELP = "replaying a trace: next (or an empty line) takes its next step, replay all the rest"
 COMMANDS = ("back", "trace", "reset", "help", "quit", "next", "replay")
@@ -42,17 +43,18 @@ class _Shell(cmd.Cmd):
 
     intro = None
 
-    def __init__(self, anim: Animator, stdin: TextIO, stdout: TextIO, echo: bool, plan=(),
-                 final: str | None = None):
+    def __init__(self, anim: Animator, stdin: TextIO, stdout: TextIO, echo: bool, trace=None,
+                 changed: str | None = None):
         interactive = stdin.isatty() if hasattr(stdin, "isatty") else False
         super().__init__(completekey="tab" if interactive else None, stdin=stdin, stdout=stdout)
         self.use_rawinput = interactive
         self.prompt = "> "
         self.anim = anim
         self.echo = echo
-        self.plan: list[str] = list(plan)  # the trace being replayed, and how far it got
-        self.done = 0
-        self.final = final  # the state the check reported the trace to end in
+        self.trace = trace  # the fsmlang.report.tracefile.Trace being replayed, or None
+        self.plan: list[str] = [*trace.actions, *trace.cycle] if trace is not None else []
+        self.done = 0  # how many of the plan's steps were taken, in order from the start
+        self.changed = changed  # why the spec may not be the trace's, when it may not be
 
     # ---- output ----------------------------------------------------------------------------------
     def say(self, *lines: str) -> None:
@@ -65,9 +67,22 @@ class _Shell(cmd.Cmd):
                 lines.append(f"  replay: step {self.done + 1} of {len(self.plan)} is "
                              f"{self.plan[self.done]} (next, or an empty line)")
             else:
-                found = f"; check reported state {self.final}" if self.final else ""
+                found = f"; check reported state {self.trace.final_state}" \
+                    if self.trace.final_state else ""
                 lines.append(f"  replay: the end of the trace ({len(self.plan)} steps{found})")
+                off = end_divergence(self.trace, self.anim, self._loop_start())
+                if off:
+                    lines.append(f"  replay diverged at its end: {off}{self._why()}")
         return lines
+
+    def _loop_start(self) -> int:
+        """The state after the trace's prefix (where its cycle begins)."""
+        k = len(self.trace.actions)
+        return self.anim.path[k - 1][1] if k else 0
+
+    def _why(self) -> str:
+        """Why a replay may diverge, when something is known."""
+        return f" ({self.changed})" if self.changed else ""
 
     # ---- the loop --------------------------------------------------------------------------------
     def precmd(self, line: str) -> str:
@@ -147,7 +162,9 @@ class _Shell(cmd.Cmd):
         action = self.plan[self.done]
         choice = self.anim.resolve(action)
         if isinstance(choice, str):
-            self.say(f"the trace's step {self.done + 1}, {action}: {choice}")
+            here = self.anim.lts.state_name(self.anim.state)
+            self.say(f"replay diverged at step {self.done + 1} of {len(self.plan)}: {action} is not "
+                     f"enabled in state {here}{self._why()}")
             return False
         self._take(choice)
         self.say(f"-> {action}", *self._where())
@@ -167,7 +184,8 @@ class _Shell(cmd.Cmd):
     # ---- completion: the enabled actions first, then the commands --------------------------------
     def completenames(self, text: str, *ignored) -> list[str]:
         enabled = [a for a, _ in self.anim.enabled()]
-        words = list(dict.fromkeys([*enabled, *COMMANDS]))
+        commands = COMMANDS if self.plan else COMMANDS[:-2]  # next and replay only with a trace
+        words = list(dict.fromkeys([*enabled, *commands]))
         return [w for w in words if w.startswith(text)]
 
     def completedefault(self, text: str, line: str, begidx: int, endidx: int) -> list[str]:
@@ -183,19 +201,20 @@ class _Shell(cmd.Cmd):
 
 
 def run_session(lts: LTS, stdin: TextIO, stdout: TextIO, echo: bool = False,
-                trace=None) -> int:
+                trace=None, changed: str | None = None) -> int:
     """Run the animator on `lts`, reading commands from `stdin` until `quit` or end of input.
 
     `echo` repeats each command after the prompt, so a scripted session reads as a transcript;
-    `trace` (a fsmlang.report.tracefile.Trace) is a counterexample to replay step by step.
+    `trace` (a fsmlang.report.tracefile.Trace) is a counterexample to replay step by step, and
+    `changed` why the spec may not be the one it was found in (said when the replay diverges).
     """
-    plan = (*trace.actions, *trace.cycle) if trace is not None else ()
-    shell = _Shell(Animator(lts), stdin, stdout, echo, plan,
-                   trace.final_state if trace is not None else None)
+    shell = _Shell(Animator(lts), stdin, stdout, echo, trace, changed)
     shell.say(f"Animating {lts.name}: {lts.n_states} states, {lts.n_transitions} transitions", HELP)
     if trace is not None:
         whose = f" of {trace.target}" if trace.target else ""
-        shell.say(f"the {trace.check} trace{whose}, {len(plan)} steps; {REPLAY_HELP}")
+        shell.say(f"the {trace.check} trace{whose}, {len(shell.plan)} steps; {REPLAY_HELP}")
+        if changed:
+            shell.say(f"note: {changed}; the replay may diverge")
     shell.say(*shell._where())
     try:
         shell.cmdloop()
@@ -215,10 +234,23 @@ def run(args: argparse.Namespace) -> int:
                          "be a file")
     if not path.exists():  # a folder or FIFO is the loader's to explain
         raise UsageError(f"{path}: no such file")
-    t = load_target(path, args.target, long_names=args.long_names)
-    trace = None
+    trace = changed = None
     if args.trace:
         from ..report.tracefile import read_trace
 
-        trace = read_trace(args.trace, t.name)
-    return run_session(t.lts, sys.stdin, sys.stdout, echo=not sys.stdin.isatty(), trace=trace)
+        trace = read_trace(args.trace, args.target)
+    from_trace = args.target is None and trace is not None and trace.target  # its own target
+    try:
+        t = load_target(path, trace.target if from_trace else args.target, long_names=args.long_names)
+    except UsageError as e:
+        if not from_trace:
+            raise
+        raise UsageError(f"--trace {args.trace}: a {trace.check} trace of {trace.target}"
+                         + (f" (in {trace.file})" if trace.file else "") + f"; {e}") from None
+    if trace is not None:
+        from ._replay import changed_since, refuse_foreign
+
+        refuse_foreign(trace, args.trace, t.name, t.lts)
+        changed = changed_since(trace, path)
+    return run_session(t.lts, sys.stdin, sys.stdout, echo=not sys.stdin.isatty(), trace=trace,
+                       changed=changed)

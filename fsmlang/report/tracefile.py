@@ -31,6 +31,15 @@ class Trace:
     cycle: tuple[str, ...] = ()
     states: tuple[str, ...] = ()
     final_state: str | None = None
+    file: str | None = None  # the spec the check read, as it was named
+    spec_sha256: str | None = None  # the digest of that spec's text then (trace files since 0.x)
+
+
+def text_digest(text: str) -> str:
+    """The digest a trace file records of its spec's text, to tell a changed spec on replay."""
+    import hashlib
+
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def trace_json(fr: FileResult, t: TargetResult, f: Finding) -> dict:
@@ -38,7 +47,8 @@ def trace_json(fr: FileResult, t: TargetResult, f: Finding) -> dict:
     steps = [{"action": s.action, "state": s.state,
               "line": s.span.line if s.span else None, "column": s.span.column if s.span else None}
              for s in f.steps]
-    return {"schema": SCHEMA_ID, "file": fr.path, "target": t.name, "check": f.check,
+    digest = {"spec_sha256": text_digest(fr.source)} if fr.source is not None else {}
+    return {"schema": SCHEMA_ID, "file": fr.path, **digest, "target": t.name, "check": f.check,
             "message": f.message, "state": f.state, "trace": list(f.trace), "cycle": list(f.cycle),
             "steps": steps}
 
@@ -74,12 +84,13 @@ def write_trace_dir(results: Sequence[FileResult], folder: str | Path) -> list[P
     return written
 
 
-def _from_finding(target: str | None, f: dict) -> Trace:
+def _from_finding(target: str | None, f: dict, file: object = None, digest: object = None) -> Trace:
     steps = f.get("steps") or []
     return Trace(target=target, check=str(f.get("check", "?")), message=str(f.get("message", "")),
                  actions=tuple(map(str, f.get("trace") or ())), cycle=tuple(map(str, f.get("cycle") or ())),
                  states=tuple(str(s.get("state")) for s in steps if isinstance(s, dict)),
-                 final_state=f.get("state"))
+                 final_state=f.get("state"), file=file if isinstance(file, str) else None,
+                 spec_sha256=digest if isinstance(digest, str) else None)
 
 
 def read_trace(path: str | Path, target: str | None = None) -> Trace:
@@ -97,7 +108,7 @@ def read_trace(path: str | Path, target: str | None = None) -> Trace:
         raise UsageError(f"--trace {p}: not a JSON trace ({e}); write one with "
                          "`fsmlang check --format json` or `--trace-dir`") from None
     if isinstance(doc, dict) and doc.get("schema") == SCHEMA_ID:
-        return _from_finding(doc.get("target"), doc)
+        return _from_finding(doc.get("target"), doc, doc.get("file"), doc.get("spec_sha256"))
     if isinstance(doc, dict) and doc.get("schema") == "fsmlang.check/1":
         for fr in doc.get("files") or ():
             for t in fr.get("targets") or ():
@@ -105,7 +116,7 @@ def read_trace(path: str | Path, target: str | None = None) -> Trace:
                     continue
                 for f in t.get("findings") or ():
                     if f.get("severity") == "error" and (f.get("trace") or f.get("check") == "deadlock"):
-                        return _from_finding(t.get("name"), f)
+                        return _from_finding(t.get("name"), f, fr.get("path"))
         which = f" of target {target}" if target else ""
         raise UsageError(f"--trace {p}: the report has no finding with a trace{which}")
     raise UsageError(f"--trace {p}: neither a fsmlang.trace/1 file nor a fsmlang.check/1 report")

@@ -3,7 +3,7 @@ shows, its state shaped as JSON for the buttons, the history and the drawing."""
 
 from __future__ import annotations
 
-from ..analysis.animator import HELP, Animator
+from ..analysis.animator import SEE_HELP, Animator
 from ..model.lts import ERROR, LTS
 
 
@@ -56,7 +56,7 @@ class StudioAnimator:
                 numbers = [i for i, (act, _) in enumerate(a.enabled(), 1) if act == name]
                 if not numbers:
                     resolved = a.resolve(str(name))  # says why (not enabled, not in the alphabet)
-                    why = resolved.removesuffix(f"; {HELP}") if isinstance(resolved, str) else None
+                    why = resolved.removesuffix(f" {SEE_HELP}").removesuffix(".") if isinstance(resolved, str) else None
                     return self.snapshot(why)
                 a.step(numbers[0])
         else:

@@ -107,3 +107,6 @@ def test_a_trace_is_replayed_step_by_step_and_the_alphabet_marked(hom_for):
     tail = text[text.index("> replay"):]
     assert tail.count("-> ") == 3 and "state 3 DELIVER_BLUE" in tail
     assert "replay: the end of the trace (3 steps; check reported state DELIVER_BLUE)" in tail
+    # this made-up "deadlock" ends where an action is enabled: the replay says it diverged
+    assert ("  replay diverged at its end: the trace ended in a deadlock (state DELIVER_BLUE); here, "
+            "in state DELIVER_BLUE, 1 action enabled\n") in tail
