@@ -50,6 +50,57 @@ def ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
     return out
 
 
+def alphabet_warnings(loaded: Loaded, system, target: str) -> list[Diagnostic]:
+    """A warning at each action an `assert` names that the target never does: LTSA composes the
+    formula's actions the target lacks freely, so `<> b` holds and `[] !b` fails on a `b` the target
+    cannot do. The verdicts stay LTSA's; the warning says why they read oddly."""
+    from .diagnostics import did_you_mean, warning
+    from .semantics.temporal import Lowering
+
+    asserts = _asserts(loaded)
+    if not asserts:
+        return []
+    alphabet = set(system.actions[1:] if hasattr(system, "components") else system.alphabet)
+    lower = Lowering(loaded.program)
+    out, seen = [], set()
+    for a in asserts:
+        lower.atoms.clear()
+        with placed_at(a.span):
+            lower.assertion(a.name)
+        missing: dict[object, list[str]] = {}  # atom span -> its actions the target lacks
+        for action, span in lower.atoms:
+            if action not in alphabet and _within(span, a.span):  # (a referenced assert: its own)
+                missing.setdefault(span, [])
+                if action not in missing[span]:
+                    missing[span].append(action)
+        for span, actions in missing.items():
+            if span in seen:
+                continue
+            seen.add(span)
+            close = did_you_mean(actions[0], alphabet) if len(actions) == 1 else None
+            if close and actions[0].endswith(close[len("did you mean '"):-2]):
+                close = None  # `1.enter` for `red.1.enter`: a prefix the target is not under
+            shown = ", ".join(actions[:4]) + (f" and {len(actions) - 4} more" if len(actions) > 4 else "")
+            which = f"which {target} never does" if len(actions) == 1 else \
+                f"none of which {target} ever does"
+            out.append(warning(
+                "ltl_alphabet",
+                f"assert {a.name} names {shown}, {which} (not in its "
+                "alphabet): LTSA lets such an action happen freely, so the verdict may be vacuous "
+                f"or rest on a step {target} cannot take", span,
+                close or f"name an action of {target}, or check the assertion with -t on the "
+                "composite that does it"))
+    return out
+
+
+def _within(inner: Span, outer: Span | None) -> bool:
+    """Whether `inner` lies inside `outer` (an atom of this assert, not of one it refers to)."""
+    if outer is None or outer.line <= 0:
+        return True
+    return (outer.line, outer.column) <= (inner.line, inner.column) and \
+        (inner.end_line, inner.end_column) <= (outer.end_line, outer.end_column)
+
+
 @contextmanager
 def placed_at(span: Span | None) -> Iterator[None]:
     """Place the diagnostics of an error raised inside that have no place of their own at `span`."""
@@ -147,6 +198,8 @@ def explored_result(loaded: Loaded, name: str, kind: str, span, max_states: int 
     skipped = {k: f"the rule {rule} is not selected" for k, rule in (("progress", "progress"),
                                                                     ("assert", "ltl"))
                if not policy.runs(rule)}
+    if policy.runs("ltl"):
+        notes.extend(alphabet_warnings(loaded, system, name))
     if engine != "explicit" and isinstance(system, Product):
         asserts = _asserts(loaded) if policy.runs("ltl") else []
         symbolic = _symbolic(system, engine, max_nodes,

@@ -153,6 +153,11 @@ RULES: dict[str, Rule] = _rules(
     Rule("undefined_state", "Undefined indexed state", "warning", "semantic",
          "An index leaves the range of its definition; the state is taken to be ERROR, as LTSA does.",
          "C = C[0],\nC[i:0..1] = (up -> C[i+1] | down -> C[0])."),
+    Rule("ltl_alphabet", "LTL formula names an action the target lacks", "warning", "semantic",
+         "An `assert` names an action outside the target's alphabet. LTSA lets it happen freely, "
+         "so `<> b` holds and `[] !b` is violated by a `b` the target can never do; the verdicts "
+         "stay LTSA's, the warning points at the action.",
+         "P = (a -> P).\nassert B = <> b"),
     Rule("io", "Unreadable file", "error", "input",
          "The file or folder does not exist, cannot be read, or a folder holds no spec files.",
          "", ("check", "missing.fsp"), tunable=False),

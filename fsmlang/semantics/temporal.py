@@ -93,6 +93,7 @@ class Lowering:
         self.asserts = {a.name: a for a in program.assertions}
         self.fluent_names = {f.name for f in program.fluents}
         self._stack: list[str] = []
+        self.atoms: list[tuple[str, object]] = []  # (action, the span of its atom) of each lowered
 
     def assertion(self, name: str, args: tuple | None = None, span=None):
         """The lowered formula of the assertion `name` (with its parameters' defaults, or `args`)."""
@@ -180,4 +181,6 @@ class Lowering:
             if name not in self.program.globals.sets:
                 fail(f"'{name}' is not a fluent, an assertion or a set", head.span,
                      did_you_mean(name, [*self.fluent_names, *self.asserts]), code="undefined")
-        return _any(L.Atom(a) for a in label_names(f.labels, scope))
+        names = label_names(f.labels, scope)
+        self.atoms += [(a, f.span) for a in names]
+        return _any(L.Atom(a) for a in names)
