@@ -251,6 +251,12 @@ def _symbolic_result(loaded: Loaded, system, name: str, kind: str, span, symboli
     return TargetResult(name, kind, states, transitions, tuple(found), span, properties=verdicts)
 
 
+def _component_span(product, name: str | None, default):
+    """Where the component `name` of `product` is written, else `default`."""
+    comp = next((c for c in product.components if c.name == name), None)
+    return getattr(comp, "span", None) or default
+
+
 def _lowered(loaded: Loaded, asserts) -> tuple[list[tuple[object, object]], dict]:
     """(assert definition, its lowered formula) for each of `asserts`, and the file's fluents."""
     if not asserts:
@@ -292,17 +298,35 @@ def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=()
 
     from .analysis.symbolic.reach import state_label
 
+    from .analysis.steps import steps_in_product
+
+    def steps(trace, cycle=()):  # placed as the explicit engine places its steps
+        return steps_in_product(product, (*(trace or ()), *(cycle or ())), shown_one,
+                                product.long_names)
+
+    def shown_one(a: str) -> str:
+        return a if visible(a) else "tau"
+
+    def cause(walked, fallback):  # the last step with a place: where the process does it
+        return next((st.span for st in reversed(walked) if st.span is not None), None) or fallback
+
     findings = []
     if r.error:
         where = r.error_component if r.error_is_property else "the system"
+        walked = steps(r.error_trace)
         findings.append(Finding("property", "error", f"Trace to property violation in {where}:",
                                 shown(r.error_trace), details={"property": r.error_component},
-                                span=span))
+                                span=cause(walked, _component_span(product, r.error_component, span)),
+                                steps=walked))
     if r.deadlock:
+        walked = steps(r.deadlock_trace)
         findings.append(Finding("deadlock", "error", "Trace to DEADLOCK:", shown(r.deadlock_trace),
-                                state=state_label(r.deadlock_state or ()), span=span))
-    findings += [replace(f, trace=shown(f.trace), cycle=shown(f.cycle), span=f.span or span)
+                                state=state_label(r.deadlock_state or ()),
+                                span=cause(walked, span), steps=walked))
+    # a progress finding is placed at its progress property, as the explicit engine places it
+    findings += [replace(f, trace=shown(f.trace), cycle=shown(f.cycle), steps=steps(f.trace, f.cycle))
                  for f in r.progress_findings]
     spans = {a.name: a.span for a, _ in ltl}
-    findings += [replace(f, span=spans[f.details["assertion"]]) for f in r.ltl_findings]
+    findings += [replace(f, span=spans[f.details["assertion"]], steps=steps(f.trace, f.cycle))
+                 for f in r.ltl_findings]
     return r.states, r.transitions if r.transitions is not None else -1, findings

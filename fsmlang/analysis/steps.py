@@ -15,6 +15,7 @@ from ..model.product import Product
 from ..records import record, seal
 
 __all__ = ["Step", "path_to", "property_span", "step_span", "steps_along", "steps_in_lts",
+           "steps_in_product",
            "steps_of_actions", "walk"]
 
 
@@ -161,3 +162,52 @@ def steps_in_lts(lts, trace: Sequence[str]) -> tuple[Step, ...]:
         if cur < 0:
             break
     return tuple(out)
+
+
+def steps_in_product(product: Product, trace: Sequence[str], shown=None,
+                     long_names: bool = False) -> tuple[Step, ...]:
+    """The steps of `trace` (the actions' own names, hidden ones too) walked through `product`'s
+    components from their start, without exploring the product: what an engine with no explicit
+    graph (the BDD one) reports, placed as the explicit engine places its steps (the moving
+    process's prefix; a property's only where no process wrote the action). `shown` names a step as
+    the report prints it (hidden actions as tau); () when the trace leaves the product."""
+    from ..model.naming import component_state_names
+
+    comps = product.components
+    names = [component_state_names(c, long_names or len(comps) == 1) for c in comps]
+    moves = [_moves(c) for c in comps]
+    local = [0] * len(comps)
+    out = []
+    for action in trace:
+        found: list[tuple[bool, Span]] = []
+        taking = [i for i, c in enumerate(comps) if action in moves[i][1]] if action != "tau" else \
+            [next((i for i in range(len(comps)) if moves[i][0].get((local[i], 0))), -1)]
+        if not taking or taking == [-1]:
+            return ()
+        for i in taking:
+            a = 0 if action == "tau" else moves[i][1][action]
+            dsts = moves[i][0].get((local[i], a))
+            if not dsts:
+                return ()
+            span = (comps[i].transition_spans or {}).get((local[i], a, dsts[0]))
+            if span is not None and span.line > 0:
+                found.append((comps[i].is_property, span))
+            local[i] = dsts[0]
+        found.sort(key=lambda x: x[0])  # processes first: properties only observe
+        error = any(s == ERROR for s in local)
+        label = "ERROR" if error else \
+            names[0][local[0]] if len(comps) == 1 else "(" + ",".join(
+                names[i][s] for i, s in enumerate(local)) + ")"
+        out.append(Step(shown(action) if shown else action, label, found[0][1] if found else None))
+        if error:
+            break
+    return tuple(out)
+
+
+def _moves(lts) -> tuple[dict[tuple[int, int], list[int]], dict[str, int]]:
+    """(state, action id) -> the states it leads to, in transition order; and action name -> id
+    (tau left out: it is no shared action)."""
+    table: dict[tuple[int, int], list[int]] = {}
+    for s, a, d in lts.transitions:
+        table.setdefault((s, a), []).append(d)
+    return table, {a: i for i, a in enumerate(lts.actions) if i > 0}

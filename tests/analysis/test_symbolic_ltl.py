@@ -206,6 +206,9 @@ def test_symbolic_findings_read_as_the_explicit_engines_and_are_placed(tmp_path)
     assert [(f.check, f.message, f.state, f.trace) for f in s.findings] == \
         [(f.check, f.message, f.state, f.trace) for f in e.findings]
     assert [f.state for f in s.findings if f.check == "deadlock"] == ["(1,STOP)"]
-    assert all(f.span is not None and f.span.line > 0 for f in s.findings)
+    # placed where the explicit engine places them (a progress finding with no property: nowhere)
+    assert [(f.check, f.span, [st.span for st in f.steps]) for f in s.findings] == \
+        [(f.check, f.span, [st.span for st in f.steps]) for f in e.findings]
+    assert all(f.span is not None and f.span.line > 0 for f in s.findings if f.check != "progress")
     assert {f.details["assertion"]: f.span.line for f in s.findings if f.check == "ltl"} == {"S": 5}
     assert [(v.name, v.verdict) for v in s.properties] == [(v.name, v.verdict) for v in e.properties]
