@@ -211,17 +211,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     import errno
 
-    from .diagnostics import EnvironmentFailure, FsmlangError, UsageError, grouped, more_like_it, render
+    from .diagnostics import EnvironmentFailure, FsmlangError, UsageError
     from .fileio import install_signal_cleanup
 
     ends_process = argv is None  # the console script (or python -m): the process ends with main
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(_chosen_verb(argv))
-    args, unknown = parser.parse_known_args(argv)
-    if unknown:  # said by the verb's parser (its usage, `fsmlang VERB: error: ...`) when past the verb
-        verb_at = argv.index(args.verb)
-        said_by = parser if any(a in argv[:verb_at] for a in unknown) else parser.verb_parsers[args.verb]
-        said_by.error(f"unrecognized arguments: {' '.join(unknown)}")
+    args = _parse(parser, argv)
     quick = ends_process and args.verb in _QUICK_EXIT
     args._keep = [] if quick else None  # what the verb leaves unfreed, alive until _exit_now
     install_signal_cleanup()
@@ -233,12 +229,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             _exit_now(code)
         return code
     except FsmlangError as e:
-        source = _source_of(e)
-        everything = getattr(args, "all", False)
-        for d, n in ([(d, 1) for d in e.diagnostics] if everything else grouped(e.diagnostics)):
-            print(render(d, source), file=sys.stderr)
-            if n > 1:
-                print(more_like_it(d, n), file=sys.stderr)
+        _print_diagnostics(e, getattr(args, "all", False))
         return EXIT_INPUT
     except BrokenPipeError:
         return EXIT_OK
@@ -270,6 +261,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except Exception as e:  # a bug: say so and where to report it
         return _internal_error(e)
+
+
+def _parse(parser: argparse.ArgumentParser, argv: list[str]) -> argparse.Namespace:
+    """The parsed arguments; an unknown one past the verb is said by the verb's parser (its usage,
+    `fsmlang VERB: error: ...`), one before it by the top level's (exit 2 both)."""
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        before_verb = argv[:argv.index(args.verb)]
+        said_by = parser if any(a in before_verb for a in unknown) else parser.verb_parsers[args.verb]
+        said_by.error(f"unrecognized arguments: {' '.join(unknown)}")
+    return args
+
+
+def _print_diagnostics(e, everything: bool) -> None:
+    """An error's diagnostics on stderr with their carets; repeats of one kind at one place are
+    counted after the first unless `everything` (--all)."""
+    from .diagnostics import grouped, more_like_it, render
+
+    source = _source_of(e)
+    for d, n in ([(d, 1) for d in e.diagnostics] if everything else grouped(e.diagnostics)):
+        print(render(d, source), file=sys.stderr)
+        if n > 1:
+            print(more_like_it(d, n), file=sys.stderr)
 
 
 # Verbs whose process, run as the console script, ends without freeing what it made: `check` of a

@@ -54,12 +54,12 @@ def alphabet_warnings(loaded: Loaded, system, target: str) -> list[Diagnostic]:
     """A warning at each action an `assert` names that the target never does: LTSA composes the
     formula's actions the target lacks freely, so `<> b` holds and `[] !b` fails on a `b` the target
     cannot do. The verdicts stay LTSA's; the warning says why they read oddly."""
-    from .diagnostics import did_you_mean, warning
-    from .semantics.temporal import Lowering
-
     asserts = _asserts(loaded)
     if not asserts:
         return []
+    from .diagnostics import did_you_mean, warning
+    from .semantics.temporal import Lowering
+
     alphabet = set(system.actions[1:] if hasattr(system, "components") else system.alphabet)
     lower = Lowering(loaded.program)
     out, seen = [], set()
@@ -296,9 +296,8 @@ def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=()
     def shown(trace) -> tuple[str, ...]:  # hidden steps read tau, as in the explicit engine's traces
         return tuple(a if visible(a) else "tau" for a in (trace or ()))
 
-    from .analysis.symbolic.reach import state_label
-
     from .analysis.steps import steps_in_product
+    from .analysis.symbolic.reach import state_label
 
     def steps(trace, cycle=()):  # placed as the explicit engine places its steps
         return steps_in_product(product, (*(trace or ()), *(cycle or ())), shown_one,

@@ -56,7 +56,8 @@ class StudioAnimator:
                 numbers = [i for i, (act, _) in enumerate(a.enabled(), 1) if act == name]
                 if not numbers:
                     resolved = a.resolve(str(name))  # says why (not enabled, not in the alphabet)
-                    why = resolved.removesuffix(f" {SEE_HELP}").removesuffix(".") if isinstance(resolved, str) else None
+                    why = resolved.removesuffix(f" {SEE_HELP}").removesuffix(".") \
+                        if isinstance(resolved, str) else None
                     return self.snapshot(why)
                 a.step(numbers[0])
         else:
