@@ -58,7 +58,7 @@ def foraging_world(n: int, seed: int = 0, area_per_robot: float = AREA_PER_ROBOT
     """A foraging world of n robots, a few steps in (robots moving, some states changed)."""
     # 2.5 attractors of each colour per robot: the workload every earlier figure was measured on
     sim = Foraging(None, n, np.random.default_rng(seed), area_per_robot=area_per_robot,
-                   attractors=ATTRACTORS)
+                   attractors_per_colour_per_robot=ATTRACTORS)
     for _ in range(WARM_UP):
         sim.step()
     return sim

@@ -27,9 +27,9 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "formation 3000)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=V1,V2",
                         help="sweep a task parameter too (foraging: radius, v_max, a_max, eta, "
-                             "rho_0, attractors; formation: shape, reference, spacing; soccer: "
-                             "opponent; every task: kinematics, sensor_noise, fov, policy, "
-                             "obstacles)")
+                             "rho_0, attractors_per_colour_per_robot; formation: shape, "
+                             "reference, spacing; soccer: opponent; every task: kinematics, "
+                             "sensor_noise, fov, policy, obstacles)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: a local "
                              "cluster of --workers processes)")

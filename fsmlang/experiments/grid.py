@@ -75,7 +75,8 @@ def _parser(kind):
 # overflow (NaN motor commands) or the run means nothing physically
 _BOUNDS = {"radius": (5, "m"), "v_max": (50, "m/s"), "a_max": (500, "m/s^2"),
            "eta": (1e3, "m^2/s^2"), "rho_0": (50, "m"), "spacing": (100, "m"),
-           "sensor_noise": (100, "m"), "fov": (360, "deg"), "attractors": (1000, "per colour per robot"),
+           "sensor_noise": (100, "m"), "fov": (360, "deg"),
+           "attractors_per_colour_per_robot": (1000, "per colour per robot"),
            "obstacles": (10_000, "obstacles")}
 
 

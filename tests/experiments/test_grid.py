@@ -78,8 +78,8 @@ def test_grid_order_is_team_params_size_seed():
     runs = expand_grid("foraging", teams, (4, 2), 2, 10, (("v_max", (0.5, 0.4)),))
     keys = [(r.team.specs, dict(r.params)["v_max"], r.robots, r.seed) for r in runs]
     assert [n for n, _ in runs[0].params] == ["radius", "v_max", "a_max", "eta", "rho_0",
-                                              "attractors", "kinematics", "sensor_noise", "fov",
-                                              "policy", "obstacles"]
+                                              "attractors_per_colour_per_robot", "kinematics",
+                                              "sensor_noise", "fov", "policy", "obstacles"]
     assert dict(runs[0].params)["rho_0"] == 0.5  # unswept parameters carry the default
     assert len(keys) == 16
     assert keys[:5] == [("default", 0.5, 4, 0), ("default", 0.5, 4, 1), ("default", 0.5, 2, 0),

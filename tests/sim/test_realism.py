@@ -87,7 +87,7 @@ def test_registry_defaults_are_the_worlds_defaults():
     assert (d["radius"], d["v_max"], d["a_max"]) == (foraging.ROBOT.radius, foraging.ROBOT.v_max,
                                                      foraging.ROBOT.a_max)
     assert (d["eta"], d["rho_0"]) == (foraging.GAINS.eta, foraging.GAINS.rho_0)
-    assert d["attractors"] == foraging.ATTRACTORS_PER_COLOUR_PER_ROBOT
+    assert d["attractors_per_colour_per_robot"] == foraging.ATTRACTORS_PER_COLOUR_PER_ROBOT
     assert TASKS["formation"].defaults()["spacing"] == formation.SPACING
 
 

@@ -24,14 +24,16 @@ from fsmlang.sim.tasks.foraging import Foraging
 
 # name -> (how the world is built, steps run)
 CASES = {
-    "foraging-10": (lambda: make_task("foraging", robots=10, seed=1, attractors=2.5), 300),
+    "foraging-10": (lambda: make_task("foraging", robots=10, seed=1,
+                                      attractors_per_colour_per_robot=2.5), 300),
     "foraging-10-dense": (lambda: Foraging(None, 10, np.random.default_rng(4), area_per_robot=1.25,
-                                           attractors=2.5), 300),
+                                           attractors_per_colour_per_robot=2.5), 300),
     "foraging-120-dense": (lambda: Foraging(None, 120, np.random.default_rng(5),
-                                            area_per_robot=1.25, attractors=2.5), 40),
+                                            area_per_robot=1.25,
+                                            attractors_per_colour_per_robot=2.5), 40),
     "foraging-options": (lambda: make_task(
-        "foraging", robots=8, seed=6, attractors=2.5, policy="fair", kinematics="unicycle",
-        fov=200.0, sensor_noise=0.02, obstacles=2), 200),
+        "foraging", robots=8, seed=6, attractors_per_colour_per_robot=2.5, policy="fair",
+        kinematics="unicycle", fov=200.0, sensor_noise=0.02, obstacles=2), 200),
     "soccer": (lambda: make_task("soccer", seed=2), 400),
     "soccer-paper": (lambda: make_task("soccer", seed=3, opponent="paper", fov=270.0), 300),
     "formation-wedge": (lambda: make_task("formation", robots=4, seed=1), 300),

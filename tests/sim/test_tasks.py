@@ -34,7 +34,8 @@ def test_same_seed_same_files_other_seed_other_run(tmp_path):
 
 
 def test_off_switches_robots_off_and_they_stay_off():
-    env = SimEnv("foraging", robots=3, seed=1, attractors=2.5)  # sparse: robots are back in WANDER
+    # sparse: robots are back in WANDER
+    env = SimEnv("foraging", robots=3, seed=1, attractors_per_colour_per_robot=2.5)
     env.reset()
     for _ in range(5):
         env.step()

@@ -99,7 +99,7 @@ class Foraging(TaskSim):
                  robot: RobotSpec = ROBOT, gains: RepulsionGains = GAINS,
                  area_per_robot: float = AREA_PER_ROBOT,
                  team: Sequence[tuple[LTS, int]] | None = None,
-                 attractors: float = ATTRACTORS_PER_COLOUR_PER_ROBOT,
+                 attractors_per_colour_per_robot: float = ATTRACTORS_PER_COLOUR_PER_ROBOT,
                  options: SimOptions | None = None) -> None:
         behaviours = behaviours_from_table(_behaviour_table())
         if team is None:
@@ -113,7 +113,8 @@ class Foraging(TaskSim):
             check_binding(self.name, member, tuple(behaviours), RELEASERS, subset=True)
         side = max(MIN_SIDE, float(np.sqrt(n_robots * area_per_robot)))
         arena = Arena(0.0, side, 0.0, side)
-        m = max(MIN_ATTRACTORS, round(attractors * n_robots))
+        # m of each colour: the metric `attractors` counts both colours, 2m
+        m = max(MIN_ATTRACTORS, round(attractors_per_colour_per_robot * n_robots))
         margin = 1.0
         # Bins in opposite corners; robots start in a block round the centre.
         self.bins = {"red": np.array([margin, margin]), "blue": np.array([side - margin, side - margin])}
@@ -420,9 +421,9 @@ def build(team, robots: int, rng: np.random.Generator, **params) -> Foraging:
     own, options = split_options(params)
     robot = RobotSpec(**{k: own.pop(k, getattr(ROBOT, k)) for k in ("radius", "v_max", "a_max")})
     gains = RepulsionGains(**{k: own.pop(k, getattr(GAINS, k)) for k in ("eta", "rho_0")})
-    attractors = own.pop("attractors", ATTRACTORS_PER_COLOUR_PER_ROBOT)
+    per_robot = own.pop("attractors_per_colour_per_robot", ATTRACTORS_PER_COLOUR_PER_ROBOT)
     if own:
         raise UsageError(f"foraging has no parameter {', '.join(own)}")
     team = None if team is None else [(default_lts() if lts is None else lts, k) for lts, k in team]
-    return Foraging(None, robots, rng, robot=robot, gains=gains, team=team, attractors=attractors,
-                    options=options)
+    return Foraging(None, robots, rng, robot=robot, gains=gains, team=team,
+                    attractors_per_colour_per_robot=per_robot, options=options)

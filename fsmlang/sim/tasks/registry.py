@@ -77,7 +77,8 @@ TASKS: dict[str, Task] = {t.name: t for t in (
          lambda m: float(sum(m["delivered"].values())),
          {"radius": Param(0.15), "v_max": Param(0.5), "a_max": Param(1.0), "eta": Param(0.02),
           "rho_0": Param(0.5),
-          "attractors": Param(10.0)}),  # per colour per robot, = foraging.ATTRACTORS_PER_COLOUR_PER_ROBOT
+          "attractors_per_colour_per_robot": Param(10.0)}),  # = foraging.ATTRACTORS_PER_COLOUR_PER_ROBOT
+    # (not `attractors`: that is the metric, how many the world scattered in all)
     Task("soccer", "soccer:build", 10, 12000, "goal_difference", _goal_difference,
          {"opponent": Param("same", ("same", "paper"))}, fixed_robots=10, side=5),
     Task("formation", "formation:build", 4, 3000, "mean_position_error",
