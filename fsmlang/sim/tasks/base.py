@@ -90,7 +90,12 @@ def check_binding(task: str, lts: LTS, states: Sequence[str], releasers: Sequenc
             if name not in have:
                 problems.append(f"{task} binds {kind} {name!r}, which {lts.name} does not have")
     if problems:
-        raise UsageError(f"spec {lts.name} does not match the {task} task: " + "; ".join(problems)
+        from .registry import tasks_binding
+
+        fits = tasks_binding(lts, task)
+        which = f" ({lts.name} is a {' or '.join(fits)} spec: simulate {fits[0]})" if fits else ""
+        raise UsageError(f"spec {lts.name} does not match the {task} task{which}: "
+                         + "; ".join(problems)
                          + f". The {task} task binds states {', '.join(states)} and releasers "
                          + f"{', '.join(releasers)}")
 

@@ -60,6 +60,11 @@ def default_lts() -> LTS:
     return lts_from_labelled("HOM_FOR", HOM_FOR_STATES, HOM_FOR_TRANSITIONS)
 
 
+def bound_names() -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(states, releasers) the foraging task binds."""
+    return tuple(_behaviour_table()), RELEASERS
+
+
 def _behaviour_table() -> dict:
     repel = (1.0, "repel", {})
     table = {"OFF": [(1.0, "stop", {})],

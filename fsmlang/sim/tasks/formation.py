@@ -48,6 +48,12 @@ OBSTACLES = np.array([[10.0, 8.0, 0.5], [16.0, 10.6, 0.5], [16.0, 5.4, 0.5], [22
 
 STATES = ("OFF", "FORM_UP", "MOVE_IN_FORMATION", "AT_GOAL")
 RELEASERS = ("on", "in_formation", "off", "at_goal", "out_of_formation")
+STATES = ("OFF", "FORM_UP", "MOVE_IN_FORMATION", "AT_GOAL")  # the behaviour table's states
+
+
+def bound_names() -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(states, releasers) the formation task binds."""
+    return STATES, RELEASERS
 
 
 def slot_offsets(shape: str, n: int, spacing: float = SPACING) -> np.ndarray:
@@ -107,6 +113,7 @@ class Formation(TaskSim):
             "MOVE_IN_FORMATION": self._travel(),
             "AT_GOAL": self._travel(),
         }
+        assert tuple(table) == STATES, "bound_names() must say what the table binds"
         behaviours = behaviours_from_table(table)
         for member, _ in team:
             check_binding(self.name, member, tuple(behaviours), RELEASERS, subset=True)

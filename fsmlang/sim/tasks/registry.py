@@ -52,10 +52,16 @@ class Task:
     params: Mapping[str, Param] = field(default_factory=dict)
     fixed_robots: int | None = None  # the only allowed team size, if any
     side: int | None = None  # robots a mixed team's shares are dealt over (soccer: one side's five)
+    binds: str = ""  # "module:function() -> (states, releasers)" the task binds, relative to tasks
 
     def all_params(self) -> dict[str, Param]:
         """The task's own parameters, then the common ones."""
         return {**self.params, **COMMON_PARAMS}
+
+    def bound_names(self) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        """(states, releasers) a spec of this task may use."""
+        module, _, fn = self.binds.partition(":")
+        return getattr(importlib.import_module(f"{__package__}.{module}"), fn)()
 
     def defaults(self) -> dict[str, object]:
         """Every parameter at its default."""
@@ -77,14 +83,16 @@ TASKS: dict[str, Task] = {t.name: t for t in (
          lambda m: float(sum(m["delivered"].values())),
          {"radius": Param(0.15), "v_max": Param(0.5), "a_max": Param(1.0), "eta": Param(0.02),
           "rho_0": Param(0.5),
-          "attractors_per_colour_per_robot": Param(10.0)}),  # = foraging.ATTRACTORS_PER_COLOUR_PER_ROBOT
-    # (not `attractors`: that is the metric, how many the world scattered in all)
+          # = foraging.ATTRACTORS_PER_COLOUR_PER_ROBOT; not `attractors`, the metric of how many in all
+          "attractors_per_colour_per_robot": Param(10.0)},
+         binds="foraging:bound_names"),
     Task("soccer", "soccer:build", 10, 12000, "goal_difference", _goal_difference,
-         {"opponent": Param("same", ("same", "paper"))}, fixed_robots=10, side=5),
+         {"opponent": Param("same", ("same", "paper"))}, fixed_robots=10, side=5,
+         binds="soccer_rules:bound_names"),
     Task("formation", "formation:build", 4, 3000, "mean_position_error",
          lambda m: -float(m["mean_position_error"] or 0.0),
          {"shape": Param("wedge", SHAPES), "reference": Param("unit-centre", REFERENCES),
-          "spacing": Param(1.0)}),
+          "spacing": Param(1.0)}, binds="formation:bound_names"),
 )}
 TASK_NAMES = tuple(TASKS)
 
@@ -112,6 +120,19 @@ def shipped_spec(name: str):
     if not path.is_file():
         raise UsageError(f"the shipped spec {name} is missing (looked in {SHIPPED_SPECS})")
     return read_spec(path)
+
+
+def tasks_binding(lts, but: str) -> list[str]:
+    """The tasks other than `but` that bind every state and releaser of `lts` (a spec given to
+    the wrong task names the right one)."""
+    fits = []
+    for task in TASKS.values():
+        if task.name == but:
+            continue
+        states, releasers = task.bound_names()
+        if set(lts.state_names) <= set(states) and set(lts.alphabet) <= set(releasers):
+            fits.append(task.name)
+    return fits
 
 
 def get_task(name: str) -> Task:

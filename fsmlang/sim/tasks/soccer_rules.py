@@ -39,6 +39,11 @@ WALL_BAND = 0.03  # [m] ball surface this close to a wall counts as "at the wall
 
 # The soccer binding: every state and releaser a soccer spec may use (a spec binds a subset).
 STATES = ("OFF", "WANDER", "GO_TO_BALL", "BEHIND_BALL", "DEFEND", "PASS", "RECEIVE")
+
+
+def bound_names() -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(states, releasers) the soccer task binds."""
+    return STATES, RELEASERS
 RELEASERS = ("on", "off", "ball_visible", "close_to_ball", "ball_close", "hit_ball", "mate_open",
              "pass_coming", "ball_lost")
 FORWARD_SPEC, KEEPER_SPEC, PASSER_SPEC = ("soccer_forward.fsp", "soccer_goalkeeper.fsp",
