@@ -62,22 +62,37 @@ def alphabet_warnings(loaded: Loaded, system, target: str) -> list[Diagnostic]:
 
     alphabet = set(system.actions[1:] if hasattr(system, "components") else system.alphabet)
     lower = Lowering(loaded.program)
+    flu = None  # the file's fluents, read at the first fluent an assert names
     out, seen = [], set()
     for a in asserts:
         lower.atoms.clear()
+        lower.fluent_atoms.clear()
         with placed_at(a.span):
             lower.assertion(a.name)
-        missing: dict[object, list[str]] = {}  # atom span -> its actions the target lacks
+        # atom span -> (what it is, its actions the target lacks); an atom of an assert this one
+        # refers to is that assert's to warn about
+        missing: dict[object, tuple[str, list[str]]] = {}
         for action, span in lower.atoms:
-            if action not in alphabet and _within(span, a.span):  # (a referenced assert: its own)
-                missing.setdefault(span, [])
-                if action not in missing[span]:
-                    missing[span].append(action)
-        for span, actions in missing.items():
+            if action not in alphabet and _within(span, a.span):
+                names = missing.setdefault(span, ("", []))[1]
+                names += [] if action in names else [action]
+        for fluent, span in lower.fluent_atoms:
+            if not _within(span, a.span):
+                continue
+            if flu is None:
+                from .semantics.temporal import fluents
+
+                flu = fluents(loaded.program)
+            f = flu[fluent]
+            lacking = [x for x in sorted(f.initiating | f.terminating) if x not in alphabet]
+            if lacking:
+                names = missing.setdefault(span, (f"the fluent {fluent}, changed by ", []))[1]
+                names += [x for x in lacking if x not in names]
+        for span, (what, actions) in missing.items():
             if span in seen:
                 continue
             seen.add(span)
-            close = did_you_mean(actions[0], alphabet) if len(actions) == 1 else None
+            close = did_you_mean(actions[0], alphabet) if len(actions) == 1 and not what else None
             if close and actions[0].endswith(close[len("did you mean '"):-2]):
                 close = None  # `1.enter` for `red.1.enter`: a prefix the target is not under
             shown = ", ".join(actions[:4]) + (f" and {len(actions) - 4} more" if len(actions) > 4 else "")
@@ -85,7 +100,7 @@ def alphabet_warnings(loaded: Loaded, system, target: str) -> list[Diagnostic]:
                 f"none of which {target} ever does"
             out.append(warning(
                 "ltl_alphabet",
-                f"assert {a.name} names {shown}, {which} (not in its "
+                f"assert {a.name} names {what}{shown}, {which} (not in its "
                 "alphabet): LTSA lets such an action happen freely, so the verdict may be vacuous "
                 f"or rest on a step {target} cannot take", span,
                 close or f"name an action of {target}, or check the assertion with -t on the "

@@ -154,7 +154,8 @@ RULES: dict[str, Rule] = _rules(
          "An index leaves the range of its definition; the state is taken to be ERROR, as LTSA does.",
          "C = C[0],\nC[i:0..1] = (up -> C[i+1] | down -> C[0])."),
     Rule("ltl_alphabet", "LTL formula names an action the target lacks", "warning", "semantic",
-         "An `assert` names an action outside the target's alphabet. LTSA lets it happen freely, "
+         "An `assert` names an action outside the target's alphabet (itself, or as what changes one "
+         "of its fluents). LTSA lets it happen freely, "
          "so `<> b` holds and `[] !b` is violated by a `b` the target can never do; the verdicts "
          "stay LTSA's, the warning points at the action.",
          "P = (a -> P).\nassert B = <> b"),

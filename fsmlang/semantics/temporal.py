@@ -94,6 +94,7 @@ class Lowering:
         self.fluent_names = {f.name for f in program.fluents}
         self._stack: list[str] = []
         self.atoms: list[tuple[str, object]] = []  # (action, the span of its atom) of each lowered
+        self.fluent_atoms: list[tuple[str, object]] = []  # (fluent instance, its atom's span)
 
     def assertion(self, name: str, args: tuple | None = None, span=None):
         """The lowered formula of the assertion `name` (with its parameters' defaults, or `args`)."""
@@ -171,7 +172,9 @@ class Lowering:
             if name in self.asserts and not rest:
                 return self.assertion(name)
             if name in self.fluent_names:
-                return _any(L.Atom(instance_name(name, v)) for v, _ in _index_suffixes(rest, scope))
+                instances = [instance_name(name, v) for v, _ in _index_suffixes(rest, scope)]
+                self.fluent_atoms += [(i, f.span) for i in instances]
+                return _any(L.Atom(i) for i in instances)
             if name in {"True", "TRUE"} and not rest:
                 return L.TrueF()
             if name in {"False", "FALSE"} and not rest:

@@ -56,3 +56,14 @@ def test_every_engine_warns_and_the_rule_can_be_ignored(tmp_path, engine):
             if d.severity == "warning"] == ["ltl_alphabet"]
     assert not [d for d in _check(tmp_path, text, engine=engine, ignore=["ltl_alphabet"]).diagnostics
                 if d.code == "ltl_alphabet"]
+
+
+def test_a_fluent_changed_by_actions_the_target_lacks_is_warned_at_its_name(tmp_path):
+    text = ("fluent CARRYING = <{pick}, {drop}>\nfluent ON = <{a}, {b}>\nfluent MINE = <{a}, {a2}>\n"
+            "P = (a -> a2 -> P).\nassert NEVER = [](!CARRYING)\nassert O = []<> ON\n"
+            "assert M = []<> MINE\n")
+    warned = [(d.span.line, d.span.column, d.message.split(" (not in")[0])
+              for d in _check(tmp_path, text).diagnostics if d.code == "ltl_alphabet"]
+    assert warned == [
+        (5, 20, "assert NEVER names the fluent CARRYING, changed by drop, pick, none of which P ever does"),
+        (6, 17, "assert O names the fluent ON, changed by b, which P never does")]
