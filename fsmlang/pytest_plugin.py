@@ -130,7 +130,7 @@ class FspTargetItem(pytest.Item):
                 if f.severity == "error" or (self.strict and f.severity == "warning")]
 
     def runtest(self) -> None:
-        from .report.text import finding_lines
+        from .report.text import finding_lines, grouped_findings, more_findings
 
         failing = self._failing()
         if not failing:
@@ -139,11 +139,13 @@ class FspTargetItem(pytest.Item):
         head = (f"fsmlang check: {t.name} ({t.kind}) in {path}: {t.states} states, "
                 f"{t.transitions} transitions")
         lines = [head]
-        for f in failing:
+        for f, n in grouped_findings(failing):  # one of a kind on one line, with the count
             span = f.span if f.span is not None and f.span.line > 0 else t.span
             where = f"{path}:{span.line}:{span.column}" if span and span.line > 0 else path
             lines.append(f"{where}: {f.severity}: {f.check}: {f.message}")  # f.check: its rule code
             lines += [f"    {line}" for line in finding_lines(f)]
+            if n > 1:
+                lines.append(f"  {more_findings(f, n, f'fsmlang check {path} --all lists each')}")
         raise FspCheckFailed(lines)
 
     def repr_failure(self, excinfo, style=None):

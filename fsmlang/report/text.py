@@ -115,7 +115,7 @@ _SEARCHES = ("deadlock", "property", "progress", "ltl")
 MORE = "--all or --format json lists each"  # how to see the findings a group counts
 
 
-def _grouped_findings(findings: Sequence[Finding]) -> list[tuple[Finding, int]]:
+def grouped_findings(findings: Sequence[Finding]) -> list[tuple[Finding, int]]:
     """Each finding with how many of its kind (check, severity, line) it stands for: the first of
     41 states with the same nondeterminism is shown, the other 40 counted."""
     groups: dict[tuple, list] = {}
@@ -125,10 +125,10 @@ def _grouped_findings(findings: Sequence[Finding]) -> list[tuple[Finding, int]]:
     return [(f, n) for f, n in groups.values()]
 
 
-def _more_findings(f: Finding, n: int) -> str:
+def more_findings(f: Finding, n: int, how: str = MORE) -> str:
     """The line under the first of `n` grouped findings."""
     where = f" at line {f.span.line}" if f.span and f.span.line > 0 else ""
-    return f"  ... and {n - 1:,} more {f.check} {f.severity}s{where} ({MORE})"
+    return f"  ... and {n - 1:,} more {f.check} {f.severity}s{where} ({how})"
 
 
 def target_lines(t: TargetResult, *, every: bool = False) -> list[str]:
@@ -155,10 +155,10 @@ def target_lines(t: TargetResult, *, every: bool = False) -> list[str]:
     if searched_off:  # the LTL ones are said per assertion; the static ones pass silently
         lines.append(f"  note: not checked (rules not selected): {', '.join(searched_off)}")
     ordered = sorted(t.findings, key=lambda f: f.check not in ("deadlock", "property"))
-    for f, n in ([(f, 1) for f in ordered] if every else _grouped_findings(ordered)):
+    for f, n in ([(f, 1) for f in ordered] if every else grouped_findings(ordered)):
         lines += [f"  {line}" for block in finding_lines(f) for line in block.split("\n")]
         if n > 1:
-            lines.append(f"  {_more_findings(f, n)}")
+            lines.append(f"  {more_findings(f, n)}")
     lines += [f"  {line}" for line in assertion_lines(t)]
     return lines
 

@@ -139,3 +139,16 @@ def test_real_checker_reads_tool_fsmlang_and_fails_clearly_on_a_bad_one(pytester
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines(["*broken.fsp: error: *pyproject.toml: [[]tool.fsmlang[]]: ignore: "
                                  "unknown rule 'dedlock'; did you mean 'deadlock'?*"])
+
+
+def test_findings_of_one_kind_on_one_line_are_counted_not_repeated(pytester):
+    many = "P = P[0], P[i:0..40] = (a -> P[i] | a -> P[(i+1)%41] | b -> Q[i]), Q[j:0..40] = (c -> P).\n"
+    pytester.makefile(".fsp", many=many)
+    pytester.makepyprojecttoml('[tool.fsmlang]\nerror = ["nondeterminism"]\n')
+    result = pytester.runpytest(*_plugin_args(), "--fsmlang")
+    result.assert_outcomes(failed=1)
+    shown = result.stdout.str()
+    assert "state P[0] has two transitions" in shown
+    assert "state P[1] has two transitions" not in shown  # the 40 others are counted
+    result.stdout.fnmatch_lines(["*... and 40 more nondeterminism errors at line 1 (fsmlang check "
+                                 "*many.fsp --all lists each)*"])
