@@ -31,19 +31,20 @@ def refuse_foreign(trace: Trace, trace_path: str, target: str, lts: LTS) -> None
 
 
 def changed_since(trace: Trace, spec: Path) -> str | None:
-    """Why the spec may not be the trace's (its text changed, or it is another file), else None."""
+    """Why the spec may not be the trace's (another file, or its text changed), else None."""
     from ..syntax.source import read_source
 
+    other = trace.file is not None and Path(trace.file).name != spec.name
     if trace.spec_sha256:
         try:
-            if text_digest(read_source(spec)) != trace.spec_sha256:
-                return f"{spec} has changed since the trace was written"
+            same = text_digest(read_source(spec)) == trace.spec_sha256
         except Exception:  # noqa: BLE001 - the spec loaded a moment ago; an unreadable copy says nothing
             return None
-        return None
-    if trace.file and Path(trace.file).resolve() != spec.resolve():
-        return f"the trace was written for {trace.file}"
-    return None
+        if same:
+            return None
+        return (f"the trace was written for {trace.file}, whose text differs from {spec}" if other
+                else f"{spec} has changed since the trace was written")
+    return f"the trace was written for {trace.file}" if other else None
 
 
 def end_divergence(trace: Trace, anim: Animator, loop_start: int) -> str | None:

@@ -122,3 +122,14 @@ def test_a_misspelt_action_reads_as_sentences():
     assert anim.resolve("onn") == ("'onn' is not enabled here (not in the alphabet); did you mean "
                                    "'on'? Type help for the commands.")
     assert anim.resolve("off") == "'off' is not enabled here. Type help for the commands."
+
+
+def test_a_trace_of_another_file_says_so(deadlock_trace, monkeypatch, capsys):
+    Path("copy.fsp").write_text(PAPER_HOM_FOR)
+    code, out, _ = _animate(monkeypatch, capsys, "copy.fsp", "--trace", str(deadlock_trace))
+    assert code == 0
+    assert ("note: the trace was written for hom_for.fsp, whose text differs from copy.fsp; the "
+            "replay may diverge\n") in out
+    Path("same.fsp").write_text(BROKEN)  # a copy of the very text: nothing to say
+    code, out, _ = _animate(monkeypatch, capsys, "same.fsp", "--trace", str(deadlock_trace))
+    assert code == 0 and "note:" not in out and "diverge" not in out
