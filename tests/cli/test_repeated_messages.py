@@ -47,3 +47,13 @@ def test_check_groups_a_states_findings_and_json_keeps_each(tmp_path, capsys):
     cli.main(["check", str(spec), "-f", "json"])
     findings = json.loads(capsys.readouterr().out)["files"][0]["targets"][0]["findings"]
     assert sum(f["check"] == "nondeterminism" for f in findings) == 41
+
+
+def test_synthesize_groups_its_unknown_actions(tmp_path, capsys):
+    spec = tmp_path / "sy.fsp"
+    spec.write_text("P = (a -> P).\ncontrollerSpec G = {controllable = {b[0..30]}}\n"
+                    "controller ||C = (P)~{G}.\n")
+    assert cli.main(["synthesize", str(spec)]) == cli.EXIT_INPUT
+    err = capsys.readouterr().err.splitlines()
+    assert sum(": error: " in line for line in err) == 1
+    assert err[-1] == "  ... and 30 more unknown_action errors at this place (--all prints each)"
