@@ -47,6 +47,14 @@ def test_the_readmes_install_table_is_pyprojects():
         assert names == _names(extras[extra]), extra
 
 
+def test_every_doc_that_lists_the_light_install_lists_pyprojects():
+    base = _names(PYPROJECT["dependencies"]) - {"tomli"}  # (Python 3.10 only)
+    for doc in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
+        text = " ".join(doc.read_text(encoding="utf-8").split())
+        for listed in re.findall(r"\(([a-z, ]+): what `pip install fsmlang\[check\]` installs\)", text):
+            assert {n.strip() for n in listed.split(",")} == base, doc.name
+
+
 def test_no_extra_is_called_an_ordinary_dependency():
     base = _names(PYPROJECT["dependencies"])
     for bullet in re.findall(r"^- \*\*(.+?)\n(?=- |\n)", README, re.M | re.S):
