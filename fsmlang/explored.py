@@ -288,8 +288,9 @@ def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=()
     priority (`<<`, `>>`) needs the explicit engine, and `auto` chooses it for small products.
 
     `ltl` holds (assert definition, formula) pairs, checked with `fluents` on the composition with
-    its top-level hiding undone, as the explicit engine checks them; a finding without a place of
-    its own is placed at the target (`span`), an LTL finding at its assertion."""
+    its top-level hiding undone, as the explicit engine checks them. Findings and their steps are
+    placed as the explicit engine places them (the trace walked through the components); one with
+    no step of known place falls back to the target (`span`), an LTL finding sits at its assertion."""
     from dataclasses import replace
 
     from .analysis.symbolic import choose_engine, symbolic_check
@@ -308,18 +309,18 @@ def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=()
                        ltl=[(a.name, formula, a.span) for a, formula in ltl], fluents=fluents,
                        long_names=product.long_names)
 
-    def shown(trace) -> tuple[str, ...]:  # hidden steps read tau, as in the explicit engine's traces
-        return tuple(a if visible(a) else "tau" for a in (trace or ()))
-
     from .analysis.steps import steps_in_product
     from .analysis.symbolic.reach import state_label
+
+    def shown_one(a: str) -> str:  # a hidden step reads tau, as in the explicit engine's traces
+        return a if visible(a) else "tau"
+
+    def shown(trace) -> tuple[str, ...]:
+        return tuple(map(shown_one, trace or ()))
 
     def steps(trace, cycle=()):  # placed as the explicit engine places its steps
         return steps_in_product(product, (*(trace or ()), *(cycle or ())), shown_one,
                                 product.long_names)
-
-    def shown_one(a: str) -> str:
-        return a if visible(a) else "tau"
 
     def cause(walked, fallback):  # the last step with a place: where the process does it
         return next((st.span for st in reversed(walked) if st.span is not None), None) or fallback
