@@ -180,9 +180,11 @@ def steps_in_product(product: Product, trace: Sequence[str], shown=None,
     out = []
     for action in trace:
         found: list[tuple[bool, Span]] = []
-        taking = [i for i, c in enumerate(comps) if action in moves[i][1]] if action != "tau" else \
-            [next((i for i in range(len(comps)) if moves[i][0].get((local[i], 0))), -1)]
-        if not taking or taking == [-1]:
+        if action == "tau":  # a component's own hidden move: the first that has one here
+            taking = [i for i in range(len(comps)) if moves[i][0].get((local[i], 0))][:1]
+        else:  # every component with the action in its alphabet takes part
+            taking = [i for i in range(len(comps)) if action in moves[i][1]]
+        if not taking:
             return ()
         for i in taking:
             a = 0 if action == "tau" else moves[i][1][action]
