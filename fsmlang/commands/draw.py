@@ -151,7 +151,10 @@ def run(args: argparse.Namespace) -> int:
         from ..report.trace_view import neighbourhood, trace_highlight
         from ..report.tracefile import read_trace
 
+        from ._replay import refuse_foreign
+
         trace = read_trace(args.trace, t.name)
+        refuse_foreign(trace, args.trace, t.name, t.lts)  # another target's trace marks nothing true
         highlight = trace_highlight(lts, trace)
         if lts.n_states > args.limit:
             lts, highlight = neighbourhood(lts, highlight, args.radius)

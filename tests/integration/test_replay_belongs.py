@@ -133,3 +133,11 @@ def test_a_trace_of_another_file_says_so(deadlock_trace, monkeypatch, capsys):
     Path("same.fsp").write_text(BROKEN)  # a copy of the very text: nothing to say
     code, out, _ = _animate(monkeypatch, capsys, "same.fsp", "--trace", str(deadlock_trace))
     assert code == 0 and "note:" not in out and "diverge" not in out
+
+
+def test_draw_refuses_a_trace_of_another_target_too(deadlock_trace, tmp_path, capsys):
+    out = tmp_path / "team.svg"
+    code = cli.main(["draw", str(SPECS / "team_forage.fsp"), "-t", "SAFE_TEAM", "-o", str(out),
+                     "--trace", str(deadlock_trace)])
+    assert code == cli.EXIT_INPUT and not out.exists()
+    assert "a deadlock trace of HOM_FOR (in hom_for.fsp), not of SAFE_TEAM" in capsys.readouterr().err
