@@ -150,7 +150,6 @@ def run(args: argparse.Namespace) -> int:
     if args.trace:
         from ..report.trace_view import neighbourhood, trace_highlight
         from ..report.tracefile import read_trace
-
         from ._replay import refuse_foreign
 
         trace = read_trace(args.trace, t.name)
