@@ -84,6 +84,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"fsmlang {__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
     sub.required = True
+    parser.verb_parsers = {}  # verb -> its parser, which reports what is wrong with its arguments
     for verb, text in VERBS.items():
         if only is not None and verb != only:
             continue  # only `fsmlang --help` and an unknown verb list the verbs
@@ -94,6 +95,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         mod.register(p)
         _add_limits(p)
         p.set_defaults(_run=mod.run)
+        parser.verb_parsers[verb] = p
     return parser
 
 
@@ -119,7 +121,10 @@ def _seconds(text: str) -> float:
 
 
 def _add_limits(p: argparse.ArgumentParser) -> None:
-    """The resource limits every verb takes."""
+    """The resource limits every verb takes, and --all."""
+    p.add_argument("--all", action="store_true",
+                   help="print every message; by default the messages of one kind at one place "
+                        "are said once, with their count")
     g = p.add_argument_group("limits")
     g.add_argument("--max-file-size", type=_size, default=None, metavar="SIZE",
                    help="refuse spec files larger than this (default 64M)")
@@ -206,13 +211,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     import errno
 
-    from .diagnostics import EnvironmentFailure, FsmlangError, UsageError, render
+    from .diagnostics import EnvironmentFailure, FsmlangError, UsageError
     from .fileio import install_signal_cleanup
 
     ends_process = argv is None  # the console script (or python -m): the process ends with main
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(_chosen_verb(argv))
-    args = parser.parse_args(argv)
+    args = _parse(parser, argv)
     quick = ends_process and args.verb in _QUICK_EXIT
     args._keep = [] if quick else None  # what the verb leaves unfreed, alive until _exit_now
     install_signal_cleanup()
@@ -224,9 +229,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             _exit_now(code)
         return code
     except FsmlangError as e:
-        source = _source_of(e)
-        for d in e.diagnostics:
-            print(render(d, source), file=sys.stderr)
+        _print_diagnostics(e, getattr(args, "all", False))
         return EXIT_INPUT
     except BrokenPipeError:
         return EXIT_OK
@@ -258,6 +261,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except Exception as e:  # a bug: say so and where to report it
         return _internal_error(e)
+
+
+def _parse(parser: argparse.ArgumentParser, argv: list[str]) -> argparse.Namespace:
+    """The parsed arguments; an unknown one past the verb is said by the verb's parser (its usage,
+    `fsmlang VERB: error: ...`), one before it by the top level's (exit 2 both)."""
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        before_verb = argv[:argv.index(args.verb)]
+        said_by = parser if any(a in before_verb for a in unknown) else parser.verb_parsers[args.verb]
+        said_by.error(f"unrecognized arguments: {' '.join(unknown)}")
+    return args
+
+
+def _print_diagnostics(e, everything: bool) -> None:
+    """An error's diagnostics on stderr with their carets; repeats of one kind at one place are
+    counted after the first unless `everything` (--all)."""
+    from .diagnostics import grouped, more_like_it, render
+
+    source = _source_of(e)
+    for d, n in ([(d, 1) for d in e.diagnostics] if everything else grouped(e.diagnostics)):
+        print(render(d, source), file=sys.stderr)
+        if n > 1:
+            print(more_like_it(d, n), file=sys.stderr)
 
 
 # Verbs whose process, run as the console script, ends without freeing what it made: `check` of a

@@ -50,6 +50,72 @@ def ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
     return out
 
 
+def alphabet_warnings(loaded: Loaded, system, target: str) -> list[Diagnostic]:
+    """A warning at each action an `assert` names that the target never does: LTSA composes the
+    formula's actions the target lacks freely, so `<> b` holds and `[] !b` fails on a `b` the target
+    cannot do. The verdicts stay LTSA's; the warning says why they read oddly."""
+    asserts = _asserts(loaded)
+    if not asserts:
+        return []
+    from .diagnostics import did_you_mean, warning
+    from .semantics.temporal import Lowering
+
+    alphabet = set(system.actions[1:] if hasattr(system, "components") else system.alphabet)
+    lower = Lowering(loaded.program)
+    flu = None  # the file's fluents, read at the first fluent an assert names
+    out, seen = [], set()
+    for a in asserts:
+        lower.atoms.clear()
+        lower.fluent_atoms.clear()
+        with placed_at(a.span):
+            lower.assertion(a.name)
+        # atom span -> (what it is, its actions the target lacks); an atom of an assert this one
+        # refers to is that assert's to warn about
+        missing: dict[object, tuple[str, list[str]]] = {}
+        for action, span in lower.atoms:
+            if action not in alphabet and _within(span, a.span):
+                names = missing.setdefault(span, ("", []))[1]
+                names += [] if action in names else [action]
+        for fluent, span in lower.fluent_atoms:
+            if not _within(span, a.span):
+                continue
+            if flu is None:
+                from .semantics.temporal import fluents
+
+                flu = fluents(loaded.program)
+            f = flu[fluent]
+            lacking = [x for x in sorted(f.initiating | f.terminating) if x not in alphabet]
+            if lacking:
+                names = missing.setdefault(span, (f"the fluent {fluent}, changed by ", []))[1]
+                names += [x for x in lacking if x not in names]
+        for span, (what, actions) in missing.items():
+            if span in seen:
+                continue
+            seen.add(span)
+            close = did_you_mean(actions[0], alphabet) if len(actions) == 1 and not what else None
+            if close and actions[0].endswith(close[len("did you mean '"):-2]):
+                close = None  # `1.enter` for `red.1.enter`: a prefix the target is not under
+            shown = ", ".join(actions[:4]) + (f" and {len(actions) - 4} more" if len(actions) > 4 else "")
+            which = f"which {target} never does" if len(actions) == 1 else \
+                f"none of which {target} ever does"
+            out.append(warning(
+                "ltl_alphabet",
+                f"assert {a.name} names {what}{shown}, {which} (not in its "
+                "alphabet): LTSA lets such an action happen freely, so the verdict may be vacuous "
+                f"or rest on a step {target} cannot take", span,
+                close or f"name an action of {target}, or check the assertion with -t on the "
+                "composite that does it"))
+    return out
+
+
+def _within(inner: Span, outer: Span | None) -> bool:
+    """Whether `inner` lies inside `outer` (an atom of this assert, not of one it refers to)."""
+    if outer is None or outer.line <= 0:
+        return True
+    return (outer.line, outer.column) <= (inner.line, inner.column) and \
+        (inner.end_line, inner.end_column) <= (outer.end_line, outer.end_column)
+
+
 @contextmanager
 def placed_at(span: Span | None) -> Iterator[None]:
     """Place the diagnostics of an error raised inside that have no place of their own at `span`."""
@@ -147,6 +213,8 @@ def explored_result(loaded: Loaded, name: str, kind: str, span, max_states: int 
     skipped = {k: f"the rule {rule} is not selected" for k, rule in (("progress", "progress"),
                                                                     ("assert", "ltl"))
                if not policy.runs(rule)}
+    if policy.runs("ltl"):
+        notes.extend(alphabet_warnings(loaded, system, name))
     if engine != "explicit" and isinstance(system, Product):
         asserts = _asserts(loaded) if policy.runs("ltl") else []
         symbolic = _symbolic(system, engine, max_nodes,
@@ -198,6 +266,12 @@ def _symbolic_result(loaded: Loaded, system, name: str, kind: str, span, symboli
     return TargetResult(name, kind, states, transitions, tuple(found), span, properties=verdicts)
 
 
+def _component_span(product, name: str | None, default):
+    """Where the component `name` of `product` is written, else `default`."""
+    comp = next((c for c in product.components if c.name == name), None)
+    return getattr(comp, "span", None) or default
+
+
 def _lowered(loaded: Loaded, asserts) -> tuple[list[tuple[object, object]], dict]:
     """(assert definition, its lowered formula) for each of `asserts`, and the file's fluents."""
     if not asserts:
@@ -214,8 +288,9 @@ def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=()
     priority (`<<`, `>>`) needs the explicit engine, and `auto` chooses it for small products.
 
     `ltl` holds (assert definition, formula) pairs, checked with `fluents` on the composition with
-    its top-level hiding undone, as the explicit engine checks them; a finding without a place of
-    its own is placed at the target (`span`), an LTL finding at its assertion."""
+    its top-level hiding undone, as the explicit engine checks them. Findings and their steps are
+    placed as the explicit engine places them (the trace walked through the components); one with
+    no step of known place falls back to the target (`span`), an LTL finding sits at its assertion."""
     from dataclasses import replace
 
     from .analysis.symbolic import choose_engine, symbolic_check
@@ -234,22 +309,39 @@ def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=()
                        ltl=[(a.name, formula, a.span) for a, formula in ltl], fluents=fluents,
                        long_names=product.long_names)
 
-    def shown(trace) -> tuple[str, ...]:  # hidden steps read tau, as in the explicit engine's traces
-        return tuple(a if visible(a) else "tau" for a in (trace or ()))
-
+    from .analysis.steps import steps_in_product
     from .analysis.symbolic.reach import state_label
+
+    def shown_one(a: str) -> str:  # a hidden step reads tau, as in the explicit engine's traces
+        return a if visible(a) else "tau"
+
+    def shown(trace) -> tuple[str, ...]:
+        return tuple(map(shown_one, trace or ()))
+
+    def steps(trace, cycle=()):  # placed as the explicit engine places its steps
+        return steps_in_product(product, (*(trace or ()), *(cycle or ())), shown_one,
+                                product.long_names)
+
+    def cause(walked, fallback):  # the last step with a place: where the process does it
+        return next((st.span for st in reversed(walked) if st.span is not None), None) or fallback
 
     findings = []
     if r.error:
         where = r.error_component if r.error_is_property else "the system"
+        walked = steps(r.error_trace)
         findings.append(Finding("property", "error", f"Trace to property violation in {where}:",
                                 shown(r.error_trace), details={"property": r.error_component},
-                                span=span))
+                                span=cause(walked, _component_span(product, r.error_component, span)),
+                                steps=walked))
     if r.deadlock:
+        walked = steps(r.deadlock_trace)
         findings.append(Finding("deadlock", "error", "Trace to DEADLOCK:", shown(r.deadlock_trace),
-                                state=state_label(r.deadlock_state or ()), span=span))
-    findings += [replace(f, trace=shown(f.trace), cycle=shown(f.cycle), span=f.span or span)
+                                state=state_label(r.deadlock_state or ()),
+                                span=cause(walked, span), steps=walked))
+    # a progress finding is placed at its progress property, as the explicit engine places it
+    findings += [replace(f, trace=shown(f.trace), cycle=shown(f.cycle), steps=steps(f.trace, f.cycle))
                  for f in r.progress_findings]
     spans = {a.name: a.span for a, _ in ltl}
-    findings += [replace(f, span=spans[f.details["assertion"]]) for f in r.ltl_findings]
+    findings += [replace(f, span=spans[f.details["assertion"]], steps=steps(f.trace, f.cycle))
+                 for f in r.ltl_findings]
     return r.states, r.transitions if r.transitions is not None else -1, findings

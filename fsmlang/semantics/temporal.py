@@ -93,6 +93,8 @@ class Lowering:
         self.asserts = {a.name: a for a in program.assertions}
         self.fluent_names = {f.name for f in program.fluents}
         self._stack: list[str] = []
+        self.atoms: list[tuple[str, object]] = []  # (action, the span of its atom) of each lowered
+        self.fluent_atoms: list[tuple[str, object]] = []  # (fluent instance, its atom's span)
 
     def assertion(self, name: str, args: tuple | None = None, span=None):
         """The lowered formula of the assertion `name` (with its parameters' defaults, or `args`)."""
@@ -170,7 +172,9 @@ class Lowering:
             if name in self.asserts and not rest:
                 return self.assertion(name)
             if name in self.fluent_names:
-                return _any(L.Atom(instance_name(name, v)) for v, _ in _index_suffixes(rest, scope))
+                instances = [instance_name(name, v) for v, _ in _index_suffixes(rest, scope)]
+                self.fluent_atoms += [(i, f.span) for i in instances]
+                return _any(L.Atom(i) for i in instances)
             if name in {"True", "TRUE"} and not rest:
                 return L.TrueF()
             if name in {"False", "FALSE"} and not rest:
@@ -180,4 +184,6 @@ class Lowering:
             if name not in self.program.globals.sets:
                 fail(f"'{name}' is not a fluent, an assertion or a set", head.span,
                      did_you_mean(name, [*self.fluent_names, *self.asserts]), code="undefined")
-        return _any(L.Atom(a) for a in label_names(f.labels, scope))
+        names = label_names(f.labels, scope)
+        self.atoms += [(a, f.span) for a in names]
+        return _any(L.Atom(a) for a in names)

@@ -59,6 +59,11 @@ def default_lts() -> LTS:
     return shipped_spec(HOM_FOR_SPEC)
 
 
+def bound_names() -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(states, releasers) the foraging task binds."""
+    return tuple(_behaviour_table()), RELEASERS
+
+
 def _behaviour_table() -> dict:
     repel = (1.0, "repel", {})
     table = {"OFF": [(1.0, "stop", {})],
@@ -98,7 +103,7 @@ class Foraging(TaskSim):
                  robot: RobotSpec = ROBOT, gains: RepulsionGains = GAINS,
                  area_per_robot: float = AREA_PER_ROBOT,
                  team: Sequence[tuple[LTS, int]] | None = None,
-                 attractors: float = ATTRACTORS_PER_COLOUR_PER_ROBOT,
+                 attractors_per_colour_per_robot: float = ATTRACTORS_PER_COLOUR_PER_ROBOT,
                  options: SimOptions | None = None, give_up: float = GIVE_UP) -> None:
         behaviours = behaviours_from_table(_behaviour_table())
         if team is None:
@@ -112,7 +117,8 @@ class Foraging(TaskSim):
             check_binding(self.name, member, tuple(behaviours), RELEASERS, subset=True)
         side = max(MIN_SIDE, float(np.sqrt(n_robots * area_per_robot)))
         arena = Arena(0.0, side, 0.0, side)
-        m = max(MIN_ATTRACTORS, round(attractors * n_robots))
+        # m of each colour: the metric `attractors` counts both colours, 2m
+        m = max(MIN_ATTRACTORS, round(attractors_per_colour_per_robot * n_robots))
         margin = 1.0
         # Bins in opposite corners; robots start in a block round the centre.
         self.bins = {"red": np.array([margin, margin]), "blue": np.array([side - margin, side - margin])}
@@ -475,10 +481,10 @@ def build(team, robots: int, rng: np.random.Generator, **params) -> Foraging:
     own, options = split_options(params)
     robot = RobotSpec(**{k: own.pop(k, getattr(ROBOT, k)) for k in ("radius", "v_max", "a_max")})
     gains = RepulsionGains(**{k: own.pop(k, getattr(GAINS, k)) for k in ("eta", "rho_0")})
-    attractors = own.pop("attractors", ATTRACTORS_PER_COLOUR_PER_ROBOT)
+    per_robot = own.pop("attractors_per_colour_per_robot", ATTRACTORS_PER_COLOUR_PER_ROBOT)
     give_up = own.pop("give_up", GIVE_UP)
     if own:
         raise UsageError(f"foraging has no parameter {', '.join(own)}")
     team = None if team is None else [(default_lts() if lts is None else lts, k) for lts, k in team]
-    return Foraging(None, robots, rng, robot=robot, gains=gains, team=team, attractors=attractors,
-                    options=options, give_up=give_up)
+    return Foraging(None, robots, rng, robot=robot, gains=gains, team=team,
+                    attractors_per_colour_per_robot=per_robot, options=options, give_up=give_up)
