@@ -29,8 +29,8 @@ def _asserts(loaded: Loaded) -> list:
 
 
 def ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
-    """One finding per violated `assert`; each is checked, whether or not ERROR is reachable (the
-    LTL search ignores transitions into ERROR: those are the safety check's finding)."""
+    """One finding per violated `assert`; each is checked, whether or not ERROR is reachable (as in
+    LTSA, a safety formula is violated by the first step into ERROR too; fsmlang.analysis.ltl)."""
     from .analysis.ltl import check_ltl
     from .semantics.temporal import Lowering, fluents
 

@@ -22,7 +22,13 @@ LTSA's semantics, which `check_ltl` reproduces (from its ltl package, ProgressCh
   * The property is composed with the system as one more process, so an action the formula names
     (in a fluent or as an atom) that is not in the system's alphabet is unconstrained: it may
     happen at any time. (LTSA: `CONVOY` fails `[]!(RED && BLUE)` by `red.1.enter, blue.1.enter`.)
-  * Transitions into ERROR are ignored here: a safety violation is the safety check's finding.
+  * A step into ERROR (a property process of the system, e.g. an `ltl_property` composed in the
+    target, is violated) ends the execution, but it is a step of it: the automaton reads it, and a
+    safety formula is violated when that step takes the automaton into a doomed state (MTSA's
+    `||ExpectedC = FLTLP.` with `ltl_property FLTLP = F`: `p, p` leads FLTLP into ERROR and
+    violates F; LTSA checks a safety formula by one safety search of the system with the formula's
+    property, which meets both ERRORs on that step). A step into ERROR that the formula allows is
+    the safety check's finding only (LTSA names that property), as it is for a liveness formula.
 """
 
 from __future__ import annotations
@@ -72,10 +78,11 @@ def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
     ba = buchi_automaton(Not(formula))
     product = _Product(system, ba, fluents, max_states)
     if ba.is_safety:
-        hit = product.first_doomed()
+        hit = product.first_bad_step()
         if hit is None:
             return None
-        return _finding(system, name, product, hit, (), "safety")
+        src, act = hit
+        return _finding(system, name, product, src, (), "safety", last=act)
     found = product.accepting_terminal_set()
     if found is None:
         return None
@@ -83,16 +90,22 @@ def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
     return _finding(system, name, product, entry, cycle, "liveness")
 
 
-def _finding(system: LTS, name: str, product: _Product, state: int, cycle, kind: str) -> Finding:
-    """The finding for a violation reached at product `state`."""
+def _finding(system: LTS, name: str, product: _Product, state: int, cycle, kind: str,
+             last: int | None = None) -> Finding:
+    """The finding for a violation reached at product `state`, or by the step `last` out of it."""
     trace = product.trace_to(state)
+    if last is None:
+        where = product.states[state][0]
+    else:
+        trace.append(last)
+        where = product.step_target(state, last)
     return Finding(
         check="ltl",
         severity="error",
         message=f"Violation of LTL property: {name}",
         trace=tuple(product.names[a] for a in trace),
         cycle=tuple(product.names[a] for a in cycle),
-        state=system.state_name(product.states[state][0]),
+        state=system.state_name(where),
         details={"assertion": name, "kind": kind},
     )
 
@@ -132,6 +145,8 @@ class _Product:
         self.pos = [sum(1 << bit[x] for x in ba.positive[q]) for q in range(ba.n_states)]
         self.neg = [sum(1 << bit[x] for x in ba.negative[q]) for q in range(ba.n_states)]
         self.sink = ba.n_states
+        # the first step, in breadth-first order, into a doomed automaton state (ERROR steps too)
+        self.first_bad: tuple[int, int, int] | None = None  # (product state, action, system target)
         self._explore((0, f0, 0), max_states)
 
     def _ba_moves(self, q: int, val: int, cache: dict) -> tuple[int, ...]:
@@ -159,17 +174,21 @@ class _Product:
         dst: list[int] = []
         eact: list[int] = []
         cache: dict = {}
+        doomed = self.ba.doomed
         i = 0
         while i < len(states):
             m, f, q = states[i]
             for act, d in (*table[m], *free_moves):
-                if d == ERROR:
-                    continue
                 if d is None:  # a free action: the system stays where it is
                     d = m
                 f2 = (f | self.set_mask[act]) & ~self.clear_mask[act]
                 val = f2 | self.act_bits[act]
-                for r in self._ba_moves(q, val, cache):
+                moves = self._ba_moves(q, val, cache)
+                if self.first_bad is None and q not in doomed and any(r in doomed for r in moves):
+                    self.first_bad = (i, act, d)
+                if d == ERROR:  # the execution ends here: no product state beyond
+                    continue
+                for r in moves:
                     key = (d, f2, r)
                     j = index.get(key)
                     if j is None:
@@ -200,10 +219,15 @@ class _Product:
             state = self.parent[state]
         return out[::-1]
 
-    def first_doomed(self) -> int | None:
-        """The product state reached first (so by a shortest trace) whose automaton state is doomed."""
-        doomed = self.ba.doomed
-        return next((i for i, s in enumerate(self.states) if s[2] in doomed), None)
+    def first_bad_step(self) -> tuple[int, int] | None:
+        """(product state, action) of the first step in breadth-first order (so ending a shortest
+        trace) that takes the automaton into a doomed state, the system's steps into ERROR included."""
+        return None if self.first_bad is None else self.first_bad[:2]
+
+    def step_target(self, state: int, act: int) -> int:
+        """The system state the first bad step out of product `state` on `act` enters."""
+        assert self.first_bad is not None and self.first_bad[:2] == (state, act)
+        return self.first_bad[2]
 
     def accepting_terminal_set(self) -> tuple[int, list[int]] | None:
         """The terminal strongly connected set with an accepting state nearest the start: its first

@@ -115,9 +115,33 @@ def test_fluent_initially_true():
     assert check_ltl(system, Eventually(p), off, "P") is None
 
 
-def test_error_moves_are_left_to_the_safety_check():
+def test_a_step_into_error_is_read_by_a_safety_formula():
+    # MTSA's ||ExpectedC = FLTLP with ltl_property FLTLP = [](p -> X q): the second p takes the system
+    # to ERROR and breaks the formula: LTSA's 2-step counterexample
+    p_, q_ = Atom("p"), Atom("q")
+    system = lts([(0, "p", 1), (0, "q", 0), (1, "p", ERROR), (1, "q", 0)], n=2)
+    found = check_ltl(system, Always(Implies(p_, Next(q_))), {}, "F")
+    assert found is not None and found.trace == ("p", "p") and found.state == "ERROR"
+    assert found.details["kind"] == "safety"
+
+
+def test_a_step_into_error_the_formula_allows_is_left_to_the_safety_check():
+    system = lts([(0, "b", 1), (1, "a", ERROR), (1, "b", 0)], n=2)
+    assert check_ltl(system, Always(Or(a, b)), {}, "AB") is None
+    assert check_ltl(system, Always(Not(a)), {}, "NA").trace == ("b", "a")  # a itself is the breach
+
+
+def test_the_first_bad_step_wins():
+    # b then b breaks the formula (depth 2) before a's step into ERROR at depth 3 would
+    system = lts([(0, "b", 1), (1, "b", 2), (2, "a", ERROR), (2, "c", 0)], n=3)
+    found = check_ltl(system, Always(And(Implies(b, Next(c)), Not(a))), {}, "BC")
+    assert found is not None and found.trace == ("b", "b") and found.state == "2"
+
+
+def test_error_moves_are_left_to_the_safety_check_for_liveness():
+    # LTSA's liveness search stops at ERROR without an LTL trace ("check safety")
     system = lts([(0, "a", ERROR), (0, "b", 0)], n=1)
-    assert check_ltl(system, Always(Not(a)), {}, "NA") is None
+    assert check_ltl(system, Always(Eventually(b)), {}, "GFB") is None
 
 
 def test_fluent_sets_must_be_disjoint():

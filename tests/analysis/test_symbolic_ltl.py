@@ -46,6 +46,15 @@ def accepted_by_explicit_product(system, formula, fluents, finding) -> bool:
             now = {d for s in now for d in succ[(s, index[label])]}
         return now
 
+    if finding.details["kind"] == "safety" and finding.state == "ERROR":  # ends with a step into ERROR
+        table, act = system.out_table(), index[finding.trace[-1]]
+
+        def doomed_by(s):  # the step into ERROR from product state s dooms the automaton
+            m, f, q = prod.states[s]
+            f2 = (f | prod.set_mask[act]) & ~prod.clear_mask[act]
+            return (act, -1) in table[m] and any(
+                r in ba.doomed for r in prod._ba_moves(q, f2 | prod.act_bits[act], {}))
+        return not finding.cycle and any(doomed_by(s) for s in run({0}, finding.trace[:-1]))
     after = run({0}, finding.trace)
     if finding.details["kind"] == "safety":
         return not finding.cycle and any(prod.states[s][2] in ba.doomed for s in after)

@@ -19,6 +19,8 @@ SOURCES = {
                  "LAMP = (on -> LIT),\nLIT = (tick -> LIT | off -> LAMP).\n"),
     "outside.fsp": "C = C[0],\nC[i:0..1] = (up -> C[i+1] | down -> C[0]).\n",
     "choice.fsp": "P = (a -> Q | a -> R),\nQ = (b -> P),\nR = (c -> P).\n",
+    # MTSA's failedTest/ltlProperty_constraintProperty.lts: the target is the property itself
+    "ltl_target.lts": "assert F = [](p -> X q)\nltl_property FLTLP = F\n||ExpectedC = FLTLP.\n",
 }
 
 
@@ -60,6 +62,15 @@ def test_ltl_violation_named_by_its_assertion(spec):
     out = text.render(results)
     assert "Violation of LTL property: NEVER_ON (line 2)" in out
     assert "Trace to property violation in NEVER_ON:\n      on\n" in out
+
+
+def test_ltl_read_over_a_property_target_as_ltsa_does(spec):
+    # LTSA: F is violated on ExpectedC by p, p, the trace that also leads FLTLP into ERROR
+    results = check_paths([spec("ltl_target.lts")])
+    (finding,) = [f for t in results[0].targets for f in t.findings if f.check == "ltl"]
+    assert (finding.details["assertion"], finding.trace, finding.state) == ("F", ("p", "p"), "ERROR")
+    (verdict,) = [v for v in results[0].targets[0].properties if v.name == "F"]
+    assert verdict.verdict == "violated"
 
 
 def test_nondeterminism_names_action_and_successors(spec):

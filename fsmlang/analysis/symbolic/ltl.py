@@ -3,11 +3,12 @@ composed symbolically, with the explicit engine's semantics (fsmlang.analysis.lt
 
 The product state is (the components' local states, one bit per fluent the formula uses, the
 automaton's state, `sink` = the completion the explicit engine adds); every system step (tau and ERROR-
-free joint moves only) and every free action (one the formula names but no component has) is a
+free joint moves; a move into ERROR ends the execution, and a safety formula reads it) and every free action (one the formula names but no component has) is a
 product step that also updates the fluents and moves the automaton on the valuation after the step.
 
 A violation is what the explicit engine finds. For a safety formula: the nearest reachable product
-state whose automaton state is doomed. Otherwise, under LTSA's fair choice, a reachable *terminal* set
+state whose automaton state is doomed, or the nearest step into ERROR that the automaton reads into
+a doomed state (the execution ends there; fsmlang.analysis.ltl). Otherwise, under LTSA's fair choice, a reachable *terminal* set
 of product states holding an accepting state; such sets exist exactly when some reachable state
 has `AG EF accepting` (a greatest fixpoint over the least fixpoint EF, the nesting of Emerson–Lei's
 scheme, for this fairness): from such a state every run ends in a terminal set, and each of those
@@ -190,6 +191,29 @@ class _LTLProduct:
         self._ba_cache[key] = rel
         return rel
 
+    def _error_doom(self, step, doomed_next: Any) -> Any:
+        """The product states from which `step` goes into ERROR and takes the automaton into
+        `doomed_next` (next automaton bits) as it reads the step."""
+        moved = step.error_pre & self._fluent_update(step.name) & self._automaton_move(step.name)
+        return self.mgr.exist(self.own_nxt, moved & doomed_next)
+
+    def doomed_by_error(self, doomed) -> Any:
+        """The product states with a system step into ERROR that the formula's automaton reads into a
+        doomed state (`doomed`: automaton states): the execution ends there, violating it."""
+        self._doomed_next = self.mgr.false
+        for v in sorted(doomed):
+            self._doomed_next |= self._q(v, True)
+        out = self.mgr.false
+        for step in self.search.rel.steps:
+            if step.error_pre != self.mgr.false:
+                out |= self._error_doom(step, self._doomed_next)
+        return out
+
+    def error_step(self, point: Any) -> str:
+        """The label of a step from `point` into ERROR that dooms the automaton (after doomed_by_error)."""
+        return next(s.name for s in self.search.rel.steps if s.error_pre != self.mgr.false
+                    and point & self._error_doom(s, self._doomed_next) != self.mgr.false)
+
     # ---- images ------------------------------------------------------------------------------
     def image(self, step: _Step, states: Any) -> Any:
         """The states one `step` leads to from `states`."""
@@ -337,15 +361,21 @@ def symbolic_ltl(search, formula, fluents: Mapping[str, Fluent], name: str, tag:
     p = _LTLProduct(search, ba, fluents, tag)
     mgr = p.mgr
     label = state_label or (lambda st: "(" + ",".join(map(str, st)) + ")")
-    if ba.is_safety:
+    if ba.is_safety:  # the first step into a doomed automaton state, steps into ERROR included
         doomed = p._states(ba.doomed)
-        layers, _ = p.explore(stop=doomed)
+        into_error = p.doomed_by_error(ba.doomed)
+        layers, _ = p.explore(stop=doomed | into_error)
         hit = layers[-1] & doomed
+        if hit != mgr.false:
+            point = p.pick(hit)
+            return _finding(name, p.trace_to(layers, len(layers) - 1, point), [],
+                            label(p.system_state(point)), "safety")
+        hit = layers[-1] & into_error
         if hit == mgr.false:
             return None
         point = p.pick(hit)
-        return _finding(name, p.trace_to(layers, len(layers) - 1, point), [],
-                        label(p.system_state(point)), "safety")
+        trace = [*p.trace_to(layers, len(layers) - 1, point), p.error_step(point)]
+        return _finding(name, trace, [], "ERROR", "safety")
     layers, reach = p.explore()
     accepting = p._states(ba.accepting) & reach
     eventually = p.backward(accepting, reach)  # EF accepting
