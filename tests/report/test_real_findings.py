@@ -64,9 +64,10 @@ def test_ltl_violation_named_by_its_assertion(spec):
     assert "Trace to property violation in NEVER_ON:\n      on\n" in out
 
 
-def test_ltl_read_over_a_property_target_as_ltsa_does(spec):
+@pytest.mark.parametrize("engine", ["explicit", "symbolic"])
+def test_ltl_read_over_a_property_target_as_ltsa_does(spec, engine):
     # LTSA: F is violated on ExpectedC by p, p, the trace that also leads FLTLP into ERROR
-    results = check_paths([spec("ltl_target.lts")])
+    results = check_paths([spec("ltl_target.lts")], engine=engine)
     (finding,) = [f for t in results[0].targets for f in t.findings if f.check == "ltl"]
     assert (finding.details["assertion"], finding.trace, finding.state) == ("F", ("p", "p"), "ERROR")
     (verdict,) = [v for v in results[0].targets[0].properties if v.name == "F"]

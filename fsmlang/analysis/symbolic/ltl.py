@@ -2,20 +2,21 @@
 composed symbolically, with the explicit engine's semantics (fsmlang.analysis.ltl says which).
 
 The product state is (the components' local states, one bit per fluent the formula uses, the
-automaton's state, `sink` = the completion the explicit engine adds); every system step (tau and ERROR-
-free joint moves; a move into ERROR ends the execution, and a safety formula reads it) and every free action (one the formula names but no component has) is a
-product step that also updates the fluents and moves the automaton on the valuation after the step.
+automaton's state, `sink` = the completion the explicit engine adds); every system step (tau and
+ERROR-free joint moves; a move into ERROR ends the execution, and a safety formula reads it) and every
+free action (one the formula names but no component has) is a product step that also updates the
+fluents and moves the automaton on the valuation after the step.
 
 A violation is what the explicit engine finds. For a safety formula: the nearest reachable product
 state whose automaton state is doomed, or the nearest step into ERROR that the automaton reads into
-a doomed state (the execution ends there; fsmlang.analysis.ltl). Otherwise, under LTSA's fair choice, a reachable *terminal* set
-of product states holding an accepting state; such sets exist exactly when some reachable state
-has `AG EF accepting` (a greatest fixpoint over the least fixpoint EF, the nesting of Emerson–Lei's
-scheme, for this fairness): from such a state every run ends in a terminal set, and each of those
-holds an accepting state. (Plain Büchi fair cycles, Emerson–Lei's `nu Z. EX E[Z U (Z & F)]`,
-would also accept cycles the system can always leave, which LTSA's fair choice excludes.) The
-counterexample is a shortest trace to a terminal set nearest the start (at most MAX_TERMINAL_SETS
-looked at) and a shortest cycle back to the state it enters there.
+a doomed state (the execution ends there; fsmlang.analysis.ltl). Otherwise, under LTSA's fair
+choice, a reachable *terminal* set of product states holding an accepting state; such sets exist
+exactly when some reachable state has `AG EF accepting` (a greatest fixpoint over the least fixpoint
+EF, the nesting of Emerson–Lei's scheme, for this fairness): from such a state every run ends in a
+terminal set, and each of those holds an accepting state. (Plain Büchi fair cycles, Emerson–Lei's
+`nu Z. EX E[Z U (Z & F)]`, would also accept cycles the system can always leave, which LTSA's fair
+choice excludes.) The counterexample is a shortest trace to a terminal set nearest the start (at
+most MAX_TERMINAL_SETS looked at) and a shortest cycle back to the state it enters there.
 """
 
 from __future__ import annotations
