@@ -33,7 +33,6 @@ LTSA's semantics, which `check_ltl` reproduces (from its ltl package, ProgressCh
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Mapping
 
 import numpy as np
@@ -232,16 +231,11 @@ class _Product:
     def accepting_terminal_set(self) -> tuple[int, list[int]] | None:
         """The terminal strongly connected set with an accepting state nearest the start: its first
         reached state and a shortest cycle through it (empty when the set is one dead state)."""
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import connected_components
+        from ..model import graph
 
         n = len(self.states)
-        graph = coo_matrix((np.ones(len(self.src), dtype=np.int8), (self.src, self.dst)),
-                           shape=(n, n)).tocsr()
-        _, comp = connected_components(graph, directed=True, connection="strong")
-        leaves = np.ones(comp.max() + 1, dtype=bool)  # components with no edge leaving them
-        crossing = comp[self.src] != comp[self.dst]
-        leaves[comp[self.src[crossing]]] = False
+        comp = graph.strong_components(graph.csr_by_source(n, self.src, self.dst))
+        leaves = graph.terminal_components(comp, self.src, self.dst)  # no edge leaves them
         accepting = np.fromiter((s[2] in self.ba.accepting for s in self.states), bool, n)
         has_accept = np.zeros_like(leaves)
         has_accept[comp[accepting]] = True
@@ -251,29 +245,18 @@ class _Product:
         if len(hits) == 0:
             return None
         entry = int(hits[0])
-        return entry, self._cycle_through(entry, comp)
+        return entry, self._cycle_through(entry)
 
-    def _cycle_through(self, entry: int, comp) -> list[int]:
-        """A shortest cycle from `entry` back to itself inside its component, as action indices."""
+    def _cycle_through(self, entry: int) -> list[int]:
+        """A shortest cycle from `entry` back to itself, as action indices (`entry` lies in a
+        terminal set, so every path from it stays inside)."""
+        from ..model import graph
+
         order = np.argsort(self.src, kind="stable")
         starts = np.searchsorted(self.src[order], np.arange(len(self.states) + 1))
-        acts = self.edge_act
-        parent = {entry: (-1, -1)}
-        queue = deque([entry])
-        target_comp = comp[entry]
-        while queue:
-            u = queue.popleft()
-            for e in order[starts[u]:starts[u + 1]]:
-                v = int(self.dst[e])
-                if comp[v] != target_comp:
-                    continue
-                if v == entry:
-                    path = [acts[e]]
-                    while u != entry:
-                        u, a = parent[u]
-                        path.append(a)
-                    return path[::-1]
-                if v not in parent:
-                    parent[v] = (u, acts[e])
-                    queue.append(v)
-        return []
+        acts, dst = self.edge_act, self.dst
+
+        def moves(u: int):
+            return ((acts[e], int(dst[e])) for e in order[starts[u]:starts[u + 1]].tolist())
+        found = graph.shortest_path(entry, moves, lambda u, v: v == entry)
+        return [] if found is None else found[0]

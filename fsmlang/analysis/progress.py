@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Span
+from ..model import graph as graph_module
 from ..model.formulas import ProgressSpec  # noqa: F401 (re-exported: the checker's public name)
 from ..records import record, seal
 from .findings import Finding
@@ -49,15 +50,7 @@ seal(__name__)  # the records above get their methods, made at once
 
 def _csr(g: StateGraph) -> csr_matrix:
     """The reachable graph without ERROR; data holds edge index + 1 so that edges can be named."""
-    import numpy as np
-    from scipy.sparse import csr_matrix  # imported here: scipy costs 0.1 s of CLI start-up
-
-    n = g.n_reached
-    ok = g.edge_dst >= 0
-    src, dst = g.edge_src[ok].astype(np.int64), g.edge_dst[ok].astype(np.int64)
-    idx = np.flatnonzero(ok) + 1
-    indptr = np.searchsorted(src, np.arange(n + 1))
-    return csr_matrix((idx.astype(np.int64), dst, indptr), shape=(n, n))
+    return graph_module.csr_by_source(g.n_reached, g.edge_src, g.edge_dst)
 
 
 def terminal_sets(g: StateGraph) -> list[TerminalSet]:
@@ -66,16 +59,9 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
 
     if g.edge_src is None:
         raise ValueError("progress needs a StateGraph explored with record_edges=True")
-    n = g.n_reached
-    from scipy.sparse.csgraph import connected_components
-
-    _, label = connected_components(_csr(g), directed=True, connection="strong")
+    label = graph_module.strong_components(_csr(g))
     src = g.edge_src.astype(np.int64)
-    dst = g.edge_dst.astype(np.int64)
-    leaves = (dst < 0) | (label[src] != label[np.maximum(dst, 0)])
-    open_sets = np.zeros(label.max() + 1 if n else 0, dtype=bool)
-    open_sets[label[src[leaves]]] = True
-    terminal_state = ~open_sets[label]
+    terminal_state = graph_module.terminal_components(label, src, g.edge_dst)[label]
     members = np.flatnonzero(terminal_state)
     if not len(members):
         return []
@@ -98,29 +84,14 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
 
 def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
     """Action ids of a cycle through the root: its first transition, then a shortest way back."""
-    import numpy as np
-
     root = ts.root
     start, stop = graph.indptr[root], graph.indptr[root + 1]
     if start == stop:
         return []
     first_edge = int(graph.data[start]) - 1
     act, nxt = int(g.edge_act[first_edge]), int(g.edge_dst[first_edge])
-    if nxt == root:
-        return [act]
-    from scipy.sparse.csgraph import breadth_first_order
-
-    _, pred = breadth_first_order(graph, nxt, directed=True, return_predecessors=True)
-    path: list[int] = []
-    v = root
-    while v != nxt:
-        u = int(pred[v])
-        lo, hi = graph.indptr[u], graph.indptr[u + 1]
-        k = lo + int(np.flatnonzero(graph.indices[lo:hi] == v)[0])
-        path.append(int(g.edge_act[int(graph.data[k]) - 1]))
-        v = u
-    path.reverse()
-    return [act, *path]
+    back = graph_module.bfs_path(graph, nxt, root)
+    return [act, *(int(g.edge_act[e]) for e in back)]
 
 
 def _names(g: StateGraph, ids) -> tuple[str, ...]:

@@ -9,10 +9,10 @@ breadth-first numbering, counts, first deadlock, first ERROR, verdict, terminal 
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Sequence
 from itertools import accumulate
 
+from ..model import graph
 from ..model.lts import ERROR, LTS
 from .findings import Finding
 from .progress import SAFETY_FIRST, ProgressSpec
@@ -155,80 +155,13 @@ def _components(g: SequentialGraph) -> tuple[list[int], int]:
     The start state's component is the states that reach it (every state is reached from it),
     found by one backward search; Tarjan's algorithm labels the others, passing over those as over
     any finished component. A process that always can return to its start (the common case) is one
-    component, and Tarjan has nothing left to do.
+    component, and Tarjan has nothing left to do. (fsmlang.model.graph's list algorithms: numpy,
+    scipy or networkx alone would cost more to import than the whole check of a small spec.)
     """
-    n = g.n_reached
-    index = [-1] * n
-    label = [-1] * n
-    for v in _reaching_start(g):
-        index[v] = label[v] = 0
-    return label, _tarjan(g, index, label, 1)
-
-
-def _reaching_start(g: SequentialGraph) -> set[int]:
-    """The states from which the start state (BFS id 0) can be reached, itself included."""
-    preds: list[list[int]] = [[] for _ in range(g.n_reached)]
-    for v, targets in enumerate(g.dsts):
-        for w in targets:
-            if w >= 0:
-                preds[w].append(v)
-    seen: set[int] = set()
-    stack = [0]
-    while stack:  # (every predecessor pushed in C; one seen already is passed over when popped)
-        v = stack.pop()
-        if v not in seen:
-            seen.add(v)
-            stack += preds[v]
-    return seen
-
-
-def _tarjan(g: SequentialGraph, index: list[int], label: list[int], comps: int) -> int:
-    """Label the components of the states not yet numbered (index -1), from `comps` on, with
-    iterative Tarjan; returns the number of labels then used. Kept here rather than taken from
-    networkx or scipy: either import alone costs more than the whole check of a small spec.
-
-    Each state on the depth-first path keeps an iterator over its targets, resumed where it left
-    off; a state is on Tarjan's stack exactly while it is numbered and not yet labelled (a state
-    labelled before is a finished component).
-    """
-    dsts = g.dsts
-    low = [0] * len(index)
-    stack: list[int] = []
-    counter = 1  # (the states labelled before were numbered 0)
-    for root in range(len(index)):
-        if index[root] >= 0:
-            continue
-        index[root] = low[root] = counter
-        counter += 1
-        stack.append(root)
-        work = [(root, iter(dsts[root]))]
-        while work:
-            v, targets = work[-1]
-            for w in targets:
-                if w < 0:
-                    continue
-                if index[w] < 0:  # a tree edge: w is explored first, v resumed after it
-                    index[w] = low[w] = counter
-                    counter += 1
-                    stack.append(w)
-                    work.append((w, iter(dsts[w])))
-                    break
-                if label[w] < 0 and index[w] < low[v]:  # w on the stack
-                    low[v] = index[w]
-            else:  # every target of v seen
-                work.pop()
-                if work:
-                    u = work[-1][0]
-                    if low[v] < low[u]:
-                        low[u] = low[v]
-                if low[v] == index[v]:
-                    while True:  # v is the root of a component: pop it
-                        w = stack.pop()
-                        label[w] = comps
-                        if w == v:
-                            break
-                    comps += 1
-    return comps
+    done = [-1] * g.n_reached
+    for v in graph.reaching(g.dsts, [0]):
+        done[v] = 0
+    return graph.list_components(g.dsts, done, first=1)
 
 
 def _terminal_sets(g: SequentialGraph) -> list[tuple[list[int], frozenset[int]]]:
@@ -237,7 +170,7 @@ def _terminal_sets(g: SequentialGraph) -> list[tuple[list[int], frozenset[int]]]
     if comps == 1:  # one component: it is terminal unless a move leads to ERROR
         return [] if g.error_edges else \
             [(list(range(g.n_reached)), frozenset(set().union(*g.acts)) - {0})]  # 0 is tau
-    is_open = _open_components(g, label)
+    is_open = graph.list_terminal(g.dsts, label)  # the components some move leaves
     members: dict[int, list[int]] = {}
     acts: dict[int, set[int]] = {}
     for v in range(g.n_reached):
@@ -251,20 +184,6 @@ def _terminal_sets(g: SequentialGraph) -> list[tuple[list[int], frozenset[int]]]
     return sorted(((m, frozenset(acts[lb])) for lb, m in members.items()), key=lambda x: x[0][0])
 
 
-def _open_components(g: SequentialGraph, label: list[int]) -> set[int]:
-    """The components some move leaves (to another component, or to ERROR)."""
-    is_open = set()
-    for v, targets in enumerate(g.dsts):
-        lb = label[v]
-        if lb in is_open:
-            continue
-        for w in targets:
-            if w < 0 or label[w] != lb:
-                is_open.add(lb)
-                break
-    return is_open
-
-
 def _cycle(g: SequentialGraph, root: int) -> list[int]:
     """A cycle through `root`: its first transition, then a breadth-first shortest way back."""
     first = next(((a, w) for a, w in zip(g.acts[root], g.dsts[root]) if w >= 0), None)
@@ -273,22 +192,12 @@ def _cycle(g: SequentialGraph, root: int) -> list[int]:
     act, nxt = first
     if nxt == root:
         return [act]
-    pred = {nxt: -1}
-    queue = deque([nxt])
-    while queue and root not in pred:
-        u = queue.popleft()
-        for w in g.dsts[u]:
-            if w >= 0 and w not in pred:
-                pred[w] = u
-                queue.append(w)
-    path = []
-    v = root
-    while v != nxt:
-        u = pred[v]
-        path.append(next(a for a, w in zip(g.acts[u], g.dsts[u]) if w == v))  # the first edge u -> v
-        v = u
-    path.reverse()
-    return [act, *path]
+
+    def moves(u: int):  # the first edge between two states names the step (as bfs_path's does)
+        return ((a, w) for a, w in zip(g.acts[u], g.dsts[u]) if w >= 0)
+    found = graph.shortest_path(nxt, moves, lambda u, v: v == root)
+    assert found is not None  # root and nxt share a terminal set
+    return [act, *found[0]]
 
 
 def progress_sequential(g: SequentialGraph, specs: Sequence[ProgressSpec] = ()) -> list[Finding]:

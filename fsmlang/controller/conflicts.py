@@ -13,11 +13,8 @@ Every pair of members of such a set is mutually exclusive, in every process of t
 
 from __future__ import annotations
 
-import itertools
 import re
 from collections.abc import Mapping
-
-import networkx as nx
 
 from ..analysis.findings import Finding
 from ..model.lts import LTS
@@ -42,15 +39,14 @@ def exclusive_pairs(sets: Mapping[str, frozenset[str]]) -> frozenset[frozenset[s
 
 def _shortest_traces(lts: LTS) -> dict[int, tuple[str, ...]]:
     """Shortest action sequence from the start to each reachable state (lowest action on ties)."""
-    g = nx.DiGraph()
-    g.add_nodes_from(range(lts.n_states))
-    label: dict[tuple[int, int], str] = {}
-    for s, a, d in lts.transitions:  # sorted by action: the first label kept is the lowest
-        if d >= 0 and (s, d) not in label:
-            label[(s, d)] = lts.actions[a]
-            g.add_edge(s, d)
-    paths = nx.single_source_shortest_path(g, 0)
-    return {t: tuple(label[(u, v)] for u, v in itertools.pairwise(p)) for t, p in paths.items()}
+    from ..model import graph
+
+    moves: list[list[tuple[int, int]]] = [[] for _ in range(lts.n_states)]
+    for s, a, d in lts.transitions:  # sorted by action: a state first reached by its lowest action
+        if d >= 0:
+            moves[s].append((a, d))
+    parent = graph.bfs_parents(0, lambda v: moves[v])
+    return {t: tuple(lts.actions[a] for a in graph.path_labels(parent, t)) for t in parent}
 
 
 def releaser_conflicts(lts: LTS, sets: Mapping[str, frozenset[str]] | None = None) -> list[Finding]:

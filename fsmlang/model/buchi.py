@@ -11,9 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import networkx as nx
-
 from ..diagnostics import Span, StateExplosionError, error
+from . import graph
 from .formulas import (
     Always,
     And,
@@ -335,17 +334,11 @@ def buchi_automaton(formula) -> Buchi:
                  if q != 0 and (k == 0 or (lvl == 0 and in_f[q][0]))}
 
     # prune states that cannot reach an accepting cycle (the initial state always stays)
-    g = nx.DiGraph()
-    g.add_nodes_from(range(len(order)))
-    g.add_edges_from((j, t) for j, out in enumerate(edges) for t in out)
-    good: set[int] = set()
-    for comp in nx.strongly_connected_components(g):
-        if (len(comp) > 1 or any(g.has_edge(v, v) for v in comp)) and comp & accepting:
-            good |= comp
-    goal = len(order)  # one extra node every good state leads to: its ancestors are the useful
-    g.add_node(goal)
-    g.add_edges_from((v, goal) for v in good)
-    useful = good | nx.ancestors(g, goal)
+    label, _ = graph.list_components(edges)
+    cyclic = graph.cyclic_states(edges)
+    good_labels = {label[v] for v in accepting if v in cyclic}  # components with an accepting cycle
+    good = [v for v in range(len(order)) if label[v] in good_labels]
+    useful = graph.reaching(edges, good)
     keep = [j for j in range(len(order)) if j == 0 or j in useful]
     renum = {old: new for new, old in enumerate(keep)}
     atoms = sorted({kinds[x][1] for n in nodes for x in n.old if kinds[x][0] in (ATOM, NOT_ATOM)})
@@ -395,9 +388,7 @@ def _minimised(atoms, positive, negative, successors, accepting, doomed) -> Buch
     order = sorted(rep, key=lambda c: rep[c])
     succ = tuple(tuple(sorted({cls[t] for t in successors[rep[c]]})) for c in order)
     # an accepting state on no cycle accepts no infinite run: it does not count (nor at a dead end)
-    g = nx.DiGraph([(c, t) for c, out in enumerate(succ) for t in out])
-    cyclic = {v for comp in nx.strongly_connected_components(g)
-              for v in comp if len(comp) > 1 or g.has_edge(v, v)}
+    cyclic = graph.cyclic_states(succ)
     return Buchi(
         atoms=atoms,
         positive=tuple(positive[rep[c]] for c in order),

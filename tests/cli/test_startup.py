@@ -52,6 +52,7 @@ ALLOWED_FSMLANG = {
     "fsmlang.semantics", "fsmlang.semantics.program", "fsmlang.semantics.elaborate",
     "fsmlang.semantics.scope",
     "fsmlang.model", "fsmlang.model.lts", "fsmlang.model.product", "fsmlang.model.formulas",
+    "fsmlang.model.graph",  # plain Python until an array function is called
     "fsmlang.analysis", "fsmlang.analysis.findings", "fsmlang.analysis.system",
     "fsmlang.analysis.sequential", "fsmlang.analysis.search", "fsmlang.analysis.progress",
     "fsmlang.analysis.steps", "fsmlang.analysis.static",

@@ -319,79 +319,65 @@ def _defeated_goals(arena, goal: Goal, values, safe):
     return " and ".join(p.name for p in goal.liveness) + " together", goal.span, sets
 
 
+def _arena_moves(arena, keep):
+    """moves(s) -> (action, target) of the arena's edges out of s that `keep(edge index, target)`."""
+    def moves(s: int):
+        lo, hi = np.searchsorted(arena.src, [s, s + 1])
+        for k in range(int(lo), int(hi)):
+            d = int(arena.dst[k])
+            if keep(k, d):
+                yield int(arena.act[k]), d
+    return moves
+
+
 def _shortest_path(arena, target: np.ndarray, env_only: bool) -> list[int]:
     """Actions of a shortest path from the start to ERROR (or into `target`) over environment moves."""
-    parent: dict[int, tuple[int, int]] = {0: (-1, -1)}
-    queue = deque([0])
-    while queue:
-        s = queue.popleft()
-        lo, hi = np.searchsorted(arena.src, [s, s + 1])
-        for k in range(lo, hi):
-            if env_only and arena.is_ctrl[k]:
-                continue
-            d = int(arena.dst[k])
-            if d in parent:
-                continue
-            parent[d] = (s, int(arena.act[k]))
-            if d == arena.n or target[d]:
-                path = []
-                while d != 0:
-                    d, a = parent[d]
-                    path.append(a)
-                return path[::-1]
-            queue.append(d)
-    return []
+    from ...model import graph
+
+    moves = _arena_moves(arena, lambda k, d: not (env_only and arena.is_ctrl[k]))
+    found = graph.shortest_path(0, moves, lambda u, v: v != 0 and (v == arena.n or bool(target[v])))
+    return [] if found is None else found[0]
 
 
 def _losing_lasso(arena, losing: np.ndarray, avoid: np.ndarray) -> tuple[list[int], list[int]]:
     """A path from the start within the losing region to a loop of states outside `avoid` (or to a
     state with no move left in the losing region): the environment's play made concrete."""
-    import networkx as nx
+    from ...model import graph
 
     inside = losing & ~avoid
-    g = nx.DiGraph()
     keep = inside[arena.src] & inside[arena.dst]
+    index: dict[int, int] = {}  # the kept states, numbered for the graph's successor lists
+    moves: list[list[tuple[int, int]]] = []  # per numbered state: (action, state), first per target
     for s, a, d in zip(arena.src[keep].tolist(), arena.act[keep].tolist(), arena.dst[keep].tolist()):
-        if not g.has_edge(s, d):
-            g.add_edge(s, d, action=a)
-    loops = set()
-    for comp in nx.strongly_connected_components(g):
-        if len(comp) > 1 or any(g.has_edge(v, v) for v in comp):
-            loops |= comp
+        for v in (s, d):
+            if v not in index:
+                index[v] = len(moves)
+                moves.append([])
+        out = moves[index[s]]
+        if all(w != index[d] for _, w in out):
+            out.append((a, index[d]))
+    state = list(index)
+    loops = [state[v] for v in graph.cyclic_states([[w for _, w in out] for out in moves])]
     target = np.zeros(arena.n + 1, dtype=bool)
-    target[list(loops)] = True
+    target[loops] = True
     if not target.any():
         return _path_within(arena, losing, losing & ~arena.cpre(losing | ~arena.all))[0], []
     path, entry = _path_within(arena, losing, target)
-    cycle_nodes = nx.find_cycle(g, source=entry)
-    # walk from the entry along the found cycle's edges (find_cycle may start the cycle further on)
-    cycle = [g.edges[u, v]["action"] for u, v in cycle_nodes]
-    if cycle_nodes and cycle_nodes[0][0] != entry:
-        head = nx.shortest_path(g, entry, cycle_nodes[0][0])
-        path = path + [g.edges[u, v]["action"] for u, v in zip(head, head[1:])]
-    return path, cycle
+    cycle = graph.first_cycle(index[entry], moves)
+    # walk from the entry to where the cycle found begins (it may start further on)
+    head = graph.shortest_path(index[entry], lambda v: moves[v], lambda u, v: v == cycle[0][0])
+    if head is not None and cycle[0][0] != index[entry]:
+        path = path + head[0]
+    return path, [lab for _, lab, _ in cycle]
 
 
 def _path_within(arena, within: np.ndarray, target: np.ndarray) -> tuple[list[int], int]:
     """Actions of a shortest path from the start to `target` through states of `within`, and the
     state it ends in (the start itself, with no path, when none is found)."""
-    parent: dict[int, tuple[int, int]] = {0: (-1, -1)}
+    from ...model import graph
+
     if target[0]:
         return [], 0
-    queue = deque([0])
-    while queue:
-        s = queue.popleft()
-        lo, hi = np.searchsorted(arena.src, [s, s + 1])
-        for k in range(lo, hi):
-            d = int(arena.dst[k])
-            if d in parent or d == arena.n or not within[d]:
-                continue
-            parent[d] = (s, int(arena.act[k]))
-            if target[d]:
-                end, path = d, []
-                while d != 0:
-                    d, a = parent[d]
-                    path.append(a)
-                return path[::-1], end
-            queue.append(d)
-    return [], 0
+    moves = _arena_moves(arena, lambda k, d: d != arena.n and bool(within[d]))
+    found = graph.shortest_path(0, moves, lambda u, v: bool(target[v]))
+    return ([], 0) if found is None else found

@@ -1,0 +1,86 @@
+"""fsmlang.model.graph: the list and array algorithms agree with each other and with the definitions."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fsmlang.model import graph
+
+
+@st.composite
+def graphs(draw):
+    """Successor lists over n states; -1 stands for ERROR (no state)."""
+    n = draw(st.integers(1, 9))
+    return [draw(st.lists(st.integers(-1, n - 1), max_size=4)) for _ in range(n)]
+
+
+def _arrays(succ):
+    src = np.array([v for v, out in enumerate(succ) for _ in out], dtype=np.int64)
+    dst = np.array([w for out in succ for w in out], dtype=np.int64)
+    return src, dst
+
+
+def _reach(succ, v):
+    seen, stack = {v}, [v]
+    while stack:
+        for w in succ[stack.pop()]:
+            if w >= 0 and w not in seen:
+                seen.add(w)
+                stack.append(w)
+    return seen
+
+
+def _partition(label):
+    groups = {}
+    for v, lb in enumerate(label):
+        groups.setdefault(int(lb), set()).add(v)
+    return sorted(map(sorted, groups.values()))
+
+
+@settings(max_examples=150, deadline=None)
+@given(graphs())
+def test_components_and_terminal_sets_by_definition_and_by_both_representations(succ):
+    n = len(succ)
+    reach = [_reach(succ, v) for v in range(n)]
+    label, count = graph.list_components(succ)
+    assert set(label) == set(range(count))
+    for u in range(n):
+        for v in range(n):
+            assert (label[u] == label[v]) == (v in reach[u] and u in reach[v])
+    src, dst = _arrays(succ)
+    arr = graph.strong_components(graph.csr_by_source(n, src, dst))
+    assert _partition(arr) == _partition(label)
+    terminal = graph.terminal_components(arr, src, dst)
+    leaving = graph.list_terminal(succ, label)
+    for v in range(n):  # terminal: what v reaches reaches it back, and no move goes to ERROR
+        by_definition = all(v in reach[w] for w in reach[v]) and all(
+            d >= 0 for w in reach[v] for d in succ[w])
+        assert bool(terminal[arr[v]]) == by_definition == (label[v] not in leaving)
+
+
+@settings(max_examples=150, deadline=None)
+@given(graphs(), st.data())
+def test_cycles_reaching_and_shortest_paths(succ, data):
+    n = len(succ)
+    reach = [_reach(succ, v) for v in range(n)]
+    cyclic = graph.cyclic_states(succ)
+    assert cyclic == {v for v in range(n) if any(v in reach[w] for w in succ[v] if w >= 0)}
+    targets = data.draw(st.lists(st.integers(0, n - 1), max_size=3))
+    assert graph.reaching(succ, targets) == {v for v in range(n) if reach[v] & set(targets)}
+    moves = [[(k, w) for k, w in enumerate(out) if w >= 0] for out in succ]
+    source, target = data.draw(st.integers(0, n - 1)), data.draw(st.integers(0, n - 1))
+    found = graph.shortest_path(source, lambda v: moves[v], lambda u, v: v == target)
+    depth = graph.bfs_parents(source, lambda v: moves[v])
+    if target != source:
+        assert (found is None) == (target not in reach[source])
+        if found is not None:  # as long as the breadth-first tree's path, and a real walk
+            assert len(found[0]) == len(graph.path_labels(depth, target))
+            src, dst = _arrays(succ)
+            edges = graph.bfs_path(graph.csr_by_source(n, src, dst), source, target)
+            assert len(edges) == len(found[0]) and (not edges or int(dst[edges[-1]]) == target)
+    cycle = graph.first_cycle(source, moves)
+    assert bool(cycle) == any(v in cyclic for v in reach[source])
+    for (u, k, w), nxt in zip(cycle, cycle[1:] + cycle[:1]):
+        assert succ[u][k] == w and w == nxt[0]  # consecutive real steps, back to the first state
