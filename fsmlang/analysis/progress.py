@@ -59,9 +59,8 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
 
     if g.edge_src is None:
         raise ValueError("progress needs a StateGraph explored with record_edges=True")
-    label = graph_module.strong_components(_csr(g))
-    src = g.edge_src.astype(np.int64)
-    terminal_state = graph_module.terminal_components(label, src, g.edge_dst)[label]
+    label, terminal = graph_module.terminal_labels(g.n_reached, g.edge_src, g.edge_dst)
+    terminal_state = terminal[label]
     members = np.flatnonzero(terminal_state)
     if not len(members):
         return []
@@ -70,10 +69,12 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     members, lab = members[order], lab[order]
     cuts = np.flatnonzero(np.r_[True, lab[1:] != lab[:-1]])
     groups = np.split(members, cuts[1:])
-    # visible actions inside each terminal set
-    vis = g.tables.visible
-    inside = terminal_state[src] & vis[g.edge_act]
-    pairs = np.unique(np.stack([label[src[inside]], g.edge_act[inside].astype(np.int64)], axis=1), axis=0)
+    # visible actions inside each terminal set (terminal sets keep their edges inside)
+    src = g.edge_src
+    inside = np.flatnonzero(terminal_state[src])
+    inside = inside[g.tables.visible[g.edge_act[inside]]]
+    pairs = np.unique(np.stack([label[src[inside]].astype(np.int64),
+                                g.edge_act[inside].astype(np.int64)], axis=1), axis=0)
     acts: dict[int, set[int]] = {}
     for lb, a in pairs.tolist():
         acts.setdefault(lb, set()).add(a)
@@ -82,15 +83,33 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     return out
 
 
-def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
+class _LazyCsr:
+    """The explored graph as a CSR matrix, built on first use: most violations (a deadlock, a
+    one-state loop) need none, and on a big graph it costs several bytes an edge."""
+
+    def __init__(self, g: StateGraph):
+        self.g, self._csr = g, None
+
+    def get(self) -> csr_matrix:
+        if self._csr is None:
+            self._csr = _csr(self.g)
+        return self._csr
+
+
+def _cycle(g: StateGraph, ts: TerminalSet, graph: _LazyCsr) -> list[int]:
     """Action ids of a cycle through the root: its first transition, then a shortest way back."""
+    import numpy as np
+
     root = ts.root
-    start, stop = graph.indptr[root], graph.indptr[root + 1]
-    if start == stop:
+    lo, hi = np.searchsorted(g.edge_src, [root, root + 1])
+    into_states = np.flatnonzero(g.edge_dst[lo:hi] >= 0)  # (a terminal set has no ERROR edge)
+    if not len(into_states):
         return []
-    first_edge = int(graph.data[start]) - 1
+    first_edge = int(lo + into_states[0])
     act, nxt = int(g.edge_act[first_edge]), int(g.edge_dst[first_edge])
-    back = graph_module.bfs_path(graph, nxt, root)
+    if nxt == root:
+        return [act]
+    back = graph_module.bfs_path(graph.get(), nxt, root)
     return [act, *(int(g.edge_act[e]) for e in back)]
 
 
@@ -117,7 +136,7 @@ def progress_findings(g: StateGraph, specs: Sequence[ProgressSpec] = ()) -> list
     sets = terminal_sets(g)
     if not sets:
         return out
-    graph = _csr(g)
+    graph = _LazyCsr(g)
     acts = g.tables.actions
     vis_ids = [i for i in range(1, len(acts)) if g.tables.visible[i]]
 

@@ -122,8 +122,8 @@ def explore(
         if on_progress is not None:
             on_progress(hi, n_trans, len(layers) - 2)
     layers.pop()  # the last layer bound repeats: no new states
-    if record_edges:  # joining the edge lists copies them once
-        spent(sum(x.nbytes for xs in (es, ea, ed) for x in xs))
+    if record_edges:  # joining the edge lists needs room for one list's largest part beyond them
+        spent(max((x.nbytes for xs in (es, ea, ed) for x in xs), default=0))
 
     def cat(xs, dt):
         return np.concatenate(xs) if xs else np.zeros(0, dtype=dt)
@@ -133,7 +133,21 @@ def explore(
         parent=np.concatenate(parent), via=np.concatenate(via), layers=layers,
         deadlocks=cat(deadlocks, np.int64), ends=cat(ends, np.int64), n_transitions=n_trans,
         error_edges=err_arr, first_error=first_error,
-        edge_src=cat(es, np.int32) if record_edges else None,
-        edge_act=cat(ea, np.int16) if record_edges else None,
-        edge_dst=cat(ed, np.int32) if record_edges else None,
+        edge_src=_joined(es, np.int32) if record_edges else None,
+        edge_act=_joined(ea, np.int16) if record_edges else None,
+        edge_dst=_joined(ed, np.int32) if record_edges else None,
     )
+
+
+def _joined(parts: list[np.ndarray], dtype) -> np.ndarray:
+    """The parts as one array, each freed once copied (the list is emptied): the edges are held
+    once, not twice, while they are joined."""
+    out = np.empty(sum(len(x) for x in parts), dtype=parts[0].dtype if parts else dtype)
+    at = 0
+    parts.reverse()
+    while parts:
+        x = parts.pop()
+        out[at:at + len(x)] = x
+        at += len(x)
+        del x
+    return out

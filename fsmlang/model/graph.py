@@ -22,7 +22,11 @@ if TYPE_CHECKING:
 
 __all__ = ["bfs_parents", "bfs_path", "csr_by_source", "cyclic_states", "first_cycle",
            "list_components", "list_terminal", "path_labels", "reaching", "shortest_path",
-           "strong_components", "terminal_components"]
+           "strong_components", "terminal_components", "terminal_labels"]
+
+# Graphs with more edges than this find their terminal sets in compiled code (graphjit.py): scipy's
+# copy of the matrix (float64 data) and the int64 temporaries cost gigabytes on the big ones
+JIT_EDGES = 1 << 21
 
 
 # ---- integer edge arrays (numpy, scipy) ----------------------------------------------------------
@@ -58,6 +62,18 @@ def terminal_components(label: np.ndarray, src: np.ndarray, dst: np.ndarray) -> 
     terminal = np.ones(int(label.max()) + 1 if len(label) else 0, dtype=bool)
     terminal[label[src[leaving]]] = False
     return terminal
+
+
+def terminal_labels(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(strongly connected component label of each of the n states, whether each label is
+    terminal) for edges sorted by `src` (a negative `dst` is ERROR): the terminal sets' states are
+    those whose label is terminal."""
+    if len(src) > JIT_EDGES:
+        from .graphjit import tarjan_terminal
+
+        return tarjan_terminal(n, src, dst)
+    label = strong_components(csr_by_source(n, src, dst))
+    return label, terminal_components(label, src, dst)
 
 
 def bfs_path(graph: csr_matrix, source: int, target: int) -> list[int]:

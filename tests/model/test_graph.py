@@ -84,3 +84,18 @@ def test_cycles_reaching_and_shortest_paths(succ, data):
     assert bool(cycle) == any(v in cyclic for v in reach[source])
     for (u, k, w), nxt in zip(cycle, cycle[1:] + cycle[:1]):
         assert succ[u][k] == w and w == nxt[0]  # consecutive real steps, back to the first state
+
+
+@settings(max_examples=60, deadline=None)
+@given(graphs())
+def test_compiled_terminal_sets_as_scipy(succ):
+    from fsmlang.model.graphjit import tarjan_terminal
+
+    n = len(succ)
+    src, dst = _arrays(succ)
+    src, dst = src.astype(np.int32), dst.astype(np.int32)
+    label, terminal = tarjan_terminal(n, src, dst)
+    ref = graph.strong_components(graph.csr_by_source(n, src, dst))
+    assert _partition(label) == _partition(ref)
+    ref_terminal = graph.terminal_components(ref, src, dst)
+    assert [bool(terminal[label[v]]) for v in range(n)] == [bool(ref_terminal[ref[v]]) for v in range(n)]
