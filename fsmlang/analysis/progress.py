@@ -101,7 +101,8 @@ def _cycle(g: StateGraph, ts: TerminalSet, graph: _LazyCsr) -> list[int]:
     import numpy as np
 
     root = ts.root
-    lo, hi = np.searchsorted(g.edge_src, [root, root + 1])
+    # (the bounds in the edges' own dtype: a list of ints would make numpy copy the whole array)
+    lo, hi = np.searchsorted(g.edge_src, np.array([root, root + 1], dtype=g.edge_src.dtype))
     into_states = np.flatnonzero(g.edge_dst[lo:hi] >= 0)  # (a terminal set has no ERROR edge)
     if not len(into_states):
         return []

@@ -98,5 +98,6 @@ def _closed(members, start, dst, label, comp):  # pragma: no cover - compiled
 def tarjan_terminal(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(component label of each of the n states, whether each label is terminal) for edges sorted
     by `src`; a negative `dst` is ERROR."""
-    start = np.searchsorted(src, np.arange(n + 1, dtype=src.dtype)).astype(np.int64)
+    start = np.zeros(n + 1, dtype=np.int64)  # one pass, where a search per state costs log(edges)
+    np.cumsum(np.bincount(src, minlength=n), out=start[1:])
     return _tarjan(start, dst)
