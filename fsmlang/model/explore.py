@@ -12,6 +12,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..diagnostics import Span, StateExplosionError, error
+from .edgestore import EdgeStore
 from .expand import expand
 from .intern import intern_compiled, intern_sorted, intern_unsorted
 from .packed import PackedTables
@@ -63,7 +64,7 @@ def explore(
     deadlocks, ends = [], []
     errors = []
     first_error: tuple[int, int] | None = None
-    es, ea, ed = [], [], []
+    edges = EdgeStore(np.int16 if t.n_actions < 32000 else np.int32) if record_edges else None
     lo, hi = 0, 1
     while lo < hi:
         for c0 in range(lo, hi, _CHUNK):
@@ -91,15 +92,11 @@ def explore(
             if t.n_words == 1 and len(rows) >= JIT_EDGES:
                 src, act, ids, err_rows = intern_compiled(table, rows, act, dst, err, c0, parent, via,
                                                            c1 - c0, record_edges)
-                if record_edges:
-                    es.append(src.astype(np.int32))
-                    ea.append(act.astype(np.int16 if t.n_actions < 32000 else np.int32))
-                    ed.append(ids.astype(np.int32))
-            elif record_edges:
+                if edges is not None:
+                    edges.append(src, act, ids)
+            elif edges is not None:
                 src, act, ids, err_rows = intern_sorted(table, rows, act, dst, err, c0, parent, via)
-                es.append(src.astype(np.int32))
-                ea.append(act.astype(np.int16 if t.n_actions < 32000 else np.int32))
-                ed.append(ids.astype(np.int32))
+                edges.append(src, act, ids)
             else:
                 err_rows = intern_unsorted(table, rows, act, dst, err, c0, parent, via)
             if table.n > max_states:
@@ -122,8 +119,9 @@ def explore(
         if on_progress is not None:
             on_progress(hi, n_trans, len(layers) - 2)
     layers.pop()  # the last layer bound repeats: no new states
-    if record_edges:  # joining the edge lists needs room for one list's largest part beyond them
-        spent(max((x.nbytes for xs in (es, ea, ed) for x in xs), default=0))
+    if edges is not None:  # joining the edges needs room for one block beyond them
+        spent(edges.block_bytes)
+    src, act, dst = edges.joined() if edges is not None else (None, None, None)
 
     def cat(xs, dt):
         return np.concatenate(xs) if xs else np.zeros(0, dtype=dt)
@@ -133,21 +131,6 @@ def explore(
         parent=np.concatenate(parent), via=np.concatenate(via), layers=layers,
         deadlocks=cat(deadlocks, np.int64), ends=cat(ends, np.int64), n_transitions=n_trans,
         error_edges=err_arr, first_error=first_error,
-        edge_src=_joined(es, np.int32) if record_edges else None,
-        edge_act=_joined(ea, np.int16) if record_edges else None,
-        edge_dst=_joined(ed, np.int32) if record_edges else None,
+        edge_src=src, edge_act=act, edge_dst=dst,
     )
 
-
-def _joined(parts: list[np.ndarray], dtype) -> np.ndarray:
-    """The parts as one array, each freed once copied (the list is emptied): the edges are held
-    once, not twice, while they are joined."""
-    out = np.empty(sum(len(x) for x in parts), dtype=parts[0].dtype if parts else dtype)
-    at = 0
-    parts.reverse()
-    while parts:
-        x = parts.pop()
-        out[at:at + len(x)] = x
-        at += len(x)
-        del x
-    return out
