@@ -1,11 +1,12 @@
 """Directed-graph algorithms, once: strongly connected components, terminal sets, cycles, shortest paths.
 
 Two representations, each with the same answers:
-  * integer edge arrays (`src`, `dst`, a negative `dst` being ERROR, i.e. no state), for the big
-    graphs of the explicit engine and the LTL product: scipy.sparse.csgraph does the work;
+  * integer edge arrays (`src` sorted, `dst`, a negative `dst` being ERROR, i.e. no state), for the
+    big graphs of the explicit engine and the LTL product: scipy.sparse.csgraph does the work, and
+    past JIT_EDGES edges the compiled Tarjan of graphjit.py (in a fraction of scipy's memory);
   * successor lists (`succ[v]` the targets of v, negative ones ignored), for the small graphs read
-    before numpy is worth importing (a lone process, a Büchi automaton, a synthesis counter-play):
-    plain Python.
+    before numpy is worth importing (a lone process, a Büchi automaton, a synthesis counter-play,
+    a controller's releaser states): plain Python.
 A *terminal* component is a strongly connected component no edge leaves (an edge into ERROR leaves
 it): the terminal sets of LTSA's progress check and of its fair-choice LTL check.
 """
