@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Span
+from ..model import graph as graph_module
 from ..model.formulas import ProgressSpec  # noqa: F401 (re-exported: the checker's public name)
 from ..records import record, seal
 from .findings import Finding
@@ -49,15 +50,7 @@ seal(__name__)  # the records above get their methods, made at once
 
 def _csr(g: StateGraph) -> csr_matrix:
     """The reachable graph without ERROR; data holds edge index + 1 so that edges can be named."""
-    import numpy as np
-    from scipy.sparse import csr_matrix  # imported here: scipy costs 0.1 s of CLI start-up
-
-    n = g.n_reached
-    ok = g.edge_dst >= 0
-    src, dst = g.edge_src[ok].astype(np.int64), g.edge_dst[ok].astype(np.int64)
-    idx = np.flatnonzero(ok) + 1
-    indptr = np.searchsorted(src, np.arange(n + 1))
-    return csr_matrix((idx.astype(np.int64), dst, indptr), shape=(n, n))
+    return graph_module.csr_by_source(g.n_reached, g.edge_src, g.edge_dst)
 
 
 def terminal_sets(g: StateGraph) -> list[TerminalSet]:
@@ -66,16 +59,8 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
 
     if g.edge_src is None:
         raise ValueError("progress needs a StateGraph explored with record_edges=True")
-    n = g.n_reached
-    from scipy.sparse.csgraph import connected_components
-
-    _, label = connected_components(_csr(g), directed=True, connection="strong")
-    src = g.edge_src.astype(np.int64)
-    dst = g.edge_dst.astype(np.int64)
-    leaves = (dst < 0) | (label[src] != label[np.maximum(dst, 0)])
-    open_sets = np.zeros(label.max() + 1 if n else 0, dtype=bool)
-    open_sets[label[src[leaves]]] = True
-    terminal_state = ~open_sets[label]
+    label, terminal = graph_module.terminal_labels(g.n_reached, g.edge_src, g.edge_dst)
+    terminal_state = terminal[label]
     members = np.flatnonzero(terminal_state)
     if not len(members):
         return []
@@ -84,10 +69,12 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     members, lab = members[order], lab[order]
     cuts = np.flatnonzero(np.r_[True, lab[1:] != lab[:-1]])
     groups = np.split(members, cuts[1:])
-    # visible actions inside each terminal set
-    vis = g.tables.visible
-    inside = terminal_state[src] & vis[g.edge_act]
-    pairs = np.unique(np.stack([label[src[inside]], g.edge_act[inside].astype(np.int64)], axis=1), axis=0)
+    # visible actions inside each terminal set (terminal sets keep their edges inside)
+    src = g.edge_src
+    inside = np.flatnonzero(terminal_state[src])
+    inside = inside[g.tables.visible[g.edge_act[inside]]]
+    pairs = np.unique(np.stack([label[src[inside]].astype(np.int64),
+                                g.edge_act[inside].astype(np.int64)], axis=1), axis=0)
     acts: dict[int, set[int]] = {}
     for lb, a in pairs.tolist():
         acts.setdefault(lb, set()).add(a)
@@ -96,31 +83,35 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     return out
 
 
-def _cycle(g: StateGraph, ts: TerminalSet, graph: csr_matrix) -> list[int]:
+class _LazyCsr:
+    """The explored graph as a CSR matrix, built on first use: most violations (a deadlock, a
+    one-state loop) need none, and on a big graph it costs several bytes an edge."""
+
+    def __init__(self, g: StateGraph):
+        self.g, self._csr = g, None
+
+    def get(self) -> csr_matrix:
+        if self._csr is None:
+            self._csr = _csr(self.g)
+        return self._csr
+
+
+def _cycle(g: StateGraph, ts: TerminalSet, graph: _LazyCsr) -> list[int]:
     """Action ids of a cycle through the root: its first transition, then a shortest way back."""
     import numpy as np
 
     root = ts.root
-    start, stop = graph.indptr[root], graph.indptr[root + 1]
-    if start == stop:
+    # (the bounds in the edges' own dtype: a list of ints would make numpy copy the whole array)
+    lo, hi = np.searchsorted(g.edge_src, np.array([root, root + 1], dtype=g.edge_src.dtype))
+    into_states = np.flatnonzero(g.edge_dst[lo:hi] >= 0)  # (a terminal set has no ERROR edge)
+    if not len(into_states):
         return []
-    first_edge = int(graph.data[start]) - 1
+    first_edge = int(lo + into_states[0])
     act, nxt = int(g.edge_act[first_edge]), int(g.edge_dst[first_edge])
     if nxt == root:
         return [act]
-    from scipy.sparse.csgraph import breadth_first_order
-
-    _, pred = breadth_first_order(graph, nxt, directed=True, return_predecessors=True)
-    path: list[int] = []
-    v = root
-    while v != nxt:
-        u = int(pred[v])
-        lo, hi = graph.indptr[u], graph.indptr[u + 1]
-        k = lo + int(np.flatnonzero(graph.indices[lo:hi] == v)[0])
-        path.append(int(g.edge_act[int(graph.data[k]) - 1]))
-        v = u
-    path.reverse()
-    return [act, *path]
+    back = graph_module.bfs_path(graph.get(), nxt, root)
+    return [act, *(int(g.edge_act[e]) for e in back)]
 
 
 def _names(g: StateGraph, ids) -> tuple[str, ...]:
@@ -146,7 +137,7 @@ def progress_findings(g: StateGraph, specs: Sequence[ProgressSpec] = ()) -> list
     sets = terminal_sets(g)
     if not sets:
         return out
-    graph = _csr(g)
+    graph = _LazyCsr(g)
     acts = g.tables.actions
     vis_ids = [i for i in range(1, len(acts)) if g.tables.visible[i]]
 
