@@ -21,6 +21,9 @@ KEY_COLUMNS = ("task", "specs", "robots", "seed", "steps")
 RUN_KEY_COLUMNS = ("task", "robots", "seed", "steps", "spec_sha256", "fsmlang")
 # after the key, before the metrics
 LEAD_COLUMNS = ("team", "social_entropy", "occupancy_entropy", "caste_entropy")
+# where each run ran (runner.platform_columns), last: a study says where its floats were computed
+PLATFORM_COLUMNS = ("platform_cpu", "platform_machine", "platform_python", "platform_libc",
+                    "platform_numpy", "platform_numpy_simd", "platform_numba")
 RESULTS_NAME = "results.csv"
 
 Row = dict[str, str]
@@ -56,11 +59,13 @@ def row_text(row: Mapping[str, object]) -> Row:
 
 def ordered_columns(rows: Sequence[Mapping[str, str]], param_names: Sequence[str],
                     header: Sequence[str] = ()) -> list[str]:
-    """The existing header, then new columns: key, parameters (grid order), lead, the rest sorted."""
+    """The existing header, then new columns: key, parameters (grid order), lead, the metrics
+    sorted, the platform."""
     seen = {c for r in rows for c in r}
     fixed = [c for c in (*KEY_COLUMNS, "spec_sha256", "fsmlang", *param_names, *LEAD_COLUMNS)
              if c in seen or c in KEY_COLUMNS]
-    fresh = fixed + sorted(seen - set(fixed))
+    platform = [c for c in PLATFORM_COLUMNS if c in seen]
+    fresh = fixed + sorted(seen - set(fixed) - set(platform)) + platform
     return list(header) + [c for c in fresh if c not in header]
 
 

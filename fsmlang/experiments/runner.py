@@ -75,4 +75,13 @@ def run_one(run: Run) -> dict[str, object]:
                               sim.options.policy))
     for name, value in flatten_metrics(sim.metrics()).items():
         row.setdefault(name, value)  # a metric that repeats a parameter (formation's shape) is dropped
+    row.update(platform_columns())
     return row
+
+
+def platform_columns() -> dict[str, str]:
+    """The worker's platform as results.csv columns (platform_cpu, platform_numpy, ...): where the
+    run's floats were computed (fsmlang's version is a key column already)."""
+    from ..provenance import platform_record
+
+    return {f"platform_{k}": v for k, v in platform_record().items() if k != "fsmlang"}

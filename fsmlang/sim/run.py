@@ -183,9 +183,13 @@ def _recorded_run(sim, steps: int, kind: str | None, shown: set[int], render_pat
 
 
 def _write_run_files(out: Path, metrics: dict, trace) -> None:
-    """metrics.json and trace.jsonl (one state change a line) in `out`, each written atomically."""
+    """metrics.json (the metrics and the platform they were computed on) and trace.jsonl (one state
+    change a line) in `out`, each written atomically."""
+    from ..provenance import platform_record
+
+    recorded = {**metrics, "platform": platform_record()}
     write_atomically(out / "metrics.json",
-                     (json.dumps(metrics, indent=2, sort_keys=True) + "\n").encode())
+                     (json.dumps(recorded, indent=2, sort_keys=True) + "\n").encode())
     lines = io.StringIO()
     for entry in trace:
         lines.write(json.dumps(entry) + "\n")

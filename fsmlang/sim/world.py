@@ -6,6 +6,7 @@ step is reproducible from its inputs. Units: metres, seconds, m/s, m/s^2.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import NamedTuple
@@ -289,27 +290,58 @@ def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float,
     return pos + vel * dt, vel
 
 
-def integrate_unicycle(pos: np.ndarray, vel: np.ndarray, heading: np.ndarray, acc: np.ndarray,
+def integrate_unicycle(pos: np.ndarray, vel: np.ndarray, facing: np.ndarray, acc: np.ndarray,
                        dt: float, robot: RobotSpec, turn_rate: float
                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Differential-drive (unicycle) step: the wanted velocity v + a dt (|a| <= a_max) turns the
-    heading by at most turn_rate dt toward it, and the robot moves along its heading only, at the
-    wanted velocity's component on the heading (reversing allowed), |speed| <= v_max.
-    Returns new (pos, vel, heading); a robot with no wish keeps its heading."""
+    unit facing vector by at most turn_rate dt toward it, and the robot moves along its facing only,
+    at the wanted velocity's component on it (reversing allowed), |speed| <= v_max.
+    Returns new (pos, vel, facing); a robot with no wish keeps its facing. Angles are compared and
+    turned through dot and cross products (IEEE +, *, /, sqrt: the same bits on every CPU, unlike
+    numpy's SIMD-dispatched arctan2, sin and cos)."""
     acc = clip_norm(acc, robot.a_max)
     want = vel + acc * dt
-    speed_wanted = np.sqrt(np.einsum("ij,ij->i", want, want))
-    goal = np.arctan2(want[:, 1], want[:, 0])
+    wx, wy, fx, fy = want[:, 0], want[:, 1], facing[:, 0], facing[:, 1]
+    speed_wanted = np.sqrt(wx * wx + wy * wy)
     # turn toward the wanted direction, or toward its opposite when reversing is the shorter turn
-    diff = (goal - heading + np.pi) % (2 * np.pi) - np.pi
-    back = np.abs(diff) > np.pi / 2
-    diff = np.where(back, (diff + np.pi + np.pi) % (2 * np.pi) - np.pi, diff)
-    step = np.clip(diff, -turn_rate * dt, turn_rate * dt)
-    heading = np.where(speed_wanted > 1e-9, heading + step, heading)
-    h = np.stack([np.cos(heading), np.sin(heading)], 1)
-    speed = np.clip(np.einsum("ij,ij->i", want, h), -robot.v_max, robot.v_max)
+    back = fx * wx + fy * wy < 0.0
+    sign = np.where(back, -1.0, 1.0)
+    tx, ty = sign * wx, sign * wy  # the target direction, within 90 degrees of the facing
+    wish = speed_wanted > 1e-9
+    norm = np.where(wish, speed_wanted, 1.0)
+    tx, ty = tx / norm, ty / norm
+    cos_max, sin_max = math.cos(turn_rate * dt), math.sin(turn_rate * dt)
+    reached = fx * tx + fy * ty >= cos_max  # the target lies within one step's turn
+    turn = np.where(fx * ty - fy * tx >= 0.0, sin_max, -sin_max)  # counter-clockwise when positive
+    rx, ry = fx * cos_max - fy * turn, fx * turn + fy * cos_max
+    nx = np.where(wish, np.where(reached, tx, rx), fx)
+    ny = np.where(wish, np.where(reached, ty, ry), fy)
+    length = np.sqrt(nx * nx + ny * ny)  # a rotation drifts the unit length by rounding
+    h = np.stack([nx / length, ny / length], 1)
+    speed = np.clip(wx * h[:, 0] + wy * h[:, 1], -robot.v_max, robot.v_max)
     vel = speed[:, None] * h
-    return pos + vel * dt, vel, heading
+    return pos + vel * dt, vel, h
+
+
+def in_view(facing: np.ndarray, offsets: np.ndarray, fov: float) -> np.ndarray:
+    """Whether each offset (k, 2) lies within +-fov/2 degrees of its unit facing vector ((k, 2) or
+    (2,)): cos(angle) >= cos(fov/2) as a dot product, with IEEE +, *, sqrt only, so every CPU decides
+    alike (an arctan2 differs in its last bit between numpy's SIMD kernels). An offset of zero is seen."""
+    dx, dy = offsets[:, 0], offsets[:, 1]
+    along = facing[..., 0] * dx + facing[..., 1] * dy
+    return along >= math.cos(math.radians(fov / 2.0)) * np.sqrt(dx * dx + dy * dy)
+
+
+def facing_of(vel: np.ndarray, facing: np.ndarray) -> np.ndarray:
+    """Unit facing vectors of holonomic robots: their velocity's direction, or `facing` when still."""
+    vx, vy = vel[:, 0], vel[:, 1]
+    speed2 = vx * vx + vy * vy
+    moving = speed2 > 1e-12
+    if not np.count_nonzero(moving):
+        return facing
+    out = facing.copy()
+    out[moving] = vel[moving] / np.sqrt(speed2[moving])[:, None]
+    return out
 
 
 @lru_cache(maxsize=16)

@@ -19,6 +19,7 @@ def test_hom_for_spec_drives_foraging(tmp_path, capsys):
                  "--steps", "600", "--seed", "3", "--out", str(tmp_path)])
     assert code == 0
     m = json.loads((tmp_path / "metrics.json").read_text())
+    assert set(m.pop("platform")) >= {"cpu", "numpy", "numpy_simd"}  # the file says where it ran
     assert m == json.loads(capsys.readouterr().out)
     assert m["steps"] == 600 and m["seed"] == 3 and m["nan_events"] == 0
     assert set(m["state_visits"]) == {"OFF", "WANDER", "ACQUIRE_RED", "DELIVER_RED",

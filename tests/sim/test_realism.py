@@ -35,17 +35,32 @@ def test_fair_policy_changes_a_run_reproducibly():
     assert runs[1] == runs[2] and runs[0]["state_visits"] != runs[1]["state_visits"]
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> float:
+    """The z component of a x b for 2-D vectors a, b."""
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
 def test_unicycle_moves_only_along_its_heading_and_turns_at_a_bounded_rate():
     robot = RobotSpec(0.15, 0.5, 1.0)
-    pos, vel, heading = np.zeros((1, 2)), np.zeros((1, 2)), np.zeros(1)
+    pos, vel, facing = np.zeros((1, 2)), np.zeros((1, 2)), np.array([[1.0, 0.0]])
     acc = np.array([[0.0, 1.0]])  # wants to go +y while facing +x
     for _ in range(5):
-        new, vel, h2 = integrate_unicycle(pos, vel, heading, acc, 0.1, robot, 3.0)
-        assert abs(h2[0] - heading[0]) <= 0.3 + 1e-12
+        new, vel, f2 = integrate_unicycle(pos, vel, facing, acc, 0.1, robot, 3.0)
+        turned = np.arctan2(cross(facing[0], f2[0]), np.dot(facing[0], f2[0]))
+        assert 0.0 < turned <= 0.3 + 1e-12 and abs(np.linalg.norm(f2[0]) - 1.0) < 1e-15
         step = new - pos
-        assert abs(step[0, 0] * np.sin(h2[0]) - step[0, 1] * np.cos(h2[0])) < 1e-12  # no sideways
-        pos, heading = new, h2
-    assert heading[0] > 1.0  # it has turned toward +y
+        assert abs(cross(step[0], f2[0])) < 1e-12  # no sideways motion
+        pos, facing = new, f2
+    assert np.arctan2(facing[0, 1], facing[0, 0]) > 1.0  # it has turned toward +y
+
+
+def test_unicycle_reaches_a_near_direction_at_once_and_reverses_toward_one_behind():
+    robot = RobotSpec(0.15, 0.5, 1.0)
+    facing = np.array([[1.0, 0.0], [1.0, 0.0]])
+    vel = np.array([[0.2, 0.02], [-0.2, 0.0]])  # 0.1 rad off ahead; straight behind
+    _, v2, f2 = integrate_unicycle(np.zeros((2, 2)), vel, facing, np.zeros((2, 2)), 0.1, robot, 3.0)
+    assert np.allclose(f2[0], vel[0] / np.linalg.norm(vel[0]), atol=1e-15)  # within one turn
+    assert np.array_equal(f2[1], [1.0, 0.0]) and v2[1, 0] == -0.2  # backs up, facing kept
 
 
 @pytest.mark.parametrize("task", list(TASKS))
@@ -61,7 +76,7 @@ def test_every_task_runs_unicycle_noisy_narrow_sighted_with_obstacles(task):
 def test_an_attractor_behind_a_narrow_sighted_robot_is_not_visible():
     sim = make_task("foraging", robots=1, seed=0, fov=90.0)
     sim.step()
-    sim.heading[:] = 0.0  # facing +x
+    sim.facing[:] = (1.0, 0.0)  # facing +x
     free = sim.attractor_status["red"] == 0
     p = sim.pos[0]
     sim.attractors["red"][free] = p + (50.0, 50.0)  # all far away ...

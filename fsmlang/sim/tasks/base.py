@@ -24,6 +24,8 @@ from ..world import (
     Arena,
     RepulsionGains,
     RobotSpec,
+    facing_of,
+    in_view,
     integrate,
     integrate_unicycle,
     neighbour_pairs,
@@ -155,7 +157,9 @@ class TaskSim(ABC):
         n = len(pos)
         self.pos = np.asarray(pos, float)
         self.vel = np.zeros((n, 2))
-        self.heading = np.zeros(n)  # [rad] the way each robot faces (its velocity's, when holonomic)
+        # unit vectors: the way each robot faces (its velocity's, when holonomic); vectors, not
+        # angles, so field-of-view tests and turns need no arctan2 (whose bits differ by CPU)
+        self.facing = np.tile([1.0, 0.0], (n, 1))
         self.wander = np.zeros((n, 2))
         self.wander_timer = np.zeros(n)
         self.step_count = 0
@@ -188,14 +192,16 @@ class TaskSim(ABC):
         seed = int(self.sense_rng.integers(2**63)) if self.options.policy == "fair" else None
         return ReleaserPolicy(self.options.policy, seed=seed)
 
+    @property
+    def heading(self) -> np.ndarray:
+        """[rad] the way each robot faces, for pictures and outputs (the step reads `facing`)."""
+        return np.arctan2(self.facing[:, 1], self.facing[:, 0])
+
     def in_view(self, points: np.ndarray) -> np.ndarray:
         """Whether each robot sees its row of `points` (n, 2) inside its field of view."""
         if self.options.fov >= 360.0:
             return np.ones(self.n, bool)
-        d = points - self.pos
-        bearing = np.arctan2(d[:, 1], d[:, 0]) - self.heading
-        off = np.abs((bearing + np.pi) % (2 * np.pi) - np.pi)
-        return off <= np.radians(self.options.fov) / 2
+        return in_view(self.facing, points - self.pos, self.options.fov)
 
     def sensed(self, points: np.ndarray) -> np.ndarray:
         """Each robot's perception of its row of `points`: the true point plus sensor noise."""
@@ -292,8 +298,8 @@ class TaskSim(ABC):
             self.nan_events += int(bad.sum())
             acc[bad] = 0.0
         if self.options.kinematics == "unicycle":
-            pos, vel, self.heading = integrate_unicycle(self.pos, self.vel, self.heading, acc, self.dt,
-                                                        self.robot, TURN_RATE)
+            pos, vel, self.facing = integrate_unicycle(self.pos, self.vel, self.facing, acc, self.dt,
+                                                       self.robot, TURN_RATE)
             self.pos, self.vel = resolve_contacts(pos, vel, pairs, self.arena, self.robot)
         else:
             if dense is None:  # the compiled sweeps once loaded, without obstacles (same bits)
@@ -305,8 +311,7 @@ class TaskSim(ABC):
                 moved = resolve_contacts(pos, vel, pairs, self.arena, self.robot)
             self.pos, self.vel = moved
         if self.options.kinematics == "holonomic" and self.options.fov < 360.0:
-            moving = np.einsum("ij,ij->i", self.vel, self.vel) > 1e-12
-            self.heading[moving] = np.arctan2(self.vel[moving, 1], self.vel[moving, 0])
+            self.facing = facing_of(self.vel, self.facing)
         self.step_count += 1
         self.after_move()
         sample = self.sample()

@@ -165,7 +165,7 @@ class Soccer(Tactics, BallPhysics, TaskSim):
         self.role = np.tile(np.arange(len(ROLES)), 2)
         self.home = team_frame(HOME[self.role], self.team)
         super().__init__(arena, ROBOT, GAINS, self._kickoff_positions(rng), rng, options)
-        self.heading = np.where(self.team == 0, 0.0, np.pi)
+        self.facing = np.where(self.team[:, None] == 0, [1.0, 0.0], [-1.0, 0.0])  # toward +-x
         if self.options.obstacles:
             obs = self.random_obstacles(self.options.obstacles,
                                         np.concatenate([self.home, [[0.0, 0.0]]]), (0.04, 0.08), 0.15)
@@ -281,7 +281,7 @@ class Soccer(Tactics, BallPhysics, TaskSim):
         self.ball_vel = np.zeros(2)
         self.pos = self._kickoff_positions(self.rng)
         self.vel = np.zeros_like(self.vel)
-        self.heading = np.where(self.team == 0, 0.0, np.pi)
+        self.facing = np.where(self.team[:, None] == 0, [1.0, 0.0], [-1.0, 0.0])  # toward +-x
         self.kicked[:] = False
         self.pass_target[:] = -1
         self.pending_pass = None

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..world import in_view
 from .soccer_rules import (
     BALL_RADIUS,
     BEHIND_OFFSET,
@@ -61,9 +62,7 @@ class Tactics:
             ok = (mate_goal < goal_d - 0.1) & (reach <= PASS_RANGE) & (reach > 0.2)
             ok &= ~lane_blocked(np.repeat(b, len(mates), 0), self.pos[mates], opponents)
             if self.options.fov < 360.0:  # the passer must see its receiver
-                d = self.pos[mates] - self.pos[r]
-                off = (np.arctan2(d[:, 1], d[:, 0]) - self.heading[r] + np.pi) % (2 * np.pi) - np.pi
-                ok &= np.abs(off) <= np.radians(self.options.fov) / 2
+                ok &= in_view(self.facing[r], self.pos[mates] - self.pos[r], self.options.fov)
             if ok.any():
                 self.pass_target[r] = mates[ok][np.argmin(mate_goal[ok])]
                 out[r] = True
