@@ -1,0 +1,136 @@
+"""Every command output the docs show is a real run: each console block of docs/*.md and README.md
+is run and its output compared (the convention: tests/docs/doc_blocks.py)."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from .doc_blocks import blocks
+
+ROOT = Path(__file__).resolve().parents[2]
+PAGES = sorted(ROOT.glob("docs/*.md")) + [ROOT / "README.md"]
+NUMBER = re.compile(r"-?\d+(?:,\d{3})*(?:\.\d+)?(?:e[-+]?\d+)?")
+TIMEOUT = 120  # [s] one command
+
+
+def session(tmp_path: Path) -> Path:
+    """A folder that reads like the repository root (links to its top-level entries, `../shared`
+    beside it) where the page's commands write their files."""
+    here = tmp_path / "session"
+    here.mkdir()
+    for entry in ROOT.iterdir():
+        if entry.name not in (".git", ".venv") and not entry.name.startswith(".pytest"):
+            (here / entry.name).symlink_to(entry)
+    (tmp_path / "shared").symlink_to(ROOT.parent / "shared")
+    return here
+
+
+def environment() -> dict[str, str]:
+    """This interpreter's bin first on PATH (`fsmlang`, `python3`), unbuffered, a plain terminal."""
+    bin_dir = str(Path(sys.executable).parent)
+    return {**os.environ, "PATH": bin_dir + os.pathsep + os.environ.get("PATH", ""),
+            "PYTHONUNBUFFERED": "1", "COLUMNS": "80", "NO_COLOR": "1", "TERM": "dumb"}
+
+
+def run(command: str, cwd: Path, env: dict[str, str]) -> tuple[int, list[str]]:
+    """(exit code, output lines) of `command` in bash, standard error merged as a terminal shows it."""
+    try:
+        done = subprocess.run(["bash", "-c", command], check=False, cwd=cwd, env=env,
+                              stdin=subprocess.DEVNULL,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                              timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        return -1, [f"(no answer within {TIMEOUT} s)"]
+    return done.returncode, done.stdout.rstrip("\n").split("\n") if done.stdout.strip() else []
+
+
+def same_line(expected: str, got: str, tol: float | None) -> bool:
+    """A line as shown against a line as printed: equal, or with numbers within `tol`."""
+    if expected.rstrip() == got.rstrip():
+        return True
+    if tol is None:
+        return False
+    if NUMBER.split(expected.rstrip()) != NUMBER.split(got.rstrip()):
+        return False
+    for a, b in zip(NUMBER.findall(expected), NUMBER.findall(got)):
+        x, y = float(a.replace(",", "")), float(b.replace(",", ""))
+        if abs(x - y) > tol * max(1.0, abs(x)):
+            return False
+    return True
+
+
+def matches(expected: list[str], got: list[str], tol: float | None) -> bool:
+    """Whether `got` is `expected`, a line `...` standing for any number of lines."""
+    if not expected:
+        return not got
+    if expected[0].strip() == "...":
+        return any(matches(expected[1:], got[k:], tol) for k in range(len(got) + 1))
+    return bool(got) and same_line(expected[0], got[0], tol) and matches(expected[1:], got[1:], tol)
+
+
+def differences(page: Path, tmp_path: Path) -> list[str]:
+    """What differs between the page's console blocks and a run of their commands."""
+    here, env, problems = session(tmp_path), environment(), []
+    code = 0
+    for block in blocks(page, ROOT):
+        if "checked-by" in block.options:
+            for path in block.options["checked-by"]:
+                if not (ROOT / path).exists():
+                    problems.append(f"{block.page}:{block.line}: checked-by {path}: no such file")
+            continue
+        for command in block.options.get("run", []):
+            setup, lines = run(command, here, env)
+            if setup != 0:
+                problems.append(f"{block.page}:{block.line}: set-up {command!r} exited {setup}: "
+                                + "\n".join(lines))
+        files = {**block.hidden, **{name: block.text for name in block.options.get("file", [])}}
+        for name, text in files.items():
+            (here / name).parent.mkdir(parents=True, exist_ok=True)
+            (here / name).write_text(text + "\n", encoding="utf-8")
+        if not block.is_console or "file" in block.options:
+            continue
+        floats = block.options.get("floats")
+        tol = float(floats[0]) if floats else None
+        for command, expected in block.commands():
+            if command.strip() == "echo $?":
+                got = [str(code)]
+            else:
+                code, got = run(command, here, env)
+            if not matches(expected, got, tol):
+                problems.append(f"{block.page}:{block.line}: $ {command}\n--- the page shows\n"
+                                + "\n".join(expected) + "\n--- the run printed\n" + "\n".join(got))
+    return problems
+
+
+def _has_console_blocks(page: Path) -> bool:
+    return any(b.is_console or b.options for b in blocks(page, ROOT))
+
+
+@pytest.mark.parametrize("page", [p for p in PAGES if _has_console_blocks(p)],
+                         ids=lambda p: str(p.relative_to(ROOT)))
+def test_the_page_shows_real_runs(page, tmp_path):
+    problems = differences(page, tmp_path)
+    assert not problems, "\n\n".join(problems)
+
+
+def test_the_convention_is_read_as_documented(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("Text.\n\n<!-- doc: file=a.txt -->\n```\nhello\n```\n\n<!-- doc: file=c.txt\nc\n-->\n"
+                    "<!-- doc: run=\"cp a.txt b.txt\" floats=0.01 -->\n```console\n$ cat b.txt\n"
+                    "hello\n$ echo 1.004; echo x; echo y\n1.0\n...\n$ echo $?\n0\n```\n\n"
+                    "    $ printf 'a\\nb\\n'\n    a\n    ...\n", encoding="utf-8")
+    found = blocks(page, tmp_path)
+    assert [(b.line, b.is_console, b.options) for b in found] == [
+        (5, False, {"file": ["a.txt"]}),
+        (13, True, {"run": ["cp a.txt b.txt"], "floats": ["0.01"]}),
+        (22, True, {})]
+    assert found[1].hidden == {"c.txt": "c"}
+    assert found[1].commands()[1] == ("echo 1.004; echo x; echo y", ["1.0", "..."])
+    assert matches(["1.0", "..."], ["1.004", "x", "y"], 0.01)
+    assert not matches(["1.0"], ["1.02"], 0.01) and not matches(["a", "b"], ["a"], None)
