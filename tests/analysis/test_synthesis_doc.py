@@ -1,18 +1,13 @@
-"""docs/synthesis.md is true: every `$ fsmlang ...` of its console blocks re-run, its output compared."""
+"""docs/synthesis.md shows every kind of synthesis example (tests/docs runs them all and compares
+their output, as on every page)."""
 
 from __future__ import annotations
 
 import re
-import shlex
 from pathlib import Path
-
-import pytest
-
-from fsmlang.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "synthesis.md"
-EXIT_ECHO = '; echo "exit $?"'
 
 
 def _commands() -> list[tuple[str, str]]:
@@ -34,16 +29,5 @@ def test_the_doc_shows_every_kind_of_example():
         assert spec in shown
 
 
-@pytest.mark.parametrize("command, expected", COMMANDS, ids=[c for c, _ in COMMANDS])
-def test_doc_output_is_a_real_run(command, expected, capsys, monkeypatch):
-    monkeypatch.chdir(ROOT)
-    echo = command.endswith(EXIT_ECHO)
-    argv = shlex.split(command.removesuffix(EXIT_ECHO))
-    assert argv[0] == "fsmlang"
-    code = main(argv[1:])
-    got = capsys.readouterr().out.rstrip("\n")
-    if echo:
-        got += f"\nexit {code}"
-    else:
-        assert code == 0
-    assert got == expected
+# Each command's output is compared with a real run by tests/docs/test_doc_outputs.py, as on
+# every page.

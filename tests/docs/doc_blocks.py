@@ -2,7 +2,8 @@
 
 The convention every page (docs/*.md, README.md) follows, read by tests/docs/test_doc_outputs.py:
 
-- A console block is a fenced block, or an indented code block, whose first line starts with `$ `.
+- A console block is a fenced block, or an indented code block, whose first line starts with `$ `
+  (an indented block marked file= may hold the file's text first, then the session).
   Each `$ ` line is a command (a trailing `\\` continues it), the lines up to the next `$ ` its
   output: standard output and standard error as a terminal would interleave them. A line `...`
   stands for any number of lines. Commands run in order, page by page, in one folder per page (the
@@ -17,7 +18,11 @@ The convention every page (docs/*.md, README.md) follows, read by tests/docs/tes
     floats=TOL     numbers in the block's output may differ by TOL (relative above 1, else
                    absolute); everything else is compared exactly;
     checked-by=P   not run here: produced or checked by P (a script or test of the repository), for
-                   outputs that depend on the machine's speed or on programs the suite does not run.
+                   outputs that depend on the machine's speed or on programs the suite does not run;
+    shows=commands the block lists commands without their output (a menu, not a run): not run;
+    produced-by=C  the next paragraph (a table, a figure's numbers: the lines up to a blank one) is
+                   what command C prints, run in the session (scripts/doc_tables.py makes several).
+- A block whose first line starts with `>>> ` is a Python session, run as a doctest in the session.
 """
 
 from __future__ import annotations
@@ -46,6 +51,11 @@ class Block:
         """Whether the block is a console session (its first line is a `$ ` command)."""
         return self.text.startswith("$ ")
 
+    @property
+    def is_python(self) -> bool:
+        """Whether the block is a Python session (its first line is a `>>> ` statement)."""
+        return self.text.startswith(">>> ")
+
     def commands(self) -> list[tuple[str, list[str]]]:
         """(command, expected output lines) of each `$ ` line of a console block."""
         out: list[tuple[str, list[str]]] = []
@@ -73,7 +83,9 @@ def _options(text: str) -> dict[str, list[str]]:
     out: dict[str, list[str]] = {}
     for item in shlex.split(text):
         key, sep, value = item.partition("=")
-        assert sep and key in ("file", "run", "floats", "checked-by"), f"unknown doc marker {item!r}"
+        assert sep and key in ("file", "run", "floats", "checked-by", "shows", "produced-by"), \
+            f"unknown doc marker {item!r}"
+        assert key != "shows" or value == "commands", f"unknown doc marker {item!r}"
         out.setdefault(key, []).append(value)
     return out
 
@@ -112,8 +124,8 @@ def blocks(path: Path, root: Path) -> list[Block]:
             i = j + 1
             continue
         fence = FENCE.match(line)
-        indented = (line.startswith("    ") and line.strip().startswith("$ ")
-                    and (i == 0 or not lines[i - 1].strip()))
+        indented = (line.startswith("    ") and (i == 0 or not lines[i - 1].strip())
+                    and (line.strip().startswith("$ ") or "file" in pending))
         if fence:
             indent = len(fence.group(1))
             j = i + 1
@@ -127,6 +139,17 @@ def blocks(path: Path, root: Path) -> list[Block]:
                                       len(lines[j]) - len(lines[j].lstrip()) >= indent):
                 j += 1
             text, start, i = _dedent(lines[i:j], indent), i + 1, j
+            if not text.startswith("$ ") and "\n$ " in text:  # a file's text, then a session
+                head, _, tail = text.partition("\n$ ")
+                out.append(Block(page, start, head.rstrip("\n"), pending, hidden))
+                pending, hidden = {}, {}
+                start += head.count("\n") + 1
+                text = "$ " + tail
+        elif "produced-by" in pending and line.strip():
+            j = i
+            while j < len(lines) and lines[j].strip():
+                j += 1
+            text, start, i = "\n".join(lines[i:j]), i + 1, j
         else:
             i += 1  # prose: a marker's options wait for the block after it
             continue

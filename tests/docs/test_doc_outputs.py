@@ -3,6 +3,8 @@ is run and its output compared (the convention: tests/docs/doc_blocks.py)."""
 
 from __future__ import annotations
 
+import doctest
+import io
 import os
 import re
 import subprocess
@@ -11,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from .doc_blocks import blocks
+from .doc_blocks import Block, blocks
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGES = sorted(ROOT.glob("docs/*.md")) + [ROOT / "README.md"]
@@ -74,6 +76,20 @@ def matches(expected: list[str], got: list[str], tol: float | None) -> bool:
     return bool(got) and same_line(expected[0], got[0], tol) and matches(expected[1:], got[1:], tol)
 
 
+def python_session(block: Block, here: Path) -> list[str]:
+    """The failures of a `>>> ` block run as a doctest in folder `here` (none: it is a real run)."""
+    parser, report = doctest.DocTestParser(), io.StringIO()
+    test = parser.get_doctest(block.text, {}, f"{block.page}:{block.line}", block.page, block.line)
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+    cwd = os.getcwd()
+    os.chdir(here)
+    try:
+        failed = runner.run(test, out=report.write).failed
+    finally:
+        os.chdir(cwd)
+    return [report.getvalue()] if failed else []
+
+
 def differences(page: Path, tmp_path: Path) -> list[str]:
     """What differs between the page's console blocks and a run of their commands."""
     here, env, problems = session(tmp_path), environment(), []
@@ -93,10 +109,17 @@ def differences(page: Path, tmp_path: Path) -> list[str]:
         for name, text in files.items():
             (here / name).parent.mkdir(parents=True, exist_ok=True)
             (here / name).write_text(text + "\n", encoding="utf-8")
-        if not block.is_console or "file" in block.options:
-            continue
         floats = block.options.get("floats")
         tol = float(floats[0]) if floats else None
+        for command in block.options.get("produced-by", []):
+            _, got = run(command, here, env)
+            if not matches(block.text.split("\n"), got, tol):
+                problems.append(f"{block.page}:{block.line}: produced by {command}\n--- the page "
+                                f"shows\n{block.text}\n--- the command printed\n" + "\n".join(got))
+        if block.is_python and "file" not in block.options:
+            problems.extend(python_session(block, here))
+        if not block.is_console or "file" in block.options or "shows" in block.options:
+            continue
         for command, expected in block.commands():
             if command.strip() == "echo $?":
                 got = [str(code)]
@@ -109,7 +132,7 @@ def differences(page: Path, tmp_path: Path) -> list[str]:
 
 
 def _has_console_blocks(page: Path) -> bool:
-    return any(b.is_console or b.options for b in blocks(page, ROOT))
+    return any(b.is_console or b.is_python or b.options for b in blocks(page, ROOT))
 
 
 @pytest.mark.parametrize("page", [p for p in PAGES if _has_console_blocks(p)],

@@ -1,0 +1,148 @@
+"""The docs' tables and figures of long runs, made from their runs (tests/docs checks the pages hold
+exactly what this prints; the marker `<!-- doc: produced-by=... -->` names the command).
+
+    python3 scripts/doc_tables.py formation                         # docs/simulator.md's table
+    python3 scripts/doc_tables.py soccer-summary A.csv B.csv        # docs/experiments.md, study 2
+    python3 scripts/doc_tables.py soccer-west A.csv B.csv
+    python3 scripts/doc_tables.py soccer-tests A.csv B.csv
+    python3 scripts/doc_tables.py soccer-figure A.csv B.csv OUT.png
+
+The soccer tables read the two studies' results.csv files (committed in docs/data/, each row with
+the platform it ran on), so the page shows what those runs gave; rerun the study's commands to make
+them afresh on another machine.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+SHAPES = ("line", "column", "diamond", "wedge")
+FORMATION_COLUMNS = ("closest_obstacle_m", "mean_position_error", "percent_out_of_formation",
+                     "time_to_goal_s")
+ARMS = (("paper", "soccer_goalkeeper.fsp:1,soccer_forward.fsp:4"),
+        ("homogeneous", "soccer_forward.fsp:5"),
+        ("passing", "soccer_goalkeeper.fsp:1,soccer_passer.fsp:4"))
+
+
+def formation_table() -> str:
+    """Seed 0, 3000 steps, four robots, each shape: the formation metrics as a Markdown table."""
+    from fsmlang.sim import run_simulation
+
+    lines = ["| shape | " + " | ".join(FORMATION_COLUMNS) + " |", "|---|" + "---:|" * 4]
+    for shape in SHAPES:
+        m = run_simulation("formation", robots=4, steps=3000, seed=0, shape=shape)
+        cells = [f"{m['closest_obstacle_m']:.3f}", f"{m['mean_position_error']:.3f}",
+                 f"{m['percent_out_of_formation']:.1f}", f"{m['time_to_goal_s']:.1f}"]
+        lines.append(f"| {shape} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def read_rows(paths: Sequence[str]) -> list[dict[str, str]]:
+    """The rows of the results.csv files, in order."""
+    rows: list[dict[str, str]] = []
+    for path in paths:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows.extend(csv.DictReader(fh))
+    return rows
+
+
+def arm_of(row: dict[str, str]) -> str:
+    """The study arm a row belongs to, from its specs' file names."""
+    names = ",".join(part.rsplit("/", 1)[-1] for part in row["specs"].split(","))
+    return next(arm for arm, specs in ARMS if specs == names)
+
+
+def soccer_summary(paths: Sequence[str]) -> str:
+    """The table each soccer sweep printed (goal difference and social entropy), both sweeps."""
+    from fsmlang.experiments.plots import summary_table
+
+    return summary_table(read_rows(paths), "goal_difference", ["opponent"]).rstrip("\n")
+
+
+def _values(rows, arm: str, column: str) -> np.ndarray:
+    return np.array([float(r[column]) for r in rows if arm_of(r) == arm])
+
+
+def _p(value: float) -> str:
+    """A p-value to two significant digits."""
+    digits = max(2, 1 - math.floor(math.log10(value))) if value > 0 else 2
+    return f"{value:.{digits}f}"
+
+
+def _signed(x: float, digits: int) -> str:
+    return f"{x:.{digits}f}".replace("-", "−")
+
+
+def soccer_west(paths: Sequence[str]) -> str:
+    """The west team's figures per arm (mean ± sd; Mann–Whitney U against the paper arm)."""
+    from scipy.stats import mannwhitneyu
+
+    rows = read_rows(paths)
+
+    def cell(arm: str, column: str, digits: int, test: bool) -> str:
+        v = _values(rows, arm, column)
+        text = f"{_signed(v.mean(), digits)} ± {v.std(ddof=1):.{digits}f}"
+        if test and arm != "paper":
+            text += f" (p = {_p(mannwhitneyu(v, _values(rows, 'paper', column)).pvalue)})"
+        return text
+
+    header = ("| west team | goal difference | goals for / against | shots | passes attempted / "
+              "completed | possession | BEHIND_BALL share | ball at a wall |")
+    lines = [header, "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for arm, _ in ARMS:
+        mean = {c: _values(rows, arm, c).mean() for c in
+                ("goals_west", "goals_east", "passes_attempted_west", "passes_completed_west")}
+        lines.append(
+            f"| {arm} | {cell(arm, 'goal_difference', 2, True)} | {mean['goals_west']:.2f} / "
+            f"{mean['goals_east']:.2f} | {cell(arm, 'shots_west', 1, True)} | "
+            f"{mean['passes_attempted_west']:.2f} / {mean['passes_completed_west']:.2f} | "
+            f"{cell(arm, 'possession_west', 2, False)} | {cell(arm, 'behind_ball_fraction_west', 2, True)} | "
+            f"{cell(arm, 'ball_at_wall_fraction', 2, False)} |")
+    return "\n".join(lines)
+
+
+def soccer_tests(paths: Sequence[str]) -> str:
+    """Homogeneous against passing (Mann–Whitney U) and each arm's goal difference against 0
+    (Wilcoxon signed-rank), as a sentence."""
+    from scipy.stats import mannwhitneyu, wilcoxon
+
+    rows = read_rows(paths)
+    gd = {arm: _values(rows, arm, "goal_difference") for arm, _ in ARMS}
+    against = _p(mannwhitneyu(gd["homogeneous"], gd["passing"]).pvalue)
+    zero = ", ".join(f"{arm} p = {_p(wilcoxon(gd[arm]).pvalue)}" for arm, _ in ARMS)
+    return (f"Homogeneous against passing: goal difference p = {against}. No arm's goal difference "
+            f"differs from 0 at the 5 % level unless said here (Wilcoxon signed-rank: {zero}).")
+
+
+def soccer_figure(paths: Sequence[str], out: str) -> None:
+    """Redraw the study's figure (goal difference and social entropy per arm) from its rows."""
+    from fsmlang.experiments.plots import plot_sweep
+
+    plot_sweep(read_rows(paths), "goal_difference", ["opponent"], out)
+
+
+def main(argv: Sequence[str]) -> int:
+    """Print (or draw) what argv[0] names; exit 2 on a wrong command line."""
+    if argv[:1] == ["formation"] and len(argv) == 1:
+        print(formation_table())
+    elif argv[:1] == ["soccer-summary"] and len(argv) == 3:
+        print(soccer_summary(argv[1:]))
+    elif argv[:1] == ["soccer-west"] and len(argv) == 3:
+        print(soccer_west(argv[1:]))
+    elif argv[:1] == ["soccer-tests"] and len(argv) == 3:
+        print(soccer_tests(argv[1:]))
+    elif argv[:1] == ["soccer-figure"] and len(argv) == 4:
+        soccer_figure(argv[1:3], argv[3])
+    else:
+        print(__doc__, file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
