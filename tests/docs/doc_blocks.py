@@ -99,7 +99,7 @@ def _dedent(lines: list[str], indent: int) -> str:
 def blocks(path: Path, root: Path) -> list[Block]:
     """The code blocks of page `path`, in order, each with the doc markers just before it."""
     lines = path.read_text(encoding="utf-8").split("\n")
-    page = str(path.relative_to(root))
+    page = str(path.relative_to(root)) if path.is_relative_to(root) else path.name
     out: list[Block] = []
     pending: dict[str, list[str]] = {}
     hidden: dict[str, str] = {}

@@ -157,3 +157,18 @@ def test_the_convention_is_read_as_documented(tmp_path):
     assert found[1].commands()[1] == ("echo 1.004; echo x; echo y", ["1.0", "..."])
     assert matches(["1.0", "..."], ["1.004", "x", "y"], 0.01)
     assert not matches(["1.0"], ["1.02"], 0.01) and not matches(["a", "b"], ["a"], None)
+
+
+def test_a_stale_output_a_failed_set_up_and_a_missing_producer_are_reported(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("<!-- doc: file=p.fsp\nP = (a -> P).\n-->\n\n    $ fsmlang check p.fsp\n"
+                    "    == p.fsp\n    P (process): 2 states, 1 transition\n    ...\n\n"
+                    "<!-- doc: run=false -->\n```\n$ echo ok\nok\n```\n\n"
+                    "<!-- doc: checked-by=benchmarks/no_such_bench.py -->\n```\n$ slow\n```\n",
+                    encoding="utf-8")
+    (tmp_path / "work").mkdir()
+    problems = differences(page, tmp_path / "work")
+    assert len(problems) == 3, problems
+    assert "P (process): 1 state, 1 transition" in problems[0]  # what the run printed
+    assert "set-up 'false' exited 1" in problems[1]
+    assert "checked-by benchmarks/no_such_bench.py: no such file" in problems[2]
