@@ -76,6 +76,24 @@ def matches(expected: list[str], got: list[str], tol: float | None) -> bool:
     return bool(got) and same_line(expected[0], got[0], tol) and matches(expected[1:], got[1:], tol)
 
 
+def write_in_session(here: Path, name: str, text: str) -> None:
+    """Write the session's file `name`: a link to the repository's file of that name is replaced,
+    never written through (the page's files never touch the repository)."""
+    target = here / name
+    assert target.parent.resolve().is_relative_to(here.resolve()), f"{name}: outside the session"
+    if target.is_symlink():
+        target.unlink()
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(text, encoding="utf-8")
+
+
+def repository_status() -> str:
+    """`git status` of the repository, to show that a page's commands changed nothing in it."""
+    done = subprocess.run(["git", "status", "--porcelain", "--untracked-files=all"], cwd=ROOT,
+                          capture_output=True, text=True, check=False)
+    return done.stdout
+
+
 def python_session(block: Block, here: Path) -> list[str]:
     """The failures of a `>>> ` block run as a doctest in folder `here` (none: it is a real run)."""
     parser, report = doctest.DocTestParser(), io.StringIO()
@@ -90,44 +108,70 @@ def python_session(block: Block, here: Path) -> list[str]:
     return [report.getvalue()] if failed else []
 
 
+def prepare(block: Block, here: Path, env: dict[str, str]) -> list[str]:
+    """Run the block's set-up commands, then write its files; what failed."""
+    problems = []
+    for command in block.options.get("run", []):
+        setup, lines = run(command, here, env)
+        if setup != 0:
+            problems.append(f"{block.page}:{block.line}: set-up {command!r} exited {setup}: "
+                            + "\n".join(lines))
+    files = {**block.hidden, **{name: block.text for name in block.options.get("file", [])}}
+    for name, text in files.items():
+        write_in_session(here, name, text + "\n")
+    return problems
+
+
+def tolerance(block: Block) -> float | None:
+    """The block's float tolerance (floats=TOL), or None: exact."""
+    floats = block.options.get("floats")
+    return float(floats[0]) if floats else None
+
+
+def produced(block: Block, here: Path, env: dict[str, str]) -> list[str]:
+    """Whether each produced-by command prints the block's paragraph; what differs."""
+    problems = []
+    for command in block.options.get("produced-by", []):
+        _, got = run(command, here, env)
+        if not matches(block.text.split("\n"), got, tolerance(block)):
+            problems.append(f"{block.page}:{block.line}: produced by {command}\n--- the page "
+                            f"shows\n{block.text}\n--- the command printed\n" + "\n".join(got))
+    return problems
+
+
+def console(block: Block, here: Path, env: dict[str, str], code: int) -> tuple[list[str], int]:
+    """Run a console block's commands; (what differs, the last exit code, for `echo $?`)."""
+    problems = []
+    for command, expected in block.commands():
+        if command.strip() == "echo $?":
+            got = [str(code)]
+        else:
+            code, got = run(command, here, env)
+        if not matches(expected, got, tolerance(block)):
+            problems.append(f"{block.page}:{block.line}: $ {command}\n--- the page shows\n"
+                            + "\n".join(expected) + "\n--- the run printed\n" + "\n".join(got))
+    return problems, code
+
+
 def differences(page: Path, tmp_path: Path) -> list[str]:
-    """What differs between the page's console blocks and a run of their commands."""
+    """What differs between the page's blocks and a run of their commands, in page order."""
     here, env, problems = session(tmp_path), environment(), []
-    code = 0
+    before, code = repository_status(), 0
     for block in blocks(page, ROOT):
         if "checked-by" in block.options:
-            for path in block.options["checked-by"]:
-                if not (ROOT / path).exists():
-                    problems.append(f"{block.page}:{block.line}: checked-by {path}: no such file")
+            problems += [f"{block.page}:{block.line}: checked-by {path}: no such file"
+                         for path in block.options["checked-by"] if not (ROOT / path).exists()]
             continue
-        for command in block.options.get("run", []):
-            setup, lines = run(command, here, env)
-            if setup != 0:
-                problems.append(f"{block.page}:{block.line}: set-up {command!r} exited {setup}: "
-                                + "\n".join(lines))
-        files = {**block.hidden, **{name: block.text for name in block.options.get("file", [])}}
-        for name, text in files.items():
-            (here / name).parent.mkdir(parents=True, exist_ok=True)
-            (here / name).write_text(text + "\n", encoding="utf-8")
-        floats = block.options.get("floats")
-        tol = float(floats[0]) if floats else None
-        for command in block.options.get("produced-by", []):
-            _, got = run(command, here, env)
-            if not matches(block.text.split("\n"), got, tol):
-                problems.append(f"{block.page}:{block.line}: produced by {command}\n--- the page "
-                                f"shows\n{block.text}\n--- the command printed\n" + "\n".join(got))
-        if block.is_python and "file" not in block.options:
-            problems.extend(python_session(block, here))
-        if not block.is_console or "file" in block.options or "shows" in block.options:
+        problems += prepare(block, here, env) + produced(block, here, env)
+        if "file" in block.options or "shows" in block.options:
             continue
-        for command, expected in block.commands():
-            if command.strip() == "echo $?":
-                got = [str(code)]
-            else:
-                code, got = run(command, here, env)
-            if not matches(expected, got, tol):
-                problems.append(f"{block.page}:{block.line}: $ {command}\n--- the page shows\n"
-                                + "\n".join(expected) + "\n--- the run printed\n" + "\n".join(got))
+        if block.is_python:
+            problems += python_session(block, here)
+        elif block.is_console:
+            found, code = console(block, here, env, code)
+            problems += found
+    if repository_status() != before:
+        problems.append(f"{page.name}: its commands changed the repository:\n{repository_status()}")
     return problems
 
 
@@ -172,3 +216,13 @@ def test_a_stale_output_a_failed_set_up_and_a_missing_producer_are_reported(tmp_
     assert "P (process): 1 state, 1 transition" in problems[0]  # what the run printed
     assert "set-up 'false' exited 1" in problems[1]
     assert "checked-by benchmarks/no_such_bench.py: no such file" in problems[2]
+
+
+def test_a_page_s_file_replaces_the_repository_s_link_and_leaves_the_repository_alone(tmp_path):
+    readme = (ROOT / "README.md").read_bytes()
+    page = tmp_path / "page.md"
+    page.write_text("<!-- doc: file=README.md\nmine\n-->\n```\n$ cat README.md\nmine\n```\n",
+                    encoding="utf-8")
+    (tmp_path / "work").mkdir()
+    assert differences(page, tmp_path / "work") == []
+    assert (ROOT / "README.md").read_bytes() == readme
