@@ -25,6 +25,7 @@ import json
 import os
 import subprocess
 import sys
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -76,6 +77,12 @@ def run_case(name: str, perturb: bool = False):
     for _ in range(steps):
         sim.step()
     return sim
+
+
+@cache
+def reference_run(name: str):
+    """`run_case(name)`, run once per process for the tests that only read it."""
+    return run_case(name)
 
 
 def float_bits(sim) -> str:
@@ -136,7 +143,7 @@ def test_numpy_simd_dispatch_changes_no_bit():
                          text=True, timeout=300, check=True).stdout
     left, bits = json.loads(out)
     assert left == []  # the child computed with numpy's baseline kernels only
-    assert bits == [float_bits(run_case(n)) for n in SIMD_CASES]
+    assert bits == [float_bits(reference_run(n)) for n in SIMD_CASES]
 
 
 # name -> (len(trace), trace_digest, position_summary): `python THIS_FILE` prints them afresh
@@ -155,7 +162,7 @@ PINNED = {
 
 @pytest.mark.parametrize("name", sorted(set(CASES) - CHAOTIC))
 def test_a_short_run_gives_the_pinned_outcome_on_any_machine(name):
-    sim = run_case(name)
+    sim = reference_run(name)
     count, digest, summary = PINNED[name]
     assert (len(sim.trace), trace_digest(sim)) == (count, digest)
     assert np.allclose(position_summary(sim), summary, rtol=0.0, atol=POSITION_TOL)
@@ -163,7 +170,7 @@ def test_a_short_run_gives_the_pinned_outcome_on_any_machine(name):
 
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_a_last_bit_change_changes_no_outcome_of_a_short_run(name):
-    sim, moved = run_case(name), run_case(name, perturb=True)
+    sim, moved = reference_run(name), run_case(name, perturb=True)
     if name in CHAOTIC:  # the premise of the contract's line: crowds amplify the last bit
         assert trace_digest(moved) != trace_digest(sim)
         return
