@@ -5,6 +5,7 @@ exactly what this prints; the marker `<!-- doc: produced-by=... -->` names the c
     python3 scripts/doc_tables.py soccer-summary A.csv B.csv        # docs/experiments.md, study 2
     python3 scripts/doc_tables.py soccer-west A.csv B.csv
     python3 scripts/doc_tables.py soccer-tests A.csv B.csv
+    python3 scripts/doc_tables.py platforms A.csv [B.csv ...]      # where the rows were computed
     python3 scripts/doc_tables.py soccer-figure A.csv B.csv OUT.png
 
 The soccer tables read the two studies' results.csv files (committed in docs/data/, each row with
@@ -25,7 +26,7 @@ SHAPES = ("line", "column", "diamond", "wedge")
 FORMATION_COLUMNS = ("closest_obstacle_m", "mean_position_error", "percent_out_of_formation",
                      "time_to_goal_s")
 ARMS = (("paper", "soccer_goalkeeper.fsp:1,soccer_forward.fsp:4"),
-        ("homogeneous", "soccer_forward.fsp:5"),
+        ("homogeneous", "soccer_forward.fsp"),
         ("passing", "soccer_goalkeeper.fsp:1,soccer_passer.fsp:4"))
 
 
@@ -115,8 +116,18 @@ def soccer_tests(paths: Sequence[str]) -> str:
     gd = {arm: _values(rows, arm, "goal_difference") for arm, _ in ARMS}
     against = _p(mannwhitneyu(gd["homogeneous"], gd["passing"]).pvalue)
     zero = ", ".join(f"{arm} p = {_p(wilcoxon(gd[arm]).pvalue)}" for arm, _ in ARMS)
-    return (f"Homogeneous against passing: goal difference p = {against}. No arm's goal difference "
-            f"differs from 0 at the 5 % level unless said here (Wilcoxon signed-rank: {zero}).")
+    return (f"Homogeneous against passing: goal difference p = {against}. Each arm's goal "
+            f"difference against 0 (Wilcoxon signed-rank): {zero}.")
+
+
+def platforms(paths: Sequence[str]) -> str:
+    """Where the rows were computed: each distinct platform of the results.csv files, a sentence."""
+    rows = read_rows(paths)
+    seen = sorted({(r.get("platform_cpu", "?"), r.get("platform_numpy", "?"),
+                    r.get("platform_numpy_simd", "?"), r.get("platform_python", "?"),
+                    r.get("platform_libc", "?"), r["fsmlang"]) for r in rows})
+    return "Run on " + "; ".join(f"{cpu} (numpy {numpy}, SIMD {simd}; Python {py}, {libc}; "
+                                f"fsmlang {version})" for cpu, numpy, simd, py, libc, version in seen) + "."
 
 
 def soccer_figure(paths: Sequence[str], out: str) -> None:
@@ -136,6 +147,8 @@ def main(argv: Sequence[str]) -> int:
         print(soccer_west(argv[1:]))
     elif argv[:1] == ["soccer-tests"] and len(argv) == 3:
         print(soccer_tests(argv[1:]))
+    elif argv[:1] == ["platforms"] and len(argv) >= 2:
+        print(platforms(argv[1:]))
     elif argv[:1] == ["soccer-figure"] and len(argv) == 4:
         soccer_figure(argv[1:3], argv[3])
     else:
