@@ -2,11 +2,14 @@
 exactly what this prints; the marker `<!-- doc: produced-by=... -->` names the command).
 
     python3 scripts/doc_tables.py formation                         # docs/simulator.md's table
+    python3 scripts/doc_tables.py foraging-summary STUDY.csv        # docs/experiments.md, study 1
+    python3 scripts/doc_tables.py foraging-compare STUDY.csv
+    python3 scripts/doc_tables.py foraging-colours STUDY.csv
     python3 scripts/doc_tables.py soccer-summary A.csv B.csv        # docs/experiments.md, study 2
     python3 scripts/doc_tables.py soccer-west A.csv B.csv
     python3 scripts/doc_tables.py soccer-tests A.csv B.csv
     python3 scripts/doc_tables.py platforms A.csv [B.csv ...]      # where the rows were computed
-    python3 scripts/doc_tables.py soccer-figure A.csv B.csv OUT.png
+    python3 scripts/doc_tables.py figure METRIC PARAM OUT.png A.csv [B.csv ...]
 
 The soccer tables read the two studies' results.csv files (committed in docs/data/, each row with
 the platform it ran on), so the page shows what those runs gave; rerun the study's commands to make
@@ -56,6 +59,56 @@ def arm_of(row: dict[str, str]) -> str:
     """The study arm a row belongs to, from its specs' file names."""
     names = ",".join(part.rsplit("/", 1)[-1] for part in row["specs"].split(","))
     return next(arm for arm, specs in ARMS if specs == names)
+
+
+def _arm_rows(rows, stem: str, policy: str, robots: int) -> list[dict[str, str]]:
+    return [r for r in rows if r["policy"] == policy and int(r["robots"]) == robots
+            and r["specs"].split(",")[0].rsplit("/", 1)[-1].startswith(stem)]
+
+
+def _column(rows, column: str) -> np.ndarray:
+    return np.array([float(r[column]) for r in rows])
+
+
+def foraging_summary(paths: Sequence[str]) -> str:
+    """The table the foraging study's sweep printed (delivered and social entropy)."""
+    from fsmlang.experiments.plots import summary_table
+
+    return summary_table(read_rows(paths), "delivered", ["policy"]).rstrip("\n")
+
+
+def foraging_compare(paths: Sequence[str]) -> str:
+    """HOM_FOR against the specialists per team size (spec-order): delivered, advantage,
+    Mann–Whitney p, HOM_FOR's delivered fraction, both arms' occupancy entropy."""
+    from scipy.stats import mannwhitneyu
+
+    rows = read_rows(paths)
+    lines = ["| robots | HOM_FOR / specialists delivered (spec-order) | advantage | p | "
+             "delivered_fraction (HOM_FOR) | occupancy_entropy HOM_FOR / specialists |",
+             "|---:|---:|---:|---:|---:|---:|"]
+    for n in sorted({int(r["robots"]) for r in rows}):
+        hom, spec = _arm_rows(rows, "hom_for", "spec-order", n), _arm_rows(rows, "spec_for", "spec-order", n)
+        h, sp = _column(hom, "delivered"), _column(spec, "delivered")
+        frac, occ_h, occ_s = (_column(hom, "delivered_fraction"), _column(hom, "occupancy_entropy"),
+                              _column(spec, "occupancy_entropy"))
+        advantage = 100 * (h.mean() / sp.mean() - 1)
+        lines.append(f"| {n} | {h.mean():.1f} / {sp.mean():.1f} | {advantage:+.0f} % | "
+                     f"{_p(mannwhitneyu(h, sp).pvalue)} | {frac.mean():.2f} ± {frac.std(ddof=1):.2f} | "
+                     f"{occ_h.mean():.2f} / {occ_s.mean():.2f} |")
+    return "\n".join(lines)
+
+
+def foraging_colours(paths: Sequence[str]) -> str:
+    """HOM_FOR's deliveries by colour at the largest team size, under each policy, a sentence."""
+    rows = read_rows(paths)
+    n = max(int(r["robots"]) for r in rows)
+    parts = []
+    for policy in ("spec-order", "fair"):
+        arm = _arm_rows(rows, "hom_for", policy, n)
+        red, blue = _column(arm, "delivered_red"), _column(arm, "delivered_blue")
+        parts.append(f"{policy}: red {red.mean():.1f} ± {red.std(ddof=1):.1f}, "
+                     f"blue {blue.mean():.1f} ± {blue.std(ddof=1):.1f}")
+    return f"HOM_FOR's colours at {n} robots, " + "; ".join(parts) + "."
 
 
 def soccer_summary(paths: Sequence[str]) -> str:
@@ -130,11 +183,12 @@ def platforms(paths: Sequence[str]) -> str:
                                 f"fsmlang {version})" for cpu, numpy, simd, py, libc, version in seen) + "."
 
 
-def soccer_figure(paths: Sequence[str], out: str) -> None:
-    """Redraw the study's figure (goal difference and social entropy per arm) from its rows."""
+def figure(metric: str, param: str, out: str, paths: Sequence[str]) -> None:
+    """Redraw a study's figure (metric and social entropy against team size, one line per arm, the
+    arms labelled with `param`) from its rows, as the sweep draws it."""
     from fsmlang.experiments.plots import plot_sweep
 
-    plot_sweep(read_rows(paths), "goal_difference", ["opponent"], out)
+    plot_sweep(read_rows(paths), metric, [param], out)
 
 
 def main(argv: Sequence[str]) -> int:
@@ -147,10 +201,15 @@ def main(argv: Sequence[str]) -> int:
         print(soccer_west(argv[1:]))
     elif argv[:1] == ["soccer-tests"] and len(argv) == 3:
         print(soccer_tests(argv[1:]))
+    elif argv[:1] in (["foraging-summary"], ["foraging-compare"], ["foraging-colours"]) \
+            and len(argv) == 2:
+        make = {"foraging-summary": foraging_summary, "foraging-compare": foraging_compare,
+                "foraging-colours": foraging_colours}[argv[0]]
+        print(make(argv[1:]))
     elif argv[:1] == ["platforms"] and len(argv) >= 2:
         print(platforms(argv[1:]))
-    elif argv[:1] == ["soccer-figure"] and len(argv) == 4:
-        soccer_figure(argv[1:3], argv[3])
+    elif argv[:1] == ["figure"] and len(argv) >= 5:
+        figure(argv[1], argv[2], argv[3], argv[4:])
     else:
         print(__doc__, file=sys.stderr)
         return 2
