@@ -125,7 +125,7 @@ def blocks(path: Path, root: Path) -> list[Block]:
             continue
         fence = FENCE.match(line)
         indented = (line.startswith("    ") and (i == 0 or not lines[i - 1].strip())
-                    and (line.strip().startswith("$ ") or "file" in pending))
+                    and (line.strip().startswith(("$ ", ">>> ")) or "file" in pending))
         if fence:
             indent = len(fence.group(1))
             j = i + 1
