@@ -20,9 +20,13 @@ The convention every page (docs/*.md, README.md) follows, read by tests/docs/tes
     checked-by=P   not run here: produced or checked by P (a script or test of the repository), for
                    outputs that depend on the machine's speed or on programs the suite does not run;
     shows=commands the block lists commands without their output (a menu, not a run): not run;
+    shows=syntax   the block is a grammar sketch, not a run;
+    same-as=PATH   the block is the repository's file PATH, verbatim;
     produced-by=C  the next paragraph (a table, a figure's numbers: the lines up to a blank one) is
                    what command C prints, run in the session (scripts/doc_tables.py makes several).
 - A block whose first line starts with `>>> ` is a Python session, run as a doctest in the session.
+- A fenced block without a language is a session or carries a marker: output pasted there without
+  its command would go unchecked, so the test refuses it.
 """
 
 from __future__ import annotations
@@ -45,6 +49,7 @@ class Block:
     text: str
     options: dict[str, list[str]] = field(default_factory=dict)
     hidden: dict[str, str] = field(default_factory=dict)  # file name -> text given in a marker
+    language: str | None = None  # a fenced block's language ("" when none); None: not fenced
 
     @property
     def is_console(self) -> bool:
@@ -83,9 +88,9 @@ def _options(text: str) -> dict[str, list[str]]:
     out: dict[str, list[str]] = {}
     for item in shlex.split(text):
         key, sep, value = item.partition("=")
-        assert sep and key in ("file", "run", "floats", "checked-by", "shows", "produced-by"), \
-            f"unknown doc marker {item!r}"
-        assert key != "shows" or value == "commands", f"unknown doc marker {item!r}"
+        assert sep and key in ("file", "run", "floats", "checked-by", "shows", "produced-by",
+                               "same-as"), f"unknown doc marker {item!r}"
+        assert key != "shows" or value in ("commands", "syntax"), f"unknown doc marker {item!r}"
         out.setdefault(key, []).append(value)
     return out
 
@@ -132,6 +137,9 @@ def blocks(path: Path, root: Path) -> list[Block]:
             while not lines[j].strip().startswith("```"):
                 j += 1
             text, start, i = _dedent(lines[i + 1:j], indent), i + 2, j + 1
+            out.append(Block(page, start, text, pending, hidden, fence.group(2)))
+            pending, hidden = {}, {}
+            continue
         elif indented:
             indent = len(line) - len(line.lstrip())
             j = i

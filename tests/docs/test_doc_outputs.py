@@ -163,7 +163,10 @@ def differences(page: Path, tmp_path: Path) -> list[str]:
                          for path in block.options["checked-by"] if not (ROOT / path).exists()]
             continue
         problems += prepare(block, here, env) + produced(block, here, env)
-        if "file" in block.options or "shows" in block.options:
+        problems += [f"{block.page}:{block.line}: not the text of {path}"
+                     for path in block.options.get("same-as", [])
+                     if block.text.strip() != (ROOT / path).read_text(encoding="utf-8").strip()]
+        if {"file", "shows", "same-as"} & set(block.options):
             continue
         if block.is_python:
             problems += python_session(block, here)
@@ -226,3 +229,18 @@ def test_a_page_s_file_replaces_the_repository_s_link_and_leaves_the_repository_
     (tmp_path / "work").mkdir()
     assert differences(page, tmp_path / "work") == []
     assert (ROOT / "README.md").read_bytes() == readme
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_bare_block_is_a_session_or_says_what_it_is(page):
+    unchecked = [f"{b.page}:{b.line}" for b in blocks(page, ROOT)
+                 if b.language == "" and not (b.is_console or b.is_python or b.options)]
+    assert not unchecked, f"blocks without a language, a $ or >>> prompt or a doc marker: {unchecked}"
+
+
+def test_a_shown_file_that_is_not_the_repository_s_is_reported(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("<!-- doc: same-as=specs/hom_for.fsp -->\n```\nHOM_FOR = STOP.\n```\n",
+                    encoding="utf-8")
+    (tmp_path / "work").mkdir()
+    assert differences(page, tmp_path / "work") == ["page.md:3: not the text of specs/hom_for.fsp"]
