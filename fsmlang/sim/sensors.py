@@ -21,6 +21,8 @@ import math
 
 import numpy as np
 
+from .world import in_view as _in_view
+
 
 class Sensors:
     """The sensing state of one run: per-robot biases and per-channel AR(1) errors, drawn lazily."""
@@ -61,16 +63,14 @@ class Sensors:
         self._error[channel] = e
         return out + e
 
-    def in_view(self, pos: np.ndarray, heading: np.ndarray, points: np.ndarray) -> np.ndarray:
-        """Whether each robot's row of `points` lies inside its field of view around `heading`."""
+    def in_view(self, pos: np.ndarray, facing: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Whether each robot's row of `points` lies inside its field of view around its unit
+        `facing` vector (world.in_view: dot products, the same bits on every CPU)."""
         if self.options.fov >= 360.0:
             return np.ones(len(pos), bool)
-        d = points - pos
-        bearing = np.arctan2(d[:, 1], d[:, 0]) - heading
-        off = np.abs((bearing + np.pi) % (2 * np.pi) - np.pi)
-        return off <= np.radians(self.options.fov) / 2
+        return _in_view(facing, points - pos, self.options.fov)
 
-    def look(self, channel: str, pos: np.ndarray, heading: np.ndarray, points: np.ndarray,
+    def look(self, channel: str, pos: np.ndarray, facing: np.ndarray, points: np.ndarray,
              candidates: np.ndarray | None = None, reach: float = math.inf
              ) -> tuple[np.ndarray, np.ndarray]:
         """(reported positions (n, 2), detected (n,)) of each robot's row of `points`.
@@ -85,14 +85,14 @@ class Sensors:
         if not math.isinf(o.sensor_range):
             d = seen - pos
             detected &= np.einsum("ij,ij->i", d, d) <= o.sensor_range ** 2
-        detected &= self.in_view(pos, heading, seen)
+        detected &= self.in_view(pos, facing, seen)
         if o.miss_prob > 0:
             detected &= self.rng.random(n) >= o.miss_prob
         if o.false_rate > 0:
-            seen, detected = self._phantoms(pos, heading, seen, detected, min(reach, o.sensor_range))
+            seen, detected = self._phantoms(pos, facing, seen, detected, min(reach, o.sensor_range))
         return seen, detected
 
-    def _phantoms(self, pos, heading, seen, detected, radius: float):
+    def _phantoms(self, pos, facing, seen, detected, radius: float):
         """Add false detections to the robots that detected nothing (rate false_rate per second)."""
         o = self.options
         p = 1.0 - math.exp(-o.false_rate * self.dt)
@@ -101,7 +101,7 @@ class Sensors:
         if k == 0 or not math.isfinite(radius):
             return seen, detected
         half = math.radians(o.fov) / 2
-        angle = heading[ghost] + self.rng.uniform(-half, half, k)
+        angle = np.arctan2(facing[ghost, 1], facing[ghost, 0]) + self.rng.uniform(-half, half, k)
         r = radius * np.sqrt(self.rng.random(k))  # uniform over the disc sector
         seen = seen.copy()
         seen[ghost] = pos[ghost] + r[:, None] * np.stack([np.cos(angle), np.sin(angle)], 1)

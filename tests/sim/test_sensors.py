@@ -42,15 +42,15 @@ def test_bias_is_a_constant_offset_per_robot():
 
 
 def test_misses_false_detections_and_range():
-    pos, heading = np.zeros((N, 2)), np.zeros(N)
+    pos, facing = np.zeros((N, 2)), np.tile([1.0, 0.0], (N, 1))  # facing +x
     near = np.tile([1.0, 0.0], (N, 1))
-    _, seen = _sensors(miss_prob=0.3).look("red", pos, heading, near)
+    _, seen = _sensors(miss_prob=0.3).look("red", pos, facing, near)
     assert seen.mean() == pytest.approx(0.7, abs=0.03)
-    _, seen = _sensors(sensor_range=0.5).look("red", pos, heading, near)
+    _, seen = _sensors(sensor_range=0.5).look("red", pos, facing, near)
     assert not seen.any()  # 1 m away, 0.5 m range
     rate = 2.0
     where, seen = _sensors(false_rate=rate, fov=90.0).look(
-        "red", pos, heading, near, candidates=np.zeros(N, bool), reach=3.0)
+        "red", pos, facing, near, candidates=np.zeros(N, bool), reach=3.0)
     assert seen.mean() == pytest.approx(1 - math.exp(-rate * 0.1), abs=0.03)  # 0.181
     ghosts = where[seen]
     assert (np.hypot(*ghosts.T) <= 3.0).all()

@@ -26,6 +26,7 @@ from ..world import (
     Arena,
     RepulsionGains,
     RobotSpec,
+    facing_of,
     integrate,
     integrate_unicycle,
     neighbour_pairs,
@@ -185,7 +186,9 @@ class TaskSim(ABC):
         n = len(pos)
         self.pos = np.asarray(pos, float)
         self.vel = np.zeros((n, 2))
-        self.heading = np.zeros(n)  # [rad] the way each robot faces (its velocity's, when holonomic)
+        # unit vectors: the way each robot faces (its velocity's, when holonomic); vectors, not
+        # angles, so field-of-view tests and turns need no arctan2 (whose bits differ by CPU)
+        self.facing = np.tile([1.0, 0.0], (n, 1))
         self.wander = np.zeros((n, 2))
         self.wander_timer = np.zeros(n)
         self.step_count = 0
@@ -223,9 +226,14 @@ class TaskSim(ABC):
         seed = int(self.sense_rng.integers(2**63)) if self.options.policy == "fair" else None
         return ReleaserPolicy(self.options.policy, seed=seed)
 
+    @property
+    def heading(self) -> np.ndarray:
+        """[rad] the way each robot faces, for pictures and outputs (the step reads `facing`)."""
+        return np.arctan2(self.facing[:, 1], self.facing[:, 0])
+
     def in_view(self, points: np.ndarray) -> np.ndarray:
         """Whether each robot sees its row of `points` (n, 2) inside its field of view."""
-        return self.sensors.in_view(self.pos, self.heading, points)
+        return self.sensors.in_view(self.pos, self.facing, points)
 
     def sensed(self, points: np.ndarray, channel: str = "objects") -> np.ndarray:
         """Each robot's reported position of its row of `points`: true point, bias and error."""
@@ -234,7 +242,7 @@ class TaskSim(ABC):
     def look(self, channel: str, points: np.ndarray, candidates: np.ndarray | None = None,
              reach: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
         """(reported positions, detected) of each robot's row of `points` (sensors.Sensors.look)."""
-        return self.sensors.look(channel, self.pos, self.heading, points, candidates, reach)
+        return self.sensors.look(channel, self.pos, self.facing, points, candidates, reach)
 
     def random_obstacles(self, k: int, keep_clear: np.ndarray, radius: tuple[float, float],
                          clearance: float) -> np.ndarray:
@@ -362,8 +370,8 @@ class TaskSim(ABC):
             self.nan_events += int(bad.sum())
             acc[bad] = 0.0
         if self.options.kinematics == "unicycle":
-            pos, vel, self.heading = integrate_unicycle(self.pos, self.vel, self.heading, acc, self.dt,
-                                                        self.robot, TURN_RATE)
+            pos, vel, self.facing = integrate_unicycle(self.pos, self.vel, self.facing, acc, self.dt,
+                                                       self.robot, TURN_RATE)
             self.pos, self.vel = resolve_contacts(pos, vel, pairs, self.arena, self.robot)
         else:
             if dense is None:  # the compiled sweeps once loaded, without obstacles (same bits)
@@ -375,8 +383,7 @@ class TaskSim(ABC):
                 moved = resolve_contacts(pos, vel, pairs, self.arena, self.robot)
             self.pos, self.vel = moved
         if self.options.kinematics == "holonomic" and self.options.fov < 360.0:
-            moving = np.einsum("ij,ij->i", self.vel, self.vel) > 1e-12
-            self.heading[moving] = np.arctan2(self.vel[moving, 1], self.vel[moving, 0])
+            self.facing = facing_of(self.vel, self.facing)
 
     def _releasers_of(self, pc: Percepts) -> dict[str, np.ndarray]:
         """perceive(pc), counted into the situation log (if one is attached) before anything moves."""
