@@ -32,6 +32,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--render", metavar="FILE",
                         help="FILE.gif or FILE.mp4: an animation of the run, with FILE_metrics.png "
                              "and FILE_field.png; FILE.png: a picture of the last step")
+    parser.add_argument("--show", metavar="WHAT", default="",
+                        help="with --render: also draw fov (each robot's field of view), range (its "
+                             "sensing range) and ids (robot numbers), comma-separated, e.g. fov,ids")
     parser.add_argument("--fps", type=float, default=10.0, metavar="F",
                         help="animation frames per second (default 10)")
     parser.add_argument("--duration", type=float, metavar="SECONDS",
@@ -74,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
                                  seed=args.seed, shape=args.shape, out_dir=args.out,
                                  render_path=args.render, progress=args.progress, team=team,
                                  params=_params(args.task, args.param), fps=args.fps,
-                                 duration=args.duration)
+                                 duration=args.duration,
+                                 show=[w.strip() for w in args.show.split(",") if w.strip()])
     except FsmlangError as e:
         if getattr(e, "source", None) is None and args.spec and len(args.spec) == 1:
             try:  # lets the CLI print the caret under each position

@@ -53,14 +53,14 @@ def _check_finite(name: str, value) -> None:
         raise UsageError(f"{name} must be a finite number, got {value!r}")
 
 
-def _draw_field(sim, gif: Path, attracted_only: bool) -> bool:
+def _draw_field(sim, gif: Path, attracted_only: bool, show=frozenset()) -> bool:
     """Draw `<stem>_field.png` for an attracted robot (or robot 0); False when none was attracted."""
     from .render import attracting_robot, quiver_plot
 
     robot = attracting_robot(sim)
     if robot is None and attracted_only:
         return False
-    quiver_plot(sim, gif.with_name(gif.stem + "_field.png"), robot=robot or 0)
+    quiver_plot(sim, gif.with_name(gif.stem + "_field.png"), robot=robot or 0, show=show)
     return True
 
 
@@ -91,7 +91,7 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
                    seed: int = 0, shape: str | None = None, out_dir: str | Path | None = None,
                    render_path: str | Path | None = None, progress: bool = False,
                    team=None, params: dict | None = None, fps: float = DEFAULT_FPS,
-                   duration: float | None = None) -> dict:
+                   duration: float | None = None, show=frozenset()) -> dict:
     """Run a registered task for `steps` fixed steps; return its metrics.
 
     `spec`: a spec file or LTS (soccer: up to two, field player and goal keeper), default the shipped
@@ -99,12 +99,14 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
     (kinematics, sensor_noise, fov, policy, obstacles, ...). `out_dir`: writes metrics.json and
     trace.jsonl (state changes per robot). `render_path`: .gif or .mp4 (an animation of `fps` frames
     a second lasting `duration` seconds, frames evenly spaced in simulated time) plus
-    `<stem>_metrics.png` and `<stem>_field.png` (the force quiver) beside it, or .png (the last frame).
+    `<stem>_metrics.png` and `<stem>_field.png` (the force quiver) beside it, or .png (the last frame);
+    `show`: what the pictures add (render.DISPLAY_OPTIONS: field of view, sensing range, robot IDs).
     Bad arguments raise UsageError; a spec that does not fit the task's bindings lists what is off.
     """
     info = get_task(task)
     steps, seed, kind = _checked_arguments(info.steps, robots, steps, seed, shape, render_path, fps,
                                            duration)
+    show = _checked_show(show)
     params = dict(params or {})
     if shape is not None:
         params["shape"] = shape
@@ -118,15 +120,27 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
     shown = set(_frame_steps(steps, sim.dt, fps, duration)) if kind in (".gif", ".mp4") else set()
     bar = ProgressBar(steps, True if progress else None, f"simulate {task}")
     try:
-        recording = _recorded_run(sim, steps, kind, shown, render_path, bar)
+        recording = _recorded_run(sim, steps, kind, shown, render_path, bar, show)
     finally:
         bar.close()
     metrics = _rounded({"task": task, **sim.metrics(), "steps": sim.step_count, "seed": seed})
     if out_dir is not None:
         _write_run_files(Path(out_dir), metrics, sim.trace)
     if render_path is not None:
-        _write_pictures(sim, Path(render_path), kind, recording, fps, bar.enabled or progress)
+        _write_pictures(sim, Path(render_path), kind, recording, fps, bar.enabled or progress, show)
     return metrics
+
+
+def _checked_show(show) -> frozenset[str]:
+    """The display options asked for, each one of render.DISPLAY_OPTIONS (UsageError otherwise)."""
+    from .render import DISPLAY_OPTIONS
+
+    show = frozenset(show)
+    bad = sorted(show - set(DISPLAY_OPTIONS))
+    if bad:
+        raise UsageError(f"--show {bad[0]!r}: not a display option; choose from "
+                         f"{', '.join(DISPLAY_OPTIONS)}")
+    return show
 
 
 def _checked_arguments(default_steps: int, robots, steps, seed, shape, render_path, fps,
@@ -159,7 +173,7 @@ class _Recording:
 
 
 def _recorded_run(sim, steps: int, kind: str | None, shown: set[int], render_path,
-                  bar: ProgressBar) -> _Recording:
+                  bar: ProgressBar, show=frozenset()) -> _Recording:
     """Step `sim` `steps` times, keeping a frame at each step in `shown` and the trails' samples."""
     # recent positions for the pictures' trails: TRAIL_SECONDS of them, ten samples a trail
     from .render import TRAIL_SECONDS
@@ -176,7 +190,7 @@ def _recorded_run(sim, steps: int, kind: str | None, shown: set[int], render_pat
         if k in shown:
             frames.append(snapshot(sim, list(recent)[:-1] if k % every == 0 else list(recent)))
             if not field_drawn and 2 * k >= steps:
-                field_drawn = _draw_field(sim, Path(render_path), attracted_only=True)
+                field_drawn = _draw_field(sim, Path(render_path), attracted_only=True, show=show)
         if k % 50 == 0 or k == steps:
             bar.update(k)
     return _Recording(frames, recent, field_drawn)
@@ -193,17 +207,17 @@ def _write_run_files(out: Path, metrics: dict, trace) -> None:
 
 
 def _write_pictures(sim, path: Path, kind: str, recording: _Recording, fps: float,
-                    verbose: bool) -> None:
+                    verbose: bool, show=frozenset()) -> None:
     """The last frame (.png), or the animation with its metrics plot and force map beside it."""
     from .render import metric_plot, scene_image, write_animation
 
     if kind == ".png":
-        scene_image(sim, snapshot(sim, list(recording.recent)), path)
+        scene_image(sim, snapshot(sim, list(recording.recent)), path, show)
         return
     if verbose:
         sys.stderr.write(f"rendering {len(recording.frames)} frames to {path} ...\n")
         sys.stderr.flush()
-    write_animation(sim, recording.frames, path, fps)
+    write_animation(sim, recording.frames, path, fps, show)
     metric_plot(sim, path.with_name(path.stem + "_metrics.png"))
     if not recording.field_drawn:
-        _draw_field(sim, path, attracted_only=False)
+        _draw_field(sim, path, attracted_only=False, show=show)

@@ -144,6 +144,7 @@ class TaskSim(ABC):
 
     name = "task"
     dt = 0.1  # [s] fixed time step
+    sensing_range: float | None = None  # [m] farthest a robot perceives its task's objects; None: no limit
 
     def __init__(self, arena: Arena, robot: RobotSpec, gains: RepulsionGains, pos: np.ndarray,
                  rng: np.random.Generator, options: SimOptions | None = None) -> None:
