@@ -163,7 +163,7 @@ def _draw_objects(ax, sim: TaskSim, snap: dict) -> list:
         from .tasks.formation import GOAL, GOAL_RADIUS
 
         ax.add_patch(Circle(tuple(GOAL), GOAL_RADIUS, fc="#fff3bf", ec="black", ls="--", lw=1.5,
-                            zorder=1))
+                            zorder=1, gid="goal"))
         # the label above the marker, clear of it (and of a robot standing on the goal)
         ax.annotate("goal", (GOAL[0], GOAL[1] + GOAL_RADIUS), xytext=(0, 4), textcoords="offset points",
                     ha="center", va="bottom", fontsize=8, zorder=8)

@@ -277,11 +277,16 @@ def _frame(sim) -> dict:
 
 
 def _scene(sim) -> dict:
+    """What stays put in a run (arena, obstacles, bins, teams) and its colours: the CLI renders'
+    palette (fsmlang.sim.palette), so a state has one colour in both."""
+    from ..sim.palette import scene_colours
+
     a = sim.arena
+    colours = scene_colours(sim)
     scene = {"task": sim.name, "bounds": [a.x_min, a.y_min, a.x_max, a.y_max],
              "obstacles": [[float(x), float(y), float(r)] for x, y, r in a.obstacles],
              "radius": float(sim.robot.radius), "dt": sim.dt,
-             "state_names": sorted({s for g in sim.groups for s in g.controller.state_names})}
+             "state_names": list(colours["states"]), "colours": colours}
     if hasattr(sim, "bins"):
         scene["bins"] = {c: [float(v) for v in p] for c, p in sim.bins.items()}
     if hasattr(sim, "team"):

@@ -5,30 +5,12 @@
 const uPlot = window.uPlot; // vendor/uplot/uPlot.iife.min.js, loaded by index.html before this module
 
 const $ = (id) => document.getElementById(id);
-const OBJECT_COLOURS = { red: "#e41a1c", blue: "#377eb8" };
-const HUES = { RED: ["#ef9a9a", "#c62828"], BLUE: ["#90caf9", "#1565c0"], GREEN: ["#a5d6a7", "#2e7d32"], YELLOW: ["#fff59d", "#f9a825"] };
-const NEUTRALS = ["#7e57c2", "#26a69a", "#8d6e63", "#ec407a", "#9e9d24", "#5c6bc0", "#ff7043"];
 const PLOT_COLOURS = ["#1565c0", "#c62828", "#2e7d32", "#f9a825", "#6a1b9a", "#00838f"];
 
-// A colour per FSM state, as fsmlang's GIF renderer picks them: a state named after a colour is
-// drawn in it (carrying/delivering darker), OFF grey, the others from a fixed palette.
-function stateColours(names) {
-  const out = {};
-  let k = 0;
-  for (const s of names) {
-    const up = s.toUpperCase();
-    const hue = Object.keys(HUES).find((h) => up.split("_").includes(h) || up.endsWith(h));
-    if (up === "OFF") out[s] = "#9e9e9e";
-    else if (hue) out[s] = /DELIVER|CARRY/.test(up) ? HUES[hue][1] : HUES[hue][0];
-    else out[s] = NEUTRALS[k++ % NEUTRALS.length];
-  }
-  return out;
-}
-
 // A metric named after an object colour is drawn in it (delivered_red red), the others in turn.
-function seriesColour(key, i) {
-  const hue = Object.keys(OBJECT_COLOURS).find((c) => key.split("_").includes(c));
-  return hue ? OBJECT_COLOURS[hue] : PLOT_COLOURS[i % PLOT_COLOURS.length];
+function seriesColour(key, i, objects) {
+  const hue = Object.keys(objects).find((c) => key.split("_").includes(c));
+  return hue ? objects[hue] : PLOT_COLOURS[i % PLOT_COLOURS.length];
 }
 
 export class Simulator {
@@ -77,7 +59,7 @@ export class Simulator {
   event(e) {
     if (e.kind === "scene") {
       this.scene = e.scene;
-      this.colours = stateColours(e.scene.state_names);
+      this.colours = e.scene.colours.states; // fsmlang.sim.palette's, as the CLI's renders
       $("sim-legend").innerHTML = Object.entries(this.colours).map(([s, c]) => `<span><i style="background:${c}"></i>${s}</span>`).join("");
       $("sim-note").textContent = `${e.scene.task}: running ${e.steps} steps`;
       this.fitCanvas();
@@ -111,7 +93,7 @@ export class Simulator {
       this.plot = new uPlot({
         width: Math.min(620, $("sim-plot").clientWidth || 620), height: 150, legend: { show: true },
         scales: { x: { time: false } }, axes: [{ label: "time [s]" }, {}],
-        series: [{ label: "t" }, ...this.keys.map((k, i) => ({ label: k, stroke: seriesColour(k, i), width: 1.5 }))],
+        series: [{ label: "t" }, ...this.keys.map((k, i) => ({ label: k, stroke: seriesColour(k, i, this.scene.colours.objects), width: 1.5 }))],
       }, data, $("sim-plot"));
     } else if (withMetrics.length % 4 === 0 || !this.running) this.plot.setData(data);
   }
@@ -144,44 +126,47 @@ export class Simulator {
 
   draw(f) {
     const s = this.scene, c = this.ctx, W = this.canvas.width, H = this.canvas.height;
+    const pal = s.colours; // every colour from the scene: the palette the CLI's pictures use
     const [x0, y0, x1, y1] = s.bounds;
     const k = Math.min((W - 8) / (x1 - x0), (H - 8) / (y1 - y0));
     const X = (x) => 4 + (x - x0) * k, Y = (y) => H - 4 - (y - y0) * k;
+    const disc = (x, y, r, fill, stroke) => {
+      c.beginPath(); c.arc(X(x), Y(y), r, 0, 2 * Math.PI); c.fillStyle = fill; c.fill();
+      if (stroke) { c.strokeStyle = stroke; c.lineWidth = 1; c.stroke(); }
+    };
     c.clearRect(0, 0, W, H);
-    c.strokeStyle = "#000"; c.lineWidth = 2;
+    c.strokeStyle = "black"; c.lineWidth = 2;
     c.strokeRect(X(x0), Y(y1), (x1 - x0) * k, (y1 - y0) * k);
-    c.fillStyle = "#444";
-    for (const [x, y, r] of s.obstacles) { c.beginPath(); c.arc(X(x), Y(y), r * k, 0, 2 * Math.PI); c.fill(); }
+    for (const [x, y, r] of s.obstacles) disc(x, y, r * k, pal.obstacle);
     for (const [col, [bx, by]] of Object.entries(s.bins || {})) {
-      c.strokeStyle = OBJECT_COLOURS[col] || "#888"; c.lineWidth = 2;
+      c.strokeStyle = pal.objects[col] || pal.off; c.lineWidth = 2;
       c.beginPath(); c.arc(X(bx), Y(by), 0.6 * k, 0, 2 * Math.PI); c.stroke();
     }
     for (const [col, objs] of Object.entries(f.objects || {})) {
       for (const [x, y, st] of objs) {
         if (st === 2) continue; // delivered
         const size = st === 1 ? 7 : 5;
-        c.fillStyle = OBJECT_COLOURS[col] || "#888";
+        c.fillStyle = pal.objects[col] || pal.off;
         c.fillRect(X(x) - size / 2, Y(y) - size / 2, size, size);
-        if (st === 1) { c.strokeStyle = "#000"; c.lineWidth = 1; c.strokeRect(X(x) - size / 2, Y(y) - size / 2, size, size); }
+        if (st === 1) { c.strokeStyle = "black"; c.lineWidth = 1; c.strokeRect(X(x) - size / 2, Y(y) - size / 2, size, size); }
       }
     }
     if (f.slots) {
-      c.strokeStyle = "#000"; c.lineWidth = 1;
+      c.strokeStyle = "black"; c.lineWidth = 1;
       for (const [x, y] of f.slots) {
         c.beginPath(); c.moveTo(X(x) - 3, Y(y) - 3); c.lineTo(X(x) + 3, Y(y) + 3);
         c.moveTo(X(x) + 3, Y(y) - 3); c.lineTo(X(x) - 3, Y(y) + 3); c.stroke();
       }
     }
-    if (f.ball) {
-      c.fillStyle = "gold";
-      for (const x of [x0, x1]) c.fillRect(X(x) - 3, Y(0.25), 6, 0.5 * k);
-      c.fillStyle = "orange"; c.beginPath(); c.arc(X(f.ball[0]), Y(f.ball[1]), Math.max(3, 0.02 * k), 0, 2 * Math.PI); c.fill();
+    if (f.ball) { // each goal in the colour of the team that defends it (west's at x0)
+      [x0, x1].forEach((x, t) => { c.fillStyle = pal.teams[t]; c.fillRect(X(x) - 3, Y(0.25), 6, 0.5 * k); });
     }
+    const r = Math.max(3, s.radius * k);
     f.pos.forEach(([x, y], i) => {
-      c.fillStyle = this.colours[f.states[i]] || "grey";
-      c.strokeStyle = s.team ? (s.team[i] === 0 ? "#003399" : "#990000") : "#000";
-      c.lineWidth = 1;
-      c.beginPath(); c.arc(X(x), Y(y), Math.max(3, s.radius * k), 0, 2 * Math.PI); c.fill(); c.stroke();
+      const state = this.colours[f.states[i]] || pal.off;
+      if (s.team) { disc(x, y, r, pal.teams[s.team[i]], "black"); disc(x, y, 0.55 * r, state, "white"); }
+      else disc(x, y, r, state, "black");
     });
+    if (f.ball) disc(f.ball[0], f.ball[1], Math.max(3, 0.02 * k), pal.ball, "black");
   }
 }
