@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import shutil
 import subprocess
 from collections import defaultdict
@@ -43,6 +44,20 @@ def _quote(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
+_LABEL_PAD = 4  # [pt] around an edge's label: Graphviz routes the edge along the label's box, so
+# without room a line (a thick trace step most of all) runs through the text's underscores
+
+
+def edge_label(lines: Sequence[str]) -> str:
+    """A DOT HTML label of an edge's actions, one a row, with _LABEL_PAD points of room around them.
+
+    >>> edge_label(["a", "b<1>"]).split("><tr>")[1:]
+    ['<td>a</td></tr', '<td>b&lt;1&gt;</td></tr></table>>']
+    """
+    rows = "".join(f"<tr><td>{html.escape(t)}</td></tr>" for t in lines)
+    return f'<<table border="0" cellborder="0" cellspacing="0" cellpadding="{_LABEL_PAD}">{rows}</table>>'
+
+
 def node_id(state: int) -> str:
     """The DOT node id of a state: `s0`, `s1`, ..., `err` for ERROR (ids never need quoting)."""
     return "err" if state == ERROR else f"s{state}"
@@ -78,7 +93,7 @@ def _body(lts: LTS, prefix: str = "", highlight: Highlight | None = None,
         if (s, d) in hl.edges:
             attrs += ', color="#dd4400", fontcolor="#dd4400", penwidth=3'
         lines.append(f"{indent}{prefix}{node_id(s)} -> {prefix}{node_id(d)} "
-                     f"[label={_quote(chr(10).join(actions))}{attrs}];")
+                     f"[label={edge_label(actions)}{attrs}];")
     return lines
 
 

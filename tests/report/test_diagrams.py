@@ -4,7 +4,7 @@ import re
 import shutil
 import xml.etree.ElementTree as ET
 
-from fsmlang.report.dot import lts_to_dot, lts_to_svg
+from fsmlang.report.dot import edge_label, lts_to_dot, lts_to_svg
 from fsmlang.report.mermaid import escape_label, lts_to_mermaid
 
 
@@ -13,7 +13,7 @@ def test_dot_has_every_state_and_transition(hom_for_lts):
     assert dot.startswith('digraph "HOM_FOR" {')
     assert len(re.findall(r"^  s\d+ \[label=", dot, re.MULTILINE)) == 6
     assert len(re.findall(r"^  s\d+ -> s\d+ ", dot, re.MULTILINE)) == 10
-    assert '  s0 -> s1 [label="on"];' in dot
+    assert f'  s0 -> s1 [label={edge_label(["on"])}];' in dot
     assert "__start -> s0;" in dot
 
 

@@ -129,7 +129,7 @@ def test_an_exposed_view_is_small_enough_to_draw(tmp_path):
 
 def test_a_deadlock_trace_is_marked_and_its_state_filled_red(tmp_path, capsys):
     from fsmlang.commands._target import load_target
-    from fsmlang.report.dot import lts_to_dot
+    from fsmlang.report.dot import edge_label, lts_to_dot
     from fsmlang.report.trace_view import trace_highlight
     from fsmlang.report.tracefile import read_trace
 
@@ -143,9 +143,9 @@ def test_a_deadlock_trace_is_marked_and_its_state_filled_red(tmp_path, capsys):
         ("P", "deadlock", ("on", "go"), ("Q", "STOP"))
     lts = load_target(spec).lts
     dot = lts_to_dot(lts, trace_highlight(lts, trace))
-    assert 's0 -> s1 [label="on", color="#dd4400", fontcolor="#dd4400", penwidth=3];' in dot
-    assert 's1 -> s2 [label="go", color="#dd4400", fontcolor="#dd4400", penwidth=3];' in dot
-    assert 's1 -> s0 [label="back"];' in dot
+    assert f's0 -> s1 [label={edge_label(["on"])}, color="#dd4400", fontcolor="#dd4400", penwidth=3];' in dot
+    assert f's1 -> s2 [label={edge_label(["go"])}, color="#dd4400", fontcolor="#dd4400", penwidth=3];' in dot
+    assert f's1 -> s0 [label={edge_label(["back"])}];' in dot
     assert 's2 [label="2: STOP", style="filled,bold", fillcolor="#ff8888", penwidth=2.5];' in dot
     out = tmp_path / "t.png"
     assert main(["draw", str(spec), "-o", str(out), "--trace", str(trace_file),
