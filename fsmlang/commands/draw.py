@@ -60,23 +60,47 @@ def _actions(text: str) -> list[str]:
 
 
 def _view(lts, args):
-    """The LTS after --hide/--expose (then weak minimisation) and --minimise."""
+    """The LTS after --hide/--expose (then weak minimisation) and --minimise, each state that
+    stands for several of the original's named as the class it is."""
     from ..model import minimise, ops
 
+    steps = []
     if args.expose:
-        lts = minimise.weak(ops.interface(lts, _actions(args.expose)))
+        steps.append(lambda x: minimise.weak_classes(ops.interface(x, _actions(args.expose))))
     if args.hide:
-        lts = minimise.weak(ops.hide(lts, _actions(args.hide)))
+        steps.append(lambda x: minimise.weak_classes(ops.hide(x, _actions(args.hide))))
     if args.minimise == "strong":
-        lts = minimise.strong(lts)
+        steps.append(minimise.strong_classes)
     elif args.minimise == "weak":
-        lts = minimise.weak(lts)
-    return lts
+        steps.append(minimise.weak_classes)
+    became = list(range(lts.n_states))  # the drawn state each original state became (-1: none)
+    for step in steps:
+        lts, cls = step(lts)
+        became = [cls[c] if c >= 0 else -1 for c in became]
+    return class_names(lts, became) if steps else lts
 
 
-def _too_big(name: str, n: int | str, limit: int, comps, traced: bool) -> str:
+def class_names(lts, became: list[int]):
+    """`lts` with each state that several original states became named `N states, e.g. NAME`: its
+    name is one member's (the smallest), which alone would read as a meaningful composite state.
+
+    States the tau reduction bypassed (-1) are not counted: they were removed, not merged.
+    """
+    from collections import Counter
+    from dataclasses import replace
+
+    size = Counter(c for c in became if c >= 0)
+    names = tuple(f"{size[i]} states, e.g.\n{n}" if size[i] > 1 else n
+                  for i, n in enumerate(lts.state_names))
+    return replace(lts, state_names=names)
+
+
+def _too_big(name: str, n: int | str, limit: int, comps, traced: bool,
+             args: argparse.Namespace | None = None, lts=None) -> str:
     """The refusal, naming what to draw instead (with the components' sizes); `n` the number of
-    states, or words for it when composing was stopped (`more than 100,000`)."""
+    states, or words for it when composing was stopped (`more than 100,000`). What `args` already
+    applied is not offered again; for a drawn-but-too-large `lts`, the `--expose` views that fit
+    are named with their sizes."""
     parts = ", ".join(f"{c.name} {c.n_states}" for c in comps[:6])
     more = f", ... ({len(comps)} in all)" if len(comps) > 6 else ""
     lines = [f"{name} has {n} states: more than a readable drawing holds (--limit {limit}). "
@@ -86,12 +110,52 @@ def _too_big(name: str, n: int | str, limit: int, comps, traced: bool) -> str:
                      f"(states: {parts}{more})")
     if traced:
         lines.append("  --radius 0         the trace's own states only")
-    lines += ["  --minimise weak    the LTS reduced by weak bisimulation (LTSA's minimal)",
-              "  --expose A,B       only actions A, B (or prefixes, e.g. r.1) visible, minimised",
-              "  --trace FILE       a counterexample and its neighbourhood (check --trace-dir DIR, "
-              "or check --format json)",
-              f"  --limit {n if isinstance(n, int) else 'N'}        all of it anyway"]
+    weakened = args is not None and bool(args.minimise == "weak" or args.expose or args.hide)
+    weak_size = _weak_size(lts) if lts is not None and not weakened else None
+    if not weakened and (weak_size is None or weak_size <= limit):
+        size = "" if weak_size is None else f": {weak_size} states"
+        lines.append(f"  --minimise weak    the LTS reduced by weak bisimulation (LTSA's minimal){size}")
+    fits = _exposes_that_fit(lts, limit) if lts is not None else []
+    for label, k in fits:
+        lines.append(f"  --expose {label:<9} only {label}'s actions visible, minimised: {k} states")
+    if not fits:
+        lines.append("  --expose A,B       only actions A, B (or prefixes, e.g. r.1) visible, minimised")
+    if not traced:
+        lines.append("  --trace FILE       a counterexample and its neighbourhood (check --trace-dir "
+                     "DIR, or check --format json)")
+    lines.append(f"  --limit {n if isinstance(n, int) else 'N'}        all of it anyway")
     return "\n".join(lines)
+
+
+EXPOSE_PROBE = 20_000  # states: past this, trying each --expose view costs more than it tells
+EXPOSE_TRIES = 6  # label prefixes tried
+
+
+def _weak_size(lts) -> int | None:
+    """The states of `lts` minimised (weak), or None past EXPOSE_PROBE states (not tried)."""
+    from ..model import minimise
+
+    return minimise.weak(lts).n_states if lts.n_states <= EXPOSE_PROBE else None
+
+
+def _exposes_that_fit(lts, limit: int) -> list[tuple[str, int]]:
+    """(prefix, states) of the `--expose PREFIX` views of `lts` that fit under `limit`: one try per
+    label prefix of its actions (`r.1` of `r.1.on`; a plain action is its own), in alphabet order."""
+    from ..model import minimise, ops
+
+    if lts.n_states > EXPOSE_PROBE:
+        return []
+    prefixes: list[str] = []
+    for a in lts.actions[1:]:
+        p = a.rsplit(".", 1)[0] if "." in a else a
+        if p not in prefixes:
+            prefixes.append(p)
+    out = []
+    for p in prefixes[:EXPOSE_TRIES]:
+        k = minimise.weak(ops.interface(lts, [p])).n_states
+        if k <= limit:
+            out.append((p, k))
+    return out
 
 
 def _load_to_draw(args: argparse.Namespace):
@@ -157,6 +221,6 @@ def run(args: argparse.Namespace) -> int:
             lts, highlight = neighbourhood(lts, highlight, args.radius)
     if lts.n_states > args.limit:
         raise UsageError(_too_big(lts.name, lts.n_states, args.limit, components(t),
-                                  bool(args.trace)))
+                                  bool(args.trace), args, lts))
     write_atomically(out, picture(lts, fmt, args.engine, highlight))
     return 0

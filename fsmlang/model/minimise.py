@@ -189,9 +189,14 @@ def _quotient(lts: LTS, adj: Adjacency, cls: Sequence[int], end_states, names: S
 # ---- the public operations -----------------------------------------------------------------------
 def strong(lts: LTS) -> LTS:
     """The quotient of `lts` by strong bisimulation, tau treated as an ordinary action."""
+    return strong_classes(lts)[0]
+
+
+def strong_classes(lts: LTS) -> tuple[LTS, list[int]]:
+    """`strong(lts)` and the state of it that each state of `lts` became."""
     adj = _adjacency(lts)
     cls = bisimulation_classes(adj, lts.end_states)
-    return _quotient(lts, adj, cls, lts.end_states, lts.state_names, False, lts.state_spans)
+    return _quotient(lts, adj, cls, lts.end_states, lts.state_names, False, lts.state_spans), cls
 
 
 def weak(lts: LTS, reduce_tau: bool = True) -> LTS:
@@ -200,12 +205,21 @@ def weak(lts: LTS, reduce_tau: bool = True) -> LTS:
     `reduce_tau=False` skips the tau reduction, as LTSA does for a sequential process (only a
     `minimal ||` composite has its tau moves reduced first).
     """
+    return weak_classes(lts, reduce_tau)[0]
+
+
+def weak_classes(lts: LTS, reduce_tau: bool = True) -> tuple[LTS, list[int]]:
+    """`weak(lts)` and the state of it that each state of `lts` became (-1: bypassed by the tau
+    reduction, or unreachable after it)."""
     adj = _adjacency(lts)
     adj, ids = _remove_nondet_tau(adj) if reduce_tau else (adj, list(range(len(adj))))
     names, ends, spans = _carry_over(lts, ids)
     sat = saturate(adj)
     cls = bisimulation_classes(sat, ends)
-    return _quotient(lts, adj, cls, ends, names, True, spans)
+    of_old = [-1] * lts.n_states
+    for new, old in enumerate(ids):
+        of_old[old] = cls[new]
+    return _quotient(lts, adj, cls, ends, names, True, spans), of_old
 
 
 def _carry_over(lts: LTS, order: Sequence[int]):

@@ -2,6 +2,7 @@
 
 import shutil
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import pytest
 
@@ -11,6 +12,7 @@ from fsmlang.diagnostics import UsageError
 from fsmlang.report.picture import picture
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+SPECS_DIR = Path(__file__).resolve().parents[2] / "specs"
 
 
 def test_python_engine_draws_png_and_svg(odd_lts):
@@ -91,9 +93,58 @@ def test_a_composite_too_big_to_read_is_refused_with_what_to_draw_instead(tmp_pa
                           "drawing holds (--limit 100). Draw instead:\n")
     assert ("  --components       its 5 components side by side (states: r.1:ROBOT 10, r.2:ROBOT 10, "
             "r.3:ROBOT 10, BIN 4, ONE_AT_BIN 4)\n") in err
-    for option in ("--minimise weak", "--expose A,B", "--trace FILE", "--limit 896"):
+    for option in ("--expose r.1", "--trace FILE", "--limit 896"):
         assert f"  {option} " in err
+    assert "  --expose r.1       only r.1's actions visible, minimised: 8 states\n" in err
+    assert "--minimise weak" not in err  # 490 states: it would not help
     assert not out.exists()
+
+
+def test_a_refusal_offers_nothing_already_given_and_what_it_offers_draws(tmp_path, capsys):
+    spec = _team(tmp_path)
+    out = tmp_path / "x.svg"
+    assert main(["draw", str(spec), "-t", "SAFE_TEAM", "--minimise", "weak", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fsmlang draw: error: SAFE_TEAM has 490 states")
+    assert "--minimise weak" not in err
+    offered = [line.split()[1] for line in err.splitlines() if line.startswith("  --expose ")]
+    assert offered == ["r.1", "r.2", "r.3"]
+    assert main(["draw", str(spec), "-t", "SAFE_TEAM", "--minimise", "weak", "--expose", offered[0],
+                 "-o", str(out)]) == 0
+    # a small LTS whose minimisation fits is offered it, with its size
+    small = tmp_path / "wide.fsp"
+    small.write_text("range N = 0..119\nP = (a[i:N] -> Q[i]), Q[i:N] = (b -> P).\n")
+    assert main(["draw", str(small), "--limit", "50", "-o", str(out)]) == 2
+    assert "  --minimise weak    the LTS reduced by weak bisimulation (LTSA's minimal): " in \
+        capsys.readouterr().err
+
+
+def test_the_refusal_in_the_docs_is_the_commands(tmp_path, capsys):
+    from tests.corpus import SPECS
+
+    docs = (SPECS.parent / "docs" / "cli.md").read_text()
+    block = docs.split("    $ fsmlang draw specs/team_forage.fsp -t SAFE_TEAM -o x.png\n", 1)[1]
+    shown = block.split("\n\n", 1)[0]
+    assert main(["draw", str(_team(tmp_path)), "-t", "SAFE_TEAM", "-o", str(tmp_path / "x.png")]) == 2
+    assert "\n".join("    " + line for line in capsys.readouterr().err.splitlines()) == shown
+
+
+def test_merged_states_are_labelled_as_classes(tmp_path):
+    import re
+
+    spec = _team(tmp_path)
+    out = tmp_path / "x.svg"
+    assert main(["draw", str(spec), "-t", "SAFE_TEAM", "--expose", "r.1", "-o", str(out)]) == 0
+    texts = [t.text for t in ET.fromstring(out.read_text()).iter("{http://www.w3.org/2000/svg}text")]
+    classes = [(int(m[1]), int(m[2])) for t in texts if (m := re.fullmatch(r"(\d+): (\d+) states, e.g.", t))]
+    assert (6, 96) in classes  # the class, its size, then its example member on the next line
+    assert texts[texts.index("6: 96 states, e.g.") + 1] == "(ACQUIRE_RED,8,5,1,1)"
+    assert sum(k for _, k in classes) == 896  # every state of SAFE_TEAM is in one class
+    # a minimisation that merges nothing keeps the states' own names
+    hom = tmp_path / "hom.fsp"
+    hom.write_text((SPECS_DIR / "hom_for.fsp").read_text())
+    assert main(["draw", str(hom), "--minimise", "strong", "-o", str(out)]) == 0
+    assert "e.g." not in out.read_text() and "ACQUIRE_RED" in out.read_text()
 
 
 def test_components_are_drawn_side_by_side_with_ltsa_state_names(tmp_path):
