@@ -4,6 +4,7 @@ states labelled as classes, refusals that suggest what would help."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import subprocess
 from pathlib import Path
@@ -98,3 +99,58 @@ def test_a_plain_drawing_has_its_edges_clear_of_the_labels(hom_for_lts):
 
     gap, label = worst_clearance(lts_to_dot(hom_for_lts), own_only=False)
     assert gap >= CLEARANCE, f"an edge runs {gap:.1f} pt from the text of {label!r}"
+
+
+# ---- the python engine (networkx + matplotlib) ----------------------------------------------------
+
+def _python_drawing(lts, highlight=None):
+    """The axis the python engine draws `lts` on, drawn, and its renderer."""
+    from fsmlang.report.picture import _draw_on, _figure, _spread
+
+    plt, fig, axes = _figure(1, lts.n_states)
+    _draw_on(axes[0], lts, highlight)
+    _spread(fig, axes)
+    fig.canvas.draw()
+    return plt, fig, axes[0], fig.canvas.get_renderer()
+
+
+@pytest.mark.parametrize("source", ["hom_for", "loops", "trace"])
+def test_the_python_engine_keeps_labels_in_their_states_and_arrowheads_off_labels(source, tmp_path,
+                                                                                  unsafe_trace):
+    from fsmlang.commands._target import load_target
+    from fsmlang.report.picture import arrowheads
+    from fsmlang.report.trace_view import neighbourhood, trace_highlight
+    from fsmlang.report.tracefile import read_trace
+
+    highlight = None
+    if source == "trace":  # long composite names, close together
+        t = load_target(str(TEAM), "UNSAFE_TEAM")
+        lts, highlight = neighbourhood(t.lts, trace_highlight(t.lts, read_trace(str(unsafe_trace))), 0)
+    else:
+        spec = ROOT / "specs" / "hom_for.fsp" if source == "hom_for" else tmp_path / "loops.fsp"
+        if source == "loops":
+            spec.write_text("P = (a -> P | b -> Q),\nQ = (c -> END | d -> ERROR | e -> P).\n")
+        lts = load_target(str(spec)).lts
+    plt, fig, ax, renderer = _python_drawing(lts, highlight)
+    try:
+        states = [t for t in ax.texts if t.get_gid() == "state"]
+        assert len(states) == lts.n_states + lts.has_error
+        boxes = [t.get_bbox_patch().get_window_extent(renderer) for t in states]
+        for t, box in zip(states, boxes):
+            text = t.get_window_extent(renderer)
+            assert box.x0 < text.x0 and text.x1 < box.x1 and box.y0 < text.y0 and text.y1 < box.y1
+        for a, b in itertools.combinations(boxes, 2):
+            assert not a.overlaps(b)
+        labels = boxes + [t.get_window_extent(renderer) for t in ax.texts if t.get_gid() == "action"]
+        edges = arrowheads(ax)
+        assert len(edges) == len({(s, d) for s, _, d in lts.transitions})
+        for e in edges:
+            paths, _ = e._get_path_in_displaycoord()
+            head = np.array([v for v, code in paths[-1].iter_segments(simplify=False)
+                             if code != paths[-1].CLOSEPOLY])[:, :2]  # the arrowhead's outline
+            for box in labels:
+                inside = ((head[:, 0] > box.x0 + 0.5) & (head[:, 0] < box.x1 - 0.5)
+                          & (head[:, 1] > box.y0 + 0.5) & (head[:, 1] < box.y1 - 0.5))
+                assert not inside.any(), "an arrowhead lies on a label"
+    finally:
+        plt.close(fig)
