@@ -33,7 +33,9 @@ def main() -> None:
         page = browser.new_page(viewport={"width": 1280, "height": 800})
 
         def shot(name: str) -> None:
-            page.wait_for_timeout(400)
+            # on state, not on time: the fonts loaded and two frames painted since the last change
+            page.wait_for_function("document.fonts.status === 'loaded'")
+            page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
             page.screenshot(path=str(OUT / f"{name}.png"))
             print("wrote", OUT / f"{name}.png")
 
@@ -65,7 +67,7 @@ def main() -> None:
 
         # 3. the unsafe team: a property trace on a composition past the drawing limit
         page.click("#save")
-        expect(page.locator("#status")).to_have_text("saved cell.fsp")
+        expect(page.locator("#notice")).to_have_text("saved cell.fsp")
         page.select_option("#file", "team_forage.fsp")
         steps = page.locator('.target[data-target="UNSAFE_TEAM"] .finding[data-check=property] .steps li')
         expect(steps.first).to_be_visible(timeout=30_000)

@@ -9,6 +9,11 @@ TYPED_WRONG = ("A = (go -> x -> y -> A).\n"
                "||AB = (A || C).\n")
 
 
+def _hex(css_rgb: str) -> str:
+    """`rgb(44, 160, 44)` as `#2ca02c`."""
+    return "#" + "".join(f"{int(v):02x}" for v in css_rgb[css_rgb.index("(") + 1:-1].split(","))
+
+
 def open_page(page, studio, file: str) -> None:
     """Open the studio on `file` and wait until the page has loaded it."""
     page.goto(studio.page(file))
@@ -105,6 +110,17 @@ def test_foraging_run_moves_the_robots(studio, page):
     states = page.evaluate("window.studioSim.frames.at(-1).states")
     assert set(states) <= {"OFF", "WANDER", "ACQUIRE_RED", "DELIVER_RED", "ACQUIRE_BLUE", "DELIVER_BLUE"}
     expect(page.locator("#sim-legend")).to_contain_text("WANDER")
+    # the canvas and its legend use the CLI renders' palette (fsmlang.sim.palette)
+    from pathlib import Path
+
+    from fsmlang.sim import make_task
+    from fsmlang.sim.palette import scene_colours
+
+    spec = Path(__file__).resolve().parents[2] / "specs" / "hom_for.fsp"  # the editor's spec
+    want = scene_colours(make_task("foraging", spec, 4, 3))["states"]
+    got = page.evaluate("[...document.querySelectorAll('#sim-legend span')].map("
+                        "s => [s.textContent, getComputedStyle(s.querySelector('i')).backgroundColor])")
+    assert {name: _hex(rgb) for name, rgb in got} == want
     expect(page.locator("#sim-plot .u-legend")).to_be_visible()  # the live metric plot
     # seek back to the start: the canvas shows the first frame
     page.locator("#sim-seek").fill("0")
@@ -144,7 +160,10 @@ def test_a_save_in_one_tab_warns_the_other_and_its_save_asks(studio, page, works
     page.keyboard.press("Control+End")
     page.keyboard.type(type_at_end)
     page.click("#save")
-    expect(page.locator("#status")).to_have_text("saved hom_for.fsp")
+    expect(page.locator("#notice")).to_have_text("saved hom_for.fsp")
+    # the check of the typed text ends after the save: its verdict does not hide the confirmation
+    expect(page.locator("#status")).to_have_text("checked: no violation")
+    expect(page.locator("#notice")).to_have_text("saved hom_for.fsp")
     expect(other.locator("#banner")).to_contain_text("was just saved in another tab")
     other.locator("#text").click()
     other.keyboard.press("Control+End")
@@ -153,7 +172,7 @@ def test_a_save_in_one_tab_warns_the_other_and_its_save_asks(studio, page, works
     expect(other.locator("#banner")).to_contain_text("was saved elsewhere")
     assert (workspace / "hom_for.fsp").read_text().endswith(type_at_end)  # nothing overwritten
     other.click("#b-overwrite")
-    expect(other.locator("#status")).to_have_text("saved hom_for.fsp")
+    expect(other.locator("#notice")).to_have_text("saved hom_for.fsp")
     assert (workspace / "hom_for.fsp").read_text().endswith("// from the second tab\n")
 
 
@@ -166,11 +185,11 @@ def test_a_new_file_is_made_under_the_folder_and_opened(studio, page, workspace)
     expect(page.locator('.target[data-target="ARM"] .verdict[data-check="deadlock"]')).to_have_class(
         "verdict pass")
     page.keyboard.press("Control+s")
-    expect(page.locator("#status")).to_have_text("saved robots/arm.fsp")
+    expect(page.locator("#notice")).to_have_text("saved robots/arm.fsp")
     assert (workspace / "robots" / "arm.fsp").read_text() == "ARM = (pick -> drop -> ARM).\n"
     page.once("dialog", lambda d: d.accept("../escape.fsp"))
     page.click("#new")
-    expect(page.locator("#status")).to_have_text("../escape.fsp: outside the studio's folder")
+    expect(page.locator("#notice")).to_have_text("../escape.fsp: outside the studio's folder")
     assert not (workspace.parent / "escape.fsp").exists()
 
 
@@ -182,7 +201,7 @@ def test_format_zoom_and_the_controller_download(studio, page, tmp_path):
     type_spec(page, messy)
     expect(page.locator('.target[data-target="P"]')).to_have_count(1)
     page.click("#format")
-    expect(page.locator("#status")).to_have_text("formatted")
+    expect(page.locator("#notice")).to_have_text("formatted")
     assert page.input_value("#text") == format_source(messy)
 
     # pan and zoom the drawing
@@ -202,7 +221,7 @@ def test_format_zoom_and_the_controller_download(studio, page, tmp_path):
     expect(page.locator('.target[data-target="P"] .verdict[data-check="determinism"]')).to_have_class(
         "verdict warn")  # a warning for a process, an error for a controller
     page.click("#download")
-    expect(page.locator("#status")).to_contain_text("state P has two transitions on a")
+    expect(page.locator("#notice")).to_contain_text("state P has two transitions on a")
     type_spec(page, "P = (a -> b -> P).\n")
     expect(page.locator('.target[data-target="P"] .verdict[data-check="determinism"]')).to_have_class(
         "verdict pass")
@@ -212,3 +231,91 @@ def test_format_zoom_and_the_controller_download(studio, page, tmp_path):
     path = tmp_path / "p_ctrl.py"
     info.value.save_as(path)
     assert "class Controller" in path.read_text()
+
+
+def test_a_long_message_stays_on_one_line_and_the_panes_stay_put(studio, page):
+    open_page(page, studio, "hom_for.fsp")
+    expect(page.locator("#status")).to_have_text("checked: no violation")
+    header, panes = page.locator("header").bounding_box(), page.locator("main").bounding_box()
+    long = "the check stopped: " + "a very long limit message naming every component, " * 12
+    page.evaluate("(t) => { window.studio.status(t); window.studio.notice('saved ' + t); }", long)
+    assert page.locator("header").bounding_box() == header
+    assert page.locator("main").bounding_box() == panes
+    for part in ("#status", "#notice"):
+        box = page.locator(part).bounding_box()
+        assert box["x"] + box["width"] <= 1280 and box["height"] <= header["height"]
+        assert box["width"] >= 200  # the status does not squeeze the confirmation away, nor it the status
+    assert page.locator("#status").get_attribute("title") == long  # the whole text on hover
+
+
+def test_a_large_targets_neighbourhood_is_readable_and_the_menu_says_what_is_drawn(studio, page):
+    open_page(page, studio, "team_forage.fsp")
+    steps = page.locator('.target[data-target="UNSAFE_TEAM"] .finding[data-check=property] .steps li')
+    expect(steps.first).to_be_visible()
+    steps.nth(4).click()
+    page.click("button[data-tab=draw]")
+    expect(page.locator("#draw-note")).to_contain_text("UNSAFE_TEAM: 896 states")
+    expect(page.locator("#drawing g.node.st-current")).to_have_count(1)
+    expect(page.locator("#draw-view")).to_have_value("neighbourhood")
+    full = page.locator('#draw-view option[value="full"]')
+    assert full.is_disabled() and "896 states: past the limit" in full.inner_text()
+    # drawn no smaller than READABLE_SCALE, the current state in view, its label >= 9 px high
+    assert page.evaluate("window.studio.drawing.scale") >= 0.8
+    label = page.locator("#drawing g.node.st-current text").first.bounding_box()
+    pane = page.locator("#drawing").bounding_box()
+    assert label["height"] >= 9
+    assert pane["x"] <= label["x"] and label["x"] + label["width"] <= pane["x"] + pane["width"]
+    assert pane["y"] <= label["y"] and label["y"] + label["height"] <= pane["y"] + pane["height"]
+    # a target that fits: the whole LTS again, the option enabled
+    page.select_option("#draw-target", "BIN")
+    expect(page.locator("#draw-view")).to_have_value("full")
+    assert not full.is_disabled()
+
+
+def test_the_table_shows_every_column(studio, page):
+    open_page(page, studio, "team_forage.fsp")
+    expect(page.locator('.target[data-target="SAFE_TEAM"]')).to_have_count(1)
+    page.click("button[data-tab=table]")
+    page.select_option("#table-target", "SAFE_TEAM")
+    expect(page.locator("#table h4").first).to_have_text("Process SAFE_TEAM")
+    columns = page.locator("#table .cols > div")
+    expect(columns).to_have_count(4)
+    expect(columns.nth(3).locator("td").nth(1)).to_have_text("(OFF,OFF,OFF,BIN,ONE_AT_BIN)")
+    # one look at the laid-out page (the table may be drawn again meanwhile, with the same content)
+    pane, heads, boxes, first = page.evaluate("""() => {
+        const r = (e) => { const b = e.getBoundingClientRect(); return [b.left, b.top, b.right, b.bottom]; };
+        const cols = [...document.querySelectorAll("#table .cols > div")];
+        return [r(document.getElementById("pane-table")), cols.map((c) => c.querySelector("h4").textContent),
+                cols.map(r), r(cols[3].querySelectorAll("td")[1])];
+    }""")
+    assert heads == ["States #", "Alphabet", "Transitions", "States"]
+    for head, (x0, y0, x1, _) in zip(heads, boxes):
+        # in the pane, side by side, from the top: none cut off or pushed below 2,000 transitions
+        assert pane[0] <= x0 and x1 <= pane[2], head
+        assert y0 < pane[1] + 60, head
+    assert first[1] < pane[3]  # the first state in view
+
+
+def test_an_error_at_the_end_of_a_line_is_squiggled_visibly(studio, page):
+    open_page(page, studio, "new.fsp")
+    type_spec(page, "P = (a -> P).\nQ = (b -> Q)\n")
+    problem = page.locator("#problems .row").first
+    expect(problem).to_contain_text("2:13")  # the line's end: missing '.'
+    expect(problem).to_contain_text("missing '.'")
+    mark = page.locator("#hl .sq-error")
+    expect(mark).to_have_count(1)
+    box = mark.bounding_box()
+    assert box["width"] >= 5  # a blank after "Q = (b -> Q)", underlined
+    # red pixels of the wavy underline just under the blank
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    shot = Image.open(io.BytesIO(page.screenshot(clip={"x": box["x"], "y": box["y"],
+                                                        "width": box["width"], "height": box["height"] + 6})))
+    rgb = np.asarray(shot.convert("RGB")).astype(int)
+    red = int(((rgb[..., 0] > 150) & (rgb[..., 1] < 110) & (rgb[..., 2] < 110)).sum())
+    assert red >= 3
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    expect(page.locator("#tooltip")).to_be_visible()

@@ -105,11 +105,7 @@ def test_a_big_check_does_not_block_diagnostics_and_dies_with_its_tab(studio):
     hub = studio.app.state.hub
     with socket(studio) as ws:
         ws.send(json.dumps({"type": "check", "seq": 1, "text": BIG}))
-        deadline = time.monotonic() + 30
-        while not any(s.jobs.get("check") for s in hub.sessions):
-            assert time.monotonic() < deadline
-            time.sleep(0.01)
-        (job,) = [s.jobs["check"] for s in hub.sessions]
+        job = _running_job(hub, "check")
         # the editor's request while the 10^6-state check runs: answered, the check still running
         ws.send(json.dumps({"type": "diagnose", "seq": 2, "text": "P = (a -> P).\n"}))
         m = json.loads(ws.recv(timeout=30))
@@ -126,14 +122,25 @@ def test_a_big_check_does_not_block_diagnostics_and_dies_with_its_tab(studio):
     assert job.cancelled and not hub.sessions
 
 
+def _running_job(hub, kind: str):
+    """The job of `kind` once a session runs one (waits on the hub's state, at most 30 s)."""
+    deadline = time.monotonic() + 30
+    while not any(s.jobs.get(kind) for s in hub.sessions):
+        assert time.monotonic() < deadline, f"no {kind} job started"
+        time.sleep(0.01)
+    (job,) = [s.jobs[kind] for s in hub.sessions if s.jobs.get(kind)]
+    return job
+
+
 def test_a_newer_check_cancels_the_older_one(studio):
     with socket(studio) as ws:
         ws.send(json.dumps({"type": "check", "seq": 1, "text": BIG}))
-        time.sleep(0.3)
+        first = _running_job(studio.app.state.hub, "check")  # the big check has started
         ws.send(json.dumps({"type": "check", "seq": 2, "text": "P = (a -> STOP).\n"}))
         m = receive(ws, "check")
         assert m["seq"] == 2 and m["status"] == "done"
         assert m["result"]["targets"][0]["findings"][0]["check"] == "deadlock"
+        assert first.cancelled
 
 
 def test_a_state_explosion_shows_the_limit_message_at_the_target():

@@ -14,6 +14,7 @@ export class Drawing {
     this.frame = frame;
     this.host = host;
     this.scale = 1; this.x = 0; this.y = 0;
+    this.minScale = 0; this.focusState = null; // a large neighbourhood: its readable size, its centre
     this.ids = null; // drawn id -> original state (a neighbourhood view renumbers)
     this.nodes = new Map();
     frame.addEventListener("wheel", (e) => {
@@ -54,15 +55,19 @@ export class Drawing {
     this.zoomAt(f, this.frame.clientWidth / 2, this.frame.clientHeight / 2);
   }
 
-  fit() {
+  // Fit the drawing to the pane, but no smaller than `minScale` (the last show's unless given: the
+  // fit button passes 0); a drawing kept larger than the pane stays centred on its state in focus.
+  fit(minScale = this.minScale) {
     const svg = this.host.querySelector("svg");
     if (!svg) return;
     const w = svg.width.baseVal.value || 1, h = svg.height.baseVal.value || 1;
     const fw = this.frame.clientWidth, fh = this.frame.clientHeight;
-    this.scale = Math.min(1.6, (fw - 20) / w, (fh - 20) / h);
+    const fitted = Math.min(1.6, (fw - 20) / w, (fh - 20) / h);
+    this.scale = Math.max(minScale, fitted);
     this.x = (fw - w * this.scale) / 2;
     this.y = Math.max(6, (fh - h * this.scale) / 2);
     this.apply();
+    if (this.scale > fitted && this.focusState !== null) this.centreOn(this.focusState);
   }
 
   message(text) {
@@ -70,6 +75,7 @@ export class Drawing {
     this.host.firstChild.textContent = text;
     this.nodes = new Map();
     this.scale = 1; this.x = 0; this.y = 0;
+    this.minScale = 0; this.focusState = null;
     this.apply();
   }
 
@@ -77,7 +83,7 @@ export class Drawing {
 
   // `ids`: the original number of each drawn state (null: as drawn); `markable` false for a view
   // whose states are not the LTS's (the minimised one), which then marks nothing.
-  async show(dot, ids = null, markable = true) {
+  async show(dot, ids = null, markable = true, { minScale = 0 } = {}) {
     const gv = await engine();
     this.host.innerHTML = gv.dot(dot);
     this.ids = ids;
@@ -96,7 +102,20 @@ export class Drawing {
       if (state !== null) { g.dataset.state = String(state); this.nodes.set(state, g); }
     }
     this.setStale(false);
-    this.fit();
+    this.minScale = minScale;
+    this.focusState = null;
+    this.fit(minScale);
+  }
+
+  // Pan so that state `state` is in the middle of the pane (at the current scale).
+  centreOn(state) {
+    const g = this.nodes.get(state);
+    if (!g) return;
+    this.focusState = state;
+    const f = this.frame.getBoundingClientRect(), b = g.getBoundingClientRect();
+    this.x += f.left + f.width / 2 - (b.left + b.width / 2);
+    this.y += f.top + f.height / 2 - (b.top + b.height / 2);
+    this.apply();
   }
 
   // Mark states: `path` lightly, `current` strongly, `dead` as a deadlock; null clears.

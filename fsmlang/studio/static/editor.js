@@ -145,15 +145,26 @@ export class Editor {
       ...(this.stepMark || []).map((m) => ({ ...m, cls: "hl-step" }))];
     for (const d of decos) { cuts.add(d.start); cuts.add(d.end); }
     const points = [...cuts].sort((a, b) => a - b);
+    // a squiggle over nothing visible (the end of a line, of the text) gets a blank to underline,
+    // drawn before the line break: it sits past the line's last character and shifts nothing
+    const eol = new Map();
+    for (const d of decos) {
+      if (d.cls.startsWith("sq-") && d.cls !== "sq-note" && /^[\r\n]*$/.test(text.slice(d.start, d.end))) {
+        eol.set(d.start, d.severity);
+        d.eol = true; // drawn as the blank only, not as an underlined line break too
+      }
+    }
     let html = "";
     let ti = 0;
-    for (let i = 0; i + 1 < points.length; i++) {
-      const a = points[i], b = points[i + 1];
+    for (let i = 0; i + 1 < points.length || (i + 1 === points.length && eol.has(points[i])); i++) {
+      const a = points[i], b = points[i + 1] ?? a;
+      if (eol.has(a)) html += `<span class="sq-${eol.get(a)} sq-eol"> </span>`;
+      if (b === a) break;
       while (ti < tokens.length && tokens[ti].end <= a) ti++;
       const kind = ti < tokens.length ? tokens[ti].kind : "ws";
       const classes = [];
       if (kind !== "ws") classes.push("t-" + kind);
-      for (const d of decos) if (d.start <= a && b <= d.end && d.cls !== "sq-note") classes.push(d.cls);
+      for (const d of decos) if (d.start <= a && b <= d.end && d.cls !== "sq-note" && !d.eol) classes.push(d.cls);
       const piece = escapeHtml(text.slice(a, b));
       html += classes.length ? `<span class="${classes.join(" ")}">${piece}</span>` : piece;
     }
@@ -198,7 +209,7 @@ export class Editor {
       if (x < (col + w) * this.charWidth) return i;
       col += w;
     }
-    return -1;
+    return x < (col + 1) * this.charWidth ? end : -1; // the line's end (a squiggled blank there)
   }
 
   hover(e) {

@@ -7,10 +7,13 @@ const uPlot = window.uPlot; // vendor/uplot/uPlot.iife.min.js, loaded by index.h
 const $ = (id) => document.getElementById(id);
 const PLOT_COLOURS = ["#1565c0", "#c62828", "#2e7d32", "#f9a825", "#6a1b9a", "#00838f"];
 
-// A metric named after an object colour is drawn in it (delivered_red red), the others in turn.
-function seriesColour(key, i, objects) {
-  const hue = Object.keys(objects).find((c) => key.split("_").includes(c));
-  return hue ? objects[hue] : PLOT_COLOURS[i % PLOT_COLOURS.length];
+// A metric named after an object colour is drawn in it (delivered_red red), one named after a team
+// in the team's colour (goals_east orange), the others in turn.
+function seriesColour(key, i, pal) {
+  const words = key.split("_");
+  const hue = Object.keys(pal.objects).find((c) => words.includes(c));
+  const team = ["west", "east"].findIndex((t) => words.includes(t));
+  return hue ? pal.objects[hue] : team >= 0 ? pal.teams[team] : PLOT_COLOURS[i % PLOT_COLOURS.length];
 }
 
 export class Simulator {
@@ -93,7 +96,7 @@ export class Simulator {
       this.plot = new uPlot({
         width: Math.min(620, $("sim-plot").clientWidth || 620), height: 150, legend: { show: true },
         scales: { x: { time: false } }, axes: [{ label: "time [s]" }, {}],
-        series: [{ label: "t" }, ...this.keys.map((k, i) => ({ label: k, stroke: seriesColour(k, i, this.scene.colours.objects), width: 1.5 }))],
+        series: [{ label: "t" }, ...this.keys.map((k, i) => ({ label: k, stroke: seriesColour(k, i, this.scene.colours), width: 1.5 }))],
       }, data, $("sim-plot"));
     } else if (withMetrics.length % 4 === 0 || !this.running) this.plot.setData(data);
   }

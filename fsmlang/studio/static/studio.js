@@ -9,6 +9,7 @@ const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
 const token = params.get("token") || "";
 const DIAGNOSE_DELAY = 180; // [ms] after the last keystroke
+const READABLE_SCALE = 0.8; // a neighbourhood is drawn at least this large (its 11 px labels stay >= 9 px)
 
 const app = {
   file: null, version: null, saved: "", session: Math.random().toString(36).slice(2),
@@ -20,9 +21,19 @@ function esc(s) {
   return String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" }[c]));
 }
 
+// Two messages in the header, one line each (the whole text in the title): `status` says what the
+// analysis is doing or found (reading, checking, a violation); `notice` confirms what the person
+// did (saved, formatted, downloaded) or why it failed, and stays until their next action or edit,
+// so a check that finishes later never hides a save's confirmation.
 function status(text, busy = false) {
   $("status").textContent = text;
+  $("status").title = text;
   $("status").classList.toggle("busy", busy);
+}
+
+function notice(text) {
+  $("notice").textContent = text;
+  $("notice").title = text;
 }
 
 async function api(path, body, method = "POST") {
@@ -56,12 +67,15 @@ function send(type, fields = {}) {
   return s;
 }
 window.studio = app; // for the end-to-end tests and the curious
+app.status = status;
+app.notice = notice;
 
 // ---- the editor
 let editor;
 let timer = null;
 function changed(text) {
   clearTimeout(timer);
+  notice("");
   app.activeStep = null;
   updateTitle();
   timer = setTimeout(() => {
@@ -307,15 +321,29 @@ handlers.model = async (m) => {
   if (app.activeStep) markStep(); else if (app.anim?.path.length) markAnimator(); else markFindingOnDrawing();
 };
 
+// The view menu says what is drawn: past the drawing limit "whole LTS" cannot be drawn, so it is
+// disabled (with the size) and the trace neighbourhood is shown and selected instead; a model that
+// fits again returns to the whole LTS unless the person chose another view.
+function syncViewMenu(r) {
+  const full = $("draw-view").querySelector('option[value="full"]');
+  const big = !r.dot;
+  full.disabled = big;
+  full.textContent = big ? `whole LTS (${r.lts.states.length.toLocaleString()} states: past the limit of ${r.draw_limit})` : "whole LTS";
+  if (big && app.view === "full") { app.view = "neighbourhood"; app.viewAuto = true; }
+  else if (!big && app.viewAuto) { app.view = "full"; app.viewAuto = false; }
+  $("draw-view").value = app.view;
+}
+
 async function drawModel() {
   const r = app.model;
   if (!r) return;
+  syncViewMenu(r);
   const n = r.lts.states.length;
   if (app.view === "full" && r.dot) { await drawing.show(r.dot); return; }
   if (app.view === "minimised") { send("minimised", { text: editor.text, target: r.target }); return; }
-  if (app.view === "full") {
+  if (!r.dot) {
     $("draw-note").textContent += ` — past the drawing limit of ${r.draw_limit} states: showing the ` +
-      "neighbourhood of the trace; pick a component or the minimised view for more";
+      "neighbourhood of the trace; pick the minimised view for more";
   }
   const focus = [...app.focus.path, app.focus.current, app.focus.dead].filter((x) => x !== null && x !== undefined && x < n);
   send("neighbourhood", { focus });
@@ -329,8 +357,11 @@ handlers.minimised = async (m) => {
 };
 
 handlers.neighbourhood = async (m) => {
-  await drawing.show(m.result.dot, m.result.ids);
+  // drawn at a readable size around the state in focus (the whole cut-out fitted is unreadable)
+  await drawing.show(m.result.dot, m.result.ids, true, { minScale: READABLE_SCALE });
   drawing.mark(app.focus);
+  const f = app.focus;
+  drawing.centreOn([f.dead, f.current, ...[...f.path].reverse()].find((x) => x !== null && x !== undefined && drawing.has(x)) ?? 0);
 };
 
 // ---- the animator: fsmlang's Animator on the server (the `fsmlang animate` logic) walks the drawn
@@ -456,11 +487,11 @@ async function save(force = false) {
     $("b-keep").onclick = () => banner(null);
     return;
   }
-  if (!res.ok) { status(body.error || "cannot save"); return; }
+  if (!res.ok) { notice(body.error || "cannot save"); return; }
   app.version = body.version;
   app.saved = text;
   updateTitle();
-  status(`saved ${app.file}`);
+  notice(`saved ${app.file}`);
 }
 
 handlers.file_changed = (m) => {
@@ -479,7 +510,7 @@ function banner(html) {
 async function format() {
   const res = await api("/api/format", { text: editor.text });
   const body = await res.json();
-  if (!body.ok) { status("cannot format: " + body.diagnostics[0].message); return; }
+  if (!body.ok) { notice("cannot format: " + body.diagnostics[0].message); return; }
   if (body.text !== editor.text) {
     editor.ta.select();
     document.execCommand("insertText", false, body.text); // keeps the browser's undo
@@ -487,20 +518,20 @@ async function format() {
     changed(editor.text);
     editor.render();
   }
-  status("formatted");
+  notice("formatted");
 }
 
 async function downloadController() {
   const target = app.model?.lts && app.diag?.processes.includes(app.target) ? app.target : null;
   const res = await api("/api/controller", { text: editor.text, target, path: app.file });
-  if (!res.ok) { status((await res.json()).error); return; }
+  if (!res.ok) { notice((await res.json()).error); return; }
   const name = /filename="([^"]+)"/.exec(res.headers.get("Content-Disposition") || "")?.[1] || "controller.py";
   const url = URL.createObjectURL(await res.blob());
   const a = document.createElement("a");
   a.href = url; a.download = name;
   document.body.appendChild(a); a.click(); a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 1000);
-  status(`downloaded ${name}`);
+  notice(`downloaded ${name}`);
 }
 
 // ---- files
@@ -515,8 +546,8 @@ async function newFile() {
   const name = prompt("New spec file (a path under the studio's folder, ending .fsp or .lts):", "untitled.fsp");
   if (!name) return;
   const res = await api("/api/file", { path: name, text: "", base: null, session: app.session }, "PUT");
-  if (res.status === 409) { status(`${name} exists already: pick it from the list`); return; }
-  if (!res.ok) { status((await res.json()).error); return; }
+  if (res.status === 409) { notice(`${name} exists already: pick it from the list`); return; }
+  if (!res.ok) { notice((await res.json()).error); return; }
   await listFiles();
   await openFile(name);
 }
@@ -533,7 +564,7 @@ function loadText(text, version) {
 async function openFile(path) {
   const res = await api("/api/file?path=" + encodeURIComponent(path), null, "GET");
   const body = await res.json();
-  if (!res.ok) { status(body.error); return; }
+  if (!res.ok) { notice(body.error); return; }
   app.file = path;
   $("file").value = path;
   ws.send(JSON.stringify({ type: "watch", path }));
@@ -559,16 +590,17 @@ async function main() {
   editor = new Editor($("editor"), makeTokenizer(syntax), changed);
   app.editor = editor;
   drawing = new Drawing($("drawing"), $("svg-host"));
+  app.drawing = drawing;
   drawing.message("the drawing of the chosen target appears here");
   await connect();
   const sim = new Simulator({ send, handlers, text: () => editor.text, status });
   app.sim = sim;
   $("tabs").addEventListener("click", (e) => { if (e.target.dataset.tab) showTab(e.target.dataset.tab); });
   for (const id of ["draw-target", "anim-target", "table-target"]) $(id).addEventListener("change", (e) => setTarget(e.target.value));
-  $("draw-view").addEventListener("change", (e) => { app.view = e.target.value; drawModel(); });
+  $("draw-view").addEventListener("change", (e) => { app.view = e.target.value; app.viewAuto = false; drawModel(); });
   $("zoom-in").onclick = () => drawing.zoom(1.25);
   $("zoom-out").onclick = () => drawing.zoom(0.8);
-  $("zoom-fit").onclick = () => drawing.fit();
+  $("zoom-fit").onclick = () => drawing.fit(0);
   $("anim-back").onclick = () => { if (app.anim?.path.length) animate("back"); };
   $("anim-reset").onclick = () => { if (app.anim) animate("reset"); };
   $("anim-replay").addEventListener("change", (e) => replayCounterexample(e.target.value));
