@@ -286,7 +286,8 @@ def _scene(sim) -> dict:
     scene = {"task": sim.name, "bounds": [a.x_min, a.y_min, a.x_max, a.y_max],
              "obstacles": [[float(x), float(y), float(r)] for x, y, r in a.obstacles],
              "radius": float(sim.robot.radius), "dt": sim.dt,
-             "state_names": list(colours["states"]), "colours": colours}
+             "state_names": list(colours["states"]), "colours": colours,
+             "sensing_range": sim.sensing_range}
     if hasattr(sim, "bins"):
         scene["bins"] = {c: [float(v) for v in p] for c, p in sim.bins.items()}
     if hasattr(sim, "team"):

@@ -125,6 +125,13 @@ def test_foraging_run_moves_the_robots(studio, page):
     # seek back to the start: the canvas shows the first frame
     page.locator("#sim-seek").fill("0")
     expect(page.locator("#sim-time")).to_contain_text("step 0")
+    # the display options: each robot's sensing range (foraging's 3 m) and its number, on request
+    assert page.evaluate("window.studioSim.drawn") == {"range": 0, "ids": []}
+    page.check('#sim-show input[value="range"]')
+    page.check('#sim-show input[value="ids"]')
+    page.wait_for_function("window.studioSim.drawn.range === 4")
+    assert page.evaluate("window.studioSim.drawn.ids") == [0, 1, 2, 3]
+    assert page.evaluate("window.studioSim.scene.sensing_range") == 3.0
 
 
 def test_the_highlighters_keywords_are_the_grammars():

@@ -7,6 +7,7 @@ task events (pick-ups, kicks, goals). Robots driven by different specs form sepa
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -144,7 +145,7 @@ class TaskSim(ABC):
 
     name = "task"
     dt = 0.1  # [s] fixed time step
-    sensing_range: float | None = None  # [m] farthest a robot perceives its task's objects; None: no limit
+    own_sensing_range = math.inf  # [m] the task's own limit on how far a robot perceives its objects
 
     def __init__(self, arena: Arena, robot: RobotSpec, gains: RepulsionGains, pos: np.ndarray,
                  rng: np.random.Generator, options: SimOptions | None = None) -> None:
@@ -188,6 +189,13 @@ class TaskSim(ABC):
 
         seed = int(self.sense_rng.integers(2**63)) if self.options.policy == "fair" else None
         return ReleaserPolicy(self.options.policy, seed=seed)
+
+    @property
+    def sensing_range(self) -> float | None:
+        """[m] how far a robot perceives its task's objects: the nearer of the task's own limit and
+        a `sensor_range` option (where the options have one); None when there is no limit."""
+        limit = min(self.own_sensing_range, getattr(self.options, "sensor_range", math.inf))
+        return None if math.isinf(limit) else float(limit)
 
     def in_view(self, points: np.ndarray) -> np.ndarray:
         """Whether each robot sees its row of `points` (n, 2) inside its field of view."""

@@ -94,7 +94,7 @@ class Foraging(TaskSim):
     """Foraging world: robots, red/blue attractors, two colour-coded bins."""
 
     name = "foraging"
-    sensing_range = SENSOR_RANGE
+    own_sensing_range = SENSOR_RANGE
 
     def __init__(self, lts: LTS | None, n_robots: int, rng: np.random.Generator,
                  robot: RobotSpec = ROBOT, gains: RepulsionGains = GAINS,

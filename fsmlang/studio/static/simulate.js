@@ -29,6 +29,8 @@ export class Simulator {
     $("sim-play").onclick = () => this.toggle();
     $("sim-seek").addEventListener("input", (e) => { this.playing = false; this.updatePlay(); this.show(Number(e.target.value)); });
     $("sim-task").addEventListener("change", (e) => { $("sim-robots").disabled = e.target.value === "soccer"; });
+    // display options (sensing range, IDs): redraw the frame shown
+    $("sim-show").addEventListener("change", () => { if (this.frames.length) this.show(this.index); });
     setInterval(() => this.tick(), 50);
     window.studioSim = this; // for the end-to-end tests
   }
@@ -165,11 +167,27 @@ export class Simulator {
       [x0, x1].forEach((x, t) => { c.fillStyle = pal.teams[t]; c.fillRect(X(x) - 3, Y(0.25), 6, 0.5 * k); });
     }
     const r = Math.max(3, s.radius * k);
+    const show = new Set([...document.querySelectorAll("#sim-show input:checked")].map((e) => e.value));
+    this.drawn = { range: 0, ids: [] }; // what the last frame drew of them (the tests read it)
+    // (the studio's runs see all around, fov 360: a field of view is `simulate --show fov`'s)
+    if (show.has("range") && s.sensing_range != null) {
+      c.setLineDash([4, 3]); c.lineWidth = 1;
+      f.pos.forEach(([x, y], i) => {
+        c.strokeStyle = this.colours[f.states[i]] || pal.off;
+        c.beginPath(); c.arc(X(x), Y(y), s.sensing_range * k, 0, 2 * Math.PI); c.stroke();
+        this.drawn.range++;
+      });
+      c.setLineDash([]);
+    }
     f.pos.forEach(([x, y], i) => {
       const state = this.colours[f.states[i]] || pal.off;
       if (s.team) { disc(x, y, r, pal.teams[s.team[i]], "black"); disc(x, y, 0.55 * r, state, "white"); }
       else disc(x, y, r, state, "black");
     });
     if (f.ball) disc(f.ball[0], f.ball[1], Math.max(3, 0.02 * k), pal.ball, "black");
+    if (show.has("ids")) {
+      c.fillStyle = "black"; c.font = "10px sans-serif";
+      f.pos.forEach(([x, y], i) => { c.fillText(String(i), X(x) + r + 1, Y(y) - r - 1); this.drawn.ids.push(i); });
+    }
   }
 }
