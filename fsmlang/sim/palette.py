@@ -52,3 +52,20 @@ def scene_colours(sim) -> dict:
     return {"states": state_colours(run_state_names(sim)), "objects": dict(OBJECT_COLOURS),
             "teams": list(TEAM_COLOURS), "ball": BALL_COLOUR, "obstacle": OBSTACLE_COLOUR,
             "off": OFF_COLOUR}
+
+
+def metric_colour(name: str) -> str | None:
+    """The colour of a metric named after an object or a team (`delivered_red` red, `goals_east`
+    orange), as the studio's live plot draws it; None: the plot's next colour.
+
+    >>> metric_colour("goals_east"), metric_colour("steps")
+    ('#f08c00', None)
+    """
+    words = name.split("_")
+    for colour, value in OBJECT_COLOURS.items():
+        if colour in words:
+            return value
+    for team, value in zip(("west", "east"), TEAM_COLOURS):
+        if team in words:
+            return value
+    return None

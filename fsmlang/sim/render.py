@@ -395,6 +395,11 @@ def _write_mp4(sim: TaskSim, snaps: list[dict], path: Path, fps: float, show=fro
 
 def metric_plot(sim: TaskSim, path: str | Path) -> None:
     """Each recorded metric against simulated time, as a PNG."""
+    _save_png(_to_rgb(metric_figure(sim)), path)
+
+
+def metric_figure(sim: TaskSim):
+    """Each recorded metric against simulated time (objects' and teams' in their colours)."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(8, 4), dpi=100, layout="constrained")  # room for every label
@@ -403,13 +408,13 @@ def metric_plot(sim: TaskSim, path: str | Path) -> None:
         t = np.array([h["step"] for h in sim.history]) * sim.dt
         for key in sim.history[0]:
             if key != "step":
-                ax.plot(t, [h[key] for h in sim.history], label=key)
+                ax.plot(t, [h[key] for h in sim.history], label=key, color=palette.metric_colour(key))
         ax.legend(fontsize=9)
     ax.set_xlabel("time [s]", fontsize=10)
     ax.tick_params(labelsize=9)
     ax.grid(alpha=0.3)
     ax.set_title(f"{sim.name}: metrics over time", fontsize=11)
-    _save_png(_to_rgb(fig), path)
+    return fig
 
 
 def force_field(sim: TaskSim, robot: int = 0, grid: int = 25,

@@ -107,6 +107,8 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
     steps, seed, kind = _checked_arguments(info.steps, robots, steps, seed, shape, render_path, fps,
                                            duration)
     show = _checked_show(show)
+    if show and render_path is None:
+        raise UsageError("--show draws on the pictures: give --render FILE.gif, .mp4 or .png too")
     params = dict(params or {})
     if shape is not None:
         params["shape"] = shape

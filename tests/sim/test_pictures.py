@@ -207,3 +207,22 @@ def test_show_on_the_command_line(tmp_path, capsys):
     capsys.readouterr()
     assert main(["simulate", "foraging", "--steps", "5", "--show", "fov,sonar", "--render", str(png)]) == 2
     assert "--show 'sonar': not a display option; choose from fov, range, ids" in capsys.readouterr().err
+
+
+def test_show_without_pictures_is_refused(capsys):
+    from fsmlang.cli import main
+
+    assert main(["simulate", "foraging", "--steps", "5", "--show", "ids"]) == 2
+    assert "--show draws on the pictures: give --render" in capsys.readouterr().err
+
+
+def test_the_metric_plot_draws_objects_and_teams_in_their_colours():
+    from matplotlib.colors import to_hex
+
+    red, blue = palette.OBJECT_COLOURS["red"], palette.OBJECT_COLOURS["blue"]
+    west, east = palette.TEAM_COLOURS
+    for task, want in (("foraging", {"delivered_red": red, "delivered_blue": blue}),
+                       ("soccer", {"goals_west": west, "goals_east": east})):
+        fig = render.metric_figure(_sim(task, 40))
+        lines = {ln.get_label(): to_hex(ln.get_color()) for ln in fig.axes[0].lines}
+        assert {k: lines[k] for k in want} == want, task
