@@ -99,7 +99,7 @@ def main() -> None:
         page.click("#sim-start")
         page.wait_for_function("window.studioSim.frames.length > 250", timeout=120_000)
         shot("simulate")
-        page.click("#sim-stop")
+        page.evaluate("window.studioSim.running && window.studioSim.stop()")  # unless it has finished
         browser.close()
     shutil.rmtree(folder, ignore_errors=True)
 
