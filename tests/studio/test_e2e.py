@@ -169,6 +169,8 @@ def test_a_save_in_one_tab_warns_the_other_and_its_save_asks(studio, page, works
     page.click("#save")
     expect(page.locator("#notice")).to_have_text("saved hom_for.fsp")
     # the check of the typed text ends after the save: its verdict does not hide the confirmation
+    page.wait_for_function("""() => window.studio.checkText === window.studio.editor.text
+        && !document.getElementById("status").classList.contains("busy")""")
     expect(page.locator("#status")).to_have_text("checked: no violation")
     expect(page.locator("#notice")).to_have_text("saved hom_for.fsp")
     expect(other.locator("#banner")).to_contain_text("was just saved in another tab")
