@@ -93,7 +93,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
             continue
         p = sub.add_parser(verb, help=text, description=text)
         mod.register(p)
-        _add_limits(p)
+        _add_limits(p, grouped=verb not in SERVERS)
         p.set_defaults(_run=mod.run)
         parser.verb_parsers[verb] = p
     return parser
@@ -120,11 +120,16 @@ def _seconds(text: str) -> float:
     return value
 
 
-def _add_limits(p: argparse.ArgumentParser) -> None:
-    """The resource limits every verb takes, and --all."""
-    p.add_argument("--all", action="store_true",
-                   help="print every message; by default the messages of one kind at one place "
-                        "are said once, with their count")
+# verbs that serve a client rather than print a report: --all (how a report groups) means nothing there
+SERVERS = frozenset({"lsp", "studio"})
+
+
+def _add_limits(p: argparse.ArgumentParser, grouped: bool = True) -> None:
+    """The resource limits every verb takes, and --all where the verb prints grouped messages."""
+    if grouped:
+        p.add_argument("--all", action="store_true",
+                       help="print every message; by default the messages of one kind at one place "
+                            "are said once, with their count")
     g = p.add_argument_group("limits")
     g.add_argument("--max-file-size", type=_size, default=None, metavar="SIZE",
                    help="refuse spec files larger than this (default 64M)")

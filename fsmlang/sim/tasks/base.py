@@ -174,6 +174,7 @@ class TaskSim(ABC):
 
     name = "task"
     dt = 0.1  # [s] fixed time step
+    own_sensing_range = math.inf  # [m] the task's own limit on how far a robot perceives its objects
 
     def __init__(self, arena: Arena, robot: RobotSpec, gains: RepulsionGains, pos: np.ndarray,
                  rng: np.random.Generator, options: SimOptions | None = None) -> None:
@@ -230,6 +231,13 @@ class TaskSim(ABC):
     def heading(self) -> np.ndarray:
         """[rad] the way each robot faces, for pictures and outputs (the step reads `facing`)."""
         return np.arctan2(self.facing[:, 1], self.facing[:, 0])
+
+    @property
+    def sensing_range(self) -> float | None:
+        """[m] how far a robot perceives its task's objects: the nearer of the task's own limit and
+        the `sensor_range` option; None when there is no limit."""
+        limit = min(self.own_sensing_range, self.options.sensor_range)
+        return None if math.isinf(limit) else float(limit)
 
     def in_view(self, points: np.ndarray) -> np.ndarray:
         """Whether each robot sees its row of `points` (n, 2) inside its field of view."""
