@@ -128,8 +128,7 @@ def main() -> None:
 
     from fsmlang.semantics.program import Program
     from fsmlang.syntax.closing import close_definitions
-    from fsmlang.syntax.compiled import is_compiled
-    from fsmlang.syntax.parser import fast_parse, grammar_parser, lark_parse, parse
+    from fsmlang.syntax.parser import accelerator, fast_parse, grammar_parser, lark_parse, parse
 
     text = generated_spec(int(args.size_mb * 1_000_000))
     grammar_parser()  # built once per process; not part of the throughput
@@ -166,7 +165,7 @@ def main() -> None:
     print(f"{'parse throughput':<44}{n_bytes / 1e6 / t_parse:>9.2f} MB/s")
     print(f"{'parse throughput, by CPU time':<44}{n_bytes / 1e6 / cpu_parse:>9.2f} MB/s"
           f"   goal 5 MB/s (issue 17); compiled parser: "
-          f"{'yes' if is_compiled() else 'no (pure Python modules)'}")
+          f"{'yes' if accelerator() is not None else 'no (lark alone)'}")
     print(f"{'parse throughput, lark path (today before)':<44}{n_bytes / 1e6 / t_lark:>9.2f} MB/s"
           f"   fast/lark {t_lark / t_parse:.1f}x")
     print(f"{'compile every process (AST -> LTS)':<44}{t_compile:>12.2f} s")

@@ -36,9 +36,9 @@ def _branchy(n: int) -> str:
 
 def test_a_function_over_complexity_15_is_refused():
     """The rule of ../shared/design.md ("functions a reader can hold") is ruff's C901 at 15 on
-    every module but the fast parser's LALR driver loop."""
+    every module, the fast parser's included."""
     assert _ruff_on(_branchy(14), "fsmlang/new_module.py").returncode == 0  # complexity 15
     over = _ruff_on(_branchy(15), "fsmlang/new_module.py")  # complexity 16
     assert over.returncode == 1 and "C901 `f` is too complex (16 > 15)" in over.stdout, over.stdout
     assert _ruff_on(_branchy(15), "tests/test_new.py").returncode == 1
-    assert _ruff_on(_branchy(15), "fsmlang/syntax/fastparse.py").returncode == 0
+    assert _ruff_on(_branchy(15), "fsmlang/syntax/scan.py").returncode == 1

@@ -1,24 +1,21 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, initializedcheck=False
-"""fastparse.parse_with in C: the same tables, the same steps, the same AST, span for span.
+"""The fast parse path: FSP text -> the AST lark's parser builds with the same AstBuilder, span for
+span, from lark's own LALR tables and lexer (tables.py, scan.py), in C; lark's path is the
+reference, and the path of every input this defers (Unsupported).
 
-fastparse.py is the parser and its reference (it runs where this module is not built, and a test
-compares the two on every shipped spec, the corpus and generated ones); this is its accelerator,
-as CPython's _json is json's. What differs is only how the values are held:
- * the state stack, the tables, the scan plans and the per-rule recipes are C arrays;
- * a token is a _cnew.Token, its fields C values (boxed only where a callback reads them), made
-   only for the tokens a callback receives; a name is looked up among the keywords only where a
-   keyword of its first character and length exists;
- * a build.NODE_RULES node is made in place from the value stack (NodeMaker.make_raw), with no
-   children list; a rule whose value is its one child (`?rule`) calls nothing;
- * the values a reduction consumes are dropped from the end of the stack without a slice.
-The rare paths (a regular expression's match, a token read again by its parser state's lexer,
-the unit-reduction memo) call fastparse's own functions.
+Every piece is lark's: the tokens those of its contextual lexer (the root lexer's token at each
+place, read again by the parser state's own lexer where the state lexes by context); the parse its
+LALR table; the children each callback receives its child filter of each rule (CHILD_PLANS); the
+callbacks the AstBuilder's methods, the brace callback at the same point of the token stream (lark
+lexes one token ahead of the parser, as this does). Any error (a syntax error, a character no
+terminal matches, a shape error of the builder) raises Unsupported or BuildError, and the caller
+parses again with lark, so every message and position stays lark's. What is C is only how values
+are held: the state stack, tables and scan plans are C arrays; a token is made only for the tokens
+a callback receives; the values a reduction consumes are dropped from the end of the stack.
 """
 
-from cpython.ref cimport PyObject, Py_XDECREF
+from cpython.ref cimport PyObject
 from libc.stdlib cimport free, realloc
-
-from fsmlang.syntax._cnew cimport NodeMaker, RuleMaker, Token
 
 cdef extern from "Python.h":
     Py_ssize_t PyUnicode_GET_LENGTH(object)
@@ -28,22 +25,20 @@ cdef extern from "Python.h":
     object PyUnicode_Substring(object, Py_ssize_t, Py_ssize_t)
     PyObject* PyList_GET_ITEM(object, Py_ssize_t)
     Py_ssize_t PyList_GET_SIZE(object)
-    void Py_SET_SIZE(object, Py_ssize_t)
 
-from . import fastparse as F
-from . import fsp_tables as T
 from . import scan as S
+from . import tables as F
+from .tables import Token
 
 Unsupported = S.Unsupported
 
-# A rule's recipe (per parse: the builder's callbacks decide it): a unit rule (no value of its own);
-# its one child's value; a NodeMaker in place on the stack, or from its children list; a RuleMaker;
-# any other callback (or an inlined rule's list), as fastparse calls it.
+# A rule's recipe: a unit rule (no value of its own); its one child's value; its callback (or an
+# inlined rule's list) called with its children.
 cdef enum:
-    R_UNIT, R_ONE, R_MAKER, R_MAKER_LIST, R_RULE, R_CALL
-    MAX_TERMINALS = 256  # fastparse.TID_BASE
+    R_UNIT, R_ONE, R_CALL
+    MAX_TERMINALS = 256  # scan.TID_BASE
 
-# ---- the tables, once per process (fastparse._lexer's, as C arrays) -----------------------------
+# ---- the tables, once per process (tables.prepared(), as C arrays) -------------------------------
 cdef bint _ready = False
 cdef object _keep  # the memoryviews that own the arrays below
 cdef int* _actions
@@ -59,14 +54,14 @@ cdef Py_ssize_t _nt, _nn, _ns, _end_id, _start, _end_state, _error, _none_child
 # bit c of _kw_first[.][c >> 6] where one starts with character c (ASCII)
 cdef unsigned long long _kw_lengths[MAX_TERMINALS]
 cdef unsigned long long _kw_first[MAX_TERMINALS][2]
-# fastparse's scan-plan layout
+# scan.scan_plans' layout
 cdef Py_ssize_t PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
 cdef Py_ssize_t AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS, NO_AHEAD, AHEAD, REGEX_STEP
 cdef Py_ssize_t SCAN_REGEX, SCAN_NONE, TID_BASE
 
 
 cdef void _load() except *:
-    """Fill the tables from fastparse._lexer()."""
+    """Fill the tables from tables.prepared()."""
     global _ready, _keep, _actions, _gotos, _rule_lhs, _rule_size, _plan, _members
     global _keywords, _lexers, _names, _nt, _nn, _ns, _end_id, _start, _end_state, _error, _none_child
     global PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
@@ -75,7 +70,8 @@ cdef void _load() except *:
     cdef int[::1] actions, gotos, lhs, size, plan
     cdef unsigned char[::1] members
     cdef Py_ssize_t t, c
-    lexers, keywords, kind, end_id, (a, g, l, s), (p, m) = F._lexer()
+    T = F.data()
+    lexers, keywords, kind, end_id, (a, g, l, s), (p, m) = F.prepared()
     actions, gotos, lhs, size, plan, members = a, g, l, s, p, m
     _keep = (actions, gotos, lhs, size, plan, members)
     _actions, _gotos, _rule_lhs, _rule_size = &actions[0], &gotos[0], &lhs[0], &size[0]
@@ -113,7 +109,7 @@ cdef inline bint _may_be_keyword(Py_ssize_t tid, Py_ssize_t first, Py_ssize_t le
     return (_kw_lengths[tid] >> length) & 1 and (_kw_first[tid][first >> 6] >> (first & 63)) & 1
 
 
-# ---- the root lexer's token at a place: scan.scan ------------------------------------------
+# ---- the root lexer's token at a place, by the scan plans (scan.py) ------------------------------------------
 cdef inline bint _in_class(int kind, void* data, Py_ssize_t q, Py_ssize_t n, Py_ssize_t f):
     cdef Py_ssize_t c
     if q >= n:
@@ -123,7 +119,9 @@ cdef inline bint _in_class(int kind, void* data, Py_ssize_t q, Py_ssize_t n, Py_
 
 
 cdef Py_ssize_t _scan(int kind, void* data, Py_ssize_t pos, Py_ssize_t n, Py_ssize_t code):
-    """scan.scan: end * TID_BASE + terminal id, SCAN_REGEX or SCAN_NONE."""
+    """The root lexer's token at `pos` (whose character's code, 128 for any non-ASCII one, is
+    `code`) as end * TID_BASE + terminal id, where a shape decides; SCAN_REGEX where the regex
+    engine must (an alternative of no shape is reached), SCAN_NONE where no alternative matches."""
     cdef Py_ssize_t at = PLAN_HEADER + STEP_SIZE * (_plan[2 * code] - 1)
     cdef Py_ssize_t last = at + STEP_SIZE * _plan[2 * code + 1]
     cdef Py_ssize_t p, q, j, f, skip
@@ -163,8 +161,8 @@ cdef Py_ssize_t _scan(int kind, void* data, Py_ssize_t pos, Py_ssize_t n, Py_ssi
 
 # ---- per-rule recipes ----------------------------------------------------------------------------
 cdef class _Recipes:
-    """Per rule (fastparse._callbacks of one builder): its recipe, the position of its one child
-    (R_ONE; -1: None), its callback or maker, its child plan and whether a lone child is its value."""
+    """Per rule (tables.callbacks of one builder): its recipe, the position of its one child
+    (R_ONE; -1: None), its callback, its child plan and whether a lone child is its value."""
 
     cdef unsigned char* kind
     cdef Py_ssize_t* one
@@ -178,10 +176,10 @@ cdef class _Recipes:
 
 
 cdef _Recipes _recipes(builder):
-    """The recipe of every rule for `builder` (fastparse._callbacks' entries, sorted by kind)."""
-    cdef Py_ssize_t r, n = len(T.RULES)
+    """The recipe of every rule for `builder` (tables.callbacks' entries, sorted by kind)."""
+    cdef Py_ssize_t r, n = len(F.data().RULES)
     cdef _Recipes rec = _Recipes.__new__(_Recipes)
-    rec.callbacks = F._callbacks(builder)
+    rec.callbacks = F.callbacks(builder)
     rec.kind = <unsigned char*>realloc(NULL, n)
     rec.one = <Py_ssize_t*>realloc(NULL, n * sizeof(Py_ssize_t))
     rec.expand1 = <unsigned char*>realloc(NULL, n)
@@ -200,18 +198,13 @@ cdef _Recipes _recipes(builder):
         if ops is not None and expand1 and len(ops) == 1 and (ops[0] >= 0):  # always one child
             rec.kind[r] = R_ONE
             rec.one[r] = -1 if ops[0] == _none_child else ops[0]
-        elif ops is not None and expand1:
-            pass  # a child count that varies: as fastparse does
-        elif type(call) is NodeMaker:
-            use_plan = (<NodeMaker>call).use_plan(ops, _none_child, _rule_size[r])
-            rec.kind[r] = R_MAKER if use_plan else R_MAKER_LIST
-        elif type(call) is RuleMaker:
-            rec.kind[r] = R_RULE
     return rec
 
 
 cdef list _children(tuple ops, list c, Py_ssize_t base):
-    """fastparse._children: the children a rule's callback receives."""
+    """The children a rule's callback receives, by its plan `ops` (CHILD_PLANS, where _none_child
+    stands for None) from those it parsed, `c[base:]` (read in place, not copied), as lark's child
+    filter passes them: an inlined list first is grown in place, as lark does (x* costs n, not n^2)."""
     cdef Py_ssize_t k = 0, j, op
     cdef list f
     if ops and <Py_ssize_t>ops[0] < 0:  # an inlined list first: grown in place
@@ -230,21 +223,11 @@ cdef list _children(tuple ops, list c, Py_ssize_t base):
     return f
 
 
-cdef inline void _truncate(list v, Py_ssize_t base):
-    """del v[base:], from the end (as list.pop does)."""
-    cdef Py_ssize_t i = PyList_GET_SIZE(v)
-    cdef PyObject* item
-    while i > base:
-        i -= 1
-        item = PyList_GET_ITEM(v, i)
-        Py_SET_SIZE(v, i)
-        Py_XDECREF(item)
-
-
-cdef inline Token _token(str value, Py_ssize_t tid, Py_ssize_t start, Py_ssize_t end,
-                         Py_ssize_t line, Py_ssize_t line_start):
-    cdef Token t = Token.__new__(Token)
-    t.value, t.type = value, <str>PyList_GET_ITEM(_names, tid)
+cdef inline object _token(str value, Py_ssize_t tid, Py_ssize_t start, Py_ssize_t end,
+                          Py_ssize_t line, Py_ssize_t line_start):
+    """A tables.Token of `value` with its terminal's name and its place."""
+    t = Token(value)
+    t.type = <str>PyList_GET_ITEM(_names, tid)
     t.start_pos, t.end_pos = start, end
     t.line, t.column = line, start - line_start + 1
     t.end_line, t.end_column = line, end - line_start + 1
@@ -340,8 +323,6 @@ cdef object _reduced(_Recipes rec, list values, Py_ssize_t rule, Py_ssize_t size
     """The value a reduction by `rule` (not a unit rule) makes of the parser's last `size` values."""
     cdef Py_ssize_t i, base = PyList_GET_SIZE(values) - size
     cdef int rk = rec.kind[rule]
-    if rk == R_MAKER:
-        return (<NodeMaker>PyList_GET_ITEM(rec.call, rule)).make_raw(values, base, size)
     if rk == R_ONE:
         i = rec.one[rule]
         return None if i < 0 else <object>PyList_GET_ITEM(values, base + i)
@@ -350,17 +331,13 @@ cdef object _reduced(_Recipes rec, list values, Py_ssize_t rule, Py_ssize_t size
     children = values[base:] if ops is None else _children(ops, values, base)
     if ops is not None and rec.expand1[rule] and len(children) == 1:
         return children[0]
-    if rk == R_MAKER_LIST:
-        return (<NodeMaker>call).make(children)
-    if rk == R_RULE:
-        return (<RuleMaker>call).make(children)
     if call is None:  # an inlined rule: its children, for its parent to splice in
         return children
     return call(children)
 
 
 def parse_with(builder, str text):
-    """fastparse.parse_with: the value lark's parser returns for `text` with `builder` as its
+    """The value lark's parser returns for `text` with `builder` (an AstBuilder) as its
     transformer, or Unsupported where the fast path cannot vouch for the result."""
     if not _ready:
         _load()
@@ -405,15 +382,25 @@ cdef object _parse(builder, str text, _Recipes rec, Stack* st):
                 key = (below * _ns + state) * _nt + tid
                 found = units.get(key, -1)
                 if found < 0:
-                    found = units[key] = F._after_units((below, state, tid), rec.callbacks)
+                    found = units[key] = F.after_units((below, state, tid), rec.callbacks)
                 state = st.states[st.sp] = found
                 continue
             size = _rule_size[rule]
             made = _reduced(rec, values, rule, size)
-            _truncate(values, PyList_GET_SIZE(values) - size)
+            del values[PyList_GET_SIZE(values) - size:]
             values.append(made)
             st.sp -= size
             state = _gotos[st.states[st.sp] * _nn + _rule_lhs[rule]]
             _push(st, state)
             if state == _end_state and tid == _end_id:
                 return <object>PyList_GET_ITEM(values, PyList_GET_SIZE(values) - 1)
+
+
+def root_token(str text, Py_ssize_t pos):
+    """What the scan plans give for the root lexer's token at `pos` (a test compares it with lark's
+    root lexer): end * TID_BASE + terminal id, SCAN_REGEX or SCAN_NONE."""
+    if not _ready:
+        _load()
+    cdef Py_ssize_t c = <Py_ssize_t>PyUnicode_READ(PyUnicode_KIND(text), PyUnicode_DATA(text), pos)
+    return _scan(PyUnicode_KIND(text), PyUnicode_DATA(text), pos, PyUnicode_GET_LENGTH(text),
+                 c if c < 128 else 128)

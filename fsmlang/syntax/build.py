@@ -1,17 +1,15 @@
 """Grammar rules -> AST. Builds only; the few shape errors it finds raise BuildError.
 
-Both parsers call it: lark's (as its transformer, with lark's tokens) and the fast one (fastparse.py,
-with its own tokens, or its compiled driver _cparse.pyx, with _cnew.Token). A token has lark's
-fields and is read through str(): lark's and fastparse.py's are str subclasses, so a plain str (a
-modifier word this builder made) is never a token; _cnew's is not a str. It imports no lark, so
-the fast path needs none.
+Both parsers call it: lark's (as its transformer, with lark's tokens) and the fast one (_cparse.pyx,
+with tables.Token). A token has lark's fields and is read through str(): both are str subclasses,
+so a plain str (a modifier word this builder made) is never a token. It imports no lark, so the
+fast path needs none.
 """
 
 from __future__ import annotations
 
 from ..diagnostics import Span
 
-# The node classes by name: compiled, a module global is a cached look-up, `ast.X` a getattr.
 # isort: off
 from .ast import (AnimationDef, AssertDef, At, Binary, CForall, CIf, CLabel, CParallel, CRef,
                   CRelabel, CShare, Choice, ChoiceItem, CompositeDef, ConstDef, ControllerDef,
@@ -23,19 +21,14 @@ from .ast import (AnimationDef, AssertDef, At, Binary, CForall, CIf, CLabel, CPa
                   Unary, Var)
 # isort: on
 
-def _plain_new(cls, *args):
-    """`cls(*args)`: a record made as _cnew.new makes it."""
-    return cls(*args)
-
-
-def _plain_between(first, last, path: str) -> Span:
+def _between(first, last, path: str) -> Span:
     """The span from the start of `first` to the end of `last` (each a token or a Span)."""
     return Span(first.line, first.column, last.end_line, last.end_column, path)
 
 
 def _is_token(x) -> bool:
-    """Whether `x` is a token: lark's or fastparse.py's (a str of a subclass), or a _cnew.Token."""
-    return type(x) is _CToken or (isinstance(x, str) and type(x) is not str)
+    """Whether `x` is a token: lark's or tables.Token (a str of a subclass)."""
+    return isinstance(x, str) and type(x) is not str
 
 
 class BuildError(Exception):
@@ -47,60 +40,61 @@ class BuildError(Exception):
         self.line, self.column, self.end_line, self.end_column = line, column, end_line, end_column
 
 
+# How _edge reads an item, by its type (found once a type, _edge_kind): a token; a thing of no
+# place (a modifier word, a plain str; None); a sequence of items; a record with a `span` field;
+# anything else (its `span` attribute, if it has one).
+TOKEN, PLACELESS, SEQUENCE, NODE, OTHER = range(5)
+_EDGE_KINDS: dict[type, int] = {str: PLACELESS, type(None): PLACELESS, tuple: SEQUENCE, list: SEQUENCE}
+
+
+def _edge_kind(t: type) -> int:
+    """How _edge reads an item of type `t` (remembered in _EDGE_KINDS)."""
+    if issubclass(t, str):
+        kind = PLACELESS if t is str else TOKEN
+    elif issubclass(t, (tuple, list)):
+        kind = SEQUENCE
+    else:
+        kind = NODE if "span" in getattr(t, "__dataclass_fields__", ()) else OTHER
+    _EDGE_KINDS[t] = kind
+    return kind
+
+
 def _edge(x, last: bool):
     """The first (or the last) positioned item of `x`: a token or a Span, both of which have line,
     column, end_line and end_column; None when nothing in `x` has a place."""
-    if _is_token(x):
+    kind = _EDGE_KINDS.get(type(x))
+    if kind is None:
+        kind = _edge_kind(type(x))
+    if kind == TOKEN:
         return x
-    if isinstance(x, str):  # a modifier word (no place)
-        return None
-    if isinstance(x, (tuple, list)):  # (before getattr, which would raise and catch for them)
+    if kind == NODE or kind == OTHER:
+        sp = x.span if kind == NODE else getattr(x, "span", None)
+        return sp if sp is not None and sp.line > 0 else None
+    if kind == SEQUENCE:
         for y in (reversed(x) if last else x):
             found = _edge(y, last)
             if found is not None:
                 return found
-        return None
-    sp = getattr(x, "span", None)
-    if sp is not None:
-        return sp if sp.line > 0 else None
     return None
 
 
-def _plain_span_of(children, path: str) -> Span:
+def _span_of(children, path: str) -> Span:
     """From the first positioned item of `children` to the last (_edge); unknown if none."""
     for x in children:
-        if x is not None:
-            first = _edge(x, False)
-            if first is not None:
-                break
+        if x is not None and (first := _edge(x, False)) is not None:
+            break
     else:
         return Span.unknown(path)
-    for i in range(len(children) - 1, -1, -1):
-        x = children[i]
-        if x is not None:
-            end = _edge(x, True)
-            if end is not None:
-                if end is first and type(first) is Span and first.path == path:
-                    return first  # one node's span: the same value (spans are frozen)
-                return _between(first, end, path)
-    return Span.unknown(path)  # unreachable: `first` was found
-
-
-try:  # the half million nodes and spans of a large spec, made from C (the same records, read
-    # from and stored into their slots; a test compares them)
-    from ._cnew import Token as _CToken
-    from ._cnew import new as _new
-    from ._cnew import node_maker as _node_maker
-    from ._cnew import rule_maker as _rule_maker
-    from ._cnew import span_between as _between
-    from ._cnew import span_of as _span_of
-except ImportError:  # not compiled: the same records through their classes
-    _new, _between, _span_of, _node_maker = _plain_new, _plain_between, _plain_span_of, None
-    _CToken = _rule_maker = None
+    for x in reversed(children):  # (one is found: `first` at the latest)
+        if x is not None and (end := _edge(x, True)) is not None:
+            break
+    if end is first and type(first) is Span and first.path == path:
+        return first  # one node's span: the same value (spans are frozen)
+    return Span(first.line, first.column, end.end_line, end.end_column, path)
 
 
 def _tok_span(t, path: str) -> Span:
-    return _new(Span, t.line, t.column, t.end_line or t.line, t.end_column or t.column + len(t), path)
+    return Span(t.line, t.column, t.end_line or t.line, t.end_column or t.column + len(t), path)
 
 
 class AstBuilder:
@@ -134,21 +128,6 @@ class AstBuilder:
                 self._empty_braces.append((opening, tok))
         return tok
 
-    def callback(self, name: str):
-        """What the fast parser calls for grammar rule `name`: where the compiled module is built,
-        a NODE_RULES node made from C, or prefix and choice_item in C for their usual shape (the
-        node its method makes); else the method."""
-        recipe = NODE_RULES.get(name)
-        if recipe is not None and _node_maker is not None:
-            made = _node_maker(recipe[0], recipe[1:], self.path)
-            if made is not None:
-                return made
-        if _rule_maker is not None:
-            made = _rule_maker(name, getattr(self, name), self.path)
-            if made is not None:
-                return made
-        return getattr(self, name)
-
     def _span(self, children) -> Span:
         """From the first positioned item of `children` to the last (_edge); unknown if none."""
         return _span_of(children, self.path)
@@ -158,7 +137,7 @@ class AstBuilder:
 
     # ---- top level ------------------------------------------------------------------------------
     def start(self, children):
-        return _new(Spec, tuple(children), self.path)
+        return Spec(tuple(children), self.path)
 
     def modifier(self, c):
         return str(c[0])
@@ -174,12 +153,12 @@ class AstBuilder:
         body = self._as_process(rest[3])
         locals_ = tuple([x for x in rest[4:] if isinstance(x, LocalDef)])
         alpha, relabel, hiding = [x for x in rest[4:] if isinstance(x, tuple)][0]
-        return _new(ProcessDef, str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
+        return ProcessDef(str(name_tok), params, body, locals_, alpha, relabel, hiding, mods,
                             _span_of(c, self.path), _tok_span(name_tok, self.path), accept)
 
     def local_def(self, c):
         name, accept, indices, body = c
-        return _new(LocalDef, str(name), tuple(indices or ()), self._as_process(body),
+        return LocalDef(str(name), tuple(indices or ()), self._as_process(body),
                     _span_of(c, self.path), bool(accept))
 
     def accept(self, c):
@@ -187,7 +166,7 @@ class AstBuilder:
 
     def import_def(self, c):
         name, file = c
-        return _new(ImportDef, str(name), str(file)[1:-1], _span_of(c, self.path),
+        return ImportDef(str(name), str(file)[1:-1], _span_of(c, self.path),
                     _tok_span(name, self.path))
 
     def suffix(self, c):
@@ -213,22 +192,22 @@ class AstBuilder:
                     self._fail(f"'{_labels_text(x)}' is not a process reference: after the process "
                                "name only indices such as [i+1] may follow", x.span)
                 indices.append(p.index.expr)
-            return _new(Ref, parts[0].name, tuple(indices), None, x.span)
+            return Ref(parts[0].name, tuple(indices), None, x.span)
         return x
 
     def call(self, c):
         ref = self._as_process(c[0])
-        return _new(Ref, ref.name, ref.indices, tuple(c[1]), _span_of(c, self.path))
+        return Ref(ref.name, ref.indices, tuple(c[1]), _span_of(c, self.path))
 
     def args(self, c):
         return tuple(c)
 
     def seq(self, c):
-        return _new(Seq, tuple(self._as_process(x) for x in c), _span_of(c, self.path))
+        return Seq(tuple(self._as_process(x) for x in c), _span_of(c, self.path))
 
     def if_term(self, c):
         cond, then, orelse = c
-        return _new(If, cond, self._as_process(then),
+        return If(cond, self._as_process(then),
                     None if orelse is None else self._as_process(orelse), _span_of(c, self.path))
 
     def guard(self, c):
@@ -236,7 +215,7 @@ class AstBuilder:
 
     def choice_item(self, c):
         guard, (actions, then) = c
-        return _new(ChoiceItem, guard, actions, then, _span_of(c, self.path))
+        return ChoiceItem(guard, actions, then, _span_of(c, self.path))
 
     def prefix(self, c):
         *actions, last = c
@@ -254,20 +233,20 @@ class AstBuilder:
         mods = frozenset([x for x in c if type(x) is str])
         rest = [x for x in c if type(x) is not str]
         name_tok, params, body, priority, hiding = rest[:5]
-        return _new(CompositeDef, str(name_tok), tuple(params or ()), body, priority, hiding, mods,
+        return CompositeDef(str(name_tok), tuple(params or ()), body, priority, hiding, mods,
                               _span_of(c, self.path), _tok_span(name_tok, self.path))
 
     def comp_expr(self, c):
         body, relabel = c
         if relabel is not None:
-            return _new(CRelabel, body, relabel, _span_of(c, self.path))
+            return CRelabel(body, relabel, _span_of(c, self.path))
         return body
 
     def comp_forall(self, c):
-        return _new(CForall, tuple(c[0]), c[1], _span_of(c, self.path))
+        return CForall(tuple(c[0]), c[1], _span_of(c, self.path))
 
     def comp_ref(self, c):
-        return _new(CRef, str(c[0]), None if c[1] is None else tuple(c[1]), _span_of(c, self.path))
+        return CRef(str(c[0]), None if c[1] is None else tuple(c[1]), _span_of(c, self.path))
 
     def priority_low(self, c):
         return (False, c[0])
@@ -283,7 +262,7 @@ class AstBuilder:
         return tuple(c)
 
     def relabel_forall(self, c):
-        return _new(RelabelForall, tuple(c[0]), c[1], _span_of(c, self.path))
+        return RelabelForall(tuple(c[0]), c[1], _span_of(c, self.path))
 
     # ---- labels and sets ------------------------------------------------------------------------
     def brackets(self, c):
@@ -298,24 +277,24 @@ class AstBuilder:
     def set_expr(self, c):
         x = c[0]
         if _is_token(x):
-            return _new(SetRef, str(x), _tok_span(x, self.path))
+            return SetRef(str(x), _tok_span(x, self.path))
         return x
 
     def set_literal(self, c):
         elems = tuple(e for e in c if e is not None)
         if not elems and self._empty_braces:  # `{}`: its braces are its only tokens
-            return _new(SetLit, elems, _span_of(self._empty_braces[-1], self.path))
-        return _new(SetLit, elems, _span_of(c, self.path))
+            return SetLit(elems, _span_of(self._empty_braces[-1], self.path))
+        return SetLit(elems, _span_of(c, self.path))
 
     def set_elem(self, c):
         labels = [x for x in c if isinstance(x, Labels)]
-        return _new(SetElem, labels[0], tuple(labels[1:]), _span_of(c, self.path))
+        return SetElem(labels[0], tuple(labels[1:]), _span_of(c, self.path))
 
     def label_elem(self, c):
         """Labels; a lone set as its SetLit/SetRef; a difference (`A\\{p}`) as a SetElem."""
         labels = [x for x in c if isinstance(x, Labels)]
         if len(labels) > 1:
-            return _new(SetElem, labels[0], tuple(labels[1:]), _span_of(c, self.path))
+            return SetElem(labels[0], tuple(labels[1:]), _span_of(c, self.path))
         return labels[0]
 
     @staticmethod
@@ -326,14 +305,14 @@ class AstBuilder:
             if isinstance(p, PSet):
                 return p.set
             if isinstance(p, PUpper):
-                return _new(SetRef, p.name, p.span)
+                return SetRef(p.name, p.span)
         return x
 
     # ---- analyses -------------------------------------------------------------------------------
     def progress_def(self, c):
         name, indices, body = c
         actions, condition = body
-        return _new(ProgressDef, str(name), tuple(indices or ()), actions, condition,
+        return ProgressDef(str(name), tuple(indices or ()), actions, condition,
                     _span_of(c, self.path))
 
     def progress_simple(self, c):
@@ -343,11 +322,11 @@ class AstBuilder:
         return (self._as_set(c[1]), self._as_set(c[0]))
 
     def menu_def(self, c):
-        return _new(MenuDef, str(c[0]), self._as_set(c[1]), _span_of(c, self.path))
+        return MenuDef(str(c[0]), self._as_set(c[1]), _span_of(c, self.path))
 
     def fluent_def(self, c):
         name, indices, init, term, initially = c
-        return _new(FluentDef, str(name), tuple(indices or ()), init, term, initially,
+        return FluentDef(str(name), tuple(indices or ()), init, term, initially,
                     _span_of(c, self.path))
 
     def initially(self, c):
@@ -355,7 +334,7 @@ class AstBuilder:
 
     def _assertion(self, kind, c):
         name, params, indices, formula, alpha = c
-        return _new(AssertDef, kind, str(name), tuple(indices or ()), formula, _span_of(c, self.path),
+        return AssertDef(kind, str(name), tuple(indices or ()), formula, _span_of(c, self.path),
                            tuple(params or ()), alpha, _tok_span(name, self.path))
 
     # ---- controller synthesis ---------------------------------------------------------------------
@@ -367,7 +346,7 @@ class AstBuilder:
                 where = span if span.line > 0 else _tok_span(name, self.path)
                 self._fail(f"the controllerSpec {name} has two '{key}' clauses", where)
             fields[key] = value
-        return _new(ControllerSpecDef, str(name), fields.get("safety", ()), fields.get("assumption", ()),
+        return ControllerSpecDef(str(name), fields.get("safety", ()), fields.get("assumption", ()),
                                    fields.get("liveness", ()), fields.get("controllable"),
                                    fields.get("marking"), "nonblocking" in fields, _span_of(c, self.path),
                                    _tok_span(name, self.path))
@@ -397,11 +376,11 @@ class AstBuilder:
         return tuple(x for x in c if x is not None)
 
     def spec_name(self, c):
-        return _new(SpecName, str(c[0]), _tok_span(c[0], self.path))
+        return SpecName(str(c[0]), _tok_span(c[0], self.path))
 
     def controller_def(self, c):
         kind, name, env, goal = c[0], c[1], c[2], c[3]
-        return _new(ControllerDef, str(name), env, _new(SpecName, str(goal), _tok_span(goal, self.path)),
+        return ControllerDef(str(name), env, SpecName(str(goal), _tok_span(goal, self.path)),
                                str(kind) == "heuristic", _span_of(c, self.path), _tok_span(name, self.path))
 
     def ltl_alpha(self, c):
@@ -417,17 +396,17 @@ class AstBuilder:
         return self._assertion("ltl_property", c)
 
     def ltl_forall(self, c):
-        return _new(LQuant, True, tuple(c[0]), c[1], _span_of(c, self.path))
+        return LQuant(True, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def ltl_exists(self, c):
-        return _new(LQuant, False, tuple(c[0]), c[1], _span_of(c, self.path))
+        return LQuant(False, tuple(c[0]), c[1], _span_of(c, self.path))
 
     def ltl_call(self, c):
-        return _new(LCall, str(c[0]), tuple(c[1]), _span_of(c, self.path))
+        return LCall(str(c[0]), tuple(c[1]), _span_of(c, self.path))
 
     def animation_def(self, c):
         name, file, *clauses = c
-        return _new(AnimationDef, str(name), str(file)[1:-1], tuple(clauses), _span_of(c, self.path))
+        return AnimationDef(str(name), str(file)[1:-1], tuple(clauses), _span_of(c, self.path))
 
     def anim_target(self, c):
         return ("target", str(c[0]))
@@ -448,16 +427,16 @@ class AstBuilder:
     def e_int(self, c):
         text = str(c[0])
         if len(text) <= 9:  # below 2**31 whatever its digits (INT is /[0-9]+/)
-            return _new(Int, int(text), _span_of(c, self.path))
+            return Int(int(text), _span_of(c, self.path))
         digits = text.lstrip("0") or "0"
         if len(digits) > 10 or int(digits) > 2 ** 31 - 1:  # never converts a huge literal
             shown = digits if len(digits) <= 20 else f"{digits[:12]}... ({len(digits)} digits)"
             self._fail(f"the number {shown} is too large: LTSA's integers are 32-bit "
                        f"(at most {2 ** 31 - 1})", _span_of(c, self.path))
-        return _new(Int, int(digits), _span_of(c, self.path))
+        return Int(int(digits), _span_of(c, self.path))
 
     def e_label(self, c):
-        return _new(Label, str(c[0])[1:], _span_of(c, self.path))
+        return Label(str(c[0])[1:], _span_of(c, self.path))
 
     def unary_expr(self, c):  # unary plus
         return c[0]
@@ -466,11 +445,10 @@ class AstBuilder:
 # ---- nodes made from their children by position alone -------------------------------------------
 CHILD, TEXT, ALL, CONST = range(4)  # how a node field comes from a rule's children: the child at
 #                                     an index (-1: the last), that child's text, every child (a
-#                                     tuple), or a constant; _cnew.NodeMaker reads the same codes
+#                                     tuple), or a constant
 
 # rule -> (node class, (how, index or constant) for each of its fields but the last, the span over
-# all the children): AstBuilder's methods for these rules are made from this table (_node_method);
-# compiled, _cnew makes the same nodes from C (AstBuilder.callback).
+# all the children): AstBuilder's methods for these rules are made from this table (_node_method).
 NODE_RULES: dict[str, tuple] = {
     "const_def": (ConstDef, (TEXT, 0), (CHILD, 1)),
     "range_def": (RangeDef, (TEXT, 0), (CHILD, 1), (CHILD, 2)),
@@ -537,21 +515,20 @@ NODE_RULES: dict[str, tuple] = {
 }
 
 
-def _field(how: tuple, c: list):
-    """One field of a NODE_RULES node from its rule's children `c`."""
+def _field(how: tuple) -> str:
+    """The expression of one field of a NODE_RULES node, from its rule's children `c`."""
     kind, arg = how
-    if kind == CHILD:
-        return c[arg]
-    if kind == TEXT:
-        return str(c[arg])
-    return tuple(c) if kind == ALL else arg
+    return {CHILD: f"c[{arg}]", TEXT: f"str(c[{arg}])", ALL: "tuple(c)"}.get(kind, repr(arg))
 
 
 def _node_method(name: str, cls: type, fields: tuple):
-    """The AstBuilder method of NODE_RULES' rule `name`."""
-    def method(self, c):
-        return _new(cls, *[_field(how, c) for how in fields], _span_of(c, self.path))
-    method.__name__ = name
+    """The AstBuilder method of NODE_RULES' rule `name`, written out as one expression (a node
+    per reduction: a loop over its fields would cost a third more)."""
+    source = (f"def {name}(self, c):\n"
+              f"    return cls({', '.join(map(_field, fields))}, _span_of(c, self.path))\n")
+    namespace = {"cls": cls, "_span_of": _span_of}
+    exec(source, namespace)
+    method = namespace[name]
     method.__doc__ = f"`{name}`: a {cls.__name__} from its children (NODE_RULES)."
     return method
 

@@ -1,23 +1,18 @@
-"""fsp.lark -> fsp_tables.py: lark's own LALR tables and lexer, written out as plain Python data.
+"""fsp.lark -> fsp_tables.json: lark's own LALR tables and lexer, written out as data.
 
-The fast parser (fastparse.py) runs from the generated module without importing lark; this is the
-only code that reads lark's internals for it, so the grammar file stays the single source of truth.
-Regenerate after editing the grammar (tests/syntax/test_fastparse.py fails until it is done):
+The fast parser (_cparse.pyx, through tables.py) runs from the data file without importing lark,
+so the grammar file stays the single source of truth. Regenerate after editing the grammar
+(tests/syntax/test_fastparse.py fails until it is done):
 
     python -m fsmlang.syntax.gentables
 """
 
 from __future__ import annotations
 
-import pprint
+import json
 from pathlib import Path
 
-TABLES = Path(__file__).with_name("fsp_tables.py")
-
-_HEADER = '''"""fsp.lark's LALR tables and lexer, by `python -m fsmlang.syntax.gentables`: do not edit."""
-
-# ruff: noqa: E501 (generated code)
-'''
+TABLES = Path(__file__).with_name("fsp_tables.json")
 
 
 def _child_filter(rule, maybe_placeholders: bool):
@@ -264,6 +259,7 @@ def table_data() -> dict:
         key = (-term.priority, -term.pattern.max_width, -len(term.pattern.value), term.name)
         order[term.name] = (term.pattern.to_regexp(), key, term.pattern.type, term.pattern.value)
     return {
+        "NONE_CHILD": NONE_CHILD,
         "TERMINALS": tuple(terminals),
         "LEXER_TERMINALS": order,
         "NONTERMINALS": tuple(nonterminals),
@@ -308,17 +304,13 @@ def lark_state_lexers() -> dict[int, tuple[str, dict]]:
 
 
 def render() -> str:
-    """The text of fsp_tables.py."""
-    parts = [_HEADER]
-    data = table_data()
-    parts.append(f"NONE_CHILD = {NONE_CHILD}\n")
-    for key, value in data.items():
-        parts.append(f"{key} = {pprint.pformat(value, width=100, compact=True)}\n")
-    return "\n".join(parts)
+    """The text of fsp_tables.json: one table a line, so that a grammar edit's diff stays short."""
+    rows = [f"{json.dumps(key)}: {json.dumps(value, sort_keys=True)}" for key, value in table_data().items()]
+    return "{\n" + ",\n".join(rows) + "\n}\n"
 
 
 def main() -> None:
-    """Write fsp_tables.py beside this file."""
+    """Write fsp_tables.json beside this file."""
     TABLES.write_text(render(), encoding="utf-8")
     print(f"wrote {TABLES}")
 

@@ -1,8 +1,15 @@
 """The lark facade: spec text -> AST, by the fast path or lark's parser (whose errors explain.py
-puts in words); the pre-parse checks; FSP's reserved words."""
+puts in words); the pre-parse checks; FSP's reserved words.
+
+The one seam, as `json` has `c_make_scanner or py_make_scanner`: `accelerator()` is the compiled
+LALR driver (_cparse.pyx, over lark's own tables) where it is built, and lark's parser is the
+reference, the error path and the whole of the pure configuration (FSMLANG_PURE_PARSER=1, or
+nothing built), which imports no compiled module.
+"""
 
 from __future__ import annotations
 
+import os
 import re
 import threading
 from functools import lru_cache
@@ -98,15 +105,15 @@ _BRACKET = re.compile(r"[(\[{)\]}]")
 
 @lru_cache(maxsize=1)
 def grammar_keywords() -> frozenset[str]:
-    """FSP's reserved words, read off fsp.lark's terminals (as fsp_tables.py holds them, so lark is
+    """FSP's reserved words, read off fsp.lark's terminals (as fsp_tables.json holds them, so lark is
     not loaded): its fixed strings that look like names (`const`, `when`, `STOP`) and its
     alternations of such words (`controller | heuristic`). LTL's U, W and X are words only inside a
     formula (elsewhere they are process names), so they are left out."""
-    from .fsp_tables import LEXER_TERMINALS
+    from .tables import data
 
     word = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
     out: set[str] = set()
-    for _regexp, _order, kind, value in LEXER_TERMINALS.values():
+    for _regexp, _order, kind, value in data().LEXER_TERMINALS.values():
         if kind == "str" and word.fullmatch(value):
             out.add(value)
         elif kind == "re":
@@ -136,20 +143,37 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
     return close_definitions(spec, text)
 
 
+@lru_cache(maxsize=1)
+def accelerator():
+    """The compiled driver's `parse_with(builder, text)`, or None in the pure configuration: the
+    module is not built, or FSMLANG_PURE_PARSER is set (read once per process)."""
+    if os.environ.get("FSMLANG_PURE_PARSER"):
+        return None
+    try:
+        from ._cparse import parse_with  # type: ignore[import-not-found]
+    except ImportError:  # built without a C compiler: lark's parser alone
+        return None
+    return parse_with
+
+
 def fast_parse(text: str, path: str) -> A.Spec | None:
-    """The AST (before close_definitions) from the fast path, or None where lark's parser must decide."""
+    """The AST (before close_definitions) from the fast path, or None where lark's parser must
+    decide (the input is not valid, lexes by context, or the pure configuration runs)."""
     import gc
 
-    from .compiled import hot_modules
+    from .build import AstBuilder, BuildError
+    from .scan import Unsupported
 
-    fastparse, build = hot_modules()
-    builder = build.AstBuilder(path)
+    parse_with = accelerator()
+    if parse_with is None:
+        return None
+    builder = AstBuilder(path)
     builder.reset(path, text)
     collecting = gc.isenabled()
     gc.disable()  # the AST has no cycles: collections while it grows only cost (a third of the time)
     try:
-        return fastparse.parse_with(builder, text)
-    except (fastparse.Unsupported, build.BuildError):  # lark's path gives the message, at its position
+        return parse_with(builder, text)
+    except (Unsupported, BuildError):  # lark's path gives the message, at its position
         return None
     finally:
         if collecting:

@@ -1,14 +1,12 @@
-"""The root lexer's token at a place, as lark's contextual lexer finds it, mostly without the
-regex engine; and each parser state's own lexer, for the tokens lexed by context.
+"""The root lexer's token at a place, as lark's contextual lexer finds it, as data for the compiled
+driver (_cparse.pyx); and each parser state's own lexer, for the tokens lexed by context.
 
-The root lexer is the alternation of the grammar's terminals in lark's order (fsp_tables.py), tried
-at each character only over the terminals that may start with that character (FIRST_CHARS: the
-others fail there, so the first match is the same; a test compares the two). The alternatives of a
-simple shape (SCAN_SHAPES: literals, ASCII classes, one final greedy repeat, one final lookahead)
-are matched by `scan` without the regex engine, in the same order, up to the first that cannot fail
-or the first that needs the regex, which then matches from that character as before
-(`character_lexer`); compiled (_cparse.pyx), a name, a number or a dot costs a C loop, not a match
-object.
+The root lexer is the alternation of the grammar's terminals in lark's order (fsp_tables.json),
+tried at each character only over the terminals that may start with that character (FIRST_CHARS:
+the others fail there, so the first match is the same). The alternatives of a simple shape
+(SCAN_SHAPES: literals, ASCII classes, one final greedy repeat, one final lookahead) are steps of a
+character's scan plan, which the driver matches in C in the same order, up to the first that cannot
+fail or the first that needs the regex, which then matches from that character (`character_lexer`).
 
 lark's contextual lexer matches, in each parser state, the first alternative among that state's
 terminals in the same order; when the root lexer's token is one the state accepts, every
@@ -16,7 +14,7 @@ alternative before it failed to match here, so the state's lexer finds the same 
 matched as a name and retyped, as lark's `unless` does, included). When the state does not accept
 it (`controller`, which the root lexer reads as a name; `U` as a parameter, which it reads as LTL's
 until; or a syntax error), the token is read again with that state's own lexer, built as lark
-builds it (`state_lexer`, `relex`; a test compares all of them).
+builds it (`state_lexer`, `relex`; a test compares all of them with lark's).
 """
 
 from __future__ import annotations
@@ -25,7 +23,7 @@ import re
 from array import array
 from functools import cache
 
-from . import fsp_tables as T
+from .tables import data
 
 
 class Unsupported(Exception):
@@ -65,6 +63,7 @@ def scan_plans() -> tuple[array, array]:
     shape's match (SCAN_SHAPES), up to the first that cannot fail there or the first of no shape
     (the regex engine's from there on); members[class * 129 + code] says whether a class holds a
     character."""
+    T = data()
     classes: dict[str, int] = {}
     members = bytearray()
 
@@ -113,65 +112,12 @@ def scan_plans() -> tuple[array, array]:
     return plan, array("B", members)
 
 
-def _in_class(text: str, q: int, n: int, f: int, members) -> bool:
-    """Whether text[q] is a character (there is one: q < n) of class `f` (scan_plans)."""
-    if q >= n:
-        return False
-    c = ord(text[q])
-    return members[f * 129 + (c if c < 128 else 128)] != 0
-
-
-def _run_end(text: str, q: int, n: int, f: int, members) -> int:
-    """The end of the run of class `f` characters starting at `q` (q itself if none)."""
-    while _in_class(text, q, n, f, members):
-        q += 1
-    return q
-
-
-def scan(text: str, pos: int, n: int, code: int, plan, members) -> int:
-    """The root lexer's token at `pos` (whose character's code, 128 for any non-ASCII one, is
-    `code`) as end * TID_BASE + terminal id, where a shape decides; SCAN_REGEX where the regex
-    engine must (an alternative of no shape is reached), SCAN_NONE where no alternative matches."""
-    at = PLAN_HEADER + STEP_SIZE * (plan[2 * code] - 1)
-    last = at + STEP_SIZE * plan[2 * code + 1]
-    while at < last:
-        at += STEP_SIZE
-        if plan[at + KIND] == REGEX_STEP:
-            return SCAN_REGEX
-        p = pos
-        matched = True
-        for j in range(plan[at + SINGLES], plan[at + SINGLES] + plan[at + N_SINGLES]):
-            if not _in_class(text, p, n, plan[j], members):
-                matched = False
-                break
-            p += 1
-        if not matched:
-            continue
-        f = plan[at + FINAL]
-        if f >= 0:
-            q = _run_end(text, p, n, f, members)
-            if q - p < plan[at + LEAST]:
-                continue
-            p = q
-        if plan[at + AHEAD_KIND] != NO_AHEAD and not _ahead_holds(text, p, n, plan, at, members):
-            continue
-        return p * TID_BASE + plan[at + TID]
-    return SCAN_NONE
-
-
-def _ahead_holds(text: str, p: int, n: int, plan, at: int, members) -> bool:
-    """Whether the lookahead of the step at `at` holds at `p`: its skipped class passed over, the
-    next character is (AHEAD) or is not (NOT_AHEAD) in its class; the end of the text is in none."""
-    skip = plan[at + AHEAD_SKIP]
-    q = p if skip < 0 else _run_end(text, p, n, skip, members)
-    return _in_class(text, q, n, plan[at + AHEAD_CLASS], members) == (plan[at + AHEAD_KIND] == AHEAD)
-
-
 def character_lexer(lexers: list, code: int) -> tuple:
     """(match, terminal id per group number) for a token starting with the character `code`
     (128: any non-ASCII one): the root lexer's alternatives that may start with it, in its order.
     The first of them to match is the root lexer's token there, since every alternative left out
     fails at this character; stored in `lexers`."""
+    T = data()
     char = chr(code) if code < 128 else None
     names = [n for n in T.ROOT_TERMINALS
              if T.FIRST_CHARS[n] is None or (char is not None and char in T.FIRST_CHARS[n])]
@@ -187,6 +133,7 @@ def state_lexer(state: int) -> tuple[str, dict]:
     """lark's contextual lexer in `state`, as (regular expression, {name: {word: keyword}}): the
     state's terminals and the ignored ones, in lark's order, a keyword inside a name pattern of the
     set left to that pattern's retyping (lark's `unless`) and kept as an alternative otherwise."""
+    T = data()
     accepts = {T.TERMINALS[t] for t in T.ACTIONS[state]} - {"$END"} | set(T.IGNORE)
     unless = {r: {w: k for w, k in words.items() if k in accepts}
               for r, words in T.KEYWORDS.items() if r in accepts}
@@ -205,6 +152,7 @@ def _compiled_state_lexer(state: int):
 def relex(text: str, start: int, state: int) -> tuple[int, int]:
     """(terminal id, end) of the token at `start` as lark's lexer in `state` reads it, for a token
     the root lexer typed as one the state does not accept (`controller`, `U` as a name)."""
+    T = data()
     regex, unless = _compiled_state_lexer(state)
     m = regex.match(text, start)
     if m is None:

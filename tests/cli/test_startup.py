@@ -41,7 +41,8 @@ FORBIDDEN = (
     "multiprocessing", "concurrent", "sqlite3", "ssl", "http", "email", "xml", "unittest", "doctest",
 )
 # Parsing imports nothing heavy: the fast path runs lark's tables generated ahead of time
-# (fsmlang/syntax/fsp_tables.py); lark is loaded only for a spec with a syntax error.
+# (fsmlang/syntax/fsp_tables.json, read by the compiled driver); lark is loaded only for a spec
+# with a syntax error.
 PARSING_MAY_IMPORT: set[str] = set()
 ALLOWED_FSMLANG = {
     "fsmlang", "fsmlang._version", "fsmlang.config", "fsmlang.rules", "fsmlang.records",

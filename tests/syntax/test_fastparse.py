@@ -1,27 +1,28 @@
-"""The fast parse path (fastparse.py over the generated fsp_tables.py) gives lark's AST, spans
-included, on every input it accepts, and hands every other input to lark's parser; so does its
-compiled driver (_cparse.pyx, with build.py's compiled copy), which is the one in use."""
+"""The fast parse path (the compiled driver _cparse.pyx over the generated fsp_tables.json) gives
+lark's AST, spans included, on every input it accepts, and hands every other input to lark's
+parser; the pure configuration is lark's parser alone."""
 
 from __future__ import annotations
 
 import dataclasses
-import gc
 import importlib.machinery
+import inspect
 import itertools
 import sys
 from pathlib import Path
 
 import pytest
+from fsmlang.syntax._cparse import parse_with
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fsmlang.diagnostics import FspSyntaxError, Span, normalise_newlines
-from fsmlang.syntax import build, compiled, fastparse, fsp_tables, gentables, scan
+from fsmlang.syntax import _cparse, build, gentables, scan
 from fsmlang.syntax import parser as P
 from fsmlang.syntax.build import AstBuilder, BuildError
-from fsmlang.syntax.fastparse import Unsupported, parse_with
-from fsmlang.syntax.scan import state_lexer
+from fsmlang.syntax.scan import Unsupported, state_lexer
 from fsmlang.syntax.source import read_source
+from fsmlang.syntax.tables import data
 
 from ..corpus import SPECS, corpus_files
 from ..robustness import harness as H
@@ -52,20 +53,8 @@ def fast(text: str, path: str = "t.fsp"):
     return parse_with(builder, text)
 
 
-def fast_compiled(text: str, path: str = "t.fsp"):
-    """The compiled driver's result: the AST, or "lark" where it defers."""
-    cfast, cbuild = compiled.hot_modules()
-    builder = cbuild.AstBuilder(path)
-    builder.reset(path, text)
-    try:
-        return cfast.parse_with(builder, text)
-    except (cfast.Unsupported, cbuild.BuildError):
-        return "lark"
-
-
 def agree(text: str, path: str = "t.fsp") -> str:
-    """'same' when the fast path's AST is lark's, 'lark' when it defers; fails on any difference,
-    and where the compiled driver does not do as the Python one does."""
+    """'same' when the fast path's AST is lark's, 'lark' when it defers; fails on any difference."""
     try:
         want = deep(P.lark_parse(text, path))
     except FspSyntaxError:
@@ -73,131 +62,47 @@ def agree(text: str, path: str = "t.fsp") -> str:
     try:
         got = deep(fast(text, path))
     except (Unsupported, BuildError):
-        assert fast_compiled(text, path) == "lark"
         return "lark"
     assert want is not None, f"the fast path accepts what lark refuses: {text!r}"
     assert got == want
-    assert deep(fast_compiled(text, path)) == want
     return "same"
 
 
 def test_the_compiled_parser_is_built_and_in_use():
     # `pip install -e .` compiles it (setup.py; a C compiler and Python's headers are needed:
     # scripts/system-packages.sh installs them where the tests run)
-    assert compiled.is_compiled(), ("the compiled parser is not built, or not from today's sources: "
-                                   "pip install -e . (needs gcc)")
-    cfast, cbuild = compiled.hot_modules()
-    for module in (cfast, cbuild):
-        assert module.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
-    assert cfast.__name__ == "fsmlang.syntax._cparse" and cbuild.SOURCE
-    assert build._new.__module__ == "fsmlang.syntax._cnew"
-    assert P.fast_parse("P = (a -> P).\n", "t.fsp") == fast_compiled("P = (a -> P).\n")
+    assert P.accelerator() is parse_with, "the compiled parser is not built: pip install -e . (needs gcc)"
+    assert _cparse.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
+    assert deep(P.fast_parse("P = (a -> P).\n", "t.fsp")) == deep(P.lark_parse("P = (a -> P).\n", "t.fsp"))
 
 
-def test_a_stale_compiled_copy_is_not_used(monkeypatch):
-    cfast, cbuild = compiled.hot_modules()
-    monkeypatch.setattr(cbuild, "SOURCE", cbuild.SOURCE + "\n")  # as after an edit of build.py
-    compiled.hot_modules.cache_clear()
-    try:
-        assert compiled.hot_modules() == (fastparse, build)
-    finally:
-        compiled.hot_modules.cache_clear()
+# a fresh interpreter in the pure configuration: (no accelerator, the compiled modules it
+# imported, deep() of its parse of the file); deep's source is this module's
+PURE_PROBE = """
+import dataclasses, json, sys
+from fsmlang.diagnostics import Span
+from fsmlang.syntax import build, parser as P
+{deep}
+spec = P.parse(open(sys.argv[1], encoding="utf-8").read(), "s.fsp")
+print(json.dumps([P.accelerator() is None, sorted(m for m in sys.modules if "_cparse" in m),
+                  repr(deep(spec))]))
+"""
 
 
-def test_tokens_made_from_c_are_the_tokens_python_makes():
-    from fsmlang.syntax import _cnew
+def test_the_pure_configuration_is_larks_parser_alone_and_imports_no_compiled_module(tmp_path):
+    import json
+    import os
+    import subprocess
 
-    fields = ("LOWERID", 3, 6, 2, 1, 2, 4)
-    made = _cnew.token(fastparse.Token, "abc", *fields)
-    plain = fastparse._plain_token(fastparse.Token, "abc", *fields)
-    assert type(made) is type(plain) is fastparse.Token and made == plain == "abc"
-    assert [getattr(made, f) for f in _cnew.TOKEN_FIELDS] == [getattr(plain, f) for f in _cnew.TOKEN_FIELDS]
-    assert set(_cnew.TOKEN_FIELDS) == set(fastparse.Token.__slots__)
-
-    class WithInit(str):  # an __init__ the C path would skip: refused
-        __slots__ = _cnew.TOKEN_FIELDS
-
-        def __init__(self, value):
-            super().__init__()
-
-    with pytest.raises(TypeError, match="made by str.__new__ alone"):
-        _cnew.token(WithInit, "abc", *fields)
-
-
-def test_records_made_from_c_are_the_records_their_classes_make():
-    from fsmlang.diagnostics import Diagnostic
-    from fsmlang.syntax import _cnew
-    from fsmlang.syntax import ast as A
-
-    def fields(x) -> list:
-        return [(f.name, getattr(x, f.name)) for f in dataclasses.fields(x)]
-
-    span = Span(1, 2, 3, 4, "p.fsp")
-    made = _cnew.new(Span, 1, 2, 3, 4, "p.fsp")  # a slotted record: stored into its slots
-    assert deep(made) == deep(span) and made.path == "p.fsp" and fields(made) == fields(span)
-    assert not hasattr(made, "__dict__") and not gc.is_tracked(made)
-    assert deep(_cnew.new(Span, 1, 2, 3, 4)) == deep(Span(1, 2, 3, 4))  # a default
-    ref = _cnew.new(A.Ref, "P")  # defaults, a default factory among them
-    assert deep(ref) == deep(A.Ref("P")) and fields(ref) == fields(A.Ref("P"))
-    between = _cnew.span_between(Span(1, 2, 3, 4, "a"), Span(5, 6, 7, 8, "b"), "q.fsp")
-    assert deep(between) == deep(Span(1, 2, 7, 8, "q.fsp")) and not gc.is_tracked(between)
-    note = _cnew.new(Diagnostic, "note", "x", "m", span)  # a record with a dict: set as attributes
-    assert vars(note) == vars(Diagnostic("note", "x", "m", span))
-    with pytest.raises(TypeError):
-        _cnew.new(A.Ref)  # a missing field: the class's own error
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        made.line = 5
-
-
-def test_the_compiled_drivers_ast_tuples_are_left_to_reference_counting():
-    # a tuple of records made in C holds only untracked records, so it is untracked too: the cycle
-    # collector's first pass after a large parse would otherwise visit every one of them
-    spec = fast_compiled("P = (a -> b[1] -> P | c -> Q[2]),\nQ[i:0..2] = (d -> P).\n")
-    tuples = []
-
-    def walk(x):
-        if type(x) is tuple:
-            tuples.append(x)
-        if dataclasses.is_dataclass(x):
-            for f in dataclasses.fields(x):
-                walk(getattr(x, f.name))
-        elif isinstance(x, tuple):
-            for y in x:
-                walk(y)
-
-    walk(spec.definitions[0])
-    made_in_c = [t for t in tuples if t and all(dataclasses.is_dataclass(y) for y in t)]
-    assert len(made_in_c) >= 5 and not any(gc.is_tracked(t) for t in made_in_c)
-    assert not gc.is_tracked(spec.definitions[0].modifiers)
-
-
-def test_spans_made_from_c_are_the_spans_python_makes(monkeypatch):
-    # build.py's plain _span_of, _between and _new and its NODE_RULES methods (what runs without
-    # the compiled module) against _cnew's and the compiled driver's, on every shipped spec, the
-    # corpus and a generated spec
-    texts = [p.read_text(encoding="utf-8", errors="replace")
-             for p in [*sorted(SPECS.glob("*.fsp")), *corpus_files()]]
-    texts.append(generated_spec(20_000))
-    with_c = [_ast_or_none(t) for t in texts]
-    driver = [None if x == "lark" else deep(x) for x in map(fast_compiled, texts)]  # makers in place
-    assert build._span_of.__module__ == "fsmlang.syntax._cnew"
-    assert type(AstBuilder("t.fsp").callback("lab_name")).__module__ == "fsmlang.syntax._cnew"
-    monkeypatch.setattr(build, "_span_of", build._plain_span_of)
-    monkeypatch.setattr(build, "_between", build._plain_between)
-    monkeypatch.setattr(build, "_new", build._plain_new)
-    monkeypatch.setattr(build, "_node_maker", None)  # NODE_RULES through their methods
-    monkeypatch.setattr(build, "_rule_maker", None)  # and prefix and choice_item
-    plain = [_ast_or_none(t) for t in texts]
-    assert sum(x is not None for x in plain) > 50  # (the others defer to lark)
-    assert plain == with_c == driver
-
-
-def _ast_or_none(text: str):
-    """deep() of the pure fast path's AST of `text`, None where it defers to lark."""
-    try:
-        return deep(fast(text))
-    except (Unsupported, BuildError):
-        return None
+    text = generated_spec(3_000)
+    spec = tmp_path / "s.fsp"
+    spec.write_text(text, encoding="utf-8")
+    probe = PURE_PROBE.format(deep=inspect.getsource(deep))
+    out = subprocess.run([sys.executable, "-c", probe, str(spec)], capture_output=True, text=True,
+                         env={**os.environ, "FSMLANG_PURE_PARSER": "1"}, check=True)
+    pure, compiled, got = json.loads(out.stdout.strip().splitlines()[-1])
+    assert (pure, compiled) == (True, [])
+    assert got == repr(deep(P.parse(text, "s.fsp")))  # the accelerated configuration's, span for span
 
 
 @settings(max_examples=300, deadline=None, database=None)
@@ -206,25 +111,24 @@ def _ast_or_none(text: str):
 def test_the_lexer_of_a_character_finds_the_root_lexers_token(text):
     import re
 
-    root = re.compile(fsp_tables.PATTERN).match(text)
+    root = re.compile(data().PATTERN).match(text)
     code = min(ord(text[0]), 128)
     match, group = scan.character_lexer([None] * 129, code)
     mine = match(text, 0)
     assert (mine is None) == (root is None)
     if root is not None:
-        assert (mine.group(), fsp_tables.TERMINALS[group[mine.lastindex]]) == (root.group(), root.lastgroup)
+        assert (mine.group(), data().TERMINALS[group[mine.lastindex]]) == (root.group(), root.lastgroup)
 
 
 def _root_token_or_regex(text: str, pos: int):
     """(end, terminal) of the root lexer's token at `pos` as _scan gives it, "regex" where _scan
     defers to the regex engine, None where nothing matches."""
-    plan, members = fastparse._lexer()[-1]
-    found = scan.scan(text, pos, len(text), min(ord(text[pos]), 128), plan, members)
+    found = _cparse.root_token(text, pos)
     if found == scan.SCAN_REGEX:
         return "regex"
     if found == scan.SCAN_NONE:
         return None
-    return found // scan.TID_BASE, fsp_tables.TERMINALS[found % scan.TID_BASE]
+    return found // scan.TID_BASE, data().TERMINALS[found % scan.TID_BASE]
 
 
 @settings(max_examples=500, deadline=None, database=None)
@@ -233,7 +137,7 @@ def _root_token_or_regex(text: str, pos: int):
 def test_the_shape_scanner_finds_the_root_lexers_token_or_defers(text):
     import re
 
-    root = re.compile(fsp_tables.PATTERN).match(text)
+    root = re.compile(data().PATTERN).match(text)
     mine = _root_token_or_regex(text, 0)
     if mine != "regex":
         assert mine == (None if root is None else (root.end(), root.lastgroup))
@@ -242,7 +146,7 @@ def test_the_shape_scanner_finds_the_root_lexers_token_or_defers(text):
 def test_the_shape_scanner_decides_most_tokens_of_the_corpus_as_the_root_lexer():
     import re
 
-    root = re.compile(fsp_tables.PATTERN)
+    root = re.compile(data().PATTERN)
     decided = total = 0
     for path in [*sorted(SPECS.glob("*.fsp")), *corpus_files()][:80]:
         text = path.read_text(encoding="utf-8", errors="replace")
@@ -259,7 +163,7 @@ def test_the_shape_scanner_decides_most_tokens_of_the_corpus_as_the_root_lexer()
 
 def test_the_generated_tables_are_those_of_the_grammar():
     # after an edit of fsp.lark: python -m fsmlang.syntax.gentables
-    assert Path(fsp_tables.__file__).read_text(encoding="utf-8") == gentables.render()
+    assert gentables.TABLES.read_text(encoding="utf-8") == gentables.render()
 
 
 @pytest.mark.parametrize("path", sorted(SPECS.rglob("*.fsp")) + corpus_files(), ids=lambda p: p.name)
@@ -292,7 +196,7 @@ def test_corpus_mutants_parse_as_lark_parses_them_or_go_to_lark():
 
 def test_each_state_lexes_as_larks_contextual_lexer_there():
     lark = gentables.lark_state_lexers()
-    assert len(lark) == len(fsp_tables.ACTIONS)
+    assert len(lark) == len(data().ACTIONS)
     assert all(state_lexer(s) == lark[s] for s in lark)
 
 
