@@ -10,23 +10,10 @@ so the grammar file stays the single source of truth. Regenerate after editing t
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 TABLES = Path(__file__).with_name("fsp_tables.json")
-
-
-def _child_filter(rule, maybe_placeholders: bool):
-    """lark's child filter of `rule` as (to_include, nones_at_end), or None when children pass as they are."""
-    from lark.parse_tree_builder import ChildFilterLALR, maybe_create_child_filter
-
-    empty = rule.options.empty_indices if maybe_placeholders else None
-    made = maybe_create_child_filter(rule.expansion, rule.options.keep_all_tokens, False, empty)
-    if made is None:
-        return None
-    if made.func is ChildFilterLALR:
-        to_include, append_none = made.args
-        return tuple((i, bool(x), n) for i, x, n in to_include), append_none
-    return tuple((i, bool(x), 0) for i, x in made.args[0]), 0  # the no-placeholder filter
 
 
 # In a rule's child plan: the place of an absent `[optional]` part (None), beside child indices i
@@ -34,21 +21,33 @@ def _child_filter(rule, maybe_placeholders: bool):
 NONE_CHILD = 1 << 20
 
 
-def _child_plan(child_filter, expand1: bool, size: int):
-    """What lark's child filter and ExpandSingleChild do for one rule before its callback, as data:
-    None for a unit rule (its value is its only child), else (ops, expand1) where ops lists the
-    callback's children (NONE_CHILD, i or ~i, as above) or is None when they pass as parsed."""
-    if child_filter is None:
-        if expand1 and size == 1:
-            return None
-        return (tuple(range(size)) if expand1 else None), expand1
-    to_include, append_none = child_filter
+def _child_plan(rule: dict, maybe_placeholders: bool):
+    """What lark's child filter and ExpandSingleChild do for the serialised `rule` before its
+    callback, as data (lark's maybe_create_child_filter read on the rule's serialised fields): None
+    for a unit rule (its value is its only child), else (ops, expand1) where ops lists the callback's
+    children (NONE_CHILD, i or ~i, as above) or is None when they pass as parsed."""
+    expansion, options = rule["expansion"], rule["options"]
+    size, expand1 = len(expansion), bool(options["expand1"] and not rule["alias"])
+    empty = options["empty_indices"] if maybe_placeholders else ()
+    # how many Nones (absent optional parts) stand before each child, and after the last
+    nones = ([len(ones) for ones in "".join(str(int(b)) for b in empty).split("0")] if empty
+             else [0] * (size + 1))
     ops: list[int] = []
-    for i, to_expand, add_none in to_include:
-        ops += [NONE_CHILD] * add_none
-        ops.append(~i if to_expand else i)
-    ops += [NONE_CHILD] * append_none
-    return tuple(ops), expand1
+    dropped = inlined = False
+    for i, sym in enumerate(expansion):
+        ops += [NONE_CHILD] * nones[i]
+        terminal = sym["__type__"] == "Terminal"
+        if terminal and sym["filter_out"] and not options["keep_all_tokens"]:
+            dropped = True
+            continue
+        inlined |= not terminal and sym["name"].startswith("_")
+        ops.append(~i if not terminal and sym["name"].startswith("_") else i)
+    ops += [NONE_CHILD] * nones[size]
+    if empty or dropped or inlined:
+        return tuple(ops), expand1
+    if expand1 and size == 1:
+        return None
+    return (tuple(range(size)) if expand1 else None), expand1
 
 
 _ASCII = frozenset(map(chr, range(128)))
@@ -180,102 +179,127 @@ def _class_chars(items, C) -> frozenset:
     return frozenset(out)
 
 
-def _canonical_states(table) -> tuple[dict, list]:
+def _canonical_states(states: dict, start: int, name: dict) -> tuple[dict, list]:
     """({lark's state: its number here}, lark's states in that order): breadth-first from the
     start, by symbol name, so the numbers do not depend on the hash seed as lark's do."""
-    (start,) = table.start_states.values()
     number = {start: 0}
     queue = [start]
     for old in queue:
-        for _name, (action, arg) in sorted(table.states[old].items()):
-            if action.name == "Shift" and arg not in number:
+        for _name, (action, arg) in sorted((name[k], v) for k, v in states[old].items()):
+            if action == 0 and arg not in number:  # a shift
                 number[arg] = len(number)
                 queue.append(arg)
-    assert len(number) == len(table.states)
+    assert len(number) == len(states)
     return number, queue
 
 
+def _regexp(term: dict) -> str:
+    """A serialised terminal's regular expression, as lark's Pattern.to_regexp writes it."""
+    pattern = term["pattern"]
+    value = re.escape(pattern["value"]) if pattern["__type__"] == "PatternStr" else pattern["value"]
+    for flag in pattern["flags"]:
+        value = f"(?{flag}:{value})"
+    return value
+
+
+def _lexer_data(terms: list, ignore: list) -> dict:
+    """The root lexer as lark's contextual lexer builds it from the serialised terminals (its
+    BasicLexer): the terminals in its order, a keyword matched whole by a name pattern of the same
+    priority left to that pattern's retyping (lark's `unless`), the terminals that may hold line
+    breaks."""
+    order = {}
+    for t in terms:
+        p = t["pattern"]
+        width = len(p["value"]) if p["__type__"] == "PatternStr" else p["_width"][1]
+        kind = "str" if p["__type__"] == "PatternStr" else "re"
+        key = (-t["priority"], -width, -len(p["value"]), t["name"])  # what lark's lexer sorts by
+        order[t["name"]] = (_regexp(t), key, kind, p["value"])
+    strings = [t for t in terms if t["pattern"]["__type__"] == "PatternStr"]
+    keywords, embedded = {}, set()
+    for r in (t for t in terms if t["pattern"]["__type__"] == "PatternRE"):
+        words = {}
+        for w in strings:
+            value = w["pattern"]["value"]
+            m = re.match(_regexp(r), value) if w["priority"] == r["priority"] else None
+            if m is not None and m.group() == value:
+                words[value] = w["name"]
+                if set(w["pattern"]["flags"]) <= set(r["pattern"]["flags"]):
+                    embedded.add(w["name"])
+        if words:
+            keywords[r["name"]] = words
+    root = sorted((n for n in order if n not in embedded), key=lambda n: order[n][1])
+    newline = [n for n, (rx, *_rest) in order.items()
+               if "\n" in rx or "\\n" in rx or "\\s" in rx or "[^" in rx or ("(?s" in rx and "." in rx)]
+    return {"LEXER_TERMINALS": order, "ROOT_TERMINALS": root, "KEYWORDS": keywords,
+            "IGNORE": sorted(ignore), "NEWLINE_TYPES": sorted(newline)}
+
+
 def table_data() -> dict:
-    """Every table the fast parser needs, read off the cached lark parser that parser.py builds."""
+    """Every table the fast parser needs, read off lark's own serialisation of the cached parser
+    that parser.py builds (Lark.memo_serialize, what Lark.save writes)."""
+    from lark.grammar import Rule
+    from lark.lexer import TerminalDef
+
     from .build import AstBuilder
     from .parser import grammar_parser
 
     lark = grammar_parser()
-    frontend = lark.parser
-    table = frontend.parser.parser.parse_table
-    root = frontend.lexer.root_lexer
-    scanner = root.scanner
-    assert len(scanner._mres) == 1, "the root lexer is one regular expression"
-    nonterminals = sorted({r.origin.name for r in lark.rules})
-    keywords = {}
-    for retok, callback in root.callback.items():
-        inner = getattr(callback, "scanner", None)
-        if inner is not None:
-            keywords[retok] = {t.pattern.value: t.name for t in inner.terminals}
-    terminals = ({name for state in table.states.values() for name in state} - set(nonterminals)
-                 | {t.name for t in scanner.terminals}
-                 | {k for words in keywords.values() for k in words.values()})
-    terminals = sorted(terminals - {"$END"}) + ["$END"]
+    data, memo = lark.memo_serialize([TerminalDef, Rule])
+    table, lexer_conf = data["parser"]["parser"], data["parser"]["lexer_conf"]
+    terms = [memo[t["@"]] for t in lexer_conf["terminals"]]
+    lexer = _lexer_data(terms, lexer_conf["ignore"])
+    name = table["tokens"]
+    nonterminals = sorted({memo[r["@"]]["origin"]["name"] for r in data["rules"]})
+    terminals = ({name[k] for state in table["states"].values() for k in state} - set(nonterminals)
+                 | set(lexer["LEXER_TERMINALS"])) - {"$END"}
+    terminals = [*sorted(terminals), "$END"]
     tid = {t: i for i, t in enumerate(terminals)}
     nid = {n: i for i, n in enumerate(nonterminals)}
     # lark numbers states and rules in an order that varies with the hash seed: number them
     # canonically (rules by their text, states as _canonical_states says)
-    lark_rules = sorted(lark.rules, key=lambda r: (r.origin.name, [x.name for x in r.expansion],
-                                                   r.alias or ""))
-    rule_index = {r: i for i, r in enumerate(lark_rules)}
-    (start,) = table.start_states.values()
-    (end,) = table.end_states.values()
-    number, queue = _canonical_states(table)
+    rule_ids = sorted((r["@"] for r in data["rules"]), key=lambda i: (
+        memo[i]["origin"]["name"], [x["name"] for x in memo[i]["expansion"]], memo[i]["alias"] or ""))
+    rule_index = {r: i for i, r in enumerate(rule_ids)}
+    ((start,), (end,)) = (table["start_states"].values(), table["end_states"].values())
+    number, queue = _canonical_states(table["states"], start, name)
     actions, gotos = [], []
     for old in queue:
         acts, gos = {}, {}
-        for name, (action, arg) in sorted(table.states[old].items()):
-            if name in tid:
-                acts[tid[name]] = number[arg] if action.name == "Shift" else ~rule_index[arg]
+        for k, (action, arg) in sorted((name[k], v) for k, v in table["states"][old].items()):
+            if k in tid:
+                acts[tid[k]] = number[arg] if action == 0 else ~rule_index[arg["@"]]
             else:
-                assert action.name == "Shift"
-                gos[nid[name]] = number[arg]
+                assert action == 0
+                gos[nid[k]] = number[arg]
         actions.append(acts)
         gotos.append(gos)
-    rules, plans = [], []
-    kept = set()
-    for r in lark_rules:
-        name = r.alias or r.options.template_source or r.origin.name
-        method = name if hasattr(AstBuilder, name) else None
-        expand1 = bool(r.options.expand1 and not r.alias)
-        filt = _child_filter(r, lark.options.maybe_placeholders)
-        single = (len(r.expansion) == 1 if filt is None else
-                  len(filt[0]) == 1 and not filt[0][0][1] and not filt[0][0][2] and not filt[1])
+    rules, plans, kept = [], [], set()
+    for i in rule_ids:
+        r = memo[i]
+        method = r["alias"] or r["options"]["template_source"] or r["origin"]["name"]
+        plan = _child_plan(r, lark.options.maybe_placeholders)
         # a rule without a method builds a lark Tree: only inlined rules (`_x`) and `?x` rules
         # that always have one child (and so return it) may lack one
-        assert method or name.startswith("_") or (expand1 and single), f"{name}: no AstBuilder method"
-        for sym in r.expansion:
-            if sym.is_term and not sym.filter_out:
-                kept.add(sym.name)
-        rules.append((nid[r.origin.name], len(r.expansion), method))
-        plans.append(_child_plan(filt, expand1, len(r.expansion)))
-    order = {}
-    for term in lark.terminals:  # what lark's BasicLexer sorts a state's terminals by
-        key = (-term.priority, -term.pattern.max_width, -len(term.pattern.value), term.name)
-        order[term.name] = (term.pattern.to_regexp(), key, term.pattern.type, term.pattern.value)
+        single = plan is None or (plan[0] is not None and len(plan[0]) == 1 and plan[0][0] >= 0
+                                  and plan[0][0] != NONE_CHILD)
+        known = hasattr(AstBuilder, method)
+        assert known or method.startswith("_") or (plan is None or plan[1]) and single, f"{method}: no method"
+        kept |= {x["name"] for x in r["expansion"] if x["__type__"] == "Terminal" and not x["filter_out"]}
+        rules.append((nid[r["origin"]["name"]], len(r["expansion"]), method if known else None))
+        plans.append(plan)
+    roots = lexer["ROOT_TERMINALS"]
     return {
         "NONE_CHILD": NONE_CHILD,
         "TERMINALS": tuple(terminals),
-        "LEXER_TERMINALS": order,
         "NONTERMINALS": tuple(nonterminals),
-        "PATTERN": scanner._mres[0].pattern,
-        # the root lexer's terminals in its order, and per terminal the characters it may start
-        # with (None: any), so the fast lexer tries at a character only those that may match there
-        "ROOT_TERMINALS": tuple(t.name for t in scanner.terminals),
-        "FIRST_CHARS": {t.name: _first_chars(t.pattern.to_regexp()) for t in scanner.terminals},
-        # per root terminal, its shape for the fast lexer's own matcher (_scan_shape), or None
-        # where the regex engine must match it
-        "SCAN_SHAPES": {t.name: _scan_shape(t.pattern.to_regexp()) for t in scanner.terminals},
-        "KEYWORDS": keywords,
-        "IGNORE": tuple(sorted(lark.lexer_conf.ignore)),
-        "NEWLINE_TYPES": tuple(sorted(root.newline_types)),
+        **lexer,
+        # per root terminal the characters it may start with (None: any), so the fast lexer tries
+        # at a character only those that may match there, and its shape for the driver's own
+        # matcher (_scan_shape), or None where the regex engine must match it
+        "FIRST_CHARS": {n: _first_chars(lexer["LEXER_TERMINALS"][n][0]) for n in roots},
+        "SCAN_SHAPES": {n: _scan_shape(lexer["LEXER_TERMINALS"][n][0]) for n in roots},
         "KEPT": tuple(sorted(kept)),
-        "CALLBACK_TERMINALS": tuple(sorted(t for t in root.user_callbacks)),
+        "CALLBACK_TERMINALS": tuple(sorted(lark.options.lexer_callbacks)),
         "START": number[start],
         "END": number[end],
         "ACTIONS": tuple(actions),
@@ -284,23 +308,6 @@ def table_data() -> dict:
         # per rule (as RULES): its child plan (_child_plan), lark's child filter as data
         "CHILD_PLANS": tuple(plans),
     }
-
-
-def lark_state_lexers() -> dict[int, tuple[str, dict]]:
-    """Per state (numbered as in the tables): lark's contextual lexer there, as (its regular
-    expression, {retyped terminal: {word: keyword}}), for the test of scan.py's copy of it."""
-    from .parser import grammar_parser
-
-    frontend = grammar_parser().parser
-    table = frontend.parser.parser.parse_table
-    number, _ = _canonical_states(table)
-    out = {}
-    for old, lexer in frontend.lexer.lexers.items():
-        scanner = lexer.scanner
-        unless = {r: {t.pattern.value: t.name for t in cb.scanner.terminals}
-                  for r, cb in lexer.callback.items() if hasattr(cb, "scanner")}
-        out[number[old]] = ("|".join(m.pattern for m in scanner._mres), unless)
-    return out
 
 
 def render() -> str:

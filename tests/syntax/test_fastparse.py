@@ -111,7 +111,7 @@ def test_the_pure_configuration_is_larks_parser_alone_and_imports_no_compiled_mo
 def test_the_lexer_of_a_character_finds_the_root_lexers_token(text):
     import re
 
-    root = re.compile(data().PATTERN).match(text)
+    root = re.compile(_lark_root_pattern()).match(text)
     code = min(ord(text[0]), 128)
     match, group = scan.character_lexer([None] * 129, code)
     mine = match(text, 0)
@@ -137,7 +137,7 @@ def _root_token_or_regex(text: str, pos: int):
 def test_the_shape_scanner_finds_the_root_lexers_token_or_defers(text):
     import re
 
-    root = re.compile(data().PATTERN).match(text)
+    root = re.compile(_lark_root_pattern()).match(text)
     mine = _root_token_or_regex(text, 0)
     if mine != "regex":
         assert mine == (None if root is None else (root.end(), root.lastgroup))
@@ -146,7 +146,7 @@ def test_the_shape_scanner_finds_the_root_lexers_token_or_defers(text):
 def test_the_shape_scanner_decides_most_tokens_of_the_corpus_as_the_root_lexer():
     import re
 
-    root = re.compile(data().PATTERN)
+    root = re.compile(_lark_root_pattern())
     decided = total = 0
     for path in [*sorted(SPECS.glob("*.fsp")), *corpus_files()][:80]:
         text = path.read_text(encoding="utf-8", errors="replace")
@@ -194,8 +194,33 @@ def test_corpus_mutants_parse_as_lark_parses_them_or_go_to_lark():
     assert seen == {"same", "lark"}
 
 
+def _lark_root_pattern() -> str:
+    """The regular expression of lark's own root lexer (read off its objects: test support only)."""
+    (pattern,) = [m.pattern for m in P.grammar_parser().parser.lexer.root_lexer.scanner._mres]
+    return pattern
+
+
+def _lark_state_lexers() -> dict[int, tuple[str, dict]]:
+    """Per state (numbered as in the tables): lark's own contextual lexer there, as (its regular
+    expression, {retyped terminal: {word: keyword}}), read off lark's objects (test support only)."""
+    from lark.grammar import Rule
+    from lark.lexer import TerminalDef
+
+    data, _memo = P.grammar_parser().memo_serialize([TerminalDef, Rule])
+    table = data["parser"]["parser"]
+    (start,) = table["start_states"].values()
+    number, _ = gentables._canonical_states(table["states"], start, table["tokens"])
+    out = {}
+    for old, lexer in P.grammar_parser().parser.lexer.lexers.items():
+        pattern = "|".join(m.pattern for m in lexer.scanner._mres)  # (built on first use)
+        unless = {r: {t.pattern.value: t.name for t in cb.scanner.terminals}
+                  for r, cb in lexer.callback.items() if hasattr(cb, "scanner")}
+        out[number[old]] = (pattern, unless)
+    return out
+
+
 def test_each_state_lexes_as_larks_contextual_lexer_there():
-    lark = gentables.lark_state_lexers()
+    lark = _lark_state_lexers()
     assert len(lark) == len(data().ACTIONS)
     assert all(state_lexer(s) == lark[s] for s in lark)
 
