@@ -521,20 +521,22 @@ def _field(how: tuple) -> str:
     return {CHILD: f"c[{arg}]", TEXT: f"str(c[{arg}])", ALL: "tuple(c)"}.get(kind, repr(arg))
 
 
-def _node_method(name: str, cls: type, fields: tuple):
-    """The AstBuilder method of NODE_RULES' rule `name`, written out as one expression (a node
-    per reduction: a loop over its fields would cost a third more)."""
-    source = (f"def {name}(self, c):\n"
-              f"    return cls({', '.join(map(_field, fields))}, _span_of(c, self.path))\n")
-    namespace = {"cls": cls, "_span_of": _span_of}
+def _node_methods() -> dict:
+    """AstBuilder's methods of the NODE_RULES rules, each written out as one expression (a node per
+    reduction: a loop over its fields would cost a third more), compiled as one source."""
+    source = "".join(f"def {name}(self, c):\n"
+                     f"    return {cls.__name__}({', '.join(map(_field, fields))}, _span_of(c, self.path))\n"
+                     for name, (cls, *fields) in NODE_RULES.items())
+    namespace = {"_span_of": _span_of, **{cls.__name__: cls for cls, *_ in NODE_RULES.values()}}
     exec(source, namespace)
-    method = namespace[name]
-    method.__doc__ = f"`{name}`: a {cls.__name__} from its children (NODE_RULES)."
-    return method
+    methods = {name: namespace[name] for name in NODE_RULES}
+    for name, method in methods.items():
+        method.__doc__ = f"`{name}`: a {NODE_RULES[name][0].__name__} from its children (NODE_RULES)."
+    return methods
 
 
-for _name, (_cls, *_fields) in NODE_RULES.items():
-    setattr(AstBuilder, _name, _node_method(_name, _cls, tuple(_fields)))
+for _name, _method in _node_methods().items():
+    setattr(AstBuilder, _name, _method)
 
 
 def _labels_text(labels: Labels) -> str:
