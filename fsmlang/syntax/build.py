@@ -79,15 +79,26 @@ def _edge(x, last: bool):
 
 
 def _span_of(children, path: str) -> Span:
-    """From the first positioned item of `children` to the last (_edge); unknown if none."""
-    for x in children:
-        if x is not None and (first := _edge(x, False)) is not None:
-            break
-    else:
-        return Span.unknown(path)
-    for x in reversed(children):  # (one is found: `first` at the latest)
-        if x is not None and (end := _edge(x, True)) is not None:
-            break
+    """From the first positioned item of `children` to the last (_edge); unknown if none. (The
+    usual ends, a token or a node, are read here without a call: this runs once a node.)"""
+    first = end = None
+    if children:
+        x = children[0]
+        kind = _EDGE_KINDS.get(type(x))
+        first = x if kind == TOKEN else x.span if kind == NODE and x.span.line > 0 else None
+        x = children[-1]
+        kind = _EDGE_KINDS.get(type(x))
+        end = x if kind == TOKEN else x.span if kind == NODE and x.span.line > 0 else None
+    if first is None:
+        for x in children:
+            if x is not None and (first := _edge(x, False)) is not None:
+                break
+        else:
+            return Span.unknown(path)
+    if end is None:
+        for x in reversed(children):  # (one is found: `first` at the latest)
+            if x is not None and (end := _edge(x, True)) is not None:
+                break
     if end is first and type(first) is Span and first.path == path:
         return first  # one node's span: the same value (spans are frozen)
     return Span(first.line, first.column, end.end_line, end.end_column, path)
