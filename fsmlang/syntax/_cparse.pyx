@@ -50,10 +50,6 @@ cdef unsigned char* _members
 cdef int _kind[MAX_TERMINALS]
 cdef list _keywords, _lexers, _names
 cdef Py_ssize_t _nt, _nn, _ns, _end_id, _start, _end_state, _error, _none_child
-# per terminal with keywords: bit L of _kw_lengths set where a keyword has L characters (L < 64),
-# bit c of _kw_first[.][c >> 6] where one starts with character c (ASCII)
-cdef unsigned long long _kw_lengths[MAX_TERMINALS]
-cdef unsigned long long _kw_first[MAX_TERMINALS][2]
 # scan.scan_plans' layout
 cdef Py_ssize_t PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
 cdef Py_ssize_t AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS, NO_AHEAD, AHEAD, REGEX_STEP
@@ -69,7 +65,7 @@ cdef void _load() except *:
     global SCAN_REGEX, SCAN_NONE, TID_BASE
     cdef int[::1] actions, gotos, lhs, size, plan
     cdef unsigned char[::1] members
-    cdef Py_ssize_t t, c
+    cdef Py_ssize_t t
     T = F.data()
     lexers, keywords, kind, end_id, (a, g, l, s), (p, m) = F.prepared()
     actions, gotos, lhs, size, plan, members = a, g, l, s, p, m
@@ -83,30 +79,12 @@ cdef void _load() except *:
     _keywords, _lexers, _names = keywords, lexers, list(T.TERMINALS)
     for t in range(_nt):
         _kind[t] = kind[t]
-        _kw_lengths[t] = 0
-        _kw_first[t][0] = _kw_first[t][1] = 0
-        if keywords[t] is not None:
-            for word in keywords[t]:
-                c = ord(word[0])
-                if len(word) >= 64 or c >= 128:  # (none such: then every name is looked up)
-                    _kw_lengths[t] = ~0ULL
-                    _kw_first[t][0] = _kw_first[t][1] = ~0ULL
-                    break
-                _kw_lengths[t] |= 1ULL << len(word)
-                _kw_first[t][c >> 6] |= 1ULL << (c & 63)
     PLAN_HEADER, STEP_SIZE, KIND, TID = S.PLAN_HEADER, S.STEP_SIZE, S.KIND, S.TID
     SINGLES, N_SINGLES, FINAL, LEAST = S.SINGLES, S.N_SINGLES, S.FINAL, S.LEAST
     AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS = S.AHEAD_KIND, S.AHEAD_SKIP, S.AHEAD_CLASS
     NO_AHEAD, AHEAD, REGEX_STEP = S.NO_AHEAD, S.AHEAD, S.REGEX_STEP
     SCAN_REGEX, SCAN_NONE, TID_BASE = S.SCAN_REGEX, S.SCAN_NONE, S.TID_BASE
     _ready = True
-
-
-cdef inline bint _may_be_keyword(Py_ssize_t tid, Py_ssize_t first, Py_ssize_t length):
-    """Whether a keyword of the retyped terminal `tid` has this first character and length."""
-    if length >= 64 or first >= 128:
-        return _kw_lengths[tid] == ~0ULL
-    return (_kw_lengths[tid] >> length) & 1 and (_kw_first[tid][first >> 6] >> (first & 63)) & 1
 
 
 # ---- the root lexer's token at a place, by the scan plans (scan.py) ------------------------------------------
@@ -283,10 +261,10 @@ cdef object _read_token(Lexer* lx, str text, Py_ssize_t top, Py_ssize_t* tid_out
     tid_out[0] = tid
     if tid == _end_id:
         return None
-    if _kw_lengths[tid] and _may_be_keyword(tid, <Py_ssize_t>PyUnicode_READ(lx.kind, lx.data, start),
-                                            lx.pos - start):
+    words = <object>PyList_GET_ITEM(_keywords, tid)
+    if words is not None:  # a name: a keyword, retyped as lark's `unless` does, or itself
         value = PyUnicode_Substring(text, start, lx.pos)
-        retyped = (<dict>PyList_GET_ITEM(_keywords, tid)).get(value)
+        retyped = (<dict>words).get(value)
         if retyped is not None:
             tid = retyped
     if _actions[top * _nt + tid] == _error:  # lexed by context here, or an error
