@@ -49,7 +49,7 @@ cdef int* _plan
 cdef unsigned char* _members
 cdef int _kind[MAX_TERMINALS]
 cdef list _keywords, _lexers, _names
-cdef Py_ssize_t _nt, _nn, _ns, _end_id, _start, _end_state, _error, _none_child
+cdef Py_ssize_t _nt, _nn, _end_id, _start, _end_state, _error, _none_child
 # scan.scan_plans' layout
 cdef Py_ssize_t PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
 cdef Py_ssize_t AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS, NO_AHEAD, AHEAD, REGEX_STEP
@@ -59,7 +59,7 @@ cdef Py_ssize_t SCAN_REGEX, SCAN_NONE, TID_BASE
 cdef void _load() except *:
     """Fill the tables from tables.prepared()."""
     global _ready, _keep, _actions, _gotos, _rule_lhs, _rule_size, _plan, _members
-    global _keywords, _lexers, _names, _nt, _nn, _ns, _end_id, _start, _end_state, _error, _none_child
+    global _keywords, _lexers, _names, _nt, _nn, _end_id, _start, _end_state, _error, _none_child
     global PLAN_HEADER, STEP_SIZE, KIND, TID, SINGLES, N_SINGLES, FINAL, LEAST
     global AHEAD_KIND, AHEAD_SKIP, AHEAD_CLASS, NO_AHEAD, AHEAD, REGEX_STEP
     global SCAN_REGEX, SCAN_NONE, TID_BASE
@@ -73,7 +73,7 @@ cdef void _load() except *:
     _actions, _gotos, _rule_lhs, _rule_size = &actions[0], &gotos[0], &lhs[0], &size[0]
     _plan, _members = &plan[0], &members[0]
     assert len(T.TERMINALS) <= MAX_TERMINALS and S.TID_BASE == MAX_TERMINALS
-    _nt, _nn, _ns = len(T.TERMINALS), len(T.NONTERMINALS), len(T.ACTIONS)
+    _nt, _nn = len(T.TERMINALS), len(T.NONTERMINALS)
     _end_id, _start, _end_state = end_id, T.START, T.END
     _error, _none_child = F.ERROR_ACTION, T.NONE_CHILD
     _keywords, _lexers, _names = keywords, lexers, list(T.TERMINALS)
@@ -145,7 +145,7 @@ cdef class _Recipes:
     cdef unsigned char* kind
     cdef Py_ssize_t* one
     cdef unsigned char* expand1
-    cdef list call, ops, callbacks
+    cdef list call, ops
 
     def __dealloc__(self):
         free(self.kind)
@@ -157,7 +157,7 @@ cdef _Recipes _recipes(builder):
     """The recipe of every rule for `builder` (tables.callbacks' entries, sorted by kind)."""
     cdef Py_ssize_t r, n = len(F.data().RULES)
     cdef _Recipes rec = _Recipes.__new__(_Recipes)
-    rec.callbacks = F.callbacks(builder)
+    callbacks = F.callbacks(builder)
     rec.kind = <unsigned char*>realloc(NULL, n)
     rec.one = <Py_ssize_t*>realloc(NULL, n * sizeof(Py_ssize_t))
     rec.expand1 = <unsigned char*>realloc(NULL, n)
@@ -165,7 +165,7 @@ cdef _Recipes _recipes(builder):
         raise MemoryError()
     rec.call, rec.ops = [None] * n, [None] * n
     for r in range(n):
-        entry = rec.callbacks[r]
+        entry = callbacks[r]
         rec.one[r], rec.expand1[r] = -1, 0
         if entry is None:
             rec.kind[r] = R_UNIT
@@ -334,9 +334,8 @@ def parse_with(builder, str text):
 cdef object _parse(builder, str text, _Recipes rec, Stack* st):
     """parse_with's loop: shift each token, reduce while the table says so, to the accepting state."""
     cdef Lexer lx
-    cdef Py_ssize_t tid, state, act, rule, size, key, below, found
+    cdef Py_ssize_t tid, state, act, rule, size
     cdef list values = []
-    cdef dict units = {}
     lx.kind, lx.data, lx.n = PyUnicode_KIND(text), PyUnicode_DATA(text), PyUnicode_GET_LENGTH(text)
     lx.pos, lx.line, lx.line_start = 0, 1, 0
     st.states[0] = _start
@@ -355,13 +354,8 @@ cdef object _parse(builder, str text, _Recipes rec, Stack* st):
                 values.append(tok)
                 break
             rule = ~act
-            if rec.kind[rule] == R_UNIT:  # the value stays, the top state moves (memoised)
-                below = st.states[st.sp - 1]
-                key = (below * _ns + state) * _nt + tid
-                found = units.get(key, -1)
-                if found < 0:
-                    found = units[key] = F.after_units((below, state, tid), rec.callbacks)
-                state = st.states[st.sp] = found
+            if rec.kind[rule] == R_UNIT:  # the value stays; the top state is the goto of the one below
+                state = st.states[st.sp] = _gotos[st.states[st.sp - 1] * _nn + _rule_lhs[rule]]
                 continue
             size = _rule_size[rule]
             made = _reduced(rec, values, rule, size)

@@ -81,15 +81,3 @@ def callbacks(builder) -> list:
     T = data()
     return [None if plan is None else (getattr(builder, name) if name else None, *plan)
             for plan, (_lhs, _size, name) in zip(T.CHILD_PLANS, T.RULES)]
-
-
-def after_units(key: tuple, rule_callbacks: list) -> int:
-    """The top state after the unit reductions that (below, top, lookahead) starts: a unit rule
-    pops one state and pushes the goto of the state below, which it leaves in place."""
-    T = data()
-    below, top, tid = key
-    while True:
-        act = T.ACTIONS[top].get(tid)
-        if act is None or act >= 0 or rule_callbacks[~act] is not None:
-            return top
-        top = T.GOTOS[below][T.RULES[~act][0]]
