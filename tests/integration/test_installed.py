@@ -24,7 +24,7 @@ SPEC = "P = (a -> b -> P).\nQ = (b -> STOP).\n||S = (P || Q).\n"
 # files of fsmlang/ that the package never reads at run time, so an install need not carry them
 NOT_READ = {"studio/refresh_vendor.sh": "the maintainer's script that fetches the vendored files"}
 # what a build makes from the sources (the compiled parser: C files and extension modules), which
-# an install makes again or goes without (the pure modules are the fallback)
+# an install makes again or goes without (lark's parser alone is the fallback)
 BUILT = ("*.so", "*.c")
 
 
