@@ -127,7 +127,7 @@ def main() -> None:
     args = ap.parse_args()
 
     from fsmlang.semantics.program import Program
-    from fsmlang.syntax.closing import close_definitions
+    from fsmlang.syntax.definition_spans import close_definitions
     from fsmlang.syntax.parser import accelerator, fast_parse, grammar_parser, lark_parse, parse
 
     text = generated_spec(int(args.size_mb * 1_000_000))

@@ -20,7 +20,7 @@ import pytest
 import fsmlang
 from fsmlang import records
 from fsmlang.diagnostics import Span
-from fsmlang.syntax import ast
+from fsmlang.syntax import nodes as ast
 
 PACKAGE = pathlib.Path(fsmlang.__file__).parent
 DECORATED = re.compile(r"^@record(?:\((.*)\))?\nclass (\w+)", re.M)  # options, class name
@@ -85,7 +85,7 @@ def _outcome(fn, *args, **kwargs):
 
 def test_the_records_found_include_the_ast_and_the_findings():
     names = {n for m, n in RECORDS}
-    assert len([m for m, n in RECORDS if m == "fsmlang.syntax.ast"]) >= 60
+    assert len([m for m, n in RECORDS if m == "fsmlang.syntax.nodes"]) >= 60
     assert {"Finding", "Diagnostic", "Fluent", "Policy", "Scope", "Span", "LTS"} <= names
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import bisect
 
 from ..diagnostics import FsmlangError
-from ..syntax import ast as A
+from ..syntax import nodes as A
 from .index import Index
 
 MIN_PIECES = 8  # files of fewer definitions are parsed whole: splitting them saves nothing

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
 from ..model.lts import ERROR, LTS, TAU, LazyMapping, ltsa_reachable_order, unique_state_names
-from ..syntax import ast as A
+from ..syntax import nodes as A
 from . import scope as _scope
 from .scope import Scope, Value, as_int, evaluate, expand_labels, fail, index_bindings, static_label
 

@@ -13,7 +13,7 @@ from pathlib import Path
 from ..diagnostics import Span
 from ..model.lts import LTS, TAU, lts_from_labelled
 from ..model.ops import reachable_part
-from ..syntax import ast as A
+from ..syntax import nodes as A
 from .scope import fail
 
 _HEADER = re.compile(r"^\s*des\s*\(\s*(\d+)\s*,\s*(\d+)\s*,\s*(\d+)\s*\)\s*$")

@@ -21,7 +21,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from ..model.lts import ERROR, LTS, TAU
-from ..syntax import ast as A
+from ..syntax import nodes as A
 from .scope import Scope, Value, fail, set_values
 
 if TYPE_CHECKING:

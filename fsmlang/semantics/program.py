@@ -17,7 +17,7 @@ from ..diagnostics import (
     error,
 )
 from ..model.lts import LTS
-from ..syntax import ast as A
+from ..syntax import nodes as A
 from .elaborate import SequentialCompiler, instance_name, parameter_values
 from .scope import (
     Globals,

@@ -13,7 +13,7 @@ from typing import TypeVar, Union
 
 from ..diagnostics import FspSemanticError, Span, did_you_mean, error
 from ..records import record, seal
-from ..syntax import ast as A
+from ..syntax import nodes as A
 
 Value = Union[int, str]
 T = TypeVar("T")

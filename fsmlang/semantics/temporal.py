@@ -13,7 +13,7 @@ from functools import reduce
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Span, did_you_mean
-from ..syntax import ast as A
+from ..syntax import nodes as A
 from .scope import Scope, as_int, bounded, evaluate, expand_labels, fail, label_names, set_values
 
 if TYPE_CHECKING:

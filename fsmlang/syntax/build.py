@@ -11,7 +11,7 @@ from __future__ import annotations
 from ..diagnostics import Span
 
 # isort: off
-from .ast import (AnimationDef, AssertDef, At, Binary, CForall, CIf, CLabel, CParallel, CRef,
+from .nodes import (AnimationDef, AssertDef, At, Binary, CForall, CIf, CLabel, CParallel, CRef,
                   CRelabel, CShare, Choice, ChoiceItem, CompositeDef, ConstDef, ControllerDef,
                   ControllerSpecDef, Count, End, Error, FluentDef, Hiding, If, ImportDef, IndexBind,
                   IndexExpr, IndexRange, IndexSet, Int, LBinary, LCall, LNot, LQuant, LRef, LRigid,
@@ -109,7 +109,7 @@ def _tok_span(t, path: str) -> Span:
 
 
 class AstBuilder:
-    """Callbacks from the grammar's rules to fsmlang.syntax.ast; every node gets its Span.
+    """Callbacks from the grammar's rules to fsmlang.syntax.nodes; every node gets its Span.
 
     The builder runs inside the LALR parser (lark's `transformer=`), so no parse tree is built;
     a node's span runs from its first to its last positioned child (named tokens and sub-nodes;

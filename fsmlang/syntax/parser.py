@@ -16,7 +16,7 @@ from functools import lru_cache
 from importlib import resources
 
 from ..diagnostics import FspSyntaxError, Span, error
-from . import ast as A
+from . import nodes as A
 from .source import line_col, strip_comments
 
 MAX_NESTING = 200  # deeper bracket nesting is refused with a positioned error (no recursion blow-up)
@@ -138,7 +138,7 @@ def parse(text: str, path: str = "<string>") -> A.Spec:
     spec = fast_parse(text, path)
     if spec is None:
         spec = lark_parse(text, path)
-    from .closing import close_definitions
+    from .definition_spans import close_definitions
 
     return close_definitions(spec, text)
 

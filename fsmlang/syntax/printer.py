@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from functools import singledispatch
 
-from . import ast as A
+from . import nodes as A
 
 # Binding strength of expression operators (higher binds tighter), as in the grammar.
 _PREC = {"||": 1, "&&": 2, "|": 3, "^": 4, "&": 5, "==": 6, "!=": 6, "<": 7, "<=": 7, ">": 7,

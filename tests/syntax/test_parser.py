@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fsmlang.diagnostics import FsmlangError, FspSyntaxError, SourceError, render
-from fsmlang.syntax import ast as A
+from fsmlang.syntax import nodes as A
 from fsmlang.syntax.parser import parse
 from fsmlang.syntax.printer import print_spec
 from fsmlang.syntax.source import decode_source, read_source

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from ...diagnostics import Diagnostic, FspSemanticError, did_you_mean, error
 from ...semantics.scope import Scope, set_values
-from ...syntax import ast as A
+from ...syntax import nodes as A
 
 if TYPE_CHECKING:
     from ...model.lts import LTS

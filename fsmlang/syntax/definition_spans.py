@@ -10,7 +10,7 @@ import re
 from dataclasses import replace
 
 from ..diagnostics import Span
-from . import ast as A
+from . import nodes as A
 
 _CLOSERS = re.compile(r"(?:\s|//[^\n]*|/\*(?:.|\n)*?\*/)*[)}\]>]")
 # The top-level definitions whose last characters are closing brackets the builder cannot see.
