@@ -14,7 +14,7 @@ from ..diagnostics import SourceError
 from ..model.aut import read_aut_file
 from ..model.lts import LTS, lts_from_labelled
 from ..model.ops import reachable_part
-from ..syntax import ast as A
+from ..syntax import nodes as A
 from .scope import fail
 
 

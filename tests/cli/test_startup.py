@@ -41,14 +41,15 @@ FORBIDDEN = (
     "multiprocessing", "concurrent", "sqlite3", "ssl", "http", "email", "xml", "unittest", "doctest",
 )
 # Parsing imports nothing heavy: the fast path runs lark's tables generated ahead of time
-# (fsmlang/syntax/fsp_tables.py); lark is loaded only for a spec with a syntax error.
+# (fsmlang/syntax/fsp_tables.json, read by the compiled driver); lark is loaded only for a spec
+# with a syntax error.
 PARSING_MAY_IMPORT: set[str] = set()
 ALLOWED_FSMLANG = {
     "fsmlang", "fsmlang._version", "fsmlang.config", "fsmlang.rules", "fsmlang.records",
     "fsmlang.cli", "fsmlang.commands", "fsmlang.commands.check", "fsmlang.check",
     "fsmlang.diagnostics", "fsmlang.loading", "fsmlang.fileio", "fsmlang.explored",
-    "fsmlang.syntax", "fsmlang.syntax.ast", "fsmlang.syntax.parser", "fsmlang.syntax.source",
-    "fsmlang.syntax.closing",
+    "fsmlang.syntax", "fsmlang.syntax.nodes", "fsmlang.syntax.parser", "fsmlang.syntax.source",
+    "fsmlang.syntax.definition_spans",
     "fsmlang.semantics", "fsmlang.semantics.program", "fsmlang.semantics.elaborate",
     "fsmlang.semantics.scope",
     "fsmlang.model", "fsmlang.model.lts", "fsmlang.model.product", "fsmlang.model.formulas",
