@@ -20,8 +20,9 @@ from .analysis.findings import FileResult, Finding, TargetResult
 from .analysis.static import nondeterminism_findings, unreachable_findings
 from .config import COMMAND_LINE, ConfigFinder, Policy, Selection, inline_suppressions
 from .diagnostics import Diagnostic, FsmlangError, Span, StateExplosionError, did_you_mean, error
-from .explored import explored_result, violated_properties
+from .explored import CheckOptions, explored_result, violated_properties
 from .fileio import STDIN
+from .limits import Limits, active, within
 from .loading import SPEC_SUFFIXES, Loaded, load
 from .model.lts import LTS
 
@@ -67,10 +68,22 @@ def _process_result(name: str, loaded: Loaded, lts: LTS, policy: Policy,
                         explored=False)
 
 
+def check_options(*, max_states: int | None = None, engine: str = "explicit",
+                  controllers: bool = False, max_nodes: int | None = None, reduction: str = "por",
+                  limits: Limits | None = None) -> CheckOptions:
+    """The run's options, made once at the API's edge: `limits` (default: the record in force, the
+    CLI's --max-memory and --time-limit) with `max_states` and `max_nodes` on top where given."""
+    limits = (limits or active()).with_states(max_states)
+    if max_nodes is not None:
+        limits = replace(limits, max_nodes=max_nodes)
+    return CheckOptions(limits, engine, reduction, controllers)
+
+
 def check_file(path: str, *, target: str | None = None, max_states: int | None = None,
                engine: str = "explicit", controllers: bool = False,
                max_nodes: int | None = None, policy: Policy | None = None,
-               reduction: str = "por", keep: list[Loaded] | None = None) -> FileResult:
+               reduction: str = "por", keep: list[Loaded] | None = None,
+               options: CheckOptions | None = None) -> FileResult:
     """Every check of one spec file; errors in the input become diagnostics, not exceptions.
 
     `policy` (default: every rule at its default severity) chooses the rules that run and their
@@ -78,13 +91,17 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
     `reduction` ("por" or "none") is used where progress does not run (see check_system).
     With `keep`, the loaded spec is left in it (the one left before is let go first) instead of
     freed on return: a caller about to end its process (the CLI) need not spend the time, a tenth
-    of a second for the two million objects of a 2 MB spec.
+    of a second for the two million objects of a 2 MB spec. `options` (made by check_options from
+    the other keywords when not given) holds the engine and the limits, passed down unchanged.
     """
+    if options is None:
+        options = check_options(max_states=max_states, engine=engine, controllers=controllers,
+                                max_nodes=max_nodes, reduction=reduction)
     if keep:
         keep.clear()
     freeze = gc.get_freeze_count() == 0  # (what a caller froze stays as it is)
     try:
-        with _collector_paused():
+        with _collector_paused(), within(options.limits):
             loaded = load(path)
             if freeze:
                 gc.freeze()  # the text, the AST and the tables: nothing later collects them
@@ -93,9 +110,7 @@ def check_file(path: str, *, target: str | None = None, max_states: int | None =
     if keep is not None:
         keep.append(loaded)
     try:
-        return check_loaded(loaded, target=target, max_states=max_states, engine=engine,
-                            controllers=controllers, max_nodes=max_nodes, policy=policy,
-                            reduction=reduction)
+        return check_loaded(loaded, target=target, policy=policy, options=options)
     finally:
         if freeze:
             gc.unfreeze()
@@ -120,13 +135,23 @@ def _collector_paused() -> Iterator[None]:
 def check_loaded(loaded: Loaded, *, target: str | None = None, max_states: int | None = None,
                  engine: str = "explicit", controllers: bool = False, max_nodes: int | None = None,
                  policy: Policy | None = None, explore: bool = True,
-                 reduction: str = "por") -> FileResult:
+                 reduction: str = "por", options: CheckOptions | None = None) -> FileResult:
     """Every check of a loaded spec (an editor's buffer too); `explore=False` keeps the static ones;
-    `reduction` as in check_file."""
-    policy = policy or Policy()
+    `reduction` and `options` as in check_file. The limits are in force while it runs, so the
+    elaboration of each process is bounded by them too."""
+    if options is None:
+        options = check_options(max_states=max_states, engine=engine, controllers=controllers,
+                                max_nodes=max_nodes, reduction=reduction)
+    with within(options.limits):
+        return _check_loaded(loaded, target, policy or Policy(), explore, options)
+
+
+def _check_loaded(loaded: Loaded, target: str | None, policy: Policy, explore: bool,
+                  options: CheckOptions) -> FileResult:
+    """check_loaded's body, with the options' limits in force."""
+    controllers = options.controllers
     path = loaded.path
     prog = loaded.program
-    prog.max_states = max_states  # bounds the elaboration of each process as well
     suppressed, problems = inline_suppressions(loaded.text, path)
     diagnostics: list[Diagnostic] = [*loaded.warnings, *problems]
     results: list[TargetResult] = []
@@ -150,13 +175,13 @@ def check_loaded(loaded: Loaded, *, target: str | None = None, max_states: int |
         for t in chosen if explore else ():
             if t.kind == "controller":
                 try:
-                    results.append(_tuned(_controller_result(prog, t, engine), policy, suppressed))
+                    results.append(_tuned(_controller_result(prog, t, options), policy, suppressed))
                 except FsmlangError as e:
                     diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
                 continue
             try:
-                explored = explored_result(loaded, t.name, t.kind, t.span, max_states, engine, max_nodes,
-                                     diagnostics, policy, reduction)
+                explored, notes = explored_result(loaded, t, options, policy)
+                diagnostics.extend(notes)
             except FsmlangError as e:  # one target's failure (e.g. its state space) spares the rest
                 diagnostics.extend(_about_target(d, t) for d in e.diagnostics)
                 continue
@@ -207,11 +232,12 @@ def _tuned(t: TargetResult, policy: Policy, suppressed: Mapping[int, frozenset[s
     return replace(t, findings=tuple(kept), properties=verdicts)
 
 
-def _controller_result(prog, t, engine: str) -> TargetResult:
+def _controller_result(prog, t, options: CheckOptions) -> TargetResult:
     """A `controller` target: realisable (its controller's size), or the counter-strategy as a finding."""
     from .analysis.synthesis.lowering import solve
 
-    result = solve(prog, t.name, "symbolic" if engine == "symbolic" else "explicit")
+    result = solve(prog, t.name, "symbolic" if options.engine == "symbolic" else "explicit",
+                   options.limits)
     c, counter = result.controller, result.counter
     if c is not None:  # realisable
         return TargetResult(t.name, "controller", c.n_states, c.n_transitions, (), t.span)
@@ -261,14 +287,19 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
                 controllers: bool = False, max_nodes: int | None = None,
                 select: Sequence[str] | None = None, ignore: Sequence[str] = (),
                 error: Sequence[str] = (), warning: Sequence[str] = (),
-                reduction: str = "por", keep: list[Loaded] | None = None) -> list[FileResult]:
+                reduction: str = "por", keep: list[Loaded] | None = None,
+                limits: Limits | None = None) -> list[FileResult]:
     """Check every spec file named by `paths`; one FileResult per file, in order.
 
     Each file's rules come from the configuration found upward from it (`fsmlang.toml`, or
     `[tool.fsmlang]` in `pyproject.toml`) with `select`/`ignore`/`error`/`warning` on top; an unknown
     rule name, here or in a configuration file, raises UsageError before any file is checked.
-    `keep` as in check_file (the last file's loaded spec is left in it).
+    `keep` as in check_file (the last file's loaded spec is left in it). The options and the limits
+    (`limits`, default the record in force, with `max_states` and `max_nodes` on top) are made
+    once here and passed unchanged to every file's checks.
     """
+    options = check_options(max_states=max_states, engine=engine, controllers=controllers,
+                            max_nodes=max_nodes, reduction=reduction, limits=limits)
     command_line = Selection.of(COMMAND_LINE, select, ignore, error, warning)
     finder = ConfigFinder()
     files = spec_files(paths)
@@ -279,9 +310,8 @@ def check_paths(paths: Iterable[str | Path], *, target: str | None = None, stric
         if problem is not None:
             out.append(FileResult(path, None, (problem,), ()))
             continue
-        out.append(check_file(path, target=target, max_states=max_states, engine=engine,
-                              controllers=controllers, max_nodes=max_nodes, policy=policies[path],
-                              reduction=reduction, keep=keep))
+        out.append(check_file(path, target=target, policy=policies[path], keep=keep,
+                              options=options))
     return out
 
 

@@ -133,31 +133,22 @@ def _add_limits(p: argparse.ArgumentParser) -> None:
 
 @contextlib.contextmanager
 def _limits(args: argparse.Namespace):
-    """The verb's --max-file-size, --max-memory and --time-limit in force while it runs (then the
-    previous ones: main() called in-process, as tests and the pytest plugin do, leaves no limit
-    behind)."""
+    """The verb's --max-file-size, and its --max-memory and --time-limit as the one limits record in
+    force while it runs (the clock starts here); then the previous ones: main() called in-process, as
+    tests and the pytest plugin do, leaves no limit behind."""
     from . import fileio
+    from .limits import Limits, within
 
     old_size = fileio.max_file_size()
-    budget = None
     if getattr(args, "max_file_size", None):
         fileio.set_max_file_size(args.max_file_size)
-    memory, seconds = getattr(args, "max_memory", None), getattr(args, "time_limit", None)
-    if memory or seconds:  # imported only when given: a light start otherwise
-        from .model import budget
-
-        old_memory, old_limit = budget._state["max_memory"], budget.time_limit()
-        if memory:
-            budget.set_max_memory(memory)
-        if seconds:
-            budget.set_time_limit(seconds)
+    record = Limits.starting_now(max_memory=getattr(args, "max_memory", None) or None,
+                                 time_limit=getattr(args, "time_limit", None) or None)
     try:
-        yield
+        with within(record):
+            yield
     finally:
         fileio.set_max_file_size(old_size)
-        if budget is not None:
-            budget.set_max_memory(old_memory)
-            budget.set_time_limit(old_limit)
 
 
 _OUTPUTS = {"output": "file", "render": "file", "out": "dir"}  # option dest -> kind of path

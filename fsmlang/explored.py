@@ -1,8 +1,9 @@
 """The explored checks of one target: deadlock, property violation, progress and LTL assertions,
 by the explicit engine or with BDDs, and a verdict for each property the target declares.
 
-check.py calls `explored_result` per target; the findings are answers, placed where the spec
-declares what they are about (an assertion's finding at the assertion).
+check.py calls `explored_result` per target with the run's CheckOptions (engine, reduction and
+the one limits record, passed unchanged to every search); the findings are answers, placed where
+the spec declares what they are about (an assertion's finding at the assertion).
 """
 
 from __future__ import annotations
@@ -11,13 +12,24 @@ import sys
 import time
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 
 from .analysis.findings import Finding, TargetResult, Verdict, VerdictKind
 from .config import Policy
 from .diagnostics import Diagnostic, FsmlangError, Span
+from .limits import Limits
 from .loading import Loaded
 from .model.lts import LTS
+
+
+@dataclass(frozen=True)
+class CheckOptions:
+    """How a run checks its targets: the engine, the reduction, --controllers and the limits."""
+
+    limits: Limits = field(default_factory=Limits)
+    engine: str = "explicit"      # "explicit", "symbolic" or "auto"
+    reduction: str = "por"        # "por" or "none": where progress does not run
+    controllers: bool = False     # processes are controllers (nondeterminism is an error)
 
 
 def _asserts(loaded: Loaded) -> list:
@@ -28,9 +40,10 @@ def _asserts(loaded: Loaded) -> list:
     return [a for a in prog.assertions if a.kind == "assert" and a.name not in goals]
 
 
-def ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
+def ltl_findings(loaded: Loaded, lts: LTS, limits: Limits | None = None) -> list[Finding]:
     """One finding per violated `assert`; each is checked, whether or not ERROR is reachable (the
-    LTL search ignores transitions into ERROR: those are the safety check's finding)."""
+    LTL search ignores transitions into ERROR: those are the safety check's finding), within
+    `limits` (default: the record in force)."""
     from .analysis.ltl import check_ltl
     from .semantics.temporal import Lowering, fluents
 
@@ -43,7 +56,7 @@ def ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
     out = []
     for a in asserts:
         with placed_at(a.span):
-            f = check_ltl(lts, lower.assertion(a.name), flu, a.name)
+            f = check_ltl(lts, lower.assertion(a.name), flu, a.name, limits=limits)
         if f is not None:
             out.append(Finding(f.check, f.severity, f.message, f.trace, f.cycle, f.state, a.span,
                                {**f.details, "assertion": a.name}))
@@ -120,28 +133,30 @@ def _progress_line(name: str) -> _ProgressLine | None:
     return _ProgressLine(name) if sys.stderr.isatty() else None
 
 
-def _ltl_system(result, system, max_states: int | None) -> LTS:
+def _ltl_system(result, system, limits: Limits) -> LTS:
     """The LTS assertions are checked on: LTSA checks them with the target's own top-level hiding
     undone (priority kept), so actions the formula names stay visible."""
     from dataclasses import replace
 
-    from .model.compose import DEFAULT_MAX_STATES, Product, explore, materialise
+    from .model.compose import Product, explore, materialise
 
     if isinstance(system, Product) and system.hidden is not None:
         bare = replace(system, hidden=None, expose=False)
-        return materialise(explore(bare, record_edges=True,
-                                   max_states=max_states or DEFAULT_MAX_STATES), system.name)
+        return materialise(explore(bare, record_edges=True, limits=limits), system.name)
     return result.lts()
 
 
-def explored_result(loaded: Loaded, name: str, kind: str, span, max_states: int | None,
-                    engine: str, max_nodes: int | None, notes: list, policy: Policy,
-                    reduction: str = "por") -> TargetResult:
-    """Deadlock, safety, progress and LTL on one target (progress and LTL only if the policy runs
-    them), with a verdict for each declared property."""
+def explored_result(loaded: Loaded, target, options: CheckOptions,
+                    policy: Policy) -> tuple[TargetResult, list[Diagnostic]]:
+    """Deadlock, safety, progress and LTL on one target (a semantics.program.Target; progress and
+    LTL only if the policy runs them), with a verdict for each declared property; and the notes
+    about how it was checked."""
     from .analysis.system import check_system
-    from .model.product import DEFAULT_MAX_STATES, Product
+    from .model.product import Product
 
+    name, kind, span = target.name, target.kind, target.span
+    engine, limits = options.engine, options.limits
+    notes: list[Diagnostic] = []
     prog = loaded.program
     system = prog.system(name)
     skipped = {k: f"the rule {rule} is not selected" for k, rule in (("progress", "progress"),
@@ -149,22 +164,22 @@ def explored_result(loaded: Loaded, name: str, kind: str, span, max_states: int 
                if not policy.runs(rule)}
     if engine != "explicit" and isinstance(system, Product):
         asserts = _asserts(loaded) if policy.runs("ltl") else []
-        symbolic = _symbolic(system, engine, max_nodes,
+        symbolic = _symbolic(system, engine, limits,
                              prog.progress_specs() if policy.runs("progress") else None,
                              *_lowered(loaded, asserts), span)
         if symbolic is not None:
             notes.append(Diagnostic("note", "symbolic", f"{name}: checked with BDDs (deadlock, "
                                     "safety, progress and LTL)", span or Span.unknown(loaded.path)))
-            return _symbolic_result(loaded, system, name, kind, span, symbolic, skipped)
+            return _symbolic_result(loaded, system, name, kind, span, symbolic, skipped), notes
         if engine == "symbolic" and system.priority is not None:  # asked for BDDs: say why not
             notes.append(Diagnostic("note", "symbolic", f"{name}: checked with the explicit engine: "
                                     "the BDD engine does not read priority ('<<', '>>')",
                                     span or Span.unknown(loaded.path)))
     line = _progress_line(name)
     try:
-        result = check_system(system, progress=prog.progress_specs(),
-                              max_states=max_states or DEFAULT_MAX_STATES, on_progress=line,
-                              run_progress=policy.runs("progress"), reduction=reduction)
+        result = check_system(system, progress=prog.progress_specs(), limits=limits,
+                              on_progress=line, run_progress=policy.runs("progress"),
+                              reduction=options.reduction)
     finally:
         if line is not None and line.shown:
             sys.stderr.write("\n")
@@ -180,9 +195,9 @@ def explored_result(loaded: Loaded, name: str, kind: str, span, max_states: int 
         graph = result.search.graph  # None where the lone-process or depth-first search answered
         findings += [replace(f, steps=steps_of_actions(graph, f.trace, f.cycle) if graph is not None
                              else steps_in_lts(system, f.trace) if isinstance(system, LTS) else ())
-                     for f in ltl_findings(loaded, _ltl_system(result, system, max_states))]
+                     for f in ltl_findings(loaded, _ltl_system(result, system, limits), limits)]
     return TargetResult(name, kind, result.states, result.transitions, tuple(findings), span,
-                        properties=_verdicts(loaded, system, findings, skipped))
+                        properties=_verdicts(loaded, system, findings, skipped)), notes
 
 
 def _symbolic_result(loaded: Loaded, system, name: str, kind: str, span, symbolic,
@@ -208,7 +223,7 @@ def _lowered(loaded: Loaded, asserts) -> tuple[list[tuple[object, object]], dict
     return [(a, lower.assertion(a.name)) for a in asserts], fluents(loaded.program)
 
 
-def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=(), fluents=None,
+def _symbolic(product, engine: str, limits: Limits, progress=None, ltl=(), fluents=None,
               span=None):
     """(states, transitions, findings) from the BDD engine, or None where the explicit engine answers:
     priority (`<<`, `>>`) needs the explicit engine, and `auto` chooses it for small products.
@@ -229,7 +244,7 @@ def _symbolic(product, engine: str, max_nodes: int | None, progress=None, ltl=()
     def visible(label: str) -> bool:  # hiding renames, it never changes the state space
         return product.hidden is None or covered_by(label, product.hidden) == product.expose
 
-    r = symbolic_check(product.components, max_nodes=max_nodes, count_transitions=True,
+    r = symbolic_check(product.components, limits=limits, count_transitions=True,
                        progress=progress, visible=visible,
                        ltl=[(a.name, formula, a.span) for a, formula in ltl], fluents=fluents,
                        long_names=product.long_names)

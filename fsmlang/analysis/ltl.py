@@ -33,6 +33,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..diagnostics import Diagnostic, Span, StateExplosionError
+from ..limits import Limits, active
 
 # The formula vocabulary lives in fsmlang.model.formulas; re-exported: the checker's public names
 from ..model.formulas import (  # noqa: F401
@@ -57,20 +58,25 @@ from ..model.lts import ERROR, LTS
 from .findings import Finding
 
 # ---- the check -----------------------------------------------------------------------------------
-DEFAULT_MAX_STATES = 2_000_000
+_CHECK_EVERY = (1 << 14) - 1  # the limits' clock and memory are looked at every 16,384 states
 
 
 def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
-              max_states: int = DEFAULT_MAX_STATES) -> Finding | None:
+              max_states: int | None = None, limits: Limits | None = None) -> Finding | None:
     """The violation of `formula` by `system` as LTSA finds it (see the module doc), or None.
+
+    The product search stops with StateExplosionError past the limits (`limits`, default the record
+    in force, with `max_states` if given): its states, the memory budget, the deadline.
 
     The finding's `trace` leads from the start to the violation; for a liveness violation `cycle`
     is a cycle in the terminal set of states the execution stays in.
     """
     from ..model.buchi import buchi_automaton
 
+    limits = (limits or active()).with_states(max_states)
     ba = buchi_automaton(Not(formula))
-    product = _Product(system, ba, fluents, max_states)
+    limits.check_time(f"LTL check of {system.name}", system.span, "its automaton made")
+    product = _Product(system, ba, fluents, limits)
     if ba.is_safety:
         hit = product.first_doomed()
         if hit is None:
@@ -104,7 +110,7 @@ class _Product:
     is the completion: entered when no automaton move accepts the valuation, never left.
     """
 
-    def __init__(self, system: LTS, ba, fluents: Mapping[str, Fluent], max_states: int):
+    def __init__(self, system: LTS, ba, fluents: Mapping[str, Fluent], limits: Limits):
         self.system, self.ba = system, ba
         used = sorted(ba.atoms)
         fluent_names = [x for x in used if x in fluents]
@@ -132,7 +138,7 @@ class _Product:
         self.pos = [sum(1 << bit[x] for x in ba.positive[q]) for q in range(ba.n_states)]
         self.neg = [sum(1 << bit[x] for x in ba.negative[q]) for q in range(ba.n_states)]
         self.sink = ba.n_states
-        self._explore((0, f0, 0), max_states)
+        self._explore((0, f0, 0), limits)
 
     def _ba_moves(self, q: int, val: int, cache: dict) -> tuple[int, ...]:
         key = (q, val)
@@ -147,7 +153,7 @@ class _Product:
             cache[key] = got
         return got
 
-    def _explore(self, start: tuple[int, int, int], max_states: int) -> None:
+    def _explore(self, start: tuple[int, int, int], limits: Limits) -> None:
         base = len(self.system.actions)
         free_moves = [(base + k, None) for k in range(len(self.free))]
         table = self.system.out_table()
@@ -159,8 +165,11 @@ class _Product:
         dst: list[int] = []
         eact: list[int] = []
         cache: dict = {}
+        max_states, subject = limits.max_states, f"LTL check of {self.system.name}"
         i = 0
         while i < len(states):
+            if not i & _CHECK_EVERY:
+                limits.check(subject, self.system.span, f"{len(states):,} product states reached")
             m, f, q = states[i]
             for act, d in (*table[m], *free_moves):
                 if d == ERROR:
@@ -177,8 +186,10 @@ class _Product:
                         if j >= max_states:
                             raise StateExplosionError([Diagnostic(
                                 "error", "state_explosion",
-                                f"LTL check of {self.system.name}: more than {max_states} product "
-                                f"states", self.system.span or Span.unknown())])
+                                f"{subject}: more than {max_states:,} product states",
+                                self.system.span or Span.unknown(),
+                                hint="raise --max-states, or hide or minimise the parts the "
+                                     "assertion does not name")])
                         index[key] = j
                         states.append(key)
                         parent.append(i)

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ..limits import Limits, active
+
 if TYPE_CHECKING:
     import numpy as np
 
@@ -129,25 +131,29 @@ def _edge_filter():
     return keep
 
 
-def explore_reduced(product: Product, *, max_states: int, on_progress=None) -> StateGraph:
-    """Breadth-first search of `product` along stubborn sets only (see the module's soundness notes)."""
+def explore_reduced(product: Product, *, limits: Limits, on_progress=None) -> StateGraph:
+    """Breadth-first search of `product` along stubborn sets only (see the module's soundness notes),
+    within `limits`."""
     from ..model.explore import explore
 
-    return explore(product, record_edges=False, max_states=max_states, on_progress=on_progress,
+    return explore(product, record_edges=False, limits=limits, on_progress=on_progress,
                    edge_filter=_edge_filter())
 
 
-def first_deadlock(product: Product, *, budget: int) -> dict | None:
+def first_deadlock(product: Product, *, budget: int, limits: Limits | None = None) -> dict | None:
     """Depth-first search along stubborn sets, stopping at the first deadlock (not END) it meets.
 
     Only for products where no component can reach ERROR (so a deadlock is the whole safety answer).
     Returns {trace, state, states, transitions} with action ids, or None when `budget` states were
     explored without meeting one (the caller then searches the whole reduced graph breadth first).
+    `limits` (default: the record in force) has its clock looked at every 1,024 states.
     """
     from ..model.expand import expand
     from ..model.packed import PackedTables
 
-    t = PackedTables(product)
+    limits = limits or active()
+    limits.check(product.name, product.span, "before a depth-first hunt for a deadlock")
+    t = PackedTables(product, limits)
     sb = _Stubborn(t)
     start = t.start_code()
     seen = {start.tobytes()}
@@ -187,6 +193,8 @@ def first_deadlock(product: Product, *, budget: int) -> dict | None:
         if key in seen:
             continue
         seen.add(key)
+        if len(seen) % 1024 == 0:
+            limits.check(product.name, product.span, f"{len(seen):,} states reached depth first")
         if push(nxt):  # every frame's index is one past the step it took: the trace
             trace = [f[1][f[2] - 1][0] for f in stack]
             return {"trace": trace, "state": nxt, "states": len(seen), "transitions": n_edges}

@@ -12,8 +12,9 @@ from collections.abc import Callable
 from dataclasses import field
 from typing import TYPE_CHECKING
 
+from ..limits import Limits, active
 from ..model.lts import LTS
-from ..model.product import DEFAULT_MAX_STATES, Product
+from ..model.product import Product
 from ..records import record, seal
 
 if TYPE_CHECKING:
@@ -91,14 +92,16 @@ def search(
     system: LTS | Product,
     *,
     record_edges: bool = True,
-    max_states: int = DEFAULT_MAX_STATES,
+    max_states: int | None = None,
+    limits: Limits | None = None,
     on_progress: Callable[[int, int, int], None] | None = None,
     reduction: str = "none",
 ) -> SearchResult:
     """Explore `system` breadth first and report deadlocks and ERROR as LTSA's safety check does.
 
-    `on_progress(states, transitions, depth)` is called after each BFS layer; StateExplosionError is
-    raised past `max_states`. Keep `record_edges` when progress checks or export follow.
+    `on_progress(states, transitions, depth)` is called after each BFS layer; StateExplosionError
+    is raised past the limits (`limits`, default the record in force, with `max_states` if given).
+    Keep `record_edges` when progress checks or export follow.
     `reduction="por"` follows stubborn sets only where that is sound (no edges kept, no priority):
     the same deadlocks and violations, valid traces, smaller counts; where it finds both a deadlock
     and a violation the full search decides which LTSA meets first.
@@ -108,19 +111,21 @@ def search(
     from ..model.explore import explore
     from .por import explore_reduced, first_deadlock, reduction_applies
 
+    limits = (limits or active()).with_states(max_states)
     product = as_product(system)
     reduced = reduction == "por" and not record_edges and reduction_applies(product)
     g = None
     if reduced and not any(c.has_error for c in product.components):
-        found = first_deadlock(product, budget=_DFS_BUDGET)
+        # (a hunt past the state bound gives up: the reduced BFS then stops at the bound)
+        found = first_deadlock(product, budget=min(_DFS_BUDGET, limits.max_states + 1), limits=limits)
         if found is not None:
             return _first_deadlock_result(product, found)
     if reduced:
-        g = explore_reduced(product, max_states=max_states, on_progress=on_progress)
+        g = explore_reduced(product, limits=limits, on_progress=on_progress)
         if len(g.deadlocks) and len(g.error_edges):
             g, reduced = None, False  # which comes first is a question of the full breadth-first order
     if g is None:
-        g = explore(product, record_edges=record_edges, max_states=max_states, on_progress=on_progress)
+        g = explore(product, record_edges=record_edges, limits=limits, on_progress=on_progress)
     deadlock_trace = deadlock_state = deadlock_id = None
     first_dl: tuple[int, int] | None = None
     if len(g.deadlocks):

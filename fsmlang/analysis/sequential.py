@@ -13,6 +13,7 @@ from collections import deque
 from collections.abc import Sequence
 from itertools import accumulate
 
+from ..limits import Limits
 from ..model.lts import ERROR, LTS
 from .findings import Finding
 from .progress import SAFETY_FIRST, ProgressSpec
@@ -24,6 +25,7 @@ __all__ = ["MAX_TRANSITIONS", "SequentialGraph", "explore_sequential", "progress
 # quarter of the time, numpy's import included; 450,000 transitions still in two thirds); the bound
 # keeps the lists' memory (about 220 bytes a transition, measured) under a gigabyte
 MAX_TRANSITIONS = 3_000_000
+_CHECK_EVERY = (1 << 15) - 1  # the limits are looked at every 32,768 states
 
 
 class SequentialGraph:
@@ -34,7 +36,8 @@ class SequentialGraph:
     LTSA's eligible-transition order for a lone process.
     """
 
-    def __init__(self, lts: LTS):
+    def __init__(self, lts: LTS, limits: Limits | None = None):
+        """The search of `lts`; `limits` (if given) has its clock and memory looked at as it goes."""
         order = [0]
         self.parent = [-1]
         self.via = [0]
@@ -45,6 +48,7 @@ class SequentialGraph:
         self.error_edges: list[tuple[int, int]] = []  # (src id, action), in queue order
         self.lts = lts
         self.order = order
+        self.limits = limits
         self._breadth_first(lts.transitions, _first_moves(lts.transitions, lts.n_states))
         end = min(lts.end_states) if lts.end_states else -1
         can_end = end > 0  # LTSA's isEND for one component (see packed.PackedTables)
@@ -62,7 +66,10 @@ class SequentialGraph:
         all_acts, all_dsts = self.acts, self.dsts
         fresh_next = 0  # states of depth d+1 found so far, while depth d is expanded
         cur_depth = 0
+        limits = self.limits
         for i, s in enumerate(order):  # (order grows while it is walked: the queue)
+            if limits is not None and not i & _CHECK_EVERY:
+                limits.check(self.lts.name, self.lts.span, f"{i:,} of its states searched")
             if depth[i] != cur_depth:
                 cur_depth, fresh_next = depth[i], 0
             acts, dsts = [], []
@@ -123,9 +130,10 @@ def _first_moves(trans: Sequence[tuple[int, int, int]], n: int) -> list[int]:
     return list(accumulate(first))
 
 
-def explore_sequential(lts: LTS) -> tuple[SequentialGraph, SearchResult]:
-    """The safety search of one LTS: the SearchResult `search(Product((lts,)))` would give."""
-    g = SequentialGraph(lts)
+def explore_sequential(lts: LTS, limits: Limits | None = None) -> tuple[SequentialGraph, SearchResult]:
+    """The safety search of one LTS: the SearchResult `search(Product((lts,)))` would give (within
+    `limits`, if given)."""
+    g = SequentialGraph(lts, limits)
     deadlock_trace = deadlock_state = None
     first_dl = None
     if g.deadlocks:

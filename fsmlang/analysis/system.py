@@ -6,8 +6,9 @@ import gc
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+from ..limits import Limits, active
 from ..model.lts import LTS
-from ..model.product import DEFAULT_MAX_STATES, Product
+from ..model.product import Product
 from .findings import Finding
 from .progress import ProgressSpec, progress_findings
 from .search import SearchResult, search
@@ -61,7 +62,8 @@ def check_system(
     system: LTS | Product,
     *,
     progress: Sequence[ProgressSpec] = (),
-    max_states: int = DEFAULT_MAX_STATES,
+    max_states: int | None = None,
+    limits: Limits | None = None,
     on_progress: Callable[[int, int, int], None] | None = None,
     run_progress: bool = True,
     reduction: str = "por",
@@ -71,22 +73,24 @@ def check_system(
     With no `progress` specs LTSA's default progress check applies (every visible action occurs in
     every terminal set); `run_progress=False` skips it, and then the search keeps no edges and, with
     `reduction="por"`, follows stubborn sets (analysis/por.py: same deadlock and safety verdicts,
-    counts of the reduced graph). Raises StateExplosionError past `max_states`. A lone process of
+    counts of the reduced graph). Raises StateExplosionError past the limits (`limits`, default the
+    record in force, with `max_states` if given). A lone process of
     modest size is checked without numpy (analysis.sequential answers as the numpy engine does).
     """
     # (past max_states the numpy engine raises its StateExplosionError, with its counts)
     # It decides alone only where nothing is found: a finding names its steps' places in the spec,
     # which the numpy engine's graph gives.
+    limits = (limits or active()).with_states(max_states)
     findings = prog = None
     if isinstance(system, LTS) and system.n_transitions <= MAX_TRANSITIONS and \
-            system.n_states <= max_states:
-        result, clean = _sequential(system, progress, run_progress)
+            system.n_states <= limits.max_states:
+        result, clean = _sequential(system, progress, run_progress, limits)
         if clean:
             findings, prog = [], []
     if findings is None:
         from .safety import safety_findings
 
-        result = search(system, record_edges=run_progress, max_states=max_states,
+        result = search(system, record_edges=run_progress, limits=limits,
                         on_progress=on_progress, reduction=reduction)
         findings = safety_findings(result)
         prog = progress_findings(result.graph, progress) if run_progress else []
@@ -97,7 +101,8 @@ def check_system(
     )
 
 
-def _sequential(lts: LTS, progress: Sequence[ProgressSpec], run_progress: bool) -> tuple[SearchResult, bool]:
+def _sequential(lts: LTS, progress: Sequence[ProgressSpec], run_progress: bool,
+                limits: Limits) -> tuple[SearchResult, bool]:
     """The lone-process search of `lts`, and whether it found nothing (safety, and progress if run).
 
     The cycle collector is paused meanwhile: the graph's lists hold no cycles and stay reachable
@@ -105,7 +110,7 @@ def _sequential(lts: LTS, progress: Sequence[ProgressSpec], run_progress: bool) 
     collecting = gc.isenabled()
     gc.disable()
     try:
-        graph, result = explore_sequential(lts)
+        graph, result = explore_sequential(lts, limits)
         return result, result.verdict == "OK" and not (run_progress and
                                                        progress_sequential(graph, progress))
     finally:

@@ -81,13 +81,16 @@ def load_target(path: str | Path, target: str | None = None, *, long_names: bool
     name = target_name(prog, target, str(path))
     try:
         if long_names:
-            from ..model.compose import DEFAULT_MAX_STATES, Product, explore, materialise
+            from ..limits import active, within
+            from ..model.compose import Product, explore, materialise
 
-            system = prog.system(name)
-            if isinstance(system, Product):
-                product = replace(system, long_names=True)
-                graph = explore(product, record_edges=True, max_states=max_states or DEFAULT_MAX_STATES)
-                return Target(materialise(graph, product.name), name, prog, str(path))
+            limits = active().with_states(max_states)
+            with within(limits):
+                system = prog.system(name)
+                if isinstance(system, Product):
+                    product = replace(system, long_names=True)
+                    graph = explore(product, record_edges=True, limits=limits)
+                    return Target(materialise(graph, product.name), name, prog, str(path))
         return Target(prog.compile(name, max_states=max_states), name, prog, str(path))
     except FsmlangError as e:
         if getattr(e, "source", None) is None:

@@ -158,5 +158,10 @@ def run(args: argparse.Namespace) -> int:
     if lts.n_states > args.limit:
         raise UsageError(_too_big(lts.name, lts.n_states, args.limit, components(t),
                                   bool(args.trace)))
-    write_atomically(out, picture(lts, fmt, args.engine, highlight))
+    from ..diagnostics import Span
+    from ..explored import placed_at
+
+    with placed_at(Span.unknown(args.file)):  # (past the time limit: the file is named)
+        drawn = picture(lts, fmt, args.engine, highlight)
+    write_atomically(out, drawn)
     return 0

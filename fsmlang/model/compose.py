@@ -119,6 +119,6 @@ def parallel(components: Sequence[LTS], name: str, **options) -> LTS:
     States are numbered as LTSA's composition numbers them, so counts and exports agree with LTSA;
     state names are the components' state names, e.g. "(OFF,WANDER)".
     """
-    max_states = options.pop("max_states", DEFAULT_MAX_STATES)
+    max_states = options.pop("max_states", None)  # (None: the limits in force)
     product = Product(tuple(components), name, **options)
     return materialise(explore(product, record_edges=True, max_states=max_states), name)

@@ -7,21 +7,25 @@ at once, one global action at a time (expand.py). Parent pointers give shortest 
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 import numpy as np
 
 from ..diagnostics import Span, StateExplosionError, error
+from ..limits import Limits, active
 from .expand import expand
 from .intern import intern_compiled, intern_sorted, intern_unsorted
 from .packed import PackedTables
-from .product import DEFAULT_MAX_STATES, Product
+from .product import Product
 from .stategraph import StateGraph
 from .statetable import CodeTable
 
 __all__ = ["EdgeFilter", "explore"]
 
 _CHUNK = 1 << 19                 # frontier rows expanded together (bounds the temporary arrays)
+_CHUNK_EDGES = 1 << 21           # edges expanded together, at most (bounds them for wide products)
+_CHUNK_SECONDS = 0.25            # [s] a chunk's expected time under a time limit, at most
 JIT_EDGES = 1 << 16              # chunks with this many edges are interned by compiled code
 
 # (tables, the chunk's packed states, edge rows, actions, ERROR machines) -> which edges to follow
@@ -32,7 +36,8 @@ def explore(
     product: Product,
     *,
     record_edges: bool = True,
-    max_states: int = DEFAULT_MAX_STATES,
+    max_states: int | None = None,
+    limits: Limits | None = None,
     on_progress: Callable[[int, int, int], None] | None = None,
     edge_filter: EdgeFilter | None = None,
 ) -> StateGraph:
@@ -40,18 +45,20 @@ def explore(
 
     New states are numbered in LTSA's BFS queue order: within a layer by their first incoming edge,
     edges ordered by (source, tau and hidden actions first, action, LTSA's alternative order). Raises
-    StateExplosionError past `max_states`; `on_progress(states, transitions, depth)` after each layer.
+    StateExplosionError past the limits (`limits`, default the record in force, with `max_states` if
+    given), looked at before every chunk of the frontier; `on_progress(states, transitions, depth)`
+    after each layer.
     `edge_filter(tables, codes, rows, actions, errors)` -> a mask of the edges to follow (a reduced search,
     analysis/por.py); states without any successor are found before it applies.
     """
-    from . import budget
-
-    t = PackedTables(product)
+    limits = (limits or active()).with_states(max_states)
+    max_states = limits.max_states
+    t = PackedTables(product, limits)
     table = CodeTable(t.n_words)
     n_trans = 0
 
-    def spent(extra: int) -> None:  # the memory budget, checked before each large allocation
-        budget.check(product.name, product.span,
+    def spent(extra: int) -> None:  # the memory budget and the clock, before each large allocation
+        limits.check(product.name, product.span,
                      f"{table.n:,} states reached, {n_trans:,} transitions", extra)
 
     table.on_grow = spent
@@ -65,9 +72,12 @@ def explore(
     first_error: tuple[int, int] | None = None
     es, ea, ed = [], [], []
     lo, hi = 0, 1
+    chunks = _Chunks(limits)
     while lo < hi:
-        for c0 in range(lo, hi, _CHUNK):
-            c1 = min(hi, c0 + _CHUNK)
+        c1 = lo
+        while c1 < hi:
+            c0, c1 = c1, min(hi, c1 + chunks.rows())
+            began = time.monotonic()
             codes = table.codes[c0:c1]
             # expanding makes the chunk's edges and a few copies: the budget must hold them, as
             # estimated from the previous chunk's bytes per frontier row
@@ -110,6 +120,7 @@ def explore(
                     product.span or Span.unknown(),
                     hint="raise --max-states, or compose smaller parts and hide or minimise them",
                 )])
+            chunks.measured(c1 - c0, len(rows), time.monotonic() - began)
             if err_rows is not None:
                 bad_src, bad_act, bad_err, fresh = err_rows
                 if first_error is None:
@@ -137,3 +148,30 @@ def explore(
         edge_act=cat(ea, np.int16) if record_edges else None,
         edge_dst=cat(ed, np.int32) if record_edges else None,
     )
+
+
+class _Chunks:
+    """The size of the next chunk of the frontier: at most _CHUNK rows and about _CHUNK_EDGES edges,
+    and under a time limit about _CHUNK_SECONDS of work, so the clock and the memory are looked at
+    often enough however wide the product (the states' numbering does not depend on the chunks)."""
+
+    def __init__(self, limits: Limits) -> None:
+        self.timed = limits.deadline is not None
+        self.edges_per_row = 0.0     # the most seen
+        self.seconds_per_edge = 0.0  # the last measured on a chunk of some size
+
+    def rows(self) -> int:
+        """Rows to expand next."""
+        edges = float(_CHUNK_EDGES)
+        if self.timed and self.seconds_per_edge > 0:
+            edges = min(edges, _CHUNK_SECONDS / self.seconds_per_edge)
+        if self.edges_per_row <= 0:
+            return _CHUNK
+        return int(max(1, min(_CHUNK, edges // self.edges_per_row)))
+
+    def measured(self, rows: int, edges: int, seconds: float) -> None:
+        """A chunk of `rows` rows gave `edges` edges in `seconds`."""
+        if edges:
+            self.edges_per_row = max(self.edges_per_row, edges / rows)
+        if edges >= 4096:  # (a smaller chunk's time is mostly overhead)
+            self.seconds_per_edge = seconds / edges

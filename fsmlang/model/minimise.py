@@ -20,9 +20,11 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Iterator, Sequence
 
+from ..limits import active
 from .lts import ERROR, LTS, ltsa_reachable_order
 
 TAU_INDEX = 0
+_CHECK_EVERY = (1 << 12) - 1  # the limits in force are looked at every 4,096 states
 # Private action index used while refining: marks END states so they never merge with STOP.
 END_MARK = -2
 
@@ -80,7 +82,10 @@ def saturate(adj: Adjacency) -> Adjacency:
     """The observational relation: s =a=> t iff s tau* a tau* t (a visible), s =tau=> t iff s tau* t."""
     closure = _tau_closures(adj)
     sat: Adjacency = []
+    limits = active()
     for s in range(len(adj)):
+        if not s & _CHECK_EVERY:  # saturation can grow quadratically: the memory and the clock
+            limits.check("minimisation", None, f"{s:,} of {len(adj):,} states saturated")
         moves: set[tuple[int, int]] = {(TAU_INDEX, t) for t in closure[s]}
         for u in closure[s]:
             if u == ERROR:
@@ -140,10 +145,13 @@ def refinement_rounds(adj: Adjacency, end_states=frozenset()) -> Iterator[list[i
     cls = [0] * n
     count = 1
     yield cls
+    limits = active()
     while True:
         sig_ids: dict[tuple, int] = {}
         new = [0] * n
         for s in range(n):
+            if not s & _CHECK_EVERY:
+                limits.check_time("minimisation", None, f"refining {count:,} classes of {n:,} states")
             sig = frozenset((a, cls[d] if d >= 0 else ERROR) for a, d in adj[s])
             if s in end_states:
                 sig = sig | {(END_MARK, 0)}
@@ -243,7 +251,10 @@ def determinise(lts: LTS) -> LTS:
     index = {subsets[0]: 0}
     d_adj: Adjacency = []
     i = 0
+    limits = active()
     while i < len(subsets):  # breadth first: subsets numbered in order of discovery
+        if not i & _CHECK_EVERY:  # the subsets can grow exponentially: the memory and the clock
+            limits.check(f"determinising {lts.name}", lts.span, f"{len(subsets):,} subsets made")
         by_action: dict[int, set[int]] = {}
         for s in subsets[i]:
             for a, d in adj[s]:

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..limits import Limits
 from .naming import component_state_names
 from .product import Product
 
@@ -35,7 +36,8 @@ class LocalMoves:
 class PackedTables:
     """Integer tables for a product: global actions, participants, radix packing, END rule, priority."""
 
-    def __init__(self, product: Product):
+    def __init__(self, product: Product, limits: Limits | None = None):
+        """The tables of `product`; `limits` (if given) has its clock looked at per component."""
         comps = product.components
         self.k = len(comps)
         self.actions = product.actions
@@ -55,6 +57,9 @@ class PackedTables:
         # Per global action, the participating components' tables (tau: every component with a tau).
         self.local: list[list[LocalMoves]] = [[] for _ in range(self.n_actions)]
         for i, c in enumerate(comps):
+            if limits is not None:
+                limits.check_time(product.name, product.span,
+                                  f"packing the tables of {i:,} of {self.k:,} components")
             gmap = np.array([index[a] for a in c.actions], dtype=np.int64)
             tr = np.array(c.transitions, dtype=np.int64).reshape(-1, 3)
             ga = gmap[tr[:, 1]] if len(tr) else np.zeros(0, dtype=np.int64)

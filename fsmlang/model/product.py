@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Span
+from ..limits import DEFAULT_MAX_STATES  # (re-exported: the one default is fsmlang.limits')
 from .lts import LTS, TAU
 
 if TYPE_CHECKING:
@@ -16,7 +17,6 @@ if TYPE_CHECKING:
 
 __all__ = ["DEFAULT_MAX_STATES", "Product"]
 
-DEFAULT_MAX_STATES = 50_000_000  # about 2.5 GiB of tables at the worst: safe on a 24 GiB machine
 
 
 @dataclass(frozen=True, eq=False)

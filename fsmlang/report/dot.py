@@ -114,16 +114,26 @@ def render_with_graphviz(dot_text: str, fmt: str) -> bytes | None:
     """Run Graphviz `dot -T<fmt>` on the text; None when Graphviz is not installed.
 
     Raises RuntimeError with Graphviz's own message when it rejects the input, UsageError when the
-    layout takes longer than it is worth.
+    layout takes longer than it is worth, StateExplosionError when it runs past the time limit in
+    force (fsmlang.limits: Graphviz is stopped at the deadline).
     """
+    from ..limits import active
+
     exe = shutil.which("dot")
     if exe is None:
         return None
+    limits = active()
+    limits.check_time("drawing", None, "before Graphviz laid the graph out")
+    left = limits.seconds_left()
+    timeout = _DOT_TIMEOUT if left is None else max(0.01, min(_DOT_TIMEOUT, left))
     try:
         proc = subprocess.run([exe, f"-T{fmt}"], input=dot_text.encode("utf-8"), capture_output=True,
-                              timeout=_DOT_TIMEOUT, check=False)
+                              timeout=timeout, check=False)
     except subprocess.TimeoutExpired:
         from ..diagnostics import UsageError
+
+        if timeout < _DOT_TIMEOUT:  # stopped at the deadline
+            raise limits.out_of_time("drawing", None, "Graphviz was laying the graph out") from None
 
         raise UsageError(f"Graphviz gave up laying this graph out after {_DOT_TIMEOUT} s; draw less "
                          "of it (--components, --minimise weak, --expose, --trace)") from None

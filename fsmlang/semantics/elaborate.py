@@ -16,6 +16,7 @@ from itertools import accumulate, chain, islice
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Span, did_you_mean, warning
+from ..limits import active
 from ..model.lts import ERROR, LTS, TAU, LazyMapping, ltsa_reachable_order, unique_state_names
 from ..syntax import ast as A
 from . import scope as _scope
@@ -145,8 +146,9 @@ class SequentialCompiler:
         self.scope = Scope(program.globals, params, {})
         self.name = instance_name
         self.m = _Machine()
+        limits = active()  # a state bound asked for bounds elaboration too
         self.m.budget = _Budget(instance_name, pdef.name_span,
-                                getattr(program, "max_states", None) or DEFAULT_MAX_ELABORATION)
+                                limits.max_states if limits.states_given else DEFAULT_MAX_ELABORATION)
         # references to undefined states, one entry per place in the text:
         # (first state named, count, whether the name itself is undefined)
         self._undefined: dict[Span, list] = {}

@@ -16,6 +16,7 @@ from ..diagnostics import (
     did_you_mean,
     error,
 )
+from ..limits import Limits, active, within
 from ..model.lts import LTS
 from ..syntax import ast as A
 from .elaborate import SequentialCompiler, instance_name, parameter_values
@@ -78,7 +79,6 @@ class Program:
     unreachable: dict[str, list[tuple[str, Span | None]]] = field(default_factory=dict)
     _cache: dict = field(default_factory=dict)
     _in_progress: dict = field(default_factory=dict)  # an ordered set: the instances being built
-    max_states: int | None = None  # bounds elaboration too (None: DEFAULT_MAX_STATES and memory)
 
     # ---- building ---------------------------------------------------------------------------------
     @staticmethod
@@ -226,7 +226,7 @@ class Program:
                         span: Span | None = None) -> LTS:
         """The LTS of a sequential process definition, with its suffix operators and modifiers
         (an imported process, or a constraint / ltl_property built from its formula, too)."""
-        key = ("process", name, args)
+        key = ("process", active().key(), name, args)  # (made within those limits)
         if key in self._cache:
             return self._cache[key]
         if name not in self.processes:
@@ -392,7 +392,7 @@ class Program:
         if name not in self.composites:
             raise KeyError(name)
         cdef = self.composites[name]
-        key = ("system", name, args)
+        key = ("system", active().key(), name, args)
         if key in self._cache:
             return self._cache[key]
         params = parameter_values(cdef, args, Scope(self.globals), span or cdef.span)
@@ -416,18 +416,23 @@ class Program:
 
     def compile(self, name: str, args: tuple[Value, ...] | None = None, *,
                 span: Span | None = None, max_states: int | None = None) -> LTS:
-        """The LTS of any process or composite (a composite is composed and materialised)."""
-        from ..model.compose import DEFAULT_MAX_STATES, explore, materialise
+        """The LTS of any process or composite (a composite is composed and materialised), within
+        the limits in force (fsmlang.limits), with `max_states` as their state bound if given."""
+        limits = active().with_states(max_states)
+        with within(limits):
+            return self._compiled(name, args, span, limits)
 
-        if max_states is not None:
-            self.max_states = max_states
+    def _compiled(self, name: str, args: tuple[Value, ...] | None, span: Span | None,
+                  limits: Limits) -> LTS:
+        from ..model.compose import explore, materialise
+
         if name not in self.composites and name in self.process_names():
             return self.compile_process(name, args, span)
-        key = ("lts", name, args)
+        key = ("lts", limits.key(), name, args)
         if key in self._cache:
             return self._cache[key]
         product = self._product(name, args, span)
-        graph = explore(product, record_edges=True, max_states=max_states or DEFAULT_MAX_STATES)
+        graph = explore(product, record_edges=True, limits=limits)
         lts = materialise(graph, product.name)
         cdef = self.composites.get(name)
         if cdef is not None:

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from fsmlang.analysis.ltl import _Product, check_ltl
 from fsmlang.analysis.symbolic import symbolic_check
 from fsmlang.check import check_file
+from fsmlang.limits import Limits
 from fsmlang.model import formulas as F
 from fsmlang.model.buchi import buchi_automaton
 from fsmlang.model.compose import parallel
@@ -32,7 +33,7 @@ def accepted_by_explicit_product(system, formula, fluents, finding) -> bool:
     from scipy.sparse.csgraph import connected_components
 
     ba = buchi_automaton(F.Not(formula))
-    prod = _Product(system, ba, fluents, 10**6)
+    prod = _Product(system, ba, fluents, Limits(max_states=10**6))
     index = {name: i for i, name in enumerate(prod.names)}
     succ = defaultdict(list)
     for s, d, a in zip(prod.src.tolist(), prod.dst.tolist(), prod.edge_act):

@@ -13,7 +13,7 @@ import pytest
 from fsmlang.cli import main
 from fsmlang.commands._output import check_render_memory
 from fsmlang.diagnostics import StateExplosionError
-from fsmlang.model import budget
+from fsmlang.limits import Limits, resident, within
 
 HUGE = "P = (a -> b -> P).\n||S = forall[i:1..30] p[i]:P.\n"  # 2^30 states, none shared
 RANGE = "range R = 0..100000000\nP = (a[i:R] -> P).\n"
@@ -38,7 +38,7 @@ def test_max_states_stops_every_verb(tmp_path, monkeypatch, capsys, verb):
 
 @pytest.mark.parametrize("verb", sorted(VERBS))
 def test_the_memory_budget_stops_every_verb_without_max_states(tmp_path, monkeypatch, capsys, verb):
-    limit = budget.resident() + 150 * 2 ** 20
+    limit = resident() + 150 * 2 ** 20
     code, text = _run(tmp_path, monkeypatch, capsys, HUGE, verb, *VERBS[verb],
                       "--max-memory", str(limit))
     assert code == 2
@@ -70,13 +70,8 @@ def test_rendering_past_the_budget_is_refused_before_the_text_is_built():
     from fsmlang import compile_lts
 
     lts = compile_lts("P = (a -> b -> P).\n||S = forall[i:1..8] p[i]:P.\n")
-    old = budget._state["max_memory"]
-    budget.set_max_memory(budget.resident() + 1000)
-    try:
-        with pytest.raises(StateExplosionError) as info:
-            check_render_memory(lts, "json", "s.fsp")
-    finally:
-        budget.set_max_memory(old)
+    with within(Limits(max_memory=resident() + 1000)), pytest.raises(StateExplosionError) as info:
+        check_render_memory(lts, "json", "s.fsp")
     d = info.value.diagnostics[0]
     assert d.message.startswith("S: writing its 256 states and 2,048 transitions as json needs about "
                                 "1012.5 KiB more, past the memory budget of ")
@@ -90,13 +85,8 @@ def test_materialising_past_the_budget_is_refused_before_the_tuples_are_made():
 
     system = load("P = (a -> b -> P).\n||S = forall[i:1..12] p[i]:P.\n").program.system("S")
     graph = explore(system, record_edges=True, max_states=10 ** 6)
-    old = budget._state["max_memory"]
-    budget.set_max_memory(budget.resident() + 2 ** 20)
-    try:
-        with pytest.raises(StateExplosionError) as info:
-            materialise(graph)
-    finally:
-        budget.set_max_memory(old)
+    with within(Limits(max_memory=resident() + 2 ** 20)), pytest.raises(StateExplosionError) as info:
+        materialise(graph)
     assert info.value.diagnostics[0].message.startswith(
         "S: the state space needs more than the memory budget of ")
     assert info.value.diagnostics[0].message.endswith(

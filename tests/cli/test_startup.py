@@ -46,7 +46,7 @@ PARSING_MAY_IMPORT: set[str] = set()
 ALLOWED_FSMLANG = {
     "fsmlang", "fsmlang._version", "fsmlang.config", "fsmlang.rules", "fsmlang.records",
     "fsmlang.cli", "fsmlang.commands", "fsmlang.commands.check", "fsmlang.check",
-    "fsmlang.diagnostics", "fsmlang.loading", "fsmlang.fileio", "fsmlang.explored",
+    "fsmlang.diagnostics", "fsmlang.loading", "fsmlang.fileio", "fsmlang.explored", "fsmlang.limits",
     "fsmlang.syntax", "fsmlang.syntax.ast", "fsmlang.syntax.parser", "fsmlang.syntax.source",
     "fsmlang.syntax.closing",
     "fsmlang.semantics", "fsmlang.semantics.program", "fsmlang.semantics.elaborate",

@@ -12,6 +12,7 @@ import pytest
 
 from fsmlang.cli import main
 from fsmlang.diagnostics import StateExplosionError
+from fsmlang.limits import Limits
 from fsmlang.model import budget
 
 HUGE = "P = (a -> b -> P).\n||S = forall[i:1..30] p[i]:P.\n"  # 2^30 states, none shared
@@ -52,14 +53,10 @@ def test_a_time_limit_is_a_positive_number_of_seconds(tmp_path, monkeypatch, cap
 
 
 def test_check_time_raises_only_past_the_deadline():
-    budget.set_time_limit(60)
-    try:
-        budget.check_time("S", None, "now")  # well before the deadline: nothing
-        budget.set_time_limit(0.001)
-        time.sleep(0.01)
-        with pytest.raises(StateExplosionError) as e:
-            budget.check_time("S", None, "3 states")
-        assert e.value.diagnostics[0].message == "S: stopped at the time limit of 0.001 s (3 states)"
-    finally:
-        budget.set_time_limit(None)
-    budget.check_time("S", None, "no limit")
+    Limits.starting_now(time_limit=60).check_time("S", None, "now")  # well before: nothing
+    late = Limits.starting_now(time_limit=0.001)
+    time.sleep(0.01)
+    with pytest.raises(StateExplosionError) as e:
+        late.check_time("S", None, "3 states")
+    assert e.value.diagnostics[0].message == "S: stopped at the time limit of 0.001 s (3 states)"
+    Limits().check_time("S", None, "no limit")

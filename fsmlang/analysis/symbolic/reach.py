@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from ...diagnostics import Span, StateExplosionError, UsageError, error
+from ...limits import Limits, active, resident
 from ...model.lts import LTS
 from ...model.naming import component_state_names
 from .backend import Manager
@@ -66,12 +67,14 @@ class _Search:
     """One run of the symbolic BFS over a fixed composition."""
 
     def __init__(self, components: Sequence[LTS], max_nodes: int | None, want_trace: bool,
-                 backend: str | None, max_memory: int | None, long_names: bool = False):
+                 backend: str | None, max_memory: int | None, long_names: bool = False,
+                 limits: Limits | None = None):
         self.components = tuple(components)
         # the composite's names for local states, as the explicit engine gives them (model.naming);
         # a lone component is the process itself and keeps its own names
         long = long_names or len(self.components) == 1
         self.local_names = [component_state_names(c, long) for c in self.components]
+        self.limits = limits or active()
         self.max_nodes = max_nodes
         self.want_trace = want_trace
         self.mgr = Manager(backend, max_memory)
@@ -82,6 +85,7 @@ class _Search:
         self.layers: list[Any] = []
         self.reach = self.mgr.false
         self.depth = 0
+        self.layer_done = True  # the state bound was looked at since the last layer was added
 
     # ---- limits ------------------------------------------------------------------------------
     def states_so_far(self) -> int:
@@ -91,11 +95,14 @@ class _Search:
         return reached - max(0, ends - 1)
 
     def guard(self) -> None:
-        """Raise StateExplosionError when the manager holds more nodes than allowed, or past the
-        time limit (between BDD operations: CUDD's own steps are not interrupted)."""
-        from ...model import budget
-
-        budget.check_time("symbolic search", None, f"after {self.depth + 1} BFS layers")
+        """Raise StateExplosionError when the manager holds more nodes than allowed, past the time
+        limit or the memory budget (between BDD operations: CUDD's own steps are not interrupted),
+        or, with a state bound asked for, past it at the end of a layer."""
+        self.limits.check("symbolic search", None, f"after {self.depth + 1} BFS layers")
+        if self.limits.states_given and self.rel is not None and not self.layer_done:
+            self.layer_done = True
+            self.limits.check_states("symbolic search", None, self.states_so_far(),
+                                     f"after {self.depth + 1} BFS layers")
         if self.max_nodes is None:
             return
         nodes = self.mgr.live_nodes()
@@ -164,6 +171,7 @@ class _Search:
             self.reach |= new
             frontier = new
             self.depth += 1
+            self.layer_done = False
             self.guard()
 
     # ---- traces ------------------------------------------------------------------------------
@@ -230,6 +238,16 @@ class _Search:
         return total
 
 
+def _bounds(limits: Limits, max_nodes: int | None, max_memory: int | None) -> tuple[int | None, int | None]:
+    """(node bound, CUDD's memory cap): the arguments, else the limits' (CUDD gets what the memory
+    budget leaves when one was given; else its own default)."""
+    if max_nodes is None:
+        max_nodes = limits.max_nodes
+    if max_memory is None and limits.max_memory is not None:
+        max_memory = max(limits.max_memory - resident(), 32 * 2 ** 20)
+    return max_nodes, max_memory
+
+
 def symbolic_check(
     components: Sequence[LTS],
     *,
@@ -243,6 +261,7 @@ def symbolic_check(
     ltl: Sequence[tuple[Any, ...]] = (),
     fluents: Mapping[str, Any] | None = None,
     long_names: bool = False,
+    limits: Limits | None = None,
 ) -> SymbolicResult:
     """Reachable states, deadlock and ERROR of `||components`, found with BDDs.
 
@@ -253,7 +272,9 @@ def symbolic_check(
     runs too; `visible(label)` says which labels hiding keeps (default: all). Each (name, formula)
     or (name, formula, span: where its errors are placed) of `ltl` is checked with `fluents` as
     the explicit engine checks it (symbolic/ltl.py), on the unhidden composition. State names are
-    the explicit engine's (the components' long, path-like names with `long_names`).
+    the explicit engine's (the components' long, path-like names with `long_names`). `limits`
+    (default: the record in force) gives the node bound, the memory cap and the deadline where the
+    arguments do not, and its state bound, when one was asked for, stops the search too.
     """
     components = tuple(components)
     if not components:
@@ -263,7 +284,9 @@ def symbolic_check(
             raise UsageError(f"symbolic_check: component {i} is a {type(c).__name__}, not an LTS")
     if max_nodes is not None and max_nodes <= 0:
         raise UsageError(f"symbolic_check: max_nodes must be positive, got {max_nodes}")
-    search = _Search(components, max_nodes, want_trace, backend, max_memory, long_names)
+    limits = limits or active()
+    max_nodes, max_memory = _bounds(limits, max_nodes, max_memory)
+    search = _Search(components, max_nodes, want_trace, backend, max_memory, long_names, limits)
     with search.memory_capped():
         dead_hit, err_hit = search.run()
 

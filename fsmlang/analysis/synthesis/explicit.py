@@ -10,9 +10,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ...limits import Limits, active
 from ...model.explore import explore
 from ...model.lts import LTS
-from ...model.product import DEFAULT_MAX_STATES, Product
+from ...model.product import Product
 from ...model.stategraph import StateGraph
 
 
@@ -20,9 +21,13 @@ class ExplicitArena:
     """The game of the composition of `components`; `controllable[g]` for each global action g."""
 
     def __init__(self, components: Sequence[LTS], controllable: frozenset[str], name: str,
-                 max_states: int = DEFAULT_MAX_STATES):
+                 limits: Limits | None = None):
+        """The game, explored within `limits` (default: the record in force), whose clock every
+        fixpoint step looks at too."""
+        self.limits = limits or active()
+        self.name = name
         self.graph: StateGraph = explore(Product(tuple(components), name), record_edges=True,
-                                         max_states=max_states)
+                                         limits=self.limits)
         self.components = tuple(components)
         g = self.graph
         self.n = n = g.n_reached
@@ -58,7 +63,8 @@ class ExplicitArena:
         return a & ~b
 
     def same(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """Whether two sets are equal."""
+        """Whether two sets are equal (each fixpoint's step: the clock is looked at)."""
+        self.limits.check_time(f"synthesis of {self.name}", None, f"a fixpoint over {self.n:,} states")
         return bool(np.array_equal(a, b))
 
     def holds_at_init(self, x: np.ndarray) -> bool:

@@ -17,6 +17,7 @@ from ...semantics.scope import Scope, set_values
 from ...syntax import ast as A
 
 if TYPE_CHECKING:
+    from ...limits import Limits
     from ...model.lts import LTS
     from ...semantics.program import Program
     from .goal import Goal
@@ -133,18 +134,20 @@ def _temporal(formula, propositional) -> str | None:
     return None
 
 
-def solve(program: Program, name: str, engine: str = "explicit") -> SynthesisResult:
-    """The synthesis result of the controller `name` (cached per engine)."""
-    from ...model.product import DEFAULT_MAX_STATES
+def solve(program: Program, name: str, engine: str = "explicit",
+          limits: Limits | None = None) -> SynthesisResult:
+    """The synthesis result of the controller `name` within `limits` (default: the record in
+    force), cached per engine and limits."""
+    from ...limits import active
     from .solve import synthesise
 
-    key = ("synthesis", name, engine)
+    limits = limits or active()
+    key = ("synthesis", name, engine, limits.key())
     if key not in program._cache:
         cdef = program.controllers[name]
         env = environment(program, cdef)
         goal = lower_goal(program, cdef, env)
-        program._cache[key] = synthesise(env, goal, name=name, engine=engine,
-                                         max_states=DEFAULT_MAX_STATES)
+        program._cache[key] = synthesise(env, goal, name=name, engine=engine, limits=limits)
     return program._cache[key]
 
 

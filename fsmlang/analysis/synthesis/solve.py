@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 
 from ...diagnostics import FsmlangError, Span, error
+from ...limits import Limits, active
 from ...model.lts import LTS, unique_state_names
-from ...model.product import DEFAULT_MAX_STATES
 from ..ltl import Atom, Fluent
 from . import fixpoint
 from .goal import Goal, evaluate
@@ -138,8 +138,10 @@ def _atoms(formula) -> list[str]:
 
 
 def synthesise(environment: Sequence[LTS], goal: Goal, *, name: str | None = None,
-               engine: str = "explicit", max_states: int = DEFAULT_MAX_STATES) -> SynthesisResult:
-    """The controller `name` for `environment` under `goal`, or why none exists.
+               engine: str = "explicit", max_states: int | None = None,
+               limits: Limits | None = None) -> SynthesisResult:
+    """The controller `name` for `environment` under `goal`, or why none exists, within the limits
+    (`limits`, default the record in force, with `max_states` if given).
 
     >>> from fsmlang.model.lts import lts_from_labelled
     >>> env = lts_from_labelled("ENV", ["A", "B"], [(0, "go", 1), (1, "fail", -1), (1, "back", 0)])
@@ -147,14 +149,15 @@ def synthesise(environment: Sequence[LTS], goal: Goal, *, name: str | None = Non
     >>> r.realisable, r.controller.n_states, [a for _, a, _ in r.controller.iter_labelled()]
     (True, 1, [])
     """
+    limits = (limits or active()).with_states(max_states)
     if engine == "symbolic":
         from .symbolic import synthesise_symbolic
 
-        return synthesise_symbolic(environment, goal, name=name, max_states=max_states)
+        return synthesise_symbolic(environment, goal, name=name, limits=limits)
     components, fluents = game_components(environment, goal)
     from .explicit import ExplicitArena
 
-    arena = ExplicitArena(components, goal.controllable, name or goal.name, max_states)
+    arena = ExplicitArena(components, goal.controllable, name or goal.name, limits)
     n_observers = len(fluents)
     values = _fluent_vectors(arena, len(components) - n_observers, fluents)
     return _solve(arena, goal, values, name or goal.name, len(environment),

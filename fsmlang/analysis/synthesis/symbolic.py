@@ -10,8 +10,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from ...limits import Limits, active
 from ...model.lts import ERROR, LTS
-from ...model.product import DEFAULT_MAX_STATES, Product
+from ...model.product import Product
 from ..symbolic.reach import _Search
 from .goal import Goal
 
@@ -19,9 +20,13 @@ from .goal import Goal
 class SymbolicArena:
     """The reachable game of the composition of `components`, its sets and predecessors as BDDs."""
 
-    def __init__(self, components: Sequence[LTS], controllable: frozenset[str]):
+    def __init__(self, components: Sequence[LTS], controllable: frozenset[str],
+                 limits: Limits | None = None):
+        """The game within `limits` (default: the record in force), its clock looked at per step."""
         self.components = tuple(components)
-        search = _Search(self.components, None, False, None, None)
+        self.limits = limits or active()
+        search = _Search(self.components, self.limits.max_nodes, False, None, None,
+                         limits=self.limits)
         search.run()
         self.mgr, self.enc, self.rel = search.mgr, search.enc, search.rel
         mgr = self.mgr
@@ -44,7 +49,9 @@ class SymbolicArena:
         return a & ~b
 
     def same(self, a: Any, b: Any) -> bool:
-        """Whether two sets are equal (canonical BDDs: one node each)."""
+        """Whether two sets are equal (canonical BDDs: one node each); each fixpoint's step, so the
+        clock is looked at."""
+        self.limits.check_time("symbolic synthesis", None, "a fixpoint over the game")
         return a == b
 
     def holds_at_init(self, x: Any) -> bool:
@@ -130,7 +137,7 @@ class SymbolicArena:
 
 
 def synthesise_symbolic(environment: Sequence[LTS], goal: Goal, *, name: str | None = None,
-                        max_states: int = DEFAULT_MAX_STATES):
+                        max_states: int | None = None, limits: Limits | None = None):
     """`synthesise` on BDDs: the same verdict, regions and controller as the explicit engine.
 
     A counter-strategy is made concrete on the explicit game (a trace needs explicit states anyway).
@@ -138,8 +145,9 @@ def synthesise_symbolic(environment: Sequence[LTS], goal: Goal, *, name: str | N
     from . import solve
     from .trackers import fluent_values
 
+    limits = (limits or active()).with_states(max_states)
     components, fluents = solve.game_components(environment, goal)
-    arena = SymbolicArena(components, goal.controllable)
+    arena = SymbolicArena(components, goal.controllable, limits)
     first = len(components) - len(fluents)
     values = {}
     for k, (fname, fluent) in enumerate(fluents.items()):
@@ -148,6 +156,6 @@ def synthesise_symbolic(environment: Sequence[LTS], goal: Goal, *, name: str | N
     named = len(environment)  # states are named after the environment's, as the simulator binds them
     result = solve._solve(arena, goal, values, name or goal.name, named, "symbolic", explain=False)
     if not result.realisable:
-        explicit = solve.synthesise(environment, goal, name=name, max_states=max_states)
+        explicit = solve.synthesise(environment, goal, name=name, limits=limits)
         result.counter = explicit.counter
     return result
