@@ -81,6 +81,7 @@ def _ltsa_numbering(graph: StateGraph) -> tuple[np.ndarray, np.ndarray, np.ndarr
 # [bytes] the peak memory materialising one transition takes (its tuple, its share of the state names
 # and the numpy temporaries): 317 measured on the 4,718,592 transitions of 2^18 interleaved states
 LTS_BYTES_PER_TRANSITION = 330
+_TUPLE_ROWS = 1 << 18  # transitions made into tuples at once
 
 
 def materialise(graph: StateGraph, name: str | None = None) -> LTS:
@@ -89,25 +90,34 @@ def materialise(graph: StateGraph, name: str | None = None) -> LTS:
 
     if graph.edge_src is None:
         raise ValueError("materialise needs a StateGraph explored with record_edges=True")
-    from . import budget
+    from ..limits import active
 
+    limits = active()
     product = graph.product
     n_edges = len(graph.edge_src)
+    doing = f"{len(graph.codes):,} states and {n_edges:,} transitions to build as an LTS"
     # the LTS holds its transitions as Python tuples: the budget covers them before they are made
-    budget.check(product.name, product.span, f"{len(graph.codes):,} states and {n_edges:,} "
-                 "transitions to build as an LTS", LTS_BYTES_PER_TRANSITION * n_edges)
+    limits.check(product.name, product.span, doing, LTS_BYTES_PER_TRANSITION * n_edges)
     t = graph.tables
     number, src, act, dst, n = _ltsa_numbering(graph)
+    limits.check_time(product.name, product.span, doing)  # (and between the steps below)
     old_of = np.full(n, -1, dtype=np.int64)
     old_of[number[::-1]] = np.arange(len(number))[::-1]  # the smallest old id of each new number
     cols = [np.asarray(t.names[i], dtype=object)[t.decode(graph.codes[old_of], i)] for i in range(t.k)]
     names = ["(" + ",".join(parts) + ")" for parts in zip(*cols)] if t.k > 1 else [str(x) for x in cols[0]]
+    limits.check_time(product.name, product.span, doing)
     ns = number[src]
     nd = np.where(dst >= 0, number[np.maximum(dst, 0)], ERROR)
     trip = np.unique(np.stack([ns, act.astype(np.int64), nd], axis=1), axis=0)
     ends = frozenset(int(number[e]) for e in graph.ends[:1].tolist())
-    lts = LTS(name or product.name, tuple(names), t.actions, tuple(map(tuple, trip.tolist())), ends,
-              span=product.span)
+    made: list[tuple[int, int, int]] = []
+    for c0 in range(0, len(trip), _TUPLE_ROWS):  # in slices, the clock looked at between them
+        limits.check_time(product.name, product.span, doing)
+        made.extend(map(tuple, trip[c0:c0 + _TUPLE_ROWS].tolist()))
+    transitions = tuple(made)
+    del made
+    limits.check_time(product.name, product.span, doing)
+    lts = LTS(name or product.name, tuple(names), t.actions, transitions, ends, span=product.span)
     if product.hidden is not None:
         lts = ops.interface(lts, product.hidden) if product.expose else ops.hide(lts, product.hidden)
     return lts
