@@ -4,12 +4,15 @@ default), keep results.csv current in grid order after every finished run, then 
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..diagnostics import UsageError
+from ..sim.sizes import check_steps, check_sweep
+from ..sim.tasks.registry import get_task
 from .cluster import CONNECT_TIMEOUT, DEFAULT_WORKERS, Executor, ProgressBar, dask_executor
 from .grid import (
     DEFAULT_STEPS,
@@ -71,6 +74,24 @@ def _metric_names(runs: Sequence[Run]) -> set[str]:
     return names | {"social_entropy", "occupancy_entropy", "caste_entropy"}
 
 
+def _check_size(task: str, teams: Sequence[Team], sizes: Sequence[int] | None, seeds: int,
+                param_grid, at_once: int) -> None:
+    """UsageError before the grid is made when it has too many runs or its largest run (`at_once`
+    of them side by side, one per local worker) would pass the memory budget (fsmlang.sim.sizes)."""
+    info = get_task(task)
+    defaults = [info.fixed_robots or (t.total if len(t.members) > 1 else info.robots) for t in teams]
+    largest = max(sizes) if sizes else max(defaults, default=info.robots)
+    runs = max(1, len(teams)) * (len(sizes) if sizes else 1) * seeds
+    for _, values in param_grid:
+        runs *= len(values)
+    worst = dict(info.defaults())  # each numeric parameter at its largest value (the estimate grows)
+    for name, values in param_grid:
+        numbers = [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)]
+        if numbers:
+            worst[name] = max(numbers)
+    check_sweep(task, runs, largest, worst, at_once)
+
+
 def run_sweep(task: str, out_dir: str | Path, specs: Sequence[str] = (), teams: Sequence[str] = (),
               robots: str | Sequence[int] | None = None, seeds: int = 1, steps: int | None = None,
               params: Sequence[str] = (), scheduler: str | None = None,
@@ -89,11 +110,15 @@ def run_sweep(task: str, out_dir: str | Path, specs: Sequence[str] = (), teams: 
         parse_int_list("--robots", robots) if isinstance(robots, str)
         else parse_int_list("--robots", ",".join(str(r) for r in robots)))
     seeds = parse_count("--seeds", seeds)
-    steps = DEFAULT_STEPS[task] if steps is None else parse_count("--steps", steps)
+    steps = DEFAULT_STEPS[task] if steps is None else check_steps("--steps", parse_count("--steps", steps))
     param_grid = parse_params(task, params)
     swept = [n for n, _ in param_grid]  # shown in plot labels; every parameter is a column
     param_names = list(PARAMETERS[task])
-    grid = expand_grid(task, _teams(specs, teams), sizes, seeds, steps, param_grid)
+    team_list = _teams(specs, teams)
+    _check_size(task, team_list, sizes, seeds, param_grid,
+                at_once=min(workers, os.cpu_count() or 1) if executor is None and scheduler is None
+                else 1)  # (the local cluster has at most a worker per core)
+    grid = expand_grid(task, team_list, sizes, seeds, steps, param_grid)
     metric = default_metric(task) if metric is None else metric
     known = _metric_names(grid)
     if metric not in known:

@@ -16,7 +16,8 @@ from ..diagnostics import UsageError
 from ..fileio import write_atomically
 from .env import check_count, make_task
 from .render import snapshot
-from .tasks.base import load_spec
+from .sizes import MAX_FRAMES, check_run, check_steps
+from .tasks.base import TaskSim, load_spec
 from .tasks.registry import SHAPES, get_task
 
 
@@ -69,6 +70,16 @@ DEFAULT_FPS = 10  # frames per second of an animation
 MAX_DURATION = 20.0  # [s] an animation lasts the simulated time, at most this (then time-lapsed)
 
 
+def _frame_count(steps: int, fps: float, duration: float | None) -> int:
+    """How many frames an animation of the run holds, or UsageError past MAX_FRAMES."""
+    shown = min(steps * TaskSim.dt, MAX_DURATION) if duration is None else duration
+    k = max(2, round(fps * shown))
+    if k > MAX_FRAMES:
+        raise UsageError(f"--fps {fps:g} for {shown:g} s is {k:,} frames, more than the {MAX_FRAMES:,} "
+                         "an animation may hold; lower --fps or --duration")
+    return min(k, steps + 1)
+
+
 def _frame_steps(steps: int, dt: float, fps: float, duration: float | None) -> list[int]:
     """The steps an animation shows: fps * duration frames, evenly spaced in simulated time."""
     duration = min(steps * dt, MAX_DURATION) if duration is None else duration
@@ -110,6 +121,10 @@ def run_simulation(task: str, spec=None, robots: int | None = None, steps: int |
         params["shape"] = shape
     if team is not None:
         team = [(load_spec(s), int(k)) for s, k in team]
+    size = robots if robots is not None else (sum(k for _, k in team) if team else
+                                              info.fixed_robots or info.robots)
+    frames = _frame_count(steps, fps, duration) if kind in (".gif", ".mp4") else int(kind == ".png")
+    check_run("simulate", task, check_count("robots", size), {**info.defaults(), **params}, frames)
     sim = make_task(task, spec, robots, seed, team=team, **params)
     if kind == ".mp4":
         from .render import check_mp4
@@ -138,7 +153,7 @@ def _checked_arguments(default_steps: int, robots, steps, seed, shape, render_pa
         _check_finite(name, value)
     if shape is not None and shape not in SHAPES:
         raise UsageError(f"unknown formation shape {shape!r}; choose one of {', '.join(SHAPES)}")
-    steps = default_steps if steps is None else check_count("steps", steps)
+    steps = default_steps if steps is None else check_steps("--steps", check_count("steps", steps))
     seed = check_count("seed", seed, 0)
     if not fps > 0 or (duration is not None and not duration > 0):
         raise UsageError("--fps and --duration must be positive numbers")

@@ -7,6 +7,7 @@ task events (pick-ups, kicks, goals). Robots driven by different specs form sepa
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -207,22 +208,33 @@ class TaskSim(ABC):
     def random_obstacles(self, k: int, keep_clear: np.ndarray, radius: tuple[float, float],
                          clearance: float) -> np.ndarray:
         """`k` disc obstacles (x, y, r) inside the arena, each `clearance` away from `keep_clear` points."""
-        a, out = self.arena, []
-        tries = 0
-        while len(out) < k and tries < 1000 * max(1, k):
+        a = self.arena
+        # centres at least 2 r_min + clearance apart: discs of half that around them are disjoint,
+        # inside the arena grown by that half, so their area bounds how many can be placed at all
+        gap = 2 * radius[0] + clearance
+        most = int((a.x_max - a.x_min + gap) * (a.y_max - a.y_min + gap) / (math.pi * (gap / 2) ** 2))
+        if k > most:
+            raise UsageError(f"obstacles={k:,}: at most {most:,} obstacles fit in the {self.name} "
+                             f"arena (each keeps {clearance:.1f} m clear around it)")
+        placed = np.zeros((k, 3))
+        n = tries = 0
+        pts = np.asarray(keep_clear, float).reshape(-1, 2)
+        while n < k and tries < 1000 * max(1, k):
             tries += 1
             r = float(self.sense_rng.uniform(*radius))
             p = self.sense_rng.uniform([a.x_min + r + clearance, a.y_min + r + clearance],
                                        [a.x_max - r - clearance, a.y_max - r - clearance])
-            pts = np.asarray(keep_clear, float).reshape(-1, 2)
             if len(pts) and np.min(np.linalg.norm(pts - p, axis=1)) < r + clearance:
                 continue
-            if any(np.hypot(*(p - o[:2])) < r + o[2] + clearance for o in out):
+            near = placed[:n]
+            if n and bool(np.any(np.hypot(near[:, 0] - p[0], near[:, 1] - p[1])
+                                 < r + near[:, 2] + clearance)):
                 continue
-            out.append(np.array([p[0], p[1], r]))
-        if len(out) < k:
-            raise UsageError(f"only {len(out)} of {k} obstacles fit in the {self.name} arena")
-        return np.array(out).reshape(-1, 3)
+            placed[n] = (p[0], p[1], r)
+            n += 1
+        if n < k:
+            raise UsageError(f"only {n} of {k} obstacles fit in the {self.name} arena")
+        return placed
 
     # ---- hooks ---------------------------------------------------------------------------------
     @abstractmethod
