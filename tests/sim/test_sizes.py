@@ -9,8 +9,15 @@ from __future__ import annotations
 import pytest
 
 from fsmlang.cli import main
-from fsmlang.limits import Limits, within
+from fsmlang.limits import Limits, resident, within
 from fsmlang.sim.sizes import MAX_RUNS, run_bytes
+
+ROOM = 2 ** 30  # [bytes] the budget the tests give a run, on top of what this process holds already
+
+
+def _budget() -> str:
+    """--max-memory's value: ROOM more than this process (the test runner) holds now."""
+    return str(resident() + ROOM)
 
 
 def _err(capsys) -> str:
@@ -21,10 +28,9 @@ def _err(capsys) -> str:
 @pytest.mark.parametrize("args, message", [
     (["foraging", "--robots", "100000000", "--steps", "10"],
      "simulate foraging: 100,000,000 robots need about 429.2 GiB of memory, past the memory budget "
-     "of 1 GiB ("),
+     "of "),
     (["formation", "--robots", "100000", "--steps", "1"],
-     "simulate formation: 100,000 robots need about 372.7 GiB of memory, past the memory budget of "
-     "1 GiB ("),
+     "simulate formation: 100,000 robots need about 372.7 GiB of memory, past the memory budget of "),
     (["foraging", "--robots", "1000000", "--param", "attractors=1000", "--steps", "1"],
      "simulate foraging: 1,000,000 robots need about 240.3 GiB of memory"),
     (["foraging", "--robots", "2000", "--param", "obstacles=10000", "--steps", "1"],
@@ -32,7 +38,7 @@ def _err(capsys) -> str:
 ])
 def test_simulate_refuses_a_run_past_the_memory_budget(tmp_path, monkeypatch, capsys, args, message):
     monkeypatch.chdir(tmp_path)
-    assert main(["simulate", *args, "--max-memory", "1G"]) == 2
+    assert main(["simulate", *args, "--max-memory", _budget()]) == 2
     err = _err(capsys)
     assert message in err, err
     if "memory" in message:
@@ -57,7 +63,8 @@ def test_the_default_budget_is_checks(tmp_path, monkeypatch, capsys):
 ])
 def test_sweep_refuses_a_grid_past_its_bounds(tmp_path, monkeypatch, capsys, args, message):
     monkeypatch.chdir(tmp_path)
-    code = main(["sweep", "foraging", *args, "--workers", "0", "--out", "out", "--max-memory", "1G"])
+    code = main(["sweep", "foraging", *args, "--workers", "0", "--out", "out",
+                 "--max-memory", _budget()])
     assert code == 2
     assert message in _err(capsys)
     assert not (tmp_path / "out").exists()  # refused before anything was written
@@ -67,9 +74,9 @@ def test_a_sweep_counts_its_workers_runs_side_by_side(tmp_path, monkeypatch, cap
     import os
 
     monkeypatch.chdir(tmp_path)
-    robots = 2 ** 30 // run_bytes("foraging", 1, {"attractors": 10.0}) // 2 + 1000  # one fits, two not
+    robots = ROOM // run_bytes("foraging", 1, {"attractors": 10.0}) * 3 // 4  # one fits, two do not
     code = main(["sweep", "foraging", "--robots", str(robots), "--workers", "2", "--out", "out",
-                 "--max-memory", "1G"])
+                 "--max-memory", _budget()])
     if (os.cpu_count() or 1) >= 2:
         assert code == 2
         assert "(2 runs at once, one per worker)" in _err(capsys)
@@ -84,14 +91,15 @@ def test_a_sweep_counts_its_workers_runs_side_by_side(tmp_path, monkeypatch, cap
 ])
 def test_simulate_bounds_steps_and_frames(tmp_path, monkeypatch, capsys, args, message):
     monkeypatch.chdir(tmp_path)
-    assert main(["simulate", "foraging", *args, "--max-memory", "1G"]) == 2
+    assert main(["simulate", "foraging", *args, "--max-memory", _budget()]) == 2
     assert message in _err(capsys)
     assert not (tmp_path / "x.gif").exists()
 
 
 def test_a_run_within_the_budget_still_runs(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    assert main(["simulate", "foraging", "--robots", "4", "--steps", "5", "--max-memory", "1G"]) == 0
+    assert main(["simulate", "foraging", "--robots", "4", "--steps", "5",
+                 "--max-memory", _budget()]) == 0
     assert '"steps": 5' in capsys.readouterr().out
 
 
@@ -108,6 +116,6 @@ def test_the_api_reads_the_record_in_force():
     from fsmlang.diagnostics import UsageError
     from fsmlang.sim import run_simulation
 
-    with within(Limits(max_memory=2 ** 20)), pytest.raises(UsageError) as e:
+    with within(Limits(max_memory=resident() + 2 ** 20)), pytest.raises(UsageError) as e:
         run_simulation("foraging", robots=1000, steps=1)
-    assert "past the memory budget of 1 MiB" in str(e.value)
+    assert "simulate foraging: 1,000 robots need about 4.4 MiB of memory, past" in str(e.value)
