@@ -4,7 +4,7 @@ spaces stop with a positioned message before the one is spent or past the other.
 from __future__ import annotations
 
 from ..diagnostics import Span
-from ..limits import active, default_max_memory, resident
+from ..limits import active, default_max_memory, resident, total_memory
 
 
 def max_memory() -> int:
@@ -28,4 +28,5 @@ def check(name: str, span: Span | None, progress: str, extra: int = 0) -> None:
     active().check(name, span, progress, extra)
 
 
-__all__ = ["check", "check_time", "default_max_memory", "max_memory", "resident", "time_limit"]
+__all__ = ["check", "check_time", "default_max_memory", "max_memory", "resident", "time_limit",
+           "total_memory"]
