@@ -26,6 +26,8 @@ __all__ = ["EdgeFilter", "explore"]
 _CHUNK = 1 << 19                 # frontier rows expanded together (bounds the temporary arrays)
 _CHUNK_EDGES = 1 << 21           # edges expanded together, at most (bounds them for wide products)
 _CHUNK_SECONDS = 0.25            # [s] a chunk's expected time under a time limit, at most
+_MIN_CHUNK_EDGES = 1 << 16       # edges expanded together, at least (a chunk's fixed cost is paid per
+                                 # action: smaller chunks would spend the time limit on it)
 JIT_EDGES = 1 << 16              # chunks with this many edges are interned by compiled code
 
 # (tables, the chunk's packed states, edge rows, actions, ERROR machines) -> which edges to follow
@@ -164,7 +166,7 @@ class _Chunks:
         """Rows to expand next."""
         edges = float(_CHUNK_EDGES)
         if self.timed and self.seconds_per_edge > 0:
-            edges = min(edges, _CHUNK_SECONDS / self.seconds_per_edge)
+            edges = max(_MIN_CHUNK_EDGES, min(edges, _CHUNK_SECONDS / self.seconds_per_edge))
         if self.edges_per_row <= 0:
             return _CHUNK
         return int(max(1, min(_CHUNK, edges // self.edges_per_row)))
