@@ -16,7 +16,7 @@ from ..diagnostics import UsageError
 from ..fileio import write_atomically
 from .env import check_count, make_task
 from .render import snapshot
-from .sizes import MAX_FRAMES, check_run, check_steps
+from .sizes import MAX_FRAMES, check_growth, check_run, check_steps
 from .tasks.base import TaskSim, load_spec
 from .tasks.registry import SHAPES, get_task
 
@@ -194,6 +194,7 @@ def _recorded_run(sim, steps: int, kind: str | None, shown: set[int], render_pat
                 field_drawn = _draw_field(sim, Path(render_path), attracted_only=True)
         if k % 50 == 0 or k == steps:
             bar.update(k)
+            check_growth(sim.name, k)
     return _Recording(frames, recent, field_drawn)
 
 

@@ -15,8 +15,8 @@ from collections.abc import Mapping
 from ..diagnostics import UsageError
 from ..fileio import size_text
 
-__all__ = ["MAX_FRAMES", "MAX_RUNS", "MAX_STEPS", "check_run", "check_steps", "check_sweep",
-           "run_bytes"]
+__all__ = ["MAX_FRAMES", "MAX_RUNS", "MAX_STEPS", "check_growth", "check_run", "check_steps",
+           "check_sweep", "run_bytes"]
 
 MAX_STEPS = 100_000_000  # [steps] a run's length (the defaults are 3,000 to 12,000)
 MAX_RUNS = 1_000_000     # runs of one sweep's grid
@@ -74,6 +74,16 @@ def check_run(verb: str, task: str, robots: int, params: Mapping[str, object],
         f"{verb} {task}: {what} need about {size_text(need)} of memory{runs}, past the memory "
         f"budget of {size_text(limit)} ({size_text(used)} in use; --max-memory); use fewer "
         f"robots (about {fits:,} fit){', or fewer frames' if frames else ''}, or raise --max-memory")
+
+
+def check_growth(task: str, step: int) -> None:
+    """UsageError when a running simulation has grown past the memory budget (its trace grows with
+    the behaviour changes it records, which no estimate made before the run can know)."""
+    limit, used = _budget()
+    if used > limit:
+        raise UsageError(f"simulate {task}: stopped at step {step:,}: the run holds {size_text(used)}, "
+                         f"past the memory budget of {size_text(limit)} (--max-memory); use fewer "
+                         "robots or steps, or raise --max-memory")
 
 
 def check_sweep(task: str, runs: int, largest: int, params: Mapping[str, object],

@@ -119,3 +119,20 @@ def test_the_api_reads_the_record_in_force():
     with within(Limits(max_memory=resident() + 2 ** 20)), pytest.raises(UsageError) as e:
         run_simulation("foraging", robots=1000, steps=1)
     assert "simulate foraging: 1,000 robots need about 4.4 MiB of memory, past" in str(e.value)
+
+
+def test_a_run_that_grows_past_the_budget_stops_with_the_step(monkeypatch):
+    from fsmlang.diagnostics import UsageError
+    from fsmlang.sim import run_simulation, sizes
+
+    calls = []
+
+    def budget():  # before the run: room; from step 50 on: past the budget (its trace grew)
+        calls.append(1)
+        return (2 ** 30, 0) if len(calls) == 1 else (2 ** 30, 2 ** 31)
+
+    monkeypatch.setattr(sizes, "_budget", budget)
+    with pytest.raises(UsageError) as e:
+        run_simulation("foraging", robots=4, steps=200)
+    assert str(e.value).startswith("simulate foraging: stopped at step 50: the run holds 2 GiB, "
+                                   "past the memory budget of 1 GiB (--max-memory)")
