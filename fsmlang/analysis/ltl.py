@@ -58,7 +58,7 @@ from ..model.lts import ERROR, LTS
 from .findings import Finding
 
 # ---- the check -----------------------------------------------------------------------------------
-_CHECK_EVERY = (1 << 14) - 1  # the limits' clock and memory are looked at every 16,384 states
+_CHECK_EVERY = (1 << 12) - 1  # the limits' clock and memory are looked at every 4,096 states
 
 
 def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,

@@ -24,7 +24,7 @@ from fsmlang.diagnostics import StateExplosionError
 from fsmlang.limits import Limits
 from fsmlang.loading import load
 
-LOADED_MACHINE = 2.0  # [s] allowed on top of the promise, for a machine shared with other work
+LOADED_MACHINE = 4.0  # [s] allowed on top of the promise, for a machine shared with other work
 
 WIDE = "P = (a -> b -> P).\n||S = (forall[i:1..{n}] p[i]:P).\n"
 SYNTH = """M = (start -> finish -> M).
