@@ -38,6 +38,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..diagnostics import Diagnostic, Span, StateExplosionError
+from ..limits import Limits, active
 
 # The formula vocabulary lives in fsmlang.model.formulas; re-exported: the checker's public names
 from ..model.formulas import (  # noqa: F401
@@ -62,20 +63,25 @@ from ..model.lts import ERROR, LTS
 from .findings import Finding
 
 # ---- the check -----------------------------------------------------------------------------------
-DEFAULT_MAX_STATES = 2_000_000
+_CHECK_EVERY = (1 << 12) - 1  # the limits' clock and memory are looked at every 4,096 states
 
 
 def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
-              max_states: int = DEFAULT_MAX_STATES) -> Finding | None:
+              max_states: int | None = None, limits: Limits | None = None) -> Finding | None:
     """The violation of `formula` by `system` as LTSA finds it (see the module doc), or None.
+
+    The product search stops with StateExplosionError past the limits (`limits`, default the record
+    in force, with `max_states` if given): its states, the memory budget, the deadline.
 
     The finding's `trace` leads from the start to the violation; for a liveness violation `cycle`
     is a cycle in the terminal set of states the execution stays in.
     """
     from ..model.buchi import buchi_automaton
 
+    limits = (limits or active()).with_states(max_states)
     ba = buchi_automaton(Not(formula))
-    product = _Product(system, ba, fluents, max_states)
+    limits.check_time(f"LTL check of {system.name}", system.span, "its automaton made")
+    product = _Product(system, ba, fluents, limits)
     if ba.is_safety:
         hit = product.first_bad_step()
         if hit is None:
@@ -116,7 +122,7 @@ class _Product:
     is the completion: entered when no automaton move accepts the valuation, never left.
     """
 
-    def __init__(self, system: LTS, ba, fluents: Mapping[str, Fluent], max_states: int):
+    def __init__(self, system: LTS, ba, fluents: Mapping[str, Fluent], limits: Limits):
         self.system, self.ba = system, ba
         used = sorted(ba.atoms)
         fluent_names = [x for x in used if x in fluents]
@@ -146,7 +152,7 @@ class _Product:
         self.sink = ba.n_states
         # the first step, in breadth-first order, into a doomed automaton state (ERROR steps too)
         self.first_bad: tuple[int, int, int] | None = None  # (product state, action, system target)
-        self._explore((0, f0, 0), max_states)
+        self._explore((0, f0, 0), limits)
 
     def _ba_moves(self, q: int, val: int, cache: dict) -> tuple[int, ...]:
         key = (q, val)
@@ -161,7 +167,7 @@ class _Product:
             cache[key] = got
         return got
 
-    def _explore(self, start: tuple[int, int, int], max_states: int) -> None:
+    def _explore(self, start: tuple[int, int, int], limits: Limits) -> None:
         base = len(self.system.actions)
         free_moves = [(base + k, None) for k in range(len(self.free))]
         table = self.system.out_table()
@@ -174,8 +180,11 @@ class _Product:
         eact: list[int] = []
         cache: dict = {}
         doomed = self.ba.doomed
+        max_states, subject = limits.max_states, f"LTL check of {self.system.name}"
         i = 0
         while i < len(states):
+            if not i & _CHECK_EVERY:
+                limits.check(subject, self.system.span, f"{len(states):,} product states reached")
             m, f, q = states[i]
             for act, d in (*table[m], *free_moves):
                 if d is None:  # a free action: the system stays where it is
@@ -195,8 +204,10 @@ class _Product:
                         if j >= max_states:
                             raise StateExplosionError([Diagnostic(
                                 "error", "state_explosion",
-                                f"LTL check of {self.system.name}: more than {max_states} product "
-                                f"states", self.system.span or Span.unknown())])
+                                f"{subject}: more than {max_states:,} product states",
+                                self.system.span or Span.unknown(),
+                                hint="raise --max-states, or hide or minimise the parts the "
+                                     "assertion does not name")])
                         index[key] = j
                         states.append(key)
                         parent.append(i)
