@@ -160,7 +160,8 @@ def _limits(args: argparse.Namespace):
             budget.set_time_limit(old_limit)
 
 
-_OUTPUTS = {"output": "file", "render": "file", "out": "dir"}  # option dest -> kind of path
+# option dest -> kind of path
+_OUTPUTS = {"output": "file", "render": "file", "out": "dir", "trace_dir": "dir"}
 
 
 def _check_outputs(args: argparse.Namespace) -> None:

@@ -104,7 +104,8 @@ def read_limited(path: str | os.PathLike, limit: int | None = None) -> bytes:
 # ---- output ---------------------------------------------------------------------------------------
 def check_output_path(output: str | os.PathLike, inputs: Iterable[str | os.PathLike] = (),
                       *, kind: str = "file") -> None:
-    """Refuse (UsageError, exit 2) an output that names an input, or a path of the wrong kind.
+    """Refuse (UsageError, exit 2) an output that names an input, a read-only file, a path of the
+    wrong kind, or one whose missing folders cannot be made: checked before any work is done.
 
     `kind` is "file" for a report or module, "dir" for a folder of outputs.
     """
@@ -120,12 +121,45 @@ def check_output_path(output: str | os.PathLike, inputs: Iterable[str | os.PathL
         raise UsageError(f"{output}: is a directory; name a file to write")
     if kind == "dir" and out.exists() and not out.is_dir():
         raise UsageError(f"{output}: is a file; name a folder for the outputs")
-    parent = out.parent if str(out.parent) else Path(".")
-    for up in (parent, *parent.parents):
-        if up.exists():
-            if not up.is_dir():
-                raise UsageError(f"{output}: {up} is a file, not a folder")
-            break
+    if kind == "file":
+        refuse_read_only(out)
+    folders_to_make(out if kind == "dir" else out.parent, output)
+
+
+def folders_to_make(folder: str | os.PathLike, named: str | os.PathLike | None = None) -> list[Path]:
+    """The missing folders of `folder`, outermost first, which a write creates (as `mkdir -p`).
+
+    The one rule of every verb's outputs: missing folders are made, but a path that climbs (`..`)
+    out of a folder that does not exist is refused (UsageError), as is a part that is a file, so
+    a refused or failed run leaves no stray folder behind.
+    """
+    named = folder if named is None else named
+    missing: list[Path] = []
+    prefix = Path()
+    for part in Path(folder).parts:
+        prefix = prefix / part
+        if missing:
+            if part == "..":
+                raise UsageError(f"{named}: climbs out of the folder {missing[-1]}, which does not "
+                                 "exist; name the output's folder without '..'")
+            missing.append(prefix)
+        elif not prefix.exists():
+            missing.append(prefix)
+        elif not prefix.is_dir():
+            raise UsageError(f"{named}: {prefix} is a file, not a folder")
+    return missing
+
+
+def refuse_read_only(path: str | os.PathLike) -> None:
+    """UsageError (exit 2) when `path` is an existing regular file its owner made read-only: a
+    rename would replace it anyway (the folder is writable), against the owner's intent."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return
+    if stat.S_ISREG(st.st_mode) and (not st.st_mode & 0o222 or not os.access(path, os.W_OK)):
+        raise UsageError(f"{path}: is read-only; fsmlang does not replace it (make it writable, "
+                         "or write elsewhere)")
 
 
 def stale_temporaries(folder: str | os.PathLike) -> list[Path]:
@@ -183,30 +217,38 @@ def install_signal_cleanup() -> None:
 
 
 def write_atomically(path: str | os.PathLike, data: str | bytes) -> None:
-    """Write `data` to `path` via a temporary file in the same folder and an atomic rename.
+    """Write `data` to `path` so that it never holds half of it: a temporary file in the same
+    folder, then an atomic rename.
 
-    Through a symlink the link's target is rewritten (the link stays a link); an existing
-    target keeps its permissions; stale temporaries of earlier killed runs are removed first. A
-    path that names no regular file (a device such as /dev/full, a FIFO, /dev/stdout) is written
-    in place: renaming over it would replace the device node.
+    Through a symlink the link's target is rewritten (the link stays a link); an existing target
+    keeps its permissions; a read-only one is refused (UsageError); a hard-linked one is rewritten
+    in place, so every name keeps sharing it (`_rewrite_in_place`); missing folders are made by the
+    rule of `folders_to_make`; stale temporaries of earlier killed runs are removed first. A path
+    that names no regular file (a device such as /dev/full, a FIFO, /dev/stdout) is written in
+    place: renaming over it would replace the device node.
     """
     payload = data.encode("utf-8") if isinstance(data, str) else data
     try:
-        mode = os.stat(path).st_mode  # through any symlink: what the path names in the end
+        st = os.stat(path)  # through any symlink: what the path names in the end
     except OSError:
-        mode = None
-    if mode is not None and stat.S_ISDIR(mode):
+        st = None
+    if st is not None and stat.S_ISDIR(st.st_mode):
         raise UsageError(f"{path}: is a directory; name a file to write")
-    if mode is not None and not stat.S_ISREG(mode):
+    if st is not None and not stat.S_ISREG(st.st_mode):
         # a device, FIFO or /dev/stdout: written in place; a rename would replace the node itself
         with open(path, "wb") as fh:
             fh.write(payload)
         return
+    refuse_read_only(path)
     target = Path(path)
     if target.is_symlink():
         target = Path(os.path.realpath(target))
+    if st is not None and st.st_nlink > 1:
+        _rewrite_in_place(target, payload)
+        return
     folder = target.parent if str(target.parent) else Path(".")
-    folder.mkdir(parents=True, exist_ok=True)
+    for missing in folders_to_make(folder, path):
+        missing.mkdir(exist_ok=True)
     for old in stale_temporaries(folder):
         if old.name.startswith(f".{target.name}."):
             try:
@@ -240,6 +282,33 @@ def write_atomically(path: str | os.PathLike, data: str | bytes) -> None:
         _pending.discard(tmp)
 
 
-__all__ = ["DEFAULT_MAX_FILE_SIZE", "check_output_path", "install_signal_cleanup", "max_file_size",
-           "parse_size", "read_limited", "set_max_file_size", "size_text", "stale_temporaries",
-           "write_atomically"]
+def _rewrite_in_place(target: Path, payload: bytes) -> None:
+    """Overwrite a hard-linked file's own inode (a rename would give this name a new inode and
+    split it from its other names). The space is reserved before a byte changes, so a full disk
+    fails with the file untouched; only a crash mid-write could leave it partly rewritten."""
+    try:
+        fd = os.open(target, os.O_WRONLY)
+    except OSError as e:
+        raise OSError(e.errno, e.strerror, str(target)) from None
+    try:
+        try:
+            if payload:
+                os.posix_fallocate(fd, 0, len(payload))
+        except OSError as e:
+            if e.errno not in (errno.EOPNOTSUPP, errno.EINVAL, errno.ENOSYS):
+                raise
+        view = memoryview(payload)
+        offset = 0
+        while offset < len(payload):
+            offset += os.pwrite(fd, view[offset:], offset)
+        os.ftruncate(fd, len(payload))
+        os.fsync(fd)
+    except OSError as e:
+        raise OSError(e.errno, e.strerror, str(target)) from None
+    finally:
+        os.close(fd)
+
+
+__all__ = ["DEFAULT_MAX_FILE_SIZE", "check_output_path", "folders_to_make", "install_signal_cleanup",
+           "max_file_size", "parse_size", "read_limited", "refuse_read_only", "set_max_file_size",
+           "size_text", "stale_temporaries", "write_atomically"]

@@ -125,8 +125,6 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"-o {out}: the picture must end in .svg or .png")
     if args.file != STDIN and not Path(args.file).exists():  # a folder or FIFO: the loader's to explain
         raise UsageError(f"{args.file}: no such file")
-    if not out.parent.is_dir():
-        raise UsageError(f"-o {out}: folder {out.parent} does not exist")
     if args.radius < 0 or args.limit <= 0:
         raise UsageError("--radius must be 0 or more and --limit positive")
     if args.components:

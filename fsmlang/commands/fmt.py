@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     """Format each file; 0 when all are (or now are) canonical, 1 when --check finds work, 2 on bad input."""
     import difflib
 
-    from ..diagnostics import FsmlangError, render
+    from ..diagnostics import FsmlangError, UsageError, render
     from ..fileio import read_limited
 
     changed: list[str] = []
@@ -100,7 +100,12 @@ def run(args: argparse.Namespace) -> int:
         if args.check:
             print(f"would reformat {name}")
         elif not args.diff:
-            write_atomically(path, formatted.encode("utf-8"))
+            try:
+                write_atomically(path, formatted.encode("utf-8"))
+            except UsageError as e:  # a read-only file: refused, the others still formatted
+                print(f"fsmlang fmt: {e}", file=sys.stderr)
+                bad = True
+                continue
             print(f"reformatted {name}", file=sys.stderr)
     if bad:
         return 2

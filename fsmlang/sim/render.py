@@ -256,6 +256,11 @@ def _write_mp4(sim: TaskSim, snaps: list[dict], path: Path, fps: float) -> int:
 
     from matplotlib.animation import FFMpegWriter
 
+    from ..fileio import folders_to_make, refuse_read_only
+
+    refuse_read_only(path)
+    for folder in folders_to_make(path.parent, path):
+        folder.mkdir(exist_ok=True)
     fig, ax = _figure(sim)
     tmp = path.with_name(f".{path.name}.tmp.mp4")
     writer = FFMpegWriter(fps=fps)
