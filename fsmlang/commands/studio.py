@@ -72,18 +72,17 @@ def run(args: argparse.Namespace) -> int:
 
         webbrowser.open(url)
     serve(workspace.root if workspace.initial is None else workspace.root / workspace.initial,
-          token, sock)
+          token, sock, args.host)
     return 0
 
 
-def serve(root, token: str, sock) -> None:
+def serve(root, token: str, sock, host: str = "127.0.0.1") -> None:
     """Run uvicorn on the already-bound socket until interrupted."""
     import uvicorn
 
-    from ..studio.server import create_app
+    from ..studio.server import create_app, uvicorn_config
 
-    config = uvicorn.Config(create_app(root, token), log_level="warning", ws="websockets-sansio",
-                            lifespan="off")
+    config = uvicorn_config(create_app(root, token, host))
     try:
         uvicorn.Server(config).run(sockets=[sock])
     except KeyboardInterrupt:  # uvicorn shut down cleanly, then passes Ctrl-C on: that is the way out

@@ -200,11 +200,12 @@ def neighbourhood_dot(lts_json: dict, focus: list[int]) -> dict:
 
 
 def format_text(text: str) -> dict:
-    """`fsmlang fmt` of the text, or the diagnostics that stop it."""
-    from ..syntax.format import format_source
+    """`fsmlang fmt` of the text (its very code path: the same layout, the same refusals), or the
+    diagnostics that stop it."""
+    from ..commands.fmt import layout
 
     try:
-        return {"ok": True, "text": format_source(text)}
+        return {"ok": True, "text": layout(text.encode("utf-8"), "<studio>")[1]}
     except FsmlangError as e:
         return {"ok": False, "diagnostics": _diagnostics_json(e.diagnostics)}
 

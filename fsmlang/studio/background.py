@@ -27,20 +27,20 @@ class Running:
 
 
 @contextlib.contextmanager
-def serving(root: str | Path, token: str = "studio-test-token") -> Iterator[Running]:
-    """Serve the studio for `root` on a free loopback port until the block ends."""
+def serving(root: str | Path, token: str = "studio-test-token", **options) -> Iterator[Running]:
+    """Serve the studio for `root` on a free loopback port until the block ends (`options`: those
+    of `create_app`)."""
     import uvicorn
 
-    from .server import create_app
+    from .server import create_app, uvicorn_config
 
     # proto=IPPROTO_TCP: asyncio sets TCP_NODELAY only on such sockets; without it Nagle's algorithm
     # and delayed ACKs hold every keep-alive response back for 40 ms
     sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM, socket.IPPROTO_TCP)
     sock.bind(("127.0.0.1", 0))
     port = sock.getsockname()[1]
-    app = create_app(root, token)
-    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", ws="websockets-sansio",
-                                           lifespan="off"))
+    app = create_app(root, token, **options)
+    server = uvicorn.Server(uvicorn_config(app))
     thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
     thread.start()
     deadline = time.monotonic() + 30

@@ -59,6 +59,9 @@ def _entry(name: str, args: tuple, kwargs: dict, conn) -> None:
                              "diagnostics": [d.to_json() for d in e.diagnostics]}))
     except UsageError as e:
         conn.send(("error", {"message": str(e), "diagnostics": []}))
+    except RecursionError:
+        conn.send(("error", {"message": "the spec is nested too deeply for fsmlang to analyse",
+                             "diagnostics": []}))
     except MemoryError:
         conn.send(("error", {"message": "out of memory: the state space is too big for this "
                                         "machine", "diagnostics": []}))

@@ -1,38 +1,43 @@
 """The studio's ASGI application (Starlette): the page, a JSON API, and one WebSocket per tab.
 
-Every request carries the access token (in the URL's `token`, a cookie set from it, or the
-`X-Studio-Token` header), as Jupyter's server asks. Quick answers (diagnostics, formatting) run in a
-thread; checks, compositions and simulations run in worker processes (`jobs.Job`) that a newer
-request of the same kind, or the tab's closing, kills.
+Every request passes `guards` (the token, the Host and the Origin) and then `requests.validated`
+(every field's type and size) before any handler reads it; a refused request is answered 4xx with
+its reason (on the WebSocket: an error message, the socket stays open). Quick answers (diagnostics,
+formatting) run in a thread; checks, compositions and simulations run in worker processes
+(`jobs.Job`), at most `max_workers` at once per server, that a newer request of the same kind, or
+the tab's closing, kills.
 """
 
 from __future__ import annotations
 
 import asyncio
-import hmac
 import json
+import logging
+import os
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from starlette.applications import Starlette
 from starlette.middleware import Middleware
-from starlette.requests import Request
-from starlette.responses import FileResponse, JSONResponse, PlainTextResponse, Response
+from starlette.requests import ClientDisconnect, Request
+from starlette.responses import FileResponse, JSONResponse, Response
 from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
-from starlette.types import ASGIApp, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from . import analysis
 from .animation import StudioAnimator
+from .guards import COOKIE, HostGuard, TokenGuard
 from .jobs import Job, warm_up
+from .requests import MAX_BODY, MAX_SIM_STEPS, MAX_TEXT, SIM_TASKS, parse_json, seq_of, validated
 from .workspace import Workspace, WorkspaceError
 
-COOKIE = "fsmlang_studio_token"
-SIM_TASKS = ("foraging", "soccer", "formation")
-MAX_SIM_STEPS = 20_000
-MAX_TEXT = 4 * 1024 * 1024  # [characters] of a spec sent by the page
+__all__ = ["COOKIE", "MAX_BODY", "MAX_SIM_STEPS", "MAX_TEXT", "SIM_TASKS", "create_app",
+           "uvicorn_config"]
+
+log = logging.getLogger(__name__)
+MAX_WORKERS = max(2, os.cpu_count() or 2)  # worker processes at once per server, all tabs together
 
 
 def static_dir() -> Path:
@@ -40,55 +45,39 @@ def static_dir() -> Path:
     return Path(str(resources.files("fsmlang.studio").joinpath("static")))
 
 
-class TokenGuard:
-    """ASGI middleware: a request without the right token gets 403 (a WebSocket is closed)."""
+class Run:
+    """One requested job: waiting for a worker slot, then running in its process."""
 
-    def __init__(self, app: ASGIApp, token: str) -> None:
-        self.app, self.token = app, token
+    def __init__(self) -> None:
+        self.job: Job | None = None
+        self.task: asyncio.Task | None = None
+        self.cancelled = False
 
-    def _token_of(self, scope: Scope) -> str:
-        """The token a request carries: the URL's `token`, else the header or the cookie ('' if none)."""
-        from urllib.parse import parse_qs
-
-        query = parse_qs(scope.get("query_string", b"").decode("latin-1"))
-        if query.get("token"):
-            return query["token"][0]
-        for name, value in scope.get("headers", []):
-            if name == b"x-studio-token":
-                return value.decode("latin-1")
-            if name == b"cookie":
-                for part in value.decode("latin-1").split(";"):
-                    key, _, val = part.strip().partition("=")
-                    if key == COOKIE:
-                        return val
-        return ""
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] not in ("http", "websocket"):
-            await self.app(scope, receive, send)
-            return
-        if hmac.compare_digest(self._token_of(scope).encode(), self.token.encode()):
-            await self.app(scope, receive, send)
-            return
-        if scope["type"] == "websocket":
-            await send({"type": "websocket.close", "code": 4403})
-            return
-        response = PlainTextResponse("fsmlang studio: open the URL with its token (printed when "
-                                     "the studio started)", status_code=403)
-        await response(scope, receive, send)
+    def cancel(self) -> None:
+        """Kill the worker (its result is then "cancelled"), or stop waiting for a slot."""
+        self.cancelled = True
+        if self.job is not None:
+            self.job.cancel()
+        elif self.task is not None:
+            self.task.cancel()
 
 
 class Session:
-    """One tab's WebSocket and its running jobs, at most one of each kind."""
+    """One tab's WebSocket and its requested jobs, at most one of each kind."""
 
     def __init__(self, ws: WebSocket, hub: Hub) -> None:
         self.ws, self.hub = ws, hub
-        self.jobs: dict[str, Job] = {}
+        self.runs: dict[str, Run] = {}
         self.tasks: set[asyncio.Task] = set()
         self.watching: str | None = None
         self.model_lts: dict | None = None
         self.animator: StudioAnimator | None = None
         self._send_lock = asyncio.Lock()
+
+    @property
+    def jobs(self) -> dict[str, Job]:
+        """The jobs whose worker has started, by kind."""
+        return {k: r.job for k, r in self.runs.items() if r.job is not None}
 
     async def send(self, message: dict) -> None:
         """Send one JSON message to the tab (dropped quietly when the tab has gone)."""
@@ -99,21 +88,24 @@ class Session:
                 pass  # the tab closed meanwhile
 
     def start(self, kind: str, name: str, *args: Any, reply: dict, **kwargs: Any) -> None:
-        """Run `analysis.<name>` in a worker, killing this session's previous job of `kind`."""
-        old = self.jobs.pop(kind, None)
-        if old is not None:
-            old.cancel()
+        """Run `analysis.<name>` in a worker once one of the server's slots is free, killing this
+        session's previous job of `kind`."""
+        self.stop(kind)
+        run = self.runs[kind] = Run()
 
         async def on_event(item: dict) -> None:
             await self.send({**reply, "type": f"{kind}_event", "event": item})
 
-        job = Job(name, *args, on_event=on_event, **kwargs)
-        self.jobs[kind] = job
-
-        async def wait() -> None:
-            status, value = await job.result()
-            if self.jobs.get(kind) is job:
-                del self.jobs[kind]
+        async def go() -> None:
+            try:
+                async with self.hub.slots:
+                    if run.cancelled:
+                        return
+                    run.job = Job(name, *args, on_event=on_event, **kwargs)
+                    status, value = await run.job.result()
+            finally:
+                if self.runs.get(kind) is run:
+                    del self.runs[kind]
             if status == "cancelled":
                 return
             if name == "model":  # the LTS a neighbourhood view is cut from, and the animator's
@@ -122,23 +114,30 @@ class Session:
                 self.animator = StudioAnimator(value["target"], value["lts"]) if ok else None
             await self.send({**reply, "type": kind, "status": status, "result": value})
 
-        task = asyncio.create_task(wait())
-        self.tasks.add(task)
-        task.add_done_callback(self.tasks.discard)
+        run.task = asyncio.create_task(go())
+        self.tasks.add(run.task)
+        run.task.add_done_callback(self.tasks.discard)
 
     def stop(self, kind: str | None = None) -> None:
         """Kill this session's job of `kind`, or all of them."""
-        for k in [kind] if kind else list(self.jobs):
-            job = self.jobs.pop(k, None)
-            if job is not None:
-                job.cancel()
+        for k in [kind] if kind else list(self.runs):
+            run = self.runs.pop(k, None)
+            if run is not None:
+                run.cancel()
 
 
 class Hub:
-    """The sessions, so that a save reaches the other tabs showing the same file."""
+    """The sessions, so that a save reaches the other tabs showing the same file, and the worker
+    slots they share."""
 
-    def __init__(self) -> None:
+    def __init__(self, max_workers: int = MAX_WORKERS) -> None:
         self.sessions: set[Session] = set()
+        self.max_workers = max_workers
+        self.slots = asyncio.Semaphore(max_workers)
+
+    def workers(self) -> int:
+        """How many worker processes are alive now, all tabs together."""
+        return sum(job.running for s in self.sessions for job in s.jobs.values())
 
     async def saved(self, path: str, version: str, by: str | None) -> None:
         """Tell every tab showing `path` that it was saved (by the tab whose session id is `by`)."""
@@ -147,58 +146,66 @@ class Hub:
                 await s.send({"type": "file_changed", "path": path, "version": version, "by": by})
 
 
-def _text_of(body: dict) -> str:
-    """The spec text of a request, refused when missing or too big."""
-    text = body.get("text")
-    if not isinstance(text, str):
-        raise WorkspaceError("the request has no spec text")
-    if len(text) > MAX_TEXT:
-        raise WorkspaceError(f"a spec of {len(text):,} characters is too big")
-    return text
-
-
-async def _json_body(request: Request) -> dict:
-    """The request's JSON object, or WorkspaceError (400) saying why not."""
+async def _body(request: Request, kind: str) -> dict:
+    """The validated fields of a request's JSON body, read no further than MAX_BODY bytes (the
+    declared Content-Length first, then the bytes as they arrive)."""
+    declared = request.headers.get("content-length", "")
+    if declared.isdigit() and int(declared) > MAX_BODY:
+        raise WorkspaceError(f"a request of {int(declared):,} bytes is too big (at most "
+                             f"{MAX_BODY:,})", 413)
+    chunks, total = [], 0
     try:
-        body = await request.json()
-    except (json.JSONDecodeError, UnicodeDecodeError):
-        raise WorkspaceError("the request body is not JSON") from None
-    if not isinstance(body, dict):
-        raise WorkspaceError("the request body must be a JSON object")
-    return body
+        async for chunk in request.stream():
+            total += len(chunk)
+            if total > MAX_BODY:
+                raise WorkspaceError(f"a request of more than {MAX_BODY:,} bytes is too big", 413)
+            chunks.append(chunk)
+    except ClientDisconnect:
+        raise WorkspaceError("the request ended before its body") from None
+    return validated(kind, parse_json(b"".join(chunks)))
 
 
-def _int_in(value, name: str, low: int, high: int, default: int) -> int:
-    """An integer parameter from the page, within [low, high]; `default` when not given."""
-    if value is None or value == "":
-        return default
-    if isinstance(value, bool) or not isinstance(value, (int, str)):
-        raise WorkspaceError(f"{name} must be an integer from {low} to {high}")
+async def _quick(fn, *args: Any) -> Any:
+    """`fn(*args)` in a thread; a spec too deep or too big for the analysis is a 422 answer."""
     try:
-        number = int(value)
-    except ValueError:
-        raise WorkspaceError(f"{name} must be an integer from {low} to {high}") from None
-    if not low <= number <= high:
-        raise WorkspaceError(f"{name} must be an integer from {low} to {high}, got {number}")
-    return number
+        return await asyncio.to_thread(fn, *args)
+    except RecursionError:
+        raise WorkspaceError("the spec is nested too deeply for fsmlang to analyse", 422) from None
+    except MemoryError:
+        raise WorkspaceError("the spec is too big to analyse in this machine's memory", 422) from None
 
 
-def create_app(root: str | Path, token: str) -> Starlette:
-    """The studio for the spec files under `root`, guarded by `token`."""
+def uvicorn_config(app: Starlette, **kwargs: Any):
+    """uvicorn's configuration for the studio: WebSocket messages capped at MAX_BODY."""
+    import uvicorn
+
+    return uvicorn.Config(app, log_level="warning", ws="websockets-sansio", lifespan="off",
+                          ws_max_size=MAX_BODY, **kwargs)
+
+
+def create_app(root: str | Path, token: str, host: str = "127.0.0.1",
+               max_workers: int = MAX_WORKERS) -> Starlette:
+    """The studio for the spec files under `root`, guarded by `token`, served on `host`."""
     workspace = Workspace(root)
     warm_up()
-    hub = Hub()
+    hub = Hub(max_workers)
     static = static_dir()
 
-    async def on_error(request: Request, exc: Exception) -> Response:
+    async def refused(request: Request, exc: Exception) -> Response:
         assert isinstance(exc, WorkspaceError)
         return JSONResponse({"error": str(exc)}, status_code=exc.status)
 
-    # every route sits behind TokenGuard; a WorkspaceError anywhere is a JSON answer with its status
+    async def bug(request: Request, exc: Exception) -> Response:
+        log.error("studio: internal error on %s", request.url.path, exc_info=exc)
+        return JSONResponse({"error": f"internal error (a bug in fsmlang): "
+                                      f"{type(exc).__name__}: {str(exc)[:500]}"}, status_code=500)
+
+    # every route sits behind the guards; a WorkspaceError anywhere is a JSON answer with its status
     routes = [*_page_routes(static, token), *_file_routes(workspace, hub), *_analysis_routes(),
               WebSocketRoute("/ws", _socket_endpoint(hub))]
-    app = Starlette(routes=routes, middleware=[Middleware(TokenGuard, token=token)],
-                    exception_handlers={WorkspaceError: on_error})
+    app = Starlette(routes=routes, middleware=[Middleware(HostGuard, bound_host=host),
+                                               Middleware(TokenGuard, token=token)],
+                    exception_handlers={WorkspaceError: refused, Exception: bug})
     app.state.hub = hub  # the open tabs and their jobs (tests look at them)
     return app
 
@@ -221,19 +228,17 @@ def _file_routes(workspace: Workspace, hub: Hub) -> list:
                              "initial": workspace.initial})
 
     async def read_file(request: Request) -> Response:
-        text, version = workspace.read(request.query_params.get("path", ""))
-        return JSONResponse({"path": request.query_params["path"], "text": text, "version": version})
+        path = request.query_params.get("path", "")
+        text, version = workspace.read(path)
+        return JSONResponse({"path": path, "text": text, "version": version})
 
     async def write_file(request: Request) -> Response:
-        body = await _json_body(request)
-        path = body.get("path")
-        if not isinstance(path, str):
-            raise WorkspaceError("the request names no file")
-        saved = workspace.write(path, _text_of(body), body.get("base"), bool(body.get("force")))
+        body = await _body(request, "save")
+        saved = workspace.write(body["path"], body["text"], body["base"], body["force"])
         if not saved.ok:
             return JSONResponse({"ok": False, "version": saved.version, "text": saved.text},
                                 status_code=409)
-        await hub.saved(path, saved.version, body.get("session"))
+        await hub.saved(body["path"], saved.version, body["session"])
         return JSONResponse({"ok": True, "version": saved.version})
 
     return [Route("/api/files", files),
@@ -245,12 +250,12 @@ def _analysis_routes() -> list:
     """The quick answers on a posted spec text: diagnostics, formatting, the syntax tables, and the
     generated controller module (422 with the rendered messages when the spec is refused)."""
     async def diagnostics(request: Request) -> Response:
-        text = _text_of(await _json_body(request))
-        return JSONResponse(await asyncio.to_thread(analysis.diagnose, text))
+        body = await _body(request, "diagnostics")
+        return JSONResponse(await _quick(analysis.diagnose, body["text"]))
 
     async def format_text(request: Request) -> Response:
-        text = _text_of(await _json_body(request))
-        return JSONResponse(await asyncio.to_thread(analysis.format_text, text))
+        body = await _body(request, "format")
+        return JSONResponse(await _quick(analysis.format_text, body["text"]))
 
     async def syntax(request: Request) -> Response:
         return JSONResponse(analysis.syntax())
@@ -258,12 +263,10 @@ def _analysis_routes() -> list:
     async def controller(request: Request) -> Response:
         from ..diagnostics import FsmlangError, UsageError, render
 
-        body = await _json_body(request)
-        text = _text_of(body)
+        body = await _body(request, "controller")
         try:
-            name, code = await asyncio.to_thread(
-                analysis.controller_module, text, body.get("target") or None,
-                str(body.get("path") or "<studio>"))
+            name, code = await _quick(analysis.controller_module, body["text"], body["target"],
+                                      body["path"] or "<studio>")
         except FsmlangError as e:
             return JSONResponse({"error": "\n".join(render(d) for d in e.diagnostics)}, 422)
         except UsageError as e:
@@ -285,13 +288,18 @@ def _socket_endpoint(hub: Hub):
         hub.sessions.add(session)
         try:
             while True:
-                try:
-                    message = json.loads(await ws.receive_text())
-                except json.JSONDecodeError:
-                    await session.send({"type": "error", "message": "not JSON"})
+                message = await ws.receive()
+                if message["type"] == "websocket.disconnect":
+                    break
+                if message.get("text") is None:
+                    await session.send({"type": "error", "message": "send JSON text, not binary"})
                     continue
-                if isinstance(message, dict):
-                    await _dispatch(session, message)
+                try:
+                    request = parse_json(message["text"])
+                except WorkspaceError as e:
+                    await session.send({"type": "error", "message": str(e)})
+                    continue
+                await _dispatch(session, request)
         except WebSocketDisconnect:
             pass
         finally:  # a closed tab stops its work
@@ -301,46 +309,46 @@ def _socket_endpoint(hub: Hub):
     return socket
 
 
-async def _dispatch(session: Session, m: dict) -> None:
-    """One WebSocket request: run it, or say why it is refused."""
-    kind = m.get("type")
-    reply = {"seq": m.get("seq")}
+async def _dispatch(session: Session, m: Any) -> None:
+    """One WebSocket request: run it, or say why it is refused (the socket stays open either way)."""
+    kind = m.get("type") if isinstance(m, dict) else None
+    reply = {"seq": seq_of(m)}
+    shown = kind if isinstance(kind, str) and len(kind) <= 100 else None
     try:
+        r = validated(kind, m)
         if kind == "diagnose":
-            result = await asyncio.to_thread(analysis.diagnose, _text_of(m))
+            result = await _quick(analysis.diagnose, r["text"])
             await session.send({**reply, "type": "diagnose", "result": result})
         elif kind == "check":
-            session.start("check", "check", _text_of(m), reply=reply)
+            session.start("check", "check", r["text"], reply=reply)
         elif kind == "model":
-            session.start("model", "model", _text_of(m), m.get("target") or None, reply=reply)
+            session.start("model", "model", r["text"], r["target"], reply=reply)
         elif kind == "minimised":
-            session.start("minimised", "minimised_dot", _text_of(m), str(m.get("target")),
-                          reply=reply)
+            session.start("minimised", "minimised_dot", r["text"], r["target"], reply=reply)
         elif kind == "neighbourhood":
             if session.model_lts is None:
                 raise WorkspaceError("no model is loaded yet")
-            focus = [int(s) for s in m.get("focus") or [] if isinstance(s, int)]
-            result = await asyncio.to_thread(analysis.neighbourhood_dot, session.model_lts, focus)
+            result = await _quick(analysis.neighbourhood_dot, session.model_lts, r["focus"] or [])
             await session.send({**reply, "type": "neighbourhood", "result": result})
         elif kind == "animate":
             if session.animator is None:
                 raise WorkspaceError("no model is loaded yet")
-            result = session.animator.do(str(m.get("op")), m.get("choice"), m.get("actions"))
+            result = session.animator.do(r["op"], r["choice"], r["actions"])
             await session.send({**reply, "type": "animate", "result": result})
         elif kind == "simulate":
-            task = m.get("task")
-            if task not in SIM_TASKS:
-                raise WorkspaceError(f"unknown task {task!r}; choose one of {', '.join(SIM_TASKS)}")
-            steps = _int_in(m.get("steps"), "steps", 1, MAX_SIM_STEPS, 1500)
-            seed = _int_in(m.get("seed"), "seed", 0, 2**31 - 1, 0)
-            robots = None if task == "soccer" else _int_in(m.get("robots"), "robots", 1, 200, 4)
-            text = _text_of(m) if m.get("use_spec", True) else None
-            session.start("sim", "simulate", task, text, robots, steps, seed, reply=reply)
+            if r["use_spec"] and r["text"] is None:
+                raise WorkspaceError("the request has no spec text")
+            robots = None if r["task"] == "soccer" else r["robots"]
+            session.start("sim", "simulate", r["task"], r["text"] if r["use_spec"] else None,
+                          robots, r["steps"], r["seed"], reply=reply)
         elif kind == "stop":
-            session.stop(m.get("what") or None)
+            session.stop(r["what"])
         elif kind == "watch":
-            session.watching = m.get("path") if isinstance(m.get("path"), str) else None
-        else:
-            raise WorkspaceError(f"unknown request {kind!r}")
+            session.watching = r["path"]
     except WorkspaceError as e:
-        await session.send({**reply, "type": "error", "request": kind, "message": str(e)})
+        await session.send({**reply, "type": "error", "request": shown, "message": str(e)})
+    except Exception as e:  # a bug: said on the socket and logged, the tab's socket stays open
+        log.error("studio: internal error on a %s request", shown, exc_info=e)
+        await session.send({**reply, "type": "error", "request": shown,
+                            "message": f"internal error (a bug in fsmlang): {type(e).__name__}: "
+                                       f"{str(e)[:500]}"})

@@ -7,13 +7,17 @@ save over someone else's newer save is refused (a conflict) unless the page asks
 from __future__ import annotations
 
 import hashlib
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..diagnostics import UsageError
 from ..fileio import write_atomically
 from ..loading import SPEC_SUFFIXES
 
 MAX_FILE_BYTES = 4 * 1024 * 1024  # a spec bigger than this is not opened in the editor
+NAME_MAX = 255  # [bytes] of one part of a path (Linux, macOS and Windows file systems)
+PATH_MAX = 4096  # [bytes] of a whole path
 
 
 class WorkspaceError(Exception):
@@ -51,10 +55,23 @@ class Workspace:
             raise WorkspaceError(f"{root}: no such file or folder")
 
     def resolve(self, rel: str) -> Path:
-        """The file `rel` names under the root; WorkspaceError for anything outside it or not a spec."""
-        if not rel or "\x00" in rel:
+        """The file `rel` names under the root; WorkspaceError for anything outside it, not a spec,
+        or not a name this system can hold (a part longer than NAME_MAX, a lone surrogate)."""
+        if not isinstance(rel, str) or not rel or "\x00" in rel:
             raise WorkspaceError("no file named")
-        target = (self.root / rel).resolve()
+        try:
+            encoded = os.fsencode(rel)
+        except UnicodeEncodeError:
+            raise WorkspaceError("the file name is not Unicode text") from None
+        longest = max(len(part) for part in encoded.split(b"/"))
+        if longest > NAME_MAX or len(os.fsencode(self.root)) + len(encoded) > PATH_MAX:
+            raise WorkspaceError(f"{rel[:60]}...: a file name of {longest:,} bytes (at most "
+                                 f"{NAME_MAX}) or a path this long cannot be opened")
+        try:
+            target = (self.root / rel).resolve()
+        except (OSError, RuntimeError) as e:  # a symlink loop, a name the system refuses
+            raise WorkspaceError(f"{rel}: cannot be opened: {getattr(e, 'strerror', None) or e}") \
+                from None
         if target != self.root and self.root not in target.parents:
             raise WorkspaceError(f"{rel}: outside the studio's folder", 403)
         if target.suffix not in SPEC_SUFFIXES:
@@ -90,14 +107,16 @@ class Workspace:
         """Save `text` if the file is still at version `base` (None: a new file), or `force`."""
         path = self.resolve(rel)
         data = text.encode("utf-8")
-        if path.exists() and not force:
-            current = path.read_bytes()
-            if version_of(current) != base:
-                return Saved(False, version_of(current), current.decode("utf-8", "replace"))
-        elif not path.exists() and base is not None and not force:
-            return Saved(False, "", "")  # deleted since it was opened
         try:
+            if path.exists() and not force:
+                current = path.read_bytes()
+                if version_of(current) != base:
+                    return Saved(False, version_of(current), current.decode("utf-8", "replace"))
+            elif not path.exists() and base is not None and not force:
+                return Saved(False, "", "")  # deleted since it was opened
             write_atomically(path, data)
+        except UsageError as e:  # a read-only file, a folder in the way: fsmlang's output rule
+            raise WorkspaceError(f"{rel}: cannot write: {e}", 403) from None
         except OSError as e:
             raise WorkspaceError(f"{rel}: cannot write: {e.strerror or e}") from None
         return Saved(True, version_of(data))
