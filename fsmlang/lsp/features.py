@@ -46,7 +46,8 @@ def _register_lifecycle(server) -> None:
 
     @feature(T.INITIALIZE)
     async def initialize(ls, params: T.InitializeParams):
-        ls.settings.update(params.initialization_options)
+        for warning in ls.settings.update(params.initialization_options):
+            ls.note(warning, T.MessageType.Warning)
         roots = [to_fs_path(f.uri) for f in params.workspace_folders or []]
         if not roots and params.root_uri:
             roots = [to_fs_path(params.root_uri)]
@@ -60,7 +61,8 @@ def _register_lifecycle(server) -> None:
 
     @feature(T.WORKSPACE_DID_CHANGE_CONFIGURATION)
     async def did_change_configuration(ls, params: T.DidChangeConfigurationParams):
-        ls.settings.update(params.settings)
+        for warning in ls.settings.update(params.settings):
+            ls.note(warning, T.MessageType.Warning)
 
 
 def _register_document_sync(server) -> None:

@@ -11,7 +11,9 @@ from __future__ import annotations
 import asyncio
 import json
 import logging
+import math
 import sys
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
@@ -48,17 +50,55 @@ class Settings:
     explore_delay: float = EXPLORE_DELAY
     explore: bool = True
 
-    def update(self, options: object) -> None:
-        """Take the known keys of a client's options, ignoring the rest and ill-typed values."""
+    def update(self, options: object) -> list[str]:
+        """Take the known keys of a client's options; an ill-typed or out-of-range value is ignored
+        and a warning about it returned (and logged), the setting keeping its value."""
         if not isinstance(options, dict):
-            return
-        options = options.get("fsmlang", options) if isinstance(options.get("fsmlang"), dict) else options
-        for key, attr, kind in (("maxStates", "max_states", int), ("staticDelay", "static_delay", float),
-                                ("exploreDelay", "explore_delay", float), ("explore", "explore", bool)):
-            value = options.get(key)
-            if isinstance(value, (int, float, bool)) and not (kind is not bool and isinstance(value, bool)):
-                setattr(self, attr, kind(value))
-        self.max_states = max(1, self.max_states)
+            return []
+        nested = options.get("fsmlang")
+        options = nested if isinstance(nested, dict) else options
+        warnings = []
+        for key, attr, read in _OPTIONS:
+            if key not in options:
+                continue
+            value = read(options[key])
+            if value is None:
+                shown = repr(options[key])
+                warnings.append(f"fsmlang: ignored the setting {key} = "
+                                f"{shown if len(shown) <= 60 else shown[:60] + '...'}: "
+                                f"{_OPTION_HELP[key]}")
+                log.warning("%s", warnings[-1])
+            else:
+                setattr(self, attr, value)
+        return warnings
+
+
+def _count(value: object) -> int | None:
+    """A state budget: a whole number from 1 to 10^9 (None when it is not one)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    if isinstance(value, float) and not (math.isfinite(value) and value.is_integer()):
+        return None
+    return int(value) if 1 <= value <= 10 ** 9 else None
+
+
+def _delay(value: object) -> float | None:
+    """A pause in seconds from 0 to 60 (None when it is not one)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value) if math.isfinite(value) and 0 <= value <= 60 else None
+
+
+def _switch(value: object) -> bool | None:
+    return value if isinstance(value, bool) else None
+
+
+_OPTIONS = (("maxStates", "max_states", _count), ("staticDelay", "static_delay", _delay),
+            ("exploreDelay", "explore_delay", _delay), ("explore", "explore", _switch))
+_OPTION_HELP = {"maxStates": "it must be a whole number from 1 to 1000000000",
+                "staticDelay": "it must be a number of seconds from 0 to 60",
+                "exploreDelay": "it must be a number of seconds from 0 to 60",
+                "explore": "it must be true or false"}
 
 
 @dataclass
@@ -116,6 +156,32 @@ class FspServer(LanguageServer):
         """A line in the client's log of this server (none once the client asked to shut down)."""
         if not self.closing:
             self.window_log_message(T.LogMessageParams(type=kind, message=message))
+
+    def start_io(self, stdin=None, stdout=None) -> None:
+        """pygls's stdio server, but reading with `framing.run_framed`: a framing error is
+        logged (or answered) and the session goes on from the next header."""
+        from pygls.io_ import StdoutWriter
+
+        from .framing import CHUNK, FrameReader, run_framed
+
+        self._stop_event = threading.Event()
+        source = stdin or sys.stdin.buffer
+        read = getattr(source, "read1", source.read)
+        self.protocol.set_writer(StdoutWriter(stdout or sys.stdout.buffer))
+
+        async def main() -> None:
+            loop = asyncio.get_running_loop()
+            reader = FrameReader(lambda: loop.run_in_executor(self.thread_pool, read, CHUNK))
+            await run_framed(self._stop_event, reader, self.protocol, self.report_server_error)
+
+        try:
+            asyncio.run(main())
+        except BrokenPipeError:
+            log.error("the connection to the client is lost: shutting down")
+        except (KeyboardInterrupt, SystemExit):
+            pass
+        finally:
+            self.shutdown()
 
     def report_server_error(self, error: Exception, source) -> None:
         """pygls's report (a message to the user), but never while reporting or shutting down:
