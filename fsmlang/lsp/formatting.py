@@ -1,10 +1,14 @@
-"""Formatting with `fsmlang fmt`: the whitespace between tokens that changes, as minimal edits."""
+"""Formatting with `fsmlang fmt`: the whitespace between tokens that changes, as minimal edits.
+
+The layout is fmt's own, checked as fmt checks it (`verified_format`): a text fmt refuses (it does not
+parse, or its layout would change its meaning) gets no edits here either.
+"""
 
 from __future__ import annotations
 
 from lsprotocol import types as T
 
-from ..syntax.format import format_source, tokenize
+from ..syntax.format import tokenize, verified_format
 from .index import Index, index_text
 from .positions import offsets_range
 
@@ -19,11 +23,11 @@ def format_edits(index: Index, path: str, start: int = 0, end: int | None = None
 
     fmt changes only whitespace between tokens, so the two texts' lexemes pair up one to one and
     each differing gap is one edit; should a future fmt change more, the edit is the whole text.
-    Raises fmt's FspSyntaxError on text it cannot read.
+    Raises fmt's FsmlangError on text it refuses.
     """
     text = index.text
     end = len(text) if end is None else end
-    formatted = format_source(text, path)
+    formatted = verified_format(text, path)
     if formatted == text:
         return []
     old, new = _layout(text), _layout(formatted)

@@ -135,3 +135,4 @@ def test_an_oversized_length_is_refused_without_reading_its_body():
 
     why, buffered = asyncio.run(run())
     assert "past the limit" in why and buffered == 0 and len(calls) == 1
+

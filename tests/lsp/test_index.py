@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import pytest
+
+from fsmlang.diagnostics import FsmlangError
 from fsmlang.lsp.formatting import format_edits, formatted_text
 from fsmlang.lsp.index import index_text
 from fsmlang.lsp.navigation import document_symbols
@@ -71,3 +74,8 @@ def test_format_edits_touch_only_whitespace_and_give_fmts_text():
     assert all(e.new_text.strip() == "" for e in edits)
     assert formatted_text(text, edits) == format_source(text)
     assert format_edits(index_text(format_source(text)), "x.fsp") == []
+
+
+def test_formatting_refuses_what_fmt_refuses():
+    with pytest.raises(FsmlangError):
+        format_edits(index_text("P = (a -> .\n"), "x.fsp")
