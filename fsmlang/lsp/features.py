@@ -8,6 +8,7 @@ import traceback
 from lsprotocol import types as T
 from pygls.uris import to_fs_path
 
+from ..diagnostics import FsmlangError
 from . import actions, completion, formatting, hover, navigation, tokens
 from .positions import offset
 
@@ -22,6 +23,8 @@ def _guarded(default=None):
         async def handler(ls, params):
             try:
                 return await f(ls, params)
+            except FsmlangError:  # fmt refuses the text (it does not parse): nothing to do here
+                return default
             except Exception as e:  # noqa: BLE001 - the session outlives any one request
                 ls.note(f"fsmlang: {f.__name__} failed: {type(e).__name__}: {e}\n"
                         + "".join(traceback.format_exc(limit=6)), T.MessageType.Error)
