@@ -103,8 +103,9 @@ def _other_headers(data: bytes) -> bytes:
 def decode(body: bytes, reader: FrameReader) -> tuple[Any, str | None]:
     """(the JSON value of a body, None), or (None, why it is not JSON).
 
-    A body whose length was declared too long holds the start of the next message: that is put
-    back, and the JSON before it read.
+    A body whose length was declared too long holds the start of the next message (whole, or the
+    first bytes of its header): that is put back, and the JSON before it read. A length declared
+    longer than all the bytes that follow waits for them, as the protocol says it must.
     """
     try:
         return json.loads(body), None
@@ -119,7 +120,28 @@ def decode(body: bytes, reader: FrameReader) -> tuple[Any, str | None]:
             return json.loads(body[:glued.start()]), None
         except (ValueError, RecursionError):
             pass
+    else:  # the body may end in the first bytes of the next header: put them back too
+        reader.unread(body[len(body) - _header_prefix(body):])
     return None, why
+
+
+def _header_prefix(body: bytes) -> int:
+    """The length of the longest end of `body` that starts a `Content-Length:` header."""
+    name = b"content-length:"
+    tail = body[-len(name):].lower()
+    return next((k for k in range(len(tail), 0, -1) if name.startswith(tail[-k:])), 0)
+
+
+def _notification_as_request(value: dict) -> bool:
+    """Whether a message with an id names an LSP notification (which pygls would never answer)."""
+    from lsprotocol.types import METHOD_TO_TYPES
+
+    method, rid = value.get("method"), value.get("id")
+    if not isinstance(method, str) or rid is None or isinstance(rid, bool) or \
+            not isinstance(rid, (int, str)):
+        return False
+    types = METHOD_TO_TYPES.get(method)
+    return (types is not None and types[1] is None) or method == "exit"
 
 
 async def run_framed(stop_event: threading.Event, reader: FrameReader, protocol,
@@ -144,6 +166,10 @@ async def run_framed(stop_event: threading.Event, reader: FrameReader, protocol,
                 "invalid request: a message must be a JSON object"
             log.warning("fsmlang lsp: %s", message)
             protocol._send_response(None, error=ResponseError(code=code, message=message))
+            continue
+        if _notification_as_request(value):  # JSON-RPC: every request gets its answer
+            protocol._send_response(value["id"], error=ResponseError(
+                code=INVALID_REQUEST, message=f"{value['method']} is a notification, not a request"))
             continue
         try:
             message = protocol.structure_message(value)

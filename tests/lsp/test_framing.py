@@ -136,3 +136,10 @@ def test_an_oversized_length_is_refused_without_reading_its_body():
     why, buffered = asyncio.run(run())
     assert "past the limit" in why and buffered == 0 and len(calls) == 1
 
+
+
+@pytest.mark.parametrize("method", ["$/cancelRequest", "textDocument/didOpen", "exit"])
+def test_a_notification_sent_as_a_request_is_answered(client, method):
+    client.send({"jsonrpc": "2.0", "id": 77, "method": method, "params": {"id": 1}})
+    error = _answer(client, 77)["error"]
+    assert error["code"] == -32600 and "is a notification" in error["message"]
