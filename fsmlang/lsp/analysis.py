@@ -42,12 +42,16 @@ def internal_problem(exc: BaseException) -> Problem:
 
 
 def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
-                   chunks: ChunkCache | None = None) -> Analysis:
+                   chunks: ChunkCache | None = None,
+                   indexed: Callable[[Index], None] | None = None) -> Analysis:
     """Index, parse and run the static checks (no state-space search), as `check` does them;
-    `chunks` keeps the parsed definitions of earlier versions, so only edited ones parse again."""
+    `chunks` keeps the parsed definitions of earlier versions, so only edited ones parse again;
+    `indexed` is given the index as soon as it is made (requests use it while the checks run)."""
     from ..check import check_loaded
 
     analysis = Analysis(path, text, index_text(text))
+    if indexed is not None:
+        indexed(analysis.index)
     if cancelled():
         raise Superseded
     try:

@@ -26,7 +26,7 @@ from pygls.uris import to_fs_path
 from .._version import __version__
 from .analysis import Analysis, Superseded, analyse_static
 from .incremental import ChunkCache
-from .index import index_text
+from .index import Index, index_text
 from .problems import Problem
 from .workspace import Files
 
@@ -114,6 +114,13 @@ class Document:
     task: asyncio.Task | None = None
     sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
     chunks: ChunkCache = field(default_factory=ChunkCache)  # used by the check thread only
+    # (version, index) of the newest text indexed: made once per version, by the check thread or a
+    # request, and shared, so a large file is not indexed again for every request while it is checked
+    indexed: tuple[int, Index] | None = None
+
+    def index_of(self, version: int) -> Index | None:
+        """The index of `version` if it has been made."""
+        return self.indexed[1] if self.indexed is not None and self.indexed[0] == version else None
 
 
 class _Protocol(LanguageServerProtocol):
@@ -222,8 +229,12 @@ class FspServer(LanguageServer):
         loop = asyncio.get_running_loop()
         try:
             await asyncio.sleep(self.settings.static_delay)
+            def indexed(index: Index) -> None:
+                doc.indexed = (version, index)
+
             analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
-                                                  lambda: doc.version != version, doc.chunks)
+                                                  lambda: doc.version != version, doc.chunks,
+                                                  indexed)
         except Superseded:
             return
         except asyncio.CancelledError:
@@ -291,7 +302,12 @@ class FspServer(LanguageServer):
                 return await asyncio.wait_for(asyncio.shield(doc.ready), WAIT_FOR_ANALYSIS)
             except (asyncio.TimeoutError, asyncio.CancelledError):
                 pass
-        return Analysis(doc.path, doc.text, index_text(doc.text))
+        version, index = doc.version, doc.index_of(doc.version)
+        if index is None:
+            index = index_text(doc.text)
+            if doc.version == version:
+                doc.indexed = (version, index)
+        return Analysis(doc.path, doc.text, index)
 
 
 def to_lsp(index, p: Problem) -> T.Diagnostic:
