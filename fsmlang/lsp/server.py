@@ -291,10 +291,10 @@ class FspServer(LanguageServer):
         """The analysis of the document's current text: waits briefly for the static checks,
         else an index of the text alone (navigation still works while a large file is checked)."""
         doc = self.docs.get(uri)
-        if doc is None:
+        if doc is None:  # not open: the file on disk (size-capped), or nothing when unreadable
             path = to_fs_path(uri) or uri
-            text = self.workspace.get_text_document(uri).source
-            return Analysis(path, text, index_text(text))
+            index = self.files.index(path) or index_text("")
+            return Analysis(path, index.text, index)
         if doc.analysis is not None and doc.analysis.text == doc.text:
             return doc.analysis
         if doc.ready is not None:

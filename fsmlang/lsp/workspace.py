@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import os
+import stat
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+from ..diagnostics import FsmlangError
+from ..fileio import read_limited
 from ..loading import SPEC_SUFFIXES
 from .index import Index, index_text
 
@@ -46,14 +49,14 @@ class Files:
             return live
         try:
             st = os.stat(path)
-            if st.st_size > MAX_BYTES:
-                return None
+            if not stat.S_ISREG(st.st_mode) or st.st_size > MAX_BYTES:
+                return None  # a device (/dev/zero), FIFO or folder is no spec file
             key = (st.st_mtime, st.st_size)
             cached = self._disk.get(path)
             if cached and cached[0] == key:
                 return cached[1]
-            text = Path(path).read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError):
+            text = read_limited(path, MAX_BYTES).decode("utf-8")  # (it may have grown since)
+        except (OSError, UnicodeDecodeError, FsmlangError, ValueError):
             return None
         idx = index_text(text)
         self._disk[path] = (key, idx)

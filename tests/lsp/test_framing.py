@@ -143,3 +143,14 @@ def test_a_notification_sent_as_a_request_is_answered(client, method):
     client.send({"jsonrpc": "2.0", "id": 77, "method": method, "params": {"id": 1}})
     error = _answer(client, 77)["error"]
     assert error["code"] == -32600 and "is a notification" in error["message"]
+
+
+@pytest.mark.parametrize("uri", ["file:///nowhere/x.fsp", "not a uri", "file:///dev/zero"])
+def test_a_request_on_a_document_neither_open_nor_readable_answers_empty(client, uri):
+    for method in ("textDocument/formatting", "textDocument/documentSymbol"):
+        answer = client.request(method, {"textDocument": {"uri": uri},
+                                         "options": {"tabSize": 4, "insertSpaces": True}})
+        assert answer.get("result") in (None, []), answer
+    failures = [m for m in client.notifications if m.get("method") == "window/logMessage"
+                and " failed: " in m["params"]["message"]]
+    assert not failures, failures
