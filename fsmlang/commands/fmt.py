@@ -12,9 +12,9 @@ import sys
 from pathlib import Path
 
 from ..fileio import write_atomically
+from ..syntax.layout import layout
 
 SUFFIXES = (".fsp", ".lts")
-_BOM = b"\xef\xbb\xbf"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -37,29 +37,6 @@ def spec_files(args: list[str]) -> list[Path]:
         else:
             out.append(p)
     return out
-
-
-def layout(data: bytes, path: str) -> tuple[str, str]:
-    """(original text, formatted text) of a file's bytes, keeping its BOM and line endings.
-
-    Raises FsmlangError for a file that cannot be read as FSP, does not parse, holds bytes that are
-    not UTF-8 (rewriting would lose them), or whose layout would change its meaning.
-    """
-    from ..diagnostics import SourceError
-    from ..syntax.format import verified_format
-    from ..syntax.source import decode_source
-
-    warnings: list = []
-    text = decode_source(data, path, warnings)
-    if warnings:
-        d = warnings[0]
-        raise SourceError([d.__class__("error", d.code, d.message + "; fmt would lose them",
-                                       d.span, d.hint)])
-    newline = "\r\n" if b"\r\n" in data else "\r" if b"\r" in data else "\n"
-    formatted = verified_format(text, path).replace("\n", newline)
-    if data.startswith(_BOM):
-        formatted = "\ufeff" + formatted
-    return data.decode("utf-8"), formatted
 
 
 def run(args: argparse.Namespace) -> int:

@@ -202,7 +202,7 @@ def neighbourhood_dot(lts_json: dict, focus: list[int]) -> dict:
 def format_text(text: str) -> dict:
     """`fsmlang fmt` of the text (its very code path: the same layout, the same refusals), or the
     diagnostics that stop it."""
-    from ..commands.fmt import layout
+    from ..syntax.layout import layout
 
     try:
         return {"ok": True, "text": layout(text.encode("utf-8"), "<studio>")[1]}

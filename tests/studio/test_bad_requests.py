@@ -237,8 +237,8 @@ def test_the_tabs_share_a_capped_number_of_workers(workspace):
 
 @pytest.mark.parametrize("text", ["P = (a -> .\n", "P = (a -> P).\x00\n", "P = (a -> P)\n"])
 def test_format_refuses_what_fmt_refuses(studio, text):
-    from fsmlang.commands.fmt import layout
     from fsmlang.diagnostics import FsmlangError
+    from fsmlang.syntax.layout import layout
 
     with pytest.raises(FsmlangError):
         layout(text.encode(), "<studio>")
@@ -249,6 +249,6 @@ def test_format_refuses_what_fmt_refuses(studio, text):
 def test_format_is_fmt(studio):
     text = "\ufeffP=(a->P|b->STOP).\r\n||S=(P||P).\r\n"
     status, answer = request(studio, "/api/format", {"text": text}, "POST")
-    from fsmlang.commands.fmt import layout
+    from fsmlang.syntax.layout import layout
 
     assert status == 200 and answer == {"ok": True, "text": layout(text.encode(), "<studio>")[1]}
