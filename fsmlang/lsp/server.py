@@ -37,6 +37,7 @@ STATIC_DELAY = 0.15  # [s] typing pause before the static checks
 EXPLORE_DELAY = 0.6  # [s] further pause before the explored checks
 EXPLORE_TIMEOUT = 300.0  # [s] a worker still running after this is killed
 WAIT_FOR_ANALYSIS = 5.0  # [s] a request waits this long for the current text's static checks
+WAIT_FOR_INDEX = 120.0  # [s] and then this long for its index, rather than making a second one
 _SEVERITY = {"error": T.DiagnosticSeverity.Error, "warning": T.DiagnosticSeverity.Warning,
              "note": T.DiagnosticSeverity.Information}
 
@@ -111,6 +112,7 @@ class Document:
     text: str
     analysis: Analysis | None = None
     ready: asyncio.Future | None = None  # resolves to the analysis of `version`
+    index_ready: asyncio.Future | None = None  # resolves to the index of `version` (made first)
     task: asyncio.Task | None = None
     sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
     chunks: ChunkCache = field(default_factory=ChunkCache)  # used by the check thread only
@@ -220,17 +222,23 @@ class FspServer(LanguageServer):
             doc = self.docs[uri] = Document(uri, to_fs_path(uri) or uri, version, text)
         elif doc.task is not None and not doc.task.done():
             doc.task.cancel()
+        if doc.index_ready is not None and not doc.index_ready.done():
+            doc.index_ready.cancel()  # a request waiting for the old version's index stops waiting
         doc.version, doc.text = version, text
         loop = asyncio.get_running_loop()
-        doc.ready = loop.create_future()
+        doc.ready, doc.index_ready = loop.create_future(), loop.create_future()
         doc.task = loop.create_task(self._check(doc, version, text, doc.ready))
 
     async def _check(self, doc: Document, version: int, text: str, ready: asyncio.Future) -> None:
         loop = asyncio.get_running_loop()
         try:
             await asyncio.sleep(self.settings.static_delay)
-            def indexed(index: Index) -> None:
+            waiting = doc.index_ready
+
+            def indexed(index: Index) -> None:  # (in the check thread)
                 doc.indexed = (version, index)
+                if waiting is not None:
+                    loop.call_soon_threadsafe(lambda: waiting.done() or waiting.set_result(index))
 
             analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
                                                   lambda: doc.version != version, doc.chunks,
@@ -303,6 +311,13 @@ class FspServer(LanguageServer):
             except (asyncio.TimeoutError, asyncio.CancelledError):
                 pass
         version, index = doc.version, doc.index_of(doc.version)
+        if index is None and doc.index_ready is not None:  # the check thread is indexing it now
+            try:
+                index = await asyncio.wait_for(asyncio.shield(doc.index_ready), WAIT_FOR_INDEX)
+            except (asyncio.TimeoutError, asyncio.CancelledError):
+                pass
+        if index is None or doc.version != version:
+            version, index = doc.version, None
         if index is None:
             index = index_text(doc.text)
             if doc.version == version:
