@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -62,7 +63,7 @@ def peak_memory_mb(pid: int) -> float:
 
 
 def measure_symbols(text: str, folder: Path) -> tuple[float, float]:
-    """(open -> documentSymbol answered seconds, the server's peak memory in MB)."""
+    """(open -> documentSymbol answered seconds, the server's peak memory by then in MB)."""
     c = LspClient(cwd=folder)
     c.initialize(folder, {"staticDelay": 0.0, "explore": False})
     t0 = time.perf_counter()
@@ -71,7 +72,10 @@ def measure_symbols(text: str, folder: Path) -> tuple[float, float]:
     answered = time.perf_counter() - t0
     assert symbols.get("result"), symbols
     peak = peak_memory_mb(c.proc.pid)
-    c.close()
+    try:
+        c.close()
+    except subprocess.TimeoutExpired:  # still in a check phase of the huge text: killed, as is fine
+        pass
     return answered, peak
 
 

@@ -241,7 +241,8 @@ class FspServer(LanguageServer):
                     loop.call_soon_threadsafe(lambda: waiting.done() or waiting.set_result(index))
 
             analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
-                                                  lambda: doc.version != version, doc.chunks,
+                                                  lambda: self.closing or doc.version != version,
+                                                  doc.chunks,
                                                   indexed)
         except Superseded:
             return
