@@ -161,7 +161,8 @@ def _limits(args: argparse.Namespace):
         fileio.set_max_file_size(old_size)
 
 
-_OUTPUTS = {"output": "file", "render": "file", "out": "dir"}  # option dest -> kind of path
+# option dest -> kind of path
+_OUTPUTS = {"output": "file", "render": "file", "out": "dir", "trace_dir": "dir"}
 
 
 def _check_outputs(args: argparse.Namespace) -> None:

@@ -12,9 +12,9 @@ import sys
 from pathlib import Path
 
 from ..fileio import write_atomically
+from ..syntax.layout import layout
 
 SUFFIXES = (".fsp", ".lts")
-_BOM = b"\xef\xbb\xbf"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -39,34 +39,11 @@ def spec_files(args: list[str]) -> list[Path]:
     return out
 
 
-def layout(data: bytes, path: str) -> tuple[str, str]:
-    """(original text, formatted text) of a file's bytes, keeping its BOM and line endings.
-
-    Raises FsmlangError for a file that cannot be read as FSP, does not parse, holds bytes that are
-    not UTF-8 (rewriting would lose them), or whose layout would change its meaning.
-    """
-    from ..diagnostics import SourceError
-    from ..syntax.format import verified_format
-    from ..syntax.source import decode_source
-
-    warnings: list = []
-    text = decode_source(data, path, warnings)
-    if warnings:
-        d = warnings[0]
-        raise SourceError([d.__class__("error", d.code, d.message + "; fmt would lose them",
-                                       d.span, d.hint)])
-    newline = "\r\n" if b"\r\n" in data else "\r" if b"\r" in data else "\n"
-    formatted = verified_format(text, path).replace("\n", newline)
-    if data.startswith(_BOM):
-        formatted = "\ufeff" + formatted
-    return data.decode("utf-8"), formatted
-
-
 def run(args: argparse.Namespace) -> int:
     """Format each file; 0 when all are (or now are) canonical, 1 when --check finds work, 2 on bad input."""
     import difflib
 
-    from ..diagnostics import FsmlangError, render
+    from ..diagnostics import FsmlangError, UsageError, render
     from ..fileio import read_limited
 
     changed: list[str] = []
@@ -100,7 +77,12 @@ def run(args: argparse.Namespace) -> int:
         if args.check:
             print(f"would reformat {name}")
         elif not args.diff:
-            write_atomically(path, formatted.encode("utf-8"))
+            try:
+                write_atomically(path, formatted.encode("utf-8"))
+            except UsageError as e:  # a read-only file: refused, the others still formatted
+                print(f"fsmlang fmt: {e}", file=sys.stderr)
+                bad = True
+                continue
             print(f"reformatted {name}", file=sys.stderr)
     if bad:
         return 2

@@ -8,6 +8,7 @@ import traceback
 from lsprotocol import types as T
 from pygls.uris import to_fs_path
 
+from ..diagnostics import FsmlangError
 from . import actions, completion, formatting, hover, navigation, tokens
 from .positions import offset
 
@@ -22,6 +23,8 @@ def _guarded(default=None):
         async def handler(ls, params):
             try:
                 return await f(ls, params)
+            except FsmlangError:  # fmt refuses the text (it does not parse): nothing to do here
+                return default
             except Exception as e:  # noqa: BLE001 - the session outlives any one request
                 ls.note(f"fsmlang: {f.__name__} failed: {type(e).__name__}: {e}\n"
                         + "".join(traceback.format_exc(limit=6)), T.MessageType.Error)
@@ -46,7 +49,8 @@ def _register_lifecycle(server) -> None:
 
     @feature(T.INITIALIZE)
     async def initialize(ls, params: T.InitializeParams):
-        ls.settings.update(params.initialization_options)
+        for warning in ls.settings.update(params.initialization_options):
+            ls.note(warning, T.MessageType.Warning)
         roots = [to_fs_path(f.uri) for f in params.workspace_folders or []]
         if not roots and params.root_uri:
             roots = [to_fs_path(params.root_uri)]
@@ -60,7 +64,8 @@ def _register_lifecycle(server) -> None:
 
     @feature(T.WORKSPACE_DID_CHANGE_CONFIGURATION)
     async def did_change_configuration(ls, params: T.DidChangeConfigurationParams):
-        ls.settings.update(params.settings)
+        for warning in ls.settings.update(params.settings):
+            ls.note(warning, T.MessageType.Warning)
 
 
 def _register_document_sync(server) -> None:

@@ -11,7 +11,9 @@ from __future__ import annotations
 import asyncio
 import json
 import logging
+import math
 import sys
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
@@ -24,7 +26,7 @@ from pygls.uris import to_fs_path
 from .._version import __version__
 from .analysis import Analysis, Superseded, analyse_static
 from .incremental import ChunkCache
-from .index import index_text
+from .index import Index, index_text
 from .problems import Problem
 from .workspace import Files
 
@@ -35,6 +37,7 @@ STATIC_DELAY = 0.15  # [s] typing pause before the static checks
 EXPLORE_DELAY = 0.6  # [s] further pause before the explored checks
 EXPLORE_TIMEOUT = 300.0  # [s] a worker still running after this is killed
 WAIT_FOR_ANALYSIS = 5.0  # [s] a request waits this long for the current text's static checks
+WAIT_FOR_INDEX = 120.0  # [s] and then this long for its index, rather than making a second one
 _SEVERITY = {"error": T.DiagnosticSeverity.Error, "warning": T.DiagnosticSeverity.Warning,
              "note": T.DiagnosticSeverity.Information}
 
@@ -48,17 +51,55 @@ class Settings:
     explore_delay: float = EXPLORE_DELAY
     explore: bool = True
 
-    def update(self, options: object) -> None:
-        """Take the known keys of a client's options, ignoring the rest and ill-typed values."""
+    def update(self, options: object) -> list[str]:
+        """Take the known keys of a client's options; an ill-typed or out-of-range value is ignored
+        and a warning about it returned (and logged), the setting keeping its value."""
         if not isinstance(options, dict):
-            return
-        options = options.get("fsmlang", options) if isinstance(options.get("fsmlang"), dict) else options
-        for key, attr, kind in (("maxStates", "max_states", int), ("staticDelay", "static_delay", float),
-                                ("exploreDelay", "explore_delay", float), ("explore", "explore", bool)):
-            value = options.get(key)
-            if isinstance(value, (int, float, bool)) and not (kind is not bool and isinstance(value, bool)):
-                setattr(self, attr, kind(value))
-        self.max_states = max(1, self.max_states)
+            return []
+        nested = options.get("fsmlang")
+        options = nested if isinstance(nested, dict) else options
+        warnings = []
+        for key, attr, read in _OPTIONS:
+            if key not in options:
+                continue
+            value = read(options[key])
+            if value is None:
+                shown = repr(options[key])
+                warnings.append(f"fsmlang: ignored the setting {key} = "
+                                f"{shown if len(shown) <= 60 else shown[:60] + '...'}: "
+                                f"{_OPTION_HELP[key]}")
+                log.warning("%s", warnings[-1])
+            else:
+                setattr(self, attr, value)
+        return warnings
+
+
+def _count(value: object) -> int | None:
+    """A state budget: a whole number from 1 to 10^9 (None when it is not one)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    if isinstance(value, float) and not (math.isfinite(value) and value.is_integer()):
+        return None
+    return int(value) if 1 <= value <= 10 ** 9 else None
+
+
+def _delay(value: object) -> float | None:
+    """A pause in seconds from 0 to 60 (None when it is not one)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value) if math.isfinite(value) and 0 <= value <= 60 else None
+
+
+def _switch(value: object) -> bool | None:
+    return value if isinstance(value, bool) else None
+
+
+_OPTIONS = (("maxStates", "max_states", _count), ("staticDelay", "static_delay", _delay),
+            ("exploreDelay", "explore_delay", _delay), ("explore", "explore", _switch))
+_OPTION_HELP = {"maxStates": "it must be a whole number from 1 to 1000000000",
+                "staticDelay": "it must be a number of seconds from 0 to 60",
+                "exploreDelay": "it must be a number of seconds from 0 to 60",
+                "explore": "it must be true or false"}
 
 
 @dataclass
@@ -71,9 +112,17 @@ class Document:
     text: str
     analysis: Analysis | None = None
     ready: asyncio.Future | None = None  # resolves to the analysis of `version`
+    index_ready: asyncio.Future | None = None  # resolves to the index of `version` (made first)
     task: asyncio.Task | None = None
     sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
     chunks: ChunkCache = field(default_factory=ChunkCache)  # used by the check thread only
+    # (version, index) of the newest text indexed: made once per version, by the check thread or a
+    # request, and shared, so a large file is not indexed again for every request while it is checked
+    indexed: tuple[int, Index] | None = None
+
+    def index_of(self, version: int) -> Index | None:
+        """The index of `version` if it has been made."""
+        return self.indexed[1] if self.indexed is not None and self.indexed[0] == version else None
 
 
 class _Protocol(LanguageServerProtocol):
@@ -117,6 +166,32 @@ class FspServer(LanguageServer):
         if not self.closing:
             self.window_log_message(T.LogMessageParams(type=kind, message=message))
 
+    def start_io(self, stdin=None, stdout=None) -> None:
+        """pygls's stdio server, but reading with `framing.run_framed`: a framing error is
+        logged (or answered) and the session goes on from the next header."""
+        from pygls.io_ import StdoutWriter
+
+        from .framing import CHUNK, FrameReader, run_framed
+
+        self._stop_event = threading.Event()
+        source = stdin or sys.stdin.buffer
+        read = getattr(source, "read1", source.read)
+        self.protocol.set_writer(StdoutWriter(stdout or sys.stdout.buffer))
+
+        async def main() -> None:
+            loop = asyncio.get_running_loop()
+            reader = FrameReader(lambda: loop.run_in_executor(self.thread_pool, read, CHUNK))
+            await run_framed(self._stop_event, reader, self.protocol, self.report_server_error)
+
+        try:
+            asyncio.run(main())
+        except BrokenPipeError:
+            log.error("the connection to the client is lost: shutting down")
+        except (KeyboardInterrupt, SystemExit):
+            pass
+        finally:
+            self.shutdown()
+
     def report_server_error(self, error: Exception, source) -> None:
         """pygls's report (a message to the user), but never while reporting or shutting down:
         a report that fails to send would report itself again."""
@@ -147,17 +222,28 @@ class FspServer(LanguageServer):
             doc = self.docs[uri] = Document(uri, to_fs_path(uri) or uri, version, text)
         elif doc.task is not None and not doc.task.done():
             doc.task.cancel()
+        if doc.index_ready is not None and not doc.index_ready.done():
+            doc.index_ready.cancel()  # a request waiting for the old version's index stops waiting
         doc.version, doc.text = version, text
         loop = asyncio.get_running_loop()
-        doc.ready = loop.create_future()
+        doc.ready, doc.index_ready = loop.create_future(), loop.create_future()
         doc.task = loop.create_task(self._check(doc, version, text, doc.ready))
 
     async def _check(self, doc: Document, version: int, text: str, ready: asyncio.Future) -> None:
         loop = asyncio.get_running_loop()
         try:
             await asyncio.sleep(self.settings.static_delay)
+            waiting = doc.index_ready
+
+            def indexed(index: Index) -> None:  # (in the check thread)
+                doc.indexed = (version, index)
+                if waiting is not None:
+                    loop.call_soon_threadsafe(lambda: waiting.done() or waiting.set_result(index))
+
             analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
-                                                  lambda: doc.version != version, doc.chunks)
+                                                  lambda: self.closing or doc.version != version,
+                                                  doc.chunks,
+                                                  indexed)
         except Superseded:
             return
         except asyncio.CancelledError:
@@ -214,10 +300,10 @@ class FspServer(LanguageServer):
         """The analysis of the document's current text: waits briefly for the static checks,
         else an index of the text alone (navigation still works while a large file is checked)."""
         doc = self.docs.get(uri)
-        if doc is None:
+        if doc is None:  # not open: the file on disk (size-capped), or nothing when unreadable
             path = to_fs_path(uri) or uri
-            text = self.workspace.get_text_document(uri).source
-            return Analysis(path, text, index_text(text))
+            index = self.files.index(path) or index_text("")
+            return Analysis(path, index.text, index)
         if doc.analysis is not None and doc.analysis.text == doc.text:
             return doc.analysis
         if doc.ready is not None:
@@ -225,7 +311,19 @@ class FspServer(LanguageServer):
                 return await asyncio.wait_for(asyncio.shield(doc.ready), WAIT_FOR_ANALYSIS)
             except (asyncio.TimeoutError, asyncio.CancelledError):
                 pass
-        return Analysis(doc.path, doc.text, index_text(doc.text))
+        version, index = doc.version, doc.index_of(doc.version)
+        if index is None and doc.index_ready is not None:  # the check thread is indexing it now
+            try:
+                index = await asyncio.wait_for(asyncio.shield(doc.index_ready), WAIT_FOR_INDEX)
+            except (asyncio.TimeoutError, asyncio.CancelledError):
+                pass
+        if index is None or doc.version != version:
+            version, index = doc.version, None
+        if index is None:
+            index = index_text(doc.text)
+            if doc.version == version:
+                doc.indexed = (version, index)
+        return Analysis(doc.path, doc.text, index)
 
 
 def to_lsp(index, p: Problem) -> T.Diagnostic:
