@@ -41,7 +41,7 @@ def run_bytes(task: str, robots: int, params: Mapping[str, object], frames: int 
     """An upper bound of the bytes one run of `task` keeps at once (see the module's doc)."""
     need = ROBOT_BYTES * robots
     if task == "foraging":
-        per_robot = float(params.get("attractors", 10.0) or 0.0)  # (per colour per robot)
+        per_robot = float(params.get("attractors_per_colour_per_robot", 10.0) or 0.0)
         need += int(ATTRACTOR_BYTES * 2 * per_robot * robots)
     if task == "formation":
         need += FORMATION_PAIR_BYTES * robots * robots

@@ -31,7 +31,8 @@ def _err(capsys) -> str:
      "of "),
     (["formation", "--robots", "100000", "--steps", "1"],
      "simulate formation: 100,000 robots need about 372.7 GiB of memory, past the memory budget of "),
-    (["foraging", "--robots", "1000000", "--param", "attractors=1000", "--steps", "1"],
+    (["foraging", "--robots", "1000000", "--param", "attractors_per_colour_per_robot=1000",
+      "--steps", "1"],
      "simulate foraging: 1,000,000 robots need about 240.3 GiB of memory"),
     (["foraging", "--robots", "2000", "--param", "obstacles=10000", "--steps", "1"],
      "obstacles=10,000: at most 44 obstacles fit in the foraging arena (each keeps 44.9 m clear"),
@@ -74,7 +75,8 @@ def test_a_sweep_counts_its_workers_runs_side_by_side(tmp_path, monkeypatch, cap
     import os
 
     monkeypatch.chdir(tmp_path)
-    robots = ROOM // run_bytes("foraging", 1, {"attractors": 10.0}) * 3 // 4  # one fits, two do not
+    # one fits, two do not
+    robots = ROOM // run_bytes("foraging", 1, {"attractors_per_colour_per_robot": 10.0}) * 3 // 4
     code = main(["sweep", "foraging", "--robots", str(robots), "--workers", "2", "--out", "out",
                  "--max-memory", _budget()])
     if (os.cpu_count() or 1) >= 2:
@@ -104,11 +106,15 @@ def test_a_run_within_the_budget_still_runs(tmp_path, monkeypatch, capsys):
 
 
 def test_the_estimate_grows_with_every_size_it_counts():
-    base = run_bytes("foraging", 100, {"attractors": 10.0, "obstacles": 0})
-    assert run_bytes("foraging", 200, {"attractors": 10.0, "obstacles": 0}) > base
-    assert run_bytes("foraging", 100, {"attractors": 20.0, "obstacles": 0}) > base
-    assert run_bytes("foraging", 100, {"attractors": 10.0, "obstacles": 5}) > base
-    assert run_bytes("foraging", 100, {"attractors": 10.0, "obstacles": 0}, frames=10) > base
+    def foraging(robots: int, per_robot: float = 10.0, obstacles: int = 0, frames: int = 0) -> int:
+        params = {"attractors_per_colour_per_robot": per_robot, "obstacles": obstacles}
+        return run_bytes("foraging", robots, params, frames=frames)
+
+    base = foraging(100)
+    assert foraging(200) > base
+    assert foraging(100, per_robot=20.0) > base
+    assert foraging(100, obstacles=5) > base
+    assert foraging(100, frames=10) > base
     assert run_bytes("formation", 2000, {}) > 2 * run_bytes("formation", 1000, {})  # pairs
 
 
