@@ -28,7 +28,7 @@ def _asserts(loaded: Loaded) -> list:
     return [a for a in prog.assertions if a.kind == "assert" and a.name not in goals]
 
 
-def ltl_findings(loaded: Loaded, lts: LTS) -> list[Finding]:
+def ltl_findings(loaded: Loaded, lts) -> list[Finding]:
     """One finding per violated `assert`; each is checked, whether or not ERROR is reachable (as in
     LTSA, a safety formula is violated by the first step into ERROR too; fsmlang.analysis.ltl)."""
     from .analysis.ltl import check_ltl
@@ -186,18 +186,22 @@ def _progress_line(name: str) -> _ProgressLine | None:
     return _ProgressLine(name) if sys.stderr.isatty() else None
 
 
-def _ltl_system(result, system, max_states: int | None) -> LTS:
-    """The LTS assertions are checked on: LTSA checks them with the target's own top-level hiding
-    undone (priority kept), so actions the formula names stay visible."""
+def _ltl_system(result, system, max_states: int | None):
+    """The system assertions are checked on (an LTS, or an explored product's edge arrays: no LTS
+    is built): LTSA checks them with the target's own top-level hiding undone (priority kept), so
+    actions the formula names stay visible."""
     from dataclasses import replace
 
-    from .model.compose import DEFAULT_MAX_STATES, Product, explore, materialise
+    from .analysis.ltl import SystemEdges
+    from .model.compose import DEFAULT_MAX_STATES, Product, explore
 
-    if isinstance(system, Product) and system.hidden is not None:
-        bare = replace(system, hidden=None, expose=False)
-        return materialise(explore(bare, record_edges=True,
-                                   max_states=max_states or DEFAULT_MAX_STATES), system.name)
-    return result.lts()
+    if not isinstance(system, Product):
+        return result.lts()
+    graph = result.search.graph  # None or edge-free after a reduced or edge-free search
+    if system.hidden is not None or graph is None or graph.edge_src is None or result.search.reduced:
+        bare = replace(system, hidden=None, expose=False) if system.hidden is not None else system
+        graph = explore(bare, record_edges=True, max_states=max_states or DEFAULT_MAX_STATES)
+    return SystemEdges.of_graph(graph, system.name)
 
 
 def explored_result(loaded: Loaded, name: str, kind: str, span, max_states: int | None,

@@ -33,7 +33,8 @@ LTSA's semantics, which `check_ltl` reproduces (from its ltl package, ProgressCh
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -65,7 +66,44 @@ from .findings import Finding
 DEFAULT_MAX_STATES = 2_000_000
 
 
-def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
+@dataclass(frozen=True)
+class SystemEdges:
+    """The system an assertion is checked on, as integer edge arrays: state 0 the start, the
+    transitions of state s at `start[s]:start[s+1]` in the order the search takes them."""
+
+    name: str
+    actions: tuple[str, ...]
+    start: np.ndarray   # int64[n + 1]: CSR offsets by source state
+    act: np.ndarray     # action index of each transition
+    dst: np.ndarray     # target of each transition (ERROR = -1)
+    state_name: Callable[[int], str]
+    span: Span | None = None
+
+    @staticmethod
+    def of_lts(lts: LTS) -> SystemEdges:
+        """An LTS's transitions (sorted by source, action, target)."""
+        tr = np.array(lts.transitions, dtype=np.int64).reshape(-1, 3)
+        start = np.searchsorted(tr[:, 0], np.arange(lts.n_states + 1)).astype(np.int64)
+        return SystemEdges(lts.name, lts.actions, start, tr[:, 1], tr[:, 2], lts.state_name, lts.span)
+
+    @staticmethod
+    def of_graph(graph, name: str) -> SystemEdges:
+        """An explored product's recorded edges (model.stategraph.StateGraph, in LTSA's order); no
+        LTS is built: state names are decoded only for the state a finding names."""
+        t = graph.tables
+        n = len(graph.codes)
+        start = np.searchsorted(graph.edge_src, np.arange(n + 1)).astype(np.int64)
+
+        def state_name(s: int) -> str:
+            if s == ERROR:
+                return "ERROR"
+            parts = [t.names[i][int(t.decode(graph.codes[s:s + 1], i)[0])] for i in range(t.k)]
+            return "(" + ",".join(parts) + ")" if t.k > 1 else str(parts[0])
+        return SystemEdges(name, tuple(t.actions), start, graph.edge_act, graph.edge_dst,
+                           state_name, graph.product.span)
+
+
+def check_ltl(system: LTS | SystemEdges, formula, fluents: Mapping[str, Fluent], name: str,
               max_states: int = DEFAULT_MAX_STATES) -> Finding | None:
     """The violation of `formula` by `system` as LTSA finds it (see the module doc), or None.
 
@@ -74,22 +112,23 @@ def check_ltl(system: LTS, formula, fluents: Mapping[str, Fluent], name: str,
     """
     from ..model.buchi import buchi_automaton
 
+    edges = SystemEdges.of_lts(system) if isinstance(system, LTS) else system
     ba = buchi_automaton(Not(formula))
-    product = _Product(system, ba, fluents, max_states)
+    product = _Product(edges, ba, fluents, max_states, first_bad_only=ba.is_safety)
     if ba.is_safety:
         hit = product.first_bad_step()
         if hit is None:
             return None
         src, act = hit
-        return _finding(system, name, product, src, (), "safety", last=act)
+        return _finding(edges, name, product, src, (), "safety", last=act)
     found = product.accepting_terminal_set()
     if found is None:
         return None
     entry, cycle = found
-    return _finding(system, name, product, entry, cycle, "liveness")
+    return _finding(edges, name, product, entry, cycle, "liveness")
 
 
-def _finding(system: LTS, name: str, product: _Product, state: int, cycle, kind: str,
+def _finding(system: SystemEdges, name: str, product: _Product, state: int, cycle, kind: str,
              last: int | None = None) -> Finding:
     """The finding for a violation reached at product `state`, or by the step `last` out of it."""
     trace = product.trace_to(state)
@@ -110,13 +149,19 @@ def _finding(system: LTS, name: str, product: _Product, state: int, cycle, kind:
 
 
 class _Product:
-    """The reachable product of the system, its fluents and the automaton, explored breadth first.
+    """The reachable product of the system, its fluents and the automaton, explored breadth first
+    in compiled code (ltljit.py).
 
     A product state is (system state, fluent bits, automaton state); the automaton state `sink`
-    is the completion: entered when no automaton move accepts the valuation, never left.
+    is the completion: entered when no automaton move accepts the valuation, never left. For a
+    safety check (`first_bad_only`) the search stops at the first step into a doomed state, keeping
+    no edges: that step ends the shortest counterexample.
     """
 
-    def __init__(self, system: LTS, ba, fluents: Mapping[str, Fluent], max_states: int):
+    def __init__(self, system: LTS | SystemEdges, ba, fluents: Mapping[str, Fluent], max_states: int,
+                 first_bad_only: bool = False):
+        if isinstance(system, LTS):
+            system = SystemEdges.of_lts(system)
         self.system, self.ba = system, ba
         used = sorted(ba.atoms)
         fluent_names = [x for x in used if x in fluents]
@@ -140,15 +185,16 @@ class _Product:
                     self.clear_mask[i] |= 1 << bit[f]
             if act in bit and act not in fluents:
                 self.act_bits[i] = 1 << bit[act]
-        f0 = sum(1 << bit[f] for f in fluent_names if fluents[f].initially)
+        self.n_f = 1 << len(fluent_names)  # fluent valuations (action bits are never stored)
+        self.f0 = sum(1 << bit[f] for f in fluent_names if fluents[f].initially)
         self.pos = [sum(1 << bit[x] for x in ba.positive[q]) for q in range(ba.n_states)]
         self.neg = [sum(1 << bit[x] for x in ba.negative[q]) for q in range(ba.n_states)]
         self.sink = ba.n_states
-        # the first step, in breadth-first order, into a doomed automaton state (ERROR steps too)
-        self.first_bad: tuple[int, int, int] | None = None  # (product state, action, system target)
-        self._explore((0, f0, 0), max_states)
+        self.n_q = ba.n_states + 1
+        self._explore(max_states, stop_at_bad=first_bad_only)
 
     def _ba_moves(self, q: int, val: int, cache: dict) -> tuple[int, ...]:
+        """The automaton states q may enter reading `val` (the sink when none may)."""
         key = (q, val)
         got = cache.get(key)
         if got is None:
@@ -161,61 +207,47 @@ class _Product:
             cache[key] = got
         return got
 
-    def _explore(self, start: tuple[int, int, int], max_states: int) -> None:
-        base = len(self.system.actions)
-        free_moves = [(base + k, None) for k in range(len(self.free))]
-        table = self.system.out_table()
-        index = {start: 0}
-        states = [start]
-        parent = [-1]
-        via = [-1]
-        src: list[int] = []
-        dst: list[int] = []
-        eact: list[int] = []
-        cache: dict = {}
-        doomed = self.ba.doomed
-        i = 0
-        while i < len(states):
-            m, f, q = states[i]
-            for act, d in (*table[m], *free_moves):
-                if d is None:  # a free action: the system stays where it is
-                    d = m
-                f2 = (f | self.set_mask[act]) & ~self.clear_mask[act]
-                val = f2 | self.act_bits[act]
-                moves = self._ba_moves(q, val, cache)
-                if self.first_bad is None and q not in doomed and any(r in doomed for r in moves):
-                    self.first_bad = (i, act, d)
-                if d == ERROR:  # the execution ends here: no product state beyond
-                    continue
-                for r in moves:
-                    key = (d, f2, r)
-                    j = index.get(key)
-                    if j is None:
-                        j = len(states)
-                        if j >= max_states:
-                            raise StateExplosionError([Diagnostic(
-                                "error", "state_explosion",
-                                f"LTL check of {self.system.name}: more than {max_states} product "
-                                f"states", self.system.span or Span.unknown())])
-                        index[key] = j
-                        states.append(key)
-                        parent.append(i)
-                        via.append(act)
-                    src.append(i)
-                    dst.append(j)
-                    eact.append(act)
-            i += 1
-        self.states, self.parent, self.via = states, parent, via
-        self.src = np.asarray(src, dtype=np.int64)
-        self.dst = np.asarray(dst, dtype=np.int64)
-        self.edge_act = eact
+    def _explore(self, max_states: int, stop_at_bad: bool) -> None:
+        from .ltljit import TOO_MANY, product_search
+
+        sys_, ba = self.system, self.ba
+        if (len(sys_.start) - 1) * self.n_f * self.n_q >= 1 << 62:
+            raise self._explosion("the product's states do not fit one 64-bit key")
+        ba_start = np.zeros(ba.n_states + 1, dtype=np.int64)
+        np.cumsum([len(s) for s in ba.successors], out=ba_start[1:])
+        ba_succ = np.array([r for s in ba.successors for r in s], dtype=np.int64)
+        doomed = np.zeros(self.n_q, dtype=bool)
+        doomed[list(ba.doomed)] = True
+        i64 = np.int64
+        got = product_search(
+            sys_.start, sys_.act, sys_.dst,
+            np.arange(len(sys_.actions), len(self.names), dtype=i64),
+            np.array(self.set_mask, i64), np.array(self.clear_mask, i64), np.array(self.act_bits, i64),
+            ba_start, ba_succ, np.array(self.pos + [0], i64), np.array(self.neg + [0], i64), doomed,
+            self.f0, self.n_f, max_states, want_edges=not stop_at_bad, stop_at_bad=stop_at_bad)
+        if got["status"] == TOO_MANY:
+            raise self._explosion(f"more than {max_states} product states")
+        self.keys, self.parent, self.via = got["keys"], got["parent"], got["via"]
+        self.src, self.dst, self.edge_act = got["src"], got["dst"], got["act"]
+        self.first_bad = got["first_bad"]  # (product state, action, system target) or None
+
+    def _explosion(self, why: str) -> StateExplosionError:
+        return StateExplosionError([Diagnostic(
+            "error", "state_explosion", f"LTL check of {self.system.name}: {why}",
+            self.system.span or Span.unknown())])
+
+    @property
+    def states(self) -> _States:
+        """Each product state as (system state, fluent bits, automaton state), by number."""
+        return _States(self.keys, self.n_f, self.n_q)
 
     def trace_to(self, state: int) -> list[int]:
         """The action indices of the breadth-first (shortest) path from the start to `state`."""
         out = []
+        parent, via = self.parent, self.via
         while state > 0:
-            out.append(self.via[state])
-            state = self.parent[state]
+            out.append(int(via[state]))
+            state = int(parent[state])
         return out[::-1]
 
     def first_bad_step(self) -> tuple[int, int] | None:
@@ -233,12 +265,12 @@ class _Product:
         reached state and a shortest cycle through it (empty when the set is one dead state)."""
         from ..model import graph
 
-        n = len(self.states)
-        comp = graph.strong_components(graph.csr_by_source(n, self.src, self.dst))
-        leaves = graph.terminal_components(comp, self.src, self.dst)  # no edge leaves them
-        accepting = np.fromiter((s[2] in self.ba.accepting for s in self.states), bool, n)
+        n = len(self.keys)
+        comp, leaves = graph.terminal_labels(n, self.src, self.dst)  # no edge leaves the leaves
+        accepting = np.zeros(self.n_q, dtype=bool)
+        accepting[list(self.ba.accepting)] = True
         has_accept = np.zeros_like(leaves)
-        has_accept[comp[accepting]] = True
+        has_accept[comp[accepting[self.keys % self.n_q]]] = True
         bad = leaves & has_accept
         # states are numbered breadth first, so the smallest number is the nearest entry
         hits = np.flatnonzero(bad[comp])
@@ -250,13 +282,24 @@ class _Product:
     def _cycle_through(self, entry: int) -> list[int]:
         """A shortest cycle from `entry` back to itself, as action indices (`entry` lies in a
         terminal set, so every path from it stays inside)."""
-        from ..model import graph
+        from .ltljit import shortest_cycle
 
-        order = np.argsort(self.src, kind="stable")
-        starts = np.searchsorted(self.src[order], np.arange(len(self.states) + 1))
-        acts, dst = self.edge_act, self.dst
+        path = shortest_cycle(len(self.keys), self.src, self.dst, entry)
+        return self.edge_act[path].tolist()
 
-        def moves(u: int):
-            return ((acts[e], int(dst[e])) for e in order[starts[u]:starts[u + 1]].tolist())
-        found = graph.shortest_path(entry, moves, lambda u, v: v == entry)
-        return [] if found is None else found[0]
+
+class _States:
+    """Product state number -> (system state, fluent bits, automaton state), decoded on demand."""
+
+    def __init__(self, keys: np.ndarray, n_f: int, n_q: int):
+        self.keys, self.n_f, self.n_q = keys, n_f, n_q
+
+    def __len__(self) -> int:
+        return len(self.keys)
+
+    def __getitem__(self, i: int) -> tuple[int, int, int]:
+        k = int(self.keys[i])
+        return k // (self.n_q * self.n_f), (k // self.n_q) % self.n_f, k % self.n_q
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self.keys)))

@@ -256,3 +256,41 @@ def test_nnf_pushes_negation_to_atoms():
     text = repr(f)
     assert "Implies" not in text and "Always" not in text
     assert "Not(operand=Atom(name='b'))" in text
+
+
+def test_the_hashed_product_numbers_states_as_the_dense_one(monkeypatch):
+    """Past ltljit.DENSE_KEYS the product's states are hashed, not indexed: the same search."""
+    from fsmlang.analysis import ltljit
+    from fsmlang.analysis.ltl import _Product
+    from fsmlang.model.buchi import buchi_automaton
+    from fsmlang.model.compose import parallel
+    from tests.models import diners_components
+
+    system = parallel(diners_components(3), "DINERS")
+    ba = buchi_automaton(Not(Always(Eventually(Atom("phil.0.eat")))))
+    dense = _Product(system, ba, {}, 10**6)
+    monkeypatch.setattr(ltljit, "DENSE_KEYS", 0)
+    hashed = _Product(system, ba, {}, 10**6)
+    assert len(dense.keys) > 100
+    assert dense.keys.tolist() == hashed.keys.tolist()
+    assert (dense.src.tolist(), dense.dst.tolist()) == (hashed.src.tolist(), hashed.dst.tolist())
+    assert check_ltl(system, Always(Eventually(Atom("phil.0.eat"))), {}, "EAT") is not None
+
+
+def test_an_explored_product_checks_as_its_lts():
+    """The product's own edge arrays (no LTS built) give the LTS's verdicts, traces and states."""
+    from fsmlang.analysis.ltl import SystemEdges
+    from fsmlang.model.compose import Product, explore, materialise
+    from tests.models import diners_components
+
+    product = Product(tuple(diners_components(3)), "DINERS")
+    graph = explore(product, record_edges=True)
+    edges, lts = SystemEdges.of_graph(graph, "DINERS"), materialise(graph, "DINERS")
+    eat, sit = Atom("phil.0.eat"), Atom("phil.1.sitdown")
+    for formula in (Always(Eventually(eat)), Always(Not(eat)), Always(Implies(sit, Next(Not(sit)))),
+                    Eventually(Always(Not(sit)))):
+        ours, theirs = check_ltl(edges, formula, {}, "P"), check_ltl(lts, formula, {}, "P")
+        assert (ours is None) == (theirs is None), formula
+        if ours is not None:
+            assert (len(ours.trace), ours.details) == (len(theirs.trace), theirs.details), formula
+            assert ours.state in lts.state_names or ours.state == "ERROR"

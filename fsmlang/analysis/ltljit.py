@@ -1,0 +1,231 @@
+"""The LTL product (system x fluents x Büchi automaton) searched in compiled code (numba).
+
+The system comes as integer edge arrays (CSR by source, as the explicit engine explores it); a
+product state is one int64 key, (system state * fluent valuations + fluent bits) * automaton states
++ automaton state, interned in an open-addressing table. The search is breadth first, so parent
+pointers give shortest traces; successors are taken in the system's edge order, then the free
+actions, then the automaton's move order, so states are numbered as fsmlang.analysis.ltl documents.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["product_search", "shortest_cycle"]
+
+_MUL = np.uint64(0x9E3779B97F4A7C15)
+_SHIFT = np.uint64(31)
+
+# status codes of _search
+OK, TOO_MANY = 0, 1
+_MAX_STATES = (1 << 31) - 1  # states are numbered in int32 edge arrays
+# Key spaces up to this size are indexed by one int32 array (64 MiB at most) instead of hashed:
+# a direct look-up where a hash probe misses the cache on every edge
+DENSE_KEYS = 1 << 24
+
+
+@njit(cache=True, nogil=True)
+def _grow1(a, n):  # pragma: no cover - compiled
+    out = np.empty(max(2 * len(a), n), a.dtype)
+    out[: len(a)] = a
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _rehash(keys, n, size):  # pragma: no cover - compiled
+    """A slot table of `size` rows (a power of two), each (key, id) or (-1, -1), for keys[:n]."""
+    slots = np.full((size, 2), -1, np.int64)
+    for i in range(n):
+        p = _slot(slots, keys[i])
+        slots[p, 0], slots[p, 1] = keys[i], i
+    return slots
+
+
+@njit(cache=True, nogil=True)
+def _slot(slots, key):  # pragma: no cover - compiled
+    """The row of `key` in the slot table, or the free row where it belongs (linear probing)."""
+    mask = np.int64(len(slots) - 1)
+    h = np.uint64(key) * _MUL
+    h ^= h >> _SHIFT
+    p = np.int64(h & np.uint64(mask))
+    while slots[p, 0] >= 0 and slots[p, 0] != key:
+        p = (p + 1) & mask
+    return p
+
+
+@njit(cache=True, nogil=True)
+def _find(nk, dense, slots):  # pragma: no cover - compiled
+    """(id of key nk or -1, its slot row or -1 when the dense index answers)."""
+    if len(dense):
+        return dense[nk], -1
+    p = _slot(slots, nk)
+    return slots[p, 1], p
+
+
+@njit(cache=True, nogil=True)
+def _store(nk, j, p, dense, slots, n):  # pragma: no cover - compiled
+    """Record key nk as id j (at slot row p when hashed); whether the slot table, holding n keys
+    now, must grow to stay at most half full."""
+    if p < 0:
+        dense[nk] = j
+        return False
+    slots[p, 0], slots[p, 1] = nk, j
+    return 2 * n > len(slots)
+
+
+@njit(cache=True, nogil=True)
+def _automaton_moves(q, val, sink, ba_start, ba_succ, pos, neg, moves):  # pragma: no cover
+    """Fill `moves` with the automaton states q may enter reading `val` (the sink when none
+    may, and from the sink); returns how many."""
+    if q == sink:
+        moves[0] = sink
+        return 1
+    n_moves = 0
+    for k in range(ba_start[q], ba_start[q + 1]):
+        r = ba_succ[k]
+        if (val & pos[r]) == pos[r] and (val & neg[r]) == 0:
+            moves[n_moves] = r
+            n_moves += 1
+    if n_moves == 0:
+        moves[0] = sink
+        n_moves = 1
+    return n_moves
+
+
+@njit(cache=True, nogil=True)
+def _dooms(q, moves, n_moves, doomed):  # pragma: no cover - compiled
+    """Whether the step from automaton state q to `moves[:n_moves]` enters a doomed state first."""
+    if doomed[q]:
+        return False
+    for k in range(n_moves):
+        if doomed[moves[k]]:
+            return True
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _search(sys_start, sys_act, sys_dst, free_acts, set_mask, clear_mask, act_bits,
+            ba_start, ba_succ, pos, neg, doomed, f0, n_f, max_states, want_edges,
+            stop_at_bad, dense):  # pragma: no cover - compiled
+    """Breadth-first product search; `dense` (an id per key, -1 unseen) replaces the hash table
+    where the key space is small (empty: hash). Returns (status, keys, n, parent, via, edge src/dst/act,
+    n_edges, first bad step (source, action, system target) or (-1, -1, -1))."""
+    n_q = len(doomed)
+    keys = np.empty(1 << 12, np.int64)      # keys[:n]: the states in breadth-first order
+    parent = np.empty(1 << 12, np.int64)    # the state each was first reached from
+    via = np.empty(1 << 12, np.int32)       # ... and the action of that step
+    ecap = 1 << 12 if want_edges else 1
+    esrc = np.empty(ecap, np.int32)         # edges in order of source, then search order
+    edst = np.empty(ecap, np.int32)
+    eact = np.empty(ecap, np.int32)
+    n_edges = 0
+    moves = np.empty(len(ba_succ) + 1, np.int64)
+    bad_src, bad_act, bad_dst = -1, -1, -1
+    keys[0], parent[0], via[0] = f0 * n_q, -1, -1  # system state 0, automaton state 0
+    slots = _rehash(keys, 1, 1 << 13 if len(dense) == 0 else 1)
+    if len(dense):
+        dense[keys[0]] = 0
+    n, i = 1, 0
+    while i < n:
+        key = keys[i]
+        q, f, m = key % n_q, (key // n_q) % n_f, key // (n_q * n_f)
+        hi = sys_start[m + 1]
+        for e in range(sys_start[m], hi + len(free_acts)):
+            if e < hi:
+                act, d = sys_act[e], sys_dst[e]
+            else:  # a free action: the system stays where it is
+                act, d = free_acts[e - hi], m
+            f2 = (f | set_mask[act]) & ~clear_mask[act]
+            n_moves = _automaton_moves(q, f2 | act_bits[act], n_q - 1, ba_start, ba_succ, pos,
+                                       neg, moves)
+            if bad_src < 0 and _dooms(q, moves, n_moves, doomed):
+                bad_src, bad_act, bad_dst = i, act, d
+                if stop_at_bad:
+                    return (OK, keys, n, parent, via, esrc, edst, eact, n_edges,
+                            bad_src, bad_act, bad_dst)
+            if d < 0:  # into ERROR: the execution ends here, no product state beyond
+                continue
+            for k in range(n_moves):
+                nk = (d * n_f + f2) * n_q + moves[k]
+                j, p = _find(nk, dense, slots)
+                if j < 0:  # a new state, numbered in order of first reach
+                    if n >= max_states:
+                        return (TOO_MANY, keys, n, parent, via, esrc, edst, eact, n_edges,
+                                bad_src, bad_act, bad_dst)
+                    if n == len(keys):
+                        keys, parent, via = _grow1(keys, n + 1), _grow1(parent, n + 1), _grow1(via, n + 1)
+                    j = n
+                    keys[j], parent[j], via[j] = nk, i, act
+                    n += 1
+                    if _store(nk, j, p, dense, slots, n):
+                        slots = _rehash(keys, n, 4 * len(slots))
+                if want_edges:
+                    if n_edges == len(esrc):
+                        esrc, edst = _grow1(esrc, n_edges + 1), _grow1(edst, n_edges + 1)
+                        eact = _grow1(eact, n_edges + 1)
+                    esrc[n_edges], edst[n_edges], eact[n_edges] = i, j, act
+                    n_edges += 1
+        i += 1
+    return (OK, keys, n, parent, via, esrc, edst, eact, n_edges, bad_src, bad_act, bad_dst)
+
+
+def product_search(sys_start, sys_act, sys_dst, free_acts, set_mask, clear_mask, act_bits,
+                   ba_start, ba_succ, pos, neg, doomed, f0: int, n_f: int, max_states: int,
+                   want_edges: bool, stop_at_bad: bool) -> dict:
+    """The reachable product, breadth first (see the module doc); `status` is TOO_MANY when it
+    passed `max_states` or 2**31 - 1 states (the arrays then hold the part searched)."""
+    i64 = np.int64
+    n_keys = (len(sys_start) - 1) * int(n_f) * len(doomed)
+    dense = np.full(n_keys if n_keys <= DENSE_KEYS else 0, -1, dtype=np.int32)
+    out = _search(sys_start.astype(i64, copy=False), sys_act.astype(i64, copy=False),
+                  sys_dst.astype(i64, copy=False), free_acts.astype(i64), set_mask.astype(i64),
+                  clear_mask.astype(i64), act_bits.astype(i64), ba_start.astype(i64),
+                  ba_succ.astype(i64), pos.astype(i64), neg.astype(i64), doomed.astype(np.bool_),
+                  int(f0), int(n_f), min(int(max_states), _MAX_STATES), bool(want_edges),
+                  bool(stop_at_bad), dense)
+    status, keys, n, parent, via, esrc, edst, eact, n_edges, bs, ba, bd = out
+    return {"status": int(status), "keys": keys[:n], "parent": parent[:n], "via": via[:n],
+            "src": esrc[:n_edges], "dst": edst[:n_edges], "act": eact[:n_edges],
+            "first_bad": None if bs < 0 else (int(bs), int(ba), int(bd))}
+
+
+@njit(cache=True, nogil=True)
+def _cycle(start, dst, entry):  # pragma: no cover - compiled
+    """Edge indices of a shortest cycle from `entry` back to it, breadth first in edge order."""
+    n = len(start) - 1
+    pred = np.full(n, -1, np.int64)  # the edge that first reached each state
+    seen = np.zeros(n, np.bool_)
+    queue = np.empty(n, np.int64)
+    queue[0] = entry
+    seen[entry] = True
+    head, tail = 0, 1
+    while head < tail:
+        u = queue[head]
+        head += 1
+        for e in range(start[u], start[u + 1]):
+            v = dst[e]
+            if v == entry:
+                path = [e]
+                while u != entry:
+                    path.append(pred[u])
+                    u = _src_of(start, pred[u])
+                return np.array(path[::-1], np.int64)
+            if not seen[v]:
+                seen[v] = True
+                pred[v] = e
+                queue[tail] = v
+                tail += 1
+    return np.empty(0, np.int64)
+
+
+@njit(cache=True, nogil=True)
+def _src_of(start, e):  # pragma: no cover - compiled
+    """The source state of edge `e` (start is the CSR offsets)."""
+    return np.searchsorted(start, e, side="right") - 1
+
+
+def shortest_cycle(n: int, src: np.ndarray, dst: np.ndarray, entry: int) -> np.ndarray:
+    """Edge indices of a shortest cycle through `entry` in the edges sorted by `src` (empty: none)."""
+    start = np.searchsorted(src, np.arange(n + 1)).astype(np.int64)
+    return _cycle(start, dst.astype(np.int64, copy=False), int(entry))
