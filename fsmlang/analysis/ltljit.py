@@ -1,5 +1,9 @@
 """The LTL product (system x fluents x Büchi automaton) searched in compiled code (numba).
 
+The kernels below are plain Python functions; `_compile` replaces them by numba's compiled ones
+(cached on disk) once a product is big or numba is imported anyway: a small check does not pay
+numba's import (~0.5 s), and both paths run the same code.
+
 The system comes as integer edge arrays (CSR by source, as the explicit engine explores it); a
 product state is one int64 key, (system state * fluent valuations + fluent bits) * automaton states
 + automaton state, interned in an open-addressing table. The search is breadth first, so parent
@@ -9,8 +13,9 @@ actions, then the automaton's move order, so states are numbered as fsmlang.anal
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
-from numba import njit
 
 __all__ = ["product_search", "shortest_cycle"]
 
@@ -25,15 +30,13 @@ _MAX_STATES = (1 << 31) - 1  # states are numbered in int32 edge arrays
 DENSE_KEYS = 1 << 24
 
 
-@njit(cache=True, nogil=True)
-def _grow1(a, n):  # pragma: no cover - compiled
+def _grow1(a, n):
     out = np.empty(max(2 * len(a), n), a.dtype)
     out[: len(a)] = a
     return out
 
 
-@njit(cache=True, nogil=True)
-def _rehash(keys, n, size):  # pragma: no cover - compiled
+def _rehash(keys, n, size):
     """A slot table of `size` rows (a power of two), each (key, id) or (-1, -1), for keys[:n]."""
     slots = np.full((size, 2), -1, np.int64)
     for i in range(n):
@@ -42,8 +45,7 @@ def _rehash(keys, n, size):  # pragma: no cover - compiled
     return slots
 
 
-@njit(cache=True, nogil=True)
-def _slot(slots, key):  # pragma: no cover - compiled
+def _slot(slots, key):
     """The row of `key` in the slot table, or the free row where it belongs (linear probing)."""
     mask = np.int64(len(slots) - 1)
     h = np.uint64(key) * _MUL
@@ -54,8 +56,7 @@ def _slot(slots, key):  # pragma: no cover - compiled
     return p
 
 
-@njit(cache=True, nogil=True)
-def _find(nk, dense, slots):  # pragma: no cover - compiled
+def _find(nk, dense, slots):
     """(id of key nk or -1, its slot row or -1 when the dense index answers)."""
     if len(dense):
         return dense[nk], -1
@@ -63,8 +64,7 @@ def _find(nk, dense, slots):  # pragma: no cover - compiled
     return slots[p, 1], p
 
 
-@njit(cache=True, nogil=True)
-def _store(nk, j, p, dense, slots, n):  # pragma: no cover - compiled
+def _store(nk, j, p, dense, slots, n):
     """Record key nk as id j (at slot row p when hashed); whether the slot table, holding n keys
     now, must grow to stay at most half full."""
     if p < 0:
@@ -74,8 +74,7 @@ def _store(nk, j, p, dense, slots, n):  # pragma: no cover - compiled
     return 2 * n > len(slots)
 
 
-@njit(cache=True, nogil=True)
-def _automaton_moves(q, val, sink, ba_start, ba_succ, pos, neg, moves):  # pragma: no cover
+def _automaton_moves(q, val, sink, ba_start, ba_succ, pos, neg, moves):
     """Fill `moves` with the automaton states q may enter reading `val` (the sink when none
     may, and from the sink); returns how many."""
     if q == sink:
@@ -93,8 +92,7 @@ def _automaton_moves(q, val, sink, ba_start, ba_succ, pos, neg, moves):  # pragm
     return n_moves
 
 
-@njit(cache=True, nogil=True)
-def _dooms(q, moves, n_moves, doomed):  # pragma: no cover - compiled
+def _dooms(q, moves, n_moves, doomed):
     """Whether the step from automaton state q to `moves[:n_moves]` enters a doomed state first."""
     if doomed[q]:
         return False
@@ -104,10 +102,9 @@ def _dooms(q, moves, n_moves, doomed):  # pragma: no cover - compiled
     return False
 
 
-@njit(cache=True, nogil=True)
 def _search(sys_start, sys_act, sys_dst, free_acts, set_mask, clear_mask, act_bits,
             ba_start, ba_succ, pos, neg, doomed, f0, n_f, max_states, want_edges,
-            stop_at_bad, dense):  # pragma: no cover - compiled
+            stop_at_bad, dense):
     """Breadth-first product search; `dense` (an id per key, -1 unseen) replaces the hash table
     where the key space is small (empty: hash). Returns (status, keys, n, parent, via, edge src/dst/act,
     n_edges, first bad step (source, action, system target) or (-1, -1, -1))."""
@@ -123,7 +120,7 @@ def _search(sys_start, sys_act, sys_dst, free_acts, set_mask, clear_mask, act_bi
     moves = np.empty(len(ba_succ) + 1, np.int64)
     bad_src, bad_act, bad_dst = -1, -1, -1
     keys[0], parent[0], via[0] = f0 * n_q, -1, -1  # system state 0, automaton state 0
-    slots = _rehash(keys, 1, 1 << 13 if len(dense) == 0 else 1)
+    slots = _rehash(keys, 1, 1 << 13) if len(dense) == 0 else np.full((1, 2), -1, np.int64)
     if len(dense):
         dense[keys[0]] = 0
     n, i = 1, 0
@@ -170,6 +167,27 @@ def _search(sys_start, sys_act, sys_dst, free_acts, set_mask, clear_mask, act_bi
     return (OK, keys, n, parent, via, esrc, edst, eact, n_edges, bad_src, bad_act, bad_dst)
 
 
+# the functions numba compiles, each calling the others through this module's globals
+_KERNELS = ("_grow1", "_rehash", "_slot", "_find", "_store", "_automaton_moves", "_dooms",
+            "_search", "_src_of", "_cycle")
+# products with more system transitions x automaton states than this are searched compiled
+COMPILE_WORK = 1 << 14
+_compiled = False  # whether _compile has swapped the kernels
+
+
+def _compile(work: int) -> None:
+    """Swap the kernels for their compiled versions when `work` is large or numba is loaded."""
+    global _compiled
+    if _compiled or (work < COMPILE_WORK and "numba" not in sys.modules):
+        return
+    from numba import njit
+
+    g = globals()
+    for name in _KERNELS:
+        g[name] = njit(cache=True, nogil=True)(g[name])
+    _compiled = True
+
+
 def product_search(sys_start, sys_act, sys_dst, free_acts, set_mask, clear_mask, act_bits,
                    ba_start, ba_succ, pos, neg, doomed, f0: int, n_f: int, max_states: int,
                    want_edges: bool, stop_at_bad: bool) -> dict:
@@ -178,20 +196,21 @@ def product_search(sys_start, sys_act, sys_dst, free_acts, set_mask, clear_mask,
     i64 = np.int64
     n_keys = (len(sys_start) - 1) * int(n_f) * len(doomed)
     dense = np.full(n_keys if n_keys <= DENSE_KEYS else 0, -1, dtype=np.int32)
-    out = _search(sys_start.astype(i64, copy=False), sys_act.astype(i64, copy=False),
-                  sys_dst.astype(i64, copy=False), free_acts.astype(i64), set_mask.astype(i64),
-                  clear_mask.astype(i64), act_bits.astype(i64), ba_start.astype(i64),
-                  ba_succ.astype(i64), pos.astype(i64), neg.astype(i64), doomed.astype(np.bool_),
-                  int(f0), int(n_f), min(int(max_states), _MAX_STATES), bool(want_edges),
-                  bool(stop_at_bad), dense)
+    _compile(len(sys_act) * len(doomed))
+    with np.errstate(over="ignore"):  # the hash wraps around in 64 bits, as intended
+        out = _search(sys_start.astype(i64, copy=False), sys_act.astype(i64, copy=False),
+                      sys_dst.astype(i64, copy=False), free_acts.astype(i64), set_mask.astype(i64),
+                      clear_mask.astype(i64), act_bits.astype(i64), ba_start.astype(i64),
+                      ba_succ.astype(i64), pos.astype(i64), neg.astype(i64), doomed.astype(np.bool_),
+                      int(f0), int(n_f), min(int(max_states), _MAX_STATES), bool(want_edges),
+                      bool(stop_at_bad), dense)
     status, keys, n, parent, via, esrc, edst, eact, n_edges, bs, ba, bd = out
     return {"status": int(status), "keys": keys[:n], "parent": parent[:n], "via": via[:n],
             "src": esrc[:n_edges], "dst": edst[:n_edges], "act": eact[:n_edges],
             "first_bad": None if bs < 0 else (int(bs), int(ba), int(bd))}
 
 
-@njit(cache=True, nogil=True)
-def _cycle(start, dst, entry):  # pragma: no cover - compiled
+def _cycle(start, dst, entry):
     """Edge indices of a shortest cycle from `entry` back to it, breadth first in edge order."""
     n = len(start) - 1
     pred = np.full(n, -1, np.int64)  # the edge that first reached each state
@@ -219,8 +238,7 @@ def _cycle(start, dst, entry):  # pragma: no cover - compiled
     return np.empty(0, np.int64)
 
 
-@njit(cache=True, nogil=True)
-def _src_of(start, e):  # pragma: no cover - compiled
+def _src_of(start, e):
     """The source state of edge `e` (start is the CSR offsets)."""
     return np.searchsorted(start, e, side="right") - 1
 
@@ -228,4 +246,5 @@ def _src_of(start, e):  # pragma: no cover - compiled
 def shortest_cycle(n: int, src: np.ndarray, dst: np.ndarray, entry: int) -> np.ndarray:
     """Edge indices of a shortest cycle through `entry` in the edges sorted by `src` (empty: none)."""
     start = np.searchsorted(src, np.arange(n + 1)).astype(np.int64)
+    _compile(len(dst))
     return _cycle(start, dst.astype(np.int64, copy=False), int(entry))

@@ -294,3 +294,37 @@ def test_an_explored_product_checks_as_its_lts():
         if ours is not None:
             assert (len(ours.trace), ours.details) == (len(theirs.trace), theirs.details), formula
             assert ours.state in lts.state_names or ours.state == "ERROR"
+
+
+_PRODUCT_SCRIPT = """
+import sys
+from fsmlang.analysis import ltljit
+from fsmlang.analysis.ltl import Always, Atom, Eventually, Not, _Product
+from fsmlang.model.buchi import buchi_automaton
+from fsmlang.model.compose import parallel
+from tests.models import diners_components
+
+ltljit.COMPILE_WORK = int(sys.argv[1])
+system = parallel(diners_components(2), "DINERS")
+p = _Product(system, buchi_automaton(Not(Always(Eventually(Atom("phil.0.eat"))))), {}, 10**6)
+print("numba" in sys.modules, p.keys.tolist(), p.dst.tolist(), p.edge_act.tolist())
+"""
+
+
+def test_a_small_product_is_searched_without_numba_and_as_compiled():
+    """Below COMPILE_WORK the same kernels run as plain Python (no numba import); compiled, they
+    number the product's states and edges alike."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+
+    def run(work: int) -> tuple[str, str]:
+        out = subprocess.run([sys.executable, "-c", _PRODUCT_SCRIPT, str(work)], cwd=root,
+                             capture_output=True, text=True, check=True).stdout
+        return out.split(" ", 1)
+
+    (plain_numba, plain), (jit_numba, jit) = run(1 << 30), run(0)
+    assert (plain_numba, jit_numba) == ("False", "True")
+    assert plain == jit
