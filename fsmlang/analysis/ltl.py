@@ -208,6 +208,7 @@ class _Product:
         return got
 
     def _explore(self, max_states: int, stop_at_bad: bool) -> None:
+        from ..model import budget
         from .ltljit import TOO_MANY, product_search
 
         sys_, ba = self.system, self.ba
@@ -219,12 +220,18 @@ class _Product:
         doomed = np.zeros(self.n_q, dtype=bool)
         doomed[list(ba.doomed)] = True
         i64 = np.int64
-        got = product_search(
-            sys_.start, sys_.act, sys_.dst,
-            np.arange(len(sys_.actions), len(self.names), dtype=i64),
-            np.array(self.set_mask, i64), np.array(self.clear_mask, i64), np.array(self.act_bits, i64),
-            ba_start, ba_succ, np.array(self.pos + [0], i64), np.array(self.neg + [0], i64), doomed,
-            self.f0, self.n_f, max_states, want_edges=not stop_at_bad, stop_at_bad=stop_at_bad)
+        system = (sys_.start, sys_.act, sys_.dst, np.arange(len(sys_.actions), len(self.names)),
+                  np.array(self.set_mask, i64), np.array(self.clear_mask, i64),
+                  np.array(self.act_bits, i64))
+        automaton = (ba_start, ba_succ, np.array(self.pos + [0], i64), np.array(self.neg + [0], i64),
+                     doomed)
+
+        def checkpoint(states: int, edges: int) -> None:  # the memory and time budgets
+            budget.check(f"LTL check of {sys_.name}", sys_.span,
+                         f"{states:,} product states, {edges:,} transitions")
+        got = product_search(system, automaton, self.f0, self.n_f, max_states,
+                             want_edges=not stop_at_bad, stop_at_bad=stop_at_bad,
+                             checkpoint=checkpoint)
         if got["status"] == TOO_MANY:
             raise self._explosion(f"more than {max_states} product states")
         self.keys, self.parent, self.via = got["keys"], got["parent"], got["via"]

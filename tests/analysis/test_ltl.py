@@ -328,3 +328,29 @@ def test_a_small_product_is_searched_without_numba_and_as_compiled():
     (plain_numba, plain), (jit_numba, jit) = run(1 << 30), run(0)
     assert (plain_numba, jit_numba) == ("False", "True")
     assert plain == jit
+
+
+@pytest.mark.parametrize("limit", ["time", "memory"])
+def test_the_product_search_stops_at_the_budgets(limit):
+    """--time-limit and --max-memory (model.budget) reach the LTL product search: a positioned
+    state-explosion error, not a search that runs past them."""
+    from fsmlang.diagnostics import StateExplosionError
+    from fsmlang.model import budget
+    from fsmlang.model.compose import parallel
+    from tests.models import diners_components
+
+    system = parallel(diners_components(2), "DINERS")
+    old_memory, old_limit = budget._state["max_memory"], budget.time_limit()
+    try:
+        if limit == "time":
+            budget.set_time_limit(-1.0)  # already past
+        else:
+            budget.set_max_memory(1)
+        with pytest.raises(StateExplosionError) as got:
+            check_ltl(system, Always(Eventually(Atom("phil.0.eat"))), {}, "EAT")
+    finally:
+        budget.set_max_memory(old_memory)
+        budget.set_time_limit(old_limit)
+    message = got.value.diagnostics[0].message
+    assert message.startswith("LTL check of DINERS")
+    assert ("time limit" if limit == "time" else "memory budget") in message
