@@ -232,10 +232,9 @@ def product_search(system: tuple, automaton: tuple, f0: int, n_f: int, max_state
             status, store = _search(system, automaton, int(n_f), limit, bool(want_edges),
                                     bool(stop_at_bad), dense, store, ctr, int(ctr[1]) + SLICE)
     n, n_edges = int(ctr[0]), int(ctr[2])
-    keys, parent, via, _, esrc, edst, eact = store
-    return {"status": TOO_MANY if status == TOO_MANY else OK, "keys": keys[:n],
-            "parent": parent[:n], "via": via[:n], "src": esrc[:n_edges], "dst": edst[:n_edges],
-            "act": eact[:n_edges],
+    return {"status": TOO_MANY if status == TOO_MANY else OK, "keys": store[0][:n],
+            "parent": store[1][:n], "via": store[2][:n], "src": store[4][:n_edges],
+            "dst": store[5][:n_edges], "act": store[6][:n_edges],
             "first_bad": None if ctr[3] < 0 else (int(ctr[3]), int(ctr[4]), int(ctr[5]))}
 
 
