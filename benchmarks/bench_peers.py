@@ -11,10 +11,11 @@ Rows (each a median of --runs fresh processes, wall seconds):
   deadlock); SPIN's seconds are pan's own run, its compile time printed beside. Both report the
   same 1,679,616 states at N = 8.
 - por: `fsmlang check --ignore progress` (partial-order reduction, the default) on DINERS(16).
-- ltl: `fsmlang check --select ltl --reduction none` of one `assert` on a deadlock-free DINERS(7)
-  (phil[0] takes its left fork first; 253,275 states), PUT = [](phil[0].eat -> <> phil[0].left.put),
-  which holds under LTSA's fair choice, against SPIN's nested depth-first search (`pan -a -f`, weak
-  fairness, under which the same claim holds) on the same model; LTSA's published 1.8 s beside.
+- ltl (wall seconds, the child's CPU seconds beside): `fsmlang check --select ltl --reduction none`
+  of one `assert` on a deadlock-free DINERS(7) (phil[0] takes its left fork first; 253,275
+  states), PUT = [](phil[0].eat -> <> phil[0].left.put), which holds under LTSA's fair choice,
+  against SPIN's nested depth-first search (`pan -a -f`, weak fairness, under which the same
+  claim holds) on the same model; LTSA's published 1.8 s beside.
 SPIN is Debian's `spin` package; this benchmark installs it with apt-get when it is absent.
 """
 
@@ -104,14 +105,15 @@ def ensure_spin() -> bool:
     return bool(shutil.which("spin") and shutil.which("gcc"))
 
 
-def timed(cmd: list[str], cwd: str | None = None) -> tuple[float, str, int]:
-    """(wall seconds, stdout+stderr, peak RSS of the child in MiB) of one command."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+def timed(cmd: list[str], cwd: str | None = None) -> tuple[float, str, int, float]:
+    """(wall seconds, stdout+stderr, peak RSS of the child in MiB, its CPU seconds) of one command."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     out = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
     sec = time.perf_counter() - start
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return sec, out.stdout + out.stderr, max(peak, before) // 1024
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime + after.ru_stime - usage.ru_utime - usage.ru_stime
+    return sec, out.stdout + out.stderr, max(after.ru_maxrss, usage.ru_maxrss) // 1024, cpu
 
 
 def spin_run(n: int, runs: int, work: Path) -> dict | None:
@@ -127,7 +129,7 @@ def spin_run(n: int, runs: int, work: Path) -> dict | None:
     times, text = [], ""
     for _ in range(runs):
         # pan's default hash table (-w24) below 10 philosophers; 2^27 slots for 60 million states
-        sec, text, _peak = timed(["./pan", "-E", *(["-w27"] if n >= 10 else [])], cwd=str(d))
+        sec, text, _peak, _cpu = timed(["./pan", "-E", *(["-w27"] if n >= 10 else [])], cwd=str(d))
         times.append(sec)
     m = re.search(r"(\d+) states, stored", text)
     return {"seconds": statistics.median(times), "compile": compile_sec,
@@ -144,13 +146,14 @@ def spin_ltl_run(n: int, runs: int, work: Path) -> dict:
     subprocess.run(["gcc", "-O2", "-DNOREDUCE", f"-DNFAIR={(n + 1) // 2}", "-o", "pan", "pan.c"], cwd=d,
                    check=True, capture_output=True)
     compile_sec = time.perf_counter() - start
-    times, text = [], ""
+    times, cpus, text = [], [], ""
     for _ in range(runs):
-        sec, text, _peak = timed(["./pan", "-a", "-f", "-m10000000"], cwd=str(d))
+        sec, text, _peak, cpu = timed(["./pan", "-a", "-f", "-m10000000"], cwd=str(d))
         times.append(sec)
+        cpus.append(cpu)
     m = re.search(r"(\d+) states, stored", text)
     e = re.search(r"errors: (\d+)", text)
-    return {"seconds": statistics.median(times), "compile": compile_sec,
+    return {"seconds": statistics.median(times), "cpu": statistics.median(cpus), "compile": compile_sec,
             "states": int(m.group(1)) if m else -1, "holds": bool(e and e.group(1) == "0")}
 
 
@@ -166,8 +169,9 @@ def ltl_row(n: int, runs: int, work: Path, have_spin: bool) -> None:
               f"{ours['states']:,}; {holds}; LTSA {LTSA_LTL_SECONDS} s |")
         return
     peer = spin_ltl_run(n, runs, work)
-    print(f"| ltl DINERS({n}) PUT (peak {ours['peak']:,} MiB) | {ours['seconds']:.2f} | SPIN -a -f "
-          f"nested DFS (+{peer['compile']:.1f} s to compile) | {peer['seconds']:.2f} | "
+    print(f"| ltl DINERS({n}) PUT (peak {ours['peak']:,} MiB) | {ours['seconds']:.2f} (CPU "
+          f"{ours['cpu']:.2f}) | SPIN -a -f nested DFS (+{peer['compile']:.1f} s to compile) | "
+          f"{peer['seconds']:.2f} (CPU {peer['cpu']:.2f}) | "
           f"{ours['seconds'] / peer['seconds']:.2f} | {ours['states']:,} / {peer['states']:,}; "
           f"{holds} / {'holds' if peer['holds'] else 'VIOLATED?'}; LTSA published "
           f"{LTSA_LTL_SECONDS} s |", flush=True)
@@ -175,15 +179,16 @@ def ltl_row(n: int, runs: int, work: Path, have_spin: bool) -> None:
 
 def fsmlang_run(spec: Path, runs: int, *extra: str) -> dict:
     """Median wall seconds of `fsmlang check spec extra...`, its state count and peak memory."""
-    times, text, peak = [], "", 0
+    times, cpus, text, peak = [], [], "", 0
     for _ in range(runs):
-        sec, text, p = timed([*FSMLANG, "check", str(spec), *extra])
+        sec, text, p, cpu = timed([*FSMLANG, "check", str(spec), *extra])
         times.append(sec)
+        cpus.append(cpu)
         peak = max(peak, p)
     m = re.search(r"\(composite\): ([\d,]+) states", text)
     verdict = "DEADLOCK" if "Trace to DEADLOCK" in text else "OK" if "No deadlocks" in text else "?"
     return {"seconds": statistics.median(times), "states": int(m.group(1).replace(",", "")) if m else -1,
-            "verdict": verdict, "peak": peak, "text": text}
+            "verdict": verdict, "peak": peak, "text": text, "cpu": statistics.median(cpus)}
 
 
 def main() -> int:
