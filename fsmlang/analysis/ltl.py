@@ -289,10 +289,10 @@ class _Product:
     def _cycle_through(self, entry: int) -> list[int]:
         """A shortest cycle from `entry` back to itself, as action indices (`entry` lies in a
         terminal set, so every path from it stays inside)."""
-        from .ltljit import shortest_cycle
+        from ..model import graph
 
-        path = shortest_cycle(len(self.keys), self.src, self.dst, entry)
-        return self.edge_act[path].tolist()
+        path = graph.shortest_cycle(len(self.keys), self.src, self.dst, entry)
+        return self.edge_act[np.asarray(path, dtype=np.int64)].tolist()
 
 
 class _States:

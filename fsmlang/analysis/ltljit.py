@@ -18,7 +18,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["product_search", "shortest_cycle"]
+__all__ = ["product_search"]
 
 _MUL = np.uint64(0x9E3779B97F4A7C15)
 _SHIFT = np.uint64(31)
@@ -178,7 +178,7 @@ def _search(system, automaton, n_f, max_states, want_edges, stop_at_bad, dense, 
 
 # the functions numba compiles, each calling the others through this module's globals
 _KERNELS = ("_grow", "_rehash", "_slot", "_find", "_store", "_automaton_moves", "_dooms",
-            "_expand", "_search", "_src_of", "_cycle")
+            "_expand", "_search")
 SLICE = 1 << 16  # product states expanded between two looks at the memory and time budgets
 # products with more system transitions x automaton states than this are searched compiled
 COMPILE_WORK = 1 << 14
@@ -236,43 +236,3 @@ def product_search(system: tuple, automaton: tuple, f0: int, n_f: int, max_state
             "parent": store[1][:n], "via": store[2][:n], "src": store[4][:n_edges],
             "dst": store[5][:n_edges], "act": store[6][:n_edges],
             "first_bad": None if ctr[3] < 0 else (int(ctr[3]), int(ctr[4]), int(ctr[5]))}
-
-
-def _cycle(start, dst, entry):
-    """Edge indices of a shortest cycle from `entry` back to it, breadth first in edge order."""
-    n = len(start) - 1
-    pred = np.full(n, -1, np.int64)  # the edge that first reached each state
-    seen = np.zeros(n, np.bool_)
-    queue = np.empty(n, np.int64)
-    queue[0] = entry
-    seen[entry] = True
-    head, tail = 0, 1
-    while head < tail:
-        u = queue[head]
-        head += 1
-        for e in range(start[u], start[u + 1]):
-            v = dst[e]
-            if v == entry:
-                path = [e]
-                while u != entry:
-                    path.append(pred[u])
-                    u = _src_of(start, pred[u])
-                return np.array(path[::-1], np.int64)
-            if not seen[v]:
-                seen[v] = True
-                pred[v] = e
-                queue[tail] = v
-                tail += 1
-    return np.empty(0, np.int64)
-
-
-def _src_of(start, e):
-    """The source state of edge `e` (start is the CSR offsets)."""
-    return np.searchsorted(start, e, side="right") - 1
-
-
-def shortest_cycle(n: int, src: np.ndarray, dst: np.ndarray, entry: int) -> np.ndarray:
-    """Edge indices of a shortest cycle through `entry` in the edges sorted by `src` (empty: none)."""
-    start = np.searchsorted(src, np.arange(n + 1)).astype(np.int64)
-    _compile(len(dst))
-    return _cycle(start, dst.astype(np.int64, copy=False), int(entry))

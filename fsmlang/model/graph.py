@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 
 __all__ = ["bfs_parents", "bfs_path", "csr_by_source", "cyclic_states", "first_cycle",
            "list_components", "list_terminal", "path_labels", "reaching", "shortest_path",
-           "strong_components", "terminal_components", "terminal_labels"]
+           "shortest_cycle", "strong_components", "terminal_components", "terminal_labels"]
 
 # Graphs with more edges than this find their terminal sets in compiled code (graphjit.py): scipy's
 # copy of the matrix (float64 data) and the int64 temporaries cost gigabytes on the big ones
@@ -75,6 +75,24 @@ def terminal_labels(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarra
         return tarjan_terminal(n, src, dst)
     label = strong_components(csr_by_source(n, src, dst))
     return label, terminal_components(label, src, dst)
+
+
+def shortest_cycle(n: int, src: np.ndarray, dst: np.ndarray, entry: int) -> list[int]:
+    """Edge indices of a shortest cycle from `entry` back to it, breadth first in edge order, for
+    edges sorted by `src` (a negative `dst` is ERROR); [] when there is none."""
+    if len(src) > JIT_EDGES:
+        from .graphjit import cycle_edges
+
+        return cycle_edges(n, src, dst, entry).tolist()
+    import numpy as np
+
+    starts = np.searchsorted(src, np.arange(n + 1)).tolist()
+    targets = dst.tolist()
+
+    def moves(u: int):
+        return ((e, targets[e]) for e in range(starts[u], starts[u + 1]) if targets[e] >= 0)
+    found = shortest_path(entry, moves, lambda u, v: v == entry)
+    return [] if found is None else found[0]
 
 
 def bfs_path(graph: csr_matrix, source: int, target: int) -> list[int]:

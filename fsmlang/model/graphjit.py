@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["tarjan_terminal"]
+__all__ = ["cycle_edges", "tarjan_terminal"]
 
 
 @njit(cache=True, nogil=True)
@@ -101,3 +101,39 @@ def tarjan_terminal(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarra
     start = np.zeros(n + 1, dtype=np.int64)  # one pass, where a search per state costs log(edges)
     np.cumsum(np.bincount(src, minlength=n), out=start[1:])
     return _tarjan(start, dst)
+
+
+@njit(cache=True, nogil=True)
+def _cycle(start, dst, entry):  # pragma: no cover - compiled
+    """Edge indices of a shortest cycle from `entry` back to it, breadth first in edge order."""
+    n = len(start) - 1
+    pred = np.full(n, -1, np.int64)  # the edge that first reached each state
+    seen = np.zeros(n, np.bool_)
+    queue = np.empty(n, np.int64)
+    queue[0] = entry
+    seen[entry] = True
+    head, tail = 0, 1
+    while head < tail:
+        u = queue[head]
+        head += 1
+        for e in range(start[u], start[u + 1]):
+            v = dst[e]
+            if v == entry:
+                path = [e]
+                while u != entry:
+                    path.append(pred[u])
+                    u = np.searchsorted(start, pred[u], side="right") - 1  # the edge's source
+                return np.array(path[::-1], np.int64)
+            if v >= 0 and not seen[v]:
+                seen[v] = True
+                pred[v] = e
+                queue[tail] = v
+                tail += 1
+    return np.empty(0, np.int64)
+
+
+def cycle_edges(n: int, src: np.ndarray, dst: np.ndarray, entry: int) -> np.ndarray:
+    """Edge indices of a shortest cycle through `entry` in the edges sorted by `src` (empty: none)."""
+    start = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(src, minlength=n), out=start[1:])
+    return _cycle(start, dst.astype(np.int64, copy=False), int(entry))

@@ -99,3 +99,19 @@ def test_compiled_terminal_sets_as_scipy(succ):
     assert _partition(label) == _partition(ref)
     ref_terminal = graph.terminal_components(ref, src, dst)
     assert [bool(terminal[label[v]]) for v in range(n)] == [bool(ref_terminal[ref[v]]) for v in range(n)]
+
+
+def test_shortest_cycle_compiled_as_in_python(monkeypatch):
+    """graph.shortest_cycle: the first edge back to the entry, breadth first in edge order (an
+    ERROR edge is no way back), alike in Python and, past JIT_EDGES, compiled."""
+    import numpy as np
+
+    from fsmlang.model import graph
+
+    # 0 -> 1 -> 2 -> 0 and 0 -> 3 -> 0 (the shorter, but found second), 1 -> ERROR, 4 unreached
+    src = np.array([0, 0, 1, 1, 2, 3], dtype=np.int32)
+    dst = np.array([1, 3, -1, 2, 0, 0], dtype=np.int32)
+    plain = [graph.shortest_cycle(5, src, dst, s) for s in range(5)]
+    monkeypatch.setattr(graph, "JIT_EDGES", 0)
+    assert [graph.shortest_cycle(5, src, dst, s) for s in range(5)] == plain
+    assert plain == [[1, 5], [3, 4, 0], [4, 0, 3], [5, 1], []]
