@@ -26,6 +26,7 @@ from fsmlang.analysis.ltl import (
     atoms_of,
     check_ltl,
 )
+from fsmlang.limits import Limits
 from fsmlang.model.buchi import buchi_automaton, nnf
 from fsmlang.model.lts import ERROR, lts_from_labelled
 
@@ -256,3 +257,99 @@ def test_nnf_pushes_negation_to_atoms():
     text = repr(f)
     assert "Implies" not in text and "Always" not in text
     assert "Not(operand=Atom(name='b'))" in text
+
+
+def test_the_hashed_product_numbers_states_as_the_dense_one(monkeypatch):
+    """Past ltljit.DENSE_KEYS the product's states are hashed, not indexed: the same search."""
+    from fsmlang.analysis import ltljit
+    from fsmlang.analysis.ltl import _Product
+    from fsmlang.model.buchi import buchi_automaton
+    from fsmlang.model.compose import parallel
+    from tests.models import diners_components
+
+    system = parallel(diners_components(3), "DINERS")
+    ba = buchi_automaton(Not(Always(Eventually(Atom("phil.0.eat")))))
+    dense = _Product(system, ba, {}, Limits(max_states=10**6))
+    monkeypatch.setattr(ltljit, "DENSE_KEYS", 0)
+    hashed = _Product(system, ba, {}, Limits(max_states=10**6))
+    assert len(dense.keys) > 100
+    assert dense.keys.tolist() == hashed.keys.tolist()
+    assert (dense.src.tolist(), dense.dst.tolist()) == (hashed.src.tolist(), hashed.dst.tolist())
+    assert check_ltl(system, Always(Eventually(Atom("phil.0.eat"))), {}, "EAT") is not None
+
+
+def test_an_explored_product_checks_as_its_lts():
+    """The product's own edge arrays (no LTS built) give the LTS's verdicts, traces and states."""
+    from fsmlang.analysis.ltl import SystemEdges
+    from fsmlang.model.compose import Product, explore, materialise
+    from tests.models import diners_components
+
+    product = Product(tuple(diners_components(3)), "DINERS")
+    graph = explore(product, record_edges=True)
+    edges, lts = SystemEdges.of_graph(graph, "DINERS"), materialise(graph, "DINERS")
+    eat, sit = Atom("phil.0.eat"), Atom("phil.1.sitdown")
+    for formula in (Always(Eventually(eat)), Always(Not(eat)), Always(Implies(sit, Next(Not(sit)))),
+                    Eventually(Always(Not(sit)))):
+        ours, theirs = check_ltl(edges, formula, {}, "P"), check_ltl(lts, formula, {}, "P")
+        assert (ours is None) == (theirs is None), formula
+        if ours is not None:
+            assert (len(ours.trace), ours.details) == (len(theirs.trace), theirs.details), formula
+            assert ours.state in lts.state_names or ours.state == "ERROR"
+
+
+_PRODUCT_SCRIPT = """
+import sys
+from fsmlang.analysis import ltljit
+from fsmlang.analysis.ltl import Always, Atom, Eventually, Not, _Product
+from fsmlang.limits import Limits
+from fsmlang.model.buchi import buchi_automaton
+from fsmlang.model.compose import parallel
+from tests.models import diners_components
+
+ltljit.COMPILE_WORK = int(sys.argv[1])
+system = parallel(diners_components(2), "DINERS")
+p = _Product(system, buchi_automaton(Not(Always(Eventually(Atom("phil.0.eat"))))), {},
+             Limits(max_states=10**6))
+print("numba" in sys.modules, p.keys.tolist(), p.dst.tolist(), p.edge_act.tolist())
+"""
+
+
+def test_a_small_product_is_searched_without_numba_and_as_compiled():
+    """Below COMPILE_WORK the same kernels run as plain Python (no numba import); compiled, they
+    number the product's states and edges alike."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+
+    def run(work: int) -> tuple[str, str]:
+        out = subprocess.run([sys.executable, "-c", _PRODUCT_SCRIPT, str(work)], cwd=root,
+                             capture_output=True, text=True, check=True).stdout
+        return out.split(" ", 1)
+
+    (plain_numba, plain), (jit_numba, jit) = run(1 << 30), run(0)
+    assert (plain_numba, jit_numba) == ("False", "True")
+    assert plain == jit
+
+
+@pytest.mark.parametrize("limit", ["time", "memory"])
+def test_the_product_search_stops_at_the_budgets(limit):
+    """--time-limit and --max-memory (the Limits record) reach the LTL product search: a positioned
+    state-explosion error, not a search that runs past them."""
+    import time
+
+    from fsmlang.diagnostics import StateExplosionError
+    from fsmlang.model.compose import parallel
+    from tests.models import diners_components
+
+    system = parallel(diners_components(2), "DINERS")
+    if limit == "time":  # already past
+        limits = Limits(time_limit=1.0, deadline=time.monotonic() - 1.0)
+    else:
+        limits = Limits(max_memory=1)
+    with pytest.raises(StateExplosionError) as got:
+        check_ltl(system, Always(Eventually(Atom("phil.0.eat"))), {}, "EAT", limits=limits)
+    message = got.value.diagnostics[0].message
+    assert message.startswith("LTL check of DINERS")
+    assert ("time limit" if limit == "time" else "memory budget") in message
