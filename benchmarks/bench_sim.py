@@ -37,7 +37,7 @@ import time
 import numpy as np
 from scipy.spatial import cKDTree
 
-from fsmlang.sim import dense as small_team
+from fsmlang.sim import kernels as small_team
 from fsmlang.sim.tasks.foraging import ALPHA_P, ALPHA_V, Foraging
 from fsmlang.sim.world import search_radius
 

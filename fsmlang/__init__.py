@@ -13,6 +13,8 @@ The pipeline, one direction::
 
 from __future__ import annotations
 
+import sys
+
 from ._version import __version__
 
 __all__ = ["load", "compile_lts", "compile_controller", "check_paths", "synthesize", "TeamController",
@@ -84,3 +86,17 @@ def check_paths(paths, *, target=None, strict=False, max_states=None, engine="ex
 
     return _cp(paths, target=target, strict=strict, max_states=max_states, engine=engine,
                select=select, ignore=ignore, error=error, warning=warning)
+
+
+def _show_lts_pictures_in_ipython() -> None:
+    """Inside an IPython shell (a Jupyter kernel), display every LTS as its picture (report/ draws it:
+    the model does not import report/, so the display is registered here, at the edge)."""
+    ipython = sys.modules.get("IPython")  # only a shell already running: never imported here
+    shell = ipython.get_ipython() if ipython is not None else None
+    if shell is not None:
+        from .report.notebook import register
+
+        register(shell)
+
+
+_show_lts_pictures_in_ipython()

@@ -20,6 +20,25 @@ def test_imports_follow_the_layer_contract():
     result = _run("lint-imports", "--no-cache")
     assert result.returncode == 0, result.stdout + result.stderr
     assert "broken" not in result.stdout.split("Contracts:")[-1].split("\n")[0].replace("0 broken", "")
+    assert "Warnings" not in result.stdout, result.stdout  # e.g. a deprecated option name
+
+
+def test_subpackages_have_their_own_exhaustive_layers():
+    # inside sim/ and report/ the order is checked too, every module in a layer (issue 29 §5)
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+
+    contracts = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"]
+    inner = {c["containers"][0]: c for c in contracts if c["type"] == "layers" and "containers" in c}
+    assert {"fsmlang.sim", "fsmlang.report"} <= set(inner)
+    for package, contract in inner.items():
+        listed = {m.strip() for layer in contract["layers"] for m in layer.replace(":", "|").split("|")}
+        folder = ROOT.joinpath(*package.split("."))
+        children = {p.stem for p in folder.glob("*.py") if p.stem != "__init__"}
+        children |= {p.parent.name for p in folder.glob("*/__init__.py")}
+        assert contract["exhaustive"] is True and listed == children, package
 
 
 def test_public_api_type_checks(tmp_path):

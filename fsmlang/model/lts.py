@@ -143,12 +143,6 @@ class LTS:
             "final": sorted(self.end_states) if self.end_states else [0],
         }
 
-    def _repr_svg_(self) -> str:
-        """Jupyter's rich display: Graphviz's layout when installed, else networkx + matplotlib."""
-        from ..report.picture import picture
-
-        return picture(self, "svg").decode("utf-8")
-
 
 class LazyMapping(Mapping):
     """A read-only mapping made by `make()` on its first use, then that mapping's answers.

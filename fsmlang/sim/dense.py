@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .fields import _EPS, neighbour_radius, repulsive_force
+from .kernels import compiled_kernels, kernel_for
 from .world import (
     _FILTER_REL,
     CONTACT_PASSES,
@@ -27,60 +28,12 @@ from .world import (
     search_radius,
 )
 
-COMPILE_AFTER = 1000  # steps a process runs before the compiled loops are loaded: numba's import
-#                       (~0.5 s) then pays for itself (~250 us a step saved at 10 robots)
-_calls = 0  # simulator steps run by this process so far (until the compiled loops are loaded)
-_compiled = None  # the densejit module once loaded
-
-
-def step_taken() -> None:
-    """Count a simulator step; past COMPILE_AFTER of them, load the compiled loops (same bits)."""
-    global _calls
-    if _compiled is None:
-        _calls += 1
-        if _calls > COMPILE_AFTER:
-            _load()
-
-
-def _load():
-    """The densejit module, imported (and its loops compiled or read from numba's cache) once."""
-    global _compiled
-    if _compiled is None:
-        from . import densejit
-
-        _compiled = densejit
-    return _compiled
-
-
-def set_compiled(on: bool) -> None:
-    """Load the compiled loops now (True), or run numpy alone until this is called again (False):
-    for benchmarks that time both paths."""
-    global _calls, _compiled
-    if on:
-        _load()
-    else:
-        _compiled = None
-        _calls = -(1 << 62)  # no automatic load
-
-
-def _kernel(compiled: bool | None):
-    """The compiled loops: never (False), always (True), or (None) once the process loaded them."""
-    if compiled is None:
-        return _compiled
-    return _load() if compiled else None
-
-
-def compiled_kernels():
-    """The compiled small-team module (fsmlang.sim.densejit) when this process has loaded it, else
-    None: a caller with a numpy path of the same bits uses it only once it is there."""
-    return _compiled
-
 
 def compiled_move(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, dt: float, pairs: Pairs,
                   arena: Arena, robot: RobotSpec, kernel=None) -> tuple[np.ndarray, np.ndarray] | None:
     """world.integrate then world.resolve_contacts by the compiled loop `kernel` (the loaded one
     by default), same bits; None without a kernel or with obstacles (numpy's job then)."""
-    kernel = _compiled if kernel is None else kernel
+    kernel = compiled_kernels() if kernel is None else kernel
     if kernel is None or len(arena.obstacles):
         return None
     a = arena
@@ -96,7 +49,7 @@ def compiled_repulsion(pos: np.ndarray, vel: np.ndarray, pairs: Pairs, arena: Ar
                        robot: RobotSpec, gains: RepulsionGains, kernel=None) -> RepulsionResult | None:
     """world.total_repulsion by the compiled field loop `kernel` (the loaded one by default), same
     bits; None without a kernel or with obstacles (numpy's job then)."""
-    kernel = _compiled if kernel is None else kernel
+    kernel = compiled_kernels() if kernel is None else kernel
     if kernel is None or len(arena.obstacles):
         return None
     a = arena
@@ -162,7 +115,7 @@ class DenseField:
         others are exact zeros, which leave every sum's bits unchanged). Without the compiled loop,
         a step with a saturated ('unavoidable') term goes through _all_terms, the plain evaluation."""
         n, k, robot, g = self.n, self.k, self.robot, self.gains
-        kernel = _kernel(self.compiled)
+        kernel = kernel_for(self.compiled)
         if kernel is not None:
             a = self.arena
             force, unavoidable, i, j = kernel.dense_field(
@@ -244,7 +197,7 @@ class DenseField:
         """world.integrate then world.resolve_contacts in compiled code (same bits), or None when
         the compiled loop is not loaded."""
         return compiled_move(pos, vel, acc, dt, pairs, self.arena, self.robot,
-                             _kernel(self.compiled))
+                             kernel_for(self.compiled))
 
     def _all_terms(self, pos: np.ndarray, vel: np.ndarray) -> tuple[Pairs, RepulsionResult]:
         """__call__'s result from fields.repulsive_force on every term (and its saturation rule)."""

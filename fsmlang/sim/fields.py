@@ -10,6 +10,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .kernels import compiled_kernels
+
 _EPS = 1e-12  # [m] or [m/s]: below this a distance or speed counts as zero (direction undefined)
 
 
@@ -61,7 +63,7 @@ def attractive_rows(pos: np.ndarray, vel: np.ndarray, target: np.ndarray,
     """attractive_force of robots `rows` from their rows of (n, 2) pos, vel, target and target_vel
     (None: a still target); for m = n = 2 one compiled loop gathers and computes them, once loaded
     (the same bits: the same subtractions, then _pd_force's arithmetic)."""
-    kernel = _compiled_kernels()
+    kernel = compiled_kernels()
     if kernel is None or m != 2.0 or n != 2.0 or min(alpha_p, alpha_v) <= 0:
         v_tar = 0.0 if target_vel is None else target_vel.take(rows, axis=0)  # still: 0.0 - v
         return attractive_force(pos.take(rows, axis=0), vel.take(rows, axis=0),
@@ -74,24 +76,11 @@ def attractive_rows(pos: np.ndarray, vel: np.ndarray, target: np.ndarray,
                           still, np.asarray(rows, dtype=np.intp), m * alpha_p, n * alpha_v, _EPS)
 
 
-_dense_module = None  # fsmlang.sim.dense, once imported
-
-
-def _compiled_kernels():
-    """fsmlang.sim.dense.compiled_kernels() (dense imported on first use: it imports this module)."""
-    global _dense_module
-    if _dense_module is None:
-        from . import dense
-
-        _dense_module = dense
-    return _dense_module.compiled_kernels()
-
-
 def _pd_force(e_pos: np.ndarray, e_vel: np.ndarray, c_pos: float, c_vel: float) -> np.ndarray:
     """attractive_force for m = n = 2 on (k, 2) rows, column by column with its very arithmetic:
     per term (c d) (x / d), d = |x|, where the general code's where(d > eps, c d, 0) is dropped
     because x / d is then ±0 and (c d) ±0 has the same sign (c d >= 0), so no bit changes."""
-    kernel = _compiled_kernels()
+    kernel = compiled_kernels()
     if kernel is not None:  # the same arithmetic in one compiled loop
         return kernel.pd_force(np.ascontiguousarray(e_pos), np.ascontiguousarray(e_vel), c_pos,
                                c_vel, _EPS)

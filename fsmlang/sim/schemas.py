@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dense import compiled_kernels
 from .fields import attractive_rows
+from .kernels import compiled_kernels
 from .world import clip_norm
 
 STEER_TIME = 0.5  # [s] time constant that turns a desired velocity into an acceleration

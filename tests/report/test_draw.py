@@ -6,7 +6,6 @@ from pathlib import Path
 
 import pytest
 
-import fsmlang
 from fsmlang.cli import main
 from fsmlang.diagnostics import UsageError
 from fsmlang.report.picture import picture
@@ -67,11 +66,44 @@ def test_atomic_write_permissions(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["new.svg", "old.fsp"]
 
 
-def test_jupyter_rich_display_is_an_svg():
+# A Jupyter kernel's shell with its SVG formatter on (a terminal shell keeps it off); fsmlang is
+# imported after the shell starts, as in a notebook, then %load_ext in a shell started after it.
+_NOTEBOOK = """
+import sys
+from IPython.testing.globalipapp import start_ipython
+shell = start_ipython()
+shell.display_formatter.formatters["image/svg+xml"].enabled = True
+import fsmlang
+lts = fsmlang.compile_lts(sys.argv[1])
+before = shell.display_formatter.format(lts)[0]
+shell.display_formatter.formatters["image/svg+xml"].pop("fsmlang.model.lts.LTS")
+after_clear = shell.display_formatter.format(lts)[0]
+shell.run_line_magic("load_ext", "fsmlang.report.notebook")
+loaded = shell.display_formatter.format(lts)[0]
+print(json.dumps([before.get("image/svg+xml", ""), sorted(after_clear), loaded.get("image/svg+xml", "")]))
+"""
+
+
+def test_jupyter_shows_an_lts_as_its_svg_picture():
+    import json
+    import subprocess
+    import sys
+
     from tests.corpus import SPECS
 
-    svg = fsmlang.compile_lts(SPECS / "hom_for.fsp")._repr_svg_()
+    run = subprocess.run([sys.executable, "-c", "import json" + _NOTEBOOK, str(SPECS / "hom_for.fsp")],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    svg, without, loaded = json.loads(run.stdout.splitlines()[-1])
     assert svg.lstrip().startswith("<?xml") and "<svg" in svg and "WANDER" in svg
+    assert without == ["text/plain"]  # the model itself has no picture: report/ registered it
+    assert loaded == svg
+
+
+def test_the_model_draws_nothing_itself():
+    from fsmlang.model.lts import LTS
+
+    assert not hasattr(LTS, "_repr_svg_")
 
 
 # ---- size guard, components, views and traces -----------------------------------------------------

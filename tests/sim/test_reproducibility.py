@@ -32,7 +32,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from fsmlang.sim import dense
+from fsmlang.sim import kernels
 from fsmlang.sim.env import make_task
 from fsmlang.sim.tasks.foraging import Foraging
 
@@ -116,11 +116,11 @@ def trace_digest(sim) -> str:
 
 def run_on(name: str, compiled: bool, monkeypatch):
     """`run_case(name)` with the compiled loops loaded from the first step, or never."""
-    monkeypatch.setattr(dense, "COMPILE_AFTER", 0 if compiled else 10**12)
+    monkeypatch.setattr(kernels, "COMPILE_AFTER", 0 if compiled else 10**12)
     if not compiled:
-        monkeypatch.setattr(dense, "_compiled", None)
+        monkeypatch.setattr(kernels, "_compiled", None)
     sim = run_case(name)
-    assert (dense.compiled_kernels() is not None) == compiled
+    assert (kernels.compiled_kernels() is not None) == compiled
     return sim
 
 

@@ -259,10 +259,10 @@ def test_compiled_foraging_percepts_are_argmin_min_and_the_releaser_rules(seed, 
 @pytest.mark.parametrize("seed", range(3))
 def test_attraction_of_rows_is_attractive_force_of_the_gathered_rows(compiled, moving, seed,
                                                                      monkeypatch):
-    from fsmlang.sim import dense, densejit
+    from fsmlang.sim import densejit, kernels
     from fsmlang.sim.fields import attractive_force, attractive_rows
 
-    monkeypatch.setattr(dense, "_compiled", densejit if compiled else None)
+    monkeypatch.setattr(kernels, "_compiled", densejit if compiled else None)
     rng = np.random.default_rng(seed)
     pos, vel, target = (rng.integers(-2, 3, (12, 2)) * 0.5 for _ in range(3))  # zeros and ties
     target[3] = pos[3]  # a robot on its target: the zero-distance rule
@@ -279,14 +279,14 @@ def test_attraction_of_rows_is_attractive_force_of_the_gathered_rows(compiled, m
 @pytest.mark.parametrize("moving", [(), ("a", "b")])
 @pytest.mark.parametrize("seed", range(3))
 def test_behaviours_give_the_same_bits_with_the_compiled_loops(moving, seed, monkeypatch):
-    from fsmlang.sim import dense, densejit
+    from fsmlang.sim import densejit, kernels
 
     rng = np.random.default_rng(seed)
     pc = _percepts(rng, 30, moving)  # desired speeds on both sides of v_max = 0.5
     pc.vel[:5] = 0.0  # still robots: 0.0 - 0.0 and -0.0 sums
     rows = rng.permutation(30)[:17]
     for name, b in behaviours_from_table(TABLE).items():
-        monkeypatch.setattr(dense, "_compiled", None)
+        monkeypatch.setattr(kernels, "_compiled", None)
         want = b.command(pc, rows)
-        monkeypatch.setattr(dense, "_compiled", densejit)
+        monkeypatch.setattr(kernels, "_compiled", densejit)
         assert _same_bits(b.command(pc, rows), want), name

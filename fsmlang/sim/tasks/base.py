@@ -18,7 +18,8 @@ import numpy as np
 from ...diagnostics import UsageError, did_you_mean
 from ...model.lts import LTS
 from ..commands import CommandPlan
-from ..dense import DenseField, compiled_move, compiled_repulsion, step_taken
+from ..dense import DenseField, compiled_move, compiled_repulsion
+from ..kernels import step_taken
 from ..schemas import Behaviour, Percepts
 from ..sensors import Sensors
 from ..world import (

@@ -21,7 +21,7 @@ import numpy as np
 
 from ...diagnostics import UsageError
 from ...model.lts import LTS
-from ..dense import compiled_kernels
+from ..kernels import compiled_kernels
 from ..nearest import NearestFreeIndex
 from ..schemas import Percepts, behaviours_from_table
 from ..world import Arena, RepulsionGains, RobotSpec, row_norms
