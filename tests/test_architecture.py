@@ -24,7 +24,7 @@ def test_imports_follow_the_layer_contract():
 
 
 def test_subpackages_have_their_own_exhaustive_layers():
-    # inside sim/ and report/ the order is checked too, every module in a layer (issue 29 §5)
+    # inside sim/, sim/tasks/ and report/ the order is checked too, every module in a layer (issue 29 §5)
     try:
         import tomllib
     except ModuleNotFoundError:  # Python 3.10
@@ -32,7 +32,7 @@ def test_subpackages_have_their_own_exhaustive_layers():
 
     contracts = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"]
     inner = {c["containers"][0]: c for c in contracts if c["type"] == "layers" and "containers" in c}
-    assert {"fsmlang.sim", "fsmlang.report"} <= set(inner)
+    assert {"fsmlang.sim", "fsmlang.sim.tasks", "fsmlang.report"} <= set(inner)
     for package, contract in inner.items():
         listed = {m.strip() for layer in contract["layers"] for m in layer.replace(":", "|").split("|")}
         folder = ROOT.joinpath(*package.split("."))
