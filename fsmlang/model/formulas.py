@@ -6,6 +6,8 @@ below the analyses that check them, so neither depends on the other for its voca
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 from ..diagnostics import Span
 from ..records import record, seal
 
@@ -122,6 +124,23 @@ class Fluent:
         if both:
             raise ValueError(f"fluent {self.name}: initiating and terminating sets share "
                              f"{', '.join(sorted(both))} (LTSA: 'True & False sets must be disjoint')")
+
+
+def subformulas(formula) -> Iterator:
+    """`formula` and each subformula in pre-order (operand, left, right), a shared object once: on
+    an explicit stack, since a formula may be any depth (`F && F && ...` 50,000 long)."""
+    stack = [formula]
+    seen: set[int] = set()
+    while stack:
+        f = stack.pop()
+        if id(f) in seen:
+            continue
+        seen.add(id(f))
+        yield f
+        for attr in ("right", "left", "operand"):  # pushed last first: popped in reading order
+            sub = getattr(f, attr, None)
+            if sub is not None:
+                stack.append(sub)
 
 
 def atoms_of(formula) -> frozenset[str]:

@@ -17,6 +17,7 @@ from ..diagnostics import (
     error,
 )
 from ..model.lts import LTS
+from ..nesting import MAX_NESTING, too_deep
 from ..syntax import ast as A
 from .elaborate import SequentialCompiler, instance_name, parameter_values
 from .scope import (
@@ -37,8 +38,20 @@ from .scope import (
 )
 
 DEFAULT = "DEFAULT"
-MAX_INSTANCE_DEPTH = 100  # process and composite instances nested in one another (each costs stack)
+# process instances compiled inside one another on Python's stack; deeper ones wait on the work
+# list of the outermost compile_process (_Postponed), so instance nesting costs no stack past this
+_DIRECT_INSTANCES = 8
 MAX_COMPONENTS = 100_000  # parts one composition expression evaluates (nested forall multiply them)
+
+
+class _Postponed(Exception):
+    """An instance to build before the one being built: raised past _DIRECT_INSTANCES nested
+    builds, it unwinds them to compile_process's work list; `requests` holds (name, args, span) of
+    the instance needed and of each build it unwound, innermost first."""
+
+    def __init__(self, request: tuple) -> None:
+        super().__init__(request[0])
+        self.requests = [request]
 
 
 @dataclass(frozen=True)
@@ -78,6 +91,10 @@ class Program:
     unreachable: dict[str, list[tuple[str, Span | None]]] = field(default_factory=dict)
     _cache: dict = field(default_factory=dict)
     _in_progress: dict = field(default_factory=dict)  # an ordered set: the instances being built
+    # compile_process's work list while it runs (None otherwise): (name, args, span) of instances
+    # whose build waits on the next one's, the last built first; with _in_progress, the nesting
+    _waiting: list | None = None
+    _direct_limit: int = _DIRECT_INSTANCES  # len(_in_progress) past which a build is postponed
     max_states: int | None = None  # bounds elaboration too (None: DEFAULT_MAX_STATES and memory)
 
     # ---- building ---------------------------------------------------------------------------------
@@ -234,10 +251,46 @@ class Program:
             self._cache[key] = lts
             return lts
         pdef = self.processes[name]
-        if key in self._in_progress:
+        if key in self._in_progress or self._waiting and any(
+                ("process", *w[:2]) == key for w in self._waiting):
             fail(f"{name} uses itself in a sequential composition: it would never be finished",
                  span or pdef.span, code="recursion")
         self._check_instance_depth(name, args, span or pdef.span)
+        if self._waiting is None:
+            return self._work_list(name, args, span)
+        if len(self._in_progress) >= self._direct_limit:
+            raise _Postponed((name, args, span))
+        try:
+            return self._build_process(key, pdef, name, args, span)
+        except _Postponed as p:
+            p.requests.append((name, args, span))
+            raise
+
+    def _work_list(self, name: str, args: tuple[Value, ...] | None, span: Span | None) -> LTS:
+        """compile_process's outermost call: builds the instance, and each instance it postponed
+        (nested past _DIRECT_INSTANCES) before the one that needs it, so that `P(I) = (a -> P(I+1))`
+        100 deep needs no more stack than 8 deep. A postponed build is started again once what it
+        needed is cached (at most once per instance it postponed: each is built once)."""
+        waiting = self._waiting = [(name, args, span)]
+        self._direct_limit = len(self._in_progress) + _DIRECT_INSTANCES  # (composites may be open)
+        try:
+            while waiting:
+                n, a, s = waiting[-1]
+                key = ("process", n, a)
+                if key not in self._cache:
+                    try:
+                        self._build_process(key, self.processes[n], n, a, s)
+                    except _Postponed as p:
+                        waiting.extend(reversed(p.requests))
+                        continue
+                waiting.pop()
+        finally:
+            self._waiting = None
+        return self._cache[("process", name, args)]
+
+    def _build_process(self, key: tuple, pdef: A.ProcessDef, name: str,
+                       args: tuple[Value, ...] | None, span: Span | None) -> LTS:
+        """The LTS of one instance of a sequential process definition, cached under `key`."""
         self._in_progress[key] = None
         # the cycle collector paused while the machine is built: its lists, tuples and dicts hold no
         # cycles and stay reachable until the LTS is made, so a collection while they grow finds
@@ -262,15 +315,17 @@ class Program:
         return lts
 
     def _check_instance_depth(self, name: str, args: tuple[Value, ...] | None, span: Span) -> None:
-        """Refuse instances nested past MAX_INSTANCE_DEPTH: `P(N) = (a -> P(N+1))` never repeats
-        its arguments, so no `contains itself` check can catch it and it would exhaust the stack."""
-        if len(self._in_progress) < MAX_INSTANCE_DEPTH:
+        """Refuse instances nested past MAX_NESTING: `P(N) = (a -> P(N+1))` never repeats
+        its arguments, so no `contains itself` check can catch it, and it never closes."""
+        waiting = self._waiting or ()
+        if len(self._in_progress) + max(0, len(waiting) - 1) < MAX_NESTING:
             return
-        same = [k[-1] for k in self._in_progress if k[-2] == name and k[-1] is not None][:3]
-        chain = ", ".join(instance_name(name, a) for a in same)
-        fail(f"{instance_name(name, args)} is nested inside {MAX_INSTANCE_DEPTH} other process "
-             f"instances" + (f" ({chain}, ...)" if chain else "") + ": its arguments never repeat, "
-             "so its definition never closes", span,
+        chain = [("process", *w[:2]) for w in waiting[:-1]] + list(self._in_progress)
+        same = [k[-1] for k in chain if k[-2] == name and k[-1] is not None][:3]
+        listed = ", ".join(instance_name(name, a) for a in same)
+        fail(too_deep("process instances") + f": {instance_name(name, args)} is inside "
+             + (f"{listed}, ..." if listed else "as many others")
+             + "; its arguments never repeat, so its definition never closes", span,
              hint="bound the recursion with a guard (when (N < MAX) ...) or use an indexed local "
                   "process P[n:0..MAX] instead of a parameter", code="recursion")
 

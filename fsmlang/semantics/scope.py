@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
+from itertools import repeat
 from typing import TypeVar, Union
 
 from ..diagnostics import FspSemanticError, Span, did_you_mean, error
@@ -238,15 +239,43 @@ def capped(items: Iterable[T], span: Span, subject: str, unit: str, hint: str) -
 def bounded(walk: Iterator[tuple[str, Scope]], span: Span) -> Iterator[tuple[str, Scope]]:
     """`walk` (an expand_labels), refused past MAX_SET_ACTIONS actions, MAX_SET_CHARACTERS of their
     text (a label of 1,000 parts costs 1,000 times a short one), or the memory budget."""
-    chars = 0
-    for name, sc in capped(walk, span, "this label denotes", "actions (its sets and ranges "
-                           "multiply them)", "use fewer or smaller sets and ranges in one label"):
+    count = chars = 0
+    for name, sc in walk:
+        count += 1
         chars += len(name)
-        if chars > MAX_SET_CHARACTERS:
-            fail(f"the actions of this label are more than {MAX_SET_CHARACTERS:,} characters long "
-                 "in all (its sets and ranges multiply them)", span,
-                 "use fewer or smaller sets and ranges in one label", code="state_explosion")
+        if count > MAX_SET_ACTIONS or chars > MAX_SET_CHARACTERS or count % _MEMORY_EVERY == 0:
+            _label_past_bounds(count, chars, span)
         yield name, sc
+
+
+def _label_actions(labels: A.Labels, scope: Scope) -> list[str]:
+    """The actions of `labels`, bounded as `bounded` bounds them, as a list: a plain loop, so
+    that a set nested in a set costs three frames a level (set_values, this, expand_labels) and
+    MAX_NESTING levels of braces fit in Python's default recursion limit."""
+    out: list[str] = []
+    count = chars = 0
+    for name, _ in expand_labels(labels, scope):
+        count += 1
+        chars += len(name)
+        if count > MAX_SET_ACTIONS or chars > MAX_SET_CHARACTERS or count % _MEMORY_EVERY == 0:
+            _label_past_bounds(count, chars, labels.span)
+        out.append(name)
+    return out
+
+
+def _label_past_bounds(count: int, chars: int, span: Span) -> None:
+    """Refuse a label's walk past MAX_SET_ACTIONS actions or MAX_SET_CHARACTERS characters, or
+    when the memory budget is spent (looked at every _MEMORY_EVERY actions)."""
+    hint = "use fewer or smaller sets and ranges in one label"
+    refuse_past_cap(count, span, "this label denotes", "actions (its sets and ranges multiply them)",
+                    hint)
+    if chars > MAX_SET_CHARACTERS:
+        fail(f"the actions of this label are more than {MAX_SET_CHARACTERS:,} characters long "
+             "in all (its sets and ranges multiply them)", span, hint, code="state_explosion")
+    if count % _MEMORY_EVERY == 0:
+        from ..model import budget
+
+        budget.check("this label denotes actions", span, f"{count:,} actions so far")
 
 
 def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:
@@ -258,10 +287,10 @@ def set_values(s: A.SetExpr | A.LabelElem, scope: Scope) -> tuple[str, ...]:
         return tuple(dict.fromkeys(label_names(s, scope)))
     out: dict[str, None] = {}
     for elem in (s,) if isinstance(s, A.SetElem) else s.elems:
-        names = [n for n, _ in bounded(expand_labels(elem.labels, scope), elem.labels.span)]
+        names = _label_actions(elem.labels, scope)
         minus: set[str] = set()
         for m in elem.minus:
-            minus.update(n for n, _ in bounded(expand_labels(m, scope), m.span))
+            minus.update(_label_actions(m, scope))
         for n in names:
             if n not in minus:
                 out.setdefault(n, None)
@@ -355,7 +384,10 @@ def expand_labels(labels: A.Labels, scope: Scope) -> Iterator[tuple[str, Scope]]
         yield "", scope
         return
     pieces: list[str] = []  # pieces[k]: the current value of part k, for k < len(stack)
-    stack: list[Iterator[tuple[str, Scope]]] = [_part_values(parts[0], scope)]
+    p = parts[0]
+    stack: list[Iterator[tuple[str, Scope]]] = [
+        _part_values(p, scope) if type(p) is not A.PSet else zip(set_values(p.set, scope),
+                                                                repeat(scope))]
     while stack:
         try:
             piece, sc = next(stack[-1])
@@ -368,7 +400,11 @@ def expand_labels(labels: A.Labels, scope: Scope) -> Iterator[tuple[str, Scope]]
         if depth == n - 1:
             yield ".".join(pieces), sc
         else:
-            stack.append(_part_values(parts[depth + 1], sc))
+            p = parts[depth + 1]
+            # a set part is evaluated here, not in a generator of its own: a set nested in a
+            # label nested in a set costs no frame more (see _label_actions)
+            stack.append(_part_values(p, sc) if type(p) is not A.PSet else
+                         zip(set_values(p.set, sc), repeat(sc)))
 
 
 def static_label(labels: A.Labels) -> str | None:
@@ -416,14 +452,11 @@ def _part_values(p, sc: Scope) -> Iterator[tuple[str, Scope]]:
     elif isinstance(p, A.PUpper):
         for v in set_named(p.name, sc, p.span):
             yield v, sc
-    elif isinstance(p, A.PSet):
-        for v in set_values(p.set, sc):
-            yield v, sc
-    else:
+    else:  # (a set part is evaluated in expand_labels)
         for v, sc2 in index_values(p.index, sc):
             yield value_text(v), sc2
 
 
 def label_names(labels: A.Labels, scope: Scope) -> list[str]:
     """The actions of a label expression, without the bindings (at most MAX_SET_ACTIONS)."""
-    return [n for n, _ in bounded(expand_labels(labels, scope), labels.span)]
+    return _label_actions(labels, scope)

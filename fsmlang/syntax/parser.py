@@ -9,10 +9,10 @@ from functools import lru_cache
 from importlib import resources
 
 from ..diagnostics import FspSyntaxError, Span, error
+from ..nesting import MAX_NESTING, too_deep
 from . import ast as A
 from .source import line_col, strip_comments
 
-MAX_NESTING = 200  # deeper bracket nesting is refused with a positioned error (no recursion blow-up)
 
 _LOCK = threading.Lock()
 
@@ -86,8 +86,7 @@ def _check_nesting(text: str, path: str, blank: str) -> None:
             depth += 1
             if depth > MAX_NESTING:
                 line, col = line_col(text, m.start())
-                raise FspSyntaxError([error("nesting", f"brackets nested more than {MAX_NESTING} "
-                                                       "levels deep", Span(line, col, line, col + 1, path),
+                raise FspSyntaxError([error("nesting", too_deep("brackets"), Span(line, col, line, col + 1, path),
                                             hint="split the definition into named local processes")])
         else:
             depth = max(0, depth - 1)

@@ -21,7 +21,7 @@ def test_unbounded_instantiation_is_a_positioned_error(name):
     d = e.value.diagnostics[0]
     assert d.code == "recursion"
     assert (d.span.line, d.span.column) == (line, col)
-    assert "is nested inside 100 other process instances" in d.message
+    assert d.message.startswith("process instances nested more than 200 levels deep: ")
     assert "its arguments never repeat" in d.message
 
 
@@ -29,17 +29,17 @@ def test_the_message_names_the_first_instances():
     with pytest.raises(FsmlangError) as e:
         load("P(N=3) = (a -> P(N+1)).\n").program.compile("P")
     assert e.value.diagnostics[0].message.startswith(
-        "P(103) is nested inside 100 other process instances (P(4), P(5), P(6), ...)")
+        "process instances nested more than 200 levels deep: P(203) is inside P(4), P(5), P(6), ...")
 
 
-@pytest.mark.parametrize("depth", [5, 90])
+@pytest.mark.parametrize("depth", [5, 199])
 def test_bounded_recursion_through_parameters_still_compiles(depth):
     lts = load(f"P(N=0) = (when (N<{depth}) a -> P(N+1) | b -> END).\n").program.compile("P")
     assert lts.n_states == depth + 2
 
 
 def test_a_bounded_composite_recursion_still_composes():
-    spec = "P = (a -> P).\n||C(N=1) = if (N<90) then (P || C(N+1)) else (P).\n"
+    spec = "P = (a -> P).\n||C(N=1) = if (N<199) then (P || C(N+1)) else (P).\n"
     assert load(spec).program.compile("C").n_states == 1
 
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ...diagnostics import Span
+from ...model.formulas import subformulas
 from ...model.lts import LTS
 from ..ltl import And, Atom, FalseF, Fluent, Iff, Implies, Not, Or, TrueF
 
@@ -50,35 +51,52 @@ class Goal:
 
 def _check_propositional(formula, name: str, fluents: Mapping[str, Fluent]) -> None:
     """Raise ValueError where a goal uses a temporal operator or an undefined fluent."""
-    if not isinstance(formula, PROPOSITIONAL):
-        raise ValueError(f"{name}: a goal must be a proposition over fluents, not a temporal formula "
-                         f"({type(formula).__name__})")
-    for attr in ("operand", "left", "right"):
-        sub = getattr(formula, attr, None)
-        if sub is not None:
-            _check_propositional(sub, name, fluents)
+    for f in subformulas(formula):
+        if not isinstance(f, PROPOSITIONAL):
+            raise ValueError(f"{name}: a goal must be a proposition over fluents, not a temporal "
+                             f"formula ({type(f).__name__})")
 
 
 def evaluate(formula, value_of: Mapping[str, Any], true: Any, false: Any) -> Any:
     """The set where a proposition holds, from the set of each fluent (`true`/`false`: all, none).
 
     Sets need only `&`, `|` and `~` (numpy boolean vectors or BDDs); the caller intersects the result
-    with its state space, since `~` complements within whatever universe the sets live in.
+    with its state space, since `~` complements within whatever universe the sets live in. Post
+    order on an explicit stack (a proposition may be any depth); a shared subformula once.
     """
-    if isinstance(formula, TrueF):
-        return true
-    if isinstance(formula, FalseF):
-        return false
-    if isinstance(formula, Atom):
-        return value_of[formula.name]
-    if isinstance(formula, Not):
-        return ~evaluate(formula.operand, value_of, true, false)
-    left = evaluate(formula.left, value_of, true, false)
-    right = evaluate(formula.right, value_of, true, false)
-    if isinstance(formula, And):
+    done: dict[int, Any] = {}
+    stack = [(formula, False)]
+    while stack:
+        f, expanded = stack.pop()
+        if id(f) in done:
+            continue
+        if isinstance(f, TrueF):
+            done[id(f)] = true
+        elif isinstance(f, FalseF):
+            done[id(f)] = false
+        elif isinstance(f, Atom):
+            done[id(f)] = value_of[f.name]
+        elif not expanded:
+            stack.append((f, True))
+            stack.extend((sub, False) for sub in _operands(f))
+        elif isinstance(f, Not):
+            done[id(f)] = ~done[id(f.operand)]
+        else:
+            done[id(f)] = _connective(f, done[id(f.left)], done[id(f.right)])
+    return done[id(formula)]
+
+
+def _operands(f) -> tuple:
+    """The direct subformulas of a connective."""
+    return (f.operand,) if isinstance(f, Not) else (f.right, f.left)
+
+
+def _connective(f, left: Any, right: Any) -> Any:
+    """The set of `left op right` for the connective f."""
+    if isinstance(f, And):
         return left & right
-    if isinstance(formula, Or):
+    if isinstance(f, Or):
         return left | right
-    if isinstance(formula, Implies):
+    if isinstance(f, Implies):
         return ~left | right
     return (~left | right) & (left | ~right)  # Iff

@@ -121,15 +121,12 @@ def _actions(expr, scope: Scope, alphabet: set[str], key: str, spec: A.Controlle
 
 def _temporal(formula, propositional) -> str | None:
     """The name of the first temporal operator in a lowered formula, or None."""
-    if not isinstance(formula, propositional):
-        name = type(formula).__name__
-        return _OPERATORS.get(name, name)
-    for attr in ("operand", "left", "right"):
-        sub = getattr(formula, attr, None)
-        if sub is not None:
-            found = _temporal(sub, propositional)
-            if found is not None:
-                return found
+    from ...model.formulas import subformulas
+
+    for f in subformulas(formula):
+        if not isinstance(f, propositional):
+            name = type(f).__name__
+            return _OPERATORS.get(name, name)
     return None
 
 

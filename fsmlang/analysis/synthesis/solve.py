@@ -127,14 +127,9 @@ def observed(m: LTS) -> LTS:
 
 def _atoms(formula) -> list[str]:
     """The fluent (or action) names a proposition reads, in order."""
-    if isinstance(formula, Atom):
-        return [formula.name]
-    out: list[str] = []
-    for attr in ("operand", "left", "right"):
-        sub = getattr(formula, attr, None)
-        if sub is not None:
-            out.extend(n for n in _atoms(sub) if n not in out)
-    return out
+    from ...model.formulas import subformulas
+
+    return list(dict.fromkeys(f.name for f in subformulas(formula) if isinstance(f, Atom)))
 
 
 def synthesise(environment: Sequence[LTS], goal: Goal, *, name: str | None = None,
