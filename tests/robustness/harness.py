@@ -179,8 +179,12 @@ STRUCTURES = {
 
 
 def structure(rnd: random.Random) -> str:
-    """One of STRUCTURES at a size from 10 to 10,000."""
-    return STRUCTURES[rnd.choice(sorted(STRUCTURES))](rnd.choice((10, 100, 1000, 10_000)))
+    """One of STRUCTURES at a size from 10 to 10,000, or just inside the nesting bound (a bracket
+    kind nested 199 deep, where each walk of each layer must still fit the stack)."""
+    from fsmlang.nesting import MAX_NESTING
+
+    sizes = (10, 100, MAX_NESTING - 2, MAX_NESTING - 1, 1000, 10_000)
+    return STRUCTURES[rnd.choice(sorted(STRUCTURES))](rnd.choice(sizes))
 
 
 def snippets(texts: list[str]) -> list[str]:
