@@ -9,6 +9,28 @@ from dataclasses import field
 from .records import record, seal
 
 
+MAX_WORD = 200  # [characters] a longer word in a message (a quoted name, a state) is cut
+_KEPT = 60  # [characters] of a cut word's start that a message keeps
+_LONG_WORD = re.compile(r"\S{%d,}" % (MAX_WORD + 1))
+
+
+def readable(text: str) -> str:
+    """`text` with each word longer than MAX_WORD characters cut to its start and its length
+    (`'AAAA...(1,000,000 characters)'`), its closing quote or bracket kept: a 1 MB identifier
+    quoted in a message would otherwise be echoed whole by every report and editor."""
+    return _LONG_WORD.sub(_cut_word, text) if len(text) > MAX_WORD else text
+
+
+def _cut_word(m: re.Match) -> str:
+    word = m.group()
+    start, end = 0, len(word)
+    while start < 3 and not word[start].isalnum():  # up to 3 opening marks: ', (, ['
+        start += 1
+    while end > len(word) - 3 and not word[end - 1].isalnum():  # and closing ones: '), ';
+        end -= 1
+    return f"{word[:start + _KEPT]}...({end - start:,} characters){word[end:]}"
+
+
 @record(order=True, slots=True)
 class Span:
     """A region of a source file: 1-based line and column, end exclusive in column."""
@@ -39,6 +61,13 @@ class Diagnostic:
     message: str
     span: Span
     hint: str | None = None
+
+    def __post_init__(self) -> None:
+        # every output (text, JSON, SARIF, JUnit, the LSP, the studio) reads these: cut here, once
+        if len(self.message) > MAX_WORD:
+            object.__setattr__(self, "message", readable(self.message))
+        if self.hint is not None and len(self.hint) > MAX_WORD:
+            object.__setattr__(self, "hint", readable(self.hint))
 
     def to_json(self) -> dict:
         """The diagnostic as the `fsmlang.check/1` JSON report shapes it."""

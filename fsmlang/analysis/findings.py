@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import field
 from typing import Literal
 
-from ..diagnostics import Span
+from ..diagnostics import MAX_WORD, Span, readable
 from ..records import record, seal
 from ..rules import FINDING_CODES
 
@@ -39,6 +39,10 @@ class Finding:
     steps: tuple = field(default=(), compare=False)
     # Other places that explain the finding, as (message, Span): e.g. the property's own line.
     related: tuple = field(default=(), compare=False)
+
+    def __post_init__(self) -> None:
+        if len(self.message) > MAX_WORD:  # (a state of 200 components, a 1 MB action name)
+            object.__setattr__(self, "message", readable(self.message))
 
     def to_json(self) -> dict:
         """The finding as the `fsmlang.check/1` JSON report shapes it."""

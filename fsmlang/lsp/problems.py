@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 from ..analysis.findings import FileResult, Finding, TargetResult
-from ..diagnostics import Diagnostic
+from ..diagnostics import Diagnostic, readable
 from ..rules import RULES
 
 # Diagnostics of these codes mean the editor's own state budget stopped a search, not a fault.
@@ -24,6 +24,10 @@ class Problem:
     end_line: int
     end_column: int
     hint: str | None = None
+
+    def __post_init__(self) -> None:
+        # (a diagnostic's and a finding's message are cut already; an internal error's text is not)
+        object.__setattr__(self, "message", readable(self.message))
 
     def to_json(self) -> dict:
         """The problem as a JSON object (the explore worker sends these to the server)."""
