@@ -54,52 +54,72 @@ def print_expr(e: A.Expr, parent: int = 0) -> str:
 
 def print_index(ix: A.Index) -> str:
     """The inside of `[...]`."""
-    if isinstance(ix, A.IndexExpr):
-        return print_expr(ix.expr)
-    if isinstance(ix, A.IndexRange):
-        return f"{print_expr(ix.lo)}..{print_expr(ix.hi)}"
-    if isinstance(ix, A.IndexBind):
-        return f"{ix.var}:{print_domain(ix.domain)}"
-    if isinstance(ix, A.IndexSet):
-        return print_set(ix.set)
-    raise TypeError(f"not an index: {ix!r}")
+    return _print_labels_and_sets(ix)
 
 
 def print_domain(d) -> str:
     """A range literal, a range/set name, or a set literal."""
-    if isinstance(d, A.RangeLit):
-        return f"{print_expr(d.lo)}..{print_expr(d.hi)}"
-    if isinstance(d, A.RangeRef):
-        return d.name
-    return print_set(d)
+    return _print_labels_and_sets(d)
 
 
 def print_labels(labels: A.Labels) -> str:
     """`a[i:R].b`, `{a,b}.c`, ..."""
-    out = []
-    for k, p in enumerate(labels.parts):
-        if isinstance(p, A.PIndex):
-            out.append(f"[{print_index(p.index)}]")
-            continue
-        if k:
-            out.append(".")
-        if isinstance(p, (A.PName, A.PUpper)):
-            out.append(p.name)
-        else:
-            out.append(print_set(p.set))
-    return "".join(out)
+    return _print_labels_and_sets(labels)
 
 
 def print_set(s) -> str:
     """A set literal or set name."""
-    if isinstance(s, A.SetRef):
-        return s.name
-    return "{" + ", ".join(print_set_elem(e) for e in s.elems) + "}"
+    return _print_labels_and_sets(s)
 
 
 def print_set_elem(e: A.SetElem) -> str:
     """`labels` or `labels\\minus\\...`."""
-    return "\\".join([print_labels(e.labels), *(print_labels(m) for m in e.minus)])
+    return _print_labels_and_sets(e)
+
+
+def _print_labels_and_sets(root) -> str:
+    """Labels, sets, set elements, indices and domains, on an explicit stack of text pieces and
+    nodes: a set in a label in a set ... (MAX_NESTING deep, a message may quote one) needs no
+    recursion."""
+    out: list[str] = []
+    stack: list = [root]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, str):
+            out.append(x)
+            continue
+        items: list = []
+        if isinstance(x, A.Labels):
+            for k, p in enumerate(x.parts):
+                if isinstance(p, A.PIndex):
+                    items += ["[", p.index, "]"]
+                    continue
+                if k:
+                    items.append(".")
+                items.append(p.name if isinstance(p, (A.PName, A.PUpper)) else p.set)
+        elif isinstance(x, A.SetElem):
+            items.append(x.labels)
+            for m in x.minus:
+                items += ["\\", m]
+        elif isinstance(x, A.SetLit):
+            items.append("{")
+            for k, e in enumerate(x.elems):
+                items += [", ", e] if k else [e]
+            items.append("}")
+        elif isinstance(x, (A.SetRef, A.RangeRef)):
+            items.append(x.name)
+        elif isinstance(x, A.IndexExpr):
+            items.append(print_expr(x.expr))
+        elif isinstance(x, (A.IndexRange, A.RangeLit)):
+            items.append(f"{print_expr(x.lo)}..{print_expr(x.hi)}")
+        elif isinstance(x, A.IndexBind):
+            items += [f"{x.var}:", x.domain]
+        elif isinstance(x, A.IndexSet):
+            items.append(x.set)
+        else:
+            raise TypeError(f"not a label, set or index: {x!r}")
+        stack.extend(reversed(items))
+    return "".join(out)
 
 
 def print_label_elem(x) -> str:

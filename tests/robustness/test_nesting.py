@@ -36,6 +36,7 @@ BRACKETED = {
     "interface": lambda n: "P = (a -> b -> P)@" + _nest("{", "a", "}", n) + ".\n",
     "relabelling set": lambda n: "P = (a -> P)/{b/" + _nest("{", "a", "}", n) + "}.\n",
     "label sets": lambda n: "P = (a" + ".{b" * n + "}" * n + " -> P).\n",
+    "a set where a process stands": lambda n: "P = (a -> " + _nest("{", "b", "}", n) + ").\n",
     "prefixes in choices": lambda n: "P = " + "(a -> " * n + "P" + ")" * n + ".\n",
     "if-then-else in choices": lambda n: "P = " + "(a -> if 1 then " * n + "P" + ")" * n + ".\n",
     "sequential composition": lambda n: "E = (e -> END).\nP = " + "(a -> E;" * n + "P" + ")" * n
