@@ -224,11 +224,47 @@ TRUE = ("true",)
 def _formula(adj, ends, rounds, actions, s: int, t: int) -> tuple:
     """A formula state `s` satisfies and state `t` does not (they are not bisimilar), following the
     refinement rounds: at the first round k where they differ, one side has a move (a, s') that no
-    a-move of the other matches in round k-1, so <a>(the formulas telling s' from each answer)."""
+    a-move of the other matches in round k-1, so <a>(the formulas telling s' from each answer).
+
+    The pairs are walked on an explicit stack, each once (a pair's round is below its parent's, so
+    the walk ends): the formula is as deep as the rounds are many, one per state of a chain."""
+    done: dict[tuple[int, int], tuple] = {}
+    texts: dict[tuple[int, int], str] = {}  # show_formula of done[pair], for the canonical order
+    steps: dict[tuple[int, int], tuple] = {}
+    stack = [(s, t)]
+    while stack:
+        pair = stack[-1]
+        if pair in done:
+            stack.pop()
+            continue
+        step = steps.get(pair)
+        if step is None:
+            step = steps[pair] = _difference(adj, ends, rounds, *pair)
+        if step[0] == "leaf":
+            done[pair], texts[pair] = step[1], show_formula(step[1])
+            stack.pop()
+            continue
+        _, act, d, answers, flip = step
+        missing = [(d, e) for e in answers if (d, e) not in done]
+        if missing:
+            stack.extend(missing)
+            continue
+        by_text = {texts[(d, e)]: done[(d, e)] for e in answers}  # one canonical order to read
+        parts = tuple(by_text[k] for k in sorted(by_text)) or (TRUE,)
+        f = ("can", actions[act], parts)
+        done[pair] = ("not", f) if flip else f
+        texts[pair] = show_formula(done[pair], {id(p): k for k, p in by_text.items()})
+        stack.pop()
+    return done[(s, t)]
+
+
+def _difference(adj, ends, rounds, s: int, t: int) -> tuple:
+    """How `s` differs from `t`: ("leaf", formula) at ERROR or END, else ("move", action, s',
+    the answers t has, whether it is t's move)."""
     if s == ERROR or t == ERROR:
-        return ("error",) if s == ERROR else ("not", ("error",))
+        return "leaf", (("error",) if s == ERROR else ("not", ("error",)))
     if (s in ends) != (t in ends):
-        return ("end",) if s in ends else ("not", ("end",))
+        return "leaf", (("end",) if s in ends else ("not", ("end",)))
     k = next(i for i, r in enumerate(rounds) if r[s] != r[t])
     prev = rounds[k - 1]
 
@@ -239,27 +275,40 @@ def _formula(adj, ends, rounds, actions, s: int, t: int) -> tuple:
         for act, d in sorted(adj[x]):
             answers = sorted({e for a2, e in adj[y] if a2 == act})
             if all(cls(e) != cls(d) for e in answers):
-                parts = tuple(sorted({_formula(adj, ends, rounds, actions, d, e) for e in answers},
-                                     key=show_formula))  # one canonical order to read
-                f = ("can", actions[act], parts or (TRUE,))
-                return ("not", f) if flip else f
+                return "move", act, d, answers, flip
     raise RuntimeError("refinement rounds disagree with the signatures")
 
 
-def show_formula(f: tuple) -> str:
-    """The formula in the usual notation: `<on>(<red>true & <blue>true)`, `!<a>true`, `END`."""
-    if f[0] == "true":
-        return "true"
-    if f[0] == "end":
-        return "END"
-    if f[0] == "error":
-        return "ERROR"
-    if f[0] == "not":
-        return "!" + show_formula(f[1])
-    _, act, parts = f
-    inner = " & ".join(show_formula(p) for p in parts)
-    return f"<{act}>" + (inner if len(parts) == 1 and parts[0][0] in ("true", "can", "end", "error", "not")
-                         else f"({inner})")
+_SHOWN = {"true": "true", "end": "END", "error": "ERROR"}
+
+
+def show_formula(f: tuple, known: dict[int, str] | None = None) -> str:
+    """The formula in the usual notation: `<on>(<red>true & <blue>true)`, `!<a>true`, `END`.
+
+    Post order on an explicit stack (a formula may be thousands of modalities deep); `known`: the
+    text of subformulas already shown, by id."""
+    texts = dict(known or {})
+    stack = [(f, False)]
+    while stack:
+        g, expanded = stack.pop()
+        if id(g) in texts:
+            continue
+        if g[0] in _SHOWN:
+            texts[id(g)] = _SHOWN[g[0]]
+            continue
+        subs = (g[1],) if g[0] == "not" else g[2]
+        if not expanded:
+            stack.append((g, True))
+            stack.extend((p, False) for p in subs)
+            continue
+        if g[0] == "not":
+            texts[id(g)] = "!" + texts[id(g[1])]
+            continue
+        _, act, parts = g
+        inner = " & ".join(texts[id(p)] for p in parts)
+        bare = len(parts) == 1 and parts[0][0] in ("true", "can", "end", "error", "not")
+        texts[id(g)] = f"<{act}>" + (inner if bare else f"({inner})")
+    return texts[id(f)]
 
 
 def _fact(f: tuple) -> str:
@@ -286,16 +335,33 @@ def _words(f: tuple, who: str, other: str) -> str:
 
 def holds(adj, ends, actions: Sequence[str], state: int, f: tuple) -> bool:
     """Whether `state` of the move table `adj` ((action index, target) pairs; `actions` names the
-    indices) satisfies the formula `f`: the check a test runs on both sides of an explanation."""
-    if f[0] == "true":
-        return True
-    if f[0] == "end":
-        return state in ends
-    if f[0] == "error":
-        return state == ERROR
-    if f[0] == "not":
-        return not holds(adj, ends, actions, state, f[1])
-    _, act, parts = f
-    return state != ERROR and any(actions[a] == act and all(holds(adj, ends, actions, d, p)
-                                                             for p in parts)
-                                  for a, d in adj[state])
+    indices) satisfies the formula `f`: the check a test runs on both sides of an explanation.
+    Post order over (state, subformula) on an explicit stack, each pair once."""
+    value: dict[tuple[int, int], bool] = {}
+    stack = [(state, f)]
+    while stack:
+        st, g = stack[-1]
+        key = (st, id(g))
+        if key in value:
+            stack.pop()
+            continue
+        kind = g[0]
+        if kind in ("true", "end", "error"):
+            value[key] = kind == "true" or (st in ends if kind == "end" else st == ERROR)
+        elif kind == "not":
+            if (st, id(g[1])) not in value:
+                stack.append((st, g[1]))
+                continue
+            value[key] = not value[(st, id(g[1]))]
+        elif st == ERROR:
+            value[key] = False
+        else:
+            _, act, parts = g
+            moves = [d for a, d in adj[st] if actions[a] == act]
+            missing = [(d, p) for d in moves for p in parts if (d, id(p)) not in value]
+            if missing:
+                stack.extend(missing)
+                continue
+            value[key] = any(all(value[(d, id(p))] for p in parts) for d in moves)
+        stack.pop()
+    return value[(state, id(f))]

@@ -218,3 +218,19 @@ def test_equiv_command_json_and_other_file(spec, tmp_path, capsys):
 def test_equiv_command_unknown_target_is_bad_input(spec, capsys):
     assert run_cli("equiv", spec, "A", "NOPE") == 2
     assert "no process or composite named 'NOPE'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("relation", ["strong", "weak"])
+def test_a_distinguishing_formula_hundreds_of_modalities_deep(relation):
+    """Same traces, told apart only after 600 a's: the formula is built, shown and checked on an
+    explicit stack (it was a RecursionError past about 300)."""
+    from fsmlang.loading import load_text
+
+    chain = " -> ".join(["a"] * 600)
+    prog = load_text(f"P = ({chain} -> X),\nX = (a -> b -> STOP | a -> c -> STOP).\n"
+                     f"Q = ({chain} -> Y),\nY = (a -> (b -> STOP | c -> STOP)).\n", "deep.lts").program
+    p, q = prog.compile("P"), prog.compile("Q")
+    r = equivalent(p, q, relation)
+    assert not r.equivalent and r.distinguishing_trace is None
+    assert r.to_json()["distinguishing_formula"] == "<a>" * 601 + "!<b>true"
+    assert _sides(p, q, r, weak=relation == "weak") == (True, False)
