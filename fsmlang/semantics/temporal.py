@@ -85,52 +85,88 @@ class _Apply:
         return len(self.operands)
 
 
+@dataclass(frozen=True)
+class _Inline:
+    """A reference to an assertion, whose formula is lowered in its place (`args`: None for the
+    parameters' defaults)."""
+
+    name: str
+    args: tuple | None
+    span: object
+
+
+@dataclass(frozen=True)
+class _Done:
+    """The end of an inlined assertion's formula: its lowered value is on top of the value stack."""
+
+    key: tuple
+
+
 class Lowering:
-    """Lowers the assertions of one program; assertion references are substituted (cycles refused)."""
+    """Lowers the assertions of one program; assertion references are substituted (cycles refused),
+    each (assertion, arguments) once: `A2 = (A1 && A1)`, `A3 = (A2 && A2)`, ... shares its parts."""
 
     def __init__(self, program: Program):
         self.program = program
         self.asserts = {a.name: a for a in program.assertions}
         self.fluent_names = {f.name for f in program.fluents}
         self._stack: list[str] = []
+        self._lowered: dict[tuple, object] = {}
 
     def assertion(self, name: str, args: tuple | None = None, span=None):
         """The lowered formula of the assertion `name` (with its parameters' defaults, or `args`)."""
-        from .elaborate import parameter_values
-
-        a = self.asserts[name]
-        if name in self._stack:
-            fail(f"the assertion {name} refers to itself", a.span)
-        params = parameter_values(a, args, Scope(self.program.globals), span or a.span)
-        self._stack.append(name)
-        try:
-            return self.formula(a.formula, Scope(self.program.globals, params, {}))
-        finally:
-            self._stack.pop()
+        return self._walk(_Inline(name, args, span))
 
     def formula(self, f: A.Formula, scope: Scope):
-        """One formula node, lowered in `scope`.
+        """One formula node, lowered in `scope`."""
+        return self._walk((f, scope))
 
-        Without recursion, so a formula of any depth lowers: an explicit stack of nodes to expand
-        and of operators to apply, the lowered operands on a value stack in their written order."""
+    def _walk(self, start):
+        """Lower `start` (a (node, scope) or an _Inline) without recursion, so that a formula of any
+        depth, and a chain of assertions each naming the one before, lowers: an explicit stack of
+        nodes to expand, assertions to inline and operators to apply, the lowered operands on a
+        value stack in their written order."""
         values: list = []
-        todo: list = [(f, scope)]
-        while todo:
-            item = todo.pop()
-            if isinstance(item, _Apply):
-                args = values[len(values) - item.arity:] if item.arity else []
-                del values[len(values) - item.arity:]
-                values.append(item.build(*args))
-                continue
-            node, sc = item
-            parts = self._parts(node, sc)
-            if isinstance(parts, _Apply):
-                todo.append(parts)
-                todo.extend(reversed(parts.operands))
-            else:
-                values.append(parts)
+        todo: list = [start]
+        depth = len(self._stack)
+        try:
+            while todo:
+                item = todo.pop()
+                if isinstance(item, _Apply):
+                    args = values[len(values) - item.arity:] if item.arity else []
+                    del values[len(values) - item.arity:]
+                    values.append(item.build(*args))
+                    continue
+                if isinstance(item, _Done):
+                    self._lowered[item.key] = values[-1]
+                    self._stack.pop()
+                    continue
+                parts = self._inline(item) if isinstance(item, _Inline) else self._parts(*item)
+                if isinstance(parts, _Apply):
+                    todo.append(parts)
+                    todo.extend(reversed(parts.operands))
+                elif isinstance(parts, (_Inline, list)):
+                    todo.extend(parts if isinstance(parts, list) else [parts])
+                else:
+                    values.append(parts)
+        finally:
+            del self._stack[depth:]
         (out,) = values
         return out
+
+    def _inline(self, ref: _Inline):
+        """An assertion's lowered formula when known, else the steps that lower it in its place."""
+        from .elaborate import parameter_values
+
+        a = self.asserts[ref.name]
+        params = parameter_values(a, ref.args, Scope(self.program.globals), ref.span or a.span)
+        key = (ref.name, tuple(sorted(params.items())))
+        if key in self._lowered:
+            return self._lowered[key]
+        if ref.name in self._stack:
+            fail(f"the assertion {ref.name} refers to itself", a.span)
+        self._stack.append(ref.name)
+        return [_Done(key), (a.formula, Scope(self.program.globals, params, {}))]
 
     def _parts(self, f: A.Formula, scope: Scope):
         """A leaf's lowered formula, or the operator (an _Apply) over the node's operands."""
@@ -158,7 +194,7 @@ class Lowering:
             if f.name not in self.asserts:
                 fail(f"'{f.name}' is not an assertion", f.span,
                      did_you_mean(f.name, self.asserts), code="undefined")
-            return self.assertion(f.name, tuple(evaluate(x, scope) for x in f.args), f.span)
+            return _Inline(f.name, tuple(evaluate(x, scope) for x in f.args), f.span)
         raise TypeError(f"not a formula: {f!r}")
 
     def _ref(self, f: A.LRef, scope: Scope):
@@ -168,7 +204,7 @@ class Lowering:
         if isinstance(head, A.PUpper):
             name = head.name
             if name in self.asserts and not rest:
-                return self.assertion(name)
+                return _Inline(name, None, None)
             if name in self.fluent_names:
                 return _any(L.Atom(instance_name(name, v)) for v, _ in _index_suffixes(rest, scope))
             if name in {"True", "TRUE"} and not rest:
