@@ -373,6 +373,37 @@ class Program:
         params = parameter_values(adef, args, Scope(self.globals), span or adef.span)
         return formula_process(self, adef, params, instance_name(name, args))
 
+    def controllers_first(self, name: str) -> None:
+        """Compile (synthesise) the controllers the controller `name`'s environment uses, directly or
+        through composites, before it, innermost first: then a controller whose environment holds
+        a controller whose environment ... 200 deep needs no stack per level, since each finds
+        its own already built. A controller within its own environment is refused at the reference."""
+        order: list[str] = []
+        state: dict[str, int] = {name: 1}  # 1: on the walk's path, 2: done
+        stack = [(name, iter(_refs_of_comp(self.controllers[name].environment)))]
+        while stack:
+            node, refs = stack[-1]
+            ref = next(refs, None)
+            if ref is None:
+                stack.pop()
+                state[node] = 2
+                if node != name and node in self.controllers:
+                    order.append(node)
+                continue
+            seen = state.get(ref.name)
+            if seen == 1 and ref.name in self.controllers:
+                fail(f"the controller {ref.name} is part of its own environment", ref.span,
+                     code="recursion")
+            if seen is not None:
+                continue  # done, or a composite containing itself (refused when composed)
+            body = self.controllers[ref.name].environment if ref.name in self.controllers else \
+                self.composites[ref.name].body if ref.name in self.composites else None
+            if body is not None:
+                state[ref.name] = 1
+                stack.append((ref.name, iter(_refs_of_comp(body))))
+        for k in order:
+            self.compile_process(k, None, self.controllers[k].name_span)
+
     def _process_modifiers(self, lts: LTS, modifiers: frozenset[str]) -> LTS:
         """LTSA's StateMachine: `property` (which must be deterministic), then `minimal` (tau is
         kept: a sequential process is minimised without the tau reduction), then `deterministic`."""

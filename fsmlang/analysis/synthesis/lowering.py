@@ -138,6 +138,7 @@ def solve(program: Program, name: str, engine: str = "explicit") -> SynthesisRes
     key = ("synthesis", name, engine)
     if key not in program._cache:
         cdef = program.controllers[name]
+        program.controllers_first(name)  # (controllers in its environment: built first, no stack)
         env = environment(program, cdef)
         goal = lower_goal(program, cdef, env)
         program._cache[key] = synthesise(env, goal, name=name, engine=engine,
