@@ -35,6 +35,9 @@ BRACKETED = {
     "hiding": lambda n: "P = (a -> b -> P)\\" + _nest("{", "a", "}", n) + ".\n",
     "interface": lambda n: "P = (a -> b -> P)@" + _nest("{", "a", "}", n) + ".\n",
     "relabelling set": lambda n: "P = (a -> P)/{b/" + _nest("{", "a", "}", n) + "}.\n",
+    "relabelling forall": lambda n: "P = (a -> P)/" + "{forall[i:1..1] " * n + "{b/a}" + "}" * n
+    + ".\n",
+    "set index @": lambda n: "set S = {a, b}\nP = (a[" + "@(S, " * n + "0" + ")" * n + "] -> P).\n",
     "label sets": lambda n: "P = (a" + ".{b" * n + "}" * n + " -> P).\n",
     "a set where a process stands": lambda n: "P = (a -> " + _nest("{", "b", "}", n) + ").\n",
     "prefixes in choices": lambda n: "P = " + "(a -> " * n + "P" + ")" * n + ".\n",
