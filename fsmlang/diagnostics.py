@@ -8,10 +8,9 @@ from dataclasses import field
 
 from .records import record, seal
 
-
 MAX_WORD = 200  # [characters] a longer word in a message (a quoted name, a state) is cut
 _KEPT = 60  # [characters] of a cut word's start that a message keeps
-_LONG_WORD = re.compile(r"\S{%d,}" % (MAX_WORD + 1))
+_LONG_WORD = re.compile(rf"\S{{{MAX_WORD + 1},}}")
 
 
 def readable(text: str) -> str:

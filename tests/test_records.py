@@ -55,7 +55,9 @@ def _class_attribute(cls: type, name: str):
         return ("slot", value.__name__, value.__objclass__.__qualname__)
     return value
 # Arguments a record checks in __post_init__ (both variants must construct).
-SPECIAL = {"Fluent": lambda v: {"initiating": frozenset({f"a{v}"}), "terminating": frozenset({"b"})},
+SPECIAL = {"Diagnostic": lambda v: {"message": f"message {v}", "hint": f"hint {v}"},
+           "Finding": lambda v: {"message": f"message {v}"},
+           "Fluent": lambda v: {"initiating": frozenset({f"a{v}"}), "terminating": frozenset({"b"})},
            "LTS": lambda v: {"state_names": (f"S{v}", "T"), "actions": ("tau", f"a{v}"),
                              "transitions": ((0, 1, 1), (1, 1, v)), "end_states": frozenset({v})}}
 

@@ -13,7 +13,6 @@ from ..nesting import MAX_NESTING, too_deep
 from . import ast as A
 from .source import line_col, strip_comments
 
-
 _LOCK = threading.Lock()
 
 
@@ -86,7 +85,8 @@ def _check_nesting(text: str, path: str, blank: str) -> None:
             depth += 1
             if depth > MAX_NESTING:
                 line, col = line_col(text, m.start())
-                raise FspSyntaxError([error("nesting", too_deep("brackets"), Span(line, col, line, col + 1, path),
+                raise FspSyntaxError([error("nesting", too_deep("brackets"),
+                                            Span(line, col, line, col + 1, path),
                                             hint="split the definition into named local processes")])
         else:
             depth = max(0, depth - 1)

@@ -87,39 +87,39 @@ def _print_labels_and_sets(root) -> str:
         x = stack.pop()
         if isinstance(x, str):
             out.append(x)
-            continue
-        items: list = []
-        if isinstance(x, A.Labels):
-            for k, p in enumerate(x.parts):
-                if isinstance(p, A.PIndex):
-                    items += ["[", p.index, "]"]
-                    continue
-                if k:
-                    items.append(".")
-                items.append(p.name if isinstance(p, (A.PName, A.PUpper)) else p.set)
-        elif isinstance(x, A.SetElem):
-            items.append(x.labels)
-            for m in x.minus:
-                items += ["\\", m]
-        elif isinstance(x, A.SetLit):
-            items.append("{")
-            for k, e in enumerate(x.elems):
-                items += [", ", e] if k else [e]
-            items.append("}")
-        elif isinstance(x, (A.SetRef, A.RangeRef)):
-            items.append(x.name)
-        elif isinstance(x, A.IndexExpr):
-            items.append(print_expr(x.expr))
-        elif isinstance(x, (A.IndexRange, A.RangeLit)):
-            items.append(f"{print_expr(x.lo)}..{print_expr(x.hi)}")
-        elif isinstance(x, A.IndexBind):
-            items += [f"{x.var}:", x.domain]
-        elif isinstance(x, A.IndexSet):
-            items.append(x.set)
         else:
-            raise TypeError(f"not a label, set or index: {x!r}")
-        stack.extend(reversed(items))
+            stack.extend(reversed(_pieces(x)))
     return "".join(out)
+
+
+def _pieces(x) -> list:
+    """What one label, set, set element, index or domain prints as: text and the nodes within."""
+    if isinstance(x, A.Labels):
+        items: list = []
+        for k, p in enumerate(x.parts):
+            if isinstance(p, A.PIndex):
+                items += ["[", p.index, "]"]
+                continue
+            if k:
+                items.append(".")
+            items.append(p.name if isinstance(p, (A.PName, A.PUpper)) else p.set)
+        return items
+    if isinstance(x, A.SetElem):
+        return [x.labels, *(piece for m in x.minus for piece in ("\\", m))]
+    if isinstance(x, A.SetLit):
+        return ["{", *(piece for k, e in enumerate(x.elems) for piece in ((", ", e) if k else (e,))),
+                "}"]
+    if isinstance(x, (A.SetRef, A.RangeRef)):
+        return [x.name]
+    if isinstance(x, A.IndexExpr):
+        return [print_expr(x.expr)]
+    if isinstance(x, (A.IndexRange, A.RangeLit)):
+        return [f"{print_expr(x.lo)}..{print_expr(x.hi)}"]
+    if isinstance(x, A.IndexBind):
+        return [f"{x.var}:", x.domain]
+    if isinstance(x, A.IndexSet):
+        return [x.set]
+    raise TypeError(f"not a label, set or index: {x!r}")
 
 
 def print_label_elem(x) -> str:
