@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from lsprotocol import types as T
 
+from ..diagnostics import readable
+
 from .analysis import Analysis
 from .index import ActionUse, Symbol
 from .positions import offsets_range
@@ -32,11 +34,11 @@ def hover(analysis: Analysis, offset: int, sizes: dict[str, tuple[int, int]]) ->
             body = f"**{occ.name}** is not defined in this file"
         else:
             body = _about_symbol(analysis, occ.symbol, sizes)
-        return T.Hover(T.MarkupContent(T.MarkupKind.Markdown, body),
+        return T.Hover(T.MarkupContent(T.MarkupKind.Markdown, readable(body)),
                        offsets_range(index, occ.start, occ.end))
     act = index.action_at(offset)
     if act is not None:
-        return T.Hover(T.MarkupContent(T.MarkupKind.Markdown, _about_action(analysis, act)),
+        return T.Hover(T.MarkupContent(T.MarkupKind.Markdown, readable(_about_action(analysis, act))),
                        offsets_range(index, act.start, act.end))
     return None
 

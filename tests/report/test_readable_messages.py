@@ -103,3 +103,14 @@ def test_the_excerpt_is_a_window_around_the_caret():
     lines = render(d, text).splitlines()
     assert len(lines) == 3 and all(len(line) < 260 for line in lines)
     assert lines[2].index("^") - 4 == lines[1].index("oops") - 4  # the caret under the word
+
+
+def test_a_hover_on_a_long_name_stays_short():
+    from fsmlang.lsp.analysis import analyse_static
+    from fsmlang.lsp.hover import hover
+
+    text = "P = (a -> P).\nQ = (" + NAME.lower() + " -> Q).\n||" + NAME + " = (P || Q).\n"
+    analysis = analyse_static(text, "long.lts")
+    for offset in (len(text) - 20, text.index(NAME.lower()) + 5):
+        shown = hover(analysis, offset, {}).contents.value
+        assert len(shown) < 2000 and CUT in shown
