@@ -5,7 +5,6 @@ from __future__ import annotations
 from lsprotocol import types as T
 
 from ..diagnostics import readable
-
 from .analysis import Analysis
 from .index import ActionUse, Symbol
 from .positions import offsets_range
