@@ -54,52 +54,72 @@ def print_expr(e: A.Expr, parent: int = 0) -> str:
 
 def print_index(ix: A.Index) -> str:
     """The inside of `[...]`."""
-    if isinstance(ix, A.IndexExpr):
-        return print_expr(ix.expr)
-    if isinstance(ix, A.IndexRange):
-        return f"{print_expr(ix.lo)}..{print_expr(ix.hi)}"
-    if isinstance(ix, A.IndexBind):
-        return f"{ix.var}:{print_domain(ix.domain)}"
-    if isinstance(ix, A.IndexSet):
-        return print_set(ix.set)
-    raise TypeError(f"not an index: {ix!r}")
+    return _print_labels_and_sets(ix)
 
 
 def print_domain(d) -> str:
     """A range literal, a range/set name, or a set literal."""
-    if isinstance(d, A.RangeLit):
-        return f"{print_expr(d.lo)}..{print_expr(d.hi)}"
-    if isinstance(d, A.RangeRef):
-        return d.name
-    return print_set(d)
+    return _print_labels_and_sets(d)
 
 
 def print_labels(labels: A.Labels) -> str:
     """`a[i:R].b`, `{a,b}.c`, ..."""
-    out = []
-    for k, p in enumerate(labels.parts):
-        if isinstance(p, A.PIndex):
-            out.append(f"[{print_index(p.index)}]")
-            continue
-        if k:
-            out.append(".")
-        if isinstance(p, (A.PName, A.PUpper)):
-            out.append(p.name)
-        else:
-            out.append(print_set(p.set))
-    return "".join(out)
+    return _print_labels_and_sets(labels)
 
 
 def print_set(s) -> str:
     """A set literal or set name."""
-    if isinstance(s, A.SetRef):
-        return s.name
-    return "{" + ", ".join(print_set_elem(e) for e in s.elems) + "}"
+    return _print_labels_and_sets(s)
 
 
 def print_set_elem(e: A.SetElem) -> str:
     """`labels` or `labels\\minus\\...`."""
-    return "\\".join([print_labels(e.labels), *(print_labels(m) for m in e.minus)])
+    return _print_labels_and_sets(e)
+
+
+def _print_labels_and_sets(root) -> str:
+    """Labels, sets, set elements, indices and domains, on an explicit stack of text pieces and
+    nodes: a set in a label in a set ... (MAX_NESTING deep, a message may quote one) needs no
+    recursion."""
+    out: list[str] = []
+    stack: list = [root]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, str):
+            out.append(x)
+        else:
+            stack.extend(reversed(_pieces(x)))
+    return "".join(out)
+
+
+def _pieces(x) -> list:
+    """What one label, set, set element, index or domain prints as: text and the nodes within."""
+    if isinstance(x, A.Labels):
+        items: list = []
+        for k, p in enumerate(x.parts):
+            if isinstance(p, A.PIndex):
+                items += ["[", p.index, "]"]
+                continue
+            if k:
+                items.append(".")
+            items.append(p.name if isinstance(p, (A.PName, A.PUpper)) else p.set)
+        return items
+    if isinstance(x, A.SetElem):
+        return [x.labels, *(piece for m in x.minus for piece in ("\\", m))]
+    if isinstance(x, A.SetLit):
+        return ["{", *(piece for k, e in enumerate(x.elems) for piece in ((", ", e) if k else (e,))),
+                "}"]
+    if isinstance(x, (A.SetRef, A.RangeRef)):
+        return [x.name]
+    if isinstance(x, A.IndexExpr):
+        return [print_expr(x.expr)]
+    if isinstance(x, (A.IndexRange, A.RangeLit)):
+        return [f"{print_expr(x.lo)}..{print_expr(x.hi)}"]
+    if isinstance(x, A.IndexBind):
+        return [f"{x.var}:", x.domain]
+    if isinstance(x, A.IndexSet):
+        return [x.set]
+    raise TypeError(f"not a label, set or index: {x!r}")
 
 
 def print_label_elem(x) -> str:
