@@ -45,6 +45,12 @@ _DIRECT_INSTANCES = 8
 MAX_COMPONENTS = 100_000  # parts one composition expression evaluates (nested forall multiply them)
 
 
+def _process_key(name: str, args) -> tuple:
+    """The cache and in-progress key of a process instance: made within the limits in force, so a
+    result made under one bound is not reused under another (the last two items: name, args)."""
+    return ("process", active().key(), name, args)
+
+
 class _Postponed(Exception):
     """An instance to build before the one being built: raised past _DIRECT_INSTANCES nested
     builds, it unwinds them to compile_process's work list; `requests` holds (name, args, span) of
@@ -243,7 +249,7 @@ class Program:
                         span: Span | None = None) -> LTS:
         """The LTS of a sequential process definition, with its suffix operators and modifiers
         (an imported process, or a constraint / ltl_property built from its formula, too)."""
-        key = ("process", active().key(), name, args)  # (made within those limits)
+        key = _process_key(name, args)
         if key in self._cache:
             return self._cache[key]
         if name not in self.processes:
@@ -252,7 +258,7 @@ class Program:
             return lts
         pdef = self.processes[name]
         if key in self._in_progress or self._waiting and any(
-                ("process", *w[:2]) == key for w in self._waiting):
+                _process_key(*w[:2]) == key for w in self._waiting):
             fail(f"{name} uses itself in a sequential composition: it would never be finished",
                  span or pdef.span, code="recursion")
         self._check_instance_depth(name, args, span or pdef.span)
@@ -276,7 +282,7 @@ class Program:
         try:
             while waiting:
                 n, a, s = waiting[-1]
-                key = ("process", n, a)
+                key = _process_key(n, a)
                 if key not in self._cache:
                     try:
                         self._build_process(key, self.processes[n], n, a, s)
@@ -286,7 +292,7 @@ class Program:
                 waiting.pop()
         finally:
             self._waiting = None
-        return self._cache[("process", name, args)]
+        return self._cache[_process_key(name, args)]
 
     def _build_process(self, key: tuple, pdef: A.ProcessDef, name: str,
                        args: tuple[Value, ...] | None, span: Span | None) -> LTS:
@@ -320,7 +326,7 @@ class Program:
         waiting = self._waiting or ()
         if len(self._in_progress) + max(0, len(waiting) - 1) < MAX_NESTING:
             return
-        chain = [("process", *w[:2]) for w in waiting[:-1]] + list(self._in_progress)
+        chain = [_process_key(*w[:2]) for w in waiting[:-1]] + list(self._in_progress)
         same = [k[-1] for k in chain if k[-2] == name and k[-1] is not None][:3]
         listed = ", ".join(instance_name(name, a) for a in same)
         fail(too_deep("process instances") + f": {instance_name(name, args)} is inside "
