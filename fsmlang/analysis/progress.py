@@ -23,7 +23,6 @@ from .steps import path_to, steps_along, walk
 
 if TYPE_CHECKING:
     import numpy as np
-    from scipy.sparse import csr_matrix
 
     from ..model.stategraph import StateGraph
 
@@ -48,20 +47,14 @@ class TerminalSet:
 seal(__name__)  # the records above get their methods, made at once
 
 
-def _csr(g: StateGraph) -> csr_matrix:
-    """The reachable graph without ERROR; data holds edge index + 1 so that edges can be named."""
-    return graph_module.csr_by_source(g.n_reached, g.edge_src, g.edge_dst)
-
-
 def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     """The terminal sets of the explored graph, ordered by their root's BFS id."""
     import numpy as np
 
-    if g.edge_src is None:
+    if not g.has_edges:
         raise ValueError("progress needs a StateGraph explored with record_edges=True")
-    label, terminal = graph_module.terminal_labels(g.n_reached, g.edge_src, g.edge_dst)
-    terminal_state = terminal[label]
-    members = np.flatnonzero(terminal_state)
+    label, terminal = graph_module.terminal_labels(g.edge_start, g.edge_dst)
+    members = np.flatnonzero(terminal[label])
     if not len(members):
         return []
     lab = label[members]
@@ -69,40 +62,45 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     members, lab = members[order], lab[order]
     cuts = np.flatnonzero(np.r_[True, lab[1:] != lab[:-1]])
     groups = np.split(members, cuts[1:])
-    # visible actions inside each terminal set (terminal sets keep their edges inside)
-    src = g.edge_src
-    inside = np.flatnonzero(terminal_state[src])
-    inside = inside[g.tables.visible[g.edge_act[inside]]]
-    pairs = np.unique(np.stack([label[src[inside]].astype(np.int64),
-                                g.edge_act[inside].astype(np.int64)], axis=1), axis=0)
-    acts: dict[int, set[int]] = {}
-    for lb, a in pairs.tolist():
-        acts.setdefault(lb, set()).add(a)
+    acts = _visible_actions_inside(g, members, lab)
     out = [TerminalSet(grp, frozenset(acts.get(int(label[grp[0]]), ()))) for grp in groups]
     out.sort(key=lambda ts: ts.root)
     return out
 
 
-class _LazyCsr:
-    """The explored graph as a CSR matrix, built on first use: most violations (a deadlock, a
-    one-state loop) need none, and on a big graph it costs several bytes an edge."""
-
-    def __init__(self, g: StateGraph):
-        self.g, self._csr = g, None
-
-    def get(self) -> csr_matrix:
-        if self._csr is None:
-            self._csr = _csr(self.g)
-        return self._csr
+_MEMBERS_A_PASS = 1 << 18  # terminal states whose edges are read together (bounds the temporaries)
 
 
-def _cycle(g: StateGraph, ts: TerminalSet, graph: _LazyCsr) -> list[int]:
+def _visible_actions_inside(g: StateGraph, members: np.ndarray, lab: np.ndarray) -> dict[int, set[int]]:
+    """{label: the visible action ids of its edges} for terminal states `members` with labels `lab`
+    (a terminal set's edges stay inside it), a bounded pass of members at a time."""
+    import numpy as np
+
+    start, n_act = g.edge_start, len(g.tables.actions)
+    keys = []
+    for at in range(0, len(members), _MEMBERS_A_PASS):
+        m = members[at:at + _MEMBERS_A_PASS]
+        lo = start[m].astype(np.int64)
+        count = start[m + 1] - lo
+        total = int(count.sum())
+        first = np.cumsum(count) - count  # each member's first place among these edges
+        edge = np.arange(total, dtype=np.int64) + np.repeat(lo - first, count)
+        act = g.edge_act[edge]
+        seen = g.tables.visible[act]
+        keys.append(np.unique(np.repeat(lab[at:at + _MEMBERS_A_PASS].astype(np.int64), count)[seen]
+                              * n_act + act[seen]))
+    acts: dict[int, set[int]] = {}
+    for key in np.unique(np.concatenate(keys)).tolist():
+        acts.setdefault(key // n_act, set()).add(key % n_act)
+    return acts
+
+
+def _cycle(g: StateGraph, ts: TerminalSet) -> list[int]:
     """Action ids of a cycle through the root: its first transition, then a shortest way back."""
     import numpy as np
 
     root = ts.root
-    # (the bounds in the edges' own dtype: a list of ints would make numpy copy the whole array)
-    lo, hi = np.searchsorted(g.edge_src, np.array([root, root + 1], dtype=g.edge_src.dtype))
+    lo, hi = g.edge_range(root)
     into_states = np.flatnonzero(g.edge_dst[lo:hi] >= 0)  # (a terminal set has no ERROR edge)
     if not len(into_states):
         return []
@@ -110,7 +108,7 @@ def _cycle(g: StateGraph, ts: TerminalSet, graph: _LazyCsr) -> list[int]:
     act, nxt = int(g.edge_act[first_edge]), int(g.edge_dst[first_edge])
     if nxt == root:
         return [act]
-    back = graph_module.bfs_path(graph.get(), nxt, root)
+    back = graph_module.offsets_path(g.edge_start, g.edge_dst, nxt, root)
     return [act, *(int(g.edge_act[e]) for e in back)]
 
 
@@ -137,13 +135,12 @@ def progress_findings(g: StateGraph, specs: Sequence[ProgressSpec] = ()) -> list
     sets = terminal_sets(g)
     if not sets:
         return out
-    graph = _LazyCsr(g)
     acts = g.tables.actions
     vis_ids = [i for i in range(1, len(acts)) if g.tables.visible[i]]
 
     def finding(ts: TerminalSet, message: str, span: Span | None, **details) -> Finding:
         present = sorted(ts.actions)
-        to_root, cycle = g.trace_to(ts.root), _cycle(g, ts, graph)
+        to_root, cycle = g.trace_to(ts.root), _cycle(g, ts)
         path = path_to(g, ts.root)
         steps = steps_along(g, path, to_root) + steps_along(g, walk(g, ts.root, cycle), cycle)
         return Finding(

@@ -46,12 +46,12 @@ def walk(g, start: int, action_ids: Sequence[int]) -> list[int]:
     ERROR ends the walk)."""
     import numpy as np  # here: a lone process is checked without numpy
 
-    if g.edge_src is None:
+    if not g.has_edges:
         return [start]
     out = [start]
     cur = start
     for a in action_ids:
-        lo, hi = np.searchsorted(g.edge_src, [cur, cur + 1])
+        lo, hi = g.edge_range(cur)
         hits = np.nonzero(g.edge_act[lo:hi] == a)[0]
         if not len(hits):
             break

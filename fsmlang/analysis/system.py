@@ -51,7 +51,7 @@ class SystemResult:
                 from ..model.compose import explore, materialise
 
                 graph = self.search.graph
-                if graph is None or graph.edge_src is None:  # a reduced or edge-free search
+                if graph is None or not graph.has_edges:  # a reduced or edge-free search
                     graph = explore(self._system, record_edges=True)
                 self._lts = materialise(graph, self.name)
         return self._lts

@@ -42,12 +42,12 @@ def _ltsa_numbering(graph: StateGraph) -> tuple[np.ndarray, np.ndarray, np.ndarr
     alternatives of one action in generation order); a seen state is never pushed again. Every END
     state after the first takes the first one's number.
     """
-    src, act, dst = graph.edge_src, graph.edge_act, graph.edge_dst
+    src, act, dst = graph.edge_sources(), graph.edge_act, graph.edge_dst
     if graph.tables.visible[1:].size and not graph.tables.visible[1:].all():
         order = np.lexsort((act, src))  # stable: alternatives keep their generation order
         src, act, dst = src[order], act[order], dst[order]
     n = graph.n_reached
-    ptr = np.searchsorted(src, np.arange(n + 1)).tolist()
+    ptr = graph.edge_start.tolist()  # (sorting within each source keeps the sources' ranges)
     succ = dst.tolist()
     is_end = bytearray(n)
     for e in graph.ends.tolist():
@@ -87,12 +87,12 @@ def materialise(graph: StateGraph, name: str | None = None) -> LTS:
     """The explored product as an LTS numbered like LTSA's composition, hiding applied afterwards."""
     from . import ops
 
-    if graph.edge_src is None:
+    if not graph.has_edges:
         raise ValueError("materialise needs a StateGraph explored with record_edges=True")
     from . import budget
 
     product = graph.product
-    n_edges = len(graph.edge_src)
+    n_edges = len(graph.edge_dst)
     # the LTS holds its transitions as Python tuples: the budget covers them before they are made
     budget.check(product.name, product.span, f"{len(graph.codes):,} states and {n_edges:,} "
                  "transitions to build as an LTS", LTS_BYTES_PER_TRANSITION * n_edges)

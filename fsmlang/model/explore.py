@@ -90,13 +90,13 @@ def explore(
                 n_trans -= len(rows) - int(keep.sum())  # transitions counts the edges followed
                 rows, act, dst, err = rows[keep], act[keep], dst[keep], err[keep]
             if t.n_words == 1 and len(rows) >= JIT_EDGES:
-                src, act, ids, err_rows = intern_compiled(table, rows, act, dst, err, c0, parent, via,
-                                                           c1 - c0, record_edges)
+                e_act, ids, err_rows = intern_compiled(table, rows, act, dst, err, c0, parent, via,
+                                                       c1 - c0, record_edges)
                 if edges is not None:
-                    edges.append(src, act, ids)
+                    edges.append(rows, c1 - c0, e_act, ids)
             elif edges is not None:
-                src, act, ids, err_rows = intern_sorted(table, rows, act, dst, err, c0, parent, via)
-                edges.append(src, act, ids)
+                e_act, ids, err_rows = intern_sorted(table, rows, act, dst, err, c0, parent, via)
+                edges.append(rows, c1 - c0, e_act, ids)
             else:
                 err_rows = intern_unsorted(table, rows, act, dst, err, c0, parent, via)
             if table.n > max_states:
@@ -121,7 +121,7 @@ def explore(
     layers.pop()  # the last layer bound repeats: no new states
     if edges is not None:  # joining the edges needs room for one block beyond them
         spent(edges.block_bytes)
-    src, act, dst = edges.joined() if edges is not None else (None, None, None)
+    start, act, dst = edges.joined() if edges is not None else (None, None, None)
 
     def cat(xs, dt):
         return np.concatenate(xs) if xs else np.zeros(0, dtype=dt)
@@ -131,6 +131,6 @@ def explore(
         parent=np.concatenate(parent), via=np.concatenate(via), layers=layers,
         deadlocks=cat(deadlocks, np.int64), ends=cat(ends, np.int64), n_transitions=n_trans,
         error_edges=err_arr, first_error=first_error,
-        edge_src=src, edge_act=act, edge_dst=dst,
+        edge_start=start, edge_act=act, edge_dst=dst,
     )
 

@@ -1,9 +1,10 @@
 """Directed-graph algorithms, once: strongly connected components, terminal sets, cycles, shortest paths.
 
 Two representations, each with the same answers:
-  * integer edge arrays (`src` sorted, `dst`, a negative `dst` being ERROR, i.e. no state), for the
-    big graphs of the explicit engine and the LTL product: scipy.sparse.csgraph does the work, and
-    past JIT_EDGES edges the compiled Tarjan of graphjit.py (in a fraction of scipy's memory);
+  * integer edge arrays (`src` sorted, or per-state offsets `start` into them, and `dst`, a
+    negative `dst` being ERROR, i.e. no state), for the big graphs of the explicit engine and the
+    LTL product: scipy.sparse.csgraph does the work, and past JIT_EDGES edges the compiled
+    Tarjan of graphjit.py (in a fraction of scipy's memory);
   * successor lists (`succ[v]` the targets of v, negative ones ignored), for the small graphs read
     before numpy is worth importing (a lone process, a Büchi automaton, a synthesis counter-play,
     a controller's releaser states): plain Python.
@@ -21,8 +22,8 @@ if TYPE_CHECKING:
     import numpy as np
     from scipy.sparse import csr_matrix
 
-__all__ = ["bfs_parents", "bfs_path", "csr_by_source", "cyclic_states", "first_cycle",
-           "list_components", "list_terminal", "path_labels", "reaching", "shortest_path",
+__all__ = ["bfs_parents", "bfs_path", "csr_by_offsets", "csr_by_source", "cyclic_states", "first_cycle",
+           "list_components", "list_terminal", "offsets_path", "path_labels", "reaching", "shortest_path",
            "strong_components", "terminal_components", "terminal_labels"]
 
 # Graphs with more edges than this find their terminal sets in compiled code (graphjit.py): scipy's
@@ -46,6 +47,19 @@ def csr_by_source(n: int, src: np.ndarray, dst: np.ndarray) -> csr_matrix:
     return csr_matrix(((np.flatnonzero(ok) + 1).astype(np.int64), d, indptr), shape=(n, n))
 
 
+def csr_by_offsets(start: np.ndarray, dst: np.ndarray) -> csr_matrix:
+    """csr_by_source's matrix for the edges start[s]:start[s + 1] of each state s."""
+    import numpy as np
+    from scipy.sparse import csr_matrix
+
+    ok = dst >= 0
+    kept = np.zeros(len(dst) + 1, dtype=np.int64)  # kept[e]: edges into states before edge e
+    np.cumsum(ok, out=kept[1:])
+    n = len(start) - 1
+    return csr_matrix(((np.flatnonzero(ok) + 1).astype(np.int64), dst[ok].astype(np.int64),
+                       kept[start]), shape=(n, n))
+
+
 def strong_components(graph: csr_matrix) -> np.ndarray:
     """The strongly connected component label of each state."""
     from scipy.sparse.csgraph import connected_components
@@ -65,15 +79,18 @@ def terminal_components(label: np.ndarray, src: np.ndarray, dst: np.ndarray) -> 
     return terminal
 
 
-def terminal_labels(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(strongly connected component label of each of the n states, whether each label is
-    terminal) for edges sorted by `src` (a negative `dst` is ERROR): the terminal sets' states are
-    those whose label is terminal."""
-    if len(src) > JIT_EDGES:
+def terminal_labels(start: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(strongly connected component label of each state, whether each label is terminal) when
+    state s has the edges start[s]:start[s + 1] of `dst` (a negative one is ERROR): the terminal
+    sets' states are those whose label is terminal."""
+    import numpy as np
+
+    if len(dst) > JIT_EDGES:
         from .graphjit import tarjan_terminal
 
-        return tarjan_terminal(n, src, dst)
-    label = strong_components(csr_by_source(n, src, dst))
+        return tarjan_terminal(start, dst)
+    label = strong_components(csr_by_offsets(start, dst))
+    src = np.repeat(np.arange(len(start) - 1), np.diff(start))
     return label, terminal_components(label, src, dst)
 
 
@@ -96,6 +113,45 @@ def bfs_path(graph: csr_matrix, source: int, target: int) -> list[int]:
         k = lo + int(np.flatnonzero(graph.indices[lo:hi] == v)[0])
         path.append(int(graph.data[k]) - 1)
         v = u
+    path.reverse()
+    return path
+
+
+def offsets_path(start: np.ndarray, dst: np.ndarray, source: int, target: int) -> list[int]:
+    """bfs_path's answer (the same edge indices) for the edges start[s]:start[s + 1] of each state
+    s, found a breadth-first layer at a time with no matrix (scipy's costs 16 bytes an edge)."""
+    import numpy as np
+
+    if source == target:
+        return []
+    via = np.full(len(start) - 1, -1, dtype=np.int64)  # each reached state's discovering edge
+    via[source] = len(dst)  # (reached, by no edge)
+    frontier = np.array([source], dtype=np.int64)
+    while len(frontier) and via[target] < 0:
+        lo = start[frontier].astype(np.int64)
+        count = start[frontier + 1] - lo
+        edge = np.arange(int(count.sum()), dtype=np.int64) + np.repeat(lo - (np.cumsum(count) - count),
+                                                                        count)
+        to = dst[edge].astype(np.int64)
+        fresh = np.flatnonzero(to >= 0)
+        fresh = fresh[via[to[fresh]] < 0]
+        # scipy's queue order: by parent, then by target (it sorts each row's targets); between two
+        # states the first edge in row order (a stable sort keeps the edges' order)
+        parent = np.repeat(np.arange(len(frontier)), count)[fresh]
+        fresh = fresh[np.lexsort((to[fresh], parent))]
+        _, first = np.unique(to[fresh], return_index=True)
+        first.sort()  # the first edge into each new state, in discovery (the next queue's) order
+        new = fresh[first]
+        via[to[new]] = edge[new]
+        frontier = to[new]
+    if via[target] < 0:
+        raise ValueError(f"state {target} is not reachable from state {source}")
+    path: list[int] = []
+    v = target
+    while v != source:
+        e = int(via[v])
+        path.append(e)
+        v = int(np.searchsorted(start, e, side="right")) - 1  # the edge's source
     path.reverse()
     return path
 

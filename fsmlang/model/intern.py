@@ -12,7 +12,7 @@ __all__ = ["intern_compiled", "intern_sorted", "intern_unsorted"]
 
 def intern_compiled(table: CodeTable, rows, act, dst, err, c0: int, parent: list, via: list,
                      m: int, record_edges: bool):
-    """`intern_sorted`'s answer from the compiled kernel (src, act, ids are None without edges)."""
+    """`intern_sorted`'s answer from the compiled kernel (act and ids are None without edges)."""
     from .internjit import intern_chunk
 
     order, ids, first_edge, fresh = intern_chunk(table, rows, dst, err, m, record_edges)
@@ -24,15 +24,16 @@ def intern_compiled(table: CodeTable, rows, act, dst, err, c0: int, parent: list
         bad = order[err[order] >= 0]
         err_rows = (rows[bad] + c0, act[bad], err[bad], fresh)
     if not record_edges:
-        return None, None, None, err_rows
-    return rows[order] + c0, act[order], ids, err_rows
+        return None, None, err_rows
+    return act[order], ids, err_rows
 
 
 def intern_sorted(table: CodeTable, rows, act, dst, err, c0: int, parent: list, via: list):
     """Intern a chunk's successors with every edge kept: edges sorted by source in LTSA's order.
 
-    Returns (src, act, dst ids (ERROR = -1), error rows or None) for the chunk's edges; new states get
-    ids in the order of their first edge, their parent and action appended to `parent` and `via`.
+    Returns (act, dst ids (ERROR = -1), error rows or None) for the chunk's edges sorted by source;
+    new states get ids in the order of their first edge, their parent and action appended to
+    `parent` and `via`.
     """
     # stable by source: each action's edges were emitted in row order, actions in LTSA's order
     order = np.argsort(rows, kind="stable")
@@ -59,7 +60,7 @@ def intern_sorted(table: CodeTable, rows, act, dst, err, c0: int, parent: list, 
         prior = ids[: bad[0]]
         fresh = len(np.unique(prior[prior >= n_before]))
         err_rows = (src[bad], act[bad], err[bad], fresh)
-    return src, act, ids, err_rows
+    return act, ids, err_rows
 
 
 def intern_unsorted(table: CodeTable, rows, act, dst, err, c0: int, parent: list, via: list):

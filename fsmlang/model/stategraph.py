@@ -21,8 +21,9 @@ class StateGraph:
     State ids are BFS order (id 0 the start); `layers[d]:layers[d+1]` is depth d. For each state the
     first edge that reached it (`parent`, `via`); `deadlocks` and `ends` list the states without
     successors (not END / END). `error_edges` are (src, action, machine) rows, machine the first
-    component that went to ERROR, in queue order. When edges were recorded, `edge_src/edge_act/edge_dst`
-    hold every transition (dst -1 = ERROR) sorted by source and, within a source, LTSA's order.
+    component that went to ERROR, in queue order. When edges were recorded, `edge_act/edge_dst`
+    hold every transition (dst -1 = ERROR) sorted by source and, within a source, LTSA's order;
+    state s's are `edge_start[s]:edge_start[s + 1]` (offsets, a CSR index: no source per edge).
     """
 
     product: Product
@@ -37,7 +38,7 @@ class StateGraph:
     error_edges: np.ndarray
     # (depth, position within that depth's queue) of LTSA's ERROR node, when ERROR is reachable
     first_error: tuple[int, int] | None
-    edge_src: np.ndarray | None = None
+    edge_start: np.ndarray | None = None
     edge_act: np.ndarray | None = None
     edge_dst: np.ndarray | None = None
 
@@ -50,6 +51,21 @@ class StateGraph:
     def n_states(self) -> int:
         """LTSA's state count: END states count once, ERROR not at all."""
         return self.n_reached - max(0, len(self.ends) - 1)
+
+    @property
+    def has_edges(self) -> bool:
+        """Whether the search recorded every edge (progress, export and synthesis need them)."""
+        return self.edge_start is not None
+
+    def edge_sources(self) -> np.ndarray:
+        """Each edge's source state (one int32 an edge, made on demand: the graph keeps offsets)."""
+        if self.edge_start is None:
+            raise ValueError("this StateGraph was explored without record_edges=True")
+        return np.repeat(np.arange(self.n_reached, dtype=np.int32), np.diff(self.edge_start))
+
+    def edge_range(self, state: int) -> tuple[int, int]:
+        """The indices lo:hi of `state`'s edges in edge_act/edge_dst."""
+        return int(self.edge_start[state]), int(self.edge_start[state + 1])
 
     def depth_of(self, state: int) -> int:
         """The BFS depth (shortest trace length) of a state."""

@@ -33,7 +33,7 @@ def _assert_same(product, monkeypatch):
         assert (g.layers, g.first_error, g.n_transitions) == \
             (ref.layers, ref.first_error, ref.n_transitions), key
         if key[1]:
-            for f in ("edge_src", "edge_act", "edge_dst"):
+            for f in ("edge_start", "edge_act", "edge_dst"):
                 assert np.array_equal(getattr(g, f), getattr(ref, f)), (key, f)
 
 

@@ -22,6 +22,12 @@ def _arrays(succ):
     return src, dst
 
 
+def _offsets(succ):
+    start = np.zeros(len(succ) + 1, dtype=np.int32)
+    np.cumsum([len(out) for out in succ], out=start[1:])
+    return start
+
+
 def _reach(succ, v):
     seen, stack = {v}, [v]
     while stack:
@@ -80,6 +86,8 @@ def test_cycles_reaching_and_shortest_paths(succ, data):
             src, dst = _arrays(succ)
             edges = graph.bfs_path(graph.csr_by_source(n, src, dst), source, target)
             assert len(edges) == len(found[0]) and (not edges or int(dst[edges[-1]]) == target)
+            assert graph.offsets_path(_offsets(succ), dst, source, target) == edges
+            assert graph.bfs_path(graph.csr_by_offsets(_offsets(succ), dst), source, target) == edges
     cycle = graph.first_cycle(source, moves)
     assert bool(cycle) == any(v in cyclic for v in reach[source])
     for (u, k, w), nxt in zip(cycle, cycle[1:] + cycle[:1]):
@@ -94,8 +102,13 @@ def test_compiled_terminal_sets_as_scipy(succ):
     n = len(succ)
     src, dst = _arrays(succ)
     src, dst = src.astype(np.int32), dst.astype(np.int32)
-    label, terminal = tarjan_terminal(n, src, dst)
+    label, terminal = tarjan_terminal(_offsets(succ), dst)
+    assert sorted(set(label.tolist())) == list(range(len(terminal)))
     ref = graph.strong_components(graph.csr_by_source(n, src, dst))
     assert _partition(label) == _partition(ref)
     ref_terminal = graph.terminal_components(ref, src, dst)
     assert [bool(terminal[label[v]]) for v in range(n)] == [bool(ref_terminal[ref[v]]) for v in range(n)]
+    small_label, small_terminal = graph.terminal_labels(_offsets(succ), dst)  # scipy's way
+    assert _partition(small_label) == _partition(ref)
+    assert [bool(small_terminal[small_label[v]]) for v in range(n)] == \
+        [bool(ref_terminal[ref[v]]) for v in range(n)]

@@ -29,7 +29,7 @@ class ExplicitArena:
         self.actions = g.tables.actions
         ctrl_action = np.array([a in controllable for a in self.actions], dtype=bool)
         ctrl_action[0] = False  # tau is the environment's
-        src = g.edge_src.astype(np.int64)
+        src = g.edge_sources().astype(np.int64)
         act = g.edge_act.astype(np.int64)
         dst = np.where(g.edge_dst >= 0, g.edge_dst, n).astype(np.int64)  # ERROR -> slot n
         self.src, self.act, self.dst = src, act, dst
