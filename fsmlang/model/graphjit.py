@@ -5,8 +5,9 @@ on the progress check of a ten-million-state product that copy and the int64 tem
 are gigabytes. Here the explored graph's own arrays are read as they are (the per-state edge
 offsets and the int32 targets) by Pearce's variant of Tarjan's algorithm ("A space-efficient
 algorithm for finding strongly connected components", IPL 2016): one int32 `rindex` per state
-serves as Tarjan's index, lowlink and finally the component label, beside the two stacks and a
-root and a leak flag; whether a component is terminal is known when it finishes, each edge read once.
+serves as Tarjan's index, lowlink and finally the component label, beside the two stacks (which
+carry the root and leak flags); whether a component is terminal is known when it finishes, each
+edge read once.
 Imported only for large graphs (numba costs ~0.5 s).
 """
 
@@ -26,14 +27,16 @@ def _pearce(start, dst):  # pragma: no cover - compiled
     state of a finished component has rindex = that component's number, counted down from n, so
     > c: minima ignore it, and an edge into it leaves the current component. (An edge into a live
     state stays inside: every live state reaches the state being visited.) So a component is
-    terminal exactly when none of its members leaks, and no edge is read twice."""
+    terminal exactly when none of its members leaks, and no edge is read twice. Only rindex is
+    read at random; the flags ride along on the two stacks."""
     n = len(start) - 1
     rindex = np.zeros(n, np.int32)     # 0: not yet visited
-    root = np.zeros(n, np.bool_)       # no smaller rindex reached from the state (so far)
-    leaks = np.zeros(n, np.bool_)      # an edge of the state leaves its component (or goes to ERROR)
-    stack = np.empty(n, np.int32)      # visited, component not yet finished
-    path = np.empty(n, np.int32)       # the depth-first path, each state with its next edge
+    path = np.empty(n, np.int32)       # the depth-first path, each state with its next edge,
     pos = np.empty(n, start.dtype)
+    is_root = np.empty(n, np.bool_)    # whether no smaller rindex was reached from it (so far)
+    path_leaks = np.empty(n, np.bool_)  # and whether an edge of it leaves its component
+    stack = np.empty(n, np.int32)      # visited, finished, its component not yet
+    stack_leaks = np.empty(n, np.bool_)
     terminal = np.empty(n + 1, np.bool_)  # per component number
     index = 1
     c = n
@@ -43,74 +46,76 @@ def _pearce(start, dst):  # pragma: no cover - compiled
             continue
         rindex[r] = index
         index += 1
-        root[r] = True
         depth = 1
-        path[0] = r
-        pos[0] = start[r]
+        path[0], pos[0], is_root[0], path_leaks[0] = r, start[r], True, False
         while depth > 0:
-            v = path[depth - 1]
-            e = pos[depth - 1]
+            d = depth - 1
+            v = path[d]
+            e = pos[d]
             end = start[v + 1]
-            low = rindex[v]  # (v's rindex and flags kept in locals while its edges are read)
-            is_root = root[v]
-            out = leaks[v]
+            low = rindex[v]
+            leaks = path_leaks[d]
             descended = False
             while e < end:
                 w = dst[e]
                 e += 1
                 if w < 0:
-                    out = True
+                    leaks = True
                     continue
                 rw = rindex[w]
                 if rw == 0:  # a tree edge: w first, v resumed at e after it
                     descended = True
                     break
                 if rw > c:
-                    out = True
+                    leaks = True
                 elif rw < low:
                     low = rw
-                    is_root = False
+                    is_root[d] = False
             rindex[v] = low
-            root[v] = is_root
-            leaks[v] = out
+            path_leaks[d] = leaks
             if descended:
-                pos[depth - 1] = e
+                pos[d] = e
                 rindex[w] = index
                 index += 1
-                root[w] = True
-                path[depth] = w
-                pos[depth] = start[w]
+                path[depth], pos[depth], is_root[depth], path_leaks[depth] = w, start[w], True, False
                 depth += 1
                 continue
-            depth -= 1
-            if root[v]:  # v roots a component: v and the stack's entries above v's rindex
-                first = top
-                while first > 0 and rindex[stack[first - 1]] >= rindex[v]:
-                    first -= 1
-                closed = not leaks[v]
-                for k in range(first, top):
-                    closed = closed and not leaks[stack[k]]
-                    rindex[stack[k]] = c
-                rindex[v] = c
-                terminal[c] = closed
+            depth = d
+            if is_root[d]:  # v roots a component: v and the stack's entries above v's rindex
+                first, terminal[c] = _finish(v, leaks, stack, stack_leaks, top, rindex, c)
                 index -= 1 + (top - first)
                 top = first
                 c -= 1
             else:
-                stack[top] = v
+                stack[top], stack_leaks[top] = v, leaks
                 top += 1
-            if depth > 0:  # the tree edge u -> v is finished
-                u = path[depth - 1]
+            if d > 0:  # the tree edge u -> v is finished
+                u = path[d - 1]
                 rv = rindex[v]
                 if rv > c:
-                    leaks[u] = True
+                    path_leaks[d - 1] = True
                 elif rv < rindex[u]:
                     rindex[u] = rv
-                    root[u] = False
+                    is_root[d - 1] = False
     label = rindex  # component c finished (n - c)-th
     for v in range(n):
         label[v] = n - label[v]
     return label, terminal[c + 1:][::-1].copy()
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _finish(v, leaks, stack, stack_leaks, top, rindex, c):  # pragma: no cover - compiled
+    """Give component number c to root v and its members (the stack's entries from the returned
+    place to `top`); returns (that place, whether the component is terminal: none of them leaks)."""
+    first = top
+    while first > 0 and rindex[stack[first - 1]] >= rindex[v]:
+        first -= 1
+    closed = not leaks
+    for k in range(first, top):
+        closed = closed and not stack_leaks[k]
+        rindex[stack[k]] = c
+    rindex[v] = c
+    return first, closed
 
 
 def tarjan_terminal(start: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
