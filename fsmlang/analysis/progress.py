@@ -51,8 +51,13 @@ def terminal_sets(g: StateGraph) -> list[TerminalSet]:
     """The terminal sets of the explored graph, ordered by their root's BFS id."""
     import numpy as np
 
+    from ..model import budget
+
     if not g.has_edges:
         raise ValueError("progress needs a StateGraph explored with record_edges=True")
+    budget.check(g.product.name, g.product.span,
+                 f"finding the terminal sets of {g.n_reached:,} states, {len(g.edge_dst):,} transitions",
+                 graph_module.terminal_labels_bytes(g.edge_start, g.edge_dst))
     label, terminal = graph_module.terminal_labels(g.edge_start, g.edge_dst)
     members = np.flatnonzero(terminal[label])
     if not len(members):

@@ -24,7 +24,8 @@ if TYPE_CHECKING:
 
 __all__ = ["bfs_parents", "bfs_path", "csr_by_offsets", "csr_by_source", "cyclic_states", "first_cycle",
            "list_components", "list_terminal", "offsets_path", "path_labels", "reaching", "shortest_path",
-           "strong_components", "terminal_components", "terminal_labels"]
+           "strong_components", "terminal_components", "terminal_labels",
+           "terminal_labels_bytes"]
 
 # Graphs with more edges than this find their terminal sets in compiled code (graphjit.py): scipy's
 # copy of the matrix (float64 data) and the int64 temporaries cost gigabytes on the big ones
@@ -77,6 +78,15 @@ def terminal_components(label: np.ndarray, src: np.ndarray, dst: np.ndarray) -> 
     terminal = np.ones(int(label.max()) + 1 if len(label) else 0, dtype=bool)
     terminal[label[src[leaving]]] = False
     return terminal
+
+
+def terminal_labels_bytes(start: np.ndarray, dst: np.ndarray) -> int:
+    """[bytes] what terminal_labels(start, dst) allocates beyond its inputs, at most: the compiled
+    Tarjan's per-state arrays, or scipy's matrix (int64 data and indices) and its per-state ones."""
+    n = len(start) - 1
+    if len(dst) > JIT_EDGES:
+        return n * (17 + start.dtype.itemsize)
+    return 16 * len(dst) + 40 * n
 
 
 def terminal_labels(start: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

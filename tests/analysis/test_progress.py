@@ -73,3 +73,26 @@ def test_error_reachable_is_a_progress_violation_in_ltsas_verdict():
     r = check_system(Product((user, two), "S"))
     assert r.safety == "PROPERTY_VIOLATION" and r.progress == "VIOLATION"
     assert any(f.message == SAFETY_FIRST and f.severity == "note" for f in r.findings)
+
+
+def test_terminal_sets_past_the_memory_budget_are_refused_before_the_search_allocates():
+    import pytest
+
+    from fsmlang.diagnostics import StateExplosionError
+    from fsmlang.loading import load
+    from fsmlang.model import budget
+    from fsmlang.model.explore import explore
+
+    system = load("P = (a -> b -> P).\n||S = forall[i:1..15] p[i]:P.\n").program.system("S")
+    g = explore(system, record_edges=True, max_states=10 ** 6)
+    old = budget._state["max_memory"]
+    budget.set_max_memory(budget.resident() + 2 ** 20)  # (the check needs 16 bytes an edge: 7.5 MiB)
+    try:
+        with pytest.raises(StateExplosionError) as info:
+            progress_findings(g)
+    finally:
+        budget.set_max_memory(old)
+    assert info.value.diagnostics[0].message.startswith(
+        "S: the state space needs more than the memory budget of ")
+    assert info.value.diagnostics[0].message.endswith(
+        "(finding the terminal sets of 32,768 states, 491,520 transitions)")
