@@ -119,8 +119,8 @@ def explore(
         if on_progress is not None:
             on_progress(hi, n_trans, len(layers) - 2)
     layers.pop()  # the last layer bound repeats: no new states
-    if edges is not None:  # joining the edges needs room for one block beyond them
-        spent(edges.block_bytes)
+    if edges is not None:  # joining the edges needs room for their offsets
+        spent(edges.joining_bytes)
     start, act, dst = edges.joined() if edges is not None else (None, None, None)
 
     def cat(xs, dt):

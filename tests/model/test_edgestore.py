@@ -1,5 +1,5 @@
-"""EdgeStore: chunks appended across block boundaries join back to their concatenation, cast, with
-each source's edges found through the offsets."""
+"""EdgeStore: chunks appended across growths join back to their concatenation, cast, with each
+source's edges found through the offsets."""
 
 from __future__ import annotations
 
@@ -16,8 +16,7 @@ def test_appended_chunks_join_to_their_concatenation(chunk_rows):
     import pytest
 
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(edgestore, "FIRST", 4)   # tiny blocks: every boundary case within a few chunks
-        mp.setattr(edgestore, "BLOCK", 16)
+        mp.setattr(edgestore, "FIRST", 4)   # tiny columns: growths by a quarter and beyond it
         store = edgestore.EdgeStore(np.int16)
         sources, values = [], []
         for i, rows in enumerate(chunk_rows):  # chunk i: 6 sources, each edge's source in `rows`
@@ -32,7 +31,7 @@ def test_appended_chunks_join_to_their_concatenation(chunk_rows):
     assert act.tolist() == (want % 7).tolist() and dst.tolist() == (-want).tolist()
     assert len(start) == 6 * len(chunk_rows) + 1 and start[-1] == len(want)
     assert np.repeat(np.arange(len(start) - 1), np.diff(start)).tolist() == sources
-    assert store.blocks == [[], []] and store.counts == []
+    assert store.n == 0 and store.counts == [] and len(store.dst) == 0
 
 
 def test_offsets_widen_past_int32():
