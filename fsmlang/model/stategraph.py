@@ -65,7 +65,10 @@ class StateGraph:
 
     def edge_range(self, state: int) -> tuple[int, int]:
         """The indices lo:hi of `state`'s edges in edge_act/edge_dst."""
-        return int(self.edge_start[state]), int(self.edge_start[state + 1])
+        start = self.edge_start
+        if start is None:
+            raise ValueError("this StateGraph was explored without record_edges=True")
+        return int(start[state]), int(start[state + 1])
 
     def depth_of(self, state: int) -> int:
         """The BFS depth (shortest trace length) of a state."""
