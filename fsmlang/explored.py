@@ -211,7 +211,7 @@ def _ltl_system(result, system, limits: Limits):
     if not isinstance(system, Product):
         return result.lts()
     graph = result.search.graph  # None or edge-free after a reduced or edge-free search
-    if system.hidden is not None or graph is None or graph.edge_src is None or result.search.reduced:
+    if system.hidden is not None or graph is None or not graph.has_edges or result.search.reduced:
         bare = replace(system, hidden=None, expose=False) if system.hidden is not None else system
         graph = explore(bare, record_edges=True, limits=limits)
     return SystemEdges.of_graph(graph, system.name)

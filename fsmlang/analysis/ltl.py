@@ -91,8 +91,7 @@ class SystemEdges:
         """An explored product's recorded edges (model.stategraph.StateGraph, in LTSA's order); no
         LTS is built: state names are decoded only for the state a finding names."""
         t = graph.tables
-        n = len(graph.codes)
-        start = np.searchsorted(graph.edge_src, np.arange(n + 1)).astype(np.int64)
+        start = graph.edge_start.astype(np.int64, copy=False)  # (CSR offsets by source, n + 1)
 
         def state_name(s: int) -> str:
             if s == ERROR:
@@ -279,8 +278,7 @@ class _Product:
         reached state and a shortest cycle through it (empty when the set is one dead state)."""
         from ..model import graph
 
-        n = len(self.keys)
-        comp, leaves = graph.terminal_labels(n, self.src, self.dst)  # no edge leaves the leaves
+        comp, leaves = graph.terminal_labels(self._offsets(), self.dst)  # no edge leaves the leaves
         accepting = np.zeros(self.n_q, dtype=bool)
         accepting[list(self.ba.accepting)] = True
         has_accept = np.zeros_like(leaves)
@@ -293,12 +291,18 @@ class _Product:
         entry = int(hits[0])
         return entry, self._cycle_through(entry)
 
+    def _offsets(self) -> np.ndarray:
+        """The product's edges by source as CSR offsets (its edges are made in source order)."""
+        start = np.zeros(len(self.keys) + 1, dtype=np.int64)
+        np.cumsum(np.bincount(self.src, minlength=len(self.keys)), out=start[1:])
+        return start
+
     def _cycle_through(self, entry: int) -> list[int]:
         """A shortest cycle from `entry` back to itself, as action indices (`entry` lies in a
         terminal set, so every path from it stays inside)."""
         from ..model import graph
 
-        path = graph.shortest_cycle(len(self.keys), self.src, self.dst, entry)
+        path = graph.shortest_cycle(self._offsets(), self.dst, entry)
         return self.edge_act[np.asarray(path, dtype=np.int64)].tolist()
 
 

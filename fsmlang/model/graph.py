@@ -1,9 +1,10 @@
 """Directed-graph algorithms, once: strongly connected components, terminal sets, cycles, shortest paths.
 
 Two representations, each with the same answers:
-  * integer edge arrays (`src` sorted, `dst`, a negative `dst` being ERROR, i.e. no state), for the
-    big graphs of the explicit engine and the LTL product: scipy.sparse.csgraph does the work, and
-    past JIT_EDGES edges the compiled Tarjan of graphjit.py (in a fraction of scipy's memory);
+  * integer edge arrays (`src` sorted, or per-state offsets `start` into them, and `dst`, a
+    negative `dst` being ERROR, i.e. no state), for the big graphs of the explicit engine and the
+    LTL product: scipy.sparse.csgraph does the work, and past JIT_EDGES edges the compiled
+    Tarjan of graphjit.py (in a fraction of scipy's memory);
   * successor lists (`succ[v]` the targets of v, negative ones ignored), for the small graphs read
     before numpy is worth importing (a lone process, a Büchi automaton, a synthesis counter-play,
     a controller's releaser states): plain Python.
@@ -21,9 +22,10 @@ if TYPE_CHECKING:
     import numpy as np
     from scipy.sparse import csr_matrix
 
-__all__ = ["bfs_parents", "bfs_path", "csr_by_source", "cyclic_states", "first_cycle",
-           "list_components", "list_terminal", "path_labels", "reaching", "shortest_path",
-           "shortest_cycle", "strong_components", "terminal_components", "terminal_labels"]
+__all__ = ["bfs_parents", "bfs_path", "csr_by_offsets", "csr_by_source", "cyclic_states", "first_cycle",
+           "list_components", "list_terminal", "offsets_path", "path_labels", "reaching", "shortest_path",
+           "shortest_cycle", "strong_components", "terminal_components", "terminal_labels",
+           "terminal_labels_bytes"]
 
 # Graphs with more edges than this find their terminal sets in compiled code (graphjit.py): scipy's
 # copy of the matrix (float64 data) and the int64 temporaries cost gigabytes on the big ones
@@ -46,6 +48,19 @@ def csr_by_source(n: int, src: np.ndarray, dst: np.ndarray) -> csr_matrix:
     return csr_matrix(((np.flatnonzero(ok) + 1).astype(np.int64), d, indptr), shape=(n, n))
 
 
+def csr_by_offsets(start: np.ndarray, dst: np.ndarray) -> csr_matrix:
+    """csr_by_source's matrix for the edges start[s]:start[s + 1] of each state s."""
+    import numpy as np
+    from scipy.sparse import csr_matrix
+
+    ok = dst >= 0
+    kept = np.zeros(len(dst) + 1, dtype=np.int64)  # kept[e]: edges into states before edge e
+    np.cumsum(ok, out=kept[1:])
+    n = len(start) - 1
+    return csr_matrix(((np.flatnonzero(ok) + 1).astype(np.int64), dst[ok].astype(np.int64),
+                       kept[start]), shape=(n, n))
+
+
 def strong_components(graph: csr_matrix) -> np.ndarray:
     """The strongly connected component label of each state."""
     from scipy.sparse.csgraph import connected_components
@@ -65,28 +80,39 @@ def terminal_components(label: np.ndarray, src: np.ndarray, dst: np.ndarray) -> 
     return terminal
 
 
-def terminal_labels(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(strongly connected component label of each of the n states, whether each label is
-    terminal) for edges sorted by `src` (a negative `dst` is ERROR): the terminal sets' states are
-    those whose label is terminal."""
-    if len(src) > JIT_EDGES:
+def terminal_labels_bytes(start: np.ndarray, dst: np.ndarray) -> int:
+    """[bytes] what terminal_labels(start, dst) allocates beyond its inputs, at most: the compiled
+    Tarjan's per-state arrays, or scipy's matrix (int64 data and indices) and its per-state ones."""
+    n = len(start) - 1
+    if len(dst) > JIT_EDGES:
+        return n * (17 + start.dtype.itemsize)
+    return 16 * len(dst) + 40 * n
+
+
+def terminal_labels(start: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(strongly connected component label of each state, whether each label is terminal) when
+    state s has the edges start[s]:start[s + 1] of `dst` (a negative one is ERROR): the terminal
+    sets' states are those whose label is terminal."""
+    import numpy as np
+
+    if len(dst) > JIT_EDGES:
         from .graphjit import tarjan_terminal
 
-        return tarjan_terminal(n, src, dst)
-    label = strong_components(csr_by_source(n, src, dst))
+        return tarjan_terminal(start, dst)
+    label = strong_components(csr_by_offsets(start, dst))
+    src = np.repeat(np.arange(len(start) - 1), np.diff(start))
     return label, terminal_components(label, src, dst)
 
 
-def shortest_cycle(n: int, src: np.ndarray, dst: np.ndarray, entry: int) -> list[int]:
-    """Edge indices of a shortest cycle from `entry` back to it, breadth first in edge order, for
-    edges sorted by `src` (a negative `dst` is ERROR); [] when there is none."""
-    if len(src) > JIT_EDGES:
+def shortest_cycle(start: np.ndarray, dst: np.ndarray, entry: int) -> list[int]:
+    """Edge indices of a shortest cycle from `entry` back to it, breadth first in edge order, when
+    state s has the edges start[s]:start[s + 1] of `dst` (a negative one is ERROR: no way back);
+    [] when there is none."""
+    if len(dst) > JIT_EDGES:
         from .graphjit import cycle_edges
 
-        return cycle_edges(n, src, dst, entry).tolist()
-    import numpy as np
-
-    starts = np.searchsorted(src, np.arange(n + 1)).tolist()
+        return cycle_edges(start, dst, entry).tolist()
+    starts = start.tolist()
     targets = dst.tolist()
 
     def moves(u: int):
@@ -114,6 +140,45 @@ def bfs_path(graph: csr_matrix, source: int, target: int) -> list[int]:
         k = lo + int(np.flatnonzero(graph.indices[lo:hi] == v)[0])
         path.append(int(graph.data[k]) - 1)
         v = u
+    path.reverse()
+    return path
+
+
+def offsets_path(start: np.ndarray, dst: np.ndarray, source: int, target: int) -> list[int]:
+    """bfs_path's answer (the same edge indices) for the edges start[s]:start[s + 1] of each state
+    s, found a breadth-first layer at a time with no matrix (scipy's costs 16 bytes an edge)."""
+    import numpy as np
+
+    if source == target:
+        return []
+    via = np.full(len(start) - 1, -1, dtype=np.int64)  # each reached state's discovering edge
+    via[source] = len(dst)  # (reached, by no edge)
+    frontier = np.array([source], dtype=np.int64)
+    while len(frontier) and via[target] < 0:
+        lo = start[frontier].astype(np.int64)
+        count = start[frontier + 1] - lo
+        edge = np.arange(int(count.sum()), dtype=np.int64) + np.repeat(lo - (np.cumsum(count) - count),
+                                                                        count)
+        to = dst[edge].astype(np.int64)
+        fresh = np.flatnonzero(to >= 0)
+        fresh = fresh[via[to[fresh]] < 0]
+        # scipy's queue order: by parent, then by target (it sorts each row's targets); between two
+        # states the first edge in row order (a stable sort keeps the edges' order)
+        parent = np.repeat(np.arange(len(frontier)), count)[fresh]
+        fresh = fresh[np.lexsort((to[fresh], parent))]
+        _, first = np.unique(to[fresh], return_index=True)
+        first.sort()  # the first edge into each new state, in discovery (the next queue's) order
+        new = fresh[first]
+        via[to[new]] = edge[new]
+        frontier = to[new]
+    if via[target] < 0:
+        raise ValueError(f"state {target} is not reachable from state {source}")
+    path: list[int] = []
+    v = target
+    while v != source:
+        e = int(via[v])
+        path.append(e)
+        v = int(np.searchsorted(start, e, side="right")) - 1  # the edge's source
     path.reverse()
     return path
 

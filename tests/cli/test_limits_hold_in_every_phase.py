@@ -27,6 +27,11 @@ from fsmlang.loading import load
 LOADED_MACHINE = 4.0  # [s] allowed on top of the promise, for a machine shared with other work
 
 WIDE = "P = (a -> b -> P).\n||S = (forall[i:1..{n}] p[i]:P).\n"
+# a ring of philosophers: hard for BDDs (the relation's order links every neighbour pair)
+DINERS = """PHIL = (sitdown->right.get->left.get->eat->left.put->right.put->arise->PHIL).
+FORK = (get -> put -> FORK).
+||DINERS(N=40) = forall[i:0..N-1] (phil[i]:PHIL || {phil[i].left,phil[((i-1)+N)%N].right}::FORK).
+"""
 SYNTH = """M = (start -> finish -> M).
 ||ENV = (forall[i:1..20] m[i]:M).
 fluent DONE = <m[1].finish, m[1].start>
@@ -41,19 +46,20 @@ controller ||C = (ENV)~{G}.
 PHASES = {  # phase -> (spec, the verb's arguments, seconds, what the message says)
     "elaboration": ("P = (a[i:0..3000000] -> P).\n", ["check"], 1.0,
                     "s.lts:1:6: error: P: stopped at the time limit of 1 s ("),
-    "set values": ("set S = {x[i:0..5000000]}\nP = (S -> P).\n", ["check"], 1.0,
-                   "stopped at the time limit of 1 s ("),
+    # (a set's values also stop at 1,000,000 actions, which a fast machine may reach first)
+    "set values": ("set S = {x[i:0..5000000]}\nP = (a -> P) + S.\n", ["check"], 0.5,
+                   ("stopped at the time limit of 0.5 s (", "denotes more than 1,000,000 actions")),
     "composition and search": (WIDE.format(n=200), ["check"], 2.0,
                                "s.lts:2:3: error: S: stopped at the time limit of 2 s ("),
     "materialising": (WIDE.format(n=22), ["lts", "-o", "s.aut"], 1.0,
                       "S: stopped at the time limit of 1 s ("),
-    "ltl": (WIDE.format(n=15) + "assert L = []<>p[1].a\n", ["check", "--ignore", "progress"], 3.0,
-            "stopped at the time limit of 3 s ("),
-    "symbolic": (WIDE.format(n=200), ["check", "--engine", "symbolic", "--ignore", "progress"], 0.5,
-                 "symbolic search: stopped at the time limit of 0.5 s ("),
+    "ltl": (WIDE.format(n=20) + "assert L = []<>p[1].a\n", ["check", "--ignore", "progress"], 3.0,
+            "LTL check of S: stopped at the time limit of 3 s ("),
+    "symbolic": (DINERS, ["check", "--engine", "symbolic", "--ignore", "progress"], 0.5,
+                 "DINERS: symbolic search: stopped at the time limit of 0.5 s ("),
     "synthesis": (SYNTH, ["check", "-t", "C"], 1.0, "s.lts:9:14: error: C: stopped at the time limit"),
     "minimisation": ("P = (a -> b -> P).\nminimal ||S = (forall[i:1..16] p[i]:P).\n", ["check"], 2.0,
-                     "s.lts:2:11: error: S: stopped at the time limit of 2 s ("),
+                     "s.lts:2:11: error: S: minimisation: stopped at the time limit of 2 s ("),
 }
 
 
@@ -67,7 +73,8 @@ def test_the_time_limit_holds_in_every_phase(tmp_path, monkeypatch, capsys, phas
     spent = time.monotonic() - began
     out = capsys.readouterr()
     assert code == 2, out.out + out.err
-    assert message in out.out + out.err
+    said = out.out + out.err
+    assert any(m in said for m in ((message,) if isinstance(message, str) else message)), said
     assert spent <= 1.1 * seconds + 1.0 + LOADED_MACHINE, f"{phase}: {spent:.1f} s"
 
 

@@ -48,6 +48,7 @@ ALLOWED_FSMLANG = {
     "fsmlang", "fsmlang._version", "fsmlang.config", "fsmlang.rules", "fsmlang.records",
     "fsmlang.cli", "fsmlang.commands", "fsmlang.commands.check", "fsmlang.check",
     "fsmlang.diagnostics", "fsmlang.loading", "fsmlang.fileio", "fsmlang.explored", "fsmlang.limits",
+    "fsmlang.nesting",
     "fsmlang.syntax", "fsmlang.syntax.nodes", "fsmlang.syntax.parser", "fsmlang.syntax.source",
     "fsmlang.syntax.definition_spans",
     "fsmlang.semantics", "fsmlang.semantics.program", "fsmlang.semantics.elaborate",
