@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from ..diagnostics import FsmlangError, UsageError
 from ..loading import Loaded
+from .compiled import CompiledProcesses
 from .incremental import ChunkCache
 from .index import Index, index_text
 from .problems import Problem, problems_of
@@ -43,9 +44,11 @@ def internal_problem(exc: BaseException) -> Problem:
 
 def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
                    chunks: ChunkCache | None = None,
-                   indexed: Callable[[Index], None] | None = None) -> Analysis:
+                   indexed: Callable[[Index], None] | None = None,
+                   compiled: CompiledProcesses | None = None) -> Analysis:
     """Index, parse and run the static checks (no state-space search), as `check` does them;
     `chunks` keeps the parsed definitions of earlier versions, so only edited ones parse again;
+    `compiled` their compiled processes, so only those whose definition or names changed compile;
     `indexed` is given the index as soon as it is made (requests use it while the checks run)."""
     from ..check import check_loaded
 
@@ -64,6 +67,9 @@ def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
         return analysis
     if cancelled():
         raise Superseded
+    if compiled is not None:
+        compiled.retain(analysis.loaded.program)
+        analysis.loaded.program.reuse = compiled
     try:
         result = check_loaded(analysis.loaded, explore=False, **configuration(path))
     except UsageError as e:  # the project's configuration file is wrong: say so where it shows

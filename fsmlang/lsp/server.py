@@ -25,6 +25,7 @@ from pygls.uris import to_fs_path
 
 from .._version import __version__
 from .analysis import Analysis, Superseded, analyse_static
+from .compiled import CompiledProcesses
 from .incremental import ChunkCache
 from .index import Index, index_text
 from .problems import Problem
@@ -116,6 +117,7 @@ class Document:
     task: asyncio.Task | None = None
     sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
     chunks: ChunkCache = field(default_factory=ChunkCache)  # used by the check thread only
+    compiled: CompiledProcesses = field(default_factory=CompiledProcesses)  # (likewise)
     # (version, index) of the newest text indexed: made once per version, by the check thread or a
     # request, and shared, so a large file is not indexed again for every request while it is checked
     indexed: tuple[int, Index] | None = None
@@ -242,8 +244,7 @@ class FspServer(LanguageServer):
 
             analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
                                                   lambda: self.closing or doc.version != version,
-                                                  doc.chunks,
-                                                  indexed)
+                                                  doc.chunks, indexed, doc.compiled)
         except Superseded:
             return
         except asyncio.CancelledError:

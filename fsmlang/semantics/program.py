@@ -79,6 +79,9 @@ class Program:
     unreachable: dict[str, list[tuple[str, Span | None]]] = field(default_factory=dict)
     _cache: dict = field(default_factory=dict)
     _in_progress: dict = field(default_factory=dict)  # an ordered set: the instances being built
+    # the language server's processes compiled for earlier versions of the text (lsp.compiled):
+    # lookup(program, pdef, key) -> (LTS, unreachable) | None, and keep(...) after a clean compile
+    reuse: object | None = None
 
     # ---- building ---------------------------------------------------------------------------------
     @staticmethod
@@ -234,6 +237,12 @@ class Program:
             self._cache[key] = lts
             return lts
         pdef = self.processes[name]
+        reusable = self.reuse is not None and args is None and not self._in_progress
+        if reusable:
+            found = self.reuse.lookup(self, pdef, key)  # type: ignore[attr-defined]
+            if found is not None:
+                self._cache[key], self.unreachable[name] = found
+                return found[0]
         if key in self._in_progress:
             fail(f"{name} uses itself in a sequential composition: it would never be finished",
                  span or pdef.span, code="recursion")
@@ -259,6 +268,8 @@ class Program:
             if collecting:
                 gc.enable()
         self._cache[key] = lts
+        if reusable and not warns:  # (a warning's hint names other processes: not kept)
+            self.reuse.keep(self, pdef, key, lts, unreachable)  # type: ignore[attr-defined]
         return lts
 
     def _check_instance_depth(self, name: str, args: tuple[Value, ...] | None, span: Span) -> None:
