@@ -9,7 +9,7 @@ from ..diagnostics import FsmlangError, UsageError
 from ..loading import Loaded
 from .compiled import CompiledProcesses
 from .incremental import ChunkCache
-from .index import Index, index_text
+from .index import Index, Lines, lines_of
 from .problems import Problem, problems_of
 
 # Stops the static pass between its phases when a newer version of the text has arrived.
@@ -26,14 +26,31 @@ class Analysis:
 
     path: str
     text: str
-    index: Index
+    # made after the static checks, which need only `lines` (the server sets it before requests
+    # see the analysis)
+    index: Index | None = None
     loaded: Loaded | None = None  # None while the text does not parse or index
     problems: list[Problem] = field(default_factory=list)
+    lines: Lines = field(default=None)  # type: ignore[assignment]  # (made from the text if not given)
+
+    def __post_init__(self) -> None:
+        if self.lines is None:
+            self.lines = Lines(self.text, self.index.line_starts) if self.index is not None \
+                else lines_of(self.text)
 
     @property
     def has_errors(self) -> bool:
         """Whether the front end rejected the text (explored checks would not run)."""
         return any(p.severity == "error" for p in self.problems)
+
+
+def with_index(analysis: Analysis) -> Analysis:
+    """`analysis` with its index made (as the server does after publishing its diagnostics)."""
+    from .index import index_text
+
+    if analysis.index is None:
+        analysis.index = index_text(analysis.text)
+    return analysis
 
 
 def internal_problem(exc: BaseException) -> Problem:
@@ -44,21 +61,18 @@ def internal_problem(exc: BaseException) -> Problem:
 
 def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
                    chunks: ChunkCache | None = None,
-                   indexed: Callable[[Index], None] | None = None,
                    compiled: CompiledProcesses | None = None) -> Analysis:
-    """Index, parse and run the static checks (no state-space search), as `check` does them;
-    `chunks` keeps the parsed definitions of earlier versions, so only edited ones parse again;
-    `compiled` their compiled processes, so only those whose definition or names changed compile;
-    `indexed` is given the index as soon as it is made (requests use it while the checks run)."""
+    """Parse and run the static checks (no state-space search), as `check` does them; no index is
+    made (see Analysis.index); `chunks` keeps the parsed definitions of earlier versions, so only
+    edited ones parse again; `compiled` their compiled processes, so only those whose definition
+    or names changed compile again."""
     from ..check import check_loaded
 
-    analysis = Analysis(path, text, index_text(text))
-    if indexed is not None:
-        indexed(analysis.index)
+    analysis = Analysis(path, text)
     if cancelled():
         raise Superseded
     try:
-        analysis.loaded = _load(analysis.index, path, chunks)
+        analysis.loaded = _load(analysis.lines, path, chunks)
     except FsmlangError as e:
         analysis.problems = problems_of_error(e)
         return analysis
@@ -82,17 +96,17 @@ def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
     return analysis
 
 
-def _load(index: Index, path: str, chunks: ChunkCache | None) -> Loaded:
+def _load(lines: Lines, path: str, chunks: ChunkCache | None) -> Loaded:
     """The text loaded as `loading.load_text` loads it, from cached pieces where they parse."""
     from ..loading import load_text
     from ..semantics.program import Program
 
     if chunks is None:
-        return load_text(index.text, path)
+        return load_text(lines.text, path)
     try:
-        return Loaded(path, index.text, Program.of(chunks.parse(index, path)))
+        return Loaded(path, lines.text, Program.of(chunks.parse(lines, path)))
     except FsmlangError as e:
-        e.source = index.text
+        e.source = lines.text
         raise
 
 

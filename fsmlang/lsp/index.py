@@ -106,18 +106,47 @@ class Index:
 
     def position(self, offset: int) -> tuple[int, int]:
         """(0-based line, 0-based character column) of an offset."""
-        line = bisect.bisect_right(self.line_starts, offset) - 1
-        return line, offset - self.line_starts[line]
+        return _position(self.line_starts, offset)
 
     def offset(self, line: int, column: int) -> int:
         """The offset of a 0-based (line, character column), clamped to the text."""
-        if line < 0:
-            return 0
-        if line >= len(self.line_starts):
-            return len(self.text)
-        start = self.line_starts[line]
-        end = self.line_starts[line + 1] - 1 if line + 1 < len(self.line_starts) else len(self.text)
-        return start + max(0, min(column, end - start))
+        return _offset(self.text, self.line_starts, line, column)
+
+
+@dataclass(frozen=True)
+class Lines:
+    """Where the lines of a text start: all that placing a diagnostic needs (an Index is more)."""
+
+    text: str
+    line_starts: list[int]
+
+    def position(self, offset: int) -> tuple[int, int]:
+        """(0-based line, 0-based character column) of an offset."""
+        return _position(self.line_starts, offset)
+
+    def offset(self, line: int, column: int) -> int:
+        """The offset of a 0-based (line, character column), clamped to the text."""
+        return _offset(self.text, self.line_starts, line, column)
+
+
+def lines_of(text: str) -> Lines:
+    """The line starts of `text` (a hundredth of the time of indexing it)."""
+    return Lines(text, _line_starts(text))
+
+
+def _position(line_starts: list[int], offset: int) -> tuple[int, int]:
+    line = bisect.bisect_right(line_starts, offset) - 1
+    return line, offset - line_starts[line]
+
+
+def _offset(text: str, line_starts: list[int], line: int, column: int) -> int:
+    if line < 0:
+        return 0
+    if line >= len(line_starts):
+        return len(text)
+    start = line_starts[line]
+    end = line_starts[line + 1] - 1 if line + 1 < len(line_starts) else len(text)
+    return start + max(0, min(column, end - start))
 
 
 def _at(items, offset: int):

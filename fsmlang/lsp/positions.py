@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from lsprotocol import types as T
 
-from .index import Index
+from .index import Index, Lines
 
 
 def utf16_len(s: str) -> int:
@@ -12,7 +12,7 @@ def utf16_len(s: str) -> int:
     return len(s) + sum(1 for ch in s if ord(ch) > 0xFFFF) if not s.isascii() else len(s)
 
 
-def _line_text(index: Index, line: int) -> str:
+def _line_text(index: Index | Lines, line: int) -> str:
     starts = index.line_starts
     if line < 0 or line >= len(starts):
         return ""
@@ -20,14 +20,14 @@ def _line_text(index: Index, line: int) -> str:
     return index.text[starts[line]:end]
 
 
-def position(index: Index, offset: int) -> T.Position:
+def position(index: Index | Lines, offset: int) -> T.Position:
     """The LSP position of an offset."""
     offset = max(0, min(offset, len(index.text)))
     line, col = index.position(offset)
     return T.Position(line, utf16_len(_line_text(index, line)[:col]))
 
 
-def offset(index: Index, pos: T.Position) -> int:
+def offset(index: Index | Lines, pos: T.Position) -> int:
     """The offset of an LSP position (clamped to the text)."""
     text = _line_text(index, pos.line)
     if pos.line >= len(index.line_starts):
@@ -39,7 +39,7 @@ def offset(index: Index, pos: T.Position) -> int:
     return index.offset(pos.line, col)
 
 
-def span_range(index: Index, line: int, column: int, end_line: int, end_column: int) -> T.Range:
+def span_range(index: Index | Lines, line: int, column: int, end_line: int, end_column: int) -> T.Range:
     """The LSP range of a 1-based span (end column exclusive); an unknown span is the first line."""
     if line <= 0:
         return T.Range(T.Position(0, 0), T.Position(0, utf16_len(_line_text(index, 0))))
@@ -51,6 +51,6 @@ def span_range(index: Index, line: int, column: int, end_line: int, end_column: 
     return T.Range(position(index, start), position(index, end))
 
 
-def offsets_range(index: Index, start: int, end: int) -> T.Range:
+def offsets_range(index: Index | Lines, start: int, end: int) -> T.Range:
     """The LSP range of [start, end) offsets."""
     return T.Range(position(index, start), position(index, end))

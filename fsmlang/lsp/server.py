@@ -27,7 +27,7 @@ from .._version import __version__
 from .analysis import Analysis, Superseded, analyse_static
 from .compiled import CompiledProcesses
 from .incremental import ChunkCache
-from .index import Index, index_text
+from .index import Index, Lines, index_text, lines_of
 from .problems import Problem
 from .workspace import Files
 
@@ -151,6 +151,7 @@ class FspServer(LanguageServer):
         self.docs: dict[str, Document] = {}
         self.files = Files(self._live_index)
         self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fsmlang-check")
+        self.index_pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fsmlang-index")
         self.closing = False  # the client asked to shut down: no more checks, no more messages
         self._reporting = False
 
@@ -235,26 +236,27 @@ class FspServer(LanguageServer):
         loop = asyncio.get_running_loop()
         try:
             await asyncio.sleep(self.settings.static_delay)
-            waiting = doc.index_ready
-
-            def indexed(index: Index) -> None:  # (in the check thread)
-                doc.indexed = (version, index)
-                if waiting is not None:
-                    loop.call_soon_threadsafe(lambda: waiting.done() or waiting.set_result(index))
-
             analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
                                                   lambda: self.closing or doc.version != version,
-                                                  doc.chunks, indexed, doc.compiled)
+                                                  doc.chunks, doc.compiled)
         except Superseded:
             return
         except asyncio.CancelledError:
             raise
         if doc.version != version:
             return
+        self.publish(doc, analysis.problems, analysis.lines)  # before the index: it takes longer
+        index = doc.index_of(version)
+        if index is None:  # (in a thread of its own, so that the next version's checks need not wait)
+            index = await loop.run_in_executor(self.index_pool, index_text, text)
+        if doc.version != version:
+            return
+        doc.indexed, analysis.index = (version, index), index
+        if doc.index_ready is not None and not doc.index_ready.done():
+            doc.index_ready.set_result(index)
         doc.analysis = analysis
         if not ready.done():
             ready.set_result(analysis)
-        self.publish(doc, analysis.problems)
         if analysis.has_errors or analysis.loaded is None or not self.settings.explore:
             return
         await asyncio.sleep(self.settings.explore_delay)
@@ -291,11 +293,12 @@ class FspServer(LanguageServer):
         self.note(f"explored {doc.uri} version {version}: {len(problems)} problems")
         return problems, sizes
 
-    def publish(self, doc: Document, problems: list[Problem]) -> None:
-        """Send the problems of `doc` as LSP diagnostics, placed on the analysed text."""
-        index = doc.analysis.index if doc.analysis else index_text(doc.text)
+    def publish(self, doc: Document, problems: list[Problem], lines: Lines | None = None) -> None:
+        """Send the problems of `doc` as LSP diagnostics, placed on the analysed text (`lines`)."""
+        if lines is None:
+            lines = doc.analysis.lines if doc.analysis else lines_of(doc.text)
         self.text_document_publish_diagnostics(T.PublishDiagnosticsParams(
-            uri=doc.uri, version=doc.version, diagnostics=[to_lsp(index, p) for p in problems]))
+            uri=doc.uri, version=doc.version, diagnostics=[to_lsp(lines, p) for p in problems]))
 
     async def analysis(self, uri: str) -> Analysis:
         """The analysis of the document's current text: waits briefly for the static checks,

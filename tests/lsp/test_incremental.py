@@ -11,7 +11,7 @@ import pytest
 from fsmlang.diagnostics import FspSyntaxError
 from fsmlang.lsp.analysis import analyse_static
 from fsmlang.lsp.incremental import MIN_PIECES, ChunkCache
-from fsmlang.lsp.index import index_text
+from fsmlang.lsp.index import index_text, lines_of
 from fsmlang.syntax.parser import parse
 
 from ..corpus import corpus_files
@@ -25,21 +25,21 @@ TEXT = generated_spec(6000)
 
 def test_a_warm_cache_parses_an_edit_as_the_whole_file_parse_does():
     cache = ChunkCache()
-    assert cache.parse(index_text(TEXT), "x.fsp") == parse(TEXT, "x.fsp")
+    assert cache.parse(lines_of(TEXT), "x.fsp") == parse(TEXT, "x.fsp")
     edited = TEXT.replace("tick", "tack", 1)
-    assert cache.parse(index_text(edited), "x.fsp") == parse(edited, "x.fsp")
-    spans = [d.span for d in cache.parse(index_text(edited), "x.fsp").definitions]
+    assert cache.parse(lines_of(edited), "x.fsp") == parse(edited, "x.fsp")
+    spans = [d.span for d in cache.parse(lines_of(edited), "x.fsp").definitions]
     assert spans == [d.span for d in parse(edited, "x.fsp").definitions]
 
 
 def test_a_broken_edit_raises_the_whole_file_parses_error():
     cache = ChunkCache()
-    cache.parse(index_text(TEXT), "x.fsp")
+    cache.parse(lines_of(TEXT), "x.fsp")
     broken = TEXT.replace("ROBOT3(M=N) = OFF,", "ROBOT3(M=N) = OFF", 1)
     with pytest.raises(FspSyntaxError) as whole:
         parse(broken, "x.fsp")
     with pytest.raises(FspSyntaxError) as pieces:
-        cache.parse(index_text(broken), "x.fsp")
+        cache.parse(lines_of(broken), "x.fsp")
     assert pieces.value.diagnostics == whole.value.diagnostics
 
 

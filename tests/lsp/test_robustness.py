@@ -12,7 +12,7 @@ from lsprotocol import types as T
 
 from fsmlang.diagnostics import FsmlangError
 from fsmlang.lsp import actions, completion, formatting, hover, navigation, tokens
-from fsmlang.lsp.analysis import Analysis, analyse_static
+from fsmlang.lsp.analysis import Analysis, analyse_static, with_index
 from fsmlang.lsp.index import index_text
 from fsmlang.lsp.positions import offset, position
 from fsmlang.lsp.server import to_lsp
@@ -68,10 +68,10 @@ def spec_texts() -> list[tuple[str, str]]:
 def test_every_feature_answers_on_a_corpus_file_and_its_mutants(name, text):
     files = Files(lambda path: None)
     start = time.perf_counter()
-    every_feature(analyse_static(text, name), files)
+    every_feature(with_index(analyse_static(text, name)), files)
     slow = time.perf_counter() - start > SLOW  # a file that takes long to check gets fewer mutants
     for mutant in mutants(text, name, 1 if slow else MUTANTS_PER_KIND):
-        every_feature(analyse_static(mutant, name), files)
+        every_feature(with_index(analyse_static(mutant, name)), files)
 
 
 def test_the_corpus_has_files_to_try():
