@@ -82,7 +82,7 @@ def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
     if cancelled():
         raise Superseded
     if compiled is not None:
-        compiled.retain(analysis.loaded.program)
+        compiled.retain(analysis.loaded.program, analysis.lines)
         analysis.loaded.program.reuse = compiled
     try:
         result = check_loaded(analysis.loaded, explore=False, **configuration(path))

@@ -15,12 +15,14 @@ that warned (its hint lists the file's processes); both are rare and are compile
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
-from ..diagnostics import Span
 from ..model.lts import LTS
 from ..syntax import nodes as A
+from .index import Lines
 
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _ABSENT = ("<absent>",)  # the value of a name the file does not declare (no declared value equals it)
 
 
@@ -39,6 +41,7 @@ class CompiledProcesses:
 
     def __init__(self) -> None:
         self._entries: dict[str, _Entry] = {}
+        self._lines: Lines | None = None  # the text of the version being checked
         self._names: dict[int, tuple[A.ProcessDef, tuple[str, ...] | None]] = {}  # by id(pdef)
 
     def lookup(self, program, pdef: A.ProcessDef, key: tuple) -> tuple[LTS, list] | None:
@@ -57,8 +60,10 @@ class CompiledProcesses:
         if deps is not None:
             self._entries[pdef.name] = _Entry(pdef, (key, deps), lts, unreachable)
 
-    def retain(self, program) -> None:
-        """Forget the processes `program` (the newest version) no longer defines as they were."""
+    def retain(self, program, lines: Lines) -> None:
+        """Forget the processes `program` (the newest version, of text `lines`) no longer defines
+        as they were."""
+        self._lines = lines
         live = program.processes
         self._entries = {n: e for n, e in self._entries.items() if live.get(n) is e.pdef}
         self._names = {k: v for k, v in self._names.items() if live.get(v[0].name) is v[0]}
@@ -67,7 +72,7 @@ class CompiledProcesses:
         """What each name written in `pdef` means in `program` (None: not reusable)."""
         known = self._names.get(id(pdef))
         if known is None or known[0] is not pdef:
-            known = self._names[id(pdef)] = (pdef, names_in(pdef))
+            known = self._names[id(pdef)] = (pdef, self._names_of(pdef))
         names = known[1]
         if names is None:
             return None
@@ -76,25 +81,18 @@ class CompiledProcesses:
                       n in program.processes, n in program.composites, n in program.imports,
                       n in program.constraints, n in program.controllers) for n in names)
 
-
-def names_in(node) -> tuple[str, ...] | None:
-    """Every identifier string in an AST, sorted (walked without recursion); None when it holds a
-    sequential composition, or anything that is not an AST node (then it is not reused)."""
-    out: set[str] = set()
-    stack = [node]
-    while stack:
-        x = stack.pop()
-        if isinstance(x, str):
-            out.add(x)
-        elif isinstance(x, (tuple, list, frozenset)):
-            stack.extend(x)
-        elif isinstance(x, Span) or x is None or isinstance(x, (int, float, bool)):
-            continue
-        elif isinstance(x, A.Seq):
+    def _names_of(self, pdef: A.ProcessDef) -> tuple[str, ...] | None:
+        """The identifiers of `pdef`'s text (its span holds every name it writes)."""
+        span, lines = pdef.span, self._lines
+        if lines is None or span.line <= 0 or span.end_line <= 0:
             return None
-        else:
-            fields = getattr(x, "__dataclass_fields__", None)
-            if fields is None:
-                return None
-            stack.extend(getattr(x, f) for f in fields)
-    return tuple(sorted(out))
+        start = lines.offset(span.line - 1, span.column - 1)
+        return names_in(lines.text[start:lines.offset(span.end_line - 1, span.end_column - 1)])
+
+
+def names_in(text: str) -> tuple[str, ...] | None:
+    """Every identifier written in a definition's text (comments too: more names only cost reuse),
+    sorted; None when it may hold a sequential composition (any `;`)."""
+    if ";" in text:
+        return None
+    return tuple(sorted(set(_IDENTIFIER.findall(text))))

@@ -134,12 +134,19 @@ def _pieces_of(definitions: list, lines: Lines) -> list[tuple[int, int]] | None:
     for (_, end), (start, _) in zip(spans, spans[1:]):
         if not cuts[-1] <= end <= start:
             return None
-        cut = end
-        for t in tokenize(text[end:start]):  # the brackets and `.` that close the one before
-            if t.kind == "op" and t.text in _ENDS:
-                cut = end + t.offset + 1
-        cuts.append(cut)
+        cuts.append(end + _closed(text[end:start]))
     return list(zip(cuts, [*cuts[1:], len(text)]))
+
+
+def _closed(gap: str) -> int:
+    """Where in the text between two definitions the first one's brackets and `.` end."""
+    if "/" not in gap and '"' not in gap:  # (no comment: the common case, without the tokenizer)
+        return max(gap.rfind(c) for c in _ENDS) + 1
+    cut = 0
+    for t in tokenize(gap):
+        if t.kind == "op" and t.text in _ENDS:
+            cut = t.offset + 1
+    return cut
 
 
 def _parse_piece(key: _Key, path: str) -> tuple | None:

@@ -5,7 +5,6 @@ from __future__ import annotations
 from fsmlang.lsp.analysis import analyse_static
 from fsmlang.lsp.compiled import CompiledProcesses, names_in
 from fsmlang.lsp.incremental import ChunkCache
-from fsmlang.syntax.parser import parse
 
 FILLER = "".join(f"F{k} = (f{k} -> F{k}).\n" for k in range(10))
 SPEC = ("const N = 2\nrange R = 0..1\nset S = {x, y}\n" + FILLER
@@ -62,7 +61,5 @@ def test_a_process_is_compiled_again_only_when_its_definition_or_names_change():
 
 
 def test_names_in_lists_identifiers_and_refuses_sequential_composition():
-    spec = parse("const K = 1\nP = (a[K] -> P).\nE = (e -> END).\nS = E;S.\n", "x.fsp")
-    p, s = spec.definitions[1], spec.definitions[3]
-    assert {"P", "a", "K"} <= set(names_in(p))
-    assert names_in(s) is None
+    assert names_in("P = (a[K] -> P) + {b}") == ("K", "P", "a", "b")
+    assert names_in("S = E;S") is None
