@@ -41,8 +41,9 @@ class CompiledProcesses:
 
     def __init__(self) -> None:
         self._entries: dict[str, _Entry] = {}
-        self._lines: Lines | None = None  # the text of the version being checked
-        self._names: dict[int, tuple[A.ProcessDef, tuple[str, ...] | None]] = {}  # by id(pdef)
+        # id(pdef) -> (pdef, the names it writes): made by `retain` for the version being checked,
+        # so that a compile on another thread (a hover) never reads another version's text
+        self._names: dict[int, tuple[A.ProcessDef, tuple[str, ...] | None]] = {}
 
     def lookup(self, program, pdef: A.ProcessDef, key: tuple) -> tuple[LTS, list] | None:
         """(LTS, unreachable states) of `pdef` compiled before under the same key, else None."""
@@ -61,33 +62,34 @@ class CompiledProcesses:
             self._entries[pdef.name] = _Entry(pdef, (key, deps), lts, unreachable)
 
     def retain(self, program, lines: Lines) -> None:
-        """Forget the processes `program` (the newest version, of text `lines`) no longer defines
-        as they were."""
-        self._lines = lines
+        """Make ready for `program`, the newest version (of text `lines`): forget the processes
+        it no longer defines as they were, and read the names of those it defines anew."""
         live = program.processes
         self._entries = {n: e for n, e in self._entries.items() if live.get(n) is e.pdef}
-        self._names = {k: v for k, v in self._names.items() if live.get(v[0].name) is v[0]}
+        before, self._names = self._names, {}
+        for pdef in live.values():
+            known = before.get(id(pdef))
+            self._names[id(pdef)] = known if known is not None and known[0] is pdef \
+                else (pdef, _names_of(pdef, lines))
 
     def _dependencies(self, program, pdef: A.ProcessDef) -> tuple | None:
         """What each name written in `pdef` means in `program` (None: not reusable)."""
         known = self._names.get(id(pdef))
-        if known is None or known[0] is not pdef:
-            known = self._names[id(pdef)] = (pdef, self._names_of(pdef))
-        names = known[1]
-        if names is None:
+        if known is None or known[0] is not pdef or known[1] is None:
             return None
         g = program.globals
         return tuple((n, g.consts.get(n, _ABSENT), g.ranges.get(n, _ABSENT), g.sets.get(n, _ABSENT),
                       n in program.processes, n in program.composites, n in program.imports,
-                      n in program.constraints, n in program.controllers) for n in names)
+                      n in program.constraints, n in program.controllers) for n in known[1])
 
-    def _names_of(self, pdef: A.ProcessDef) -> tuple[str, ...] | None:
-        """The identifiers of `pdef`'s text (its span holds every name it writes)."""
-        span, lines = pdef.span, self._lines
-        if lines is None or span.line <= 0 or span.end_line <= 0:
-            return None
-        start = lines.offset(span.line - 1, span.column - 1)
-        return names_in(lines.text[start:lines.offset(span.end_line - 1, span.end_column - 1)])
+
+def _names_of(pdef: A.ProcessDef, lines: Lines) -> tuple[str, ...] | None:
+    """The identifiers of `pdef`'s text (its span holds every name it writes)."""
+    span = pdef.span
+    if span.line <= 0 or span.end_line <= 0:
+        return None
+    start = lines.offset(span.line - 1, span.column - 1)
+    return names_in(lines.text[start:lines.offset(span.end_line - 1, span.end_column - 1)])
 
 
 def names_in(text: str) -> tuple[str, ...] | None:
