@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -84,6 +85,9 @@ def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
     if compiled is not None:
         compiled.retain(analysis.loaded.program, analysis.lines)
         analysis.loaded.program.reuse = compiled
+    freeze = gc.get_freeze_count() == 0  # (as check_file: what a caller froze stays as it is)
+    if freeze:
+        gc.freeze()  # the AST, the caches' machines: no collection while checking walks them again
     try:
         result = check_loaded(analysis.loaded, explore=False, **configuration(path))
     except UsageError as e:  # the project's configuration file is wrong: say so where it shows
@@ -92,6 +96,9 @@ def analyse_static(text: str, path: str, cancelled: Cancelled = lambda: False,
     except Exception as e:  # noqa: BLE001 - see above
         analysis.problems = [internal_problem(e)]
         return analysis
+    finally:
+        if freeze:
+            gc.unfreeze()
     analysis.problems = problems_of(result)
     return analysis
 
