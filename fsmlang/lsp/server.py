@@ -113,7 +113,9 @@ class Document:
     text: str
     analysis: Analysis | None = None
     ready: asyncio.Future | None = None  # resolves to the analysis of `version`
-    index_ready: asyncio.Future | None = None  # resolves to the index of `version` (made first)
+    # (version, the future of its index being made in the index thread): shared by the check task,
+    # which starts it once the static diagnostics are out, and the requests, which start it sooner
+    index_job: tuple[int, asyncio.Future] | None = None
     task: asyncio.Task | None = None
     sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
     chunks: ChunkCache = field(default_factory=ChunkCache)  # used by the check thread only
@@ -225,11 +227,9 @@ class FspServer(LanguageServer):
             doc = self.docs[uri] = Document(uri, to_fs_path(uri) or uri, version, text)
         elif doc.task is not None and not doc.task.done():
             doc.task.cancel()
-        if doc.index_ready is not None and not doc.index_ready.done():
-            doc.index_ready.cancel()  # a request waiting for the old version's index stops waiting
         doc.version, doc.text = version, text
         loop = asyncio.get_running_loop()
-        doc.ready, doc.index_ready = loop.create_future(), loop.create_future()
+        doc.ready = loop.create_future()
         doc.task = loop.create_task(self._check(doc, version, text, doc.ready))
 
     async def _check(self, doc: Document, version: int, text: str, ready: asyncio.Future) -> None:
@@ -246,14 +246,10 @@ class FspServer(LanguageServer):
         if doc.version != version:
             return
         self.publish(doc, analysis.problems, analysis.lines)  # before the index: it takes longer
-        index = doc.index_of(version)
-        if index is None:  # (in a thread of its own, so that the next version's checks need not wait)
-            index = await loop.run_in_executor(self.index_pool, index_text, text)
+        index = doc.index_of(version) or await asyncio.shield(self._index_job(doc))
         if doc.version != version:
             return
         doc.indexed, analysis.index = (version, index), index
-        if doc.index_ready is not None and not doc.index_ready.done():
-            doc.index_ready.set_result(index)
         doc.analysis = analysis
         if not ready.done():
             ready.set_result(analysis)
@@ -300,6 +296,15 @@ class FspServer(LanguageServer):
         self.text_document_publish_diagnostics(T.PublishDiagnosticsParams(
             uri=doc.uri, version=doc.version, diagnostics=[to_lsp(lines, p) for p in problems]))
 
+    def _index_job(self, doc: Document) -> asyncio.Future:
+        """The index of the document's current version, made in a thread of its own (so that the
+        next version's checks need not wait for it); started now unless it is already."""
+        job = doc.index_job
+        if job is None or job[0] != doc.version:
+            future = asyncio.get_running_loop().run_in_executor(self.index_pool, index_text, doc.text)
+            job = doc.index_job = (doc.version, future)
+        return job[1]
+
     async def analysis(self, uri: str) -> Analysis:
         """The analysis of the document's current text: waits briefly for the static checks,
         else an index of the text alone (navigation still works while a large file is checked)."""
@@ -310,24 +315,22 @@ class FspServer(LanguageServer):
             return Analysis(path, index.text, index)
         if doc.analysis is not None and doc.analysis.text == doc.text:
             return doc.analysis
+        version, text, index = doc.version, doc.text, doc.index_of(doc.version)
+        if index is not None:
+            return Analysis(doc.path, text, index)
+        job = self._index_job(doc)  # (made beside the static checks, which may take long)
         if doc.ready is not None:
             try:
                 return await asyncio.wait_for(asyncio.shield(doc.ready), WAIT_FOR_ANALYSIS)
             except (asyncio.TimeoutError, asyncio.CancelledError):
                 pass
-        version, index = doc.version, doc.index_of(doc.version)
-        if index is None and doc.index_ready is not None:  # the check thread is indexing it now
-            try:
-                index = await asyncio.wait_for(asyncio.shield(doc.index_ready), WAIT_FOR_INDEX)
-            except (asyncio.TimeoutError, asyncio.CancelledError):
-                pass
-        if index is None or doc.version != version:
-            version, index = doc.version, None
-        if index is None:
-            index = index_text(doc.text)
-            if doc.version == version:
-                doc.indexed = (version, index)
-        return Analysis(doc.path, doc.text, index)
+        try:
+            index = await asyncio.wait_for(asyncio.shield(job), WAIT_FOR_INDEX)
+        except (asyncio.TimeoutError, asyncio.CancelledError):
+            index = index_text(text)
+        if doc.version == version:
+            doc.indexed = (version, index)
+        return Analysis(doc.path, text, index)
 
 
 def to_lsp(index, p: Problem) -> T.Diagnostic:
