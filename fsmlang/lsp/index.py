@@ -316,6 +316,21 @@ class _Scanner:
 
 def index_text(text: str) -> Index:
     """The definitions, name uses and actions of `text`; any text at all gives an index."""
+    import gc
+
+    # its half a million objects hold no cycles: a collection while they grow (which walks the
+    # server's other objects too, a 1 MB spec's AST) frees nothing
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _index_text(text)
+    finally:
+        if collecting:
+            gc.enable()
+
+
+def _index_text(text: str) -> Index:
+    """index_text's work."""
     tokens = [t for t in tokenize(text) if t.kind not in ("ws", "comment", "error")]
     scanner = _Scanner(tokens)
     defs = scanner.run()

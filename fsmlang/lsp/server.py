@@ -246,20 +246,31 @@ class FspServer(LanguageServer):
         if doc.version != version:
             return
         self.publish(doc, analysis.problems, analysis.lines)  # before the index: it takes longer
-        index = doc.index_of(version) or await asyncio.shield(self._index_job(doc))
-        if doc.version != version:
-            return
-        doc.indexed, analysis.index = (version, index), index
-        doc.analysis = analysis
-        if not ready.done():
-            ready.set_result(analysis)
+        index = doc.index_of(version)
+        if index is not None:
+            self._install(doc, version, analysis, index, ready)
+        else:  # made beside the explored checks (their worker is a process of its own)
+            job = self._index_job(doc)
+            job.add_done_callback(lambda job: job.cancelled() or job.exception() is not None
+                                  or self._install(doc, version, analysis, job.result(), ready))
         if analysis.has_errors or analysis.loaded is None or not self.settings.explore:
             return
         await asyncio.sleep(self.settings.explore_delay)
         explored = await self._explore(doc, version, text)
         if explored is not None and doc.version == version:
             problems, doc.sizes = explored
-            self.publish(doc, problems)
+            self.publish(doc, problems, analysis.lines)
+
+    @staticmethod
+    def _install(doc: Document, version: int, analysis: Analysis, index: Index,
+                 ready: asyncio.Future) -> None:
+        """The analysis of `version`, its index made, is what requests get (unless the text moved on)."""
+        if doc.version != version:
+            return
+        doc.indexed, analysis.index = (version, index), index
+        doc.analysis = analysis
+        if not ready.done():
+            ready.set_result(analysis)
 
     async def _explore(self, doc: Document, version: int, text: str):
         """(problems, sizes) from a worker process; None when it failed (logged) or was cancelled."""
