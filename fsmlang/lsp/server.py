@@ -25,8 +25,9 @@ from pygls.uris import to_fs_path
 
 from .._version import __version__
 from .analysis import Analysis, Superseded, analyse_static
+from .compiled import CompiledProcesses
 from .incremental import ChunkCache
-from .index import Index, index_text
+from .index import Index, Lines, index_text, lines_of
 from .problems import Problem
 from .workspace import Files
 
@@ -112,10 +113,13 @@ class Document:
     text: str
     analysis: Analysis | None = None
     ready: asyncio.Future | None = None  # resolves to the analysis of `version`
-    index_ready: asyncio.Future | None = None  # resolves to the index of `version` (made first)
+    # (version, the future of its index being made in the index thread): shared by the check task,
+    # which starts it once the static diagnostics are out, and the requests, which start it sooner
+    index_job: tuple[int, asyncio.Future] | None = None
     task: asyncio.Task | None = None
     sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
     chunks: ChunkCache = field(default_factory=ChunkCache)  # used by the check thread only
+    compiled: CompiledProcesses = field(default_factory=CompiledProcesses)  # (likewise)
     # (version, index) of the newest text indexed: made once per version, by the check thread or a
     # request, and shared, so a large file is not indexed again for every request while it is checked
     indexed: tuple[int, Index] | None = None
@@ -149,6 +153,7 @@ class FspServer(LanguageServer):
         self.docs: dict[str, Document] = {}
         self.files = Files(self._live_index)
         self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fsmlang-check")
+        self.index_pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fsmlang-index")
         self.closing = False  # the client asked to shut down: no more checks, no more messages
         self._reporting = False
 
@@ -222,45 +227,50 @@ class FspServer(LanguageServer):
             doc = self.docs[uri] = Document(uri, to_fs_path(uri) or uri, version, text)
         elif doc.task is not None and not doc.task.done():
             doc.task.cancel()
-        if doc.index_ready is not None and not doc.index_ready.done():
-            doc.index_ready.cancel()  # a request waiting for the old version's index stops waiting
         doc.version, doc.text = version, text
         loop = asyncio.get_running_loop()
-        doc.ready, doc.index_ready = loop.create_future(), loop.create_future()
+        doc.ready = loop.create_future()
         doc.task = loop.create_task(self._check(doc, version, text, doc.ready))
 
     async def _check(self, doc: Document, version: int, text: str, ready: asyncio.Future) -> None:
         loop = asyncio.get_running_loop()
         try:
             await asyncio.sleep(self.settings.static_delay)
-            waiting = doc.index_ready
-
-            def indexed(index: Index) -> None:  # (in the check thread)
-                doc.indexed = (version, index)
-                if waiting is not None:
-                    loop.call_soon_threadsafe(lambda: waiting.done() or waiting.set_result(index))
-
             analysis = await loop.run_in_executor(self.pool, analyse_static, text, doc.path,
                                                   lambda: self.closing or doc.version != version,
-                                                  doc.chunks,
-                                                  indexed)
+                                                  doc.chunks, doc.compiled)
         except Superseded:
             return
         except asyncio.CancelledError:
             raise
         if doc.version != version:
             return
-        doc.analysis = analysis
-        if not ready.done():
-            ready.set_result(analysis)
-        self.publish(doc, analysis.problems)
+        self.publish(doc, analysis.problems, analysis.lines)  # before the index: it takes longer
+        index = doc.index_of(version)
+        if index is not None:
+            self._install(doc, version, analysis, index, ready)
+        else:  # made beside the explored checks (their worker is a process of its own)
+            job = self._index_job(doc)
+            job.add_done_callback(lambda job: job.cancelled() or job.exception() is not None
+                                  or self._install(doc, version, analysis, job.result(), ready))
         if analysis.has_errors or analysis.loaded is None or not self.settings.explore:
             return
         await asyncio.sleep(self.settings.explore_delay)
         explored = await self._explore(doc, version, text)
         if explored is not None and doc.version == version:
             problems, doc.sizes = explored
-            self.publish(doc, problems)
+            self.publish(doc, problems, analysis.lines)
+
+    @staticmethod
+    def _install(doc: Document, version: int, analysis: Analysis, index: Index,
+                 ready: asyncio.Future) -> None:
+        """The analysis of `version`, its index made, is what requests get (unless the text moved on)."""
+        if doc.version != version:
+            return
+        doc.indexed, analysis.index = (version, index), index
+        doc.analysis = analysis
+        if not ready.done():
+            ready.set_result(analysis)
 
     async def _explore(self, doc: Document, version: int, text: str):
         """(problems, sizes) from a worker process; None when it failed (logged) or was cancelled."""
@@ -290,11 +300,21 @@ class FspServer(LanguageServer):
         self.note(f"explored {doc.uri} version {version}: {len(problems)} problems")
         return problems, sizes
 
-    def publish(self, doc: Document, problems: list[Problem]) -> None:
-        """Send the problems of `doc` as LSP diagnostics, placed on the analysed text."""
-        index = doc.analysis.index if doc.analysis else index_text(doc.text)
+    def publish(self, doc: Document, problems: list[Problem], lines: Lines | None = None) -> None:
+        """Send the problems of `doc` as LSP diagnostics, placed on the analysed text (`lines`)."""
+        if lines is None:
+            lines = doc.analysis.lines if doc.analysis else lines_of(doc.text)
         self.text_document_publish_diagnostics(T.PublishDiagnosticsParams(
-            uri=doc.uri, version=doc.version, diagnostics=[to_lsp(index, p) for p in problems]))
+            uri=doc.uri, version=doc.version, diagnostics=[to_lsp(lines, p) for p in problems]))
+
+    def _index_job(self, doc: Document) -> asyncio.Future:
+        """The index of the document's current version, made in a thread of its own (so that the
+        next version's checks need not wait for it); started now unless it is already."""
+        job = doc.index_job
+        if job is None or job[0] != doc.version:
+            future = asyncio.get_running_loop().run_in_executor(self.index_pool, index_text, doc.text)
+            job = doc.index_job = (doc.version, future)
+        return job[1]
 
     async def analysis(self, uri: str) -> Analysis:
         """The analysis of the document's current text: waits briefly for the static checks,
@@ -306,24 +326,22 @@ class FspServer(LanguageServer):
             return Analysis(path, index.text, index)
         if doc.analysis is not None and doc.analysis.text == doc.text:
             return doc.analysis
+        version, text, index = doc.version, doc.text, doc.index_of(doc.version)
+        if index is not None:
+            return Analysis(doc.path, text, index)
+        job = self._index_job(doc)  # (made beside the static checks, which may take long)
         if doc.ready is not None:
             try:
                 return await asyncio.wait_for(asyncio.shield(doc.ready), WAIT_FOR_ANALYSIS)
             except (asyncio.TimeoutError, asyncio.CancelledError):
                 pass
-        version, index = doc.version, doc.index_of(doc.version)
-        if index is None and doc.index_ready is not None:  # the check thread is indexing it now
-            try:
-                index = await asyncio.wait_for(asyncio.shield(doc.index_ready), WAIT_FOR_INDEX)
-            except (asyncio.TimeoutError, asyncio.CancelledError):
-                pass
-        if index is None or doc.version != version:
-            version, index = doc.version, None
-        if index is None:
-            index = index_text(doc.text)
-            if doc.version == version:
-                doc.indexed = (version, index)
-        return Analysis(doc.path, doc.text, index)
+        try:
+            index = await asyncio.wait_for(asyncio.shield(job), WAIT_FOR_INDEX)
+        except (asyncio.TimeoutError, asyncio.CancelledError):
+            index = index_text(text)
+        if doc.version == version:
+            doc.indexed = (version, index)
+        return Analysis(doc.path, text, index)
 
 
 def to_lsp(index, p: Problem) -> T.Diagnostic:

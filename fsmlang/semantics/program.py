@@ -102,6 +102,9 @@ class Program:
     # whose build waits on the next one's, the last built first; with _in_progress, the nesting
     _waiting: list | None = None
     _direct_limit: int = _DIRECT_INSTANCES  # len(_in_progress) past which a build is postponed
+    # the language server's processes compiled for earlier versions of the text (lsp.compiled):
+    # lookup(program, pdef, key) -> (LTS, unreachable) | None, and keep(...) after a clean compile
+    reuse: object | None = None
 
     # ---- building ---------------------------------------------------------------------------------
     @staticmethod
@@ -257,6 +260,11 @@ class Program:
             self._cache[key] = lts
             return lts
         pdef = self.processes[name]
+        if self.reuse is not None and args is None and not self._in_progress:
+            found = self.reuse.lookup(self, pdef, key)  # type: ignore[attr-defined]
+            if found is not None:
+                self._cache[key], self.unreachable[name] = found
+                return found[0]
         if key in self._in_progress or self._waiting and any(
                 _process_key(*w[:2]) == key for w in self._waiting):
             fail(f"{name} uses itself in a sequential composition: it would never be finished",
@@ -318,6 +326,9 @@ class Program:
             if collecting:
                 gc.enable()
         self._cache[key] = lts
+        if self.reuse is not None and args is None and not self._in_progress and not warns:
+            # (a top-level instance compiled cleanly; a warning's hint names other processes)
+            self.reuse.keep(self, pdef, key, lts, unreachable)  # type: ignore[attr-defined]
         return lts
 
     def _check_instance_depth(self, name: str, args: tuple[Value, ...] | None, span: Span) -> None:
