@@ -80,10 +80,17 @@ def test_a_body_that_is_not_the_expected_json_is_400(studio, body, why):
     assert status == 400 and why in _error(text), text
 
 
-def test_a_spec_nested_past_the_analysis_is_answered_not_a_500(studio):
+def test_deep_nesting_is_analysed_or_refused_with_its_place_never_a_500(studio):
+    """170 braces are within the one nesting bound (fsmlang.nesting): analysed; past it, the
+    positioned nesting error, as every verb gives it."""
     status, answer = request(studio, "/api/diagnostics", {"text": DEEP_SET}, "POST")
-    assert status in (200, 422), answer
-    assert answer.get("error") or any(d["severity"] == "error" for d in answer["diagnostics"])
+    assert status == 200, answer
+    assert not [d for d in answer["diagnostics"] if d["severity"] == "error"], answer
+    too_deep = "set S = " + "{" * 201 + "a" + "}" * 201 + "\nP = (S -> P).\n"
+    status, answer = request(studio, "/api/diagnostics", {"text": too_deep}, "POST")
+    assert status == 200, answer
+    errors = [d for d in answer["diagnostics"] if d["severity"] == "error"]
+    assert errors and "nested more than 200 levels deep" in errors[0]["message"], answer
 
 
 @pytest.mark.parametrize("field, value, why", [
