@@ -26,18 +26,6 @@ SPECS = {
 }
 
 
-@pytest.fixture
-def cli(capsys):
-    """cli(*argv) -> (exit code, stdout, stderr), in-process."""
-    from fsmlang.cli import main
-
-    def run(*argv):
-        code = main([str(a) for a in argv])
-        out = capsys.readouterr()
-        return code, out.out, out.err
-    return run
-
-
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     folder = tmp_path_factory.mktemp("long")
@@ -106,11 +94,11 @@ def test_the_excerpt_is_a_window_around_the_caret():
 
 
 def test_a_hover_on_a_long_name_stays_short():
-    from fsmlang.lsp.analysis import analyse_static
+    from fsmlang.lsp.analysis import analyse_static, with_index
     from fsmlang.lsp.hover import hover
 
     text = "P = (a -> P).\nQ = (" + NAME.lower() + " -> Q).\n||" + NAME + " = (P || Q).\n"
-    analysis = analyse_static(text, "long.lts")
+    analysis = with_index(analyse_static(text, "long.lts"))  # (as the server, before a hover)
     for offset in (len(text) - 20, text.index(NAME.lower()) + 5):
         shown = hover(analysis, offset, {}).contents.value
         assert len(shown) < 2000 and CUT in shown
