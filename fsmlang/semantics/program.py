@@ -500,7 +500,11 @@ class Program:
             return self._cache[key]
         params = parameter_values(cdef, args, Scope(self.globals), span or cdef.span)
         scope = Scope(self.globals, params, {})
-        machines = self._comp_machines(cdef.body, scope)
+        # (the items read here, not through _comp_machines: a composite nested in a forced one
+        # costs four frames a level, so MAX_NESTING levels fit the default recursion limit)
+        machines: list[LTS] = []
+        for item in self._comp_items(cdef.body, scope):
+            machines.extend(item.machines if isinstance(item, _Group) else [item])
         if not machines:
             fail(f"the composition {name} has no components", cdef.span)
         hidden = expose = None
@@ -653,7 +657,7 @@ class Program:
                 params = parameter_values(sub, args, Scope(self.globals), c.span)
                 machines = self._comp_machines(sub.body, Scope(self.globals, params, {}))
                 return [_Group(instance_name(c.name, args), machines)]
-            return [self.compile(c.name, args, span=c.span)]
+            return [self._compiled(c.name, args, c.span, active())]  # (compile's body: one frame less)
         finally:
             self._in_progress.pop((c.name, args), None)
 

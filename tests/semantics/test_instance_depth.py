@@ -49,3 +49,17 @@ def test_the_cli_exits_2_not_3(tmp_path):
     f = tmp_path / "r.fsp"
     f.write_text("P(N=3) = (a -> P(N+1)).\n")
     assert main(["check", str(f)]) == 2
+
+
+@pytest.mark.parametrize("depth, fits", [(199, True), (201, False)])
+def test_a_forced_composite_nested_to_the_bound_compiles_and_past_it_is_positioned(depth, fits):
+    """A composite that is composed at each level (`minimal`, a modifier) nested 199 deep fits the
+    default recursion limit; past the bound it is the positioned error (the fuzzer found exit 3)."""
+    spec = ("B = (a -> B).\nminimal\n||PORT(N=1) = if N==" + str(depth)
+            + " then B else (PORT(N+1) || B).\n")
+    if fits:
+        assert load(spec).program.compile("PORT").n_states == 1
+        return
+    with pytest.raises(FsmlangError) as e:
+        load(spec).program.compile("PORT")
+    assert e.value.diagnostics[0].message.startswith("process instances nested more than 200 levels")
